@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.20)
+project(kneexo VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_STANDARD 17)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(KX_WERROR "Treat warnings as errors" OFF)
+option(KX_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(KX_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(KX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+
+# physics: the model, kinematics, reference dynamics, gait law, Bullet shim.
+file(GLOB KX_PHYSICS_SRC CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/physics/*.c ${CMAKE_SOURCE_DIR}/physics/*.cpp)
+add_library(kxphysics STATIC ${KX_PHYSICS_SRC})
+target_include_directories(kxphysics PUBLIC ${CMAKE_SOURCE_DIR}/physics)
+target_link_libraries(kxphysics PUBLIC PkgConfig::BULLET m)
+
+# sessions: YAML reading, scripts, motion law, runner, logs.
+file(GLOB KX_SESSIONS_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sessions/*.c)
+add_library(kxsessions STATIC ${KX_SESSIONS_SRC})
+target_include_directories(kxsessions PUBLIC ${CMAKE_SOURCE_DIR}/sessions)
+target_link_libraries(kxsessions PUBLIC kxphysics PkgConfig::YAML)
+
+# app: everything but main() as a library, so tests and bench can use it.
+file(GLOB KX_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
+list(REMOVE_ITEM KX_APP_SRC ${CMAKE_SOURCE_DIR}/app/main.c)
+add_library(kxapp STATIC ${KX_APP_SRC})
+target_include_directories(kxapp PUBLIC ${CMAKE_SOURCE_DIR}/app)
+target_link_libraries(kxapp PUBLIC kxsessions kxphysics PkgConfig::ASSIMP)
+target_compile_definitions(kxapp PUBLIC
+  KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"
+  KX_VERSION="${PROJECT_VERSION}")
+
+add_executable(kneexo app/main.c)
+target_link_libraries(kneexo PRIVATE kxapp)
+set_target_properties(kneexo PROPERTIES LINKER_LANGUAGE CXX)
+
+# Mesh generator (regenerates assets/meshes/*.obj).
+if(EXISTS ${CMAKE_SOURCE_DIR}/assets/meshgen/kx_meshgen.c)
+  add_executable(kx_meshgen assets/meshgen/kx_meshgen.c)
+  target_link_libraries(kx_meshgen PRIVATE m)
+endif()
+
+# Benchmarks (not tests).
+file(GLOB KX_BENCH_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.c)
+foreach(src ${KX_BENCH_SRC})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE kxapp)
+  set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
+endforeach()
+
+enable_testing()
+# Unit tests: every tests/test_*.c is one executable and one ctest.
+file(GLOB KX_TEST_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.c)
+foreach(src ${KX_TEST_SRC})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE kxapp)
+  set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endforeach()
+# End-to-end tests of the command: tests/cli/*.sh, run with the binary's path.
+file(GLOB KX_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli/*.sh)
+foreach(sh ${KX_CLI_TESTS})
+  get_filename_component(name ${sh} NAME_WE)
+  add_test(NAME cli_${name} COMMAND sh ${sh} $<TARGET_FILE:kneexo>
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endforeach()

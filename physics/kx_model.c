@@ -1,0 +1,220 @@
+/*
+** kx_model — building the immutable mechanism model for a patient.
+*/
+#include "kx_model.h"
+#include "kx_kin.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+const char *const kx_point_name[KX_NPOINT] = {
+    "O", "A", "B", "C", "D", "E", "F", "G", "H", "I"
+};
+const char *const kx_body_name[KX_NBODY] = {
+    "thigh_frame", "cylinder", "rod", "rocker3", "coupler", "rocker5",
+    "link6", "tibia"
+};
+
+static const char *const default_mesh[KX_NBODY] = {
+    "thigh_frame.obj", "cylinder.obj", "rod.obj", "rocker3.obj",
+    "coupler.obj", "rocker5.obj", "link6.obj", "tibia.obj"
+};
+
+void kx_model_spec_default(kx_model_spec *s)
+{
+    memset(s, 0, sizeof *s);
+    kx_geometry *g = &s->geom;
+    g->O[0] = 6.62e-3;   g->O[1] = -257.91e-3;
+    g->B[0] = 0.0;       g->B[1] = 0.0;
+    g->E[0] = -73.99e-3; g->E[1] = -385.74e-3;
+    g->H[0] = 0.0;       g->H[1] = -419.87e-3;
+    g->L2 = 0.200;
+    g->AB = 39.18e-3; g->BC = 63.8e-3; g->beta = 180.0 * DEG;
+    g->CD = 0.392;
+    g->ED = 39.18e-3; g->EF = 0.060; g->DF = 0.090;
+    g->GF = 75.76e-3;
+    g->GH = 0.030; g->delta = 166.2 * DEG;
+    g->HI = 0.250;
+    s->ref_height = 1.70;
+    s->femur_factor = 0.245;
+    s->shank_factor = 0.246;
+    s->limb_mass_factor = 0.061;
+    s->limb_com_factor = 0.606;
+    s->limb_gyr_factor = 0.416;
+    s->gravity = 9.81;
+    s->limits.knee_min = -5.0 * DEG;
+    s->limits.knee_max = 90.0 * DEG;
+    s->limits.stroke_min = 0.010;
+    s->limits.stroke_max = 0.100;
+    s->limits.force_max = 2500.0;
+    s->limits.knee_vel_max = 360.0 * DEG;
+    s->solver.dt = 1e-3;
+    s->solver.solver = KX_SOLVER_DANTZIG;
+    s->solver.layout = KX_LAYOUT_CHAINS;
+    s->solver.iterations = 50;
+    s->solver.cfm = 1e-12;
+    s->solver.erp = 0.2;
+    s->solver.preroll_steps = 20;
+    s->patient_default.height = 1.70;
+    s->patient_default.mass = 72.0;
+    s->patient_default.limb_load = 0;
+    for (int i = 0; i < KX_NBODY; i++) {
+        snprintf(s->element[i].mesh, sizeof s->element[i].mesh, "%s",
+                 default_mesh[i]);
+        s->element[i].density = 2700.0;
+        s->element[i].mass_override = 0.0;
+    }
+    s->element[1].mass_override = 0.9;
+    s->element[2].mass_override = 0.25;
+    s->thigh_split_y = -0.322;
+}
+
+void kx_model_free(kx_model *m)
+{
+    if (!m) return;
+    for (int i = 0; i < KX_NBODY; i++) kx_mesh_free(&m->mesh[i]);
+}
+
+static void body_from_massprops(kx_body *b, const kx_massprops *mp)
+{
+    b->mass = mp->mass;
+    memcpy(b->com, mp->com, sizeof b->com);
+    memcpy(b->inertia, mp->inertia, sizeof b->inertia);
+}
+
+/* Combines two bodies given in the same frame (parallel-axis theorem). */
+static void body_combine(kx_body *out, const kx_body *a, const kx_body *b)
+{
+    kx_body r;
+    memset(&r, 0, sizeof r);
+    r.mass = a->mass + b->mass;
+    if (r.mass <= 0) { *out = r; return; }
+    for (int k = 0; k < 3; k++)
+        r.com[k] = (a->mass * a->com[k] + b->mass * b->com[k]) / r.mass;
+    const kx_body *parts[2] = { a, b };
+    for (int p = 0; p < 2; p++) {
+        double d[3];
+        for (int k = 0; k < 3; k++) d[k] = parts[p]->com[k] - r.com[k];
+        double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                r.inertia[i][j] += parts[p]->inertia[i][j]
+                    + parts[p]->mass * ((i == j ? dd : 0.0) - d[i] * d[j]);
+    }
+    *out = r;
+}
+
+static int finite_pos(double v) { return isfinite(v) && v > 0; }
+
+int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
+                   const kx_patient *patient, kx_model *out,
+                   char *err, size_t errsz)
+{
+    memset(out, 0, sizeof *out);
+    const kx_patient *pt = patient ? patient : &spec->patient_default;
+    if (!(isfinite(pt->height) && pt->height >= 1.20 && pt->height <= 2.20)) {
+        snprintf(err, errsz, "patient height %g m is outside [1.20, 2.20] m",
+                 pt->height);
+        return -1;
+    }
+    if (!(isfinite(pt->mass) && pt->mass >= 30.0 && pt->mass <= 200.0)) {
+        snprintf(err, errsz, "patient mass %g kg is outside [30, 200] kg",
+                 pt->mass);
+        return -1;
+    }
+    const kx_geometry *g0 = &spec->geom;
+    double lens[] = { g0->L2, g0->AB, g0->BC, g0->CD, g0->ED, g0->EF,
+                      g0->DF, g0->GF, g0->GH, g0->HI };
+    for (size_t i = 0; i < sizeof lens / sizeof lens[0]; i++)
+        if (!finite_pos(lens[i])) {
+            snprintf(err, errsz, "model geometry: length #%zu is %g m, "
+                     "expected a positive number", i, lens[i]);
+            return -1;
+        }
+    out->patient = *pt;
+    out->limits = spec->limits;
+    out->solver = spec->solver;
+    out->gravity = spec->gravity;
+    out->geom = *g0;
+
+    /* Patient scaling: the femur-equivalent length follows femur_factor*h;
+    ** E and H move down by delta and the coupler CD grows by delta. */
+    double delta = spec->femur_factor * (pt->height - spec->ref_height);
+    out->delta_femur = delta;
+    out->geom.E[1] -= delta;
+    out->geom.H[1] -= delta;
+    out->geom.CD += delta;
+
+    /* Element 5: alpha is the angle F-E-D of the triangle ED, EF, DF. */
+    const kx_geometry *g = &out->geom;
+    double c = (g->ED * g->ED + g->EF * g->EF - g->DF * g->DF)
+             / (2.0 * g->ED * g->EF);
+    if (!(c > -1.0 && c < 1.0)) {
+        snprintf(err, errsz, "model geometry: element 5 sides ED %.2f, EF %.2f, "
+                 "DF %.2f mm do not form a triangle",
+                 g->ED * 1e3, g->EF * 1e3, g->DF * 1e3);
+        return -1;
+    }
+    out->alpha = acos(c);
+
+    /* Meshes and mass properties. */
+    for (int i = 0; i < KX_NBODY; i++) {
+        char msg[256];
+        if (kx_mesh_copy(&out->mesh[i], &meshes[i], msg, sizeof msg) != 0) {
+            snprintf(err, errsz, "%s: %s", kx_body_name[i], msg);
+            kx_model_free(out);
+            return -1;
+        }
+    }
+    if (delta != 0.0) {
+        kx_mesh_stretch(&out->mesh[4], 0, 0.5 * g0->CD, +1, delta);
+        kx_mesh_stretch(&out->mesh[0], 1, spec->thigh_split_y, -1, -delta);
+    }
+    for (int i = 0; i < KX_NBODY; i++) {
+        kx_massprops mp;
+        char msg[256];
+        if (kx_mesh_massprops(&out->mesh[i], spec->element[i].density,
+                              spec->element[i].mass_override, &mp,
+                              msg, sizeof msg) != 0) {
+            snprintf(err, errsz, "%s mesh (%s): %s", kx_body_name[i],
+                     spec->element[i].mesh, msg);
+            kx_model_free(out);
+            return -1;
+        }
+        body_from_massprops(&out->structure[i], &mp);
+        out->body[i] = out->structure[i];
+    }
+
+    /* Passive limb load on element 7 (Winter): shank + foot. The limb is
+    ** taken as a body of revolution about the tibia axis (x of element 7):
+    ** transverse inertia m k^2 about its centre; its axial inertia is not in
+    ** Winter's tables and is set to a tenth of that (it does not enter the
+    ** planar dynamics). */
+    memset(&out->limb, 0, sizeof out->limb);
+    if (pt->limb_load) {
+        double ls = spec->shank_factor * pt->height;
+        double lm = spec->limb_mass_factor * pt->mass;
+        double k = spec->limb_gyr_factor * ls;
+        out->limb.mass = lm;
+        out->limb.com[0] = spec->limb_com_factor * ls;
+        out->limb.inertia[0][0] = 0.1 * lm * k * k;
+        out->limb.inertia[1][1] = lm * k * k;
+        out->limb.inertia[2][2] = lm * k * k;
+        body_combine(&out->body[7], &out->structure[7], &out->limb);
+    }
+
+    /* The reference assembly at knee 0. */
+    kx_pose p;
+    char msg[256];
+    if (kx_kin_assemble(out, 0.0, out->ref_pose, msg, sizeof msg) != 0 ||
+        kx_kin_solve_knee(out, 0.0, out->ref_pose, &p, msg, sizeof msg) != 0) {
+        snprintf(err, errsz, "model does not assemble at knee 0: %s", msg);
+        kx_model_free(out);
+        return -1;
+    }
+    memcpy(out->ref_pose, p.q, sizeof out->ref_pose);
+    return 0;
+}
