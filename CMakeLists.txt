@@ -24,6 +24,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 
 # physics: the model, kinematics, reference dynamics, gait law, Bullet shim.
 file(GLOB KX_PHYSICS_SRC CONFIGURE_DEPENDS
@@ -43,7 +44,7 @@ file(GLOB KX_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 list(REMOVE_ITEM KX_APP_SRC ${CMAKE_SOURCE_DIR}/app/main.c)
 add_library(kxapp STATIC ${KX_APP_SRC})
 target_include_directories(kxapp PUBLIC ${CMAKE_SOURCE_DIR}/app)
-target_link_libraries(kxapp PUBLIC kxsessions kxphysics PkgConfig::ASSIMP)
+target_link_libraries(kxapp PUBLIC kxsessions kxphysics PkgConfig::ASSIMP PkgConfig::CJSON)
 target_compile_definitions(kxapp PUBLIC
   KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"
   KX_VERSION="${PROJECT_VERSION}")

@@ -159,6 +159,16 @@ int kx_ref_solve(const kx_model *m, const kx_pose *p, kx_ref_out *out,
     return 0;
 }
 
+int kx_ref_at_knee(const kx_model *m, double theta, double theta_d,
+                   double theta_dd, const double *guess, kx_pose *pose,
+                   kx_ref_out *out, char *err, size_t errsz)
+{
+    if (kx_kin_solve_knee(m, theta, guess, pose, err, errsz) != 0 ||
+        kx_kin_rates_knee(m, pose, theta_d, theta_dd, err, errsz) != 0)
+        return -1;
+    return kx_ref_solve(m, pose, out, err, errsz);
+}
+
 int kx_ref_constraint_rank(const kx_model *m, const kx_pose *p, int with_driver,
                            double tol)
 {

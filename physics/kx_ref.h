@@ -49,6 +49,15 @@ int kx_ref_solve(const kx_model *m, const kx_pose *p, kx_ref_out *out,
                  char *err, size_t errsz);
 
 /*
+** Convenience for a knee-driven motion: solves the pose for theta (rad) from
+** `guess` (previous q or NULL), its rates for theta_d, theta_dd, then the
+** dynamics.  Returns 0, or -1 with the reason (pose out of reach, ...).
+*/
+int kx_ref_at_knee(const kx_model *m, double theta, double theta_d,
+                   double theta_dd, const double *guess, kx_pose *pose,
+                   kx_ref_out *out, char *err, size_t errsz);
+
+/*
 ** Rank of the constraint Jacobian in body coordinates at a pose: the 20
 ** joint constraints alone (with_driver = 0; 20 for a one-degree-of-freedom
 ** linkage) or with the driving constraint (21).  tol is relative to the

@@ -11,6 +11,14 @@ PKGS="
   libpng-dev
   valgrind
 "
+if [ "${1:-}" = "--check" ]; then
+  # exit 0 when every package is installed, 1 otherwise (no root needed)
+  for p in $PKGS; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || {
+      echo "missing: $p"; exit 1; }
+  done
+  exit 0
+fi
 if [ "$(id -u)" != 0 ]; then
   echo "setup.sh: run as root (it calls apt-get)" >&2
   exit 2

@@ -1,0 +1,91 @@
+#include "kx_args.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int plain_number_text(const char *s)
+{
+    /* digits, one sign, one point, an exponent: no hex, no inf/nan words */
+    if (!*s) return 0;
+    for (const char *p = s; *p; p++)
+        if (!(isdigit((unsigned char)*p) || *p == '.' || *p == '-' ||
+              *p == '+' || *p == 'e' || *p == 'E'))
+            return 0;
+    return 1;
+}
+
+int kx_arg_number(const char *flag, const char *text, double lo, double hi,
+                  double *out, char *err, size_t errsz)
+{
+    if (!text) {
+        snprintf(err, errsz, "%s: missing value (expected a number in [%g, %g])",
+                 flag, lo, hi);
+        return -1;
+    }
+    char *end;
+    errno = 0;
+    double v = plain_number_text(text) ? strtod(text, &end) : NAN;
+    if (!plain_number_text(text) || *end || errno == ERANGE || !isfinite(v)) {
+        snprintf(err, errsz, "%s: expected a number in [%g, %g], got '%.40s'",
+                 flag, lo, hi, text);
+        return -1;
+    }
+    if (v < lo || v > hi) {
+        snprintf(err, errsz, "%s: expected a number in [%g, %g], got %g",
+                 flag, lo, hi, v);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int kx_arg_int(const char *flag, const char *text, long lo, long hi,
+               long *out, char *err, size_t errsz)
+{
+    if (!text) {
+        snprintf(err, errsz, "%s: missing value (expected an integer in [%ld, %ld])",
+                 flag, lo, hi);
+        return -1;
+    }
+    char *end;
+    errno = 0;
+    long v = strtol(text, &end, 10);
+    if (!*text || *end || errno == ERANGE || isspace((unsigned char)*text)) {
+        snprintf(err, errsz, "%s: expected an integer in [%ld, %ld], got '%.40s'",
+                 flag, lo, hi, text);
+        return -1;
+    }
+    if (v < lo || v > hi) {
+        snprintf(err, errsz, "%s: expected an integer in [%ld, %ld], got %ld",
+                 flag, lo, hi, v);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int kx_arg_size(const char *flag, const char *text, int lo, int hi,
+                int *w, int *h, char *err, size_t errsz)
+{
+    long a, b;
+    char wbuf[32], hbuf[32];
+    const char *x = text ? strchr(text, 'x') : NULL;
+    if (!x || (size_t)(x - text) >= sizeof wbuf || strlen(x + 1) >= sizeof hbuf) {
+        snprintf(err, errsz, "%s: expected WIDTHxHEIGHT, got '%.40s'", flag,
+                 text ? text : "");
+        return -1;
+    }
+    memcpy(wbuf, text, (size_t)(x - text));
+    wbuf[x - text] = 0;
+    strcpy(hbuf, x + 1);
+    if (kx_arg_int(flag, wbuf, lo, hi, &a, err, errsz) != 0 ||
+        kx_arg_int(flag, hbuf, lo, hi, &b, err, errsz) != 0)
+        return -1;
+    *w = (int)a;
+    *h = (int)b;
+    return 0;
+}

@@ -1,0 +1,20 @@
+/*
+** kx_args — command-line values, range-checked in one place.  Every number
+** from a flag goes through here, and a refusal names the flag.
+*/
+#ifndef KX_ARGS_H
+#define KX_ARGS_H
+
+#include <stddef.h>
+
+/* Strict decimal number (whole text, finite) in [lo, hi]. */
+int kx_arg_number(const char *flag, const char *text, double lo, double hi,
+                  double *out, char *err, size_t errsz);
+/* Strict integer in [lo, hi]. */
+int kx_arg_int(const char *flag, const char *text, long lo, long hi,
+               long *out, char *err, size_t errsz);
+/* "WxH", each in [lo, hi]. */
+int kx_arg_size(const char *flag, const char *text, int lo, int hi,
+                int *w, int *h, char *err, size_t errsz);
+
+#endif

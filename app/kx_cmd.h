@@ -1,0 +1,43 @@
+/*
+** kx_cmd — the registry of kneexo's commands and what they share:
+** exit codes, common flags (patient), output checks.
+*/
+#ifndef KX_CMD_H
+#define KX_CMD_H
+
+#include <stdio.h>
+#include "kx_model.h"
+
+enum {
+    KX_EXIT_OK = 0,
+    KX_EXIT_INTERNAL = 1,     /* internal failure or a failed comparison */
+    KX_EXIT_USAGE = 2,        /* bad input or usage */
+    KX_EXIT_SAFETY = 3,       /* a safety stop */
+    KX_EXIT_IO = 4            /* an I/O failure */
+};
+
+typedef struct kx_command {
+    const char *name;
+    int (*run)(int argc, char **argv);   /* argv after the command name */
+} kx_command;
+
+const kx_command *kx_command_find(const char *name);
+
+/* Patient flags --height-m, --mass-kg, --limb-load.  Returns 1 if argv[*i]
+** was one (advancing *i past its value), 0 if not, -1 on a bad value. */
+int kx_cmd_patient_flag(int argc, char **argv, int *i, kx_patient *p,
+                        char *err, size_t errsz);
+
+/* Prints "kneexo CMD: MSG" to stderr and returns code. */
+int kx_cmd_fail(const char *cmd, int code, const char *msg);
+
+/* Flushes stdout; on a write error reports it and returns KX_EXIT_IO. */
+int kx_cmd_finish_stdout(const char *cmd);
+
+/* The commands. */
+int kx_cmd_model(int argc, char **argv);
+int kx_cmd_kinematics(int argc, char **argv);
+int kx_cmd_inverse(int argc, char **argv);
+int kx_cmd_simulate(int argc, char **argv);
+
+#endif

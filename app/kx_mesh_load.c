@@ -1,0 +1,190 @@
+/*
+** kx_mesh_load — element meshes from files, through assimp's C API.
+*/
+#include "kx_mesh_load.h"
+
+#include <assimp/cimport.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+typedef struct {
+    double p[3];
+    int index;       /* position in the imported vertex list */
+} kx_wvert;
+
+static int wvert_cmp(const void *pa, const void *pb)
+{
+    const kx_wvert *a = pa, *b = pb;
+    for (int k = 0; k < 3; k++)
+        if (a->p[k] != b->p[k]) return a->p[k] < b->p[k] ? -1 : 1;
+    return (a->index > b->index) - (a->index < b->index);
+}
+
+/*
+** Gathers the scene's meshes into one vertex list and one triangle list
+** (indices into it), scaled.  Returns 0 or -1 with the reason.
+*/
+static int gather(const struct aiScene *sc, const char *path, double scale,
+                  double **vout, int *nvout, int **tout, int *ntout,
+                  char *err, size_t errsz)
+{
+    size_t nv = 0, nt = 0;
+    for (unsigned i = 0; i < sc->mNumMeshes; i++) {
+        const struct aiMesh *me = sc->mMeshes[i];
+        for (unsigned f = 0; f < me->mNumFaces; f++)
+            if (me->mFaces[f].mNumIndices != 3) {
+                snprintf(err, errsz, "%s: mesh %u, face %u has %u vertices (only "
+                         "triangles are supported)", path, i, f,
+                         me->mFaces[f].mNumIndices);
+                return -1;
+            }
+        nv += me->mNumVertices;
+        nt += me->mNumFaces;
+    }
+    if (nt == 0) {
+        snprintf(err, errsz, "%s: the file has no faces", path);
+        return -1;
+    }
+    if (nv > 0x7fffffff / 3 || nt > 0x7fffffff / 3) {
+        snprintf(err, errsz, "%s: too large (%zu vertices, %zu triangles)", path,
+                 nv, nt);
+        return -1;
+    }
+    double *v = malloc(nv * 3 * sizeof *v);
+    int *t = malloc(nt * 3 * sizeof *t);
+    if (!v || !t) {
+        free(v);
+        free(t);
+        snprintf(err, errsz, "%s: out of memory (%zu vertices)", path, nv);
+        return -1;
+    }
+    size_t iv = 0, it = 0;
+    for (unsigned i = 0; i < sc->mNumMeshes; i++) {
+        const struct aiMesh *me = sc->mMeshes[i];
+        size_t base = iv;
+        for (unsigned k = 0; k < me->mNumVertices; k++, iv++) {
+            v[3 * iv] = (double)me->mVertices[k].x * scale;
+            v[3 * iv + 1] = (double)me->mVertices[k].y * scale;
+            v[3 * iv + 2] = (double)me->mVertices[k].z * scale;
+        }
+        for (unsigned f = 0; f < me->mNumFaces; f++, it++)
+            for (int k = 0; k < 3; k++) {
+                unsigned q = me->mFaces[f].mIndices[k];
+                if (q >= me->mNumVertices) {
+                    free(v);
+                    free(t);
+                    snprintf(err, errsz, "%s: mesh %u, face %u refers to vertex %u "
+                             "of %u", path, i, f, q, me->mNumVertices);
+                    return -1;
+                }
+                t[3 * it + k] = (int)(base + q);
+            }
+    }
+    *vout = v;
+    *nvout = (int)nv;
+    *tout = t;
+    *ntout = (int)nt;
+    return 0;
+}
+
+/*
+** Welds vertices with exactly equal positions (after scaling) and renumbers
+** the triangles.  Returns 0 or -1 (out of memory).
+*/
+static int weld(kx_mesh *m, const char *path, char *err, size_t errsz)
+{
+    size_t n = (size_t)m->nvert;
+    kx_wvert *w = malloc(n * sizeof *w);
+    int *map = malloc(n * sizeof *map);
+    double *v = malloc(n * 3 * sizeof *v);
+    if (!w || !map || !v) {
+        free(w);
+        free(map);
+        free(v);
+        snprintf(err, errsz, "%s: out of memory (%d vertices)", path, m->nvert);
+        return -1;
+    }
+    for (size_t i = 0; i < n; i++) {
+        memcpy(w[i].p, m->vert + 3 * i, sizeof w[i].p);
+        w[i].index = (int)i;
+    }
+    qsort(w, n, sizeof *w, wvert_cmp);
+    int nu = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (i == 0 || memcmp(w[i].p, w[i - 1].p, sizeof w[i].p) != 0) {
+            memcpy(v + 3 * nu, w[i].p, sizeof w[i].p);
+            nu++;
+        }
+        map[w[i].index] = nu - 1;
+    }
+    for (int i = 0; i < 3 * m->ntri; i++) m->tri[i] = map[m->tri[i]];
+    free(w);
+    free(map);
+    free(m->vert);
+    m->vert = v;
+    m->nvert = nu;
+    return 0;
+}
+
+int kx_mesh_load(const char *path, double scale, kx_mesh *out,
+                 char *err, size_t errsz)
+{
+    memset(out, 0, sizeof *out);
+    if (!(isfinite(scale) && scale > 0.0)) {
+        snprintf(err, errsz, "%s: scale %g is not a positive number", path, scale);
+        return -1;
+    }
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        snprintf(err, errsz, "%s: cannot open (%s)", path, strerror(errno));
+        return -1;
+    }
+    if (S_ISDIR(st.st_mode)) {
+        snprintf(err, errsz, "%s: is a directory, not a mesh file", path);
+        return -1;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        snprintf(err, errsz, "%s: not a regular file", path);
+        return -1;
+    }
+    const struct aiScene *sc = aiImportFile(path, aiProcess_Triangulate
+                                            | aiProcess_JoinIdenticalVertices
+                                            | aiProcess_PreTransformVertices);
+    if (!sc) {
+        const char *why = aiGetErrorString();
+        snprintf(err, errsz, "%s: not a mesh (assimp: %s)", path,
+                 why && *why ? why : "unknown error");
+        return -1;
+    }
+    if ((sc->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || sc->mNumMeshes == 0) {
+        snprintf(err, errsz, "%s: not a mesh (assimp: %s)", path,
+                 sc->mNumMeshes == 0 ? "the file holds no meshes"
+                                     : "the scene is incomplete");
+        aiReleaseImport(sc);
+        return -1;
+    }
+    kx_mesh m = { 0 };
+    int rc = gather(sc, path, scale, &m.vert, &m.nvert, &m.tri, &m.ntri,
+                    err, errsz);
+    aiReleaseImport(sc);
+    if (rc == 0) rc = weld(&m, path, err, errsz);
+    if (rc == 0) {
+        char why[384];
+        if (kx_mesh_check(&m, why, sizeof why) != 0) {
+            snprintf(err, errsz, "%s: %s", path, why);
+            rc = -1;
+        }
+    }
+    if (rc != 0) {
+        kx_mesh_free(&m);
+        return -1;
+    }
+    *out = m;
+    return 0;
+}

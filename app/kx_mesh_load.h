@@ -1,0 +1,25 @@
+/*
+** kx_mesh_load — reads an element mesh file (OBJ, STL, PLY, ... anything
+** assimp reads) into a kx_mesh.
+*/
+#ifndef KX_MESH_LOAD_H
+#define KX_MESH_LOAD_H
+
+#include <stddef.h>
+#include "kx_mesh.h"
+
+/*
+** Loads every mesh of the file, in its node transforms, triangulated, with
+** vertices of equal position welded (so seams of normals or texture
+** coordinates do not open the surface), coordinates multiplied by `scale`
+** (1e-3 for a file in millimetres).  The result must pass kx_mesh_check.
+** Refuses a missing file, a directory, a file assimp cannot read ("PATH: not
+** a mesh (assimp: ...)"), a file with no faces or with faces that are not
+** triangles (points, lines), and a mesh that fails the check ("PATH: <why>").
+** Returns 0, or -1 with the reason in err (out is then empty).  Free the mesh
+** with kx_mesh_free.
+*/
+int kx_mesh_load(const char *path, double scale, kx_mesh *out,
+                 char *err, size_t errsz);
+
+#endif

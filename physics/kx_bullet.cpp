@@ -1,0 +1,697 @@
+/*
+** kx_bullet — the Bullet multibody simulation of the linkage; the project's
+** only C++ translation unit.  The contract is in kx_bullet.h.
+**
+** Bullet link frames: Bullet wants each link's frame at its centre of mass
+** with a diagonal inertia, so link e's frame is the element frame e
+** translated to the CoM c_e and rotated by R_p[e], the principal axes of the
+** element-frame inertia (identity when the tensor is already diagonal):
+**   x_world = p_e + Rz(phi_e) (c_e + R_p[e] x_link).
+** Joint coordinates: base-attached revolutes (1 at O, 3 at B, 5 at E,
+** 7 at H) carry the absolute angle phi_e; the child revolutes carry the
+** relative angle (4: phi4 - phi3 at C, 6: phi6 - phi5 at F); the prismatic
+** joint carries S1 (A = O + (S1 + L2) x1).
+*/
+#include "kx_bullet.h"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <new>
+
+/* Bullet's headers are not -Wextra clean (unused parameters). */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyPoint2Point.h>
+#include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
+#include <BulletDynamics/MLCPSolvers/btLemkeSolver.h>
+#pragma GCC diagnostic pop
+
+#ifndef BT_USE_DOUBLE_PRECISION
+#error "kx_bullet needs Bullet in double precision (pkg-config bullet-float64)"
+#endif
+
+namespace {
+
+const double kPi = 3.14159265358979323846;
+/* Bound on the closures' impulse (N s): large enough never to be active. */
+const double kClosureImpulseMax = 1e12;
+
+enum { MB_MAX = 4 };
+
+struct Element {
+    int mb;            /* multibody index */
+    int link;          /* link index in it */
+    int parent;        /* parent element (0 = base/thigh) */
+    btMatrix3x3 rp;    /* principal axes in the element frame (columns) */
+    btVector3 com;     /* CoM in the element frame, m */
+    double mass;       /* kg */
+};
+
+} /* namespace */
+
+struct kx_sim {
+    const kx_model *m;
+    double dt;
+    double t0;          /* time at creation */
+    double t;           /* t_n = t0 + steps dt */
+    long steps;
+    double fmax;
+
+    btDefaultCollisionConfiguration *cconf;
+    btCollisionDispatcher *disp;
+    btDbvtBroadphase *bp;
+    btMLCPSolverInterface *mlcp;
+    btMultiBodyMLCPConstraintSolver *mlcp_solver; /* alias of solver, or NULL */
+    btMultiBodyConstraintSolver *solver;
+    btMultiBodyDynamicsWorld *world;
+    btSphereShape *shape;
+
+    int nmb;
+    btMultiBody *mb[MB_MAX];
+    btMultiBodyLinkCollider *col[KX_NBODY];
+    btMultiBodyPoint2Point *p2p[KX_SIM_NLOOP];
+    btMultiBodyJointMotor *motor;
+    Element el[KX_NBODY];
+
+    double pc_prev[KX_NBODY][2]; /* CoM positions at t_{n-1} */
+    double pc_cur[KX_NBODY][2];  /* CoM positions at t_n */
+};
+
+namespace {
+
+void set_err(char *err, size_t errsz, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+void set_err(char *err, size_t errsz, const char *fmt, ...)
+{
+    if (!err || errsz == 0)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    std::vsnprintf(err, errsz, fmt, ap);
+    va_end(ap);
+}
+
+double wrap(double a)
+{
+    a = std::fmod(a + kPi, 2.0 * kPi);
+    if (a <= 0.0)
+        a += 2.0 * kPi;
+    return a - kPi;
+}
+
+/* Points of the linkage in the element frames (z = 0). */
+btVector3 elem_point(const kx_geometry *g, double alpha, int e, int pt)
+{
+    switch (e) {
+    case 1: if (pt == KX_PT_O) return btVector3(0, 0, 0); break;
+    case 2: if (pt == KX_PT_A) return btVector3(0, 0, 0); break;
+    case 3:
+        if (pt == KX_PT_B) return btVector3(0, 0, 0);
+        if (pt == KX_PT_C) return btVector3(g->BC, 0, 0);
+        if (pt == KX_PT_A)
+            return btVector3(g->AB * std::cos(g->beta), -g->AB * std::sin(g->beta), 0);
+        break;
+    case 4:
+        if (pt == KX_PT_D) return btVector3(0, 0, 0);
+        if (pt == KX_PT_C) return btVector3(g->CD, 0, 0);
+        break;
+    case 5:
+        if (pt == KX_PT_E) return btVector3(0, 0, 0);
+        if (pt == KX_PT_F) return btVector3(g->EF, 0, 0);
+        if (pt == KX_PT_D)
+            return btVector3(g->ED * std::cos(alpha), g->ED * std::sin(alpha), 0);
+        break;
+    case 6:
+        if (pt == KX_PT_G) return btVector3(0, 0, 0);
+        if (pt == KX_PT_F) return btVector3(g->GF, 0, 0);
+        break;
+    case 7:
+        if (pt == KX_PT_H) return btVector3(0, 0, 0);
+        if (pt == KX_PT_G)
+            return btVector3(g->GH * std::cos(g->delta), g->GH * std::sin(g->delta), 0);
+        if (pt == KX_PT_I) return btVector3(g->HI, 0, 0);
+        break;
+    }
+    return btVector3(0, 0, 0);
+}
+
+/* Element-frame vector -> link frame of element e. */
+btVector3 to_link_dir(const Element &el, const btVector3 &v)
+{
+    return el.rp.transpose() * v;
+}
+
+btVector3 to_link_pos(const Element &el, const btVector3 &p)
+{
+    return el.rp.transpose() * (p - el.com);
+}
+
+btVector3 world_of(const kx_sim *s, int e, const btVector3 &p_elem)
+{
+    const Element &el = s->el[e];
+    return s->mb[el.mb]->localPosToWorld(el.link, to_link_pos(el, p_elem));
+}
+
+/* Principal axes of a symmetric tensor: I = R diag(d) R^T, det R = +1. */
+void principal(const double in[3][3], btMatrix3x3 &r, btVector3 &d)
+{
+    bool diag = in[0][1] == 0.0 && in[0][2] == 0.0 && in[1][2] == 0.0 &&
+                in[1][0] == 0.0 && in[2][0] == 0.0 && in[2][1] == 0.0;
+    if (diag) {
+        r.setIdentity();
+        d.setValue(in[0][0], in[1][1], in[2][2]);
+        return;
+    }
+    btMatrix3x3 a(in[0][0], 0.5 * (in[0][1] + in[1][0]), 0.5 * (in[0][2] + in[2][0]),
+                  0.5 * (in[0][1] + in[1][0]), in[1][1], 0.5 * (in[1][2] + in[2][1]),
+                  0.5 * (in[0][2] + in[2][0]), 0.5 * (in[1][2] + in[2][1]), in[2][2]);
+    r.setIdentity();
+    a.diagonalize(r, 1e-15, 100);
+    d.setValue(a[0][0], a[1][1], a[2][2]);
+    if (r.determinant() < 0.0) {
+        for (int i = 0; i < 3; i++)
+            r[i][2] = -r[i][2];
+    }
+}
+
+/* Absolute element angle phi_e and its rate from the joints. */
+void elem_angle(const kx_sim *s, int e, double *phi, double *w)
+{
+    const Element &el = s->el[e];
+    const btMultiBody *mb = s->mb[el.mb];
+    if (e == 2) {
+        elem_angle(s, 1, phi, w);
+        return;
+    }
+    double p = mb->getJointPos(el.link), v = mb->getJointVel(el.link);
+    if (el.parent != 0) {
+        double pp, pv;
+        elem_angle(s, el.parent, &pp, &pv);
+        p += pp;
+        v += pv;
+    }
+    *phi = p;
+    *w = v;
+}
+
+void com_positions(const kx_sim *s, double pc[KX_NBODY][2])
+{
+    pc[0][0] = pc[0][1] = 0.0;
+    for (int e = 1; e < KX_NBODY; e++) {
+        const Element &el = s->el[e];
+        btVector3 p = s->mb[el.mb]->localPosToWorld(el.link, btVector3(0, 0, 0));
+        pc[e][0] = p.x();
+        pc[e][1] = p.y();
+    }
+}
+
+void refresh_transforms(kx_sim *s)
+{
+    btAlignedObjectArray<btQuaternion> w2l;
+    btAlignedObjectArray<btVector3> lo;
+    for (int i = 0; i < s->nmb; i++) {
+        s->mb[i]->forwardKinematics(w2l, lo);
+        s->mb[i]->updateCollisionObjectWorldTransforms(w2l, lo);
+    }
+}
+
+/* Joint coordinate of element e from the pose's coordinates (pos) or rates. */
+double joint_value(int e, const double q[KX_NQ], bool rate)
+{
+    static const int qi[KX_NBODY] = {-1, KX_Q_PHI1, KX_Q_S1, KX_Q_PHI3, KX_Q_PHI4,
+                                     KX_Q_PHI5, KX_Q_PHI6, KX_Q_PHI7};
+    double v = q[qi[e]];
+    if (e == 4) v -= q[KX_Q_PHI3];
+    if (e == 6) v -= q[KX_Q_PHI5];
+    if (!rate && e != 2) v = wrap(v);
+    return v;
+}
+
+void destroy(kx_sim *s)
+{
+    if (!s) return;
+    if (s->world) {
+        for (int i = 0; i < KX_SIM_NLOOP; i++)
+            if (s->p2p[i]) s->world->removeMultiBodyConstraint(s->p2p[i]);
+        if (s->motor) s->world->removeMultiBodyConstraint(s->motor);
+        for (int e = 1; e < KX_NBODY; e++)
+            if (s->col[e]) s->world->removeCollisionObject(s->col[e]);
+        for (int i = 0; i < s->nmb; i++)
+            if (s->mb[i]) s->world->removeMultiBody(s->mb[i]);
+    }
+    for (int i = 0; i < KX_SIM_NLOOP; i++) delete s->p2p[i];
+    delete s->motor;
+    for (int e = 1; e < KX_NBODY; e++) delete s->col[e];
+    for (int i = 0; i < s->nmb; i++) delete s->mb[i];
+    delete s->world;
+    delete s->solver;
+    delete s->mlcp;
+    delete s->shape;
+    delete s->bp;
+    delete s->disp;
+    delete s->cconf;
+    delete s;
+}
+
+bool finite_pose(const kx_pose *p)
+{
+    for (int i = 0; i < KX_NQ; i++)
+        if (!std::isfinite(p->q[i]) || !std::isfinite(p->qd[i])) return false;
+    return true;
+}
+
+int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
+          const kx_pose *half, char *err, size_t errsz);
+
+/* Checks the settings, then builds; frees everything on any failure. */
+int create(const kx_model *m, double t0, const kx_pose *start, const kx_pose *half,
+           kx_sim **out, char *err, size_t errsz)
+{
+    const kx_solver *so = &m->solver;
+    if (!(so->dt > 0.0 && so->dt < 1.0)) {
+        set_err(err, errsz, "kx_sim_create: time step %g s out of (0, 1)", so->dt);
+        return -1;
+    }
+    if (so->layout != KX_LAYOUT_CHAINS && so->layout != KX_LAYOUT_SINGLE) {
+        set_err(err, errsz, "kx_sim_create: unknown layout %d", so->layout);
+        return -1;
+    }
+    if (so->solver != KX_SOLVER_DANTZIG && so->solver != KX_SOLVER_LEMKE &&
+        so->solver != KX_SOLVER_PGS) {
+        set_err(err, errsz, "kx_sim_create: unknown solver %d", so->solver);
+        return -1;
+    }
+    if (so->iterations < 1 || !(so->cfm >= 0.0) || !(so->erp >= 0.0 && so->erp <= 1.0)) {
+        set_err(err, errsz, "kx_sim_create: bad solver settings (iterations %d >= 1, cfm %g >= 0, erp %g in [0, 1])",
+                so->iterations, so->cfm, so->erp);
+        return -1;
+    }
+    if (!(m->gravity >= 0.0) || !(m->limits.force_max > 0.0)) {
+        set_err(err, errsz, "kx_sim_create: gravity (%g m/s^2) must be >= 0 and the force limit (%g N) > 0", m->gravity, m->limits.force_max);
+        return -1;
+    }
+    if (!finite_pose(start) || !finite_pose(half)) {
+        set_err(err, errsz, "kx_sim_create: the start pose is not finite");
+        return -1;
+    }
+    kx_sim *s = new kx_sim();
+    int rc;
+    try {
+        rc = build(s, m, t0, start, half, err, errsz);
+    } catch (...) {
+        destroy(s);
+        throw;
+    }
+    if (rc != 0) {
+        destroy(s);
+        return -1;
+    }
+    *out = s;
+    return 0;
+}
+
+int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
+          const kx_pose *half, char *err, size_t errsz)
+{
+    const kx_solver *so = &m->solver;
+    s->m = m;
+    s->dt = so->dt;
+    s->t0 = t0;
+    s->t = t0;
+    s->steps = 0;
+    s->fmax = m->limits.force_max;
+
+    /* mass properties */
+    for (int e = 1; e < KX_NBODY; e++) {
+        const kx_body *b = &m->body[e];
+        Element &el = s->el[e];
+        btVector3 d;
+        if (!(b->mass > 0.0) || !std::isfinite(b->mass)) {
+            set_err(err, errsz, "kx_sim_create: element %d has mass %g kg (must be > 0)",
+                    e, b->mass);
+            return -1;
+        }
+        principal(b->inertia, el.rp, d);
+        if (!(d.x() > 0.0 && d.y() > 0.0 && d.z() > 0.0)) {
+            set_err(err, errsz, "kx_sim_create: element %d has a non-positive principal inertia (%g, %g, %g kg m^2)",
+                    e, d.x(), d.y(), d.z());
+            return -1;
+        }
+        el.com.setValue(b->com[0], b->com[1], b->com[2]);
+        el.mass = b->mass;
+        el.parent = (e == 2) ? 1 : (e == 4) ? 3 : (e == 6) ? 5 : 0;
+    }
+    /* layout: element -> (multibody, link) */
+    if (so->layout == KX_LAYOUT_CHAINS) {
+        static const int mbi[KX_NBODY] = {-1, 0, 0, 1, 1, 2, 2, 3};
+        static const int lki[KX_NBODY] = {-1, 0, 1, 0, 1, 0, 1, 0};
+        for (int e = 1; e < KX_NBODY; e++) {
+            s->el[e].mb = mbi[e];
+            s->el[e].link = lki[e];
+        }
+        s->nmb = 4;
+    } else {
+        for (int e = 1; e < KX_NBODY; e++) {
+            s->el[e].mb = 0;
+            s->el[e].link = e - 1;
+        }
+        s->nmb = 1;
+    }
+
+    s->cconf = new btDefaultCollisionConfiguration();
+    s->disp = new btCollisionDispatcher(s->cconf);
+    s->bp = new btDbvtBroadphase();
+    if (so->solver == KX_SOLVER_PGS) {
+        s->solver = new btMultiBodyConstraintSolver();
+    } else {
+        if (so->solver == KX_SOLVER_DANTZIG)
+            s->mlcp = new btDantzigSolver();
+        else
+            s->mlcp = new btLemkeSolver();
+        s->mlcp_solver = new btMultiBodyMLCPConstraintSolver(s->mlcp);
+        s->solver = s->mlcp_solver;
+    }
+    s->world = new btMultiBodyDynamicsWorld(s->disp, s->bp, s->solver, s->cconf);
+    s->world->setGravity(btVector3(0, -m->gravity, 0));
+    btContactSolverInfo &si = s->world->getSolverInfo();
+    si.m_globalCfm = so->cfm;
+    si.m_erp = so->erp;
+    si.m_erp2 = so->erp;
+    si.m_numIterations = so->iterations;
+    si.m_splitImpulse = false;
+    si.m_linearSlop = 0.0;
+    si.m_timeStep = s->dt;
+    s->shape = new btSphereShape(0.001);
+
+    /* multibodies */
+    int nlinks[MB_MAX] = {0, 0, 0, 0};
+    for (int e = 1; e < KX_NBODY; e++) nlinks[s->el[e].mb]++;
+    for (int i = 0; i < s->nmb; i++) {
+        s->mb[i] = new btMultiBody(nlinks[i], 0.0, btVector3(0, 0, 0), true, false);
+        s->mb[i]->setBaseWorldTransform(btTransform::getIdentity());
+    }
+    const kx_geometry *g = &m->geom;
+    static const int pivot_pt[KX_NBODY] = {-1, KX_PT_O, KX_PT_A, KX_PT_B, KX_PT_C,
+                                           KX_PT_E, KX_PT_F, KX_PT_H};
+    for (int e = 1; e < KX_NBODY; e++) {
+        Element &el = s->el[e];
+        const kx_body *b = &m->body[e];
+        btVector3 d;
+        btMatrix3x3 rdummy;
+        principal(b->inertia, rdummy, d);
+        btMultiBody *mb = s->mb[el.mb];
+        int parent_link = el.parent ? s->el[el.parent].link : -1;
+        btMatrix3x3 rpar = el.parent ? s->el[el.parent].rp : btMatrix3x3::getIdentity();
+        btQuaternion rot;
+        (el.rp.transpose() * rpar).getRotation(rot);
+        btVector3 pivot_this, pivot_parent_off;
+        if (e == 2) {
+            pivot_this = btVector3(0, 0, 0); /* A, at S1 = 0 */
+            pivot_parent_off = to_link_pos(s->el[1], btVector3(g->L2, 0, 0));
+            mb->setupPrismatic(el.link, b->mass, d, parent_link, rot,
+                               to_link_dir(el, btVector3(1, 0, 0)), pivot_parent_off,
+                               to_link_dir(el, el.com - pivot_this), true);
+        } else {
+            int pt = pivot_pt[e];
+            pivot_this = elem_point(g, m->alpha, e, pt);
+            if (el.parent == 0) {
+                static const int base_pt[KX_NBODY] = {-1, 0, -1, 1, -1, 2, -1, 3};
+                const double *P = base_pt[e] == 0 ? g->O : base_pt[e] == 1 ? g->B
+                                : base_pt[e] == 2 ? g->E : g->H;
+                pivot_parent_off = btVector3(P[0], P[1], 0);
+            } else {
+                pivot_parent_off = to_link_pos(s->el[el.parent],
+                                               elem_point(g, m->alpha, el.parent, pt));
+            }
+            mb->setupRevolute(el.link, b->mass, d, parent_link, rot,
+                              to_link_dir(el, btVector3(0, 0, 1)), pivot_parent_off,
+                              to_link_dir(el, el.com - pivot_this), true);
+        }
+    }
+    for (int i = 0; i < s->nmb; i++) {
+        btMultiBody *mb = s->mb[i];
+        mb->finalizeMultiDof();
+        mb->setLinearDamping(0.0);
+        mb->setAngularDamping(0.0);
+        mb->setCanSleep(false);
+        mb->setHasSelfCollision(false);
+        mb->setMaxCoordinateVelocity(1e6);
+        mb->setMaxAppliedImpulse(1e12);
+        mb->setUseGyroTerm(true);
+        s->world->addMultiBody(mb, btBroadphaseProxy::DefaultFilter, 0);
+    }
+    /* initial joint positions and (half-step-back) velocities */
+    for (int e = 1; e < KX_NBODY; e++) {
+        const Element &el = s->el[e];
+        s->mb[el.mb]->setJointPos(el.link, joint_value(e, start->q, false));
+        s->mb[el.mb]->setJointVel(el.link, joint_value(e, half->qd, true));
+    }
+    /* colliders: mask 0, but needed so the island manager passes the
+       multibody constraints to the solver */
+    for (int e = 1; e < KX_NBODY; e++) {
+        const Element &el = s->el[e];
+        btMultiBodyLinkCollider *c = new btMultiBodyLinkCollider(s->mb[el.mb], el.link);
+        s->col[e] = c;
+        c->setCollisionShape(s->shape);
+        c->setActivationState(DISABLE_DEACTIVATION);
+        s->world->addCollisionObject(c, btBroadphaseProxy::DefaultFilter, 0);
+        s->mb[el.mb]->getLink(el.link).m_collider = c;
+    }
+    refresh_transforms(s);
+    /* loop closures: body A = lower-numbered element */
+    static const int cl[KX_SIM_NLOOP][3] = {{2, 3, KX_PT_A}, {4, 5, KX_PT_D}, {6, 7, KX_PT_G}};
+    for (int k = 0; k < KX_SIM_NLOOP; k++) {
+        const Element &ea = s->el[cl[k][0]], &eb = s->el[cl[k][1]];
+        btVector3 pa = to_link_pos(ea, elem_point(g, m->alpha, cl[k][0], cl[k][2]));
+        btVector3 pb = to_link_pos(eb, elem_point(g, m->alpha, cl[k][1], cl[k][2]));
+        s->p2p[k] = new btMultiBodyPoint2Point(s->mb[ea.mb], ea.link, s->mb[eb.mb], eb.link, pa, pb);
+        s->p2p[k]->setMaxAppliedImpulse(kClosureImpulseMax);
+        s->world->addMultiBodyConstraint(s->p2p[k]);
+        s->p2p[k]->finalizeMultiDof();
+    }
+    /* actuator */
+    {
+        const Element &er = s->el[2];
+        s->motor = new btMultiBodyJointMotor(s->mb[er.mb], er.link, 0, 0.0, s->fmax * s->dt);
+        s->motor->setErp(1.0);
+        s->motor->setPositionTarget(start->q[KX_Q_S1], 1.0);
+        s->motor->setVelocityTarget(half->qd[KX_Q_S1], 1.0);
+        s->world->addMultiBodyConstraint(s->motor);
+        s->motor->finalizeMultiDof();
+    }
+    /* CoM positions at t0 and t0 - dt (joints moved back by dt v(t0 - dt/2)) */
+    com_positions(s, s->pc_cur);
+    for (int e = 1; e < KX_NBODY; e++) {
+        const Element &el = s->el[e];
+        btMultiBody *mb = s->mb[el.mb];
+        mb->setJointPos(el.link, joint_value(e, start->q, false) - s->dt * mb->getJointVel(el.link));
+    }
+    com_positions(s, s->pc_prev);
+    for (int e = 1; e < KX_NBODY; e++) {
+        const Element &el = s->el[e];
+        s->mb[el.mb]->setJointPos(el.link, joint_value(e, start->q, false));
+    }
+    refresh_transforms(s);
+    return 0;
+}
+
+/* Everything of the sample that depends on the positions at t_n. */
+void read_positions(const kx_sim *s, kx_sim_out *o)
+{
+    const kx_geometry *g = &s->m->geom;
+    double a = s->m->alpha;
+    static const int from[KX_NPOINT] = {1, 2, 3, 3, 4, 5, 5, 7, 7, 7};
+    for (int p = 0; p < KX_NPOINT; p++) {
+        btVector3 w = world_of(s, from[p], elem_point(g, a, from[p], p));
+        o->pt[p][0] = w.x();
+        o->pt[p][1] = w.y();
+    }
+    static const int cl[KX_SIM_NLOOP][3] = {{2, 3, KX_PT_A}, {4, 5, KX_PT_D}, {6, 7, KX_PT_G}};
+    o->loop_err_max = 0.0;
+    for (int k = 0; k < KX_SIM_NLOOP; k++) {
+        btVector3 pa = world_of(s, cl[k][0], elem_point(g, a, cl[k][0], cl[k][2]));
+        btVector3 pb = world_of(s, cl[k][1], elem_point(g, a, cl[k][1], cl[k][2]));
+        o->loop_err[k] = (pa - pb).length();
+        if (o->loop_err[k] > o->loop_err_max) o->loop_err_max = o->loop_err[k];
+    }
+    static const int qe[KX_NQ] = {1, 2, 3, 4, 5, 6, 7};
+    for (int i = 0; i < KX_NQ; i++) {
+        double phi, w;
+        if (i == KX_Q_S1) {
+            const Element &el = s->el[2];
+            o->q[i] = s->mb[el.mb]->getJointPos(el.link);
+            continue;
+        }
+        elem_angle(s, qe[i], &phi, &w);
+        o->q[i] = wrap(phi);
+    }
+    o->s1 = o->q[KX_Q_S1];
+    o->knee = wrap(-0.5 * kPi - o->q[KX_Q_PHI7]);
+}
+
+void read_rates(const kx_sim *s, double qd[KX_NQ])
+{
+    static const int qe[KX_NQ] = {1, 2, 3, 4, 5, 6, 7};
+    for (int i = 0; i < KX_NQ; i++) {
+        double phi, w;
+        if (i == KX_Q_S1) {
+            const Element &el = s->el[2];
+            qd[i] = s->mb[el.mb]->getJointVel(el.link);
+            continue;
+        }
+        elem_angle(s, qe[i], &phi, &w);
+        qd[i] = w;
+    }
+}
+
+int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
+         char *err, size_t errsz)
+{
+    if (!std::isfinite(s1_target) || !std::isfinite(s1_vel_target)) {
+        set_err(err, errsz, "kx_sim_step: non-finite motor target at t = %g s", s->t);
+        return -1;
+    }
+    kx_sim_out o;
+    std::memset(&o, 0, sizeof o);
+    o.t = s->t;
+    double qd_before[KX_NQ];
+    if (out) {
+        read_positions(s, &o);
+        read_rates(s, qd_before);
+    }
+    s->motor->setPositionTarget(s1_target, 1.0);
+    s->motor->setVelocityTarget(s1_vel_target, 1.0);
+    s->motor->setMaxAppliedImpulse(s->fmax * s->dt);
+    s->world->stepSimulation(s->dt, 0, s->dt);
+    s->steps++;
+    s->t = s->t0 + (double)s->steps * s->dt;
+
+    double pc_next[KX_NBODY][2];
+    com_positions(s, pc_next);
+    for (int e = 1; e < KX_NBODY; e++)
+        if (!std::isfinite(pc_next[e][0]) || !std::isfinite(pc_next[e][1])) {
+            set_err(err, errsz, "kx_sim_step: the simulation became non-finite at t = %g s", o.t);
+            return -1;
+        }
+    if (out) {
+        double dt = s->dt, inv_dt = 1.0 / dt;
+        double qd_after[KX_NQ];
+        read_rates(s, qd_after);
+        for (int i = 0; i < KX_NQ; i++)
+            o.qd[i] = 0.5 * (qd_before[i] + qd_after[i]);
+        o.s1_vel = o.qd[KX_Q_S1];
+        o.knee_vel = -o.qd[KX_Q_PHI7];
+        o.actuator_force = s->motor->getAppliedImpulse(0) * inv_dt;
+        o.saturated = std::fabs(o.actuator_force) >= s->fmax * (1.0 - 1e-9);
+        double fc[KX_SIM_NLOOP][2];
+        for (int k = 0; k < KX_SIM_NLOOP; k++) {
+            fc[k][0] = s->p2p[k]->getAppliedImpulse(0) * inv_dt;
+            fc[k][1] = s->p2p[k]->getAppliedImpulse(1) * inv_dt;
+        }
+        /* w_e = m_e (a_e - g): the net force of the joints on element e */
+        double w[KX_NBODY][2];
+        double gy = -s->m->gravity;
+        for (int e = 1; e < KX_NBODY; e++) {
+            double ax = (pc_next[e][0] - 2.0 * s->pc_cur[e][0] + s->pc_prev[e][0]) * inv_dt * inv_dt;
+            double ay = (pc_next[e][1] - 2.0 * s->pc_cur[e][1] + s->pc_prev[e][1]) * inv_dt * inv_dt;
+            w[e][0] = s->el[e].mass * ax;
+            w[e][1] = s->el[e].mass * (ay - gy);
+        }
+        double (*r)[2] = o.reaction;
+        for (int i = 0; i < 2; i++) {
+            double FA = fc[KX_SIM_LOOP_A][i], FD = fc[KX_SIM_LOOP_D][i], FG = fc[KX_SIM_LOOP_G][i];
+            r[KX_SIM_J_A][i] = FA;
+            r[KX_SIM_J_D][i] = FD;
+            r[KX_SIM_J_G][i] = FG;
+            r[KX_SIM_J_H][i] = w[7][i] - FG;
+            r[KX_SIM_J_F][i] = w[6][i] + FG;
+            r[KX_SIM_J_E][i] = w[5][i] - FD + r[KX_SIM_J_F][i];
+            r[KX_SIM_J_C][i] = w[4][i] + FD;
+            r[KX_SIM_J_B][i] = w[3][i] - FA + r[KX_SIM_J_C][i];
+            r[KX_SIM_J_O][i] = w[1][i] + w[2][i] + FA;
+        }
+        o.fallbacks = s->mlcp_solver ? s->mlcp_solver->getNumFallbacks() : 0;
+        *out = o;
+    }
+    std::memcpy(s->pc_prev, s->pc_cur, sizeof s->pc_cur);
+    std::memcpy(s->pc_cur, pc_next, sizeof pc_next);
+    return 0;
+}
+
+} /* namespace */
+
+extern "C" {
+
+int kx_sim_create(const kx_model *m, double t0, const kx_pose *start,
+                  const kx_pose *start_half_back, kx_sim **out,
+                  char *err, size_t errsz)
+{
+    if (!m || !start || !start_half_back || !out) {
+        set_err(err, errsz, "kx_sim_create: NULL argument");
+        return -1;
+    }
+    *out = NULL;
+    try {
+        return create(m, t0, start, start_half_back, out, err, errsz);
+    } catch (const std::bad_alloc &) {
+        set_err(err, errsz, "kx_sim_create: out of memory");
+    } catch (const std::exception &ex) {
+        set_err(err, errsz, "kx_sim_create: exception: %s", ex.what());
+    } catch (...) {
+        set_err(err, errsz, "kx_sim_create: unknown exception");
+    }
+    return -1;
+}
+
+int kx_sim_step(kx_sim *s, double s1_target, double s1_vel_target,
+                kx_sim_out *out, char *err, size_t errsz)
+{
+    if (!s) {
+        set_err(err, errsz, "kx_sim_step: NULL sim");
+        return -1;
+    }
+    try {
+        return step(s, s1_target, s1_vel_target, out, err, errsz);
+    } catch (const std::exception &ex) {
+        set_err(err, errsz, "kx_sim_step: exception: %s", ex.what());
+    } catch (...) {
+        set_err(err, errsz, "kx_sim_step: unknown exception");
+    }
+    return -1;
+}
+
+void kx_sim_set_force_limit(kx_sim *s, double f_max)
+{
+    if (s && f_max > 0.0 && std::isfinite(f_max))
+        s->fmax = f_max;
+}
+
+double kx_sim_time(const kx_sim *s) { return s ? s->t : 0.0; }
+
+long kx_sim_steps(const kx_sim *s) { return s ? s->steps : 0; }
+
+int kx_sim_fallbacks(const kx_sim *s)
+{
+    return (s && s->mlcp_solver) ? s->mlcp_solver->getNumFallbacks() : 0;
+}
+
+void kx_sim_destroy(kx_sim *s)
+{
+    try {
+        destroy(s);
+    } catch (...) {
+    }
+}
+
+} /* extern "C" */

@@ -1,0 +1,620 @@
+/*
+** kx_script — therapist session scripts (see kx_script.h and
+** sessions/README.md, the format reference).
+**
+** One pass over the strict YAML tree (kx_yaml): every mapping's keys are
+** checked against the allowed set first, then every value comes through a
+** kx_yaml getter with its bounds, so each refusal says FILE:LINE:COL, the
+** key path and what was expected.  Device limits are read before the
+** phases, whose knee ranges must lie inside them.
+*/
+#define _POSIX_C_SOURCE 200809L
+
+#include "kx_script.h"
+#include "kx_yaml.h"
+#include "kx_gait_csv.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+#define LIMIT_RTOL 1e-9        /* relative slack when comparing with the model's limits */
+
+/* The paper's case; byte for byte the same as sessions/examples/paper.yaml
+** (tests/test_script.c compares them). */
+static const char paper_yaml[] =
+    "# The paper's case (Dumitru, Copilusi et al., \"A Knee Exoskeleton Mechanism\n"
+    "# Dynamic Analysis\"): one steady gait cycle of 2.8 s over the normative knee\n"
+    "# curve, for the paper's subject (1.70 m, 72 kg), without the limb load.\n"
+    "# `kneexo run` with no script runs exactly this (built into the program).\n"
+    "session: paper\n"
+    "patient:\n"
+    "  height_m: 1.70\n"
+    "  mass_kg: 72\n"
+    "  limb_load: false\n"
+    "gait: cgm23\n"
+    "steady: true          # start and end on the periodic cycle: no ramp, no rest\n"
+    "phases:\n"
+    "  - name: paper cycle\n"
+    "    cycles: 1\n"
+    "    cycle_s: 2.8\n"
+    "    knee_deg: normative\n";
+
+/* ------------------------------------------------------------------ */
+/* helpers                                                             */
+/* ------------------------------------------------------------------ */
+
+/* A short description of a node for messages made here. */
+static void what_of(const kx_yaml_node *n, char *buf, size_t bufsz)
+{
+    if (n->kind == KX_YAML_MAPPING)
+        snprintf(buf, bufsz, "a mapping");
+    else if (n->kind == KX_YAML_SEQUENCE)
+        snprintf(buf, bufsz, "a sequence of %zu items", n->n);
+    else if (n->len == 0)
+        snprintf(buf, bufsz, "an empty value");
+    else
+        snprintf(buf, bufsz, "%s%.48s%s%s", n->plain ? "" : "\"", n->str,
+                 n->len > 48 ? "..." : "", n->plain ? "" : "\"");
+}
+
+/* Later of two nodes in the file (for "both given" messages). */
+static const kx_yaml_node *later(const kx_yaml_node *a, const kx_yaml_node *b)
+{
+    if (a->line != b->line)
+        return a->line > b->line ? a : b;
+    return a->col > b->col ? a : b;
+}
+
+/* Any finite number (the caller checks its bounds with its own message). */
+static int num_any(const kx_yaml_node *n, double *v, char *err, size_t errsz)
+{
+    return kx_yaml_number(n, NULL, -INFINITY, INFINITY, v, err, errsz);
+}
+
+/* [lo, hi] of finite numbers with lo < hi; unit names the unit in messages. */
+static int range_any(const kx_yaml_node *n, const char *unit, double *lo, double *hi,
+                     char *err, size_t errsz)
+{
+    char what[96];
+    if (n->kind != KX_YAML_SEQUENCE || n->n != 2) {
+        what_of(n, what, sizeof what);
+        return kx_yaml_error(n, err, errsz, "expected [low, high] in %s with low < high, got %s",
+                             unit, what);
+    }
+    return kx_yaml_range(n, NULL, -INFINITY, INFINITY, lo, hi, err, errsz);
+}
+
+/* v (user units) against a model maximum (user units), with slack. */
+static int above(double v, double max) { return v > max + LIMIT_RTOL * fmax(1.0, fabs(max)); }
+static int below(double v, double min) { return v < min - LIMIT_RTOL * fmax(1.0, fabs(min)); }
+
+/* v (user units) to SI; a value within the slack of the model's limit
+** (lim, user units) becomes that limit's SI value exactly. */
+static double snap(double v, double lim, double lim_si, double to_si)
+{
+    return fabs(v - lim) <= LIMIT_RTOL * fmax(1.0, fabs(lim)) ? lim_si : v * to_si;
+}
+
+/* ------------------------------------------------------------------ */
+/* sections                                                            */
+/* ------------------------------------------------------------------ */
+
+static int parse_patient(const kx_yaml_node *root, const kx_model_spec *spec,
+                         kx_patient *p, char *err, size_t errsz)
+{
+    static const char *const keys[] = { "height_m", "mass_kg", "limb_load", NULL };
+    const kx_yaml_node *n = kx_yaml_map_find(root, "patient");
+    *p = spec->patient_default;
+    if (!n)
+        return 0;
+    if (kx_yaml_map_check_keys(n, keys, NULL, err, errsz) ||
+        kx_yaml_get_number(n, "height_m", 1.20, 2.20, 1, p->height, &p->height, err, errsz) ||
+        kx_yaml_get_number(n, "mass_kg", 30.0, 200.0, 1, p->mass, &p->mass, err, errsz) ||
+        kx_yaml_get_bool(n, "limb_load", 1, p->limb_load, &p->limb_load, err, errsz))
+        return -1;
+    return 0;
+}
+
+static int parse_device(const kx_yaml_node *root, const kx_model_spec *spec,
+                        kx_limits *L, char *err, size_t errsz)
+{
+    static const char *const keys[] = { "max_force_N", "stroke_mm", "knee_range_deg",
+                                        "max_knee_velocity_deg_s", NULL };
+    const kx_limits *M = &spec->limits;
+    const kx_yaml_node *n = kx_yaml_map_find(root, "device"), *v;
+    double a, b;
+    *L = *M;
+    if (!n)
+        return 0;
+    if (kx_yaml_map_check_keys(n, keys, NULL, err, errsz))
+        return -1;
+
+    if ((v = kx_yaml_map_find(n, "max_force_N"))) {
+        if (num_any(v, &a, err, errsz))
+            return -1;
+        if (!(a > 0))
+            return kx_yaml_error(v, err, errsz, "expected a force > 0 N, got %.15g", a);
+        if (above(a, M->force_max))
+            return kx_yaml_error(v, err, errsz,
+                                 "%.15g N loosens the model's force limit of %.15g N "
+                                 "(a script may only tighten device limits)", a, M->force_max);
+        L->force_max = snap(a, M->force_max, M->force_max, 1.0);
+    }
+    if ((v = kx_yaml_map_find(n, "stroke_mm"))) {
+        double mlo = M->stroke_min * 1e3, mhi = M->stroke_max * 1e3;
+        if (range_any(v, "mm", &a, &b, err, errsz))
+            return -1;
+        if (below(a, mlo) || above(b, mhi))
+            return kx_yaml_error(v, err, errsz,
+                                 "[%.15g, %.15g] mm loosens the model's stroke range "
+                                 "[%.15g, %.15g] mm (a script may only tighten device limits)",
+                                 a, b, mlo, mhi);
+        L->stroke_min = snap(a, mlo, M->stroke_min, 1e-3);
+        L->stroke_max = snap(b, mhi, M->stroke_max, 1e-3);
+    }
+    if ((v = kx_yaml_map_find(n, "knee_range_deg"))) {
+        double mlo = M->knee_min / DEG, mhi = M->knee_max / DEG;
+        if (range_any(v, "degrees", &a, &b, err, errsz))
+            return -1;
+        if (below(a, mlo) || above(b, mhi))
+            return kx_yaml_error(v, err, errsz,
+                                 "[%.15g, %.15g] deg loosens the model's knee range "
+                                 "[%.15g, %.15g] deg (a script may only tighten device limits)",
+                                 a, b, mlo, mhi);
+        L->knee_min = snap(a, mlo, M->knee_min, DEG);
+        L->knee_max = snap(b, mhi, M->knee_max, DEG);
+    }
+    if ((v = kx_yaml_map_find(n, "max_knee_velocity_deg_s"))) {
+        double mmax = M->knee_vel_max / DEG;
+        if (num_any(v, &a, err, errsz))
+            return -1;
+        if (!(a > 0))
+            return kx_yaml_error(v, err, errsz, "expected a velocity > 0 deg/s, got %.15g", a);
+        if (above(a, mmax))
+            return kx_yaml_error(v, err, errsz,
+                                 "%.15g deg/s loosens the model's knee velocity limit of "
+                                 "%.15g deg/s (a script may only tighten device limits)",
+                                 a, mmax);
+        L->knee_vel_max = snap(a, mmax, M->knee_vel_max, DEG);
+    }
+    return 0;
+}
+
+/* 1 if name is one of kx_gait_builtin_names() (a ", "-separated list). */
+static int is_builtin(const char *name)
+{
+    const char *p = kx_gait_builtin_names();
+    size_t n = strlen(name);
+    while (*p) {
+        const char *e = strchr(p, ',');
+        size_t len = e ? (size_t)(e - p) : strlen(p);
+        if (len == n && memcmp(p, name, n) == 0)
+            return 1;
+        if (!e)
+            break;
+        p = e + 1;
+        while (*p == ' ')
+            p++;
+    }
+    return 0;
+}
+
+static int ends_with(const char *s, const char *suffix)
+{
+    size_t a = strlen(s), b = strlen(suffix);
+    return a >= b && strcmp(s + a - b, suffix) == 0;
+}
+
+/* gait: built-in name or CSV path (relative to dir, "" = the current one). */
+static int parse_gait(const kx_yaml_node *root, const char *dir, kx_script *s,
+                      char *err, size_t errsz)
+{
+    const kx_yaml_node *v = kx_yaml_map_find(root, "gait");
+    char given[sizeof s->gait];
+    struct stat st;
+    if (!v) {
+        snprintf(s->gait, sizeof s->gait, "%s", KX_GAIT_DEFAULT_BUILTIN);
+        s->gait_is_file = 0;
+        return 0;
+    }
+    if (kx_yaml_string(v, NULL, sizeof given - 1, given, sizeof given, err, errsz))
+        return -1;
+    if (is_builtin(given)) {
+        memcpy(s->gait, given, sizeof given);
+        s->gait_is_file = 0;
+        return 0;
+    }
+    if (!strchr(given, '/') && !ends_with(given, ".csv"))
+        return kx_yaml_error(v, err, errsz,
+                             "unknown gait '%s': expected a built-in name (%s) or a CSV "
+                             "path (containing '/' or ending in .csv)",
+                             given, kx_gait_builtin_names());
+    if (given[0] == '/' || !dir[0]) {
+        memcpy(s->gait, given, sizeof given);
+    } else {
+        int w = snprintf(s->gait, sizeof s->gait, "%s%s%s", dir,
+                         dir[strlen(dir) - 1] == '/' ? "" : "/", given);
+        if (w < 0 || (size_t)w >= sizeof s->gait)
+            return kx_yaml_error(v, err, errsz, "gait path too long once resolved against '%s'",
+                                 dir);
+    }
+    s->gait_is_file = 1;
+    if (stat(s->gait, &st) != 0)
+        return kx_yaml_error(v, err, errsz, "gait file '%s' (resolved to '%s'): %s",
+                             given, s->gait, strerror(errno));
+    if (S_ISDIR(st.st_mode))
+        return kx_yaml_error(v, err, errsz,
+                             "gait file '%s' (resolved to '%s') is a directory, expected a "
+                             "CSV file", given, s->gait);
+    if (!S_ISREG(st.st_mode))
+        return kx_yaml_error(v, err, errsz,
+                             "gait file '%s' (resolved to '%s') is not a regular file",
+                             given, s->gait);
+    return 0;
+}
+
+/* "WxH": both even integers in [16, 4096], no signs, no leading zeros. */
+static int parse_size(const char *t, int *w, int *h)
+{
+    long v[2];
+    const char *p = t;
+    for (int k = 0; k < 2; k++) {
+        const char *d0 = p;
+        long x = 0;
+        while (*p >= '0' && *p <= '9' && p - d0 < 5)
+            x = 10 * x + (*p++ - '0');
+        if (p == d0 || (p - d0 > 1 && *d0 == '0'))
+            return -1;
+        if (k == 0 && *p++ != 'x')
+            return -1;
+        v[k] = x;
+    }
+    if (*p)
+        return -1;
+    for (int k = 0; k < 2; k++)
+        if (v[k] < 16 || v[k] > 4096 || v[k] % 2)
+            return -1;
+    *w = (int)v[0];
+    *h = (int)v[1];
+    return 0;
+}
+
+static int parse_output(const kx_yaml_node *root, kx_script_output *o,
+                        char *err, size_t errsz)
+{
+    static const char *const keys[] = { "video", "fps", "size", "camera", "log_rate_hz", NULL };
+    const kx_yaml_node *n = kx_yaml_map_find(root, "output"), *v;
+    char buf[64];
+    long fps = 30;
+    o->video = 0;
+    o->fps = 30;
+    o->width = 1280;
+    o->height = 720;
+    snprintf(o->camera, sizeof o->camera, "side");
+    o->log_rate_hz = 200.0;
+    if (!n)
+        return 0;
+    if (kx_yaml_map_check_keys(n, keys, NULL, err, errsz) ||
+        kx_yaml_get_bool(n, "video", 1, 0, &o->video, err, errsz) ||
+        kx_yaml_get_int(n, "fps", 1, 120, 1, 30, &fps, err, errsz) ||
+        kx_yaml_get_number(n, "log_rate_hz", 1.0, 1000.0, 1, 200.0, &o->log_rate_hz,
+                           err, errsz))
+        return -1;
+    o->fps = (int)fps;
+    if ((v = kx_yaml_map_find(n, "size"))) {
+        char what[96];
+        if (v->kind != KX_YAML_SCALAR || v->len >= sizeof buf || parse_size(v->str, &o->width,
+                                                                          &o->height)) {
+            what_of(v, what, sizeof what);
+            return kx_yaml_error(v, err, errsz,
+                                 "expected \"WxH\" with W and H even integers in [16, 4096] "
+                                 "(e.g. 1280x720), got %s", what);
+        }
+    }
+    if ((v = kx_yaml_map_find(n, "camera"))) {
+        static const char *const cams[] = { "side", "front", "three-quarter" };
+        int k;
+        if (kx_yaml_string(v, NULL, sizeof buf - 1, buf, sizeof buf, err, errsz))
+            return -1;
+        for (k = 0; k < 3 && strcmp(buf, cams[k]) != 0; k++)
+            ;
+        if (k == 3)
+            return kx_yaml_error(v, err, errsz,
+                                 "expected one of side, front, three-quarter, got '%s'", buf);
+        snprintf(o->camera, sizeof o->camera, "%s", cams[k]);
+    }
+    return 0;
+}
+
+/* One phase (item i of the list). *total is the session length so far. */
+static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *total,
+                       char *err, size_t errsz)
+{
+    static const char *const keys[] = { "name", "cycles", "duration_s", "cycle_s",
+                                        "speed_kmh", "knee_deg", "ramp_s", "rest_s", NULL };
+    kx_phase *ph = &s->phases[i];
+    const kx_yaml_node *nc, *nd, *nt, *nv, *nk, *v;
+    char defname[32];
+
+    if (kx_yaml_expect_mapping(item, NULL, err, errsz) ||
+        kx_yaml_map_check_keys(item, keys, NULL, err, errsz))
+        return -1;
+    kx_yaml_where(item, ph->where, sizeof ph->where);
+    snprintf(defname, sizeof defname, "phase %d", i + 1);
+    if (kx_yaml_get_string(item, "name", KX_SCRIPT_NAME_MAX, defname, ph->name,
+                           sizeof ph->name, err, errsz))
+        return -1;
+
+    /* Speed first: a length in cycles needs it. */
+    nt = kx_yaml_map_find(item, "cycle_s");
+    nv = kx_yaml_map_find(item, "speed_kmh");
+    if (nt && nv)
+        return kx_yaml_error(later(nt, nv), err, errsz,
+                             "give exactly one speed: cycle_s or speed_kmh, not both");
+    if (!nt && !nv)
+        return kx_yaml_error(item, err, errsz,
+                             "missing the speed: give cycle_s (s, [0.8, 20]) or speed_kmh "
+                             "(km/h, [0.5, 9])");
+    if (nt) {
+        ph->speed_kind = KX_SPEED_CYCLE_S;
+        ph->speed_kmh = 0.0;
+        if (kx_yaml_number(nt, NULL, 0.8, 20.0, &ph->cycle_s, err, errsz))
+            return -1;
+    } else {
+        ph->speed_kind = KX_SPEED_KMH;
+        if (kx_yaml_number(nv, NULL, 0.5, 9.0, &ph->speed_kmh, err, errsz))
+            return -1;
+        ph->cycle_s = 0.52 + 0.72 / (ph->speed_kmh / 3.6);
+    }
+
+    nc = kx_yaml_map_find(item, "cycles");
+    nd = kx_yaml_map_find(item, "duration_s");
+    if (nc && nd)
+        return kx_yaml_error(later(nc, nd), err, errsz,
+                             "give exactly one length: cycles or duration_s, not both");
+    if (!nc && !nd)
+        return kx_yaml_error(item, err, errsz,
+                             "missing the length: give cycles (> 0) or duration_s (s, > 0)");
+    if (nc) {
+        ph->length_kind = KX_LEN_CYCLES;
+        if (kx_yaml_number_b(nc, NULL, 0.0, 100000.0, KX_YAML_LO_OPEN, &ph->cycles,
+                             err, errsz))
+            return -1;
+        ph->duration = ph->cycles * ph->cycle_s;
+    } else {
+        ph->length_kind = KX_LEN_DURATION;
+        if (kx_yaml_number_b(nd, NULL, 0.0, KX_SCRIPT_MAX_SESSION_S, KX_YAML_LO_OPEN,
+                             &ph->duration, err, errsz))
+            return -1;
+        ph->cycles = ph->duration / ph->cycle_s;
+    }
+
+    /* Knee range: [lo, hi] in degrees inside the device range, or normative. */
+    nk = kx_yaml_map_find(item, "knee_deg");
+    kx_yaml_where(nk ? nk : item, ph->where_knee, sizeof ph->where_knee);
+    ph->normative = 1;
+    ph->knee_lo = ph->knee_hi = 0.0;
+    if (nk && nk->kind == KX_YAML_SCALAR) {
+        if (strcmp(nk->str, "normative") != 0 || nk->len != 9) {
+            char what[96];
+            what_of(nk, what, sizeof what);
+            return kx_yaml_error(nk, err, errsz,
+                                 "expected [low, high] in degrees or normative, got %s", what);
+        }
+    } else if (nk) {
+        double a, b, lo = s->limits.knee_min / DEG, hi = s->limits.knee_max / DEG;
+        if (range_any(nk, "degrees", &a, &b, err, errsz))
+            return -1;
+        if (below(a, lo) || above(b, hi))
+            return kx_yaml_error(nk, err, errsz,
+                                 "[%.15g, %.15g] deg is outside the device knee range "
+                                 "[%.15g, %.15g] deg", a, b, lo, hi);
+        ph->normative = 0;
+        ph->knee_lo = fmax(snap(a, lo, s->limits.knee_min, DEG), s->limits.knee_min);
+        ph->knee_hi = fmin(snap(b, hi, s->limits.knee_max, DEG), s->limits.knee_max);
+    }
+
+    /* Ramp and rest. */
+    if ((v = kx_yaml_map_find(item, "ramp_s"))) {
+        if (num_any(v, &ph->ramp_s, err, errsz))
+            return -1;
+        if (ph->ramp_s < 0)
+            return kx_yaml_error(v, err, errsz, "expected a time >= 0 s, got %.15g", ph->ramp_s);
+        if (ph->ramp_s > ph->duration)
+            return kx_yaml_error(v, err, errsz,
+                                 "the ramp (%.15g s) is longer than the phase's walking time "
+                                 "(%.15g s); it is counted inside the phase", ph->ramp_s,
+                                 ph->duration);
+        if (s->steady && i == 0 && ph->ramp_s > 0)
+            return kx_yaml_error(v, err, errsz,
+                                 "steady: true starts the motion on the periodic cycle, so the "
+                                 "first phase has no ramp (remove ramp_s or set it to 0)");
+    } else {
+        ph->ramp_s = (s->steady && i == 0) ? 0.0 : fmin(2.0, ph->duration);
+    }
+    if ((v = kx_yaml_map_find(item, "rest_s"))) {
+        if (num_any(v, &ph->rest_s, err, errsz))
+            return -1;
+        if (ph->rest_s < 0 || ph->rest_s > KX_SCRIPT_MAX_SESSION_S)
+            return kx_yaml_error(v, err, errsz, "expected a time in [0, 86400] s, got %.15g",
+                                 ph->rest_s);
+        if (s->steady && ph->rest_s > 0)
+            return kx_yaml_error(v, err, errsz,
+                                 "steady: true keeps the motion on the periodic cycle, so no "
+                                 "phase may rest (remove rest_s or set it to 0)");
+    } else {
+        ph->rest_s = 0.0;
+    }
+
+    *total += ph->duration + ph->rest_s;
+    if (*total > KX_SCRIPT_MAX_SESSION_S)
+        return kx_yaml_error(item, err, errsz,
+                             "the session is %.15g s long up to this phase, over the 24 h "
+                             "limit (86400 s)", *total);
+    return 0;
+}
+
+static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_spec *spec,
+                      kx_script *s, char *err, size_t errsz)
+{
+    static const char *const keys[] = { "session", "patient", "device", "gait", "steady",
+                                        "output", "phases", NULL };
+    const kx_yaml_node *seq;
+    double total = 0.0;
+
+    if (kx_yaml_map_check_keys(root, keys, "", err, errsz) ||
+        kx_yaml_get_string(root, "session", KX_SCRIPT_NAME_MAX, NULL, s->name, sizeof s->name,
+                           err, errsz) ||
+        parse_patient(root, spec, &s->patient, err, errsz) ||
+        parse_device(root, spec, &s->limits, err, errsz) ||
+        parse_gait(root, dir, s, err, errsz) ||
+        kx_yaml_get_bool(root, "steady", 1, 0, &s->steady, err, errsz) ||
+        parse_output(root, &s->output, err, errsz) ||
+        kx_yaml_get_sequence(root, "phases", 1, KX_SCRIPT_MAX_PHASES, &seq, err, errsz))
+        return -1;
+
+    s->phases = calloc(seq->n, sizeof *s->phases);
+    if (!s->phases)
+        return kx_yaml_error(seq, err, errsz, "out of memory for %zu phases", seq->n);
+    s->nphases = (int)seq->n;
+    for (size_t i = 0; i < seq->n; i++)
+        if (parse_phase(kx_yaml_seq_item(seq, i), (int)i, s, &total, err, errsz))
+            return -1;
+    s->total_s = total;
+    return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* public                                                              */
+/* ------------------------------------------------------------------ */
+
+void kx_script_free(kx_script *s)
+{
+    if (!s)
+        return;
+    free(s->phases);
+    free(s->text);
+    memset(s, 0, sizeof *s);
+}
+
+/* Loads from bytes; path is the name in messages and s->path, dir the gait base. */
+static int load(const char *buf, size_t len, const char *path, const char *dir,
+                const kx_model_spec *spec, kx_script *out, char *err, size_t errsz)
+{
+    kx_yaml_doc doc;
+    const kx_yaml_node *root;
+    int rc;
+
+    memset(out, 0, sizeof *out);
+    if (strlen(path) >= sizeof out->path) {
+        snprintf(err, errsz, "%.64s...: script path too long (at most %zu bytes)", path,
+                 sizeof out->path - 1);
+        return -1;
+    }
+    snprintf(out->path, sizeof out->path, "%s", path);
+    if (kx_yaml_load_buffer(buf, len, path, &doc, err, errsz))
+        return -1;
+    rc = kx_yaml_doc_mapping(&doc, &root, err, errsz);
+    if (rc == 0)
+        rc = parse_root(root, dir, spec, out, err, errsz);
+    kx_yaml_free(&doc);
+    if (rc == 0) {
+        out->text = malloc(len + 1);
+        if (!out->text) {
+            snprintf(err, errsz, "%s: out of memory", path);
+            rc = -1;
+        } else {
+            memcpy(out->text, buf, len);
+            out->text[len] = '\0';
+            out->text_len = len;
+        }
+    }
+    if (rc) {
+        char keep[sizeof out->path];
+        memcpy(keep, out->path, sizeof keep);
+        kx_script_free(out);
+        memcpy(out->path, keep, sizeof keep);
+    }
+    return rc;
+}
+
+int kx_script_load_buffer(const char *buf, size_t len, const char *name,
+                          const kx_model_spec *spec, kx_script *out,
+                          char *err, size_t errsz)
+{
+    return load(buf, len, name ? name : "<buffer>", "", spec, out, err, errsz);
+}
+
+int kx_script_load(const char *path, const kx_model_spec *spec,
+                   kx_script *out, char *err, size_t errsz)
+{
+    struct stat st;
+    char dir[1024], *buf;
+    const char *slash;
+    size_t len = 0;
+    ssize_t r;
+    int fd, rc;
+
+    memset(out, 0, sizeof *out);
+    fd = open(path, O_RDONLY);
+    if (fd < 0) {
+        snprintf(err, errsz, "%s: cannot open the session script: %s", path, strerror(errno));
+        return -1;
+    }
+    if (fstat(fd, &st) != 0 || S_ISDIR(st.st_mode) || !S_ISREG(st.st_mode)) {
+        snprintf(err, errsz, "%s: %s, expected a session script (YAML file)", path,
+                 S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file");
+        close(fd);
+        return -1;
+    }
+    if ((unsigned long long)st.st_size > KX_YAML_MAX_BYTES) {
+        snprintf(err, errsz, "%s: file too large (%lld bytes, at most %u)", path,
+                 (long long)st.st_size, KX_YAML_MAX_BYTES);
+        close(fd);
+        return -1;
+    }
+    buf = malloc((size_t)st.st_size + 1);
+    if (!buf) {
+        snprintf(err, errsz, "%s: out of memory", path);
+        close(fd);
+        return -1;
+    }
+    while (len < (size_t)st.st_size &&
+           (r = read(fd, buf + len, (size_t)st.st_size - len)) != 0) {
+        if (r < 0) {
+            if (errno == EINTR)
+                continue;
+            snprintf(err, errsz, "%s: read error: %s", path, strerror(errno));
+            free(buf);
+            close(fd);
+            return -1;
+        }
+        len += (size_t)r;
+    }
+    close(fd);
+
+    slash = strrchr(path, '/');
+    if (!slash)
+        dir[0] = '\0';
+    else if (slash == path)
+        snprintf(dir, sizeof dir, "/");
+    else
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    rc = load(buf, len, path, dir, spec, out, err, errsz);
+    free(buf);
+    return rc;
+}
+
+int kx_script_paper(const kx_model_spec *spec, kx_script *out, char *err, size_t errsz)
+{
+    return load(paper_yaml, sizeof paper_yaml - 1, "sessions/examples/paper.yaml (built in)",
+                "", spec, out, err, errsz);
+}

@@ -1,0 +1,86 @@
+/*
+** kx_script — therapist session scripts (YAML), parsed and checked before
+** anything runs.  The format, every key with its unit, default and range,
+** is documented in sessions/README.md.
+**
+** All values are SI after loading (s, rad, m, N, kg).  Every refusal names
+** FILE:LINE:COL and what was expected.
+*/
+#ifndef KX_SCRIPT_H
+#define KX_SCRIPT_H
+
+#include <stddef.h>
+#include "kx_model.h"
+
+#define KX_SCRIPT_MAX_PHASES 10000
+#define KX_SCRIPT_NAME_MAX 128            /* characters in a name */
+#define KX_SCRIPT_MAX_SESSION_S 86400.0   /* a session is at most 24 h */
+#define KX_SCRIPT_WHERE_MAX 320           /* "FILE:LINE:COL" text */
+
+enum kx_len_kind { KX_LEN_CYCLES, KX_LEN_DURATION };
+enum kx_speed_kind { KX_SPEED_CYCLE_S, KX_SPEED_KMH };
+
+typedef struct kx_phase {
+    char name[KX_SCRIPT_NAME_MAX + 1];
+    int length_kind;                 /* enum kx_len_kind */
+    double cycles;                   /* if KX_LEN_CYCLES */
+    double duration;                 /* s, of the walking part (cycles x cycle_s if given in cycles) */
+    int speed_kind;                  /* enum kx_speed_kind (how it was given) */
+    double speed_kmh;                /* if given as speed_kmh */
+    double cycle_s;                  /* stride time, s (resolved) */
+    int normative;                   /* 1: knee range is the curve unscaled */
+    double knee_lo, knee_hi;         /* rad (resolved from the curve if normative) */
+    double ramp_s;                   /* s, transition at the start of the phase */
+    double rest_s;                   /* s, standing still at the end (0: none) */
+    char where[KX_SCRIPT_WHERE_MAX]; /* location of the phase's mapping, for messages */
+    char where_knee[KX_SCRIPT_WHERE_MAX]; /* location of knee_deg (or the phase) */
+} kx_phase;
+
+typedef struct kx_script_output {
+    int video;                       /* 1: leave video.mp4 in the run directory */
+    int fps;                         /* frames per second */
+    int width, height;               /* pixels */
+    char camera[32];                 /* side | front | three-quarter */
+    double log_rate_hz;              /* samples.csv rate, Hz */
+} kx_script_output;
+
+typedef struct kx_script {
+    char path[1024];                 /* as given */
+    char name[KX_SCRIPT_NAME_MAX + 1];
+    kx_patient patient;
+    kx_limits limits;                /* effective device limits (tightened, never loosened) */
+    char gait[1024];                 /* built-in name or CSV path (resolved relative to the script) */
+    int gait_is_file;
+    int steady;                      /* 1: start and end on the periodic cycle */
+    kx_script_output output;
+    int nphases;
+    kx_phase *phases;                /* nphases, owned */
+    double total_s;                  /* session length, s (phases' walking + rest) */
+    char *text;                      /* the script file's bytes, NUL-terminated, owned */
+    size_t text_len;
+} kx_script;
+
+/*
+** Parses a script file and checks everything that needs neither the gait
+** curve nor the mechanism: syntax, keys, types, bounds, limits tightened
+** but never loosened against spec->limits, phase ranges inside the
+** effective knee range.  Normative ranges are left with normative = 1 for
+** kx_script_check to resolve.  Returns 0, or -1 with "FILE:LINE:COL: ...".
+*/
+int kx_script_load(const char *path, const kx_model_spec *spec,
+                   kx_script *out, char *err, size_t errsz);
+
+/* Same from a buffer (name used in messages; gait paths resolve relative to
+** the current directory). */
+int kx_script_load_buffer(const char *buf, size_t len, const char *name,
+                          const kx_model_spec *spec, kx_script *out,
+                          char *err, size_t errsz);
+
+/* The paper's case (one steady 2.8 s cycle, 1.70 m, 72 kg, no limb load,
+** the normative range), equal to sessions/examples/paper.yaml. */
+int kx_script_paper(const kx_model_spec *spec, kx_script *out,
+                    char *err, size_t errsz);
+
+void kx_script_free(kx_script *s);
+
+#endif

@@ -1,0 +1,5 @@
+# expect: 4:11: anchor
+session: x
+phases:
+  - &first {cycles: 1, cycle_s: 2}
+  - *first

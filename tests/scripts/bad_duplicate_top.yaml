@@ -1,0 +1,5 @@
+# expect: 5:1: duplicate
+session: x
+phases:
+  - {cycles: 1, cycle_s: 2}
+session: y

@@ -1,0 +1,6 @@
+# expect: 4:13: patient.height_m: expected a number in [1.2, 2.2], got 2.21
+session: x
+patient:
+  height_m: 2.21
+phases:
+  - {cycles: 1, cycle_s: 2}

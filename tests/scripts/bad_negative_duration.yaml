@@ -1,0 +1,5 @@
+# expect: 4:18: phases[0].duration_s: expected a number in (0, 86400], got -5
+session: x
+phases:
+  - duration_s: -5
+    cycle_s: 2

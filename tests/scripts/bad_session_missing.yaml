@@ -1,0 +1,3 @@
+# expect: 2:1: missing key 'session'
+phases:
+  - {cycles: 1, cycle_s: 2}

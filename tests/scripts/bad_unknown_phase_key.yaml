@@ -1,0 +1,5 @@
+# expect: 5:5: unknown key 'cyle_s'
+session: x
+phases:
+  - cycles: 1
+    cyle_s: 2
