@@ -1,0 +1,59 @@
+#!/bin/sh
+# kneexo model / kinematics / inverse: output shape, values, refusals.
+. "$(dirname "$0")/lib.sh"
+
+expect_rc 0 "$KX" model --json
+for k in points_mm lengths_mm angles_deg device_limits patient elements \
+         '"id"' '"mass_kg"' com_mm inertia_com_kg_m2 '"O"' '"H"'; do expect_out "$k"; done
+expect_out '"alpha":	129.09'
+expect_rc 0 "$KX" model --json --limb-load --height-m 1.85 --mass-kg 90
+expect_out '"limb_load":	true'
+expect_out '"femur_shift_mm":	36.75'
+
+expect_rc 0 "$KX" kinematics --knee-deg 30 --json
+expect_out '"s1_mm":	55.53'
+for k in phi1_deg phi3_deg phi4_deg phi5_deg phi6_deg phi7_deg points_mm transmission_deg '"I"' '"G"'; do expect_out "$k"; done
+expect_rc 0 "$KX" kinematics --knee-deg 65
+expect_out 'S1 48.53'
+
+expect_rc 0 "$KX" inverse
+head -1 "$TMP/out" > "$TMP/hdr"
+for c in t_s knee_deg knee_vel_deg_s knee_acc_deg_s2 s1_mm s1_vel_mm_s s1_acc_mm_s2 \
+         actuator_force_N b_fx_N b_fy_N i_x_mm i_y_mm o_fx_N a_fy_N h_fy_N; do
+  grep -q "\(^\|,\)$c\(,\|$\)" "$TMP/hdr" && ok || bad "inverse header lacks $c"
+done
+rows=$(($(wc -l < "$TMP/out") - 1))
+[ "$rows" = 281 ] && ok || bad "inverse gave $rows rows, want 281"
+tail -1 "$TMP/out" | grep -q '^2.800000,' && ok || bad "inverse does not end at 2.8 s"
+expect_rc 0 "$KX" inverse --cycle-s 2.0 --knee-range-deg 0 60 --samples 11 --limb-load
+rows=$(($(wc -l < "$TMP/out") - 1))
+[ "$rows" = 11 ] && ok || bad "inverse --samples 11 gave $rows rows"
+# the scaled range is reached and never left
+awk -F, 'NR>1 { if ($2 < mn || NR==2) mn=$2; if ($2 > mx || NR==2) mx=$2 }
+         END { exit !(mn >= -1e-6 && mx <= 60.000001) }' "$TMP/out" && ok || bad "scaled range left [0, 60]"
+
+# refusals: one line, exit 2
+expect_rc 2 "$KX" kinematics --knee-deg abc;        expect_err "knee-deg"
+expect_rc 2 "$KX" kinematics --knee-deg 150;        expect_err "cannot\|transmission\|stroke"
+expect_rc 2 "$KX" kinematics;                       expect_err "required"
+expect_rc 2 "$KX" kinematics --knee-deg nan
+expect_rc 2 "$KX" model --height-m 3;               expect_err "height-m"
+expect_rc 2 "$KX" model --mass-kg 10;               expect_err "mass-kg"
+expect_rc 2 "$KX" model --bogus;                    expect_err "unknown option"
+expect_rc 2 "$KX" inverse --samples 1;              expect_err "samples"
+expect_rc 2 "$KX" inverse --cycle-s inf;            expect_err "cycle-s"
+expect_rc 2 "$KX" inverse --knee-range-deg 10 5;    expect_err "LO < HI"
+expect_rc 2 "$KX" inverse --knee-range-deg -20 60;  expect_err "outside the device"
+expect_rc 2 "$KX" inverse --gait nosuch;            expect_err "cgm23"
+expect_rc 2 "$KX" nosuchcommand
+expect_rc 2 "$KX"
+# a broken asset directory is reported, not crashed on
+mkdir -p "$TMP/assets"
+KNEEXO_ASSETS="$TMP/assets" expect_rc 2 "$KX" model; expect_err "kneexo-model.yaml"
+# output to a full device: I/O failure
+if [ -w /dev/full ]; then
+  "$KX" inverse --samples 100000 >/dev/full 2>"$TMP/err"; rc=$?
+  [ "$rc" = 4 ] && ok || bad "inverse to /dev/full exited $rc, want 4"
+  expect_err "writing the output failed"
+fi
+done_tests
