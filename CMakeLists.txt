@@ -38,6 +38,7 @@ file(GLOB KX_SESSIONS_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sessions/*.c)
 add_library(kxsessions STATIC ${KX_SESSIONS_SRC})
 target_include_directories(kxsessions PUBLIC ${CMAKE_SOURCE_DIR}/sessions)
 target_link_libraries(kxsessions PUBLIC kxphysics PkgConfig::YAML)
+target_compile_definitions(kxsessions PRIVATE _POSIX_C_SOURCE=200809L)
 
 # app: everything but main() as a library, so tests and bench can use it.
 file(GLOB KX_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)

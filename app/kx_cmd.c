@@ -8,6 +8,10 @@ static const kx_command commands[] = {
     { "model", kx_cmd_model },
     { "kinematics", kx_cmd_kinematics },
     { "inverse", kx_cmd_inverse },
+    { "simulate", kx_cmd_simulate },
+    { "run", kx_cmd_run },
+    { "validate", kx_cmd_validate },
+    { "summary", kx_cmd_summary },
 
 };
 

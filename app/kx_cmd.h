@@ -39,5 +39,14 @@ int kx_cmd_model(int argc, char **argv);
 int kx_cmd_kinematics(int argc, char **argv);
 int kx_cmd_inverse(int argc, char **argv);
 int kx_cmd_simulate(int argc, char **argv);
+int kx_cmd_run(int argc, char **argv);
+int kx_cmd_validate(int argc, char **argv);
+int kx_cmd_summary(int argc, char **argv);
+
+/* Runs a prepared session into a new run directory under out_dir; returns
+** the exit code.  The run directory's path goes to run_dir if non-NULL. */
+struct kx_session;
+int kx_cmd_run_session(const char *cmd, struct kx_session *s, const char *out_dir,
+                       int quiet, double rate, char *run_dir, size_t run_dir_sz);
 
 #endif

@@ -12,14 +12,13 @@ const char *kx_asset_dir(void)
     return (env && *env) ? env : KX_ASSET_DIR;
 }
 
-int kx_setup_model(const char *asset_dir, const kx_patient *patient,
-                   kx_model_spec *spec_out, kx_model *out, char *err, size_t errsz)
+int kx_setup_model_from_spec(const char *asset_dir, const kx_model_spec *sp,
+                             const kx_patient *patient, kx_model *out,
+                             char *err, size_t errsz)
 {
     char path[4096];
-    kx_model_spec spec;
     if (!asset_dir) asset_dir = kx_asset_dir();
-    snprintf(path, sizeof path, "%s/kneexo-model.yaml", asset_dir);
-    if (kx_model_file_load(path, &spec, err, errsz) != 0) return -1;
+    const kx_model_spec spec = *sp;
     kx_mesh meshes[KX_NBODY];
     memset(meshes, 0, sizeof meshes);
     int rc = 0;
@@ -29,6 +28,19 @@ int kx_setup_model(const char *asset_dir, const kx_patient *patient,
     }
     if (rc == 0) rc = kx_model_build(&spec, meshes, patient, out, err, errsz);
     for (int i = 0; i < KX_NBODY; i++) kx_mesh_free(&meshes[i]);
-    if (rc == 0 && spec_out) *spec_out = spec;
     return rc;
+}
+
+int kx_setup_model(const char *asset_dir, const kx_patient *patient,
+                   kx_model_spec *spec_out, kx_model *out, char *err, size_t errsz)
+{
+    char path[4096];
+    kx_model_spec spec;
+    if (!asset_dir) asset_dir = kx_asset_dir();
+    snprintf(path, sizeof path, "%s/kneexo-model.yaml", asset_dir);
+    if (kx_model_file_load(path, &spec, err, errsz) != 0) return -1;
+    if (kx_setup_model_from_spec(asset_dir, &spec, patient, out, err, errsz) != 0)
+        return -1;
+    if (spec_out) *spec_out = spec;
+    return 0;
 }

@@ -22,4 +22,10 @@ const char *kx_asset_dir(void);
 int kx_setup_model(const char *asset_dir, const kx_patient *patient,
                    kx_model_spec *spec, kx_model *out, char *err, size_t errsz);
 
+/* Same from a spec already loaded (and possibly adjusted, e.g. a time step
+** given on the command line). */
+int kx_setup_model_from_spec(const char *asset_dir, const kx_model_spec *spec,
+                             const kx_patient *patient, kx_model *out,
+                             char *err, size_t errsz);
+
 #endif

@@ -52,12 +52,12 @@ limits:
 
 # Bullet settings (see docs/stack-notes.md: chains + Dantzig, cfm 1e-12).
 solver:
-  dt_s: 0.001
+  dt_s: 0.002               # largest step meeting the accuracy targets with margin (README sweep)
   solver: dantzig           # dantzig | lemke | pgs
   layout: chains            # chains (one multibody per open chain) | single
   iterations: 50
   cfm: 1.0e-12
-  erp: 0.2
+  erp: 1.0                  # loop drift correction per step (README sweep)
   preroll_steps: 20
 
 # The paper's subject (Sec. II: male, 47 years, 72 kg, 1.70 m).

@@ -317,13 +317,15 @@ static int finish_pose(const kx_model *m, kx_pose *out, int check_stroke,
 int kx_kin_solve_knee(const kx_model *m, double theta, const double *guess,
                       kx_pose *out, char *err, size_t errsz)
 {
+    double g[KX_NQ];
+    if (guess) memcpy(g, guess, sizeof g);   /* guess may alias out->q */
     memset(out, 0, sizeof *out);
     if (!isfinite(theta)) {
         snprintf(err, errsz, "knee angle is not a finite number");
         return -1;
     }
     if (guess) {
-        memcpy(out->q, guess, sizeof out->q);
+        memcpy(out->q, g, sizeof out->q);
     } else if (kx_kin_assemble(m, theta, out->q, err, errsz) != 0) {
         return -1;
     }
@@ -342,6 +344,8 @@ int kx_kin_solve_knee(const kx_model *m, double theta, const double *guess,
 int kx_kin_solve_stroke(const kx_model *m, double s1, const double *guess,
                         kx_pose *out, char *err, size_t errsz)
 {
+    double g[KX_NQ];
+    memcpy(g, guess ? guess : m->ref_pose, sizeof g);   /* guess may alias out->q */
     memset(out, 0, sizeof *out);
     if (!isfinite(s1)) {
         snprintf(err, errsz, "stroke is not a finite number");
@@ -353,7 +357,7 @@ int kx_kin_solve_stroke(const kx_model *m, double s1, const double *guess,
                  m->limits.stroke_max * 1e3);
         return -1;
     }
-    memcpy(out->q, guess ? guess : m->ref_pose, sizeof out->q);
+    memcpy(out->q, g, sizeof out->q);
     char msg[160];
     if (newton(m, KX_Q_S1, s1, out->q, msg, sizeof msg) != 0) {
         snprintf(err, errsz, "stroke %.3f mm cannot be reached: %s", s1 * 1e3, msg);

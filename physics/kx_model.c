@@ -51,12 +51,12 @@ void kx_model_spec_default(kx_model_spec *s)
     s->limits.stroke_max = 0.100;
     s->limits.force_max = 2500.0;
     s->limits.knee_vel_max = 360.0 * DEG;
-    s->solver.dt = 1e-3;
+    s->solver.dt = 2e-3;
     s->solver.solver = KX_SOLVER_DANTZIG;
     s->solver.layout = KX_LAYOUT_CHAINS;
     s->solver.iterations = 50;
     s->solver.cfm = 1e-12;
-    s->solver.erp = 0.2;
+    s->solver.erp = 1.0;
     s->solver.preroll_steps = 20;
     s->patient_default.height = 1.70;
     s->patient_default.mass = 72.0;

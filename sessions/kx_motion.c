@@ -696,7 +696,7 @@ static kx_motion *control_begin(const kx_motion *m, const char *what, double t,
         chan *c = &n->ch[i];
         while (c->n > 0 && c->s[c->n - 1].t0 > t) c->n--;
     }
-    while (n->nev > 0 && n->ev[n->nev - 1].t > t) n->nev--;
+    while (n->nev > 0 && n->ev[n->nev - 1].t > t + DONE_EPS) n->nev--;
     n->t_end = INFINITY;
     n->t_last = t;
     return n;
@@ -855,7 +855,7 @@ int kx_motion_stop(kx_motion *m, double t_stop, double tau, char *err, size_t er
     double V = o.theta_d * tau, A = o.theta_dd * tau * tau;
     double D = 0.5 * V + A / 12.0;
     /* the event list may need to grow: do that before changing anything */
-    while (m->nev > 0 && m->ev[m->nev - 1].t > t_stop) m->nev--;
+    while (m->nev > 0 && m->ev[m->nev - 1].t > t_stop + DONE_EPS) m->nev--;
     int nev0 = m->nev;
     if (add_event(m, t_stop, KX_MOTION_EV_STOP, ph, err, errsz,
                   "controlled stop over %.4g s from %.3f deg, %.2f deg/s to %.3f deg",

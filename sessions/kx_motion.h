@@ -80,8 +80,8 @@
 ** until kx_motion_finish or kx_motion_stop sets one.  A transition in
 ** progress at t is not cut: the new one blends out of it (see above).  A
 ** change arriving while a or nu is heading to rest (a pause, a script rest
-** or the final ramp-down) changes the range at once and only records the
-** cycle time for the next resume.
+** or the final ramp-down) moves the range (and so the rest pose) through
+** its ramp and only records the cycle time for kx_motion_resume.
 **
 ** Controlled stop (kx_motion_stop).  From the state (theta, theta', theta'')
 ** at t_stop, the command comes to rest at t_stop + tau (0 < tau <= 0.25 s)
@@ -192,7 +192,9 @@ void kx_motion_eval_cursor(const kx_motion *m, kx_motion_cursor *cur,
 double kx_motion_end_time(const kx_motion *m);
 
 /* The events in time order (non-decreasing t); *n gets their count.  The
-** pointer is valid until the next control call or kx_motion_free. */
+** pointer is valid until the next control call or kx_motion_free.  A
+** control at t drops the events after t + 1 ns and appends its own, so a
+** reader that emits events as simulated time reaches them can keep an index. */
 const kx_motion_event *kx_motion_events(const kx_motion *m, int *n);
 
 /* "phase_start", "ramp_start", "ramp_end", "rest_start", "control",

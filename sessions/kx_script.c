@@ -569,7 +569,12 @@ int kx_script_load(const char *path, const kx_model_spec *spec,
         snprintf(err, errsz, "%s: cannot open the session script: %s", path, strerror(errno));
         return -1;
     }
-    if (fstat(fd, &st) != 0 || S_ISDIR(st.st_mode) || !S_ISREG(st.st_mode)) {
+    if (fstat(fd, &st) != 0) {
+        snprintf(err, errsz, "%s: cannot read the session script: %s", path, strerror(errno));
+        close(fd);
+        return -1;
+    }
+    if (!S_ISREG(st.st_mode)) {
         snprintf(err, errsz, "%s: %s, expected a session script (YAML file)", path,
                  S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file");
         close(fd);

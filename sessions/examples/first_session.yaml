@@ -4,8 +4,8 @@
 # T = 0.52 + 0.72 / v (v in m/s), see sessions/README.md:
 #   1.0 km/h -> T = 3.112 s,  1.5 km/h -> T = 2.248 s.
 # Reference dynamics (steady cycle, this patient, limb load on): peak
-# |actuator force| about 490 N over [0, 35] at 3.1 s and 1470 N over [0, 55]
-# at 2.2 s, inside the device's 2500 N.
+# |actuator force| about 490 N over [0, 35] at 3.11 s and 1470 N over [0, 55]
+# at 2.25 s, inside the device's 2500 N.
 session: first session
 patient:
   height_m: 1.68

@@ -1,4 +1,4 @@
-# expect: 4:11: anchor
+# expect: 4:5: anchor
 session: x
 phases:
   - &first {cycles: 1, cycle_s: 2}

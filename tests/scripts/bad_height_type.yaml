@@ -1,4 +1,4 @@
-# expect: 3:23: patient.height_m: expected a number in [1.2, 2.2], got tall
+# expect: 3:21: patient.height_m: expected a number in [1.2, 2.2], got tall
 session: x
 patient: {height_m: tall}
 phases:

@@ -1,4 +1,4 @@
-# expect: 4:25: phases[0].cycle_s: expected a number in [0.8, 20], got .nan
+# expect: 4:26: phases[0].cycle_s: expected a number in [0.8, 20], got .nan
 session: x
 phases:
   - {cycles: 1, cycle_s: .nan}

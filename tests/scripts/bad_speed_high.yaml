@@ -1,4 +1,4 @@
-# expect: 4:27: phases[0].speed_kmh: expected a number in [0.5, 9], got 9.5
+# expect: 4:28: phases[0].speed_kmh: expected a number in [0.5, 9], got 9.5
 session: x
 phases:
   - {cycles: 1, speed_kmh: 9.5}

@@ -1,4 +1,4 @@
-# expect: 5:33: phases[0].ramp_s: steady: true starts the motion on the periodic cycle
+# expect: 5:37: phases[0].ramp_s: steady: true starts the motion on the periodic cycle
 session: x
 steady: true
 phases:

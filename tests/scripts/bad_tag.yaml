@@ -1,4 +1,4 @@
-# expect: 4:16: tag
+# expect: 4:14: tag
 session: x
 phases:
   - {cycles: !!float 1, cycle_s: 2}

@@ -1,0 +1,331 @@
+/*
+** kneexo run | validate | summary | simulate
+*/
+#include "kx_args.h"
+#include "kx_cmd.h"
+#include "kx_kin.h"
+#include "kx_log.h"
+#include "kx_runlog.h"
+#include "kx_runner.h"
+#include "kx_script_check.h"
+#include "kx_session.h"
+#include "kx_setup.h"
+#include "kx_model_file.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static int write_json(kx_log *log, const kx_session *s, const kx_runner *r,
+                      const char *status, double wall, const char *failure,
+                      char *err, size_t errsz)
+{
+    char *text = kx_runlog_json(s, r, status, kx_log_dir(log), wall, failure);
+    if (!text) { snprintf(err, errsz, "out of memory"); return -1; }
+    int rc = kx_log_write_json(log, text, err, errsz);
+    free(text);
+    return rc;
+}
+
+/* Runs a prepared session into a new run directory under out_dir. */
+int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
+                       int quiet, double rate, char *run_dir, size_t run_dir_sz)
+{
+    char err[1024], dir[1024];
+    kx_log *log = NULL;
+    /* Everything that can refuse the input comes before the run directory
+    ** exists, so a refused run leaves nothing behind. */
+    kx_runlog_ctx ctx = { NULL, &s->script, !quiet && isatty(2), 0, NULL };
+    kx_run_sink sink;
+    kx_runlog_sink(&ctx, &sink);
+    kx_runner *r;
+    if (kx_runner_create(&s->model, &s->script, &s->curve, s->motion, rate, &sink, &r,
+                         err, sizeof err) != 0)
+        return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+    if (kx_log_open(out_dir, s->script.name, kx_runlog_header, &log, dir, sizeof dir,
+                    err, sizeof err) != 0) {
+        kx_runner_destroy(r);
+        return kx_cmd_fail(cmd, KX_EXIT_IO, err);
+    }
+    ctx.log = log;
+    if (run_dir) snprintf(run_dir, run_dir_sz, "%s", dir);
+    double w0 = now_s();
+    if (write_json(log, s, NULL, "incomplete", 0, NULL, err, sizeof err) != 0) {
+        kx_log_close(log, err + 512, 512);
+        kx_runner_destroy(r);
+        return kx_cmd_fail(cmd, KX_EXIT_IO, err);
+    }
+    if (!quiet) fprintf(stderr, "kneexo %s: %s -> %s\n", cmd, s->script.name, dir);
+    int io = 0;
+    int st = kx_runner_advance(r, INFINITY, &io, err, sizeof err);
+    double wall = now_s() - w0;
+    const char *status = st == KX_RUN_COMPLETE ? "complete"
+                       : st == KX_RUN_STOPPED ? "stopped" : "failed";
+    char e2[1024];
+    int code = KX_EXIT_OK;
+    if (st == KX_RUN_FAILED) {
+        if (ctx.tty) fputc('\n', stderr);
+        fprintf(stderr, "kneexo %s: %s\n", cmd, err);
+        code = io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+    }
+    int jrc = write_json(log, s, r, status, wall, st == KX_RUN_FAILED ? err : NULL,
+                         e2, sizeof e2);
+    int crc = kx_log_close(log, e2 + 512, 512);
+    if (jrc != 0 || crc != 0) {
+        fprintf(stderr, "kneexo %s: %s\n", cmd, jrc != 0 ? e2 : e2 + 512);
+        kx_runner_destroy(r);
+        return KX_EXIT_IO;
+    }
+    if (!quiet && st != KX_RUN_FAILED) {
+        char *text = kx_runlog_json(s, r, status, dir, wall, NULL);
+        if (text) {
+            kx_runlog_print_summary(stdout, text, e2, sizeof e2);
+            free(text);
+        }
+        printf("run directory: %s\n", dir);
+    }
+    if (st == KX_RUN_STOPPED) {
+        double ts;
+        const char *cause = kx_runner_stop_cause(r, &ts);
+        if (cause[0]) {
+            fprintf(stderr, "kneexo %s: safety stop at %.3f s: %s\n", cmd, ts, cause);
+            code = KX_EXIT_SAFETY;
+        }
+    }
+    kx_runner_destroy(r);
+    if (code == KX_EXIT_OK) {
+        int f = kx_cmd_finish_stdout(cmd);
+        if (f) return f;
+    }
+    return code;
+}
+
+int kx_cmd_run(int argc, char **argv)
+{
+    const char *script = NULL, *out = "runs";
+    int quiet = 0;
+    double rate = 0;
+    char err[1024];
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--out")) {
+            if (!v || !*v) return kx_cmd_fail("run", KX_EXIT_USAGE, "--out: missing folder");
+            out = v;
+            i++;
+        } else if (!strcmp(a, "--quiet")) {
+            quiet = 1;
+        } else if (!strcmp(a, "--rate")) {
+            if (kx_arg_number(a, v, 1, 1000, &rate, err, sizeof err) != 0)
+                return kx_cmd_fail("run", KX_EXIT_USAGE, err);
+            i++;
+        } else if (a[0] == '-' && a[1]) {
+            snprintf(err, sizeof err, "unknown option '%s'", a);
+            return kx_cmd_fail("run", KX_EXIT_USAGE, err);
+        } else if (!script) {
+            script = a;
+        } else {
+            return kx_cmd_fail("run", KX_EXIT_USAGE, "more than one session script given");
+        }
+    }
+    kx_session s;
+    if (kx_session_load(script, &s, err, sizeof err) != 0) {
+        kx_session_free(&s);
+        return kx_cmd_fail("run", KX_EXIT_USAGE, err);
+    }
+    if (rate <= 0) rate = s.script.output.log_rate_hz;
+    int rc = kx_cmd_run_session("run", &s, out, quiet, rate, NULL, 0);
+    kx_session_free(&s);
+    return rc;
+}
+
+int kx_cmd_validate(int argc, char **argv)
+{
+    if (argc != 1) return kx_cmd_fail("validate", KX_EXIT_USAGE, "usage: kneexo validate SESSION.yaml");
+    kx_session s;
+    char err[1024];
+    if (kx_session_load(argv[0], &s, err, sizeof err) != 0) {
+        kx_session_free(&s);
+        return kx_cmd_fail("validate", KX_EXIT_USAGE, err);
+    }
+    printf("%s: valid: session '%s', %d phase%s, %.1f s, patient %.2f m %.1f kg%s\n",
+           argv[0], s.script.name, s.script.nphases, s.script.nphases == 1 ? "" : "s",
+           s.script.total_s, s.script.patient.height, s.script.patient.mass,
+           s.script.patient.limb_load ? ", limb load" : "");
+    for (int i = 0; i < s.script.nphases; i++) {
+        const kx_phase *p = &s.script.phases[i];
+        double v = kx_script_phase_peak_velocity(p, &s.curve);
+        if (v > s.script.limits.knee_vel_max)
+            fprintf(stderr, "%s: warning: phase '%s' peaks at %.0f deg/s, over the "
+                    "%.0f deg/s limit: expect a safety stop\n", p->where, p->name,
+                    v / DEG, s.script.limits.knee_vel_max / DEG);
+    }
+    kx_session_free(&s);
+    return kx_cmd_finish_stdout("validate");
+}
+
+int kx_cmd_summary(int argc, char **argv)
+{
+    if (argc != 1) return kx_cmd_fail("summary", KX_EXIT_USAGE, "usage: kneexo summary RUN_DIR");
+    char path[1024], err[1400];
+    snprintf(path, sizeof path, "%s/run.json", argv[0]);
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, sizeof err, "%s: %s", path, strerror(errno));
+        return kx_cmd_fail("summary", KX_EXIT_USAGE, err);
+    }
+    size_t cap = 1 << 16, len = 0;
+    char *buf = malloc(cap);
+    size_t n;
+    while (buf && (n = fread(buf + len, 1, cap - len - 1, f)) > 0) {
+        len += n;
+        if (len + 1 >= cap) {
+            if (cap > (64u << 20)) break;
+            char *nb = realloc(buf, cap *= 2);
+            if (!nb) { free(buf); buf = NULL; }
+            else buf = nb;
+        }
+    }
+    fclose(f);
+    if (!buf) return kx_cmd_fail("summary", KX_EXIT_INTERNAL, "out of memory");
+    buf[len] = 0;
+    int rc = kx_runlog_print_summary(stdout, buf, err, sizeof err);
+    free(buf);
+    if (rc != 0) {
+        char m[2600];
+        snprintf(m, sizeof m, "%s: %s", path, err);
+        return kx_cmd_fail("summary", KX_EXIT_USAGE, m);
+    }
+    return kx_cmd_finish_stdout("summary");
+}
+
+/* --- simulate: a steady gait on the Bullet model, CSV on stdout. --- */
+
+typedef struct sim_ctx { long rows; } sim_ctx;
+
+static int sim_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
+{
+    (void)err; (void)errsz;
+    sim_ctx *c = ud;
+    char row[1024];
+    kx_runlog_row(s, row, sizeof row);
+    fputs(row, stdout);
+    fputc('\n', stdout);
+    c->rows++;
+    return 0;
+}
+
+int kx_cmd_simulate(int argc, char **argv)
+{
+    kx_session s;
+    memset(&s, 0, sizeof s);
+    kx_patient pt = { 1.70, 72.0, 0 };
+    double T = 2.8, lo = 0, hi = 0, dt = 0, rate = 200;
+    long cycles = 1;
+    int scaled = 0;
+    char err[1024];
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int r = kx_cmd_patient_flag(argc, argv, &i, &pt, err, sizeof err);
+        if (r < 0) return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+        if (r > 0) continue;
+        if (!strcmp(a, "--cycle-s")) {
+            if (kx_arg_number(a, v, 0.8, 20, &T, err, sizeof err) != 0)
+                return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+            i++;
+        } else if (!strcmp(a, "--cycles")) {
+            if (kx_arg_int(a, v, 1, 100000, &cycles, err, sizeof err) != 0)
+                return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+            i++;
+        } else if (!strcmp(a, "--dt")) {
+            if (kx_arg_number(a, v, 1e-5, 0.01, &dt, err, sizeof err) != 0)
+                return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+            i++;
+        } else if (!strcmp(a, "--rate")) {
+            if (kx_arg_number(a, v, 1, 100000, &rate, err, sizeof err) != 0)
+                return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+            i++;
+        } else if (!strcmp(a, "--knee-range-deg")) {
+            const char *v2 = i + 2 < argc ? argv[i + 2] : NULL;
+            if (kx_arg_number("--knee-range-deg LO", v, -180, 180, &lo, err, sizeof err) != 0 ||
+                kx_arg_number("--knee-range-deg HI", v2, -180, 180, &hi, err, sizeof err) != 0)
+                return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+            if (!(lo < hi))
+                return kx_cmd_fail("simulate", KX_EXIT_USAGE, "--knee-range-deg: expected LO < HI");
+            scaled = 1;
+            i += 2;
+        } else {
+            snprintf(err, sizeof err, "unknown option '%s'", a);
+            return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+        }
+    }
+    /* The steady gait as a session script, through the same parser. */
+    char yaml[1024];
+    char range[64] = "normative";
+    if (scaled) snprintf(range, sizeof range, "[%.17g, %.17g]", lo, hi);
+    snprintf(yaml, sizeof yaml,
+             "session: simulate\nsteady: true\n"
+             "patient: {height_m: %.17g, mass_kg: %.17g, limb_load: %s}\n"
+             "phases:\n  - {name: steady, cycles: %ld, cycle_s: %.17g, knee_deg: %s}\n",
+             pt.height, pt.mass, pt.limb_load ? "true" : "false", cycles, T, range);
+    {
+        char p[4096];
+        snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_asset_dir());
+        if (kx_model_file_load(p, &s.spec, err, sizeof err) != 0)
+            return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+    }
+    if (kx_script_load_buffer(yaml, strlen(yaml), "simulate", &s.spec, &s.script, err,
+                              sizeof err) != 0)
+        return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+    s.have_script = 1;
+    if (dt > 0) s.spec.solver.dt = dt;
+    if (kx_session_prepare(&s, err, sizeof err) != 0) {
+        kx_session_free(&s);
+        return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+    }
+    printf("%s\n", kx_runlog_header);
+    sim_ctx ctx = { 0 };
+    kx_run_sink sink = { sim_sample, NULL, NULL, &ctx };
+    kx_runner *r;
+    if (kx_runner_create(&s.model, &s.script, &s.curve, s.motion, rate, &sink, &r, err,
+                         sizeof err) != 0) {
+        kx_session_free(&s);
+        return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+    }
+    int st = kx_runner_advance(r, INFINITY, NULL, err, sizeof err);
+    int code = KX_EXIT_OK;
+    if (st == KX_RUN_FAILED) {
+        code = kx_cmd_fail("simulate", KX_EXIT_INTERNAL, err);
+    } else {
+        const kx_run_summary *u = kx_runner_total(r);
+        fprintf(stderr, "kneexo simulate: %ld samples; Bullet vs reference:", ctx.rows);
+        for (int j = 0; j < KX_NVAL; j++)
+            fprintf(stderr, " %s %.2e %%", kx_val_name[j], u->val_err_pct[j]);
+        fprintf(stderr, "; loop %.2e mm; knee tracking %.2e deg; fallbacks %d\n",
+                u->max_loop_err * 1e3, u->max_track_err / DEG, kx_runner_fallbacks(r));
+        if (st == KX_RUN_STOPPED) {
+            double ts;
+            fprintf(stderr, "kneexo simulate: safety stop at %.3f s: %s\n", ts = 0,
+                    kx_runner_stop_cause(r, &ts));
+            code = KX_EXIT_SAFETY;
+        }
+    }
+    kx_runner_destroy(r);
+    kx_session_free(&s);
+    int f = kx_cmd_finish_stdout("simulate");
+    return code ? code : f;
+}

@@ -1,0 +1,48 @@
+#include "kx_session.h"
+#include "kx_model_file.h"
+#include "kx_script_check.h"
+#include "kx_setup.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int kx_session_prepare(kx_session *s, char *err, size_t errsz)
+{
+    char msg[1024];
+    if (kx_script_load_gait(&s->script, kx_asset_dir(), &s->curve, msg, sizeof msg) != 0) {
+        snprintf(err, errsz, "%s: gait: %s", s->script.path, msg);
+        return -1;
+    }
+    if (kx_setup_model_from_spec(NULL, &s->spec, &s->script.patient, &s->model,
+                                 err, errsz) != 0)
+        return -1;
+    s->have_model = 1;
+    if (kx_script_check(&s->script, &s->model, &s->curve, err, errsz) != 0) return -1;
+    if (kx_motion_build(&s->script, &s->curve, &s->motion, msg, sizeof msg) != 0) {
+        snprintf(err, errsz, "%s: %s", s->script.path, msg);
+        return -1;
+    }
+    return 0;
+}
+
+int kx_session_load(const char *path, kx_session *s, char *err, size_t errsz)
+{
+    memset(s, 0, sizeof *s);
+    char p[4096];
+    snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_asset_dir());
+    if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
+    int rc = path ? kx_script_load(path, &s->spec, &s->script, err, errsz)
+                  : kx_script_paper(&s->spec, &s->script, err, errsz);
+    if (rc != 0) return -1;
+    s->have_script = 1;
+    return kx_session_prepare(s, err, errsz);
+}
+
+void kx_session_free(kx_session *s)
+{
+    if (s->motion) kx_motion_free(s->motion);
+    if (s->have_model) kx_model_free(&s->model);
+    if (s->have_script) kx_script_free(&s->script);
+    memset(s, 0, sizeof *s);
+}

@@ -1,0 +1,33 @@
+/*
+** kx_session — everything a session needs, loaded and checked before
+** anything runs: the script, its gait curve, the model for its patient, the
+** script's checks against the mechanism, and the motion law.
+*/
+#ifndef KX_SESSION_H
+#define KX_SESSION_H
+
+#include <stddef.h>
+#include "kx_gait.h"
+#include "kx_model.h"
+#include "kx_motion.h"
+#include "kx_script.h"
+
+typedef struct kx_session {
+    kx_model_spec spec;
+    kx_script script;
+    kx_gait_curve curve;
+    kx_model model;
+    kx_motion *motion;
+    int have_script, have_model;
+} kx_session;
+
+/* path NULL: the paper's case.  Returns 0, or -1 with the message (all
+** failures here are bad input: exit 2). */
+int kx_session_load(const char *path, kx_session *s, char *err, size_t errsz);
+
+/* Same from a script already parsed into s->script (with s->spec filled). */
+int kx_session_prepare(kx_session *s, char *err, size_t errsz);
+
+void kx_session_free(kx_session *s);
+
+#endif

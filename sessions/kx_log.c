@@ -1,0 +1,257 @@
+#include "kx_log.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#define BUFCAP (256 * 1024)
+
+typedef struct outbuf {
+    int fd;
+    char path[1100];
+    char *buf;
+    size_t len;
+} outbuf;
+
+struct kx_log {
+    char dir[1024];
+    outbuf samples, events;
+    int io_failed;
+};
+
+static int fail(kx_log *l, const char *what, const char *path, char *err,
+                size_t errsz)
+{
+    if (l) l->io_failed = 1;
+    snprintf(err, errsz, "%s %s: %s", what, path, strerror(errno));
+    return -1;
+}
+
+static int write_all(int fd, const char *p, size_t n)
+{
+    while (n > 0) {
+        ssize_t w = write(fd, p, n);
+        if (w < 0) {
+            if (errno == EINTR) continue;
+            return -1;
+        }
+        if (w == 0) { errno = EIO; return -1; }
+        p += w;
+        n -= (size_t)w;
+    }
+    return 0;
+}
+
+static int ob_flush(kx_log *l, outbuf *b, char *err, size_t errsz)
+{
+    if (b->len == 0) return 0;
+    if (write_all(b->fd, b->buf, b->len) != 0)
+        return fail(l, "writing", b->path, err, errsz);
+    b->len = 0;
+    return 0;
+}
+
+static int ob_append(kx_log *l, outbuf *b, const char *s, size_t n, char *err,
+                     size_t errsz)
+{
+    if (b->len + n + 1 > BUFCAP && ob_flush(l, b, err, errsz) != 0) return -1;
+    if (n + 1 > BUFCAP) {
+        if (write_all(b->fd, s, n) != 0 || write_all(b->fd, "\n", 1) != 0)
+            return fail(l, "writing", b->path, err, errsz);
+        return 0;
+    }
+    memcpy(b->buf + b->len, s, n);
+    b->len += n;
+    b->buf[b->len++] = '\n';
+    return 0;
+}
+
+static int ob_open(kx_log *l, outbuf *b, const char *name, const char *header,
+                   char *err, size_t errsz)
+{
+    snprintf(b->path, sizeof b->path, "%s/%s", l->dir, name);
+    b->fd = open(b->path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (b->fd < 0) return fail(l, "creating", b->path, err, errsz);
+    b->buf = malloc(BUFCAP);
+    if (!b->buf) { snprintf(err, errsz, "out of memory"); return -1; }
+    b->len = 0;
+    if (ob_append(l, b, header, strlen(header), err, errsz) != 0) return -1;
+    return ob_flush(l, b, err, errsz);
+}
+
+static void slug(const char *s, char *out, size_t outsz)
+{
+    size_t k = 0;
+    for (; *s && k + 1 < outsz && k < 40; s++) {
+        unsigned char c = (unsigned char)*s;
+        if ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+            (c >= '0' && c <= '9') || c == '-' || c == '_')
+            out[k++] = (char)c;
+        else if (k > 0 && out[k - 1] != '_')
+            out[k++] = '_';
+    }
+    if (k == 0) { snprintf(out, outsz, "session"); return; }
+    out[k] = 0;
+}
+
+static unsigned random_suffix(void)
+{
+    unsigned v = 0;
+    int fd = open("/dev/urandom", O_RDONLY | O_CLOEXEC);
+    if (fd >= 0) {
+        if (read(fd, &v, sizeof v) != (ssize_t)sizeof v) v = 0;
+        close(fd);
+    }
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    v ^= (unsigned)ts.tv_nsec ^ ((unsigned)getpid() << 12);
+    return v & 0xffffff;
+}
+
+int kx_log_open(const char *out_dir, const char *session, const char *sample_header,
+                kx_log **out, char *dir, size_t dirsz, char *err, size_t errsz)
+{
+    *out = NULL;
+    kx_log *l = calloc(1, sizeof *l);
+    if (!l) { snprintf(err, errsz, "out of memory"); return -1; }
+    l->samples.fd = l->events.fd = -1;
+    struct stat st;
+    if (stat(out_dir, &st) != 0) {
+        if (errno != ENOENT || mkdir(out_dir, 0755) != 0) {
+            fail(l, "creating the output folder", out_dir, err, errsz);
+            free(l);
+            return -1;
+        }
+    } else if (!S_ISDIR(st.st_mode)) {
+        snprintf(err, errsz, "output folder %s exists and is not a directory", out_dir);
+        l->io_failed = 1;
+        free(l);
+        return -1;
+    }
+    char name[64], stamp[32];
+    slug(session ? session : "session", name, sizeof name);
+    time_t now = time(NULL);
+    struct tm tm;
+    gmtime_r(&now, &tm);
+    strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &tm);
+    int made = 0;
+    for (int attempt = 0; attempt < 100 && !made; attempt++) {
+        snprintf(l->dir, sizeof l->dir, "%s/%s-%s-%06x", out_dir, stamp, name,
+                 random_suffix());
+        if (mkdir(l->dir, 0755) == 0) made = 1;
+        else if (errno != EEXIST) {
+            fail(l, "creating the run directory", l->dir, err, errsz);
+            free(l);
+            return -1;
+        }
+    }
+    if (!made) {
+        snprintf(err, errsz, "could not find a free run directory name in %s", out_dir);
+        free(l);
+        return -1;
+    }
+    if (ob_open(l, &l->samples, "samples.csv", sample_header, err, errsz) != 0 ||
+        ob_open(l, &l->events, "events.csv", "t_s,kind,phase,detail", err, errsz) != 0) {
+        char e2[64];
+        kx_log_close(l, e2, sizeof e2);
+        return -1;
+    }
+    snprintf(dir, dirsz, "%s", l->dir);
+    *out = l;
+    return 0;
+}
+
+int kx_log_sample(kx_log *l, const char *row, char *err, size_t errsz)
+{
+    return ob_append(l, &l->samples, row, strlen(row), err, errsz);
+}
+
+void kx_log_csv_quote(const char *s, char *buf, size_t bufsz)
+{
+    size_t k = 0;
+    if (bufsz < 3) { if (bufsz) buf[0] = 0; return; }
+    buf[k++] = '"';
+    for (; s && *s && k + 3 < bufsz; s++) {
+        if (*s == '"') buf[k++] = '"';
+        buf[k++] = (*s == '\n' || *s == '\r') ? ' ' : *s;
+    }
+    buf[k++] = '"';
+    buf[k] = 0;
+}
+
+int kx_log_event(kx_log *l, double t, const char *kind, const char *phase,
+                 const char *detail, char *err, size_t errsz)
+{
+    char qp[400], qd[700], row[1200];
+    kx_log_csv_quote(phase ? phase : "", qp, sizeof qp);
+    kx_log_csv_quote(detail ? detail : "", qd, sizeof qd);
+    int n = snprintf(row, sizeof row, "%.4f,%s,%s,%s", t, kind, qp, qd);
+    if (ob_append(l, &l->events, row, (size_t)n < sizeof row ? (size_t)n : sizeof row - 1,
+                  err, errsz) != 0)
+        return -1;
+    /* Events are rare and matter after a crash: write them at once, and the
+    ** samples up to them. */
+    if (ob_flush(l, &l->samples, err, errsz) != 0) return -1;
+    return ob_flush(l, &l->events, err, errsz);
+}
+
+int kx_log_flush(kx_log *l, char *err, size_t errsz)
+{
+    if (ob_flush(l, &l->samples, err, errsz) != 0) return -1;
+    return ob_flush(l, &l->events, err, errsz);
+}
+
+int kx_log_write_json(kx_log *l, const char *text, char *err, size_t errsz)
+{
+    char tmp[1100], fin[1100];
+    snprintf(tmp, sizeof tmp, "%s/run.json.tmp", l->dir);
+    snprintf(fin, sizeof fin, "%s/run.json", l->dir);
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) return fail(l, "creating", tmp, err, errsz);
+    if (write_all(fd, text, strlen(text)) != 0 || write_all(fd, "\n", 1) != 0 ||
+        fsync(fd) != 0) {
+        fail(l, "writing", tmp, err, errsz);
+        close(fd);
+        unlink(tmp);
+        return -1;
+    }
+    if (close(fd) != 0) {
+        fail(l, "writing", tmp, err, errsz);
+        unlink(tmp);
+        return -1;
+    }
+    if (rename(tmp, fin) != 0) {
+        fail(l, "renaming to", fin, err, errsz);
+        unlink(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+int kx_log_close(kx_log *l, char *err, size_t errsz)
+{
+    if (!l) return 0;
+    int rc = 0;
+    outbuf *bs[2] = { &l->samples, &l->events };
+    for (int i = 0; i < 2; i++) {
+        outbuf *b = bs[i];
+        if (b->fd >= 0) {
+            if (b->buf && ob_flush(l, b, err, errsz) != 0) rc = -1;
+            if (fsync(b->fd) != 0 && errno != EINVAL && rc == 0)
+                rc = fail(l, "syncing", b->path, err, errsz);
+            if (close(b->fd) != 0 && rc == 0)
+                rc = fail(l, "closing", b->path, err, errsz);
+        }
+        free(b->buf);
+    }
+    free(l);
+    return rc;
+}
+
+int kx_log_io_failed(const kx_log *l) { return l ? l->io_failed : 0; }
+const char *kx_log_dir(const kx_log *l) { return l->dir; }

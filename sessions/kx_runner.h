@@ -1,0 +1,120 @@
+/*
+** kx_runner — simulates a session on the Bullet model, with the reference
+** model evaluated beside it at every logged sample, and the device's
+** safety monitor.
+**
+** Per physics step n (t_n = n dt, from a pre-roll of model->solver.
+** preroll_steps before 0): the command theta(t_{n+1}) from the motion law,
+** its stroke S1 by the kinematics (branch continuity), the motor targets
+** S1(t_n) and (S1(t_{n+1}) - S1(t_n))/dt, one Bullet step, the sample at
+** t_n.  At each logged instant (every 1/rate s) the reference dynamics of
+** the commanded motion at t_n gives the ref_ columns.
+**
+** Safety monitor (every step from t = 0): the actuator force reaching its
+** limit, the stroke leaving its limits, the knee leaving its range or
+** exceeding its velocity limit make a controlled stop: the command
+** decelerates to rest within KX_RUN_STOP_S (quintic, bounded jerk) and
+** holds for KX_RUN_HOLD_S, a safety_stop event is logged with its time and
+** cause, and the run ends with status "stopped".  When the cause is the
+** force limit, the motor stays at its limit and the log shows the knee
+** yielding.
+**
+** Memory is constant in session length: samples go to the sink as they are
+** made, summaries are running sums.
+*/
+#ifndef KX_RUNNER_H
+#define KX_RUNNER_H
+
+#include <stddef.h>
+#include "kx_gait.h"
+#include "kx_model.h"
+#include "kx_motion.h"
+#include "kx_script.h"
+
+#define KX_RUN_STOP_S 0.25        /* controlled stop: rest within, s */
+#define KX_RUN_HOLD_S 0.5         /* then hold, s, before the run ends */
+
+/* Bullet-vs-reference channels of the validation. */
+enum { KX_VAL_FORCE, KX_VAL_BX, KX_VAL_BY, KX_VAL_IX, KX_VAL_IY, KX_NVAL };
+extern const char *const kx_val_name[KX_NVAL];  /* "actuator_force", "b_fx", ... */
+
+/* One logged sample (SI). */
+typedef struct kx_run_sample {
+    double t;                                 /* s */
+    int phase;                                /* phase index */
+    double knee_cmd, knee_cmd_vel, knee_cmd_acc;  /* rad, rad/s, rad/s^2 */
+    double knee, knee_vel;                    /* simulated, rad, rad/s */
+    double s1_cmd, s1, s1_vel;                /* m, m, m/s */
+    double force, power;                      /* N, W (force x dS1/dt) */
+    double b[2], i[2];                        /* N; m */
+    double loop_err;                          /* m */
+    double ref_force, ref_power, ref_b[2], ref_i[2];
+    int state;                                /* 0 running, 1 stopping, 2 held */
+} kx_run_sample;
+
+/* Running summary of an interval (a phase or the whole run). */
+typedef struct kx_run_summary {
+    long n;                         /* samples */
+    double t0, t1;                  /* s */
+    double peak_force;              /* max |F|, N */
+    double rms_force;               /* N */
+    double work_pos, work_neg;      /* J (work_neg <= 0) */
+    double peak_power;              /* max F dS1/dt, W */
+    double peak_b;                  /* max |B|, N */
+    double max_track_err;           /* max |knee - knee_cmd|, rad */
+    double max_loop_err;            /* m */
+    double val_err_pct[KX_NVAL];    /* max |sim - ref| / (max ref - min ref), % */
+    long val_n;                     /* samples in the validation (before a stop) */
+    /* accumulators */
+    double sum_f2, val_maxdiff[KX_NVAL], val_min[KX_NVAL], val_max[KX_NVAL];
+    double last_t, last_p;
+} kx_run_summary;
+
+enum kx_run_status { KX_RUN_RUNNING, KX_RUN_COMPLETE, KX_RUN_STOPPED, KX_RUN_FAILED };
+extern const char *const kx_run_status_name[];   /* "running", "complete", "stopped", "failed" */
+
+/* Where samples and events go. */
+typedef struct kx_run_sink {
+    int (*sample)(void *ud, const kx_run_sample *s, char *err, size_t errsz);
+    int (*event)(void *ud, double t, const char *kind, int phase,
+                 const char *detail, char *err, size_t errsz);
+    void (*progress)(void *ud, double t, double t_end, int phase);
+    void *ud;
+} kx_run_sink;
+
+typedef struct kx_runner kx_runner;
+
+/*
+** Prepares a run.  The model, script and curve must outlive the runner;
+** the motion is modified (stops, live changes) and also must outlive it.
+** rate_hz: logged samples per second (1/rate must be a whole number of
+** physics steps).  Returns 0 or -1 with the reason.
+*/
+int kx_runner_create(const kx_model *m, const kx_script *s,
+                     const kx_gait_curve *c, kx_motion *mo, double rate_hz,
+                     const kx_run_sink *sink, kx_runner **out,
+                     char *err, size_t errsz);
+
+/*
+** Simulates up to time t_until (or the end).  Returns the status
+** (KX_RUN_RUNNING if t_until came first); on KX_RUN_FAILED err says why
+** (a sink I/O failure sets *io_failure when non-NULL).
+*/
+int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
+                      char *err, size_t errsz);
+
+/* Simulated time reached, s. */
+double kx_runner_time(const kx_runner *r);
+int kx_runner_status(const kx_runner *r);
+/* The cause of a safety stop ("" if none) and its time. */
+const char *kx_runner_stop_cause(const kx_runner *r, double *t_stop);
+/* Summaries: the whole run, and phase i (0 <= i < nphases). */
+const kx_run_summary *kx_runner_total(const kx_runner *r);
+const kx_run_summary *kx_runner_phase(const kx_runner *r, int i);
+int kx_runner_fallbacks(const kx_runner *r);
+long kx_runner_steps(const kx_runner *r);
+/* Requests a controlled stop now (live "stop"): returns -1 if already stopping. */
+int kx_runner_request_stop(kx_runner *r, const char *cause, char *err, size_t errsz);
+void kx_runner_destroy(kx_runner *r);
+
+#endif
