@@ -25,6 +25,17 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+# Rendering (issue 5): OSMesa exports the GL entry points itself (compile with
+# GL_GLEXT_PROTOTYPES, never also link libGL); FFmpeg for H.264/MP4; libpng
+# for stills; FreeType for the HUD's text.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(AVCODEC REQUIRED IMPORTED_TARGET libavcodec)
+pkg_check_modules(AVFORMAT REQUIRED IMPORTED_TARGET libavformat)
+pkg_check_modules(AVUTIL REQUIRED IMPORTED_TARGET libavutil)
+pkg_check_modules(SWSCALE REQUIRED IMPORTED_TARGET libswscale)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
+find_package(Threads REQUIRED)
 
 # physics: the model, kinematics, reference dynamics, gait law, Bullet shim.
 file(GLOB KX_PHYSICS_SRC CONFIGURE_DEPENDS
@@ -49,6 +60,10 @@ target_link_libraries(kxapp PUBLIC kxsessions kxphysics PkgConfig::ASSIMP PkgCon
 target_compile_definitions(kxapp PUBLIC
   KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"
   KX_VERSION="${PROJECT_VERSION}")
+# kxapp's renderer, video encoder (its own thread), PNG and HUD (issue 5).
+target_link_libraries(kxapp PUBLIC PkgConfig::OSMESA PkgConfig::AVFORMAT
+  PkgConfig::AVCODEC PkgConfig::SWSCALE PkgConfig::AVUTIL PkgConfig::PNG
+  PkgConfig::FREETYPE Threads::Threads)
 
 add_executable(kneexo app/main.c)
 target_link_libraries(kneexo PRIVATE kxapp)

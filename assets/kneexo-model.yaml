@@ -52,7 +52,7 @@ limits:
 
 # Bullet settings (see docs/stack-notes.md: chains + Dantzig, cfm 1e-12).
 solver:
-  dt_s: 0.002               # largest step meeting the accuracy targets with margin (README sweep)
+  dt_s: 0.0025              # largest step meeting the accuracy targets with margin (README sweep)
   solver: dantzig           # dantzig | lemke | pgs
   layout: chains            # chains (one multibody per open chain) | single
   iterations: 50

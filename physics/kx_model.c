@@ -51,7 +51,7 @@ void kx_model_spec_default(kx_model_spec *s)
     s->limits.stroke_max = 0.100;
     s->limits.force_max = 2500.0;
     s->limits.knee_vel_max = 360.0 * DEG;
-    s->solver.dt = 2e-3;
+    s->solver.dt = 2.5e-3;
     s->solver.solver = KX_SOLVER_DANTZIG;
     s->solver.layout = KX_LAYOUT_CHAINS;
     s->solver.iterations = 50;

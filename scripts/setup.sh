@@ -9,6 +9,12 @@ PKGS="
   libyaml-dev
   libcjson-dev
   libpng-dev
+  libosmesa6-dev
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
+  ffmpeg
+  gnuplot-nox
+  libfreetype-dev fonts-dejavu-core
+  clang libclang-rt-14-dev
   valgrind
 "
 if [ "${1:-}" = "--check" ]; then

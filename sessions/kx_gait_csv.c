@@ -226,7 +226,16 @@ static int read_samples(reader *r, const char *column, samples *sm,
 int kx_gait_csv_load(const char *path, const char *column,
                      kx_gait_curve *out, char *err, size_t errsz)
 {
+    return kx_gait_csv_load_kind(path, column, KX_GAIT_FOURIER, 0, out, err, errsz);
+}
+
+int kx_gait_csv_load_kind(const char *path, const char *column, int kind,
+                          int harmonics, kx_gait_curve *out, char *err, size_t errsz)
+{
     struct stat st;
+    if (kind != KX_GAIT_SPLINE && kind != KX_GAIT_FOURIER)
+        return fail(err, errsz, "%s: unknown gait curve kind %d", path ? path : "gait CSV",
+                    kind);
     if (!path || !*path)
         return fail(err, errsz, "gait CSV: no file name given");
     if (!column || !*column)
@@ -247,7 +256,9 @@ int kx_gait_csv_load(const char *path, const char *column,
     fclose(r.f);
     if (rc == 0) {
         char why[512];
-        rc = kx_gait_build(sm->pct, sm->deg, sm->n, out, why, sizeof why);
+        rc = kind == KX_GAIT_SPLINE
+           ? kx_gait_build(sm->pct, sm->deg, sm->n, out, why, sizeof why)
+           : kx_gait_build_fourier(sm->pct, sm->deg, sm->n, harmonics, out, why, sizeof why);
         if (rc != 0)
             fail(err, errsz, "%s: column '%s': %s", path, column, why);
     }
@@ -278,6 +289,13 @@ const char *kx_gait_builtin_names(void)
 int kx_gait_builtin(const char *asset_dir, const char *name,
                     kx_gait_curve *out, char *err, size_t errsz)
 {
+    return kx_gait_builtin_kind(asset_dir, name, KX_GAIT_FOURIER, KX_GAIT_FOURIER_HARMONICS,
+                                out, err, errsz);
+}
+
+int kx_gait_builtin_kind(const char *asset_dir, const char *name, int kind,
+                         int harmonics, kx_gait_curve *out, char *err, size_t errsz)
+{
     if (!name || !*name)
         name = KX_GAIT_DEFAULT_BUILTIN;
     for (int i = 0; i < NBUILTIN; i++) {
@@ -289,7 +307,8 @@ int kx_gait_builtin(const char *asset_dir, const char *name,
         int k = snprintf(path, sizeof path, "%s/%s", asset_dir, builtins[i].file);
         if (k < 0 || (size_t)k >= sizeof path)
             return fail(err, errsz, "gait curve '%s': asset path too long", name);
-        return kx_gait_csv_load(path, builtins[i].column, out, err, errsz);
+        return kx_gait_csv_load_kind(path, builtins[i].column, kind, harmonics, out,
+                                     err, errsz);
     }
     return fail(err, errsz, "unknown gait curve '%s' (valid: %s)", name,
                 kx_gait_builtin_names());

@@ -24,16 +24,27 @@
 
 /*
 ** Loads `path` and builds the curve from its cycle_pct column and the
-** value column `column` (NULL: KX_GAIT_CSV_DEFAULT_COLUMN).  Returns 0, or
-** -1 with the reason in err ("path:line: ..."): missing or unreadable
-** file, a directory, an empty file, binary data, a too long line, too many
-** columns, a row with the wrong field count, a missing or duplicated
-** column, a field that is not a finite number, and every refusal of
-** kx_gait_build (pct outside [0, 100] or not increasing, values outside
-** [-30, 120] degrees, too few samples, the cycle not covered).
+** value column `column` (NULL: KX_GAIT_CSV_DEFAULT_COLUMN), as the FOURIER
+** kind with the harmonics chosen by kx_gait_build_fourier (0: K = 15 when
+** the file has at least 33 samples besides a 100 % one, fewer otherwise).
+** Returns 0, or -1 with the reason in err ("path:line: ..."): missing or
+** unreadable file, a directory, an empty file, binary data, a too long
+** line, too many columns, a row with the wrong field count, a missing or
+** duplicated column, a field that is not a finite number, and every
+** refusal of the builder (pct outside [0, 100] or not increasing, values
+** outside [-30, 120] degrees, too few samples, the cycle not covered, an
+** ill-conditioned fit).
 */
 int kx_gait_csv_load(const char *path, const char *column,
                      kx_gait_curve *out, char *err, size_t errsz);
+
+/*
+** The same with the kind chosen: KX_GAIT_SPLINE (kx_gait_build; harmonics
+** ignored) or KX_GAIT_FOURIER (kx_gait_build_fourier with `harmonics`, 0 to
+** choose).  Any other kind is refused.
+*/
+int kx_gait_csv_load_kind(const char *path, const char *column, int kind,
+                          int harmonics, kx_gait_curve *out, char *err, size_t errsz);
 
 /*
 ** A built-in curve by name (NULL: KX_GAIT_DEFAULT_BUILTIN) from the
@@ -41,10 +52,15 @@ int kx_gait_csv_load(const char *path, const char *column,
 **   cgm23                   gait/cgm23_spontaneous_sagittal.csv, knee_mean_deg
 **   schwartz2008_veryslow   gait/schwartz2008_knee_by_speed.csv, knee_veryslow_deg
 **   schwartz2008_slow, _free, _fast, _veryfast   likewise
-** An unknown name is refused with the list of valid ones.
+** An unknown name is refused with the list of valid ones.  Built as the
+** FOURIER kind with KX_GAIT_FOURIER_HARMONICS (15) harmonics.
 */
 int kx_gait_builtin(const char *asset_dir, const char *name,
                     kx_gait_curve *out, char *err, size_t errsz);
+
+/* The same with the kind and harmonics chosen, as kx_gait_csv_load_kind. */
+int kx_gait_builtin_kind(const char *asset_dir, const char *name, int kind,
+                         int harmonics, kx_gait_curve *out, char *err, size_t errsz);
 
 /* The valid built-in names, comma-separated ("cgm23, schwartz2008_veryslow, ..."). */
 const char *kx_gait_builtin_names(void);

@@ -38,7 +38,7 @@ struct kx_runner {
     int status;
     int state;
     double t_stop, t_hold_end;
-    char cause[256];
+    char cause[520];
     int ev_emitted;
     kx_run_summary total;
     kx_run_summary *phase;

@@ -1,4 +1,5 @@
-/* test_gait — the periodic knee-curve spline, its CSV loader and built-ins. */
+/* test_gait — the periodic knee curve (spline and Fourier kinds), its CSV
+   loader and built-ins. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -321,16 +322,19 @@ static void test_build_refusals(void)
     CHECK(tmp.fmax >= 120.0 * D2R);
 }
 
+/* CGM23 as the spline kind (kx_gait_builtin_kind). */
 static void test_cgm23(void)
 {
     char err[512] = "";
-    int rc = kx_gait_builtin(KX_ASSET_DIR, NULL, &cgm, err, sizeof err);
+    int rc = kx_gait_builtin_kind(KX_ASSET_DIR, NULL, KX_GAIT_SPLINE, 0, &cgm, err, sizeof err);
     CHECK(rc == 0);
     if (rc) {
         fprintf(stderr, "%s\n", err);
         return;
     }
-    CHECK(cgm.n == 100 && cgm.ends_merged && cgm.nsamples == 101);
+    CHECK(cgm.kind == KX_GAIT_SPLINE && cgm.harmonics == 0);
+    CHECK(cgm.n == 100 && cgm.ends_merged && cgm.nsamples == 101 && cgm.nfit == 100);
+    CHECK(cgm.resid_max <= 1e-12);
     CHECK_NEAR(cgm.end_gap, (7.015 - 7.480) * D2R, 1e-12);
     /* through every sample of the file; 0 % and 100 % at the documented mean */
     FILE *fp = fopen(KX_ASSET_DIR "/gait/cgm23_spontaneous_sagittal.csv", "r");
@@ -420,13 +424,13 @@ static void test_cgm23(void)
     CHECK(svel2 <= vel2 * (1 + 1e-14) && vel2 - svel2 <= 1e-4 * vel2);
     CHECK_NEAR(vel2 / vel, (hi - lo) / (cgm.fmax - cgm.fmin), 1e-12);
 
-    printf("CGM23 fitted: min %.4f deg at %.3f %%, max %.4f deg at %.3f %%\n",
+    printf("CGM23 spline: min %.4f deg at %.3f %%, max %.4f deg at %.3f %%\n",
            cgm.fmin / D2R, cgm.umin * 100, cgm.fmax / D2R, cgm.umax * 100);
-    printf("CGM23 landmarks: loading peak %.3f deg at %.3f %%, stance min %.3f deg at %.3f %%\n",
+    printf("CGM23 spline landmarks: loading peak %.3f deg at %.3f %%, stance min %.3f deg at %.3f %%\n",
            lr, lru * 100, st, stu * 100);
-    printf("CGM23 per cycle: max |f'| %.4f rad/cycle, max |f''| %.3f rad/cycle^2\n",
+    printf("CGM23 spline per cycle: max |f'| %.4f rad/cycle, max |f''| %.3f rad/cycle^2\n",
            cgm.dmax, cgm.ddmax);
-    printf("CGM23 at T = 2.8 s: max |dtheta/dt| %.4f rad/s (%.2f deg/s), "
+    printf("CGM23 spline at T = 2.8 s: max |dtheta/dt| %.4f rad/s (%.2f deg/s), "
            "max |d2theta/dt2| %.4f rad/s^2 (%.1f deg/s^2)\n", vel, vel / D2R, acc, acc / D2R);
 }
 
@@ -445,16 +449,30 @@ static void test_builtins(void)
             fprintf(stderr, "%s\n", err);
             continue;
         }
-        CHECK(tmp.n == 50 && tmp.ends_merged);
-        check_continuity(&tmp);
+        CHECK(tmp.kind == KX_GAIT_FOURIER && tmp.harmonics == KX_GAIT_FOURIER_HARMONICS);
+        CHECK(tmp.n == 0 && tmp.nfit == 50 && tmp.nsamples == 51 && tmp.ends_merged);
+        CHECK(tmp.resid_max <= 0.2 * D2R);
         if (swing[i] > 0)
             CHECK_NEAR(tmp.fmax / D2R, swing[i], 0.6);
         CHECK(tmp.fmax > prev);           /* swing peak rises with speed */
         prev = tmp.fmax;
-        printf("%s: min %.3f deg at %.2f %%, max %.3f deg at %.2f %%\n", names[i],
-               tmp.fmin / D2R, tmp.umin * 100, tmp.fmax / D2R, tmp.umax * 100);
+        printf("%s (Fourier K %d): min %.3f deg at %.2f %%, max %.3f deg at %.2f %%, "
+               "residual RMS %.4f max %.4f deg\n", names[i], tmp.harmonics,
+               tmp.fmin / D2R, tmp.umin * 100, tmp.fmax / D2R, tmp.umax * 100,
+               tmp.resid_rms / D2R, tmp.resid_max / D2R);
     }
     CHECK(kx_gait_builtin(KX_ASSET_DIR, "cgm23", &tmp, err, sizeof err) == 0);
+    CHECK(tmp.kind == KX_GAIT_FOURIER && tmp.harmonics == 15 && tmp.nfit == 100);
+    CHECK(kx_gait_builtin_kind(KX_ASSET_DIR, "schwartz2008_free", KX_GAIT_SPLINE, 0, &tmp,
+                               err, sizeof err) == 0);
+    CHECK(tmp.kind == KX_GAIT_SPLINE && tmp.n == 50);
+    check_continuity(&tmp);
+    CHECK(kx_gait_builtin_kind(KX_ASSET_DIR, "cgm23", KX_GAIT_FOURIER, 40, &tmp,
+                               err, sizeof err) == 0);
+    CHECK(tmp.kind == KX_GAIT_FOURIER && tmp.harmonics == 40);
+    CHECK(kx_gait_builtin_kind(KX_ASSET_DIR, "schwartz2008_free", KX_GAIT_FOURIER, 30, &tmp,
+                               err, sizeof err) == -1);
+    CHECK(has(err, "30 Fourier harmonics need at least 63 samples (2K + 3), 50 given"));
     CHECK(kx_gait_builtin(KX_ASSET_DIR, "CGM23", &tmp, err, sizeof err) == -1);
     CHECK(has(err, "unknown gait curve 'CGM23'"));
     CHECK(has(err, "cgm23, schwartz2008_veryslow, schwartz2008_slow, schwartz2008_free, "
@@ -532,7 +550,17 @@ static void test_csv(void)
     good_rows(buf, sizeof buf, "cycle_pct,knee_deg,label");
     p = write_text("good.csv", buf);
     CHECK(kx_gait_csv_load(p, NULL, &tmp, err, sizeof err) == 0);
-    CHECK(tmp.n == 10 && tmp.ends_merged);
+    /* the default: Fourier, K chosen as (10 - 3) / 2 = 3 for 10 fitted samples */
+    CHECK(tmp.kind == KX_GAIT_FOURIER && tmp.harmonics == 3 && tmp.nfit == 10);
+    CHECK(tmp.ends_merged && tmp.resid_max > 0 && tmp.resid_max < 5 * D2R);
+    CHECK(kx_gait_csv_load_kind(p, NULL, KX_GAIT_FOURIER, 3, &tmp, err, sizeof err) == 0);
+    CHECK(kx_gait_csv_load_kind(p, NULL, KX_GAIT_FOURIER, 4, &tmp, err, sizeof err) == -1);
+    CHECK(has(err, "column 'knee_deg': gait curve: 4 Fourier harmonics need at least 11 "
+                   "samples (2K + 3), 10 given after merging 0 % and 100 %"));
+    CHECK(kx_gait_csv_load_kind(p, NULL, 7, 0, &tmp, err, sizeof err) == -1);
+    CHECK(has(err, "unknown gait curve kind 7"));
+    CHECK(kx_gait_csv_load_kind(p, NULL, KX_GAIT_SPLINE, 0, &tmp, err, sizeof err) == 0);
+    CHECK(tmp.kind == KX_GAIT_SPLINE && tmp.n == 10 && tmp.ends_merged);
     double v;
     kx_gait_eval(&tmp, 0.3, &v, NULL, NULL);
     CHECK_NEAR(v / D2R, 20 + 15 * sin(1.8), 5e-4);   /* the file's %.3f rounding */
@@ -554,6 +582,8 @@ static void test_csv(void)
     p = write_text("order.csv",
                    "knee_deg,cycle_pct\n1,0\n5,12\n9,25\n14,40\n20,55\n30,70\n20,85\n8,95\n3,100\n");
     CHECK(kx_gait_csv_load(p, NULL, &tmp, err, sizeof err) == 0);
+    CHECK(tmp.kind == KX_GAIT_FOURIER && tmp.harmonics == 2);
+    CHECK(kx_gait_csv_load_kind(p, NULL, KX_GAIT_SPLINE, 0, &tmp, err, sizeof err) == 0);
     kx_gait_eval(&tmp, 0.55, &v, NULL, NULL);
     CHECK_NEAR(v / D2R, 20, 1e-10);
 
@@ -679,7 +709,9 @@ static void test_csv(void)
     expect_csv_fail(p, NULL, 9, "the last sample is at 98 %");
     p = write_text("flat.csv", "cycle_pct,knee_deg\n0,5\n20,5\n30,5\n40,5\n50,5\n60,5\n70,5\n"
                                "100,5\n");
-    expect_csv_fail(p, NULL, 0, "column 'knee_deg': gait curve: the curve moves only 0 degrees");
+    expect_csv_fail(p, NULL, 0, "column 'knee_deg': gait curve: the curve moves only");
+    CHECK(kx_gait_csv_load_kind(p, NULL, KX_GAIT_SPLINE, 0, &tmp, err, sizeof err) == -1);
+    CHECK(has(err, "the curve moves only 0 degrees"));
 
     /* clean up */
     const char *files[] = { "good.csv", "crlf.csv", "order.csv", "empty.csv", "comments.csv",
@@ -695,11 +727,413 @@ static void test_csv(void)
     CHECK(rmdir(dir) == 0);
 }
 
+/* ---- the Fourier kind ---- */
+
+static kx_gait_curve fc;             /* CGM23, Fourier */
+static kx_gait_curve sc;             /* CGM23, spline, for comparison */
+
+/* The exact series of the synthetic tests, degrees, per cycle^k. */
+static double series(double u, int k)
+{
+    double w1 = 2 * PI, w3 = 6 * PI;
+    switch (k) {
+    case 0: return 30 + 20 * sin(w1 * u) + 5 * cos(w3 * u);
+    case 1: return 20 * w1 * cos(w1 * u) - 5 * w3 * sin(w3 * u);
+    case 2: return -20 * w1 * w1 * sin(w1 * u) - 5 * w3 * w3 * cos(w3 * u);
+    case 3: return -20 * pow(w1, 3) * cos(w1 * u) + 5 * pow(w3, 3) * sin(w3 * u);
+    default: return 20 * pow(w1, 4) * sin(w1 * u) + 5 * pow(w3, 4) * cos(w3 * u);
+    }
+}
+
+/* Max over a dense grid of |curve - series| for derivatives 0..4, each
+   relative to (1 + max |series^(k)|). */
+static double series_error(const kx_gait_curve *c)
+{
+    double worst = 0;
+    for (int i = 0; i < 20011; i++) {
+        double u = i / 20011.0, d[5];
+        kx_gait_eval_derivs(c, u, 4, d);
+        for (int k = 0; k <= 4; k++) {
+            double want = series(u, k) * D2R, scale = 1 + 20 * pow(6 * PI, k) * D2R;
+            worst = fmax(worst, fabs(d[k] - want) / scale);
+        }
+    }
+    return worst;
+}
+
+static void test_fourier_synthetic(void)
+{
+    static double pct[400], deg[400];
+    char err[256] = "";
+    /* 0..100 % at 1 %: ends agree, no drift; K = 15 recovers the series */
+    for (int i = 0; i <= 100; i++) {
+        pct[i] = i;
+        deg[i] = series(i / 100.0, 0);
+    }
+    CHECK(kx_gait_build_fourier(pct, deg, 101, 15, &tmp, err, sizeof err) == 0);
+    CHECK(tmp.kind == KX_GAIT_FOURIER && tmp.harmonics == 15 && tmp.n == 0);
+    CHECK(tmp.nsamples == 101 && tmp.nfit == 100 && tmp.ends_merged);
+    CHECK(fabs(tmp.end_gap) <= 1e-13);
+    CHECK_NEAR(tmp.fa[0], 30 * D2R, 1e-10);
+    CHECK_NEAR(tmp.fb[1], 20 * D2R, 1e-10);
+    CHECK_NEAR(tmp.fa[3], 5 * D2R, 1e-10);
+    double other = 0;
+    for (int k = 1; k <= 15; k++) {
+        if (k != 3) other = fmax(other, fabs(tmp.fa[k]));
+        if (k != 1) other = fmax(other, fabs(tmp.fb[k]));
+    }
+    CHECK(other <= 1e-10);
+    double e = series_error(&tmp);
+    CHECK(e <= 1e-10);
+    CHECK(tmp.resid_max <= 1e-12 && tmp.resid_rms <= tmp.resid_max);
+    printf("Fourier synthetic, K 15: other coefficients %.1e rad, |f^(k) error| %.1e relative\n",
+           other, e);
+    /* the extrema of 30 + 20 sin + 5 cos 3: refined to the roots of f' */
+    CHECK(fabs(series(tmp.umax, 1)) <= 1e-8);
+    CHECK(fabs(series(tmp.umin, 1)) <= 1e-8);
+    CHECK_NEAR(tmp.fmax, series(tmp.umax, 0) * D2R, 1e-10);
+
+    /* a linear drift of 3 degrees over the cycle: exactly removed */
+    for (int i = 0; i <= 100; i++)
+        deg[i] = series(i / 100.0, 0) + 3.0 * i / 100.0;
+    CHECK(kx_gait_build_fourier(pct, deg, 101, 15, &tmp, err, sizeof err) == 0);
+    CHECK(tmp.ends_merged);
+    CHECK_NEAR(tmp.end_gap, 3.0 * D2R, 1e-12);
+    CHECK(series_error(&tmp) <= 1e-10);
+    double a, b, da, db;
+    kx_gait_eval(&tmp, 0.0, &a, &da, NULL);
+    kx_gait_eval(&tmp, 1.0 - 1e-12, &b, &db, NULL);
+    CHECK_NEAR(a, deg[0] * D2R, 1e-10);          /* 0 % keeps its value */
+    CHECK_NEAR(a, b, 1e-10);                     /* the ends agree */
+    /* without 100 % the same data are not corrected: the drift stays in the fit */
+    CHECK(kx_gait_build_fourier(pct, deg, 100, 15, &tmp, err, sizeof err) == 0);
+    CHECK(!tmp.ends_merged && tmp.end_gap == 0 && tmp.nfit == 100);
+    CHECK(tmp.resid_rms > 0.1 * D2R);            /* a sawtooth is no 15-term series */
+
+    /* non-uniform samples, neither 0 nor 100 %: still exact (least squares) */
+    int n = 0;
+    for (double p = 0.7; p < 100; p += 1.0 + 0.6 * sin(p)) {
+        pct[n] = p;
+        deg[n++] = series(p / 100.0, 0);
+    }
+    if (pct[n - 1] < 99.0) {
+        pct[n] = 99.5;
+        deg[n] = series(0.995, 0);
+        n++;
+    }
+    CHECK(kx_gait_build_fourier(pct, deg, n, 0, &tmp, err, sizeof err) == 0);
+    CHECK(tmp.harmonics == 15 && !tmp.ends_merged && tmp.nfit == n);
+    e = series_error(&tmp);
+    CHECK(e <= 1e-10);
+    printf("Fourier synthetic, %d non-uniform samples: error %.1e relative\n", n, e);
+
+    /* K = 60 at 0.5 %: the largest K, still exact */
+    for (int i = 0; i <= 200; i++) {
+        pct[i] = 0.5 * i;
+        deg[i] = series(i / 200.0, 0);
+    }
+    CHECK(kx_gait_build_fourier(pct, deg, 201, 60, &tmp, err, sizeof err) == 0);
+    CHECK(tmp.harmonics == 60);
+    e = series_error(&tmp);
+    CHECK(e <= 1e-10);
+    printf("Fourier synthetic, K 60: error %.1e relative\n", e);
+    check_extrema(&tmp);
+
+    /* 100 % alone (no 0 %): used as phase 1 = 0, nothing dropped */
+    n = 0;
+    for (int i = 1; i <= 100; i++) {
+        pct[n] = i;
+        deg[n++] = series(i / 100.0, 0);
+    }
+    CHECK(kx_gait_build_fourier(pct, deg, n, 15, &tmp, err, sizeof err) == 0);
+    CHECK(!tmp.ends_merged && tmp.nfit == 100);
+    CHECK(series_error(&tmp) <= 1e-10);
+
+    /* spline-only calls on a Fourier curve */
+    double v;
+    kx_gait_eval_segment(&tmp, 0, 0.0, &v, NULL, NULL);
+    CHECK(isnan(v));
+    CHECK(kx_gait_seg_len(&tmp, 0) == 0.0);
+    double d[5] = { 1, 1, 1, 1, 1 };
+    kx_gait_eval_derivs(&tmp, NAN, 4, d);
+    CHECK(isnan(d[0]) && isnan(d[4]));
+    d[0] = 1;
+    kx_gait_eval_derivs(&tmp, 0.2, 5, d);
+    CHECK(d[0] == 1);                            /* bad order: nothing written */
+}
+
+static void expect_fourier_fail(const double *pct, const double *deg, int n, int K,
+                                const char *needle)
+{
+    char err[256] = "";
+    CHECK(kx_gait_build_fourier(pct, deg, n, K, &tmp, err, sizeof err) == -1);
+    CHECK(has(err, needle));
+}
+
+static void test_fourier_refusals(void)
+{
+    static double pct[400], deg[400];
+    for (int i = 0; i <= 100; i++) {
+        pct[i] = i;
+        deg[i] = series(i / 100.0, 0);
+    }
+    expect_fourier_fail(pct, deg, 101, -1, "-1 Fourier harmonics, must be 1..60 (or 0");
+    expect_fourier_fail(pct, deg, 101, 61, "61 Fourier harmonics, must be 1..60");
+    /* 100 fitted samples: K = 48 needs 99, K = 49 needs 101 */
+    char err[256];
+    CHECK(kx_gait_build_fourier(pct, deg, 101, 48, &tmp, err, sizeof err) == 0);
+    expect_fourier_fail(pct, deg, 101, 49, "49 Fourier harmonics need at least 101 samples "
+                                           "(2K + 3), 100 given after merging 0 % and 100 %");
+    /* few samples: 0 chooses (m - 3) / 2 */
+    double p8[8] = { 0, 15, 30, 45, 60, 75, 90, 100 }, d8[8];
+    for (int i = 0; i < 8; i++)
+        d8[i] = series(p8[i] / 100.0, 0);
+    CHECK(kx_gait_build_fourier(p8, d8, 8, 0, &tmp, err, sizeof err) == 0);
+    CHECK(tmp.harmonics == 2 && tmp.nfit == 7);
+    expect_fourier_fail(p8, d8, 8, 3, "3 Fourier harmonics need at least 9 samples");
+    expect_fourier_fail(p8, d8, 8, 15, "15 Fourier harmonics need at least 33");
+    /* the shared sample checks */
+    expect_fourier_fail(p8, d8, 7, 0, "7 samples, at least 8");
+    expect_fourier_fail(NULL, d8, 8, 0, "no samples");
+    p8[3] = 30;
+    expect_fourier_fail(p8, d8, 8, 0, "sample 4: cycle_pct 30 not greater");
+    p8[3] = 45;
+    d8[2] = NAN;
+    expect_fourier_fail(p8, d8, 8, 0, "sample 3 (30 %): value is not a finite");
+    d8[2] = 130;
+    expect_fourier_fail(p8, d8, 8, 0, "130 degrees outside [-30, 120]");
+    for (int i = 0; i < 8; i++)
+        d8[i] = 12.0 + 0.01 * (i % 2);
+    expect_fourier_fail(p8, d8, 8, 0, "the curve moves only");
+    /* samples bunched at both ends, a 98 % hole: ill-conditioned for K = 15 */
+    int n = 0;
+    for (int i = 0; i <= 20; i++) {
+        pct[n] = 0.05 * i;
+        deg[n++] = 20 + i;
+    }
+    for (int i = 0; i <= 20; i++) {
+        pct[n] = 99 + 0.05 * i;
+        deg[n++] = 40 - i;
+    }
+    expect_fourier_fail(pct, deg, n, 15, "too unevenly spread for 15 Fourier harmonics");
+}
+
+/* Continuity of f..f''' across the wrap (and, for contrast, the spline's
+   jump of f''' at its knots). */
+static void check_wrap(const kx_gait_curve *c)
+{
+    double h = 1e-7, lo[5], hi[5], z[5], worst = 0;
+    kx_gait_eval_derivs(c, -h, 4, lo);
+    kx_gait_eval_derivs(c, h, 4, hi);
+    kx_gait_eval_derivs(c, 0.0, 4, z);
+    double scale[4] = { 1, c->dmax, c->ddmax, c->ddmax * 100 };
+    for (int m = 0; m < 4; m++) {
+        /* across 2h the m-th derivative changes by 2h f^(m+1)(0) + O(h^2) */
+        double jump = hi[m] - lo[m] - 2 * h * z[m + 1];
+        CHECK(fabs(jump) <= 1e-9 * scale[m]);
+        worst = fmax(worst, fabs(jump) / scale[m]);
+    }
+    printf("across the wrap: f..f''' continuous to %.1e (relative)\n", worst);
+}
+
+static void test_fourier_cgm23(void)
+{
+    char err[512] = "";
+    int rc = kx_gait_builtin(KX_ASSET_DIR, NULL, &fc, err, sizeof err);
+    CHECK(rc == 0);
+    if (rc) {
+        fprintf(stderr, "%s\n", err);
+        return;
+    }
+    CHECK(kx_gait_builtin_kind(KX_ASSET_DIR, NULL, KX_GAIT_SPLINE, 0, &sc, err,
+                               sizeof err) == 0);
+    CHECK(fc.kind == KX_GAIT_FOURIER && fc.harmonics == 15 && fc.nfit == 100);
+    CHECK(fc.ends_merged && fc.nsamples == 101);
+    CHECK_NEAR(fc.end_gap, (7.015 - 7.480) * D2R, 1e-12);
+
+    /* residuals, recomputed from the file with the drift correction */
+    FILE *fp = fopen(KX_ASSET_DIR "/gait/cgm23_spontaneous_sagittal.csv", "r");
+    CHECK(fp != NULL);
+    char line[1100];
+    int rows = 0;
+    double ss = 0, mx = 0, sdmax = 0;
+    while (fp && fgets(line, sizeof line, fp)) {
+        double p, d, sd;
+        if (line[0] == '#' || sscanf(line, "%lf,%lf,%lf", &p, &d, &sd) != 3)
+            continue;
+        rows++;
+        sdmax = fmax(sdmax, sd);
+        if (p == 100)
+            continue;
+        double v, want = (d - (7.015 - 7.480) * p / 100) * D2R;
+        kx_gait_eval(&fc, p / 100.0, &v, NULL, NULL);
+        ss += (v - want) * (v - want);
+        mx = fmax(mx, fabs(v - want));
+        /* far inside the data's SD band, against the raw data too */
+        CHECK(fabs(v / D2R - d) <= 0.2 + 0.5);
+    }
+    if (fp)
+        fclose(fp);
+    CHECK(rows == 101);
+    CHECK_NEAR(sqrt(ss / 100), fc.resid_rms, 1e-12);
+    CHECK_NEAR(mx, fc.resid_max, 1e-12);
+    CHECK(fc.resid_max <= 0.2 * D2R);
+    CHECK(fc.resid_rms <= 0.05 * D2R);
+    CHECK(fc.resid_max < 0.1 * sdmax * D2R);
+    double v0;
+    kx_gait_eval(&fc, 0.0, &v0, NULL, NULL);
+    CHECK_NEAR(v0 / D2R, 7.480, 0.05);           /* 0 % keeps its own value */
+
+    /* derivatives against finite differences, f' .. f'''' */
+    double e[4] = { 0, 0, 0, 0 }, dm[5] = { 1, fc.dmax, fc.ddmax, 0, 0 };
+    for (int k = 0; k < 997; k++) {
+        double u = (k + 0.37) / 997.0, h = 1e-6, d[5], dp[5], dn[5];
+        kx_gait_eval_derivs(&fc, u, 4, d);
+        kx_gait_eval_derivs(&fc, u + h, 4, dp);
+        kx_gait_eval_derivs(&fc, u - h, 4, dn);
+        for (int m = 0; m < 4; m++) {
+            e[m] = fmax(e[m], fabs((dp[m] - dn[m]) / (2 * h) - d[m + 1]));
+            dm[m + 1] = fmax(dm[m + 1], fabs(d[m + 1]));
+        }
+        double v, dv, ddv;
+        kx_gait_eval(&fc, u, &v, &dv, &ddv);
+        CHECK(v == d[0] && dv == d[1] && ddv == d[2]);
+    }
+    for (int m = 0; m < 4; m++)
+        CHECK(e[m] <= 1e-6 * dm[m + 1]);
+    printf("Fourier CGM23 finite differences: f' %.1e, f'' %.1e, f''' %.1e, f'''' %.1e "
+           "(max |f'''| %.3g, |f''''| %.3g per cycle^k)\n", e[0], e[1], e[2], e[3], dm[3], dm[4]);
+
+    check_wrap(&fc);
+    /* the spline's f''' jumps at the wrap knot (what the Fourier kind removes) */
+    double l3[4], r3[4];
+    kx_gait_eval_derivs(&sc, -1e-9, 3, l3);
+    kx_gait_eval_derivs(&sc, 1e-9, 3, r3);
+    CHECK(fabs(l3[3] - r3[3]) > 10.0);
+    /* and at the 1 % knots: the largest jump */
+    double jmax = 0;
+    for (int i = 1; i < sc.n; i++) {
+        kx_gait_eval_derivs(&sc, sc.u[i] - 1e-9, 3, l3);
+        kx_gait_eval_derivs(&sc, sc.u[i] + 1e-9, 3, r3);
+        jmax = fmax(jmax, fabs(l3[3] - r3[3]));
+    }
+    printf("spline f''' jumps up to %.3g rad/cycle^3 at its knots; Fourier max |f'''| %.3g\n",
+           jmax, dm[3]);
+    CHECK(jmax > 0.5 * dm[3]);
+
+    check_extrema(&fc);
+    /* the refinement: f' = 0 at the extrema, nothing higher right around them */
+    double d[3];
+    kx_gait_eval(&fc, fc.umax, NULL, &d[1], &d[2]);
+    CHECK(fabs(d[1]) <= 1e-9 * fc.dmax && d[2] < 0);
+    kx_gait_eval(&fc, fc.umin, NULL, &d[1], &d[2]);
+    CHECK(fabs(d[1]) <= 1e-9 * fc.dmax && d[2] > 0);
+    double near = -INFINITY, nearmin = INFINITY;
+    for (int k = -20000; k <= 20000; k++) {
+        double v;
+        kx_gait_eval(&fc, fc.umax + k * 1e-9, &v, NULL, NULL);
+        near = fmax(near, v);
+        kx_gait_eval(&fc, fc.umin + k * 1e-9, &v, NULL, NULL);
+        nearmin = fmin(nearmin, v);
+    }
+    CHECK(near <= fc.fmax && fc.fmax - near <= 1e-12);
+    CHECK(nearmin >= fc.fmin && nearmin - fc.fmin <= 1e-12);
+    /* extrema of f', f'' by dense sampling, to 1e-9 relative */
+    double sd = 0, sdd = 0;
+    for (int k = 0; k < 1000000; k++) {
+        double dv, ddv;
+        kx_gait_eval(&fc, k / 1e6, NULL, &dv, &ddv);
+        sd = fmax(sd, fabs(dv));
+        sdd = fmax(sdd, fabs(ddv));
+    }
+    CHECK(sd <= fc.dmax && fc.dmax - sd <= 1e-8 * fc.dmax);
+    CHECK(sdd <= fc.ddmax && fc.ddmax - sdd <= 1e-8 * fc.ddmax);
+    check_scaled(&fc, 0.0, 60 * D2R);
+    check_scaled(&fc, 5 * D2R, 70 * D2R);
+    check_scaled(&fc, 70 * D2R, 5 * D2R);
+
+    /* landmarks (the file's README), within 0.5 degrees after the drift */
+    double lr = -1, lru = 0, st = 1e9, stu = 0, sw = -1, swu = 0, v;
+    for (int k = 0; k <= 100000; k++) {
+        double u = k / 100000.0;
+        kx_gait_eval(&fc, u, &v, NULL, NULL);
+        v /= D2R;
+        if (u > 0.05 && u < 0.25 && v > lr) { lr = v; lru = u; }
+        if (u > 0.25 && u < 0.50 && v < st) { st = v; stu = u; }
+        if (u > 0.60 && u < 0.85 && v > sw) { sw = v; swu = u; }
+    }
+    CHECK_NEAR(lr, 21.7, 0.5);
+    CHECK_NEAR(lru * 100, 12, 1.5);
+    CHECK_NEAR(st, 9.7, 0.5);
+    CHECK_NEAR(stu * 100, 37, 2.0);
+    CHECK_NEAR(sw, 64.8, 0.5);
+    CHECK_NEAR(swu * 100, 72, 1.0);
+    CHECK_NEAR(fc.fmax / D2R, sw, 1e-6);
+    CHECK_NEAR(fc.umax, swu, 1e-4);
+
+    /* steady walking at 2.8 s: the time helpers and the rate bounds */
+    double T = 2.8, vel, acc, svel = 0, sacc = 0;
+    kx_gait_rate_bounds(&fc, T, fc.fmin, fc.fmax, &vel, &acc);
+    for (int k = 0; k < 280000; k++) {
+        double t = k * 1e-5 + 3 * T, th, thd, thdd, f, df, ddf;
+        kx_gait_at_time(&fc, t, T, &th, &thd, &thdd);
+        svel = fmax(svel, fabs(thd));
+        sacc = fmax(sacc, fabs(thdd));
+        if (k % 7919 == 0) {
+            kx_gait_eval(&fc, t / T, &f, &df, &ddf);
+            CHECK_NEAR(th, f, 1e-15);
+            CHECK_NEAR(thd, df / T, 1e-12);
+            CHECK_NEAR(thdd, ddf / (T * T), 1e-10);
+        }
+    }
+    CHECK(svel <= vel && vel - svel <= 1e-6 * vel);
+    CHECK(sacc <= acc && acc - sacc <= 1e-6 * acc);
+    double lo = 0, hi = 60 * D2R, vel2, acc2, th, thd;
+    kx_gait_rate_bounds(&fc, T, lo, hi, &vel2, &acc2);
+    CHECK_NEAR(vel2 / vel, (hi - lo) / (fc.fmax - fc.fmin), 1e-12);
+    for (int k = 0; k < 28000; k++) {
+        kx_gait_scaled_at_time(&fc, k * 1e-4, T, lo, hi, &th, &thd, NULL);
+        CHECK(th >= lo && th <= hi && fabs(thd) <= vel2);
+    }
+    /* the discrete second difference at dt = 2.5 ms against f'': the point of
+       the Fourier kind (the spline's error is O(dt * jerk jump)) */
+    double dt = 2.5e-3, ef = 0, es = 0;
+    for (int k = 0; k < 11200; k++) {
+        double t = k * 2.5e-4, a0, ap, am, aa, b0, bp, bm, bb;
+        kx_gait_at_time(&fc, t, T, &a0, NULL, &aa);
+        kx_gait_at_time(&fc, t + dt, T, &ap, NULL, NULL);
+        kx_gait_at_time(&fc, t - dt, T, &am, NULL, NULL);
+        kx_gait_at_time(&sc, t, T, &b0, NULL, &bb);
+        kx_gait_at_time(&sc, t + dt, T, &bp, NULL, NULL);
+        kx_gait_at_time(&sc, t - dt, T, &bm, NULL, NULL);
+        ef = fmax(ef, fabs((ap - 2 * a0 + am) / (dt * dt) - aa));
+        es = fmax(es, fabs((bp - 2 * b0 + bm) / (dt * dt) - bb));
+    }
+    CHECK(ef <= 1e-3 * acc);
+    CHECK(es > 5 * ef);
+    printf("second difference at dt 2.5 ms vs theta'': Fourier %.2e rad/s^2 (%.4f %% of max), "
+           "spline %.2e (%.3f %%)\n", ef, 100 * ef / acc, es, 100 * es / acc);
+
+    printf("CGM23 Fourier K %d: residual RMS %.4f deg, max %.4f deg\n", fc.harmonics,
+           fc.resid_rms / D2R, fc.resid_max / D2R);
+    printf("CGM23 Fourier: min %.4f deg at %.3f %%, max %.4f deg at %.3f %%, at 0 %% %.4f deg\n",
+           fc.fmin / D2R, fc.umin * 100, fc.fmax / D2R, fc.umax * 100, v0 / D2R);
+    printf("CGM23 Fourier landmarks: loading peak %.3f deg at %.3f %%, stance min %.3f deg "
+           "at %.3f %%, swing peak %.3f at %.3f %%\n", lr, lru * 100, st, stu * 100, sw, swu * 100);
+    printf("CGM23 Fourier per cycle: max |f'| %.4f rad/cycle, max |f''| %.3f rad/cycle^2\n",
+           fc.dmax, fc.ddmax);
+    printf("CGM23 Fourier at T = 2.8 s: max |dtheta/dt| %.4f rad/s (%.2f deg/s), "
+           "max |d2theta/dt2| %.4f rad/s^2 (%.1f deg/s^2)\n", vel, vel / D2R, acc, acc / D2R);
+}
+
 int main(void)
 {
     test_synthetic();
     test_build_refusals();
     test_cgm23();
+    test_fourier_synthetic();
+    test_fourier_refusals();
+    test_fourier_cgm23();
     test_builtins();
     test_csv();
     return TEST_DONE();

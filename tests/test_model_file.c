@@ -182,7 +182,7 @@ static void test_shipped(void)
     NEAR(s.limits.stroke_max, 0.100);
     NEAR(s.limits.force_max, 2500);
     NEAR(s.limits.knee_vel_max, 2 * PI);
-    NEAR(s.solver.dt, 0.002);
+    NEAR(s.solver.dt, 0.0025);
     CHECK(s.solver.solver == KX_SOLVER_DANTZIG);
     CHECK(s.solver.layout == KX_LAYOUT_CHAINS);
     CHECK(s.solver.iterations == 50);
@@ -278,9 +278,9 @@ static void test_variants(void)
     REFUSE("  CD_mm: 392", "  CD_mm: 2000", 9, "geometry.CD_mm: expected a number in (0, 2000), got 2000");
     REFUSE("  erp: 1.0", "  erp: .nan", 7, "solver.erp: expected a number in [0, 1], got .nan");
     REFUSE("  GF_mm: 75.76", "  GF_mm: NaN", 9, "geometry.GF_mm: expected a number in (0, 2000), got NaN");
-    REFUSE("  dt_s: 0.002", "  dt_s: \"0.001\"", 8,
+    REFUSE("  dt_s: 0.0025", "  dt_s: \"0.001\"", 8,
            "solver.dt_s: expected a number in [1e-05, 0.01], got the quoted string \"0.001\"");
-    REFUSE("  dt_s: 0.002", "  dt_s: 0.1", 8,
+    REFUSE("  dt_s: 0.0025", "  dt_s: 0.1", 8,
            "solver.dt_s: expected a number in [1e-05, 0.01], got 0.1");
     REFUSE("  beta_deg: 180", "  beta_deg: -360", 12,
            "geometry.beta_deg: expected a number in (-360, 360], got -360");

@@ -1,0 +1,275 @@
+#include "kx_runread.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static char *slurp(const char *path, size_t *len, char *err, size_t errsz)
+{
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        snprintf(err, errsz, "%s: %s", path, strerror(errno));
+        return NULL;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        snprintf(err, errsz, "%s: not a regular file", path);
+        return NULL;
+    }
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errsz, "%s: %s", path, strerror(errno));
+        return NULL;
+    }
+    char *buf = malloc((size_t)st.st_size + 1);
+    if (!buf) { fclose(f); snprintf(err, errsz, "%s: out of memory", path); return NULL; }
+    size_t n = fread(buf, 1, (size_t)st.st_size, f);
+    fclose(f);
+    buf[n] = 0;
+    if (len) *len = n;
+    return buf;
+}
+
+/* Splits a CSV line in place on commas outside quotes; returns the count. */
+static int split(char *line, char **f, int max)
+{
+    int n = 0;
+    char *p = line;
+    while (n < max) {
+        if (*p == '"') {
+            p++;
+            f[n++] = p;
+            char *w = p;
+            while (*p) {
+                if (*p == '"' && p[1] == '"') { *w++ = '"'; p += 2; }
+                else if (*p == '"') { p++; break; }
+                else *w++ = *p++;
+            }
+            char *end = w;
+            while (*p && *p != ',') p++;
+            *end = 0;
+            if (*p == ',') { p++; continue; }
+            break;
+        }
+        f[n++] = p;
+        while (*p && *p != ',') p++;
+        if (*p == ',') { *p++ = 0; continue; }
+        break;
+    }
+    return n;
+}
+
+static int load_samples(kx_run_data *d, char *err, size_t errsz)
+{
+    char path[1100];
+    snprintf(path, sizeof path, "%s/samples.csv", d->dir);
+    size_t len;
+    char *buf = slurp(path, &len, err, errsz);
+    if (!buf) return -1;
+    if (memchr(buf, 0, len)) {
+        snprintf(err, errsz, "%s: binary data (a NUL byte)", path);
+        free(buf);
+        return -1;
+    }
+    long lines = 0;
+    for (size_t i = 0; i < len; i++) if (buf[i] == '\n') lines++;
+    char *save = NULL, *line = strtok_r(buf, "\n", &save);
+    if (!line) {
+        snprintf(err, errsz, "%s: empty", path);
+        free(buf);
+        return -1;
+    }
+    char *f[KX_RUNREAD_MAX_COLS + 1];
+    size_t ll = strlen(line);
+    if (ll && line[ll - 1] == '\r') line[ll - 1] = 0;
+    int nc = split(line, f, KX_RUNREAD_MAX_COLS + 1);
+    if (nc > KX_RUNREAD_MAX_COLS || nc < 2 || strcmp(f[0], "t_s") != 0) {
+        snprintf(err, errsz, "%s:1: not a kneexo samples header", path);
+        free(buf);
+        return -1;
+    }
+    d->ncols = nc;
+    for (int j = 0; j < nc; j++) {
+        d->col_name[j] = strdup(f[j]);
+        d->col[j] = malloc(sizeof(double) * (size_t)(lines + 1));
+        if (!d->col_name[j] || !d->col[j]) {
+            snprintf(err, errsz, "%s: out of memory", path);
+            free(buf);
+            return -1;
+        }
+    }
+    long row = 0, lineno = 1;
+    while ((line = strtok_r(NULL, "\n", &save)) != NULL) {
+        lineno++;
+        ll = strlen(line);
+        if (ll && line[ll - 1] == '\r') line[ll - 1] = 0;
+        if (!*line) continue;
+        int n = split(line, f, KX_RUNREAD_MAX_COLS + 1);
+        if (n != nc) {
+            snprintf(err, errsz, "%s:%ld: %d fields, the header has %d", path, lineno, n, nc);
+            free(buf);
+            return -1;
+        }
+        for (int j = 0; j < nc; j++) {
+            char *end;
+            double v = strtod(f[j], &end);
+            if (end == f[j] || *end) {
+                snprintf(err, errsz, "%s:%ld: column %s: '%.30s' is not a number", path,
+                         lineno, d->col_name[j], f[j]);
+                free(buf);
+                return -1;
+            }
+            d->col[j][row] = v;
+        }
+        if (row > 0 && !(d->col[0][row] > d->col[0][row - 1])) {
+            snprintf(err, errsz, "%s:%ld: t_s does not increase", path, lineno);
+            free(buf);
+            return -1;
+        }
+        row++;
+    }
+    d->nrows = row;
+    free(buf);
+    return 0;
+}
+
+static int load_events(kx_run_data *d, char *err, size_t errsz)
+{
+    char path[1100];
+    snprintf(path, sizeof path, "%s/events.csv", d->dir);
+    size_t len;
+    char *buf = slurp(path, &len, err, errsz);
+    if (!buf) return -1;
+    long lines = 1;
+    for (size_t i = 0; i < len; i++) if (buf[i] == '\n') lines++;
+    d->events = calloc((size_t)lines, sizeof *d->events);
+    if (!d->events) { free(buf); snprintf(err, errsz, "out of memory"); return -1; }
+    char *save = NULL, *line = strtok_r(buf, "\n", &save);
+    long lineno = 1;
+    if (!line || strncmp(line, "t_s,kind,phase,detail", 21) != 0) {
+        snprintf(err, errsz, "%s:1: not a kneexo events header", path);
+        free(buf);
+        return -1;
+    }
+    while ((line = strtok_r(NULL, "\n", &save)) != NULL) {
+        lineno++;
+        char *f[5];
+        int n = split(line, f, 5);
+        if (n != 4) {
+            snprintf(err, errsz, "%s:%ld: %d fields, expected 4", path, lineno, n);
+            free(buf);
+            return -1;
+        }
+        kx_run_event *e = &d->events[d->nevents++];
+        e->t = strtod(f[0], NULL);
+        snprintf(e->kind, sizeof e->kind, "%s", f[1]);
+        snprintf(e->phase, sizeof e->phase, "%s", f[2]);
+        snprintf(e->detail, sizeof e->detail, "%s", f[3]);
+    }
+    free(buf);
+    return 0;
+}
+
+static double jnum(const cJSON *o, const char *k, double dflt)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, k);
+    return cJSON_IsNumber(v) ? v->valuedouble : dflt;
+}
+
+static void load_json(kx_run_data *d)
+{
+    char path[1100], e[256];
+    snprintf(path, sizeof path, "%s/run.json", d->dir);
+    d->json_text = slurp(path, NULL, e, sizeof e);
+    d->max_force = 2500;
+    d->knee_min = -5;
+    d->knee_max = 90;
+    d->height = 1.70;
+    d->mass = 72;
+    if (!d->json_text) return;
+    cJSON *root = cJSON_Parse(d->json_text);
+    if (!root) return;
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, "status");
+    if (cJSON_IsString(v)) snprintf(d->status, sizeof d->status, "%s", v->valuestring);
+    v = cJSON_GetObjectItemCaseSensitive(root, "session");
+    if (cJSON_IsString(v)) snprintf(d->session, sizeof d->session, "%s", v->valuestring);
+    const cJSON *lim = cJSON_GetObjectItemCaseSensitive(root, "device_limits");
+    d->max_force = jnum(lim, "max_force_N", d->max_force);
+    const cJSON *kr = cJSON_GetObjectItemCaseSensitive(lim, "knee_range_deg");
+    if (cJSON_GetArraySize(kr) == 2) {
+        d->knee_min = cJSON_GetArrayItem(kr, 0)->valuedouble;
+        d->knee_max = cJSON_GetArrayItem(kr, 1)->valuedouble;
+    }
+    const cJSON *pat = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(root, "model"), "patient");
+    d->height = jnum(pat, "height_m", d->height);
+    d->mass = jnum(pat, "mass_kg", d->mass);
+    d->limb_load = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(pat, "limb_load"));
+    const cJSON *ph = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(root, "script"), "phases");
+    int n = cJSON_GetArraySize(ph);
+    if (n > 0) {
+        d->phase_name = calloc((size_t)n, sizeof *d->phase_name);
+        if (d->phase_name) {
+            d->nphases = n;
+            for (int i = 0; i < n; i++) {
+                const cJSON *nm = cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(ph, i), "name");
+                snprintf(d->phase_name[i], 160, "%s", cJSON_IsString(nm) ? nm->valuestring : "");
+            }
+        }
+    }
+    cJSON_Delete(root);
+}
+
+int kx_runread_load(const char *dir, kx_run_data *d, char *err, size_t errsz)
+{
+    memset(d, 0, sizeof *d);
+    snprintf(d->dir, sizeof d->dir, "%s", dir);
+    struct stat st;
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        snprintf(err, errsz, "%s: not a run directory (%s)", dir,
+                 errno ? strerror(errno) : "not a directory");
+        return -1;
+    }
+    if (load_samples(d, err, errsz) != 0 || load_events(d, err, errsz) != 0) {
+        kx_runread_free(d);
+        return -1;
+    }
+    load_json(d);
+    return 0;
+}
+
+void kx_runread_free(kx_run_data *d)
+{
+    for (int j = 0; j < KX_RUNREAD_MAX_COLS; j++) {
+        free(d->col_name[j]);
+        free(d->col[j]);
+    }
+    free(d->events);
+    free(d->json_text);
+    free(d->phase_name);
+    memset(d, 0, sizeof *d);
+}
+
+int kx_runread_col(const kx_run_data *d, const char *name)
+{
+    for (int j = 0; j < d->ncols; j++)
+        if (!strcmp(d->col_name[j], name)) return j;
+    return -1;
+}
+
+long kx_runread_row_at(const kx_run_data *d, double t)
+{
+    if (d->nrows == 0) return -1;
+    long lo = 0, hi = d->nrows - 1;
+    if (t <= d->col[0][0]) return 0;
+    if (t >= d->col[0][hi]) return hi;
+    while (hi - lo > 1) {
+        long mid = (lo + hi) / 2;
+        if (d->col[0][mid] <= t) lo = mid; else hi = mid;
+    }
+    return lo;
+}

@@ -1,0 +1,51 @@
+/*
+** kx_runread — reads a run directory back: samples.csv (columns by name),
+** events.csv and run.json.  Used by render, snapshot, plot, compare and
+** summary.  Every refusal names the file and line.
+*/
+#ifndef KX_RUNREAD_H
+#define KX_RUNREAD_H
+
+#include <stddef.h>
+
+#define KX_RUNREAD_MAX_COLS 64
+
+typedef struct kx_run_event {
+    double t;
+    char kind[32];
+    char phase[160];
+    char detail[400];
+} kx_run_event;
+
+typedef struct kx_run_data {
+    char dir[1024];
+    int ncols;
+    char *col_name[KX_RUNREAD_MAX_COLS];
+    long nrows;
+    double *col[KX_RUNREAD_MAX_COLS];    /* col[j][i], row i; NaN for "nan" */
+    int nevents;
+    kx_run_event *events;
+    char *json_text;                      /* run.json, NUL-terminated (NULL if absent) */
+    /* a few fields of run.json, for convenience */
+    char status[32];
+    char session[160];
+    double max_force;                     /* N, the device limit of the run */
+    double knee_min, knee_max;            /* deg */
+    double height, mass;                  /* patient, m, kg */
+    int limb_load;
+    int nphases;
+    char (*phase_name)[160];              /* nphases names */
+} kx_run_data;
+
+/* Loads RUN_DIR/samples.csv, events.csv and run.json.  Returns 0, or -1
+** with the reason ("RUN_DIR/samples.csv:12: ..."). */
+int kx_runread_load(const char *dir, kx_run_data *out, char *err, size_t errsz);
+void kx_runread_free(kx_run_data *d);
+
+/* Column index by name, or -1. */
+int kx_runread_col(const kx_run_data *d, const char *name);
+
+/* Row index of the last sample with t_s <= t (clamped to the data). */
+long kx_runread_row_at(const kx_run_data *d, double t);
+
+#endif

@@ -1,0 +1,87 @@
+#!/bin/sh
+# kneexo run / validate / summary end to end: the paper's case, a safety
+# stop, refusals that leave no run directory, a killed run, concurrent runs,
+# an unwritable output folder and a full disk.
+. "$(dirname "$0")/lib.sh"
+EX=sessions/examples
+OUT="$TMP/runs"
+
+# The default job: the paper's case.
+expect_rc 0 "$KX" run --out "$OUT" --quiet
+n=$(ls "$OUT" | wc -l); [ "$n" = 1 ] && ok || bad "expected one run directory, got $n"
+RUN="$OUT/$(ls "$OUT")"
+for f in samples.csv events.csv run.json; do [ -s "$RUN/$f" ] && ok || bad "missing $f"; done
+head -1 "$RUN/samples.csv" > "$TMP/hdr"
+for c in t_s phase knee_cmd_deg knee_cmd_vel_deg_s knee_cmd_acc_deg_s2 knee_deg s1_cmd_mm s1_mm \
+         actuator_force_N actuator_power_W b_fx_N b_fy_N i_x_mm i_y_mm loop_err_mm \
+         ref_actuator_force_N ref_b_fx_N ref_b_fy_N ref_i_x_mm ref_i_y_mm; do
+  grep -q "\(^\|,\)$c\(,\|$\)" "$TMP/hdr" && ok || bad "samples.csv lacks $c"
+done
+rows=$(($(wc -l < "$RUN/samples.csv") - 1))
+[ "$rows" = 561 ] && ok || bad "paper run has $rows samples, want 561 (2.8 s at 200 Hz)"
+grep -q '"status":	"complete"' "$RUN/run.json" && ok || bad "paper run not complete"
+sha=$(sha256sum "$EX/paper.yaml" | cut -c1-64)
+grep -q "\"sha256\":	\"$sha\"" "$RUN/run.json" && ok || bad "run.json sha256 is not the script's"
+head -1 "$RUN/events.csv" | grep -q '^t_s,kind,phase,detail$' && ok || bad "events.csv header"
+grep -q ',phase_start,' "$RUN/events.csv" && ok || bad "no phase_start event"
+tail -1 "$RUN/events.csv" | grep -q ',end,' && ok || bad "events.csv does not end with end"
+# every row has the header's field count
+awk -F, 'NR==1{n=NF} NF!=n{bad=1} END{exit bad}' "$RUN/samples.csv" && ok || bad "ragged samples.csv"
+expect_rc 0 "$KX" summary "$RUN"; expect_out TOTAL; expect_out "Bullet vs reference"
+expect_rc 2 "$KX" summary "$TMP/nosuch"
+
+# A safety stop: exit 3, logged with its cause, status stopped.
+expect_rc 3 "$KX" run "$EX/safety_demo.yaml" --out "$OUT" --quiet; expect_err "safety stop"
+SD="$OUT/$(ls "$OUT" | grep safety)"
+grep -q ',safety_stop,.*force limit' "$SD/events.csv" && ok || bad "no safety_stop event with its cause"
+grep -q '"status":	"stopped"' "$SD/run.json" && ok || bad "safety run status is not stopped"
+
+# Refusals: exit 2, the location, no run directory left behind.
+before=$(ls "$OUT" | wc -l)
+printf 'session: x\nphases:\n  - {name: a, cycles: 2, cycle_s: nan}\n' > "$TMP/bad.yaml"
+expect_rc 2 "$KX" run "$TMP/bad.yaml" --out "$OUT"; expect_err "bad.yaml:3:"
+expect_rc 2 "$KX" validate "$TMP/bad.yaml"; expect_err "bad.yaml:3:"
+expect_rc 2 "$KX" run "$TMP/nosuch.yaml" --out "$OUT"
+expect_rc 2 "$KX" run "$TMP" --out "$OUT"
+expect_rc 2 "$KX" run --rate 7 --out "$OUT"; expect_err "log rate"
+after=$(ls "$OUT" | wc -l)
+[ "$before" = "$after" ] && ok || bad "a refused run left a run directory"
+expect_rc 0 "$KX" validate "$EX/first_session.yaml"; expect_out "valid"
+
+# kill -9 in the middle: a parseable log, a status that is not complete.
+K="$TMP/killed"
+"$KX" run "$EX/first_session.yaml" --out "$K" --quiet >/dev/null 2>&1 &
+pid=$!
+sleep 1.5
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+KD="$K/$(ls "$K")"
+[ -f "$KD/run.json" ] && ok || bad "killed run has no run.json"
+grep -q '"status":	"incomplete"' "$KD/run.json" && ok || bad "killed run's status is not incomplete"
+krows=$(($(wc -l < "$KD/samples.csv") - 1))
+[ "$krows" -gt 10 ] && ok || bad "killed run logged only $krows rows"
+awk -F, 'NR==1{n=NF} NF!=n{bad=1} END{exit bad}' "$KD/samples.csv" && ok || bad "killed run left a partial row"
+[ "$(tail -c1 "$KD/samples.csv" | od -An -c | tr -d ' ')" = '\n' ] && ok || bad "killed run's CSV ends mid-line"
+
+# Two runs at once into the same folder never collide.
+C="$TMP/conc"
+"$KX" run --out "$C" --quiet >/dev/null 2>&1 & p1=$!
+"$KX" run --out "$C" --quiet >/dev/null 2>&1 & p2=$!
+wait $p1; r1=$?; wait $p2; r2=$?
+[ "$r1" = 0 ] && [ "$r2" = 0 ] && ok || bad "concurrent runs failed ($r1, $r2)"
+[ "$(ls "$C" | wc -l)" = 2 ] && ok || bad "concurrent runs share a directory"
+for d in "$C"/*; do grep -q '"status":	"complete"' "$d/run.json" && ok || bad "$d not complete"; done
+
+# An unwritable output folder: exit 4.
+expect_rc 4 "$KX" run --out /dev/full/runs --quiet; expect_err "/dev/full"
+# A full disk (a tiny tmpfs, when this machine lets us mount one): exit 4,
+# a clear message, and the earlier run is untouched.
+mkdir -p "$TMP/tiny"
+if mount -t tmpfs -o size=48k tmpfs "$TMP/tiny" 2>/dev/null; then
+  expect_rc 4 "$KX" run "$EX/short_demo.yaml" --out "$TMP/tiny/runs" --quiet
+  expect_err "No space left"
+  umount "$TMP/tiny"
+  grep -q '"status":	"complete"' "$RUN/run.json" && ok || bad "earlier run damaged"
+else
+  echo "note: cannot mount a tmpfs here; full-disk case skipped"
+fi
+done_tests

@@ -1,0 +1,153 @@
+/* The session runner: the paper's validation (Bullet vs reference) with and
+** without the limb load, a safety stop with the knee yielding, the log's
+** samples, motion continuity as simulated. */
+#include "kx_test.h"
+#include "kx_runner.h"
+#include "kx_session.h"
+#include "kx_script.h"
+#include "kx_model_file.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+typedef struct cap {
+    long n;
+    double t_prev;
+    int monotone;
+    int events, safety, end;
+    double max_state_force;     /* |F| after the stop */
+    double knee_at_stop, knee_min_after;
+    int stopped_seen;
+} cap;
+
+static int on_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
+{
+    (void)err; (void)errsz;
+    cap *c = ud;
+    if (c->n > 0 && !(s->t > c->t_prev)) c->monotone = 0;
+    c->t_prev = s->t;
+    c->n++;
+    if (s->state == 2) {
+        if (!c->stopped_seen) { c->stopped_seen = 1; c->knee_at_stop = s->knee; c->knee_min_after = s->knee; }
+        if (s->knee < c->knee_min_after) c->knee_min_after = s->knee;
+        if (fabs(s->force) > c->max_state_force) c->max_state_force = fabs(s->force);
+    }
+    return 0;
+}
+
+static int on_event(void *ud, double t, const char *kind, int phase,
+                    const char *detail, char *err, size_t errsz)
+{
+    (void)t; (void)phase; (void)detail; (void)err; (void)errsz;
+    cap *c = ud;
+    c->events++;
+    if (!strcmp(kind, "safety_stop")) c->safety++;
+    if (!strcmp(kind, "end")) c->end++;
+    return 0;
+}
+
+static int run_buffer(const char *yaml, kx_session *s, cap *c, kx_runner **rout)
+{
+    char err[1024];
+    memset(s, 0, sizeof *s);
+    memset(c, 0, sizeof *c);
+    c->monotone = 1;
+    char p[4096];
+    snprintf(p, sizeof p, "%s/kneexo-model.yaml", KX_ASSET_DIR);
+    if (kx_model_file_load(p, &s->spec, err, sizeof err) != 0 ||
+        kx_script_load_buffer(yaml, strlen(yaml), "test.yaml", &s->spec, &s->script,
+                              err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    s->have_script = 1;
+    if (kx_session_prepare(s, err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    kx_run_sink sink = { on_sample, on_event, NULL, c };
+    if (kx_runner_create(&s->model, &s->script, &s->curve, s->motion, 200, &sink, rout,
+                         err, sizeof err) != 0) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    int st = kx_runner_advance(*rout, INFINITY, NULL, err, sizeof err);
+    if (st == KX_RUN_FAILED) fprintf(stderr, "run failed: %s\n", err);
+    return st;
+}
+
+static void paper_case(int limb)
+{
+    char yaml[512];
+    snprintf(yaml, sizeof yaml,
+             "session: paper\nsteady: true\n"
+             "patient: {height_m: 1.70, mass_kg: 72, limb_load: %s}\n"
+             "phases:\n  - {name: cycle, cycles: 1, cycle_s: 2.8}\n",
+             limb ? "true" : "false");
+    kx_session s;
+    cap c;
+    kx_runner *r = NULL;
+    int st = run_buffer(yaml, &s, &c, &r);
+    CHECK(st == KX_RUN_COMPLETE);
+    if (r) {
+        const kx_run_summary *u = kx_runner_total(r);
+        printf("paper case%s:", limb ? " with limb load" : "");
+        for (int j = 0; j < KX_NVAL; j++) {
+            printf(" %s %.2e %%", kx_val_name[j], u->val_err_pct[j]);
+            CHECK(u->val_err_pct[j] <= 0.1);
+        }
+        printf("; loop %.2e mm; tracking %.2e deg; fallbacks %d\n",
+               u->max_loop_err * 1e3, u->max_track_err / DEG, kx_runner_fallbacks(r));
+        CHECK(u->max_loop_err <= 1e-6);           /* 0.001 mm */
+        CHECK(u->max_track_err <= 0.05 * DEG);
+        CHECK(kx_runner_fallbacks(r) == 0);       /* the MLCP never fell back to PGS */
+        CHECK(c.n == 561);                        /* 0 .. 2.8 s at 200 Hz */
+        CHECK(c.monotone);
+        CHECK(c.safety == 0 && c.end == 1);
+        CHECK(u->val_n == 561);
+        CHECK(u->peak_force > 1.0);
+    }
+    kx_runner_destroy(r);
+    kx_session_free(&s);
+}
+
+static void safety_stop(void)
+{
+    /* A force limit that a heavy patient's slow high-range walk passes. */
+    const char *yaml =
+        "session: trip\n"
+        "patient: {height_m: 1.85, mass_kg: 120, limb_load: true}\n"
+        "device: {max_force_N: 1200}\n"
+        "phases:\n  - {name: high, duration_s: 20, cycle_s: 5.0, knee_deg: [0, 85]}\n";
+    kx_session s;
+    cap c;
+    kx_runner *r = NULL;
+    int st = run_buffer(yaml, &s, &c, &r);
+    CHECK(st == KX_RUN_STOPPED);
+    if (r) {
+        double ts;
+        const char *cause = kx_runner_stop_cause(r, &ts);
+        CHECK(strstr(cause, "force limit") != NULL);
+        CHECK(ts > 2.0 && ts < 20.0);
+        CHECK(c.safety == 1);
+        /* The motor stays at its limit and the knee yields (extends under
+        ** the limb's weight) while the command holds. */
+        CHECK(c.stopped_seen);
+        CHECK(fabs(c.max_state_force - 1200.0) < 1e-6);
+        CHECK(c.knee_min_after < c.knee_at_stop - 1.0 * DEG);
+        /* The run ends KX_RUN_STOP_S + KX_RUN_HOLD_S after the stop. */
+        CHECK_NEAR(kx_runner_total(r)->t1, ts + KX_RUN_STOP_S + KX_RUN_HOLD_S, 0.02);
+    }
+    kx_runner_destroy(r);
+    kx_session_free(&s);
+}
+
+int main(void)
+{
+    paper_case(0);
+    paper_case(1);
+    safety_stop();
+    return TEST_DONE();
+}
