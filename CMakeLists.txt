@@ -10,6 +10,7 @@ endif()
 
 option(KX_WERROR "Treat warnings as errors" OFF)
 option(KX_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(KX_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(KX_WERROR)
@@ -35,6 +36,8 @@ pkg_check_modules(AVUTIL REQUIRED IMPORTED_TARGET libavutil)
 pkg_check_modules(SWSCALE REQUIRED IMPORTED_TARGET libswscale)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
+# The live window (issue 7): plain Xlib, no GL context (OSMesa draws).
+pkg_check_modules(X11 REQUIRED IMPORTED_TARGET x11)
 find_package(Threads REQUIRED)
 
 # physics: the model, kinematics, reference dynamics, gait law, Bullet shim.
@@ -64,6 +67,12 @@ target_compile_definitions(kxapp PUBLIC
 target_link_libraries(kxapp PUBLIC PkgConfig::OSMESA PkgConfig::AVFORMAT
   PkgConfig::AVCODEC PkgConfig::SWSCALE PkgConfig::AVUTIL PkgConfig::PNG
   PkgConfig::FREETYPE Threads::Threads)
+target_link_libraries(kxapp PUBLIC PkgConfig::X11)
+
+# libFuzzer targets (scripts/fuzz.sh configures a clang build with this on).
+if(KX_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 add_executable(kneexo app/main.c)
 target_link_libraries(kneexo PRIVATE kxapp)

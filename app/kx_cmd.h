@@ -42,6 +42,9 @@ int kx_cmd_simulate(int argc, char **argv);
 int kx_cmd_run(int argc, char **argv);
 int kx_cmd_validate(int argc, char **argv);
 int kx_cmd_summary(int argc, char **argv);
+int kx_cmd_plot(int argc, char **argv);
+int kx_cmd_compare(int argc, char **argv);
+int kx_cmd_live(int argc, char **argv);
 
 /* Runs a prepared session into a new run directory under out_dir; returns
 ** the exit code.  The run directory's path goes to run_dir if non-NULL. */

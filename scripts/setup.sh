@@ -14,6 +14,7 @@ PKGS="
   ffmpeg
   gnuplot-nox
   libfreetype-dev fonts-dejavu-core
+  libx11-dev xvfb xauth
   clang libclang-rt-14-dev
   valgrind
 "

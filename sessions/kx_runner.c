@@ -179,7 +179,10 @@ static int emit_events_until(kx_runner *r, double t, char *err, size_t errsz)
     const kx_motion_event *ev = kx_motion_events(r->mo, &n);
     while (r->ev_emitted < n && ev[r->ev_emitted].t <= t + 1e-9) {
         const kx_motion_event *e = &ev[r->ev_emitted++];
-        if (e->kind == KX_MOTION_EV_END || e->kind == KX_MOTION_EV_STOP) continue;
+        /* end and stop are logged by the runner itself, control events by
+        ** whoever applied the control (with the command's text). */
+        if (e->kind == KX_MOTION_EV_END || e->kind == KX_MOTION_EV_STOP ||
+            e->kind == KX_MOTION_EV_CONTROL) continue;
         if (r->sink.event &&
             r->sink.event(r->sink.ud, e->t, kx_motion_event_kind_name(e->kind),
                           e->phase, e->detail, err, errsz) != 0)
@@ -386,7 +389,9 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             r->next_progress_t = t + 0.25;
         }
     }
-    /* Finished. */
+    /* Finished.  A stop the operator asked for (no safety cause) ends a
+    ** complete run. */
+    if (r->status == KX_RUN_STOPPED && !r->cause[0]) r->status = KX_RUN_COMPLETE;
     double t_fin = (double)(r->k - 1) * dt;
     r->fallbacks = kx_sim_fallbacks(r->sim);
     if (r->status == KX_RUN_COMPLETE && emit_events_until(r, t_fin + 1.0, err, errsz) != 0) {
@@ -397,7 +402,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
     summary_finish(&r->total);
     for (int i = 0; i < r->nphase; i++) summary_finish(&r->phase[i]);
     if (r->sink.event) {
-        char detail[320];
+        char detail[560];
         snprintf(detail, sizeof detail, "%s%s%s", kx_run_status_name[r->status],
                  r->cause[0] ? ": " : "", r->cause);
         if (r->sink.event(r->sink.ud, t_fin, "end",

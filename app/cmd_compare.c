@@ -1,0 +1,120 @@
+/*
+** kneexo compare — a run directory against a golden log (tests/golden/).
+**
+**   kneexo compare RUN_DIR GOLDEN_DIR [--tol NAME=ABS[,REL] ...]
+**   kneexo compare --write-golden RUN_DIR GOLDEN_DIR [--every N]
+**
+** Exit 0 when everything is within tolerance, 1 on a mismatch, 2 on bad
+** input.  See app/kx_compare.h and tests/golden/README.md.
+*/
+#include "kx_args.h"
+#include "kx_cmd.h"
+#include "kx_compare.h"
+#include "kx_runread.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static const char usage[] =
+    "usage: kneexo compare RUN_DIR GOLDEN_DIR [--tol NAME=ABS[,REL] ...]\n"
+    "       kneexo compare --write-golden RUN_DIR GOLDEN_DIR [--every N]\n"
+    "A sample passes when |run - golden| <= ABS + REL*|golden|.  NAME is a column,\n"
+    "'events' (event and stop times, s) or 'summary.KEY'.  Defaults by family:\n"
+    "  positions *_mm 1e-3 mm + 1e-6 rel   loop errors *loop* 1e-4 mm\n"
+    "  angles *_deg 1e-4 deg + 1e-6 rel    *_deg_s 1e-3 + 1e-6   *_deg_s2 1e-2 + 1e-6\n"
+    "  forces *_N 1e-3 N + 1e-5 rel        power *_W, work *_J 1e-4 + 1e-5 rel\n"
+    "  *_pct 1e-3 + 1e-2 rel   phase, state, counts exact   events 1e-3 s\n"
+    "Output: a table per column, then 'MISMATCH NAME ...' per failure and\n"
+    "'RESULT: PASS' or 'RESULT: FAIL (N mismatches)'.\n"
+    "Exit 0 within tolerance, 1 mismatch, 2 bad input.\n";
+
+static int write_golden(int argc, char **argv)
+{
+    const char *pos[2] = { NULL, NULL };
+    int npos = 0;
+    long every = 10;
+    char err[1400];
+    for (int i = 0; i < argc; i++) {
+        if (!strcmp(argv[i], "--write-golden")) continue;
+        if (!strcmp(argv[i], "--every")) {
+            if (kx_arg_int("--every", i + 1 < argc ? argv[i + 1] : NULL, 1, 100000, &every,
+                           err, sizeof err) != 0)
+                return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+            i++;
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            snprintf(err, sizeof err, "unknown option '%.100s'\n%s", argv[i], usage);
+            return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+        } else if (npos < 2) {
+            pos[npos++] = argv[i];
+        } else {
+            return kx_cmd_fail("compare", KX_EXIT_USAGE, "too many arguments");
+        }
+    }
+    if (npos != 2) {
+        snprintf(err, sizeof err, "expected RUN_DIR and GOLDEN_DIR\n%s", usage);
+        return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+    }
+    if (kx_golden_write(pos[0], pos[1], (int)every, err, sizeof err) != 0)
+        return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+    printf("golden %s written from %s (every %ld samples)\n", pos[1], pos[0], every);
+    return kx_cmd_finish_stdout("compare");
+}
+
+int kx_cmd_compare(int argc, char **argv)
+{
+    char err[1400];
+    for (int i = 0; i < argc; i++) {
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            fputs(usage, stdout);
+            return kx_cmd_finish_stdout("compare");
+        }
+        if (!strcmp(argv[i], "--write-golden")) return write_golden(argc, argv);
+    }
+    kx_cmp_opts opts = { 0 };
+    const char *pos[2] = { NULL, NULL };
+    int npos = 0;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--tol")) {
+            if (kx_compare_parse_tol(i + 1 < argc ? argv[i + 1] : NULL, &opts, err,
+                                     sizeof err) != 0)
+                return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+            i++;
+        } else if (!strncmp(a, "--tol=", 6)) {
+            if (kx_compare_parse_tol(a + 6, &opts, err, sizeof err) != 0)
+                return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+        } else if (a[0] == '-' && a[1]) {
+            snprintf(err, sizeof err, "unknown option '%.100s'\n%s", a, usage);
+            return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+        } else if (npos < 2) {
+            pos[npos++] = a;
+        } else {
+            return kx_cmd_fail("compare", KX_EXIT_USAGE, "too many arguments");
+        }
+    }
+    if (npos != 2) {
+        snprintf(err, sizeof err, "expected RUN_DIR and GOLDEN_DIR\n%s", usage);
+        return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+    }
+    kx_run_data run, gold;
+    if (kx_runread_load(pos[0], &run, err, sizeof err) != 0)
+        return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+    if (kx_runread_load(pos[1], &gold, err, sizeof err) != 0) {
+        kx_runread_free(&run);
+        return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+    }
+    kx_cmp_report rep;
+    int code;
+    if (kx_compare_runs(&run, &gold, &opts, &rep, err, sizeof err) != 0) {
+        code = kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+    } else {
+        kx_compare_print(stdout, &run, &gold, &rep);
+        code = rep.nmismatch ? KX_EXIT_INTERNAL : KX_EXIT_OK;
+        kx_compare_report_free(&rep);
+        int io = kx_cmd_finish_stdout("compare");
+        if (io != KX_EXIT_OK) code = io;
+    }
+    kx_runread_free(&run);
+    kx_runread_free(&gold);
+    return code;
+}

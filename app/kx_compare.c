@@ -1,0 +1,628 @@
+#include "kx_compare.h"
+#include "kx_args.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#define EVENT_TOL_S 1e-3         /* event and stop times: under one 2.5 ms step */
+
+/* ---------------------------------------------------------------- tolerances */
+
+static int ends_with(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), m = strlen(suffix);
+    return n >= m && !strcmp(s + n - m, suffix);
+}
+
+/*
+** Defaults by family.  The logs print forces to 1e-5 N, positions to 1e-6 or
+** 1e-5 mm, angles to 1e-6 deg: each floor is about 100 times the printing
+** step, and the relative part covers floating-point differences between
+** builds (measured: none between -O2 and -O0 with sanitizers).  Exact for
+** the integer columns (phase, state) and counts.
+*/
+kx_tol kx_compare_default_tol(const char *name)
+{
+    static const char *exact[] = { "phase", "state", "validation_samples", "steps",
+                                   "mlcp_fallbacks" };
+    for (size_t i = 0; i < sizeof exact / sizeof exact[0]; i++)
+        if (!strcmp(name, exact[i])) return (kx_tol){ 0, 0 };
+    if (!strcmp(name, "events") || !strcmp(name, "t_s") || !strcmp(name, "simulated_s"))
+        return (kx_tol){ EVENT_TOL_S, 0 };
+    if (strstr(name, "loop")) return (kx_tol){ 1e-4, 0 };      /* mm, a residual */
+    if (ends_with(name, "_deg_s2")) return (kx_tol){ 1e-2, 1e-6 };
+    if (ends_with(name, "_deg_s")) return (kx_tol){ 1e-3, 1e-6 };
+    if (ends_with(name, "_deg")) return (kx_tol){ 1e-4, 1e-6 };
+    if (ends_with(name, "_mm")) return (kx_tol){ 1e-3, 1e-6 };
+    if (ends_with(name, "_N")) return (kx_tol){ 1e-3, 1e-5 };
+    if (ends_with(name, "_W") || ends_with(name, "_J")) return (kx_tol){ 1e-4, 1e-5 };
+    if (ends_with(name, "_pct")) return (kx_tol){ 1e-3, 1e-2 };
+    if (ends_with(name, "_s")) return (kx_tol){ 1e-6, 0 };
+    return (kx_tol){ 1e-6, 1e-6 };
+}
+
+int kx_compare_parse_tol(const char *spec, kx_cmp_opts *o, char *err, size_t errsz)
+{
+    const char *eq = spec ? strchr(spec, '=') : NULL;
+    if (!spec || !eq || eq == spec || (size_t)(eq - spec) >= sizeof o->tol[0].name) {
+        snprintf(err, errsz, "--tol: expected NAME=ABS,REL, got '%.60s'", spec ? spec : "");
+        return -1;
+    }
+    char name[64], a[64], r[64] = "0";
+    snprintf(name, sizeof name, "%.*s", (int)(eq - spec), spec);
+    const char *comma = strchr(eq + 1, ',');
+    size_t alen = comma ? (size_t)(comma - eq - 1) : strlen(eq + 1);
+    if (alen >= sizeof a || (comma && strlen(comma + 1) >= sizeof r)) {
+        snprintf(err, errsz, "--tol %s: value too long", name);
+        return -1;
+    }
+    snprintf(a, sizeof a, "%.*s", (int)alen, eq + 1);
+    if (comma) snprintf(r, sizeof r, "%s", comma + 1);
+    char flag[96];
+    kx_tol t;
+    snprintf(flag, sizeof flag, "--tol %s ABS", name);
+    if (kx_arg_number(flag, a, 0, 1e12, &t.abs, err, errsz) != 0) return -1;
+    snprintf(flag, sizeof flag, "--tol %s REL", name);
+    if (kx_arg_number(flag, r, 0, 1e6, &t.rel, err, errsz) != 0) return -1;
+    for (int i = 0; i < o->ntol; i++)
+        if (!strcmp(o->tol[i].name, name)) { o->tol[i].tol = t; return 0; }
+    if (o->ntol >= KX_CMP_MAX_TOL) {
+        snprintf(err, errsz, "--tol: more than %d overrides", KX_CMP_MAX_TOL);
+        return -1;
+    }
+    snprintf(o->tol[o->ntol].name, sizeof o->tol[0].name, "%s", name);
+    o->tol[o->ntol++].tol = t;
+    return 0;
+}
+
+static const kx_tol *find_override(const kx_cmp_opts *o, const char *name)
+{
+    if (!o) return NULL;
+    for (int i = 0; i < o->ntol; i++)
+        if (!strcmp(o->tol[i].name, name)) return &o->tol[i].tol;
+    return NULL;
+}
+
+static kx_tol column_tol(const kx_cmp_opts *o, const char *name)
+{
+    const kx_tol *t = find_override(o, name);
+    return t ? *t : kx_compare_default_tol(name);
+}
+
+/* Whether path ("summary.total.bullet_vs_reference_error_pct.b_fx") has the
+** component comp. */
+static int path_has(const char *path, const char *comp)
+{
+    size_t n = strlen(comp);
+    for (const char *p = path; (p = strstr(p, comp)) != NULL; p++) {
+        int start = p == path || p[-1] == '.';
+        int end = p[n] == 0 || p[n] == '.' || p[n] == '[';
+        if (start && end) return 1;
+    }
+    return 0;
+}
+
+/* The tolerance of a result value (a leaf of run.json) at path, whose key
+** is key, under the top-level section top.  Values under a *_pct object are
+** percentages. */
+static kx_tol result_tol(const kx_cmp_opts *o, const char *top, const char *path,
+                         const char *key)
+{
+    if (!strcmp(key, "t_s") || !strcmp(key, "simulated_s")) {
+        const kx_tol *t = find_override(o, "events");
+        return t ? *t : kx_compare_default_tol("events");
+    }
+    if (!strcmp(top, "summary") && o) {
+        for (int i = 0; i < o->ntol; i++)
+            if (!strncmp(o->tol[i].name, "summary.", 8) && path_has(path, o->tol[i].name + 8))
+                return o->tol[i].tol;
+    }
+    if (strstr(path, "_pct")) return kx_compare_default_tol("x_pct");
+    return kx_compare_default_tol(key);
+}
+
+static int within(double a, double b, kx_tol t, double *diff)
+{
+    if (isnan(a) || isnan(b)) {
+        *diff = (isnan(a) && isnan(b)) ? 0 : INFINITY;
+        return isnan(a) && isnan(b);
+    }
+    *diff = fabs(a - b);
+    return *diff <= t.abs + t.rel * fabs(b);
+}
+
+/* ------------------------------------------------------------------ report */
+
+static void add_item(kx_cmp_report *rep, const char *name, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+static void add_item(kx_cmp_report *rep, const char *name, const char *fmt, ...)
+{
+    rep->nmismatch++;
+    if (rep->nitems == rep->cap_items) {
+        int cap = rep->cap_items ? 2 * rep->cap_items : 16;
+        kx_cmp_item *n = realloc(rep->items, sizeof *n * (size_t)cap);
+        if (!n) return;          /* counted, not described */
+        rep->items = n;
+        rep->cap_items = cap;
+    }
+    kx_cmp_item *it = &rep->items[rep->nitems++];
+    snprintf(it->name, sizeof it->name, "%s", name);
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(it->what, sizeof it->what, fmt, ap);
+    va_end(ap);
+}
+
+void kx_compare_report_free(kx_cmp_report *rep)
+{
+    free(rep->items);
+    memset(rep, 0, sizeof *rep);
+}
+
+/* ------------------------------------------------------------- run.json */
+
+static cJSON *parse_json(const kx_run_data *d, char *err, size_t errsz)
+{
+    if (!d->json_text) {
+        snprintf(err, errsz, "%s/run.json: missing or unreadable", d->dir);
+        return NULL;
+    }
+    const char *end = NULL;
+    cJSON *root = cJSON_ParseWithOpts(d->json_text, &end, 1);
+    if (!root || !cJSON_IsObject(root)) {
+        long line = 1;
+        const char *stop = end ? end : d->json_text;
+        if (!root) {
+            for (const char *p = d->json_text; p < stop && *p; p++)
+                if (*p == '\n') line++;
+        }
+        snprintf(err, errsz, "%s/run.json:%ld: not valid JSON%s", d->dir, line,
+                 root ? " (not an object)" : "");
+        cJSON_Delete(root);
+        return NULL;
+    }
+    return root;
+}
+
+static int has_key(const cJSON *o, const char *key)
+{
+    for (const cJSON *c = o ? o->child : NULL; c; c = c->next) {
+        if (c->string && !strcmp(c->string, key)) return 1;
+        if (has_key(c, key)) return 1;
+    }
+    return 0;
+}
+
+static const char *type_name(const cJSON *v)
+{
+    if (!v) return "missing";
+    if (cJSON_IsNumber(v)) return "a number";
+    if (cJSON_IsString(v)) return "a string";
+    if (cJSON_IsBool(v)) return "a boolean";
+    if (cJSON_IsNull(v)) return "null";
+    if (cJSON_IsArray(v)) return "an array";
+    return "an object";
+}
+
+/* Compares golden value g with run value r at path; key is the leaf's key. */
+static void walk(const cJSON *g, const cJSON *r, const char *path, const char *top,
+                 const char *key, const kx_cmp_opts *o, kx_cmp_report *rep)
+{
+    int same_type = r && ((cJSON_IsNumber(g) && cJSON_IsNumber(r)) ||
+                          (cJSON_IsString(g) && cJSON_IsString(r)) ||
+                          (cJSON_IsBool(g) && cJSON_IsBool(r)) ||
+                          (cJSON_IsNull(g) && cJSON_IsNull(r)) ||
+                          (cJSON_IsArray(g) && cJSON_IsArray(r)) ||
+                          (cJSON_IsObject(g) && cJSON_IsObject(r)));
+    if (!same_type) {
+        add_item(rep, path, "%s in the run, %s in the golden", type_name(r), type_name(g));
+        return;
+    }
+    if (cJSON_IsNumber(g)) {
+        kx_tol t = result_tol(o, top, path, key);
+        double d;
+        if (!strcmp(top, "summary")) rep->summary_values++;
+        if (!within(r->valuedouble, g->valuedouble, t, &d))
+            add_item(rep, path, "run %.10g golden %.10g |diff| %.3g > tol %g + %g*|golden|",
+                     r->valuedouble, g->valuedouble, d, t.abs, t.rel);
+    } else if (cJSON_IsString(g)) {
+        if (strcmp(g->valuestring, r->valuestring) != 0)
+            add_item(rep, path, "run '%.200s' golden '%.200s'", r->valuestring, g->valuestring);
+    } else if (cJSON_IsBool(g)) {
+        if (cJSON_IsTrue(g) != cJSON_IsTrue(r))
+            add_item(rep, path, "run %s golden %s", cJSON_IsTrue(r) ? "true" : "false",
+                     cJSON_IsTrue(g) ? "true" : "false");
+    } else if (cJSON_IsArray(g)) {
+        int ng = cJSON_GetArraySize(g), nr = cJSON_GetArraySize(r);
+        if (ng != nr) add_item(rep, path, "%d entries in the run, %d in the golden", nr, ng);
+        for (int i = 0; i < ng && i < nr; i++) {
+            char p[96];
+            snprintf(p, sizeof p, "%.80s[%d]", path, i);
+            walk(cJSON_GetArrayItem(g, i), cJSON_GetArrayItem(r, i), p, top, key, o, rep);
+        }
+    } else if (cJSON_IsObject(g)) {
+        for (const cJSON *c = g->child; c; c = c->next) {
+            char p[96];
+            snprintf(p, sizeof p, "%.60s.%.34s", path, c->string);
+            walk(c, cJSON_GetObjectItemCaseSensitive(r, c->string), p, top, c->string, o, rep);
+        }
+    }
+}
+
+/* The parts of run.json that a golden keeps, in order. */
+static const char *const result_keys[] = {
+    "status", "safety_stop", "simulated_s", "steps", "mlcp_fallbacks", "warnings", "summary"
+};
+
+static void compare_result(const cJSON *g, const cJSON *r, const kx_cmp_opts *o,
+                           kx_cmp_report *rep)
+{
+    for (size_t k = 0; k < sizeof result_keys / sizeof result_keys[0]; k++) {
+        const char *key = result_keys[k];
+        const cJSON *gv = cJSON_GetObjectItemCaseSensitive(g, key);
+        const cJSON *rv = cJSON_GetObjectItemCaseSensitive(r, key);
+        if (!gv) {
+            /* A stop the golden does not have is a mismatch too. */
+            if (!strcmp(key, "safety_stop") && rv) {
+                const cJSON *c = cJSON_GetObjectItemCaseSensitive(rv, "cause");
+                add_item(rep, "safety_stop", "the run stopped (%.200s), the golden did not",
+                         cJSON_IsString(c) ? c->valuestring : "?");
+            }
+            continue;
+        }
+        if (!strcmp(key, "safety_stop") && !rv) {
+            const cJSON *c = cJSON_GetObjectItemCaseSensitive(gv, "cause");
+            add_item(rep, "safety_stop", "the golden stopped (%.200s), the run did not",
+                     cJSON_IsString(c) ? c->valuestring : "?");
+            continue;
+        }
+        walk(gv, rv, key, key, key, o, rep);
+    }
+}
+
+/* ------------------------------------------------------------------ events */
+
+static void compare_events(const kx_run_data *run, const kx_run_data *gold,
+                           const kx_cmp_opts *o, kx_cmp_report *rep)
+{
+    kx_tol t = column_tol(o, "events");
+    rep->golden_events = gold->nevents;
+    rep->run_events = run->nevents;
+    int n = gold->nevents > run->nevents ? gold->nevents : run->nevents;
+    int bad = 0, first = -1;
+    for (int i = 0; i < n; i++) {
+        int ok = 0;
+        if (i < gold->nevents && i < run->nevents) {
+            const kx_run_event *a = &run->events[i], *b = &gold->events[i];
+            double d;
+            ok = !strcmp(a->kind, b->kind) && !strcmp(a->phase, b->phase) &&
+                 !strcmp(a->detail, b->detail) && within(a->t, b->t, t, &d);
+        }
+        if (!ok) { bad++; if (first < 0) first = i; }
+    }
+    if (!bad) return;
+    char rs[300] = "none", gs[300] = "none";
+    if (first < run->nevents) {
+        const kx_run_event *a = &run->events[first];
+        snprintf(rs, sizeof rs, "%.4f %s [%.40s] '%.120s'", a->t, a->kind, a->phase, a->detail);
+    }
+    if (first < gold->nevents) {
+        const kx_run_event *b = &gold->events[first];
+        snprintf(gs, sizeof gs, "%.4f %s [%.40s] '%.120s'", b->t, b->kind, b->phase, b->detail);
+    }
+    add_item(rep, "events", "%d of %d events differ (run %d, golden %d; time tol %g s); "
+             "first #%d: run %s, golden %s", bad, n, run->nevents, gold->nevents, t.abs,
+             first + 1, rs, gs);
+}
+
+/* ------------------------------------------------------------------ samples */
+
+static long find_row(const kx_run_data *run, double t)
+{
+    long r = kx_runread_row_at(run, t);
+    if (r < 0) return -1;
+    if (fabs(run->col[0][r] - t) <= KX_CMP_T_ALIGN) return r;
+    if (r + 1 < run->nrows && fabs(run->col[0][r + 1] - t) <= KX_CMP_T_ALIGN) return r + 1;
+    return -1;
+}
+
+static int compare_samples(const kx_run_data *run, const kx_run_data *gold,
+                           const kx_cmp_opts *o, kx_cmp_report *rep, char *err, size_t errsz)
+{
+    rep->golden_rows = gold->nrows;
+    rep->run_rows = run->nrows;
+    long *map = malloc(sizeof *map * (size_t)(gold->nrows + 1));
+    if (!map) { snprintf(err, errsz, "out of memory"); return -1; }
+    double first_missing = 0;
+    for (long i = 0; i < gold->nrows; i++) {
+        map[i] = find_row(run, gold->col[0][i]);
+        if (map[i] < 0 && rep->missing_times++ == 0) first_missing = gold->col[0][i];
+    }
+    if (rep->missing_times) {
+        if (run->nrows)
+            add_item(rep, "t_s", "%ld of %ld golden times are not in the run (first %.4f s; "
+                     "the run has %.4f..%.4f s)", rep->missing_times, gold->nrows,
+                     first_missing, run->col[0][0], run->col[0][run->nrows - 1]);
+        else
+            add_item(rep, "t_s", "the run has no samples (the golden has %ld)", gold->nrows);
+    }
+    for (int j = 1; j < gold->ncols; j++) {
+        kx_cmp_col *c = &rep->col[rep->ncols++];
+        memset(c, 0, sizeof *c);
+        snprintf(c->name, sizeof c->name, "%s", gold->col_name[j]);
+        c->tol = column_tol(o, c->name);
+        int rj = kx_runread_col(run, c->name);
+        if (rj < 0) { c->missing = 1; rep->nmismatch++; continue; }
+        for (long i = 0; i < gold->nrows; i++) {
+            if (map[i] < 0) continue;
+            double a = run->col[rj][map[i]], b = gold->col[j][i], d;
+            int ok = within(a, b, c->tol, &d);
+            c->n++;
+            if (d > c->max_diff) {
+                c->max_diff = d;
+                c->max_t = gold->col[0][i];
+                c->max_run = a;
+                c->max_gold = b;
+            }
+            if (!ok && c->nbad++ == 0) {
+                c->first_t = gold->col[0][i];
+                c->first_run = a;
+                c->first_gold = b;
+            }
+        }
+        if (c->nbad) rep->nmismatch++;
+    }
+    for (int j = 0; j < run->ncols; j++)
+        if (kx_runread_col(gold, run->col_name[j]) < 0) rep->extra_cols++;
+    free(map);
+    return 0;
+}
+
+/* ------------------------------------------------------------------ compare */
+
+int kx_compare_runs(const kx_run_data *run, const kx_run_data *gold, const kx_cmp_opts *o,
+                    kx_cmp_report *rep, char *err, size_t errsz)
+{
+    memset(rep, 0, sizeof *rep);
+    cJSON *gj = parse_json(gold, err, errsz);
+    if (!gj) return -1;
+    cJSON *rj = parse_json(run, err, errsz);
+    if (!rj) { cJSON_Delete(gj); return -1; }
+    int rc = -1;
+    if (!cJSON_IsString(cJSON_GetObjectItemCaseSensitive(gj, "status"))) {
+        snprintf(err, errsz, "%s/run.json: no \"status\" (not a golden log)", gold->dir);
+        goto out;
+    }
+    for (int i = 0; o && i < o->ntol; i++) {
+        const char *nm = o->tol[i].name;
+        int known;
+        if (!strcmp(nm, "t_s")) {
+            snprintf(err, errsz, "--tol t_s: rows are aligned by t_s (within %g s), not "
+                     "compared; use --tol events=ABS for event times", KX_CMP_T_ALIGN);
+            goto out;
+        }
+        if (!strcmp(nm, "events")) known = 1;
+        else if (!strncmp(nm, "summary.", 8))
+            known = has_key(cJSON_GetObjectItemCaseSensitive(gj, "summary"), nm + 8);
+        else known = kx_runread_col(gold, nm) >= 0;
+        if (!known) {
+            snprintf(err, errsz, "--tol %s: no such %s in the golden %s", nm,
+                     strncmp(nm, "summary.", 8) ? "column" : "summary key", gold->dir);
+            goto out;
+        }
+    }
+    if (compare_samples(run, gold, o, rep, err, errsz) != 0) goto out;
+    compare_events(run, gold, o, rep);
+    compare_result(gj, rj, o, rep);
+    rc = 0;
+out:
+    cJSON_Delete(gj);
+    cJSON_Delete(rj);
+    if (rc != 0) kx_compare_report_free(rep);
+    return rc;
+}
+
+/* -------------------------------------------------------------------- print */
+
+void kx_compare_print(FILE *f, const kx_run_data *run, const kx_run_data *gold,
+                      const kx_cmp_report *rep)
+{
+    fprintf(f, "compare %s\n   with %s\n", run->dir, gold->dir);
+    fprintf(f, "samples: %ld golden rows, %ld in the run, %ld golden times missing "
+            "(rows aligned by t_s within %g s)\n", rep->golden_rows, rep->run_rows,
+            rep->missing_times, KX_CMP_T_ALIGN);
+    fprintf(f, "%-22s %8s %8s %10s %9s %9s  %s\n", "column", "abs_tol", "rel_tol",
+            "max|diff|", "at_t_s", "bad/n", "first out of tolerance: t_s run golden");
+    for (int j = 0; j < rep->ncols; j++) {
+        const kx_cmp_col *c = &rep->col[j];
+        if (c->missing) {
+            fprintf(f, "%-22s %8.3g %8.3g %10s %9s %9s  MISSING from the run\n", c->name,
+                    c->tol.abs, c->tol.rel, "-", "-", "-");
+            continue;
+        }
+        char bn[32];
+        snprintf(bn, sizeof bn, "%ld/%ld", c->nbad, c->n);
+        char at[32] = "-";
+        if (c->max_diff > 0) snprintf(at, sizeof at, "%.4f", c->max_t);
+        fprintf(f, "%-22s %8.3g %8.3g %10.3e %9s %9s  ", c->name, c->tol.abs, c->tol.rel,
+                c->max_diff, at, bn);
+        if (c->nbad) fprintf(f, "%.4f %.8g %.8g  FAIL\n", c->first_t, c->first_run, c->first_gold);
+        else fprintf(f, "ok\n");
+    }
+    if (rep->extra_cols)
+        fprintf(f, "(%d run column%s not in the golden, not compared)\n", rep->extra_cols,
+                rep->extra_cols == 1 ? "" : "s");
+    int ev_bad = 0, res_bad = 0;
+    for (int i = 0; i < rep->nitems; i++) {
+        if (!strcmp(rep->items[i].name, "events")) ev_bad = 1;
+        else if (strcmp(rep->items[i].name, "t_s") != 0) res_bad++;
+    }
+    fprintf(f, "events: %d golden, %d in the run: %s\n", rep->golden_events, rep->run_events,
+            ev_bad ? "DIFFER" : "ok");
+    fprintf(f, "result: status %s (golden %s); %d summary values compared; %d result "
+            "mismatch%s\n", run->status[0] ? run->status : "?", gold->status,
+            rep->summary_values, res_bad, res_bad == 1 ? "" : "es");
+    for (int j = 0; j < rep->ncols; j++) {
+        const kx_cmp_col *c = &rep->col[j];
+        if (c->missing)
+            fprintf(f, "MISMATCH %s column missing from the run\n", c->name);
+        else if (c->nbad)
+            fprintf(f, "MISMATCH %s first t_s=%.4f run=%.8g golden=%.8g; max|diff|=%.4g at "
+                    "t_s=%.4f (run=%.8g golden=%.8g); %ld of %ld samples out of "
+                    "%g + %g*|golden|\n", c->name, c->first_t, c->first_run, c->first_gold,
+                    c->max_diff, c->max_t, c->max_run, c->max_gold, c->nbad, c->n,
+                    c->tol.abs, c->tol.rel);
+    }
+    for (int i = 0; i < rep->nitems; i++)
+        fprintf(f, "MISMATCH %s %s\n", rep->items[i].name, rep->items[i].what);
+    if (rep->nmismatch) fprintf(f, "RESULT: FAIL (%d mismatch%s)\n", rep->nmismatch,
+                                rep->nmismatch == 1 ? "" : "es");
+    else fprintf(f, "RESULT: PASS\n");
+}
+
+/* -------------------------------------------------------------------- write */
+
+static char *slurp(const char *path, size_t *len, char *err, size_t errsz)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) { snprintf(err, errsz, "%s: %s", path, strerror(errno)); return NULL; }
+    size_t cap = 1 << 16, n = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        size_t got = fread(buf + n, 1, cap - n - 1, f);
+        n += got;
+        if (n < cap - 1) break;
+        char *nb = realloc(buf, cap * 2);
+        if (!nb) { free(buf); buf = NULL; break; }
+        buf = nb;
+        cap *= 2;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (!buf || bad) {
+        free(buf);
+        snprintf(err, errsz, "%s: %s", path, buf ? "read error" : "out of memory");
+        return NULL;
+    }
+    buf[n] = 0;
+    *len = n;
+    return buf;
+}
+
+/* Writes text to dir/name through a temporary file and a rename. */
+static int put_file(const char *dir, const char *name, const char *text, size_t len,
+                    char *err, size_t errsz)
+{
+    char tmp[1200], fin[1200];
+    snprintf(tmp, sizeof tmp, "%s/%s.tmp", dir, name);
+    snprintf(fin, sizeof fin, "%s/%s", dir, name);
+    FILE *f = fopen(tmp, "wb");
+    if (!f) { snprintf(err, errsz, "%s: %s", tmp, strerror(errno)); return -1; }
+    int bad = fwrite(text, 1, len, f) != len;
+    bad |= fclose(f) != 0;
+    if (bad || rename(tmp, fin) != 0) {
+        snprintf(err, errsz, "writing %s: %s", fin, strerror(errno));
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+static int write_samples(const char *run_dir, const char *gdir, int every,
+                         char *err, size_t errsz)
+{
+    char path[1100];
+    snprintf(path, sizeof path, "%s/samples.csv", run_dir);
+    size_t len;
+    char *buf = slurp(path, &len, err, errsz);
+    if (!buf) return -1;
+    char *out = malloc(len + 2);
+    if (!out) { free(buf); snprintf(err, errsz, "out of memory"); return -1; }
+    size_t o = 0;
+    long row = -1;                        /* -1: the header */
+    const char *last = NULL;
+    size_t last_len = 0;
+    int last_kept = 0;
+    for (char *p = buf; *p;) {
+        char *nl = strchr(p, '\n');
+        size_t n = nl ? (size_t)(nl - p) : strlen(p);
+        int blank = n == 0 || (n == 1 && p[0] == '\r');
+        if (!blank) {
+            int keep = row < 0 || row % every == 0;
+            if (keep) { memcpy(out + o, p, n); o += n; out[o++] = '\n'; }
+            if (row >= 0) { last = p; last_len = n; last_kept = keep; }
+            row++;
+        }
+        p += n + (nl ? 1 : 0);
+    }
+    if (last && !last_kept) { memcpy(out + o, last, last_len); o += last_len; out[o++] = '\n'; }
+    int rc = put_file(gdir, "samples.csv", out, o, err, errsz);
+    free(out);
+    free(buf);
+    return rc;
+}
+
+int kx_golden_write(const char *run_dir, const char *gdir, int every, char *err, size_t errsz)
+{
+    if (every < 1) { snprintf(err, errsz, "every: expected >= 1, got %d", every); return -1; }
+    kx_run_data d;
+    if (kx_runread_load(run_dir, &d, err, errsz) != 0) return -1;
+    cJSON *root = parse_json(&d, err, errsz);
+    if (!root) { kx_runread_free(&d); return -1; }
+    int rc = -1;
+    char *text = NULL, *ev = NULL;
+    cJSON *g = cJSON_CreateObject();
+    if (!g) { snprintf(err, errsz, "out of memory"); goto out; }
+    const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "status");
+    if (!cJSON_IsString(st)) {
+        snprintf(err, errsz, "%s/run.json: no \"status\"", run_dir);
+        goto out;
+    }
+    const cJSON *se = cJSON_GetObjectItemCaseSensitive(root, "session");
+    if (cJSON_IsString(se)) cJSON_AddStringToObject(g, "session", se->valuestring);
+    for (size_t k = 0; k < sizeof result_keys / sizeof result_keys[0]; k++) {
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, result_keys[k]);
+        if (v) cJSON_AddItemToObject(g, result_keys[k], cJSON_Duplicate(v, 1));
+    }
+    cJSON *info = cJSON_AddObjectToObject(g, "golden");
+    cJSON_AddNumberToObject(info, "every", every);
+    cJSON_AddNumberToObject(info, "run_rows", (double)d.nrows);
+    const cJSON *lr = cJSON_GetObjectItemCaseSensitive(root, "log_rate_hz");
+    if (cJSON_IsNumber(lr)) cJSON_AddNumberToObject(info, "run_log_rate_hz", lr->valuedouble);
+    text = cJSON_Print(g);
+    if (!text) { snprintf(err, errsz, "out of memory"); goto out; }
+
+    struct stat sb;
+    if (mkdir(gdir, 0777) != 0 && !(errno == EEXIST && stat(gdir, &sb) == 0 && S_ISDIR(sb.st_mode))) {
+        snprintf(err, errsz, "creating %s: %s", gdir,
+                 errno == EEXIST ? "exists and is not a directory" : strerror(errno));
+        goto out;
+    }
+    if (write_samples(run_dir, gdir, every, err, errsz) != 0) goto out;
+    char path[1100];
+    size_t len;
+    snprintf(path, sizeof path, "%s/events.csv", run_dir);
+    if (!(ev = slurp(path, &len, err, errsz))) goto out;
+    if (put_file(gdir, "events.csv", ev, len, err, errsz) != 0) goto out;
+    size_t tl = strlen(text);
+    char *t2 = realloc(text, tl + 2);
+    if (!t2) { snprintf(err, errsz, "out of memory"); goto out; }
+    text = t2;
+    text[tl] = '\n';
+    text[tl + 1] = 0;
+    if (put_file(gdir, "run.json", text, tl + 1, err, errsz) != 0) goto out;
+    rc = 0;
+out:
+    free(ev);
+    free(text);
+    cJSON_Delete(g);
+    cJSON_Delete(root);
+    kx_runread_free(&d);
+    return rc;
+}

@@ -1,0 +1,645 @@
+/*
+** kx_plot — a run's figures through gnuplot.  See kx_plot.h.
+**
+** The generated script holds the data itself, one datablock per trace
+** ($T0, $T1, ...), so gnuplot parses every sample once however many figures
+** and formats read it; the script is a temporary file in the output folder.
+*/
+#define _POSIX_C_SOURCE 200809L
+#include "kx_plot.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+extern char **environ;
+
+#define NPANEL 2
+
+enum { OP_COL, OP_DIFF, OP_ABSDIFF_RUNNING, OP_LIMIT };
+
+typedef struct trace_def {
+    kx_plot_trace_info info;
+    int fig, panel, op;
+    const char *a, *b;           /* columns: the value is a, a - b or |a - b| */
+} trace_def;
+
+typedef struct fig_def {
+    const char *name;
+    const char *title;           /* first line of the figure's title */
+    const char *note;            /* second line */
+    const char *ylabel[NPANEL];
+    int logy[NPANEL];
+} fig_def;
+
+/* Colours: Okabe-Ito's colour-blind-safe set, one meaning each. */
+#define C_BULLET 0x0072B2u   /* blue: Bullet (the simulation) */
+#define C_REF    0xE69F00u   /* orange: the reference (Newton-Euler) */
+#define C_CMD    0xCC79A7u   /* reddish purple: knee commanded */
+#define C_POWER  0x009E73u   /* bluish green: actuator power */
+#define C_LIMIT  0x5E3C99u   /* dark purple: the device force limit */
+#define C_TRACK  0x56B4E9u   /* sky blue: knee tracking error */
+#define C_DFORCE 0x009E73u   /* bluish green: actuator force difference */
+#define C_DX     0x56B4E9u   /* sky blue: x components' difference */
+#define C_DY     0xCC79A7u   /* reddish purple: y components' difference */
+
+static const fig_def figs[] = {
+    { "b_force", "Joint force at B (cf. the paper's figs. 5 and 6)",
+      "force on rocker 3 from the thigh at the hip pivot B, thigh frame (x anterior, y superior)",
+      { "B_x [N]", "B_y [N]" }, { 0, 0 } },
+    { "i_point", "Point I on the tibia (cf. the paper's figs. 9 and 10)",
+      "position of I, 250 mm below the tibia pivot H, thigh frame (origin at the hip pivot B)",
+      { "I_x [mm]", "I_y [mm]" }, { 0, 0 } },
+    { "actuator", "Linear actuator (elements 1-2)",
+      "force along O→A (> 0 pushes A away from O) and mechanical power F·dS1/dt",
+      { "force F [N]", "power P [W]" }, { 0, 0 } },
+    { "knee", "Knee flexion",
+      "commanded by the session's motion law and achieved by the Bullet model",
+      { "knee flexion θ [deg]", "θ_{cmd} − θ [deg]" }, { 0, 0 } },
+    { "validation", "Bullet − reference (the validation)",
+      "|Bullet − reference| over the running samples (state 0) on a log scale; exact zeros leave gaps",
+      { "|Bullet − reference| [N]", "|Bullet − reference| [mm]" }, { 1, 1 } },
+};
+#define NFIG ((int)(sizeof figs / sizeof figs[0]))
+
+static const trace_def traces[] = {
+    { { "b_force", "B_x Bullet", C_BULLET, 0 }, 0, 0, OP_COL, "b_fx_N", NULL },
+    { { "b_force", "B_x reference", C_REF, 1 }, 0, 0, OP_COL, "ref_b_fx_N", NULL },
+    { { "b_force", "B_y Bullet", C_BULLET, 0 }, 0, 1, OP_COL, "b_fy_N", NULL },
+    { { "b_force", "B_y reference", C_REF, 1 }, 0, 1, OP_COL, "ref_b_fy_N", NULL },
+    { { "i_point", "I_x Bullet", C_BULLET, 0 }, 1, 0, OP_COL, "i_x_mm", NULL },
+    { { "i_point", "I_x reference", C_REF, 1 }, 1, 0, OP_COL, "ref_i_x_mm", NULL },
+    { { "i_point", "I_y Bullet", C_BULLET, 0 }, 1, 1, OP_COL, "i_y_mm", NULL },
+    { { "i_point", "I_y reference", C_REF, 1 }, 1, 1, OP_COL, "ref_i_y_mm", NULL },
+    { { "actuator", "F Bullet", C_BULLET, 0 }, 2, 0, OP_COL, "actuator_force_N", NULL },
+    { { "actuator", "F reference", C_REF, 1 }, 2, 0, OP_COL, "ref_actuator_force_N", NULL },
+    { { "actuator", "device force limit", C_LIMIT, 1 }, 2, 0, OP_LIMIT, "actuator_force_N", NULL },
+    { { "actuator", "P Bullet", C_POWER, 0 }, 2, 1, OP_COL, "actuator_power_W", NULL },
+    { { "knee", "θ achieved (Bullet)", C_BULLET, 0 }, 3, 0, OP_COL, "knee_deg", NULL },
+    { { "knee", "θ commanded", C_CMD, 1 }, 3, 0, OP_COL, "knee_cmd_deg", NULL },
+    { { "knee", "tracking error", C_TRACK, 0 }, 3, 1, OP_DIFF, "knee_cmd_deg", "knee_deg" },
+    { { "validation", "actuator force", C_DFORCE, 0 }, 4, 0, OP_ABSDIFF_RUNNING,
+      "actuator_force_N", "ref_actuator_force_N" },
+    { { "validation", "B_x", C_DX, 0 }, 4, 0, OP_ABSDIFF_RUNNING, "b_fx_N", "ref_b_fx_N" },
+    { { "validation", "B_y", C_DY, 0 }, 4, 0, OP_ABSDIFF_RUNNING, "b_fy_N", "ref_b_fy_N" },
+    { { "validation", "I_x", C_DX, 0 }, 4, 1, OP_ABSDIFF_RUNNING, "i_x_mm", "ref_i_x_mm" },
+    { { "validation", "I_y", C_DY, 0 }, 4, 1, OP_ABSDIFF_RUNNING, "i_y_mm", "ref_i_y_mm" },
+};
+#define NTRACE ((int)(sizeof traces / sizeof traces[0]))
+
+const kx_plot_trace_info *kx_plot_traces(int *n)
+{
+    static kx_plot_trace_info pub[NTRACE];
+    for (int i = 0; i < NTRACE; i++) pub[i] = traces[i].info;
+    *n = NTRACE;
+    return pub;
+}
+
+const char *const *kx_plot_figures(int *n)
+{
+    static const char *names[NFIG];
+    for (int i = 0; i < NFIG; i++) names[i] = figs[i].name;
+    *n = NFIG;
+    return names;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* mkdir -p */
+static int make_dirs(const char *dir, char *err, size_t errsz)
+{
+    char p[1100];
+    if (snprintf(p, sizeof p, "%s", dir) >= (int)sizeof p) {
+        snprintf(err, errsz, "%s: path too long", dir);
+        return -1;
+    }
+    size_t n = strlen(p);
+    for (size_t i = 1; i <= n; i++) {
+        if (p[i] != '/' && p[i] != 0) continue;
+        char c = p[i];
+        p[i] = 0;
+        struct stat st;
+        if (stat(p, &st) == 0) {
+            if (!S_ISDIR(st.st_mode)) {
+                snprintf(err, errsz, "%s: cannot create the folder: %s is not a folder", dir, p);
+                return -1;
+            }
+        } else if (mkdir(p, 0777) != 0 && errno != EEXIST) {
+            snprintf(err, errsz, "%s: cannot create the folder: %s", p, strerror(errno));
+            return -1;
+        }
+        p[i] = c;
+    }
+    return 0;
+}
+
+/* A gnuplot single-quoted string: ' doubled, control characters dropped. */
+static void gp_str(FILE *f, const char *s)
+{
+    fputc('\'', f);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '\'') fputs("''", f);
+        else if (c < 0x20 || c == 0x7f) fputc(' ', f);
+        else fputc(c, f);
+    }
+    fputc('\'', f);
+}
+
+/* The same, with each "\n" in s a line break (gnuplot's "\n"). */
+static void gp_str_nl(FILE *f, const char *s)
+{
+    const char *nl = strchr(s, '\n');
+    if (!nl) { gp_str(f, s); return; }
+    char part[400];
+    snprintf(part, sizeof part, "%.*s", (int)(nl - s), s);
+    gp_str(f, part);
+    fputs(".\"\\n\".", f);
+    gp_str_nl(f, nl + 1);
+}
+
+/* Text width in UTF-8 characters (continuation bytes not counted). */
+static int text_len(const char *s)
+{
+    int n = 0;
+    for (; *s; s++) if (((unsigned char)*s & 0xC0) != 0x80) n++;
+    return n;
+}
+
+typedef struct trace_data {
+    long npts;                   /* points written */
+    double peak;                 /* largest |value| (NaN if none) */
+} trace_data;
+
+/* The value of trace t at row i (NaN: no point). */
+static double trace_value(const kx_run_data *d, const int *ca, const int *cb, int state_col,
+                          int t, long i)
+{
+    const trace_def *td = &traces[t];
+    double a = d->col[ca[t]][i];
+    switch (td->op) {
+    case OP_COL: return a;
+    case OP_DIFF: return a - d->col[cb[t]][i];
+    case OP_ABSDIFF_RUNNING: {
+        if (state_col >= 0 && d->col[state_col][i] != 0) return NAN;
+        double v = fabs(a - d->col[cb[t]][i]);
+        return v > 0 ? v : NAN;
+    }
+    default: return NAN;
+    }
+}
+
+/* Writes trace t as datablock $T<t>: every sample when the run is short,
+** else per bucket of rows its minimum and maximum in time order. */
+static void write_block(FILE *f, const kx_run_data *d, const int *ca, const int *cb,
+                        int state_col, int t, long max_points, trace_data *out)
+{
+    long n = d->nrows;
+    long bucket = 1;
+    if (n > max_points) bucket = (2 * n + max_points - 1) / max_points;
+    const double *tc = d->col[0];
+    out->npts = 0;
+    out->peak = NAN;
+    fprintf(f, "$T%d << EOD\n", t);
+    int gap = 1;                  /* last line written was a break (or none yet) */
+    for (long s = 0; s < n; s += bucket) {
+        long e = s + bucket < n ? s + bucket : n;
+        long imin = -1, imax = -1;
+        for (long i = s; i < e; i++) {
+            double v = trace_value(d, ca, cb, state_col, t, i);
+            if (!isfinite(v)) {
+                if (bucket == 1 && !gap) { fputc('\n', f); gap = 1; }
+                continue;
+            }
+            if (imin < 0 || v < trace_value(d, ca, cb, state_col, t, imin)) imin = i;
+            if (imax < 0 || v > trace_value(d, ca, cb, state_col, t, imax)) imax = i;
+            if (!(fabs(v) <= out->peak)) out->peak = fabs(v);
+        }
+        if (imin < 0) {
+            if (!gap) { fputc('\n', f); gap = 1; }
+            continue;
+        }
+        long first = imin < imax ? imin : imax, second = imin < imax ? imax : imin;
+        fprintf(f, "%.9g %.7g\n", tc[first], trace_value(d, ca, cb, state_col, t, first));
+        out->npts++;
+        if (second != first) {
+            fprintf(f, "%.9g %.7g\n", tc[second], trace_value(d, ca, cb, state_col, t, second));
+            out->npts++;
+        }
+        gap = 0;
+    }
+    fputs("EOD\n", f);
+}
+
+/* Layout, in pixels and the font size, shared by every figure. */
+typedef struct layout {
+    int w, h;
+    double fs;                   /* font size (pt) */
+    double lw;                   /* trace line width */
+    double l, r;                 /* plot area, screen fractions */
+    double top[NPANEL], bot[NPANEL];
+    double key_x;
+    int label_rows;
+} layout;
+
+typedef struct marks {
+    int nphase;
+    double pt[64];               /* phase start times */
+    char pname[64][160];
+    int prow[64];                /* label row above the top panel */
+    int nstop;
+    double st[8];
+    char sdetail[8][400];
+    double shade_from;           /* first sample not running (NaN: none) */
+} marks;
+
+static void collect_marks(const kx_run_data *d, int state_col, double t0, double t1,
+                          const layout *L, marks *m)
+{
+    memset(m, 0, sizeof *m);
+    m->shade_from = NAN;
+    for (int i = 0; i < d->nevents; i++) {
+        const kx_run_event *e = &d->events[i];
+        if (!strcmp(e->kind, "phase_start") && m->nphase < 64) {
+            m->pt[m->nphase] = e->t;
+            snprintf(m->pname[m->nphase], sizeof m->pname[0], "%s", e->phase);
+            m->nphase++;
+        } else if (!strcmp(e->kind, "safety_stop") && m->nstop < 8) {
+            m->st[m->nstop] = e->t;
+            snprintf(m->sdetail[m->nstop], sizeof m->sdetail[0], "%s", e->detail);
+            m->nstop++;
+        }
+    }
+    if (state_col >= 0)
+        for (long i = 0; i < d->nrows; i++)
+            if (d->col[state_col][i] != 0) { m->shade_from = d->col[0][i]; break; }
+    /* Phase names above the top panel, staggered over up to three rows
+    ** when they would overlap. */
+    double plot_px = (L->r - L->l) * L->w, cw = 0.55 * L->fs * 0.9;
+    double row_end[3] = { -INFINITY, -INFINITY, -INFINITY };
+    for (int i = 0; i < m->nphase; i++) {
+        double x = (m->pt[i] - t0) / (t1 - t0) * plot_px;
+        double wpx = (text_len(m->pname[i]) + 1.5) * cw;
+        int row = 0;
+        for (row = 0; row < 3; row++) if (x >= row_end[row]) break;
+        if (row == 3) {       /* all taken: the row that frees first */
+            row = 0;
+            for (int k = 1; k < 3; k++) if (row_end[k] < row_end[row]) row = k;
+        }
+        row_end[row] = x + wpx;
+        m->prow[i] = row;
+    }
+}
+
+static void rgb(FILE *f, unsigned c) { fprintf(f, "rgb '#%06X'", c & 0xFFFFFFu); }
+
+static void write_figure(FILE *f, const kx_run_data *d, int fig, const char *out_path,
+                         const layout *L, const marks *m, const trace_data *td,
+                         double t0, double t1)
+{
+    const fig_def *fd = &figs[fig];
+    fprintf(f, "\n# ---- %s\nreset\n", fd->name);
+    fputs("set output ", f); gp_str(f, out_path); fputc('\n', f);
+    char title[600];
+    snprintf(title, sizeof title, "%s — session '%s', run %s", fd->title,
+             d->session[0] ? d->session : "?", d->status[0] ? d->status : "of unknown status");
+    fputs("set multiplot title ", f);
+    gp_str(f, title);
+    fputs(".\"\\n\".", f);
+    gp_str(f, fd->note);
+    fputs(" noenhanced\n", f);
+    fprintf(f, "set xrange [%.9g:%.9g]\n", t0, t1);
+    fputs("set grid xtics ytics lt 1 lc rgb '#DDDDDD' lw 1\nset border lw 1\n"
+          "set tics out nomirror\nset mxtics\nset xlabel 'time t [s]'\n"
+          "set offsets 0, 0, graph 0.06, graph 0.06\n"
+          "set style textbox opaque noborder margins 2,1\n", f);
+    int obj = 1;
+    if (isfinite(m->shade_from)) {
+        fprintf(f, "set object %d rect from %.9g, graph 0 to %.9g, graph 1 behind "
+                "fc ", obj++, m->shade_from, t1);
+        rgb(f, KX_PLOT_RGB_STOP);
+        fputs(" fs transparent solid 0.10 noborder\n", f);
+    }
+    int arrow = 1;
+    for (int i = 0; i < m->nphase; i++) {
+        if (m->pt[i] <= t0 + 1e-9 * (t1 - t0) || m->pt[i] > t1) continue;
+        fprintf(f, "set arrow %d from %.9g, graph 0 to %.9g, graph 1 nohead back lc ",
+                arrow++, m->pt[i], m->pt[i]);
+        rgb(f, KX_PLOT_RGB_PHASE);
+        fprintf(f, " lw %.2f dt (6,4)\n", 0.75 * L->lw);
+    }
+    for (int i = 0; i < m->nstop; i++) {
+        fprintf(f, "set arrow %d from %.9g, graph 0 to %.9g, graph 1 nohead front lc ",
+                arrow++, m->st[i], m->st[i]);
+        rgb(f, KX_PLOT_RGB_STOP);
+        fprintf(f, " lw %.2f\n", 1.25 * L->lw);
+    }
+    for (int p = 0; p < NPANEL; p++) {
+        fprintf(f, "set lmargin at screen %.4f\nset rmargin at screen %.4f\n"
+                "set tmargin at screen %.4f\nset bmargin at screen %.4f\n",
+                L->l, L->r, L->top[p], L->bot[p]);
+        fputs("set ylabel ", f); gp_str(f, fd->ylabel[p]); fputc('\n', f);
+        if (fd->logy[p]) fputs("set logscale y\nset format y '10^{%T}'\n", f);
+        else fputs("unset logscale y\nset format y '%g'\n", f);
+        fprintf(f, "set key at screen %.4f, screen %.4f left top Left reverse samplen 3 "
+                "spacing 1.15 noautotitle\n", L->key_x, L->top[p]);
+        fputs("unset label\n", f);
+        if (p == 0) {
+            for (int i = 0; i < m->nphase; i++) {
+                if (m->pt[i] < t0 || m->pt[i] > t1) continue;
+                fputs("set label ", f); gp_str(f, m->pname[i]);
+                fprintf(f, " at %.9g, graph 1 offset char 0.3, char %.2f left noenhanced "
+                        "font ',%.1f' tc ", m->pt[i], 0.55 + 1.15 * m->prow[i], 0.9 * L->fs);
+                rgb(f, KX_PLOT_RGB_PHASE);
+                fputc('\n', f);
+            }
+            for (int i = 0; i < m->nstop; i++) {
+                char s[500];
+                snprintf(s, sizeof s, "safety stop at %.2f s: %s", m->st[i], m->sdetail[i]);
+                int right = (m->st[i] - t0) > 0.55 * (t1 - t0);
+                fputs("set label ", f); gp_str(f, s);
+                fprintf(f, " at %.9g, graph 0.06 %s offset char %s, 0 noenhanced boxed front "
+                        "font ',%.1f' tc ", m->st[i], right ? "right" : "left",
+                        right ? "-0.8" : "0.8", L->fs);
+                rgb(f, KX_PLOT_RGB_STOP);
+                fputc('\n', f);
+            }
+        }
+        /* The traces of this panel; a trace with no point gets a key entry only. */
+        int any = 0;
+        for (int t = 0; t < NTRACE; t++)
+            if (traces[t].fig == fig && traces[t].panel == p && td[t].npts > 0) any = 1;
+        if (!any) {
+            fputs("set yrange [1e-6:1]\nset label 'no samples to show' at graph 0.5, graph 0.5 "
+                  "center\n", f);
+        } else {
+            fputs("set autoscale y\n", f);
+        }
+        fputs("plot ", f);
+        int first = 1;
+        for (int t = 0; t < NTRACE; t++) {
+            const trace_def *tr = &traces[t];
+            if (tr->fig != fig || tr->panel != p) continue;
+            char key[200];
+            snprintf(key, sizeof key, "%s", tr->info.label);
+            if (!first) fputs(", \\\n     ", f);
+            first = 0;
+            if (tr->op == OP_LIMIT) {
+                /* the limit on the side where the force peaks */
+                double lim = d->max_force;
+                int col = kx_runread_col(d, tr->a);
+                double lo = INFINITY, hi = -INFINITY;
+                for (long i = 0; col >= 0 && i < d->nrows; i++) {
+                    double v = d->col[col][i];
+                    if (v < lo) lo = v;
+                    if (v > hi) hi = v;
+                }
+                double peak = fmax(fabs(lo), fabs(hi));
+                double y = (isfinite(lo) && -lo > hi) ? -lim : lim;
+                if (isfinite(peak) && peak >= 0.25 * lim) {
+                    snprintf(key, sizeof key, "limit |F| = %g N", lim);
+                    fprintf(f, "%.9g w l lw %.2f dt (4,3,1,3) lc ", y, L->lw);
+                } else {
+                    /* far below the limit: keep the force readable and say so */
+                    snprintf(key, sizeof key, "limit |F| = %g N\n(off scale: peak %.0f %%)",
+                             lim, isfinite(peak) && lim > 0 ? 100 * peak / lim : 0.0);
+                    fprintf(f, "keyentry w l lw %.2f dt (4,3,1,3) lc ", L->lw);
+                }
+                rgb(f, tr->info.rgb);
+                fputs(" title ", f); gp_str_nl(f, key);
+                continue;
+            }
+            if (fd->logy[p] && td[t].npts > 0)
+                snprintf(key, sizeof key, "%s (peak %.3g %s)", tr->info.label, td[t].peak,
+                         p == 0 ? "N" : "mm");
+            if (td[t].npts == 0) {
+                snprintf(key + strlen(key), sizeof key - strlen(key), " (%s)",
+                         fd->logy[p] ? "identical" : "no data");
+                fputs("keyentry w l lw 1 lc ", f);
+                rgb(f, tr->info.rgb);
+                fputs(" title ", f); gp_str(f, key);
+                continue;
+            }
+            /* solid traces wide, dashed ones narrower on top of them, so
+            ** two curves that coincide still both show */
+            fprintf(f, "$T%d u 1:2 w l lw %.2f %s lc ", t,
+                    tr->info.dashed ? 1.25 * L->lw : 2.0 * L->lw,
+                    tr->info.dashed ? "dt (8,4)" : "dt 1");
+            rgb(f, tr->info.rgb);
+            fputs(" title ", f); gp_str(f, key);
+        }
+        if (!any) fputs(", 1/0 notitle", f);
+        fputc('\n', f);
+    }
+    fputs("unset multiplot\nset output\n", f);
+}
+
+static void set_layout(layout *L, int w, int h, int label_rows)
+{
+    L->w = w;
+    L->h = h;
+    double s = sqrt((double)w * h / (1200.0 * 800.0));
+    L->fs = 11.0 * s;
+    if (L->fs < 7) L->fs = 7;
+    if (L->fs > 28) L->fs = 28;
+    L->lw = 2.0 * (L->fs / 11.0 > 1 ? L->fs / 11.0 : 1);   /* thin lines */
+    double lh = 1.45 * L->fs;     /* a line of text, px */
+    L->label_rows = label_rows;
+    L->l = 9.5 * L->fs / w;
+    L->r = 1.0 - 20.5 * L->fs / w;
+    if (L->r < L->l + 0.3) L->r = L->l + 0.3;
+    L->key_x = L->r + 1.2 * L->fs / w;
+    double title = 3.2 * lh, labels = label_rows > 0 ? (0.6 + 1.15 * label_rows) * lh : 0.4 * lh;
+    double below = 4.2 * lh, gap = 4.6 * lh;
+    double avail = h - title - labels - below - gap;
+    double ph = avail / 2;
+    if (ph < 20) ph = 20;
+    L->top[0] = 1.0 - (title + labels) / h;
+    L->bot[0] = L->top[0] - ph / h;
+    L->top[1] = L->bot[0] - gap / h;
+    L->bot[1] = L->top[1] - ph / h;
+    if (L->bot[1] < 0.02) L->bot[1] = 0.02;
+}
+
+static int run_gnuplot(const char *prog, const char *script, char *err, size_t errsz)
+{
+    int pfd[2];
+    if (pipe(pfd) != 0) {
+        snprintf(err, errsz, "gnuplot: pipe: %s", strerror(errno));
+        return -1;
+    }
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_adddup2(&fa, pfd[1], 2);
+    posix_spawn_file_actions_addclose(&fa, pfd[0]);
+    posix_spawn_file_actions_addclose(&fa, pfd[1]);
+    char *argv[] = { (char *)prog, (char *)script, NULL };
+    pid_t pid;
+    int rc = posix_spawnp(&pid, prog, &fa, NULL, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    close(pfd[1]);
+    if (rc != 0) {
+        close(pfd[0]);
+        snprintf(err, errsz, "cannot run %s: %s%s", prog, strerror(rc),
+                 rc == ENOENT ? " (install Debian's gnuplot-nox; scripts/setup.sh does)" : "");
+        return -1;
+    }
+    char buf[4096];
+    size_t len = 0;
+    for (;;) {
+        char tmp[1024];
+        ssize_t k = read(pfd[0], tmp, sizeof tmp);
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) break;
+        size_t take = (size_t)k < sizeof buf - 1 - len ? (size_t)k : sizeof buf - 1 - len;
+        memcpy(buf + len, tmp, take);
+        len += take;
+    }
+    close(pfd[0]);
+    buf[len] = 0;
+    int status;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) {
+            snprintf(err, errsz, "%s: waitpid: %s", prog, strerror(errno));
+            return -1;
+        }
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return 0;
+    /* gnuplot's message, on one line */
+    for (size_t i = 0; i < len; i++) if (buf[i] == '\n' || buf[i] == '\r') buf[i] = ' ';
+    char *msg = buf;
+    while (*msg == ' ') msg++;
+    for (size_t e = strlen(msg); e > 0 && msg[e - 1] == ' '; e--) msg[e - 1] = 0;
+    if (WIFEXITED(status))
+        snprintf(err, errsz, "%s failed (exit %d): %s", prog, WEXITSTATUS(status),
+                 *msg ? msg : "no message");
+    else
+        snprintf(err, errsz, "%s killed by signal %d: %s", prog,
+                 WIFSIGNALED(status) ? WTERMSIG(status) : 0, *msg ? msg : "no message");
+    return -1;
+}
+
+int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts *opts,
+                  kx_plot_result *res, int *why, char *err, size_t errsz)
+{
+    kx_plot_opts o = opts ? *opts : (kx_plot_opts){ 0 };
+    if (o.width <= 0 || o.height <= 0) { o.width = 1200; o.height = 800; }
+    if (!(o.formats & (KX_PLOT_PNG | KX_PLOT_SVG))) o.formats = KX_PLOT_PNG | KX_PLOT_SVG;
+    if (o.max_points <= 0) o.max_points = 20000;
+    if (o.max_points < 4) o.max_points = 4;
+    if (!o.gnuplot) o.gnuplot = "gnuplot";
+    memset(res, 0, sizeof *res);
+    *why = KX_PLOT_FAIL_DATA;
+
+    int ca[NTRACE], cb[NTRACE];
+    for (int t = 0; t < NTRACE; t++) {
+        ca[t] = kx_runread_col(d, traces[t].a);
+        cb[t] = traces[t].b ? kx_runread_col(d, traces[t].b) : 0;
+        if (ca[t] < 0 || cb[t] < 0) {
+            snprintf(err, errsz, "%s/samples.csv: no column %s", d->dir,
+                     ca[t] < 0 ? traces[t].a : traces[t].b);
+            return -1;
+        }
+    }
+    if (d->nrows < 1) {
+        snprintf(err, errsz, "%s/samples.csv: no samples to plot", d->dir);
+        return -1;
+    }
+    int state_col = kx_runread_col(d, "state");
+    double t0 = d->col[0][0], t1 = d->col[0][d->nrows - 1];
+    if (!(t1 > t0)) { t0 -= 0.5; t1 += 0.5; }
+
+    *why = KX_PLOT_FAIL_IO;
+    if (make_dirs(out_dir, err, errsz) != 0) return -1;
+    char script[1200];
+    snprintf(script, sizeof script, "%s/.kx_plot-XXXXXX", out_dir);
+    int fd = mkstemp(script);
+    if (fd < 0) {
+        snprintf(err, errsz, "%s: cannot write a temporary file there: %s", out_dir,
+                 strerror(errno));
+        return -1;
+    }
+    FILE *f = fdopen(fd, "w");
+    if (!f) {
+        snprintf(err, errsz, "%s: %s", script, strerror(errno));
+        close(fd);
+        unlink(script);
+        return -1;
+    }
+
+    double w0 = now_s();
+    layout L;
+    set_layout(&L, o.width, o.height, 1);
+    marks m;
+    collect_marks(d, state_col, t0, t1, &L, &m);
+    int rows = 0;
+    for (int i = 0; i < m.nphase; i++) if (m.prow[i] + 1 > rows) rows = m.prow[i] + 1;
+    set_layout(&L, o.width, o.height, rows);
+
+    fputs("# kneexo plot: generated, removed after use\nset encoding utf8\n", f);
+    trace_data td[NTRACE];
+    for (int t = 0; t < NTRACE; t++) {
+        td[t].npts = 0;
+        td[t].peak = NAN;
+        if (traces[t].op == OP_LIMIT) continue;
+        write_block(f, d, ca, cb, state_col, t, o.max_points, &td[t]);
+        if (td[t].npts > res->points_per_trace) res->points_per_trace = td[t].npts;
+    }
+    char font[64];
+    snprintf(font, sizeof font, "Sans,%.1f", L.fs);
+    for (int fmt = 0; fmt < 2; fmt++) {
+        int bit = fmt == 0 ? KX_PLOT_PNG : KX_PLOT_SVG;
+        if (!(o.formats & bit)) continue;
+        if (bit == KX_PLOT_PNG)
+            fprintf(f, "\nset term pngcairo size %d,%d enhanced font '%s' background "
+                    "rgb '#FFFFFF' linewidth 1\n", o.width, o.height, font);
+        else
+            fprintf(f, "\nset term svg size %d,%d enhanced font '%s' background "
+                    "rgb '#FFFFFF' linewidth 1\n", o.width, o.height, font);
+        for (int g = 0; g < NFIG; g++) {
+            if (res->nfiles >= (int)(sizeof res->files / sizeof res->files[0])) break;
+            char *path = res->files[res->nfiles++];
+            snprintf(path, sizeof res->files[0], "%s/%s.%s", out_dir, figs[g].name,
+                     bit == KX_PLOT_PNG ? "png" : "svg");
+            write_figure(f, d, g, path, &L, &m, td, t0, t1);
+        }
+    }
+    int werr = ferror(f);
+    int cerr = fclose(f);
+    res->data_s = now_s() - w0;
+    if (werr || cerr != 0) {
+        snprintf(err, errsz, "%s: writing failed: %s", script, strerror(errno));
+        unlink(script);
+        return -1;
+    }
+
+    *why = KX_PLOT_FAIL_GNUPLOT;
+    double g0 = now_s();
+    int rc = run_gnuplot(o.gnuplot, script, err, errsz);
+    res->gnuplot_s = now_s() - g0;
+    unlink(script);
+    if (rc != 0) return -1;
+    for (int i = 0; i < res->nfiles; i++) {
+        struct stat st;
+        if (stat(res->files[i], &st) != 0 || st.st_size == 0) {
+            snprintf(err, errsz, "%s did not write %s", o.gnuplot, res->files[i]);
+            return -1;
+        }
+    }
+    *why = 0;
+    return 0;
+}

@@ -1,0 +1,67 @@
+/*
+** kx_plot — figures of a run directory, drawn by gnuplot (pngcairo and svg
+** terminals) from a generated script: the paper's figs. 5/6 (B joint force),
+** 9/10 (point I), the actuator's force and power against the device limit,
+** the knee commanded and achieved, and the Bullet - reference differences.
+**
+** One gnuplot process draws every figure.  Its data go to a temporary file
+** in the output folder (decimated to at most max_points per trace, keeping
+** each bucket's minimum and maximum so peaks survive) and the script to
+** another; both are removed afterwards.  Phase starts are grey dashed
+** vertical lines with the phase names above the top panel; a safety stop is
+** a red line with its cause, and the samples after it (stopping, held) are
+** shaded light red.
+*/
+#ifndef KX_PLOT_H
+#define KX_PLOT_H
+
+#include <stddef.h>
+#include "kx_runread.h"
+
+enum { KX_PLOT_PNG = 1, KX_PLOT_SVG = 2 };
+
+/* Why kx_plot_write failed: the caller maps these to exit codes. */
+enum {
+    KX_PLOT_FAIL_DATA = 1,     /* the run lacks a column or samples (exit 2) */
+    KX_PLOT_FAIL_IO = 2,       /* the output folder or a temporary file (exit 4) */
+    KX_PLOT_FAIL_GNUPLOT = 3   /* gnuplot missing, failing or writing nothing (exit 1) */
+};
+
+typedef struct kx_plot_opts {
+    int width, height;         /* pixels (the SVG's size too); 0: 1200 x 800 */
+    int formats;               /* KX_PLOT_PNG | KX_PLOT_SVG; 0: both */
+    long max_points;           /* per trace in the data file; 0: 20000 */
+    const char *gnuplot;       /* program, looked up in PATH; NULL: "gnuplot" */
+} kx_plot_opts;
+
+typedef struct kx_plot_result {
+    int nfiles;
+    char files[16][1100];      /* the figures written, in order */
+    long points_per_trace;     /* the most points any trace got */
+    double data_s, gnuplot_s;  /* wall time writing the data, running gnuplot */
+} kx_plot_result;
+
+/* One trace of one figure, with its colour (0xRRGGBB). */
+typedef struct kx_plot_trace_info {
+    const char *figure;        /* file name without extension: "b_force" */
+    const char *label;         /* the key's text */
+    unsigned rgb;
+    int dashed;                /* 1: dashed (reference, commanded, limit) */
+} kx_plot_trace_info;
+
+/* Colours of the markers (not traces). */
+#define KX_PLOT_RGB_PHASE 0x7F7F7Fu   /* phase start lines and names */
+#define KX_PLOT_RGB_STOP  0xE41A1Cu   /* safety stop line and label */
+
+/* Every trace of every figure, in drawing order. */
+const kx_plot_trace_info *kx_plot_traces(int *n);
+/* The figures' names ("b_force", ...), in order. */
+const char *const *kx_plot_figures(int *n);
+
+/* Writes every figure of run into out_dir (created if missing) as
+** NAME.png and/or NAME.svg.  Returns 0, or -1 with *why (KX_PLOT_FAIL_*)
+** and the message (gnuplot's own stderr when it fails). */
+int kx_plot_write(const kx_run_data *run, const char *out_dir, const kx_plot_opts *opts,
+                  kx_plot_result *res, int *why, char *err, size_t errsz);
+
+#endif

@@ -1,0 +1,46 @@
+/*
+** kx_video — H.264 video files (libx264 through libavcodec/libavformat,
+** yuv420p, constant frame rate; MP4 unless the file name says otherwise).
+** Encoding runs on its own thread behind a small bounded queue of frames, so
+** it overlaps the rendering: kx_video_push copies a frame in and returns as
+** soon as a slot is free.
+**
+** The file is written under a temporary name beside the target and renamed
+** into place by kx_video_close, so a failed or aborted export leaves no
+** partial video.  Every failing call sets *io to 1 when the cause is I/O (the
+** directory, the disk: exit 4 upstream) and 0 otherwise.
+*/
+#ifndef KX_VIDEO_H
+#define KX_VIDEO_H
+
+#include <stddef.h>
+
+typedef struct kx_video_opts {
+    const char *preset;     /* x264 preset; NULL: "veryfast" */
+    int crf;                /* quality; <= 0: 23 */
+    int queue;              /* frames in flight; <= 0: 4 */
+} kx_video_opts;
+
+typedef struct kx_video kx_video;
+
+/* Opens path for w x h RGBA frames (even sizes) at fps frames a second.
+** opts may be NULL.  Returns 0, or -1 with the reason in err. */
+int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *opts,
+                  kx_video **out, int *io, char *err, size_t errsz);
+
+/* Queues one frame (w x h RGBA, top row first; copied).  Blocks while the
+** queue is full.  Returns 0, or -1 if the encoder has failed (its reason). */
+int kx_video_push(kx_video *v, const unsigned char *rgba, int *io, char *err,
+                  size_t errsz);
+
+/* Encodes what is queued, finishes the file and renames it into place;
+** frees v in every case.  Returns 0, or -1 (no file left behind). */
+int kx_video_close(kx_video *v, int *io, char *err, size_t errsz);
+
+/* Stops, deletes the temporary file and frees v. */
+void kx_video_abort(kx_video *v);
+
+/* Frames pushed so far. */
+long kx_video_frames(const kx_video *v);
+
+#endif

@@ -1,0 +1,85 @@
+# kneexo — the knee exoskeleton mechanism model.
+#
+# Dumitru N., Copilusi C., Dumitru S., Rusu L., Rosu E., "A Knee Exoskeleton
+# Mechanism Dynamic Analysis" (text: docs/knee-exoskeleton-paper.txt).
+# Read by app/kx_model_file.c: every key is required unless marked optional,
+# unknown keys are refused, units are in the key names (mm, deg, m, kg, s, N)
+# and are converted to SI on loading.  Points are [x, y] in the thigh frame:
+# origin at the hip pivot B, x anterior, y superior (gravity along -y).
+
+# Geometry at the reference height (the paper's Fig. 4 kinematic scheme and
+# its table of dimensions; the lengths AB, BC, CD, DE, DF, GH and the stroke
+# range are also stated in the text of Sec. III).
+geometry:
+  O_mm: [6.62, -257.91]     # actuator pivot on the thigh (element 1)
+  B_mm: [0, 0]              # hip joint, rocker 3 pivot
+  E_mm: [-73.99, -385.74]   # knee joint, rocker 5 pivot (BE = femur)
+  H_mm: [0, -419.87]        # tibia (element 7) pivot
+  L2_mm: 200                # actuator: O->A = S1 + L2
+  AB_mm: 39.18              # element 3 (Sec. III: 39.18 mm)
+  BC_mm: 63.8               # element 3 (Sec. III: 63.8 mm)
+  beta_deg: 180             # element 3, angle C-B-A
+  CD_mm: 392                # element 4, coupler (Sec. III: 392 mm)
+  ED_mm: 39.18              # element 5 (Sec. III: DE 39.18 mm)
+  EF_mm: 60                 # element 5
+  DF_mm: 90                 # element 5 (Sec. III: 90 mm)
+  GF_mm: 75.76              # element 6
+  GH_mm: 30                 # element 7 (Sec. III: 30 mm)
+  delta_deg: 166.2          # element 7, angle at H
+  HI_mm: 250                # point I on the tibia axis below H (Figs. 9-10)
+
+# Patient scaling: the geometry above is for ref_height_m; segment lengths
+# scale with height (Winter, "Biomechanics and Motor Control of Human
+# Movement", anthropometric table: thigh 0.245 H, leg 0.246 H, leg + foot
+# 0.061 of body mass, CoM 0.606 of the leg length below the knee, radius of
+# gyration about the CoM 0.416 of the leg length).
+anthropometry:
+  ref_height_m: 1.70        # the paper's subject (Sec. II: 1.70 m)
+  femur_factor: 0.245
+  shank_factor: 0.246
+  limb_mass_factor: 0.061
+  limb_com_factor: 0.606
+  limb_gyration_factor: 0.416
+
+gravity_m_s2: 9.81
+
+# Device limits.
+limits:
+  knee_deg: [-5, 90]        # knee flexion range
+  stroke_mm: [10, 100]      # S1, the actuator stroke (Sec. III: 10 to 100 mm)
+  force_max_N: 2500         # |actuator force|
+  knee_velocity_max_deg_s: 360
+
+# Bullet settings (see docs/stack-notes.md: chains + Dantzig, cfm 1e-12).
+solver:
+  dt_s: 0.0025              # largest step meeting the accuracy targets with margin (README sweep)
+  solver: dantzig           # dantzig | lemke | pgs
+  layout: chains            # chains (one multibody per open chain) | single
+  iterations: 50
+  cfm: 1.0e-12
+  erp: 1.0                  # loop drift correction per step (README sweep)
+  preroll_steps: 20
+
+# The paper's subject (Sec. II: male, 47 years, 72 kg, 1.70 m).
+patient_default:
+  height_m: 1.70
+  mass_kg: 72
+  limb_load: false          # true: element 7 carries the shank and foot
+
+# One entry per element, in element-id order (0 thigh frame, 1..7 as in
+# Fig. 4).  Meshes are under assets/meshes.  Solid aluminium alloy links
+# (Sec. IV): 2700 kg/m^3.  mass_override_kg is optional: when given it
+# replaces density x mesh volume (the cylinder carries its motor).
+elements:
+  - {name: thigh_frame, mesh: thigh_frame.obj, density_kg_m3: 2700}
+  - {name: cylinder,    mesh: cylinder.obj,    density_kg_m3: 2700, mass_override_kg: 0.9}
+  - {name: rod,         mesh: rod.obj,         density_kg_m3: 2700, mass_override_kg: 0.25}
+  - {name: rocker3,     mesh: rocker3.obj,     density_kg_m3: 2700}
+  - {name: coupler,     mesh: coupler.obj,     density_kg_m3: 2700}
+  - {name: rocker5,     mesh: rocker5.obj,     density_kg_m3: 2700}
+  - {name: link6,       mesh: link6.obj,       density_kg_m3: 2700}
+  - {name: tibia,       mesh: tibia.obj,       density_kg_m3: 2700}
+
+# Thigh frame mesh: vertices below this y stretch with the femur when the
+# patient's height differs from ref_height_m.
+thigh_split_y_mm: -322
