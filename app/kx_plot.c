@@ -86,7 +86,7 @@ static const trace_def traces[] = {
     { { "knee", "θ achieved (Bullet)", C_BULLET, 0 }, 3, 0, OP_COL, "knee_deg", NULL },
     { { "knee", "θ commanded", C_CMD, 1 }, 3, 0, OP_COL, "knee_cmd_deg", NULL },
     { { "knee", "tracking error", C_TRACK, 0 }, 3, 1, OP_DIFF, "knee_cmd_deg", "knee_deg" },
-    { { "validation", "actuator force", C_DFORCE, 0 }, 4, 0, OP_ABSDIFF_RUNNING,
+    { { "validation", "F", C_DFORCE, 0 }, 4, 0, OP_ABSDIFF_RUNNING,
       "actuator_force_N", "ref_actuator_force_N" },
     { { "validation", "B_x", C_DX, 0 }, 4, 0, OP_ABSDIFF_RUNNING, "b_fx_N", "ref_b_fx_N" },
     { { "validation", "B_y", C_DY, 0 }, 4, 0, OP_ABSDIFF_RUNNING, "b_fy_N", "ref_b_fy_N" },
@@ -304,6 +304,23 @@ static void collect_marks(const kx_run_data *d, int state_col, double t0, double
     }
 }
 
+/* How many decimals column col was written with (a sample of its rows), or
+** -1 when more than 9 or not a fixed number. */
+static int col_decimals(const kx_run_data *d, int col)
+{
+    long step = d->nrows / 2000 + 1;
+    for (int k = 0; k <= 9; k++) {
+        double sc = pow(10.0, k);
+        int ok = 1;
+        for (long i = 0; i < d->nrows && ok; i += step) {
+            double x = d->col[col][i] * sc;
+            if (isfinite(x) && fabs(x - nearbyint(x)) > 1e-3) ok = 0;
+        }
+        if (ok) return k;
+    }
+    return -1;
+}
+
 static void rgb(FILE *f, unsigned c) { fprintf(f, "rgb '#%06X'", c & 0xFFFFFFu); }
 
 static void write_figure(FILE *f, const kx_run_data *d, int fig, const char *out_path,
@@ -378,25 +395,31 @@ static void write_figure(FILE *f, const kx_run_data *d, int fig, const char *out
                 fputc('\n', f);
             }
         }
-        /* The traces of this panel; a trace with no point gets a key entry only. */
-        int any = 0;
+        /* The traces of this panel; a trace with no point gets a key entry
+        ** only.  The plot command goes to a buffer first, and notes (single
+        ** lines) under the key are collected on the way. */
+        int any = 0, nkey = 0;
         for (int t = 0; t < NTRACE; t++)
             if (traces[t].fig == fig && traces[t].panel == p && td[t].npts > 0) any = 1;
-        if (!any) {
+        if (!any)
             fputs("set yrange [1e-6:1]\nset label 'no samples to show' at graph 0.5, graph 0.5 "
                   "center\n", f);
-        } else {
+        else
             fputs("set autoscale y\n", f);
-        }
-        fputs("plot ", f);
-        int first = 1;
+        char *cmd = NULL;
+        size_t cmdlen = 0;
+        FILE *pc = open_memstream(&cmd, &cmdlen);
+        if (!pc) { fputs("# out of memory\n", f); continue; }
+        char note[8][160];
+        int nnote = 0;
+        const char *unit = p == 0 ? "N" : "mm";
+        fputs("plot ", pc);
         for (int t = 0; t < NTRACE; t++) {
             const trace_def *tr = &traces[t];
             if (tr->fig != fig || tr->panel != p) continue;
             char key[200];
             snprintf(key, sizeof key, "%s", tr->info.label);
-            if (!first) fputs(", \\\n     ", f);
-            first = 0;
+            if (nkey++) fputs(", \\\n     ", pc);
             if (tr->op == OP_LIMIT) {
                 /* the limit on the side where the force peaks */
                 double lim = d->max_force;
@@ -409,40 +432,71 @@ static void write_figure(FILE *f, const kx_run_data *d, int fig, const char *out
                 }
                 double peak = fmax(fabs(lo), fabs(hi));
                 double y = (isfinite(lo) && -lo > hi) ? -lim : lim;
+                snprintf(key, sizeof key, "limit |F| = %g N", lim);
                 if (isfinite(peak) && peak >= 0.25 * lim) {
-                    snprintf(key, sizeof key, "limit |F| = %g N", lim);
-                    fprintf(f, "%.9g w l lw %.2f dt (4,3,1,3) lc ", y, L->lw);
+                    fprintf(pc, "%.9g w l lw %.2f dt (4,3,1,3) lc ", y, L->lw);
                 } else {
                     /* far below the limit: keep the force readable and say so */
-                    snprintf(key, sizeof key, "limit |F| = %g N\n(off scale: peak %.0f %%)",
-                             lim, isfinite(peak) && lim > 0 ? 100 * peak / lim : 0.0);
-                    fprintf(f, "keyentry w l lw %.2f dt (4,3,1,3) lc ", L->lw);
+                    snprintf(note[nnote++], sizeof note[0],
+                             "limit off scale: peak |F| %.0f N, %.0f %% of it",
+                             isfinite(peak) ? peak : 0.0,
+                             isfinite(peak) && lim > 0 ? 100 * peak / lim : 0.0);
+                    fprintf(pc, "keyentry w l lw %.2f dt (4,3,1,3) lc ", L->lw);
                 }
-                rgb(f, tr->info.rgb);
-                fputs(" title ", f); gp_str_nl(f, key);
+                rgb(pc, tr->info.rgb);
+                fputs(" title ", pc); gp_str(pc, key);
                 continue;
             }
-            if (fd->logy[p] && td[t].npts > 0)
-                snprintf(key, sizeof key, "%s (peak %.3g %s)", tr->info.label, td[t].peak,
-                         p == 0 ? "N" : "mm");
+            if (fd->logy[p] && td[t].npts > 0 && nnote < 8)
+                snprintf(note[nnote++], sizeof note[0], "peak %s: %.3g %s", tr->info.label,
+                         td[t].peak, unit);
             if (td[t].npts == 0) {
                 snprintf(key + strlen(key), sizeof key - strlen(key), " (%s)",
                          fd->logy[p] ? "identical" : "no data");
-                fputs("keyentry w l lw 1 lc ", f);
-                rgb(f, tr->info.rgb);
-                fputs(" title ", f); gp_str(f, key);
+                fputs("keyentry w l lw 1 lc ", pc);
+                rgb(pc, tr->info.rgb);
+                fputs(" title ", pc); gp_str(pc, key);
                 continue;
             }
             /* solid traces wide, dashed ones narrower on top of them, so
             ** two curves that coincide still both show */
-            fprintf(f, "$T%d u 1:2 w l lw %.2f %s lc ", t,
+            fprintf(pc, "$T%d u 1:2 w l lw %.2f %s lc ", t,
                     tr->info.dashed ? 1.25 * L->lw : 2.0 * L->lw,
                     tr->info.dashed ? "dt (8,4)" : "dt 1");
-            rgb(f, tr->info.rgb);
-            fputs(" title ", f); gp_str(f, key);
+            rgb(pc, tr->info.rgb);
+            fputs(" title ", pc); gp_str(pc, key);
         }
-        if (!any) fputs(", 1/0 notitle", f);
-        fputc('\n', f);
+        if (fd->logy[p]) {
+            /* the log's rounding: differences at this level are not the models' */
+            int dec = -1;
+            for (int t = 0; t < NTRACE; t++) {
+                if (traces[t].fig != fig || traces[t].panel != p) continue;
+                int da = col_decimals(d, kx_runread_col(d, traces[t].a));
+                int db = col_decimals(d, kx_runread_col(d, traces[t].b));
+                if (da < 0 || db < 0) { dec = -1; break; }
+                int k = da < db ? da : db;
+                if (dec < 0 || k < dec) dec = k;
+            }
+            if (dec >= 0) {
+                char key[120];
+                snprintf(key, sizeof key, "log rounding %.0e %s", pow(10.0, -dec), unit);
+                fprintf(pc, ", \\\n     %.0e w l lw %.2f dt (2,3) lc ", pow(10.0, -dec), L->lw);
+                rgb(pc, KX_PLOT_RGB_ROUNDING);
+                fputs(" title ", pc); gp_str(pc, key);
+                nkey++;
+            }
+        }
+        if (!any) fputs(", 1/0 notitle", pc);
+        fputc('\n', pc);
+        fclose(pc);
+        double lh = 1.15 * 1.45 * L->fs / L->h;   /* a key line, screen fraction */
+        for (int i = 0; i < nnote; i++) {
+            fputs("set label ", f); gp_str(f, note[i]);
+            fprintf(f, " at screen %.4f, screen %.4f left font ',%.1f' noenhanced\n",
+                    L->key_x, L->top[p] - (nkey + 0.6 + 1.05 * i) * lh, 0.9 * L->fs);
+        }
+        fputs(cmd, f);
+        free(cmd);
     }
     fputs("unset multiplot\nset output\n", f);
 }

@@ -52,6 +52,7 @@ typedef struct kx_plot_trace_info {
 /* Colours of the markers (not traces). */
 #define KX_PLOT_RGB_PHASE 0x7F7F7Fu   /* phase start lines and names */
 #define KX_PLOT_RGB_STOP  0xE41A1Cu   /* safety stop line and label */
+#define KX_PLOT_RGB_ROUNDING 0x404040u /* the log's rounding level (validation) */
 
 /* Every trace of every figure, in drawing order. */
 const kx_plot_trace_info *kx_plot_traces(int *n);
