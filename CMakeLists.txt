@@ -106,6 +106,7 @@ foreach(src ${KX_TEST_SRC})
 endforeach()
 # End-to-end tests of the command: tests/cli/*.sh, run with the binary's path.
 file(GLOB KX_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/cli/*.sh)
+list(REMOVE_ITEM KX_CLI_TESTS ${CMAKE_SOURCE_DIR}/tests/cli/lib.sh)   # sourced, not a test
 foreach(sh ${KX_CLI_TESTS})
   get_filename_component(name ${sh} NAME_WE)
   add_test(NAME cli_${name} COMMAND sh ${sh} $<TARGET_FILE:kneexo>

@@ -9,6 +9,7 @@
 #include "kx_cmd.h"
 #include "kx_control.h"
 #include "kx_live.h"
+#include "kx_live_window.h"
 #include "kx_log.h"
 #include "kx_model_file.h"
 #include "kx_runlog.h"
@@ -355,6 +356,10 @@ int kx_cmd_live(int argc, char **argv)
             if (kx_arg_number(a, v, 0.05, 60, &ramp, err, sizeof err) != 0)
                 return kx_cmd_fail("live", KX_EXIT_USAGE, err);
             i++;
+        } else if (!strcmp(a, "--size")) {
+            if (kx_live_window_size(v, err, sizeof err) != 0)
+                return kx_cmd_fail("live", KX_EXIT_USAGE, err);
+            i++;
         } else if (!strcmp(a, "--realtime")) {
             if (kx_arg_number(a, v, 0.05, 100, &speed, err, sizeof err) != 0)
                 return kx_cmd_fail("live", KX_EXIT_USAGE, err);
@@ -369,6 +374,9 @@ int kx_cmd_live(int argc, char **argv)
         return kx_cmd_fail("live", KX_EXIT_USAGE, "--headless needs --control FILE (or -) or --replay RUN_DIR");
     if (replay && script)
         return kx_cmd_fail("live", KX_EXIT_USAGE, "--replay takes the script from the run; give no SESSION.yaml");
+    /* No display: refuse before a run directory is made. */
+    if (!is_headless && kx_live_window_probe(err, sizeof err) != 0)
+        return kx_cmd_fail("live", KX_EXIT_USAGE, err);
     static kx_live L;
     int code = kx_live_open(&L, script, replay, out, quiet, ramp, err, sizeof err);
     if (code) {

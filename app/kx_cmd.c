@@ -12,6 +12,8 @@ static const kx_command commands[] = {
     { "run", kx_cmd_run },
     { "validate", kx_cmd_validate },
     { "summary", kx_cmd_summary },
+    { "render", kx_cmd_render },
+    { "snapshot", kx_cmd_snapshot },
     { "plot", kx_cmd_plot },
     { "live", kx_cmd_live },
     { "compare", kx_cmd_compare },

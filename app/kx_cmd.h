@@ -42,6 +42,8 @@ int kx_cmd_simulate(int argc, char **argv);
 int kx_cmd_run(int argc, char **argv);
 int kx_cmd_validate(int argc, char **argv);
 int kx_cmd_summary(int argc, char **argv);
+int kx_cmd_render(int argc, char **argv);     /* app/cmd_render.c */
+int kx_cmd_snapshot(int argc, char **argv);
 int kx_cmd_plot(int argc, char **argv);
 int kx_cmd_compare(int argc, char **argv);
 int kx_cmd_live(int argc, char **argv);

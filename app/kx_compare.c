@@ -276,6 +276,8 @@ static void compare_result(const cJSON *g, const cJSON *r, const kx_cmp_opts *o,
             }
             continue;
         }
+        if (!strcmp(key, "summary") && rep->summary_rate_run != rep->summary_rate_golden)
+            continue;            /* computed from the logged samples: another rate */
         if (!strcmp(key, "safety_stop") && !rv) {
             const cJSON *c = cJSON_GetObjectItemCaseSensitive(gv, "cause");
             add_item(rep, "safety_stop", "the golden stopped (%.200s), the run did not",
@@ -417,6 +419,18 @@ int kx_compare_runs(const kx_run_data *run, const kx_run_data *gold, const kx_cm
             goto out;
         }
     }
+    /* The summary is computed from the logged samples: it is compared only
+    ** when the run logged at the rate of the golden's source run (judged by
+    ** the spacing of the first two samples). */
+    const cJSON *gdt = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(gj, "golden"), "run_sample_dt_s");
+    if (cJSON_IsNumber(gdt) && run->nrows >= 2) {
+        double rdt = run->col[0][1] - run->col[0][0];
+        if (fabs(rdt - gdt->valuedouble) > KX_CMP_T_ALIGN) {
+            rep->summary_rate_run = 1 / rdt;
+            rep->summary_rate_golden = 1 / gdt->valuedouble;
+        }
+    }
     if (compare_samples(run, gold, o, rep, err, errsz) != 0) goto out;
     compare_events(run, gold, o, rep);
     compare_result(gj, rj, o, rep);
@@ -468,6 +482,9 @@ void kx_compare_print(FILE *f, const kx_run_data *run, const kx_run_data *gold,
     fprintf(f, "result: status %s (golden %s); %d summary values compared; %d result "
             "mismatch%s\n", run->status[0] ? run->status : "?", gold->status,
             rep->summary_values, res_bad, res_bad == 1 ? "" : "es");
+    if (rep->summary_rate_run != rep->summary_rate_golden)
+        fprintf(f, "(summary not compared: the run logged at %g Hz, the golden's run at "
+                "%g Hz)\n", rep->summary_rate_run, rep->summary_rate_golden);
     for (int j = 0; j < rep->ncols; j++) {
         const kx_cmp_col *c = &rep->col[j];
         if (c->missing)
@@ -593,8 +610,8 @@ int kx_golden_write(const char *run_dir, const char *gdir, int every, char *err,
     cJSON *info = cJSON_AddObjectToObject(g, "golden");
     cJSON_AddNumberToObject(info, "every", every);
     cJSON_AddNumberToObject(info, "run_rows", (double)d.nrows);
-    const cJSON *lr = cJSON_GetObjectItemCaseSensitive(root, "log_rate_hz");
-    if (cJSON_IsNumber(lr)) cJSON_AddNumberToObject(info, "run_log_rate_hz", lr->valuedouble);
+    if (d.nrows >= 2)
+        cJSON_AddNumberToObject(info, "run_sample_dt_s", d.col[0][1] - d.col[0][0]);
     text = cJSON_Print(g);
     if (!text) { snprintf(err, errsz, "out of memory"); goto out; }
 

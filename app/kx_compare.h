@@ -21,7 +21,9 @@
 **            text, times within the "events" tolerance;
 **   result   status, safety stop cause (and its time), steps, MLCP
 **            fallbacks, the number of warnings, simulated time, and every
-**            number of the summary (tolerance by the key's unit suffix).
+**            number of the summary (tolerance by the key's unit suffix; the
+**            summary only when the run logged at the golden's source rate,
+**            since it is computed from the logged samples).
 ** Tolerances default by column family (kx_compare_default_tol) and can be
 ** overridden per name.
 */
@@ -70,6 +72,8 @@ typedef struct kx_cmp_report {
     int extra_cols;              /* run columns not in the golden */
     int golden_events, run_events;
     int summary_values;          /* summary numbers compared */
+    double summary_rate_run, summary_rate_golden;   /* log rates, Hz, set when
+                                    they differ: the summary is not compared */
     int nitems, cap_items;
     kx_cmp_item *items;
     int nmismatch;               /* failing columns + items */

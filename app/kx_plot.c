@@ -65,7 +65,7 @@ static const fig_def figs[] = {
       "commanded by the session's motion law and achieved by the Bullet model",
       { "knee flexion θ [deg]", "θ_{cmd} − θ [deg]" }, { 0, 0 } },
     { "validation", "Bullet − reference (the validation)",
-      "|Bullet − reference| over the running samples (state 0) on a log scale; exact zeros leave gaps",
+      NULL,   /* written from the windows used */
       { "|Bullet − reference| [N]", "|Bullet − reference| [mm]" }, { 1, 1 } },
 };
 #define NFIG ((int)(sizeof figs / sizeof figs[0]))
@@ -86,7 +86,7 @@ static const trace_def traces[] = {
     { { "knee", "θ achieved (Bullet)", C_BULLET, 0 }, 3, 0, OP_COL, "knee_deg", NULL },
     { { "knee", "θ commanded", C_CMD, 1 }, 3, 0, OP_COL, "knee_cmd_deg", NULL },
     { { "knee", "tracking error", C_TRACK, 0 }, 3, 1, OP_DIFF, "knee_cmd_deg", "knee_deg" },
-    { { "validation", "F", C_DFORCE, 0 }, 4, 0, OP_ABSDIFF_RUNNING,
+    { { "validation", "actuator F", C_DFORCE, 0 }, 4, 0, OP_ABSDIFF_RUNNING,
       "actuator_force_N", "ref_actuator_force_N" },
     { { "validation", "B_x", C_DX, 0 }, 4, 0, OP_ABSDIFF_RUNNING, "b_fx_N", "ref_b_fx_N" },
     { { "validation", "B_y", C_DY, 0 }, 4, 0, OP_ABSDIFF_RUNNING, "b_fy_N", "ref_b_fy_N" },
@@ -159,18 +159,6 @@ static void gp_str(FILE *f, const char *s)
     fputc('\'', f);
 }
 
-/* The same, with each "\n" in s a line break (gnuplot's "\n"). */
-static void gp_str_nl(FILE *f, const char *s)
-{
-    const char *nl = strchr(s, '\n');
-    if (!nl) { gp_str(f, s); return; }
-    char part[400];
-    snprintf(part, sizeof part, "%.*s", (int)(nl - s), s);
-    gp_str(f, part);
-    fputs(".\"\\n\".", f);
-    gp_str_nl(f, nl + 1);
-}
-
 /* Text width in UTF-8 characters (continuation bytes not counted). */
 static int text_len(const char *s)
 {
@@ -202,14 +190,13 @@ static double trace_value(const kx_run_data *d, const int *ca, const int *cb, in
     }
 }
 
-/* Writes trace t as datablock $T<t>: every sample when the run is short,
-** else per bucket of rows its minimum and maximum in time order. */
+/* Writes trace t as datablock $T<t>, per bucket of rows (one row when the
+** run is short): its minimum and maximum in time order, or (max_only) its
+** maximum alone. */
 static void write_block(FILE *f, const kx_run_data *d, const int *ca, const int *cb,
-                        int state_col, int t, long max_points, trace_data *out)
+                        int state_col, int t, long bucket, int max_only, trace_data *out)
 {
     long n = d->nrows;
-    long bucket = 1;
-    if (n > max_points) bucket = (2 * n + max_points - 1) / max_points;
     const double *tc = d->col[0];
     out->npts = 0;
     out->peak = NAN;
@@ -218,25 +205,24 @@ static void write_block(FILE *f, const kx_run_data *d, const int *ca, const int 
     for (long s = 0; s < n; s += bucket) {
         long e = s + bucket < n ? s + bucket : n;
         long imin = -1, imax = -1;
+        double vmin = 0, vmax = 0;
         for (long i = s; i < e; i++) {
             double v = trace_value(d, ca, cb, state_col, t, i);
-            if (!isfinite(v)) {
-                if (bucket == 1 && !gap) { fputc('\n', f); gap = 1; }
-                continue;
-            }
-            if (imin < 0 || v < trace_value(d, ca, cb, state_col, t, imin)) imin = i;
-            if (imax < 0 || v > trace_value(d, ca, cb, state_col, t, imax)) imax = i;
+            if (!isfinite(v)) continue;
+            if (imin < 0 || v < vmin) { imin = i; vmin = v; }
+            if (imax < 0 || v > vmax) { imax = i; vmax = v; }
             if (!(fabs(v) <= out->peak)) out->peak = fabs(v);
         }
         if (imin < 0) {
             if (!gap) { fputc('\n', f); gap = 1; }
             continue;
         }
+        if (max_only) { imin = imax; vmin = vmax; }
         long first = imin < imax ? imin : imax, second = imin < imax ? imax : imin;
-        fprintf(f, "%.9g %.7g\n", tc[first], trace_value(d, ca, cb, state_col, t, first));
+        fprintf(f, "%.9g %.7g\n", tc[first], first == imin ? vmin : vmax);
         out->npts++;
         if (second != first) {
-            fprintf(f, "%.9g %.7g\n", tc[second], trace_value(d, ca, cb, state_col, t, second));
+            fprintf(f, "%.9g %.7g\n", tc[second], second == imin ? vmin : vmax);
             out->npts++;
         }
         gap = 0;
@@ -253,6 +239,8 @@ typedef struct layout {
     double top[NPANEL], bot[NPANEL];
     double key_x;
     int label_rows;
+    long bucket, win;            /* rows per bucket (min/max), per window (max) */
+    double dt;                   /* sample interval, s */
 } layout;
 
 typedef struct marks {
@@ -323,7 +311,7 @@ static int col_decimals(const kx_run_data *d, int col)
 
 static void rgb(FILE *f, unsigned c) { fprintf(f, "rgb '#%06X'", c & 0xFFFFFFu); }
 
-static void write_figure(FILE *f, const kx_run_data *d, int fig, const char *out_path,
+static int write_figure(FILE *f, const kx_run_data *d, int fig, const char *out_path,
                          const layout *L, const marks *m, const trace_data *td,
                          double t0, double t1)
 {
@@ -333,10 +321,28 @@ static void write_figure(FILE *f, const kx_run_data *d, int fig, const char *out
     char title[600];
     snprintf(title, sizeof title, "%s — session '%s', run %s", fd->title,
              d->session[0] ? d->session : "?", d->status[0] ? d->status : "of unknown status");
+    char note[400];
+    if (!fd->note && L->win > 1)
+        snprintf(note, sizeof note, "max |Bullet − reference| over windows of %.3g s "
+                 "(%ld samples), running samples only (state 0)", L->win * L->dt, L->win);
+    else if (!fd->note)
+        snprintf(note, sizeof note, "|Bullet − reference| per sample, running samples only "
+                 "(state 0); exact zeros leave gaps");
+    else if (L->bucket > 1)
+        snprintf(note, sizeof note, "%s\ndrawn from the min and max of every %ld samples "
+                 "(%.3g s)", fd->note, L->bucket, L->bucket * L->dt);
+    else
+        snprintf(note, sizeof note, "%s", fd->note);
+    char *nl = strchr(note, '\n');
+    if (nl) *nl = 0;
     fputs("set multiplot title ", f);
     gp_str(f, title);
     fputs(".\"\\n\".", f);
-    gp_str(f, fd->note);
+    gp_str(f, note);
+    if (nl) {
+        fputs(".\"\\n\".", f);
+        gp_str(f, nl + 1);
+    }
     fputs(" noenhanced\n", f);
     fprintf(f, "set xrange [%.9g:%.9g]\n", t0, t1);
     fputs("set grid xtics ytics lt 1 lc rgb '#DDDDDD' lw 1\nset border lw 1\n"
@@ -356,7 +362,7 @@ static void write_figure(FILE *f, const kx_run_data *d, int fig, const char *out
         fprintf(f, "set arrow %d from %.9g, graph 0 to %.9g, graph 1 nohead back lc ",
                 arrow++, m->pt[i], m->pt[i]);
         rgb(f, KX_PLOT_RGB_PHASE);
-        fprintf(f, " lw %.2f dt (6,4)\n", 0.75 * L->lw);
+        fprintf(f, " lw %.2f dt (5,3)\n", 1.5 * L->lw);
     }
     for (int i = 0; i < m->nstop; i++) {
         fprintf(f, "set arrow %d from %.9g, graph 0 to %.9g, graph 1 nohead front lc ",
@@ -409,7 +415,7 @@ static void write_figure(FILE *f, const kx_run_data *d, int fig, const char *out
         char *cmd = NULL;
         size_t cmdlen = 0;
         FILE *pc = open_memstream(&cmd, &cmdlen);
-        if (!pc) { fputs("# out of memory\n", f); continue; }
+        if (!pc) return -1;
         char note[8][160];
         int nnote = 0;
         const char *unit = p == 0 ? "N" : "mm";
@@ -434,14 +440,14 @@ static void write_figure(FILE *f, const kx_run_data *d, int fig, const char *out
                 double y = (isfinite(lo) && -lo > hi) ? -lim : lim;
                 snprintf(key, sizeof key, "limit |F| = %g N", lim);
                 if (isfinite(peak) && peak >= 0.25 * lim) {
-                    fprintf(pc, "%.9g w l lw %.2f dt (4,3,1,3) lc ", y, L->lw);
+                    fprintf(pc, "%.9g w l lw %.2f dt (5,2,1,2) lc ", y, 1.5 * L->lw);
                 } else {
                     /* far below the limit: keep the force readable and say so */
                     snprintf(note[nnote++], sizeof note[0],
                              "limit off scale: peak |F| %.0f N, %.0f %% of it",
                              isfinite(peak) ? peak : 0.0,
                              isfinite(peak) && lim > 0 ? 100 * peak / lim : 0.0);
-                    fprintf(pc, "keyentry w l lw %.2f dt (4,3,1,3) lc ", L->lw);
+                    fprintf(pc, "keyentry w l lw %.2f dt (5,2,1,2) lc ", 1.5 * L->lw);
                 }
                 rgb(pc, tr->info.rgb);
                 fputs(" title ", pc); gp_str(pc, key);
@@ -460,9 +466,11 @@ static void write_figure(FILE *f, const kx_run_data *d, int fig, const char *out
             }
             /* solid traces wide, dashed ones narrower on top of them, so
             ** two curves that coincide still both show */
+            /* (when decimated, the dense swings leave dashes no meaning:
+            ** the narrow line on top stays solid) */
             fprintf(pc, "$T%d u 1:2 w l lw %.2f %s lc ", t,
-                    tr->info.dashed ? 1.25 * L->lw : 2.0 * L->lw,
-                    tr->info.dashed ? "dt (8,4)" : "dt 1");
+                    tr->info.dashed ? 1.1 * L->lw : 2.5 * L->lw,
+                    tr->info.dashed && L->bucket == 1 ? "dt (8,4)" : "dt 1");
             rgb(pc, tr->info.rgb);
             fputs(" title ", pc); gp_str(pc, key);
         }
@@ -479,7 +487,7 @@ static void write_figure(FILE *f, const kx_run_data *d, int fig, const char *out
             }
             if (dec >= 0) {
                 char key[120];
-                snprintf(key, sizeof key, "log rounding %.0e %s", pow(10.0, -dec), unit);
+                snprintf(key, sizeof key, "rounding %.0e %s", pow(10.0, -dec), unit);
                 fprintf(pc, ", \\\n     %.0e w l lw %.2f dt (2,3) lc ", pow(10.0, -dec), L->lw);
                 rgb(pc, KX_PLOT_RGB_ROUNDING);
                 fputs(" title ", pc); gp_str(pc, key);
@@ -492,16 +500,17 @@ static void write_figure(FILE *f, const kx_run_data *d, int fig, const char *out
         double lh = 1.15 * 1.45 * L->fs / L->h;   /* a key line, screen fraction */
         for (int i = 0; i < nnote; i++) {
             fputs("set label ", f); gp_str(f, note[i]);
-            fprintf(f, " at screen %.4f, screen %.4f left font ',%.1f' noenhanced\n",
+            fprintf(f, " at screen %.4f, screen %.4f left font ',%.1f'\n",
                     L->key_x, L->top[p] - (nkey + 0.6 + 1.05 * i) * lh, 0.9 * L->fs);
         }
         fputs(cmd, f);
         free(cmd);
     }
     fputs("unset multiplot\nset output\n", f);
+    return 0;
 }
 
-static void set_layout(layout *L, int w, int h, int label_rows)
+static void set_layout(layout *L, int w, int h, int label_rows, int bucket_lines)
 {
     L->w = w;
     L->h = h;
@@ -516,7 +525,7 @@ static void set_layout(layout *L, int w, int h, int label_rows)
     L->r = 1.0 - 20.5 * L->fs / w;
     if (L->r < L->l + 0.3) L->r = L->l + 0.3;
     L->key_x = L->r + 1.2 * L->fs / w;
-    double title = 3.2 * lh, labels = label_rows > 0 ? (0.6 + 1.15 * label_rows) * lh : 0.4 * lh;
+    double title = (bucket_lines > 2 ? 4.3 : 3.2) * lh, labels = label_rows > 0 ? (0.6 + 1.15 * label_rows) * lh : 0.4 * lh;
     double below = 4.2 * lh, gap = 4.6 * lh;
     double avail = h - title - labels - below - gap;
     double ph = avail / 2;
@@ -636,13 +645,24 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
     }
 
     double w0 = now_s();
+    /* Buckets: min and max of `bucket` rows keep a trace under max_points;
+    ** the differences are shown as their maximum over windows of `win`
+    ** rows (about 400 windows), which keeps every peak and drops the dips
+    ** to zero at each change of sign. */
+    long n = d->nrows;
+    long bucket = n > o.max_points ? (2 * n + o.max_points - 1) / o.max_points : 1;
+    long win = n / 400 > bucket ? n / 400 : bucket;
+    if (win < 1) win = 1;
     layout L;
-    set_layout(&L, o.width, o.height, 1);
+    set_layout(&L, o.width, o.height, 1, bucket > 1 ? 3 : 2);
     marks m;
     collect_marks(d, state_col, t0, t1, &L, &m);
     int rows = 0;
     for (int i = 0; i < m.nphase; i++) if (m.prow[i] + 1 > rows) rows = m.prow[i] + 1;
-    set_layout(&L, o.width, o.height, rows);
+    set_layout(&L, o.width, o.height, rows, bucket > 1 ? 3 : 2);
+    L.bucket = bucket;
+    L.win = win;
+    L.dt = n > 1 ? (d->col[0][n - 1] - d->col[0][0]) / (double)(n - 1) : 0;
 
     fputs("# kneexo plot: generated, removed after use\nset encoding utf8\n", f);
     trace_data td[NTRACE];
@@ -650,7 +670,8 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
         td[t].npts = 0;
         td[t].peak = NAN;
         if (traces[t].op == OP_LIMIT) continue;
-        write_block(f, d, ca, cb, state_col, t, o.max_points, &td[t]);
+        int max_only = traces[t].op == OP_ABSDIFF_RUNNING;
+        write_block(f, d, ca, cb, state_col, t, max_only ? win : bucket, max_only, &td[t]);
         if (td[t].npts > res->points_per_trace) res->points_per_trace = td[t].npts;
     }
     char font[64];
@@ -669,7 +690,13 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
             char *path = res->files[res->nfiles++];
             snprintf(path, sizeof res->files[0], "%s/%s.%s", out_dir, figs[g].name,
                      bit == KX_PLOT_PNG ? "png" : "svg");
-            write_figure(f, d, g, path, &L, &m, td, t0, t1);
+            if (write_figure(f, d, g, path, &L, &m, td, t0, t1) != 0) {
+                fclose(f);
+                unlink(script);
+                *why = KX_PLOT_FAIL_IO;
+                snprintf(err, errsz, "out of memory writing the gnuplot script");
+                return -1;
+            }
         }
     }
     int werr = ferror(f);

@@ -413,19 +413,21 @@ static void setup_cameras(kx_render *r)
     /* a frame narrower than wide enough for ~0.85 m side to side: fit width */
     if (aspect * half < 0.45 * k) hfit = 0.45 * k / aspect;
     double D = hfit / tan(fovy / 2);
-    perspective(fovy, aspect, 0.3 * D, 3.0 * D, r->proj);
+    perspective(fovy, aspect, 0.3 * D, 3.5 * D, r->proj);
     static const double el[KX_NCAM] = { 6, 6, 16 }, az[KX_NCAM] = { 0, 90, 42 };
     double tgt[KX_NCAM][3] = {
         { -0.13 * k, ymid, 0 },
-        { -0.05 * k, ymid, -0.03 * k },
+        { -0.05 * k, ymid, 0.06 * k },       /* lateral (+z) is image-left: keep the
+                                                exoskeleton clear of the HUD */
         { -0.12 * k, ymid, -0.03 * k },
     };
     for (int c = 0; c < KX_NCAM; c++) {
         double e = el[c] * PI / 180, a = az[c] * PI / 180;
-        double eye[3] = { tgt[c][0] + D * cos(e) * sin(a), tgt[c][1] + D * sin(e),
-                          tgt[c][2] + D * cos(e) * cos(a) };
+        double Dc = c == KX_CAM_THREE_QUARTER ? 1.12 * D : D;
+        double eye[3] = { tgt[c][0] + Dc * cos(e) * sin(a), tgt[c][1] + Dc * sin(e),
+                          tgt[c][2] + Dc * cos(e) * cos(a) };
         look_at(eye, tgt[c], r->view[c]);
-        r->eye_dist[c] = D;
+        r->eye_dist[c] = Dc;
     }
 }
 
@@ -634,6 +636,7 @@ static void draw_background(void)
 {
     glDisable(GL_DEPTH_TEST);
     glDisable(GL_LIGHTING);
+    glDisable(GL_CULL_FACE);
     glMatrixMode(GL_PROJECTION);
     glLoadIdentity();
     glMatrixMode(GL_MODELVIEW);
@@ -646,6 +649,7 @@ static void draw_background(void)
     glVertex2f(1, -1);
     glVertex2f(-1, -1);
     glEnd();
+    glEnable(GL_CULL_FACE);
     glEnable(GL_DEPTH_TEST);
 }
 
@@ -697,6 +701,8 @@ int kx_render_draw(kx_render *r, const kx_pose *pose, int camera,
     glViewport(0, 0, r->w, r->h);
     glClearColor(0, 0, 0, 1);
     glClear(GL_DEPTH_BUFFER_BIT);
+    static int dbg = -1; if (dbg < 0) dbg = getenv("KXDBG") ? atoi(getenv("KXDBG")) : 0;
+    if (dbg & 1) { glClearColor(0.2f,0.2f,0.2f,1); glClear(GL_COLOR_BUFFER_BIT); } else
     draw_background();
 
     glMatrixMode(GL_PROJECTION);
@@ -708,10 +714,10 @@ int kx_render_draw(kx_render *r, const kx_pose *pose, int camera,
     glLightfv(GL_LIGHT0, GL_POSITION, l0);
     glLightfv(GL_LIGHT1, GL_POSITION, l1);
 
-    draw_floor(r, camera);
+    if (!(dbg & 2)) draw_floor(r, camera);
 
     glEnable(GL_LIGHTING);
-    for (int b = 0; b < KX_NBODY; b++) {
+    for (int b = 0; b < KX_NBODY && !(dbg & 4); b++) {
         kx_frame_state f;
         kx_kin_frame(r->m, pose, b, &f);
         load_model_view(view, f.p[0], f.p[1], f.ang);

@@ -43,7 +43,7 @@ struct kx_video {
     unsigned char **slot;
     int head, count;
     int closing, failed, fail_io;
-    char fail_msg[512];
+    char fail_msg[1400];
     pthread_mutex_t mu;
     pthread_cond_t not_empty, not_full;
     pthread_t thread;
@@ -156,7 +156,7 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
         snprintf(err, errsz, "%s: bad video format %dx%d at %d fps", path, w, h, fps);
         return -1;
     }
-    av_log_set_level(AV_LOG_ERROR);
+    av_log_set_level(AV_LOG_WARNING);
     kx_video *v = calloc(1, sizeof *v);
     if (!v) { snprintf(err, errsz, "%s: out of memory", path); return -1; }
     pthread_mutex_init(&v->mu, NULL);

@@ -40,7 +40,11 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/kx_fuzz_util.c
 
 set(KX_FUZZ_TARGETS fuzz_script fuzz_model_file fuzz_mesh_load fuzz_mesh_check fuzz_gait_csv)
 foreach(name ${KX_FUZZ_TARGETS})
-  add_executable(${name} ${name}.c)
+  if(name STREQUAL "fuzz_mesh_load")
+    add_executable(${name} ${name}.c kx_fuzz_assimp.cpp)
+  else()
+    add_executable(${name} ${name}.c)
+  endif()
   target_link_libraries(${name} PRIVATE kxfz_app)
   target_compile_options(${name} PRIVATE ${KX_FZ_FLAGS} -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -11,8 +11,7 @@
 ** Properties: no crash, no UB, no out-of-bounds read on any index; the
 ** check refuses indices outside [0, nvert); massprops agrees with the
 ** check; an accepted mesh of bounded coordinates has a positive, finite
-** volume, a finite centre of mass inside its bounding box and a symmetric
-** inertia tensor with non-negative diagonal.
+** volume, a finite centre of mass and a finite, symmetric inertia tensor.
 */
 #include "kx_fuzz_util.h"
 
@@ -67,15 +66,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (mr == 0 && bound < 1e3) {
         if (!(mp.volume > 0 && isfinite(mp.volume) && isfinite(mp.mass) && mp.mass > 0))
             kx_fuzz_fail("accepted mesh: volume %g, mass %g", mp.volume, mp.mass);
+        /* No bounding-box check of the centre of mass: kx_mesh_check does
+        ** not refuse a self-intersecting surface (an inside-out fold inside
+        ** a positive total), whose centroid can lie outside the vertices. */
         for (int k = 0; k < 3; k++) {
-            double lo = INFINITY, hi = -INFINITY;
-            for (int i = 0; i < m.nvert; i++) {
-                lo = fmin(lo, m.vert[3 * i + k]);
-                hi = fmax(hi, m.vert[3 * i + k]);
-            }
-            double tol = 1e-9 * (1 + hi - lo);
-            if (!(mp.com[k] >= lo - tol && mp.com[k] <= hi + tol))
-                kx_fuzz_fail("centre of mass %g outside [%g, %g] (axis %d)", mp.com[k], lo, hi, k);
+            if (!isfinite(mp.com[k])) kx_fuzz_fail("centre of mass not finite");
             for (int j = 0; j < 3; j++) {
                 double a = mp.inertia[k][j], b = mp.inertia[j][k];
                 if (!isfinite(a) || fabs(a - b) > 1e-9 * (fabs(a) + fabs(b)) + 1e-300)

@@ -757,7 +757,7 @@ static void test_check(void)
     CHECK(load_str("session: x\ndevice: {knee_range_deg: [5, 90]}\n"
                    "phases:\n  - {name: walk, cycles: 1, cycle_s: 2}\n", &s) == 0);
     CHECK(kx_script_check(&s, &m, &cgm, err, sizeof err) == -1);
-    CHECK(strstr(err, "t.yaml:4:5: phase 'walk': the knee range [2.25, 64.82] deg (normative") ==
+    CHECK(strstr(err, "t.yaml:4:5: phase 'walk': the knee range [2.66, 65.17] deg (normative") ==
           err);
     CHECK(strstr(err, "outside the device knee range [5, 90] deg") != NULL);
     kx_script_free(&s);

@@ -1,0 +1,154 @@
+/*
+** kneexo render | snapshot — a run directory to an MP4 video or a PNG still.
+*/
+#include "kx_args.h"
+#include "kx_cmd.h"
+#include "kx_render.h"
+#include "kx_replay.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#define RENDER_USAGE "usage: kneexo render RUN_DIR [--out FILE.mp4] [--fps N] [--size WxH] " \
+    "[--camera side|front|three-quarter] [--from T] [--to T] [--no-leg] [--no-hud] " \
+    "[--preset P] [--quiet]"
+#define SNAPSHOT_USAGE "usage: kneexo snapshot RUN_DIR --t SECONDS [--out FILE.png] " \
+    "[--size WxH] [--camera side|front|three-quarter] [--no-leg] [--no-hud]"
+
+/* The flags render and snapshot share.  Returns 1 if argv[*i] was one, 0
+** if not, -1 on a bad value (message in err). */
+static int common_flag(int argc, char **argv, int *i, kx_render_opts *o,
+                       char *err, size_t errsz)
+{
+    const char *a = argv[*i], *v = *i + 1 < argc ? argv[*i + 1] : NULL;
+    if (!strcmp(a, "--out")) {
+        if (!v || !*v) { snprintf(err, errsz, "--out: expected a file name"); return -1; }
+        o->out = v;
+    } else if (!strcmp(a, "--size")) {
+        if (kx_arg_size(a, v, 16, 4096, &o->width, &o->height, err, errsz) != 0) return -1;
+        if ((o->width | o->height) & 1) {
+            snprintf(err, errsz, "--size: %dx%d: width and height must be even (H.264 "
+                     "4:2:0)", o->width, o->height);
+            return -1;
+        }
+    } else if (!strcmp(a, "--camera")) {
+        o->camera = kx_camera_parse(v);
+        if (o->camera < 0) {
+            snprintf(err, errsz, "--camera: expected side, front or three-quarter, got '%.40s'",
+                     v ? v : "");
+            return -1;
+        }
+    } else if (!strcmp(a, "--no-leg")) {
+        o->leg = 0;
+        return 1;
+    } else if (!strcmp(a, "--no-hud")) {
+        o->hud = 0;
+        return 1;
+    } else {
+        return 0;
+    }
+    (*i)++;
+    return 1;
+}
+
+int kx_cmd_render(int argc, char **argv)
+{
+    const char *cmd = "render";
+    char err[1024];
+    kx_render_opts o;
+    kx_render_opts_default(&o);
+    const char *dir = NULL;
+    int quiet = 0;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int c = common_flag(argc, argv, &i, &o, err, sizeof err);
+        if (c < 0) return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+        if (c > 0) continue;
+        if (!strcmp(a, "--fps")) {
+            long f;
+            if (kx_arg_int(a, v, 1, 120, &f, err, sizeof err) != 0)
+                return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+            o.fps = (int)f;
+            i++;
+        } else if (!strcmp(a, "--from") || !strcmp(a, "--to")) {
+            double t;
+            if (kx_arg_number(a, v, 0, 1e6, &t, err, sizeof err) != 0)
+                return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+            if (a[2] == 'f') o.from = t; else o.to = t;
+            i++;
+        } else if (!strcmp(a, "--preset")) {
+            static const char *const ok[] = { "ultrafast", "superfast", "veryfast", "faster",
+                                              "fast", "medium", NULL };
+            int k = 0;
+            while (ok[k] && (!v || strcmp(ok[k], v))) k++;
+            if (!ok[k]) {
+                snprintf(err, sizeof err, "--preset: expected ultrafast, superfast, veryfast, "
+                         "faster, fast or medium, got '%.40s'", v ? v : "");
+                return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+            }
+            o.preset = ok[k];
+            i++;
+        } else if (!strcmp(a, "--quiet")) {
+            quiet = 1;
+        } else if (a[0] == '-' && a[1]) {
+            snprintf(err, sizeof err, "unknown option '%.60s'\n" RENDER_USAGE, a);
+            return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+        } else if (!dir) {
+            dir = a;
+        } else {
+            snprintf(err, sizeof err, "one run directory only ('%.60s')\n" RENDER_USAGE, a);
+            return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+        }
+    }
+    if (!dir) return kx_cmd_fail(cmd, KX_EXIT_USAGE, "no run directory\n" RENDER_USAGE);
+    o.progress = !quiet && isatty(2);
+    kx_render_stats st;
+    o.stats = &st;
+    char path[1024];
+    int code = kx_render_run_dir(dir, &o, path, sizeof path, err, sizeof err);
+    if (code != KX_EXIT_OK) return kx_cmd_fail(cmd, code, err);
+    if (!quiet)
+        fprintf(stderr, "kneexo render: %ld frames, %.2f s at %d fps, %dx%d, in %.1f s "
+                "(%.1fx real time)\n", st.frames, st.seconds, o.fps, o.width, o.height,
+                st.wall, st.wall > 0 ? st.seconds / st.wall : 0.0);
+    printf("%s\n", path);
+    return kx_cmd_finish_stdout(cmd);
+}
+
+int kx_cmd_snapshot(int argc, char **argv)
+{
+    const char *cmd = "snapshot";
+    char err[1024];
+    kx_render_opts o;
+    kx_render_opts_default(&o);
+    const char *dir = NULL;
+    double t = NAN;
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int c = common_flag(argc, argv, &i, &o, err, sizeof err);
+        if (c < 0) return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+        if (c > 0) continue;
+        if (!strcmp(a, "--t")) {
+            if (kx_arg_number(a, v, 0, 1e6, &t, err, sizeof err) != 0)
+                return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+            i++;
+        } else if (a[0] == '-' && a[1]) {
+            snprintf(err, sizeof err, "unknown option '%.60s'\n" SNAPSHOT_USAGE, a);
+            return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+        } else if (!dir) {
+            dir = a;
+        } else {
+            snprintf(err, sizeof err, "one run directory only ('%.60s')\n" SNAPSHOT_USAGE, a);
+            return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+        }
+    }
+    if (!dir) return kx_cmd_fail(cmd, KX_EXIT_USAGE, "no run directory\n" SNAPSHOT_USAGE);
+    if (isnan(t)) return kx_cmd_fail(cmd, KX_EXIT_USAGE, "--t SECONDS is required\n" SNAPSHOT_USAGE);
+    char path[1024];
+    int code = kx_snapshot_run_dir(dir, t, &o, path, sizeof path, err, sizeof err);
+    if (code != KX_EXIT_OK) return kx_cmd_fail(cmd, code, err);
+    printf("%s\n", path);
+    return kx_cmd_finish_stdout(cmd);
+}

@@ -1,0 +1,304 @@
+/*
+** kx_replay — a run directory back into pictures.  Reads the log
+** (kx_runread), builds the model for the run's patient (kx_setup), and for
+** each frame time interpolates the log, solves the pose and draws it
+** (kx_render); frames go to the encoder thread (kx_video) or to a PNG.
+*/
+#define _POSIX_C_SOURCE 200809L
+#include "kx_replay.h"
+
+#include "kx_cmd.h"
+#include "kx_kin.h"
+#include "kx_png.h"
+#include "kx_render.h"
+#include "kx_runread.h"
+#include "kx_setup.h"
+#include "kx_video.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+void kx_render_opts_default(kx_render_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->fps = 30;
+    o->width = 1280;
+    o->height = 720;
+    o->camera = KX_CAM_SIDE;
+    o->from = NAN;
+    o->to = NAN;
+    o->leg = 1;
+    o->hud = 1;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* A loaded run, ready to give frames. */
+typedef struct replay {
+    kx_run_data d;
+    kx_model m;
+    int have_model;
+    int c_phase, c_knee_cmd, c_knee, c_force, c_state;
+    double t0, t1;                /* first and last sample, s */
+    const char *cause;            /* the safety stop's cause, or NULL */
+    double cause_t;
+    kx_pose pose;                 /* last solved pose (continuity) */
+    int have_pose;
+    int fallbacks;
+} replay;
+
+static void replay_free(replay *r)
+{
+    if (r->have_model) kx_model_free(&r->m);
+    kx_runread_free(&r->d);
+}
+
+/* Returns an exit code. */
+static int replay_load(const char *dir, replay *r, char *err, size_t errsz)
+{
+    memset(r, 0, sizeof *r);
+    if (kx_runread_load(dir, &r->d, err, errsz) != 0) return KX_EXIT_USAGE;
+    static const char *const need[] = { "t_s", "knee_deg" };
+    for (int i = 0; i < 2; i++)
+        if (kx_runread_col(&r->d, need[i]) < 0) {
+            snprintf(err, errsz, "%s/samples.csv: no column %s", dir, need[i]);
+            return KX_EXIT_USAGE;
+        }
+    if (r->d.nrows < 1) {
+        snprintf(err, errsz, "%s/samples.csv: no samples", dir);
+        return KX_EXIT_USAGE;
+    }
+    r->c_knee = kx_runread_col(&r->d, "knee_deg");
+    r->c_knee_cmd = kx_runread_col(&r->d, "knee_cmd_deg");
+    r->c_force = kx_runread_col(&r->d, "actuator_force_N");
+    r->c_phase = kx_runread_col(&r->d, "phase");
+    r->c_state = kx_runread_col(&r->d, "state");
+    r->t0 = r->d.col[0][0];
+    r->t1 = r->d.col[0][r->d.nrows - 1];
+    for (int i = 0; i < r->d.nevents; i++)
+        if (!strcmp(r->d.events[i].kind, "safety_stop")) {
+            r->cause = r->d.events[i].detail;
+            r->cause_t = r->d.events[i].t;
+            break;
+        }
+    kx_patient p = { r->d.height, r->d.mass, r->d.limb_load };
+    char e2[512];
+    if (kx_setup_model(NULL, &p, NULL, &r->m, e2, sizeof e2) != 0) {
+        snprintf(err, errsz, "%s: the run's patient: %s", dir, e2);
+        return KX_EXIT_USAGE;
+    }
+    r->have_model = 1;
+    return KX_EXIT_OK;
+}
+
+static double col_at(const replay *r, int c, long i, long j, double a)
+{
+    if (c < 0) return NAN;
+    double x = r->d.col[c][i], y = r->d.col[c][j];
+    return x + (y - x) * a;
+}
+
+/* The log at time t: the pose into r->pose, the HUD's numbers into *h. */
+static void replay_at(replay *r, double t, kx_hud_info *h)
+{
+    const kx_run_data *d = &r->d;
+    long i = kx_runread_row_at(d, t), j = i + 1 < d->nrows ? i + 1 : i;
+    double ti = d->col[0][i], tj = d->col[0][j];
+    double a = tj > ti ? (t - ti) / (tj - ti) : 0;
+    if (a < 0) a = 0;
+    if (a > 1) a = 1;
+    double knee = col_at(r, r->c_knee, i, j, a);
+    if (!isfinite(knee)) knee = r->have_pose ? r->pose.knee / DEG : 0;
+    char e[256];
+    kx_pose p;
+    if (kx_kin_solve_knee(&r->m, knee * DEG, r->have_pose ? r->pose.q : NULL, &p,
+                          e, sizeof e) == 0) {
+        r->pose = p;
+        r->have_pose = 1;
+    } else {
+        /* A logged pose the solver refuses (at a limit, say): draw the
+        ** closed-form assembly; if even that fails keep the last pose. */
+        memset(&p, 0, sizeof p);
+        if (kx_kin_assemble(&r->m, knee * DEG, p.q, e, sizeof e) == 0) {
+            kx_kin_points(&r->m, p.q, p.pt);
+            p.knee = knee * DEG;
+            r->pose = p;
+            r->have_pose = 1;
+        } else if (!r->have_pose) {
+            kx_kin_solve_knee(&r->m, 0, NULL, &r->pose, e, sizeof e);
+            r->have_pose = 1;
+        }
+        r->fallbacks++;
+    }
+    memset(h, 0, sizeof *h);
+    h->session = d->session[0] ? d->session : NULL;
+    int ph = r->c_phase >= 0 && isfinite(d->col[r->c_phase][i]) ? (int)d->col[r->c_phase][i] : -1;
+    h->phase_index = ph;
+    h->nphases = d->nphases;
+    h->phase = ph >= 0 && ph < d->nphases ? d->phase_name[ph] : NULL;
+    h->t = t;
+    h->t_end = r->t1;
+    h->knee_deg = knee;
+    h->knee_cmd_deg = col_at(r, r->c_knee_cmd, i, j, a);
+    h->force_N = col_at(r, r->c_force, i, j, a);
+    h->force_max_N = d->max_force;
+    int st = r->c_state >= 0 && isfinite(d->col[r->c_state][i]) ? (int)d->col[r->c_state][i] : 0;
+    h->state = st == 1 ? KX_HUD_STOPPING : st == 2 ? KX_HUD_HELD : KX_HUD_OK;
+    h->cause = st != 0 ? r->cause : NULL;
+}
+
+static int check_opts(const kx_render_opts *o, char *err, size_t errsz)
+{
+    if (o->fps < 1 || o->fps > 120) {
+        snprintf(err, errsz, "fps %d: expected 1..120", o->fps);
+        return -1;
+    }
+    if (o->width < 16 || o->height < 16 || o->width > 4096 || o->height > 4096 ||
+        (o->width | o->height) & 1) {
+        snprintf(err, errsz, "size %dx%d: expected even sizes in 16..4096", o->width, o->height);
+        return -1;
+    }
+    if (o->camera < 0 || o->camera >= KX_NCAM) {
+        snprintf(err, errsz, "camera %d: unknown", o->camera);
+        return -1;
+    }
+    return 0;
+}
+
+int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
+                      size_t out_sz, char *err, size_t errsz)
+{
+    if (check_opts(o, err, errsz) != 0) return KX_EXIT_USAGE;
+    double w0 = now_s();
+    replay r;
+    int code = replay_load(dir, &r, err, errsz);
+    if (code != KX_EXIT_OK) { replay_free(&r); return code; }
+    double from = isnan(o->from) ? r.t0 : o->from, to = isnan(o->to) ? r.t1 : o->to;
+    const double eps = 1e-9;
+    if (!(from >= r.t0 - eps && to <= r.t1 + eps && to > from)) {
+        snprintf(err, errsz, "interval %.3f..%.3f s: the run covers %.3f..%.3f s "
+                 "(and --from must come before --to)", from, to, r.t0, r.t1);
+        replay_free(&r);
+        return KX_EXIT_USAGE;
+    }
+    long n = (long)ceil((to - from) * o->fps - 1e-6);
+    if (n < 1) n = 1;
+    char path[1024];
+    if (o->out) snprintf(path, sizeof path, "%s", o->out);
+    else snprintf(path, sizeof path, "%s/video.mp4", dir);
+    if (out_path) snprintf(out_path, out_sz, "%s", path);
+
+    kx_render *rd = NULL;
+    kx_video *v = NULL;
+    int io = 0;
+    if (kx_render_create(o->width, o->height, &r.m, &rd, err, errsz) != 0) {
+        replay_free(&r);
+        return KX_EXIT_INTERNAL;
+    }
+    kx_render_set_leg(rd, o->leg);
+    kx_video_opts vo = { o->preset, 23, 4 };
+    if (kx_video_open(path, o->width, o->height, o->fps, &vo, &v, &io, err, errsz) != 0) {
+        kx_render_destroy(rd);
+        replay_free(&r);
+        return io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+    }
+    code = KX_EXIT_OK;
+    int shown = -1;
+    for (long k = 0; k < n; k++) {
+        double t = from + (double)k / o->fps;
+        kx_hud_info h;
+        replay_at(&r, t, &h);
+        if (kx_render_draw(rd, &r.pose, o->camera, o->hud ? &h : NULL, err, errsz) != 0) {
+            code = KX_EXIT_INTERNAL;
+            break;
+        }
+        if (kx_video_push(v, kx_render_pixels(rd), &io, err, errsz) != 0) {
+            code = io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+            break;
+        }
+        int pct = (int)(100 * (k + 1) / n);
+        if (o->progress && pct != shown) {
+            fprintf(stderr, "\rkneexo render: %ld/%ld frames (%d%%)", k + 1, n, pct);
+            shown = pct;
+        }
+    }
+    if (o->progress) fputc('\n', stderr);
+    if (code == KX_EXIT_OK) {
+        if (kx_video_close(v, &io, err, errsz) != 0) code = io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+    } else {
+        kx_video_abort(v);
+    }
+    if (o->stats) {
+        o->stats->frames = code == KX_EXIT_OK ? n : 0;
+        o->stats->seconds = (double)n / o->fps;
+        o->stats->wall = now_s() - w0;
+        o->stats->triangles = kx_render_triangles(rd);
+        o->stats->pose_fallbacks = r.fallbacks;
+    }
+    kx_render_destroy(rd);
+    replay_free(&r);
+    return code;
+}
+
+int kx_snapshot_run_dir(const char *dir, double t, const kx_render_opts *o,
+                        char *out_path, size_t out_sz, char *err, size_t errsz)
+{
+    kx_render_opts oo = *o;
+    oo.fps = 30;
+    if (check_opts(&oo, err, errsz) != 0) return KX_EXIT_USAGE;
+    replay r;
+    int code = replay_load(dir, &r, err, errsz);
+    if (code != KX_EXIT_OK) { replay_free(&r); return code; }
+    if (!(t >= r.t0 - 1e-9 && t <= r.t1 + 1e-9)) {
+        snprintf(err, errsz, "--t %.3f s: the run covers %.3f..%.3f s", t, r.t0, r.t1);
+        replay_free(&r);
+        return KX_EXIT_USAGE;
+    }
+    char path[1024];
+    if (o->out) {
+        snprintf(path, sizeof path, "%s", o->out);
+    } else {
+        char ts[64];
+        snprintf(ts, sizeof ts, "%.3f", t);
+        char *e = ts + strlen(ts) - 1;
+        while (*e == '0') *e-- = 0;
+        if (*e == '.') *e = 0;
+        snprintf(path, sizeof path, "%s/snapshot_%s.png", dir, ts);
+    }
+    if (out_path) snprintf(out_path, out_sz, "%s", path);
+    kx_render *rd = NULL;
+    if (kx_render_create(o->width, o->height, &r.m, &rd, err, errsz) != 0) {
+        replay_free(&r);
+        return KX_EXIT_INTERNAL;
+    }
+    kx_render_set_leg(rd, o->leg);
+    /* continuity: walk the pose from the start of the run to t, so the
+    ** solver stays on the branch a video would show */
+    kx_hud_info h;
+    long iend = kx_runread_row_at(&r.d, t);
+    for (long i = 0; i < iend; i += 20) replay_at(&r, r.d.col[0][i], &h);
+    replay_at(&r, t, &h);
+    code = KX_EXIT_OK;
+    if (kx_render_draw(rd, &r.pose, o->camera, o->hud ? &h : NULL, err, errsz) != 0)
+        code = KX_EXIT_INTERNAL;
+    else if (kx_png_write(path, kx_render_pixels(rd), o->width, o->height, err, errsz) != 0)
+        code = KX_EXIT_IO;
+    if (o->stats) {
+        o->stats->frames = code == KX_EXIT_OK;
+        o->stats->triangles = kx_render_triangles(rd);
+        o->stats->pose_fallbacks = r.fallbacks;
+    }
+    kx_render_destroy(rd);
+    replay_free(&r);
+    return code;
+}

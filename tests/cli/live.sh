@@ -1,0 +1,134 @@
+#!/bin/sh
+# kneexo live --headless: a control file against the equivalent session
+# script, a controlled stop, malformed and unknown commands, changes beyond
+# the device limits (refused, never clamped), --replay of a live run, and
+# `kneexo render` of a live run directory.
+. "$(dirname "$0")/lib.sh"
+OUT="$TMP/runs"
+mkdir -p "$OUT"
+
+# The last run directory made under $1 (one run per folder here).
+rundir() { echo "$1/$(ls "$1" | tail -1)"; }
+
+# cmp_cols A.csv B.csv : the columns below agree within 1e-6 + 1e-6 relative
+# (the phase column differs by design: a live run stays in its phase).
+COLS=t_s,knee_cmd_deg,knee_deg,actuator_force_N,b_fx_N,i_x_mm
+cmp_cols() {
+  awk -v COLS="$COLS" -v ABS=1e-6 -v REL=1e-6 '
+    BEGIN { FS = ","; n = split(COLS, want, ",") }
+    FNR == 1 { for (i = 1; i <= NF; i++) idx[FILENAME == ARGV[1] ? "a" : "b", $i] = i; next }
+    FILENAME == ARGV[1] { rowa[FNR] = $0; na = FNR; next }
+    {
+      nb = FNR
+      if (!(FNR in rowa)) next
+      split(rowa[FNR], fa, ",")
+      for (k = 1; k <= n; k++) {
+        c = want[k]; ia = idx["a", c]; ib = idx["b", c]
+        if (!ia || !ib) { print "missing column " c; exit 1 }
+        d = fa[ia] - $ib; if (d < 0) d = -d
+        m = $ib; if (m < 0) m = -m
+        if (d > ABS + REL * m) { if (!fails++) print "first difference: " c " at t = " fa[1] ": " fa[ia] " vs " $ib }
+      }
+    }
+    END {
+      if (na != nb) { printf "row counts differ: %d vs %d\n", na, nb; exit 1 }
+      if (fails) { printf "%d values out of tolerance\n", fails; exit 1 }
+    }' "$1" "$2" > "$TMP/cmp" 2>&1
+}
+
+cat > "$TMP/base.yaml" <<'EOF'
+session: live test
+phases:
+  - {name: a, duration_s: 30, cycle_s: 2.8, knee_deg: [0, 50], ramp_s: 2}
+EOF
+cat > "$TMP/equiv.yaml" <<'EOF'
+session: live test
+phases:
+  - {name: a, duration_s: 10, cycle_s: 2.8, knee_deg: [0, 50], ramp_s: 2}
+  - {name: b, duration_s: 20, cycle_s: 2.4, knee_deg: [0, 60], ramp_s: 2}
+EOF
+printf 'at 10 cycle 2.4\nat 10 range 0 60\nat 28 end 2\n' > "$TMP/ctl.txt"
+
+# (1) A control file gives the same motion as the equivalent script.
+expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/ctl.txt" --out "$OUT/live" --quiet
+LIVE=$(rundir "$OUT/live")
+expect_rc 0 "$KX" run "$TMP/equiv.yaml" --out "$OUT/equiv" --quiet
+EQUIV=$(rundir "$OUT/equiv")
+cmp_cols "$LIVE/samples.csv" "$EQUIV/samples.csv" && ok || bad "live vs script: $(cat "$TMP/cmp")"
+grep -q '"status":	"complete"' "$LIVE/run.json" && ok || bad "live run not complete"
+for c in 'at 10 cycle 2.4' 'at 10 range 0 60' 'at 28 end 2'; do
+  grep -q ",control,.*$c |" "$LIVE/events.csv" && ok || bad "no control event '$c'"
+done
+# ... and the comparison can fail: the script without the changes differs.
+printf 'at 28 end 2\n' > "$TMP/end.txt"
+expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/end.txt" --out "$OUT/plain" --quiet
+if cmp_cols "$(rundir "$OUT/plain")/samples.csv" "$EQUIV/samples.csv"; then
+  bad "the comparison does not see a missing change"
+else ok; fi
+
+# (2) A stop halts the motion: logged, status complete, the knee at rest
+# for the last 0.4 s (it was moving before), the run over after the hold.
+printf 'at 12 stop\n' > "$TMP/stop.txt"
+expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/stop.txt" --out "$OUT/stop" --quiet
+STOP=$(rundir "$OUT/stop")
+grep -q ',control,.*at 12 stop' "$STOP/events.csv" && ok || bad "no control event for the stop"
+grep -q '"status":	"complete"' "$STOP/run.json" && ok || bad "stopped run not complete"
+! grep -q ',safety_stop,' "$STOP/events.csv" && ok || bad "a requested stop logged as a safety stop"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+         { t[NR] = $c["t_s"]; v[NR] = $c["knee_vel_deg_s"]; n = NR }
+         END {
+           last = t[n]; if (last > 12.8 || last < 12.7) { print "last sample at " last; exit 1 }
+           for (i = 2; i <= n; i++) {
+             a = v[i] < 0 ? -v[i] : v[i]
+             if (t[i] >= last - 0.4 && a > 0.01) { print "knee moving at " t[i] ": " v[i]; exit 1 }
+             if (t[i] >= 11 && t[i] < 12 && a > moving) moving = a
+           }
+           if (moving < 10) { print "knee not moving before the stop"; exit 1 }
+         }' "$STOP/samples.csv" > "$TMP/cmp" && ok || bad "stop: $(cat "$TMP/cmp")"
+
+# (3) Malformed and unknown commands: refused with FILE:LINE, logged, and
+# they change nothing (the run equals the one without them, byte for byte).
+printf 'at 10 cycle 2.4\nbogus 3\n  speed\nat 10 range 0 60\nrange 10\nat 10x cycle 2\nat 20 speed fast\n# a comment\n\nat 28 end 2\n' > "$TMP/bad.txt"
+expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/bad.txt" --out "$OUT/bad" --quiet
+BAD=$(rundir "$OUT/bad")
+for n in 2 3 5 6 7; do expect_err "bad.txt:$n:"; done
+for n in 1 4 8 9 10; do
+  grep -q "bad.txt:$n:" "$TMP/err" && bad "good line $n reported" || ok
+done
+[ "$(grep -c ',control,.*refused' "$BAD/events.csv")" = 5 ] && ok || bad "malformed lines not logged as refused"
+cmp -s "$BAD/samples.csv" "$LIVE/samples.csv" && ok || bad "malformed lines changed the run"
+
+# (4) Changes beyond the device limits: refused, logged, never clamped.
+printf 'at 10 cycle 2.4\nat 10 range 0 60\nat 11 range 0 120\nat 12 cycle 0.3\nat 13 speed 9\nat 28 end 2\n' > "$TMP/lim.txt"
+expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/lim.txt" --out "$OUT/lim" --quiet
+LIM=$(rundir "$OUT/lim")
+expect_err "lim.txt:3: at 11 range 0 120: refused"
+expect_err "lim.txt:4: at 12 cycle 0.3: refused"
+expect_err "lim.txt:5: at 13 speed 9: refused"
+grep -q ',control,.*at 11 range 0 120 | refused' "$LIM/events.csv" && ok || bad "range refusal not logged"
+grep -q ',control,.*at 12 cycle 0.3 | refused.*velocity' "$LIM/events.csv" && ok || bad "velocity refusal not logged"
+cmp -s "$LIM/samples.csv" "$LIVE/samples.csv" && ok || bad "a refused change altered the run (clamped?)"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+         $c["knee_cmd_deg"] > m { m = $c["knee_cmd_deg"] } END { exit !(m < 60.001) }' \
+  "$LIM/samples.csv" && ok || bad "the knee went above 60 deg"
+
+# (5) --replay of a live run reproduces its samples (changes, and a stop).
+expect_rc 0 "$KX" live --headless --replay "$LIVE" --out "$OUT/replay" --quiet
+cmp -s "$(rundir "$OUT/replay")/samples.csv" "$LIVE/samples.csv" && ok || bad "replay of the live run differs"
+printf 'at 6 speed 1.1\nat 8 range 0 55\nat 12 stop\n' > "$TMP/stop2.txt"
+expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/stop2.txt" --out "$OUT/stop2" --quiet
+STOP2=$(rundir "$OUT/stop2")
+expect_rc 0 "$KX" live --headless --replay "$STOP2" --out "$OUT/replay2" --quiet
+cmp -s "$(rundir "$OUT/replay2")/samples.csv" "$STOP2/samples.csv" && ok \
+  || bad "replay of a stopped live run differs ($(wc -l < "$(rundir "$OUT/replay2")/samples.csv") rows, want $(wc -l < "$STOP2/samples.csv"))"
+expect_rc 2 "$KX" live --headless --replay "$TMP/nosuch" --out "$OUT/replay3" --quiet
+
+# (6) kneexo render of a live run directory (when the command exists).
+if "$KX" render 2>&1 | grep -q '^usage: kneexo render'; then
+  expect_rc 0 "$KX" render "$STOP" --out "$TMP/stop.mp4" --size 320x240 --fps 10 --from 11 --to 12.7 --quiet
+  [ -s "$TMP/stop.mp4" ] && ok || bad "render of a live run made no video"
+else
+  echo "note: no render command in this build; (6) skipped"
+fi
+
+done_tests

@@ -1,0 +1,68 @@
+#!/bin/sh
+# kneexo plot end to end: the figures of short_demo and safety_demo (PNG
+# size from the header, SVG), the default folder, --format and --size, no
+# temporary file left, and the refusals: a missing or malformed run
+# directory (2), an unwritable --out (4), gnuplot missing or failing (1).
+# (tests/test_plot.c checks the traces' colours in the pixels.)
+. "$(dirname "$0")/lib.sh"
+EX=sessions/examples
+FIGS="b_force i_point actuator knee validation"
+# png_size FILE: "W H" from the IHDR chunk (bytes 16-23, big-endian)
+png_size() {
+  od -An -tu1 -j16 -N8 "$1" | awk '{print $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}'
+}
+is_png() { [ "$(od -An -tx1 -N8 "$1" | tr -d ' \n')" = 89504e470d0a1a0a ]; }
+
+expect_rc 0 "$KX" run "$EX/short_demo.yaml" --out "$TMP/runs" --quiet
+RUN="$TMP/runs/$(ls "$TMP/runs" | grep short_demo)"
+
+# Defaults: RUN_DIR/plots, 1200x800, png and svg; the files on stdout.
+expect_rc 0 "$KX" plot "$RUN"
+expect_err "10 files"
+for f in $FIGS; do
+  p="$RUN/plots/$f.png"
+  if is_png "$p"; then ok; else bad "$p is not a PNG"; continue; fi
+  [ "$(png_size "$p")" = "1200 800" ] && ok || bad "$p is $(png_size "$p"), want 1200 800"
+  grep -q '<svg' "$RUN/plots/$f.svg" && ok || bad "$f.svg has no <svg"
+  grep -qx "$p" "$TMP/out" && ok || bad "stdout does not list $p"
+done
+[ "$(ls -A "$RUN/plots" | wc -l)" = 10 ] && ok || bad "plots/ holds $(ls -A "$RUN/plots" | tr '\n' ' ')"
+# each figure's trace colours are in the SVG too
+grep -q '#0072b2\|#0072B2\|rgb(  0, 114, 178)' "$RUN/plots/b_force.svg" && ok || bad "b_force.svg lacks the Bullet colour"
+
+# --out, --size, --format png: only PNGs, at that size.
+expect_rc 0 "$KX" plot "$RUN" --out "$TMP/p1/sub" --size 640x480 --format png --quiet
+for f in $FIGS; do
+  [ "$(png_size "$TMP/p1/sub/$f.png")" = "640 480" ] && ok || bad "$f.png not 640x480"
+done
+[ "$(ls "$TMP/p1/sub" | grep -c svg)" = 0 ] && ok || bad "--format png wrote SVGs"
+expect_rc 0 "$KX" plot "$RUN" --out "$TMP/p2" --format svg --quiet
+[ "$(ls "$TMP/p2" | grep -c png)" = 0 ] && [ "$(ls "$TMP/p2" | grep -c svg)" = 5 ] && ok || bad "--format svg"
+
+# The safety stop.
+expect_rc 3 "$KX" run "$EX/safety_demo.yaml" --out "$TMP/runs" --quiet
+SD="$TMP/runs/$(ls "$TMP/runs" | grep safety_demo)"
+expect_rc 0 "$KX" plot "$SD" --quiet
+grep -q 'safety stop at 3.83 s' "$SD/plots/actuator.svg" && ok || bad "actuator.svg lacks the stop label"
+grep -qi 'e41a1c\|rgb(228,  26,  28)' "$SD/plots/knee.svg" && ok || bad "knee.svg lacks the stop colour"
+
+# Refusals.
+expect_rc 2 "$KX" plot "$TMP/nosuch"; expect_err "nosuch"
+expect_rc 2 "$KX" plot; expect_err "usage"
+expect_rc 2 "$KX" plot "$RUN" --size 10x10; expect_err "size"
+expect_rc 2 "$KX" plot "$RUN" --format gif; expect_err "format"
+expect_rc 2 "$KX" plot "$RUN" --bogus; expect_err "bogus"
+BAD="$TMP/badrun"; mkdir -p "$BAD"; cp "$RUN/events.csv" "$RUN/run.json" "$BAD/"
+head -5 "$RUN/samples.csv" > "$BAD/samples.csv"; echo "1.0,0,zz" >> "$BAD/samples.csv"
+expect_rc 2 "$KX" plot "$BAD"; expect_err "samples.csv:6:"
+sed '1s/ref_b_fy_N/ref_b_fy_X/' "$RUN/samples.csv" > "$BAD/samples.csv"
+expect_rc 2 "$KX" plot "$BAD"; expect_err "ref_b_fy_N"
+expect_rc 4 "$KX" plot "$RUN" --out /dev/full/plots; expect_err "/dev/full"
+# gnuplot missing, then failing (a fake one that says why)
+mkdir -p "$TMP/bin"
+expect_rc 1 env PATH="$TMP/bin" "$KX" plot "$RUN" --out "$TMP/p3"; expect_err "gnuplot"
+printf '#!/bin/sh\necho "line 3: unknown terminal type" >&2\nexit 1\n' > "$TMP/bin/gnuplot"
+chmod +x "$TMP/bin/gnuplot"
+expect_rc 1 env PATH="$TMP/bin" "$KX" plot "$RUN" --out "$TMP/p3"; expect_err "unknown terminal type"
+[ "$(ls -A "$TMP/p3" | wc -l)" = 0 ] && ok || bad "a failed plot left $(ls -A "$TMP/p3")"
+done_tests
