@@ -13,6 +13,9 @@ option(KX_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(KX_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
+# Programs depend only on the shared libraries they use (the memcheck test
+# of a session must not load FFmpeg: its libhwy stops valgrind with SIGILL).
+add_link_options(-Wl,--as-needed)
 if(KX_WERROR)
   add_compile_options(-Werror)
 endif()

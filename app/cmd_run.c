@@ -22,96 +22,6 @@
 
 #define DEG (3.14159265358979323846 / 180.0)
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
-static int write_json(kx_log *log, const kx_session *s, const kx_runner *r,
-                      const char *status, double wall, const char *failure,
-                      char *err, size_t errsz)
-{
-    char *text = kx_runlog_json(s, r, status, kx_log_dir(log), wall, failure);
-    if (!text) { snprintf(err, errsz, "out of memory"); return -1; }
-    int rc = kx_log_write_json(log, text, err, errsz);
-    free(text);
-    return rc;
-}
-
-/* Runs a prepared session into a new run directory under out_dir. */
-int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
-                       int quiet, double rate, char *run_dir, size_t run_dir_sz)
-{
-    char err[1024], dir[1024];
-    kx_log *log = NULL;
-    /* Everything that can refuse the input comes before the run directory
-    ** exists, so a refused run leaves nothing behind. */
-    kx_runlog_ctx ctx = { NULL, &s->script, !quiet && isatty(2), 0, NULL };
-    kx_run_sink sink;
-    kx_runlog_sink(&ctx, &sink);
-    kx_runner *r;
-    if (kx_runner_create(&s->model, &s->script, &s->curve, s->motion, rate, &sink, &r,
-                         err, sizeof err) != 0)
-        return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
-    if (kx_log_open(out_dir, s->script.name, kx_runlog_header, &log, dir, sizeof dir,
-                    err, sizeof err) != 0) {
-        kx_runner_destroy(r);
-        return kx_cmd_fail(cmd, KX_EXIT_IO, err);
-    }
-    ctx.log = log;
-    if (run_dir) snprintf(run_dir, run_dir_sz, "%s", dir);
-    double w0 = now_s();
-    if (write_json(log, s, NULL, "incomplete", 0, NULL, err, sizeof err) != 0) {
-        kx_log_close(log, err + 512, 512);
-        kx_runner_destroy(r);
-        return kx_cmd_fail(cmd, KX_EXIT_IO, err);
-    }
-    if (!quiet) fprintf(stderr, "kneexo %s: %s -> %s\n", cmd, s->script.name, dir);
-    int io = 0;
-    int st = kx_runner_advance(r, INFINITY, &io, err, sizeof err);
-    double wall = now_s() - w0;
-    const char *status = st == KX_RUN_COMPLETE ? "complete"
-                       : st == KX_RUN_STOPPED ? "stopped" : "failed";
-    char e2[1024];
-    int code = KX_EXIT_OK;
-    if (st == KX_RUN_FAILED) {
-        if (ctx.tty) fputc('\n', stderr);
-        fprintf(stderr, "kneexo %s: %s\n", cmd, err);
-        code = io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
-    }
-    int jrc = write_json(log, s, r, status, wall, st == KX_RUN_FAILED ? err : NULL,
-                         e2, sizeof e2);
-    int crc = kx_log_close(log, e2 + 512, 512);
-    if (jrc != 0 || crc != 0) {
-        fprintf(stderr, "kneexo %s: %s\n", cmd, jrc != 0 ? e2 : e2 + 512);
-        kx_runner_destroy(r);
-        return KX_EXIT_IO;
-    }
-    if (!quiet && st != KX_RUN_FAILED) {
-        char *text = kx_runlog_json(s, r, status, dir, wall, NULL);
-        if (text) {
-            kx_runlog_print_summary(stdout, text, e2, sizeof e2);
-            free(text);
-        }
-        printf("run directory: %s\n", dir);
-    }
-    if (st == KX_RUN_STOPPED) {
-        double ts;
-        const char *cause = kx_runner_stop_cause(r, &ts);
-        if (cause[0]) {
-            fprintf(stderr, "kneexo %s: safety stop at %.3f s: %s\n", cmd, ts, cause);
-            code = KX_EXIT_SAFETY;
-        }
-    }
-    kx_runner_destroy(r);
-    if (code == KX_EXIT_OK) {
-        int f = kx_cmd_finish_stdout(cmd);
-        if (f) return f;
-    }
-    return code;
-}
 
 int kx_cmd_run(int argc, char **argv)
 {
@@ -147,6 +57,7 @@ int kx_cmd_run(int argc, char **argv)
         return kx_cmd_fail("run", KX_EXIT_USAGE, err);
     }
     if (rate <= 0) rate = s.script.output.log_rate_hz;
+    s.script.output.log_rate_hz = rate;   /* run.json records the rate used */
     int rc = kx_cmd_run_session("run", &s, out, quiet, rate, NULL, 0);
     kx_session_free(&s);
     return rc;

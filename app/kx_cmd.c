@@ -4,29 +4,6 @@
 #include <errno.h>
 #include <string.h>
 
-static const kx_command commands[] = {
-    { "model", kx_cmd_model },
-    { "kinematics", kx_cmd_kinematics },
-    { "inverse", kx_cmd_inverse },
-    { "simulate", kx_cmd_simulate },
-    { "run", kx_cmd_run },
-    { "validate", kx_cmd_validate },
-    { "summary", kx_cmd_summary },
-    { "render", kx_cmd_render },
-    { "snapshot", kx_cmd_snapshot },
-    { "plot", kx_cmd_plot },
-    { "live", kx_cmd_live },
-    { "compare", kx_cmd_compare },
-
-};
-
-const kx_command *kx_command_find(const char *name)
-{
-    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (!strcmp(commands[i].name, name)) return &commands[i];
-    return NULL;
-}
-
 int kx_cmd_patient_flag(int argc, char **argv, int *i, kx_patient *p,
                         char *err, size_t errsz)
 {

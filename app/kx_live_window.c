@@ -547,7 +547,7 @@ static int apply(win *W, kx_control *c, int has_at, double at)
         return -1;
     }
     if (m[0]) {                       /* refused (logged by kx_live_apply) */
-        if (!W->L->quiet) fprintf(stderr, "kneexo live: %s\n", m);
+        fprintf(stderr, "kneexo live: %s\n", m);
         const char *r = strstr(m, "refused");
         note(W, 1, "", r ? r : m);
         return 1;

@@ -3,9 +3,16 @@
 ** vertex buffers: each mesh becomes one non-indexed array of positions and
 ** normals (normals averaged across edges sharper than a crease angle, so
 ** turned parts look round and plates keep their edges), drawn with one
-** model-view per element.  The scene is rendered into a 4x multisampled
-** framebuffer object and resolved into OSMesa's buffer, then the HUD is
-** blended in on the CPU.
+** model-view per element.
+**
+** Speed: on llvmpipe the full-screen background and floor cost 4x as much
+** as the exoskeleton itself, and they never change for a camera.  They are
+** drawn once per camera into a CPU image; each frame then draws only the
+** elements and the leg over a transparent clear, with premultiplied alpha,
+** and is composited over that image on the CPU (the floor is below
+** everything, so it never hides anything).  The HUD is blended in last.
+** Multisampling (kx_render_set_antialias) is off by default: 4x costs
+** llvmpipe 4-8x the frame time, which stills can afford and videos cannot.
 **
 ** OSMesa exports the GL entry points itself: GL_GLEXT_PROTOTYPES, and no
 ** libGL in the link (stack notes).
@@ -18,6 +25,7 @@
 #include <GL/glext.h>
 
 #include <malloc.h>
+#include <stdint.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -69,6 +77,7 @@ struct kx_render {
     kx_hud *hud;
     int leg;
     int samples;                  /* multisampling (0: none) */
+    unsigned char *bg[KX_NCAM];   /* background and floor per camera, lazily */
     GLuint fbo, rb_color, rb_depth;
     gl_mesh body[KX_NBODY];
     gl_mesh legm[NLEG];
@@ -439,12 +448,22 @@ static int make_current(kx_render *r)
     return OSMesaMakeCurrent(r->ctx, r->buf, GL_UNSIGNED_BYTE, r->w, r->h) ? 0 : -1;
 }
 
-static void setup_fbo(kx_render *r)
+static void drop_fbo(kx_render *r)
+{
+    if (!r->fbo) return;
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glDeleteFramebuffers(1, &r->fbo);
+    glDeleteRenderbuffers(1, &r->rb_color);
+    glDeleteRenderbuffers(1, &r->rb_depth);
+    r->fbo = r->rb_color = r->rb_depth = 0;
+    r->samples = 0;
+}
+
+static void setup_fbo(kx_render *r, int want)
 {
     GLint maxs = 0;
+    drop_fbo(r);
     glGetIntegerv(GL_MAX_SAMPLES, &maxs);
-    const char *env = getenv("KX_RENDER_MSAA");
-    int want = env ? atoi(env) : 4;
     r->samples = want > maxs ? maxs : want;
     if (r->samples < 2) { r->samples = 0; return; }
     glGenFramebuffers(1, &r->fbo);
@@ -460,14 +479,7 @@ static void setup_fbo(kx_render *r)
                                      r->w, r->h);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
                               r->rb_depth);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-        glBindFramebuffer(GL_FRAMEBUFFER, 0);
-        glDeleteFramebuffers(1, &r->fbo);
-        glDeleteRenderbuffers(1, &r->rb_color);
-        glDeleteRenderbuffers(1, &r->rb_depth);
-        r->fbo = r->rb_color = r->rb_depth = 0;
-        r->samples = 0;
-    }
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) drop_fbo(r);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
@@ -493,7 +505,8 @@ static void setup_gl(void)
     glLightfv(GL_LIGHT1, GL_SPECULAR, s1);
     glEnable(GL_LIGHT0);
     glEnable(GL_LIGHT1);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+    /* premultiplied: colour and coverage both composite "over" */
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     glFogi(GL_FOG_MODE, GL_LINEAR);
     glHint(GL_FOG_HINT, GL_NICEST);
     glEnableClientState(GL_VERTEX_ARRAY);
@@ -541,7 +554,8 @@ int kx_render_create(int w, int h, const kx_model *m, kx_render **out,
     }
     OSMesaPixelStore(OSMESA_Y_UP, 0);
     setup_gl();
-    setup_fbo(r);
+    const char *env = getenv("KX_RENDER_MSAA");
+    if (env) setup_fbo(r, atoi(env));
     for (int i = 0; i < KX_NBODY; i++) {
         if (upload(&m->mesh[i], 35, &r->body[i]) != 0) {
             snprintf(err, errsz, "render: out of memory preparing mesh %s", kx_body_name[i]);
@@ -574,12 +588,9 @@ void kx_render_destroy(kx_render *r)
             if (r->body[i].vbo) glDeleteBuffers(1, &r->body[i].vbo);
         for (int i = 0; i < NLEG; i++)
             if (r->legm[i].vbo) glDeleteBuffers(1, &r->legm[i].vbo);
-        if (r->fbo) {
-            glDeleteFramebuffers(1, &r->fbo);
-            glDeleteRenderbuffers(1, &r->rb_color);
-            glDeleteRenderbuffers(1, &r->rb_depth);
-        }
+        drop_fbo(r);
     }
+    for (int c = 0; c < KX_NCAM; c++) free(r->bg[c]);
     if (r->ctx) OSMesaDestroyContext(r->ctx);
     kx_hud_destroy(r->hud);
     free(r->buf);
@@ -587,6 +598,17 @@ void kx_render_destroy(kx_render *r)
 }
 
 void kx_render_set_leg(kx_render *r, int on) { r->leg = on != 0; }
+
+int kx_render_set_antialias(kx_render *r, int samples)
+{
+    if (make_current(r) != 0) return 0;
+    setup_fbo(r, samples);
+    for (int c = 0; c < KX_NCAM; c++) {   /* redrawn at the new quality */
+        free(r->bg[c]);
+        r->bg[c] = NULL;
+    }
+    return r->samples;
+}
 
 const unsigned char *kx_render_pixels(const kx_render *r) { return r->buf; }
 
@@ -688,6 +710,65 @@ static void draw_floor(const kx_render *r, int cam)
     glDisable(GL_FOG);
 }
 
+static void begin_pass(kx_render *r)
+{
+    if (r->fbo) glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
+    glViewport(0, 0, r->w, r->h);
+}
+
+/* Resolves the multisampled buffer (if any) into OSMesa's and waits. */
+static void end_pass(kx_render *r)
+{
+    if (r->fbo) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+        glBlitFramebuffer(0, 0, r->w, r->h, 0, 0, r->w, r->h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    }
+    glFinish();
+}
+
+/* The camera's background and floor, drawn once into r->bg[camera]. */
+static int render_background(kx_render *r, int camera)
+{
+    size_t n = (size_t)r->w * r->h * 4;
+    unsigned char *img = malloc(n);
+    if (!img) return -1;
+    begin_pass(r);
+    glClearColor(0, 0, 0, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw_background();
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixd(r->proj);
+    glMatrixMode(GL_MODELVIEW);
+    glDepthMask(GL_FALSE);
+    draw_floor(r, camera);
+    glDepthMask(GL_TRUE);
+    end_pass(r);
+    memcpy(img, r->buf, n);
+    for (size_t i = 3; i < n; i += 4) img[i] = 255;
+    r->bg[camera] = img;
+    return 0;
+}
+
+/* buf = buf (premultiplied) over bg. */
+static void composite(unsigned char *restrict buf, const unsigned char *restrict bg, size_t npx)
+{
+    uint32_t *p = (uint32_t *)buf;
+    const uint32_t *q = (const uint32_t *)bg;
+    for (size_t i = 0; i < npx; i++) {
+        unsigned a = buf[4 * i + 3];
+        if (a == 255) continue;
+        if (a == 0) { p[i] = q[i]; continue; }
+        unsigned k = 255 - a;
+        for (int c = 0; c < 3; c++) {
+            unsigned v = buf[4 * i + c] + (bg[4 * i + c] * k + 127) / 255;
+            buf[4 * i + c] = (unsigned char)(v > 255 ? 255 : v);
+        }
+        buf[4 * i + 3] = 255;
+    }
+}
+
 int kx_render_draw(kx_render *r, const kx_pose *pose, int camera,
                    const kx_hud_info *hud, char *err, size_t errsz)
 {
@@ -696,15 +777,14 @@ int kx_render_draw(kx_render *r, const kx_pose *pose, int camera,
         snprintf(err, errsz, "render: OSMesaMakeCurrent failed");
         return -1;
     }
+    if (!r->bg[camera] && render_background(r, camera) != 0) {
+        snprintf(err, errsz, "render: out of memory");
+        return -1;
+    }
     const double *view = r->view[camera];
-    if (r->fbo) glBindFramebuffer(GL_FRAMEBUFFER, r->fbo);
-    glViewport(0, 0, r->w, r->h);
-    glClearColor(0, 0, 0, 1);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    static int dbg = -1; if (dbg < 0) dbg = getenv("KXDBG") ? atoi(getenv("KXDBG")) : 0;
-    if (dbg & 1) { glClearColor(0.2f,0.2f,0.2f,1); glClear(GL_COLOR_BUFFER_BIT); } else
-    draw_background();
-
+    begin_pass(r);
+    glClearColor(0, 0, 0, 0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glMatrixMode(GL_PROJECTION);
     glLoadMatrixd(r->proj);
     glMatrixMode(GL_MODELVIEW);
@@ -714,10 +794,8 @@ int kx_render_draw(kx_render *r, const kx_pose *pose, int camera,
     glLightfv(GL_LIGHT0, GL_POSITION, l0);
     glLightfv(GL_LIGHT1, GL_POSITION, l1);
 
-    if (!(dbg & 2)) draw_floor(r, camera);
-
     glEnable(GL_LIGHTING);
-    for (int b = 0; b < KX_NBODY && !(dbg & 4); b++) {
+    for (int b = 0; b < KX_NBODY; b++) {
         kx_frame_state f;
         kx_kin_frame(r->m, pose, b, &f);
         load_model_view(view, f.p[0], f.p[1], f.ang);
@@ -742,18 +820,13 @@ int kx_render_draw(kx_render *r, const kx_pose *pose, int camera,
     }
     glDisable(GL_LIGHTING);
     glBindBuffer(GL_ARRAY_BUFFER, 0);
-    if (r->fbo) {
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, r->fbo);
-        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-        glBlitFramebuffer(0, 0, r->w, r->h, 0, 0, r->w, r->h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-        glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    }
-    glFinish();
+    end_pass(r);
     GLenum e = glGetError();
     if (e != GL_NO_ERROR) {
         snprintf(err, errsz, "render: GL error 0x%x while drawing", (unsigned)e);
         return -1;
     }
+    composite(r->buf, r->bg[camera], (size_t)r->w * r->h);
     if (hud) kx_hud_draw(r->hud, r->buf, hud);
     return 0;
 }

@@ -39,6 +39,10 @@ void kx_render_destroy(kx_render *r);
 /* The translucent patient leg: on by default. */
 void kx_render_set_leg(kx_render *r, int on);
 
+/* Multisampling for later frames (0: off, the default; 4: smoother edges at
+** several times the cost, for stills).  Returns the count in effect. */
+int kx_render_set_antialias(kx_render *r, int samples);
+
 /*
 ** Draws one frame: every element at its frame for the pose (q is what
 ** matters; rates unused), from the camera, with the HUD if hud is non-NULL.

@@ -9,6 +9,7 @@
 . "$(dirname "$0")/lib.sh"
 EX=sessions/examples
 OUT="$TMP/runs"
+mkdir -p "$OUT"
 
 # No display: refused before anything is made.
 env -u DISPLAY "$KX" live "$EX/short_demo.yaml" --out "$OUT/nodisplay" >"$TMP/out" 2>"$TMP/err"
@@ -26,15 +27,17 @@ fi
 XR() { xvfb-run -a -s "-screen 0 1280x800x24" "$@"; }
 rundir() { echo "$1/$(ls "$1" | tail -1)"; }
 
-# Pixels of colour R G B in the rectangle [X0,X1) x [Y0,Y1) of a plain PPM
-# (P3, one pixel a line, as the window writes it).
-count() {  # FILE R G B X0 Y0 X1 Y1
-  awk -v R="$2" -v G="$3" -v B="$4" -v X0="$5" -v Y0="$6" -v X1="$7" -v Y1="$8" '
+# Pixels of colour R G B (each channel within TOL, default 0) in the
+# rectangle [X0,X1) x [Y0,Y1) of a plain PPM (P3, one pixel a line, as the
+# window writes it).
+count() {  # FILE R G B X0 Y0 X1 Y1 [TOL]
+  awk -v R="$2" -v G="$3" -v B="$4" -v X0="$5" -v Y0="$6" -v X1="$7" -v Y1="$8" -v T="${9:-0}" '
+    function near(a, b) { return a - b <= T && b - a <= T }
     NR == 1 { if ($1 != "P3") exit 1; next }
     NR == 2 { W = $1; next }
     NR == 3 { next }
     { i = NR - 4; x = i % W; y = int(i / W)
-      if ($1 == R && $2 == G && $3 == B && x >= X0 && x < X1 && y >= Y0 && y < Y1) n++ }
+      if (near($1, R) && near($2, G) && near($3, B) && x >= X0 && x < X1 && y >= Y0 && y < Y1) n++ }
     END { print n + 0 }' "$1"
 }
 
@@ -47,9 +50,11 @@ rc=$?
 expect_out "frames in"                     # the window's frame statistics
 W1=$(rundir "$OUT/w1")
 [ -s "$TMP/shot.png" ] && ok || bad "no PNG screenshot"
-set -- $(od -An -tu1 -j16 -N8 "$TMP/shot.png")
-[ $(( ($1 << 24) | ($2 << 16) | ($3 << 8) | $4 )) = 1280 ] && [ $(( ($5 << 24) | ($6 << 16) | ($7 << 8) | $8 )) = 720 ] \
-  && ok || bad "screenshot is not 1280x720"
+# PNG: width and height are the big-endian words at bytes 16..23 (IHDR)
+wh=$(od -An -tu1 -j16 -N8 "$TMP/shot.png" 2>/dev/null |
+     awk '{ for (i = 1; i <= NF; i++) b[n++] = $i }
+          END { if (n == 8) print b[0]*16777216 + b[1]*65536 + b[2]*256 + b[3] "x" b[4]*16777216 + b[5]*65536 + b[6]*256 + b[7] }')
+[ "$wh" = 1280x720 ] && ok || bad "screenshot is '$wh', not 1280x720"
 [ "$(sed -n 2p "$TMP/shot.ppm")" = "1280 720" ] && ok || bad "PPM screenshot size"
 # the HUD panel's rectangle, as the window reported it
 set -- $(sed -n 's/.*shot\.ppm (1280x720, HUD panel \([0-9]*\) \([0-9]*\) \([0-9]*\) \([0-9]*\)).*/\1 \2 \3 \4/p' "$TMP/err")
@@ -97,8 +102,12 @@ grep -q ',control,.*at 2 resume |' "$W2/events.csv" && ok || bad "no resume even
 grep -q ',control,.*at 3.8 range 0 90 | change' "$W2/events.csv" && ok || bad "range 0 90 not applied"
 grep -q ',control,.*at 3.9 range 0 95 | refused' "$W2/events.csv" && ok || bad "range 0 95 not refused"
 expect_err "window:.*range 0 95: refused"
-red=$(count "$TMP/ref.ppm" 255 110 90 0 0 640 480)
+# the message's red text (antialiased at this size: within 30 of the colour),
+# and none of it in the frame of run 1, which had no refusal
+red=$(count "$TMP/ref.ppm" 255 110 90 0 0 640 480 30)
 [ "$red" -gt 50 ] && ok || bad "the refusal is not on screen ($red pixels)"
+red1=$(count "$TMP/shot.ppm" 255 110 90 0 0 1280 720 30)
+[ "$red1" -lt 10 ] && ok || bad "refusal colour in a frame without a refusal ($red1 pixels)"
 grep -q ',control,.*at 4.6 stop' "$W2/events.csv" && ok || bad "closing the window did not stop"
 grep -q '"status":	"complete"' "$W2/run.json" && ok || bad "window run 2 not complete"
 awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
