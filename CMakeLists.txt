@@ -36,7 +36,6 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(AVCODEC REQUIRED IMPORTED_TARGET libavcodec)
 pkg_check_modules(AVFORMAT REQUIRED IMPORTED_TARGET libavformat)
 pkg_check_modules(AVUTIL REQUIRED IMPORTED_TARGET libavutil)
-pkg_check_modules(SWSCALE REQUIRED IMPORTED_TARGET libswscale)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 # The live window (issue 7): plain Xlib, no GL context (OSMesa draws).
@@ -68,7 +67,7 @@ target_compile_definitions(kxapp PUBLIC
   KX_VERSION="${PROJECT_VERSION}")
 # kxapp's renderer, video encoder (its own thread), PNG and HUD (issue 5).
 target_link_libraries(kxapp PUBLIC PkgConfig::OSMESA PkgConfig::AVFORMAT
-  PkgConfig::AVCODEC PkgConfig::SWSCALE PkgConfig::AVUTIL PkgConfig::PNG
+  PkgConfig::AVCODEC PkgConfig::AVUTIL PkgConfig::PNG
   PkgConfig::FREETYPE Threads::Threads)
 target_link_libraries(kxapp PUBLIC PkgConfig::X11)
 

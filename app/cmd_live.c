@@ -146,6 +146,14 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
     char text[200];
     kx_control_format(&applied, text, sizeof text);
     int rc = 0;
+    if (!L->changed) {
+        /* Until the first change the script drives: start from the phase in
+        ** progress, not from the first one. */
+        int ph = ms.phase >= 0 && ms.phase < s->script.nphases ? ms.phase : 0;
+        L->cycle = s->script.phases[ph].cycle_s;
+        L->lo = s->script.phases[ph].knee_lo;
+        L->hi = s->script.phases[ph].knee_hi;
+    }
     double cycle = L->cycle, lo = L->lo, hi = L->hi;
     switch (c->kind) {
     case KX_CTL_SPEED: {
@@ -192,6 +200,7 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
     L->cycle = cycle;
     L->lo = lo;
     L->hi = hi;
+    L->changed = 1;
     if (c->kind == KX_CTL_END) L->ended = 1;
     /* What the motion recorded (its last control event). */
     int n;
@@ -280,14 +289,13 @@ static int headless(kx_live *L, const char *control, char *msg, size_t msgsz)
             if (strcmp(e->kind, "control") != 0) continue;
             char line[400];
             snprintf(line, sizeof line, "%s", e->detail);
+            /* "COMMAND | what it did"; a stop is logged as the bare command */
             char *bar = strstr(line, " | ");
-            if (!bar) continue;
-            if (strstr(bar, "| refused")) continue;
-            *bar = 0;
+            if (bar && strstr(bar, "| refused")) continue;
+            if (bar) *bar = 0;
             kx_control c;
             char err[300];
             if (kx_control_parse(line, &c, err, sizeof err) != 1) continue;
-            if (c.kind == KX_CTL_END && strstr(e->detail, "(end of control input)")) {}
             int code = kx_live_apply(L, &c, i + 2, "events.csv", msg, msgsz);
             if (code) return code;
             if (msg[0]) fprintf(stderr, "kneexo live: %s\n", msg);

@@ -24,6 +24,7 @@ typedef struct kx_live {
     double ramp_s;                 /* ramp of every change, s */
     double cycle, lo, hi;          /* the current targets (s, rad) */
     int stopped, ended, refused, quiet;
+    int changed;                   /* 1 once a change was applied */
     kx_run_data replay;
     int have_replay;
 } kx_live;

@@ -26,7 +26,11 @@
 **     's'              screenshot of the window's image, PNG in the run
 **                      directory (screenshot-NNN.png), logged as a
 **                      `screenshot` event
-**     'v'              video (not in this build: no app/kx_video.h yet)
+**     'v'              start / stop recording a video of the window (H.264,
+**                      30 fps, video-NNN.mp4 in the run directory), logged
+**                      as `video` events ("start FILE", "stop FILE (N
+**                      frames)"); a recording still on at the end is
+**                      finished
 **     'c'              next camera (side, front, three-quarter)
 **     'q', Escape      stop: a controlled stop; the window closes after the
 **                      hold.  Closing the window does the same.
@@ -52,6 +56,7 @@
 **   KX_LIVE_SIZE="WxH"   the window's size when kx_live_window_size was not
 **       called (`--size`).
 */
+#define _POSIX_C_SOURCE 200809L      /* clock_gettime, nanosleep, strdup, strtok_r */
 #include "kx_live_window.h"
 
 #include "kx_cmd.h"
@@ -63,6 +68,7 @@
 #include "kx_png.h"
 #include "kx_render.h"
 #include "kx_runner.h"
+#include "kx_video.h"
 
 #include <X11/Xlib.h>
 #include <X11/Xutil.h>
@@ -393,7 +399,9 @@ typedef struct win {
     int hud[4];                   /* the HUD panel: x0 y0 x1 y1 */
     kx_pose pose;
     int have_pose;
-    int paused, changed, nkeys, nshots;
+    int paused, changed, nkeys, nshots, nvideos;
+    kx_video *video;              /* recording, or NULL */
+    char video_name[64];
     char note[600];
     int note_bad;
     double note_until;
@@ -556,11 +564,54 @@ static int apply(win *W, kx_control *c, int has_at, double at)
     return 0;
 }
 
-static int save_png_rgba(win *W, const char *path, const unsigned char *rgba, char *err,
-                         size_t errsz)
+static int draw(win *W, double fps, char *err, size_t errsz);
+
+/* Logs a screenshot or video event at the simulation's present. */
+static int media_event(win *W, const char *kind, const char *detail)
 {
-    (void)W;
-    return kx_png_write(path, rgba, W->w, W->h, err, errsz);
+    kx_live *L = W->L;
+    char err[1300];
+    const char *pn = L->s.script.phases[current_phase(L)].name;
+    if (kx_log_event(L->log, kx_runner_time(L->r), kind, pn, detail, err, sizeof err) != 0) {
+        snprintf(W->msg, W->msgsz, "%s", err);
+        W->code = KX_EXIT_IO;
+        return -1;
+    }
+    return 0;
+}
+
+/* Starts or stops recording into the run directory (video-NNN.mp4). */
+static void video_toggle(win *W)
+{
+    kx_live *L = W->L;
+    char err[1300], detail[200];
+    int io = 0;
+    if (W->video) {
+        long n = kx_video_frames(W->video);
+        int rc = kx_video_close(W->video, &io, err, sizeof err);
+        W->video = NULL;
+        if (rc != 0) {
+            note(W, 1, "video: ", err);
+            fprintf(stderr, "kneexo live: video %s: %s\n", W->video_name, err);
+            snprintf(detail, sizeof detail, "failed %s", W->video_name);
+        } else {
+            snprintf(detail, sizeof detail, "stop %s (%ld frames)", W->video_name, n);
+            note(W, 0, "video saved: ", W->video_name);
+        }
+        media_event(W, "video", detail);
+        return;
+    }
+    char path[1200];
+    snprintf(W->video_name, sizeof W->video_name, "video-%03d.mp4", ++W->nvideos);
+    snprintf(path, sizeof path, "%s/%s", L->dir, W->video_name);
+    if (kx_video_open(path, W->w, W->h, (int)FPS_MAX, NULL, &W->video, &io, err, sizeof err) != 0) {
+        W->video = NULL;
+        note(W, 1, "video: ", err);
+        fprintf(stderr, "kneexo live: %s\n", err);
+        return;
+    }
+    snprintf(detail, sizeof detail, "start %s", W->video_name);
+    if (media_event(W, "video", detail) == 0) note(W, 0, "recording: ", W->video_name);
 }
 
 static void do_act(win *W, int act, int has_at, double at)
@@ -568,8 +619,20 @@ static void do_act(win *W, int act, int has_at, double at)
     kx_live *L = W->L;
     char buf[300];
     if (act == ACT_NONE || W->code) return;
-    if (L->stopped && act != ACT_SHOT && act != ACT_CAMERA) return;  /* stopping: only looking */
-    if (kx_runner_status(L->r) != KX_RUN_RUNNING && act != ACT_SHOT && act != ACT_CAMERA) return;
+    /* stopping or over: only looking and recording */
+    int control = act != ACT_SHOT && act != ACT_CAMERA && act != ACT_VIDEO;
+    if (control && (L->stopped || kx_runner_status(L->r) != KX_RUN_RUNNING)) return;
+    if (has_at && (act == ACT_SHOT || act == ACT_VIDEO || act == ACT_CAMERA) &&
+        kx_runner_status(L->r) == KX_RUN_RUNNING) {
+        /* an injected key that is no command: the simulation reaches its time first */
+        char err[600];
+        int io = 0;
+        if (kx_runner_advance(L->r, at - L->s.model.solver.dt, &io, err, sizeof err) == KX_RUN_FAILED) {
+            snprintf(W->msg, W->msgsz, "%s", err);
+            W->code = io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+            return;
+        }
+    }
     kx_control c = { 0 };
     switch (act) {
     case ACT_FASTER:
@@ -610,25 +673,26 @@ static void do_act(win *W, int act, int has_at, double at)
         break;
     case ACT_SHOT: {
         char path[1200], err[1300];
+        if (has_at) {
+            /* an injected key: the frame of its time */
+            if (draw(W, 0, err, sizeof err) != 0) {
+                snprintf(W->msg, W->msgsz, "live window: %s", err);
+                W->code = KX_EXIT_INTERNAL;
+                break;
+            }
+        }
         snprintf(path, sizeof path, "%s/screenshot-%03d.png", L->dir, ++W->nshots);
-        if (save_png_rgba(W, path, W->F.px, err, sizeof err) != 0) {
+        if (kx_png_write(path, W->F.px, W->w, W->h, err, sizeof err) != 0) {
             note(W, 1, "", err);
-            if (!L->quiet) fprintf(stderr, "kneexo live: %s\n", err);
+            fprintf(stderr, "kneexo live: %s\n", err);
             break;
         }
         const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
-        double t = kx_runner_time(L->r);
-        const char *pn = L->s.script.phases[current_phase(L)].name;
-        if (kx_log_event(L->log, t, "screenshot", pn, base, err, sizeof err) != 0) {
-            snprintf(W->msg, W->msgsz, "%s", err);
-            W->code = KX_EXIT_IO;
-            break;
-        }
-        note(W, 0, "screenshot: ", base);
+        if (media_event(W, "screenshot", base) == 0) note(W, 0, "screenshot: ", base);
         break;
     }
     case ACT_VIDEO:
-        note(W, 1, "", "video recording is not in this build (no kx_video)");
+        video_toggle(W);
         break;
     case ACT_CAMERA:
         W->camera = (W->camera + 1) % KX_NCAM;
@@ -1116,6 +1180,15 @@ static int run(win *W)
         show(W);
         double c3 = now_s();
         if (shot) take_env_shot(W, shot);
+        if (W->video) {
+            int io = 0;
+            if (kx_video_push(W->video, W->F.px, &io, err, sizeof err) != 0) {
+                fprintf(stderr, "kneexo live: video %s: %s\n", W->video_name, err);
+                kx_video_abort(W->video);
+                W->video = NULL;
+                note(W, 1, "video: ", err);
+            }
+        }
         W->frames++;
         W->t_sim += c1 - c0;
         W->t_render += c2 - c1;
@@ -1186,6 +1259,11 @@ int kx_live_window(kx_live *L, double speed, char *msg, size_t msgsz)
     W.F.px = calloc((size_t)W.w * (size_t)W.h, 4);
     if (!W.F.px) { snprintf(msg, msgsz, "out of memory"); code = KX_EXIT_INTERNAL; goto done; }
     if (run(&W) != 0) code = W.code ? W.code : KX_EXIT_INTERNAL;
+    if (W.video) {
+        if (code == KX_EXIT_OK) video_toggle(&W);      /* finishes and logs it */
+        else { kx_video_abort(W.video); W.video = NULL; }
+        if (W.code && code == KX_EXIT_OK) code = W.code;
+    }
     if (!L->quiet && W.frames > 1) {
         double span = W.wall_last - W.wall_first;
         printf("window: %ld frames in %.2f s (%.1f fps); per frame: simulation %.1f ms, "

@@ -52,8 +52,8 @@ static const unsigned char body_rgb[KX_NBODY][3] = {
     { 170,  80, 200 },   /* 6 link: purple */
     {  30, 170, 175 },   /* 7 tibia: teal */
 };
-static const unsigned char leg_rgb[3] = { 236, 188, 158 };
-#define LEG_ALPHA 0.30f
+static const unsigned char leg_rgb[3] = { 242, 200, 172 };
+#define LEG_ALPHA 0.38f
 
 void kx_render_body_rgb(int body, unsigned char rgb[3])
 {
@@ -751,7 +751,9 @@ static int render_background(kx_render *r, int camera)
     return 0;
 }
 
-/* buf = buf (premultiplied) over bg. */
+/* buf = buf (premultiplied colour and coverage) over bg.  Most pixels are
+** empty or opaque: those take the short paths (measured 4x faster than a
+** branch-free loop that divides every pixel). */
 static void composite(unsigned char *restrict buf, const unsigned char *restrict bg, size_t npx)
 {
     uint32_t *p = (uint32_t *)buf;

@@ -282,6 +282,7 @@ int kx_snapshot_run_dir(const char *dir, double t, const kx_render_opts *o,
         return KX_EXIT_INTERNAL;
     }
     kx_render_set_leg(rd, o->leg);
+    kx_render_set_antialias(rd, 4);     /* one frame: smooth edges are affordable */
     /* continuity: walk the pose from the start of the run to t, so the
     ** solver stays on the branch a video would show */
     kx_hud_info h;

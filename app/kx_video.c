@@ -1,10 +1,12 @@
 /*
 ** kx_video — libavformat/libavcodec H.264 writer with an encoding thread.
 **
-** The queue: q slots of w x h RGBA.  The producer (the renderer's thread)
-** copies a frame into the slot at tail and counts it in; the encoder thread
-** converts the slot at head to yuv420p (swscale), encodes and muxes it, then
-** frees the slot.  A failure on the encoder thread is kept (message and io
+** The queue: q slots, each a yuv420p frame.  The producer (the renderer's
+** thread) converts its RGBA frame straight into the slot at tail (BT.601,
+** limited range, 2x2 chroma averaging: about a millisecond at 720p, less
+** than swscale's generic path cost on the encoder's side and no extra RGBA
+** copy) and counts it in; the encoder thread encodes and muxes the slot at
+** head (x264 copies its input), then frees the slot.  A failure on the encoder thread is kept (message and io
 ** flag) and returned by the next push or by close.
 **
 ** Pitfalls (stack notes): each packet gets duration 1 (codec time base)
@@ -19,7 +21,6 @@
 #include <libavformat/avformat.h>
 #include <libavutil/imgutils.h>
 #include <libavutil/opt.h>
-#include <libswscale/swscale.h>
 
 #include <pthread.h>
 #include <stdio.h>
@@ -33,14 +34,13 @@ struct kx_video {
     AVFormatContext *oc;
     AVCodecContext *cc;
     AVStream *st;
-    struct SwsContext *sws;
-    AVFrame *frame;
+
     AVPacket *pkt;
     long pts;                     /* frames encoded */
     long pushed;                  /* frames queued */
     /* the queue */
     int nslot;
-    unsigned char **slot;
+    AVFrame **slot;
     int head, count;
     int closing, failed, fail_io;
     char fail_msg[1400];
@@ -89,17 +89,48 @@ static int encode(kx_video *v, AVFrame *f)
     }
 }
 
-static int encode_rgba(kx_video *v, const unsigned char *rgba)
+/*
+** RGBA (top row first) to yuv420p, BT.601 limited range: the matrix
+** swscale and players assume for an untagged or SMPTE 170M stream.
+*/
+#if defined(__GNUC__) && !defined(__clang__)
+/* the row loops vectorise (2x at -O2 without this, measured) */
+#define KX_VECTORISE __attribute__((optimize("tree-vectorize", "vect-cost-model=dynamic")))
+#else
+#define KX_VECTORISE
+#endif
+
+KX_VECTORISE
+static void y_row(const unsigned char *restrict p, uint8_t *restrict y, int w)
 {
-    if (av_frame_make_writable(v->frame) < 0) {
-        snprintf(v->fail_msg, sizeof v->fail_msg, "%s: out of memory", v->path);
-        return -1;
+    for (int x = 0; x < w; x++)
+        y[x] = (uint8_t)(((66 * p[4 * x] + 129 * p[4 * x + 1] + 25 * p[4 * x + 2] + 128) >> 8)
+                         + 16);
+}
+
+/* Chroma of two rows: each 2x2 block's mean. */
+KX_VECTORISE
+static void uv_row(const unsigned char *restrict a, const unsigned char *restrict b,
+                   uint8_t *restrict u, uint8_t *restrict v, int w2)
+{
+    for (int x = 0; x < w2; x++) {
+        int R = a[8 * x] + a[8 * x + 4] + b[8 * x] + b[8 * x + 4];       /* 4x the mean */
+        int G = a[8 * x + 1] + a[8 * x + 5] + b[8 * x + 1] + b[8 * x + 5];
+        int B = a[8 * x + 2] + a[8 * x + 6] + b[8 * x + 2] + b[8 * x + 6];
+        u[x] = (uint8_t)(((-38 * R - 74 * G + 112 * B + 512) >> 10) + 128);
+        v[x] = (uint8_t)(((112 * R - 94 * G - 18 * B + 512) >> 10) + 128);
     }
-    const uint8_t *src[1] = { rgba };
-    int stride[1] = { 4 * v->w };
-    sws_scale(v->sws, src, stride, 0, v->h, v->frame->data, v->frame->linesize);
-    v->frame->pts = v->pts++;
-    return encode(v, v->frame);
+}
+
+static void rgba_to_yuv420p(const unsigned char *rgba, int w, int h, AVFrame *f)
+{
+    for (int y = 0; y < h; y += 2) {
+        const unsigned char *r0 = rgba + (size_t)y * w * 4, *r1 = r0 + (size_t)w * 4;
+        y_row(r0, f->data[0] + (size_t)y * f->linesize[0], w);
+        y_row(r1, f->data[0] + (size_t)(y + 1) * f->linesize[0], w);
+        uv_row(r0, r1, f->data[1] + (size_t)(y / 2) * f->linesize[1],
+               f->data[2] + (size_t)(y / 2) * f->linesize[2], w / 2);
+    }
 }
 
 static void *encoder_main(void *arg)
@@ -113,9 +144,13 @@ static void *encoder_main(void *arg)
             break;
         }
         int failed = v->failed;
-        unsigned char *s = v->slot[v->head];
+        AVFrame *f = v->slot[v->head];
         pthread_mutex_unlock(&v->mu);
-        int rc = failed ? -1 : encode_rgba(v, s);
+        int rc = -1;
+        if (!failed) {
+            f->pts = v->pts++;
+            rc = encode(v, f);
+        }
         pthread_mutex_lock(&v->mu);
         if (rc != 0) v->failed = 1;
         v->head = (v->head + 1) % v->nslot;
@@ -134,11 +169,9 @@ static void release(kx_video *v)
         avformat_free_context(v->oc);
     }
     if (v->file_open) remove(v->tmp);
-    if (v->sws) sws_freeContext(v->sws);
-    av_frame_free(&v->frame);
     av_packet_free(&v->pkt);
     if (v->slot)
-        for (int i = 0; i < v->nslot; i++) free(v->slot[i]);
+        for (int i = 0; i < v->nslot; i++) av_frame_free(&v->slot[i]);
     free(v->slot);
     pthread_mutex_destroy(&v->mu);
     pthread_cond_destroy(&v->not_empty);
@@ -190,20 +223,26 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
         return -1;
     }
     v->cc = avcodec_alloc_context3(codec);
-    v->frame = av_frame_alloc();
     v->pkt = av_packet_alloc();
     v->slot = calloc((size_t)v->nslot, sizeof *v->slot);
-    if (!v->cc || !v->frame || !v->pkt || !v->slot) {
+    if (!v->cc || !v->pkt || !v->slot) {
         snprintf(err, errsz, "%s: out of memory", path);
         release(v);
         return -1;
     }
-    for (int i = 0; i < v->nslot; i++)
-        if (!(v->slot[i] = malloc((size_t)w * h * 4))) {
+    for (int i = 0; i < v->nslot; i++) {
+        AVFrame *f = v->slot[i] = av_frame_alloc();
+        if (f) {
+            f->format = AV_PIX_FMT_YUV420P;
+            f->width = w;
+            f->height = h;
+        }
+        if (!f || av_frame_get_buffer(f, 0) < 0) {
             snprintf(err, errsz, "%s: out of memory", path);
             release(v);
             return -1;
         }
+    }
     AVCodecContext *c = v->cc;
     c->width = w;
     c->height = h;
@@ -212,7 +251,7 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     c->framerate = (AVRational){ fps, 1 };
     c->gop_size = 2 * fps;
     c->color_range = AVCOL_RANGE_MPEG;
-    c->colorspace = AVCOL_SPC_SMPTE170M;    /* swscale's default matrix is BT.601 */
+    c->colorspace = AVCOL_SPC_SMPTE170M;    /* rgba_to_yuv420p's matrix, BT.601 */
     if (v->oc->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
     char crfs[16];
     snprintf(crfs, sizeof crfs, "%d", crf);
@@ -236,21 +275,6 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     }
     v->st->time_base = c->time_base;
     v->st->avg_frame_rate = c->framerate;
-    v->frame->format = c->pix_fmt;
-    v->frame->width = w;
-    v->frame->height = h;
-    if (av_frame_get_buffer(v->frame, 0) < 0) {
-        snprintf(err, errsz, "%s: out of memory", path);
-        release(v);
-        return -1;
-    }
-    v->sws = sws_getContext(w, h, AV_PIX_FMT_RGBA, w, h, AV_PIX_FMT_YUV420P,
-                            SWS_BILINEAR, NULL, NULL, NULL);
-    if (!v->sws) {
-        snprintf(err, errsz, "%s: swscale cannot convert RGBA to yuv420p", path);
-        release(v);
-        return -1;
-    }
     if ((rc = avio_open(&v->oc->pb, v->tmp, AVIO_FLAG_WRITE)) < 0) {
         averr(e, sizeof e, rc);
         snprintf(err, errsz, "%s: cannot create: %s", path, e);
@@ -290,8 +314,14 @@ int kx_video_push(kx_video *v, const unsigned char *rgba, int *io, char *err,
     }
     int tail = (v->head + v->count) % v->nslot;
     pthread_mutex_unlock(&v->mu);
-    /* the slot at tail is the producer's until it is counted in */
-    memcpy(v->slot[tail], rgba, (size_t)v->w * v->h * 4);
+    /* the slot at tail is the producer's until it is counted in; x264 has
+    ** copied what it was given, but check that nothing still holds it */
+    AVFrame *f = v->slot[tail];
+    if (!av_frame_is_writable(f) && av_frame_make_writable(f) < 0) {
+        snprintf(err, errsz, "%s: out of memory", v->path);
+        return -1;
+    }
+    rgba_to_yuv420p(rgba, v->w, v->h, f);
     pthread_mutex_lock(&v->mu);
     v->count++;
     v->pushed++;

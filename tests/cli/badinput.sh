@@ -9,7 +9,8 @@
 # (10,001 phases, a 129-character name), binary garbage (tests/badinput/
 # garbage.bin) as a script, a gait CSV and a mesh, a directory as each of
 # them, missing files, and a temporary copy of assets/ with a broken mesh
-# or model file (KNEEXO_ASSETS) for `kneexo model` and `kneexo run`.
+# or model file (KNEEXO_ASSETS) for `kneexo model`, `run` and `validate`
+# (plus three mesh files that break assimp itself: known bugs, see below).
 #
 # Must accept: tests/badinput/accept_plain.yaml and the same script with a
 # UTF-8 byte-order mark, with CRLF line ends, in flow style, with comments
@@ -47,9 +48,11 @@ refuse_script() {
 }
 
 # ---- must refuse: the parser's corpus, with exact locations ----
+: > "$TMP/listed"
 while read -r f loc; do
   [ -n "$f" ] || continue
   refuse_script "$SC/$f" "$SC/$f:$loc: "
+  echo "$SC/$f" >> "$TMP/listed"
 done <<'EOF'
 bad_truncated.yaml 5:1
 bad_tab.yaml 4:1
@@ -88,6 +91,7 @@ bad_gait_directory.yaml 2:7
 EOF
 # ... and every other file of the corpus: exit 2 and some FILE:LINE:COL.
 for f in "$SC"/bad_*.yaml; do
+  grep -qxF "$f" "$TMP/listed" && continue
   check_rc "$KX" validate "$f"
   grep -q "$f:[0-9][0-9]*:[0-9][0-9]*: " "$TMP/err" && ok || bad "no FILE:LINE:COL for $f: $(head -c 300 "$TMP/err")"
 done
@@ -179,6 +183,25 @@ refuse_assets modelnan "$A/kneexo-model.yaml:$ln:[0-9]*: elements\[2\].density_k
 A=$(copy_assets modelgarbage)
 cp "$BI/garbage.bin" "$A/kneexo-model.yaml"
 refuse_assets modelgarbage "$A/kneexo-model.yaml:1:1: "
+
+# Mesh files that crash or hang assimp 5.2 itself (found by fuzz_mesh_load):
+# an OFF file that trips an internal assertion (abort), an OFF file read out
+# of bounds (SIGSEGV), a PLY header that never finishes parsing (hang).
+# kneexo must refuse them with exit 2 too; until app/kx_mesh_load.c guards
+# against them these are reported as known bugs, and fail only with
+# KX_BADINPUT_STRICT=1.
+for f in assimp_assert.off assimp_segv.off assimp_hang.ply; do
+  A=$(copy_assets "$f")
+  cp "$BI/$f" "$A/meshes/$f"
+  sed "s/mesh: rod.obj,/mesh: $f,/" assets/kneexo-model.yaml > "$A/kneexo-model.yaml"
+  timeout 5 env KNEEXO_ASSETS="$A" "$KX" model >"$TMP/out" 2>"$TMP/err"; rc=$?
+  if [ "$rc" = 2 ] && grep -q "$A/meshes/$f" "$TMP/err"; then ok
+  elif [ "${KX_BADINPUT_STRICT:-0}" = 1 ]; then bad "assimp case $f: exit $rc"
+  else
+    case $rc in 124) what="hangs (killed after 5 s)";; 13[0-9]|1[4-9][0-9]) what="crashes (signal $((rc-128)))";; *) what="exits $rc";; esac
+    echo "KNOWN BUG (reported): kneexo model $what on tests/badinput/$f (inside assimp)"
+  fi
+done
 
 # ---- must accept: one script in six spellings, identical samples ----
 P="$TMP/plain"

@@ -41,8 +41,9 @@ count() {  # FILE R G B X0 Y0 X1 Y1 [TOL]
     END { print n + 0 }' "$1"
 }
 
-# Run 1: faster at 3 s, wider at 5 s, screenshots at 6 s, stop at 7 s.
-KX_LIVE_SCRIPT_KEYS="3:+,5:],7:q" \
+# Run 1: a video from 1 to 2.5 s, faster at 3 s, wider at 5 s, 's' at 5.5 s,
+# screenshots at 6 s, stop at 7 s.
+KX_LIVE_SCRIPT_KEYS="1:v,2.5:v,3:+,5:],5.5:s,7:q" \
 KX_LIVE_SCREENSHOT="6:$TMP/shot.png,6:$TMP/shot.ppm" \
   XR "$KX" live "$EX/short_demo.yaml" --out "$OUT/w1" --realtime 4 >"$TMP/out" 2>"$TMP/err"
 rc=$?
@@ -82,6 +83,19 @@ rows=$(($(wc -l < "$W1/samples.csv") - 1))
 grep -q ',control,.*at 3 speed 1.05 |' "$W1/events.csv" && ok || bad "no speed event for '+'"
 grep -q ',control,.*at 5 range 0 50 |' "$W1/events.csv" && ok || bad "no range event for ']'"
 grep -q ',control,.*at 7 stop' "$W1/events.csv" && ok || bad "no stop event for 'q'"
+# 's' and 'v': files in the run directory, logged as events
+[ -s "$W1/screenshot-001.png" ] && ok || bad "'s' made no screenshot-001.png"
+grep -q ',screenshot,.*screenshot-001.png' "$W1/events.csv" && ok || bad "no screenshot event"
+grep -q '^1.0000,video,.*start video-001.mp4' "$W1/events.csv" && ok || bad "no video start event at 1 s"
+grep -q '^2.5000,video,.*stop video-001.mp4 ([0-9]* frames)' "$W1/events.csv" && ok || bad "no video stop event at 2.5 s"
+if command -v ffprobe >/dev/null 2>&1; then
+  n=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames,width,height \
+      -of csv=p=0 "$W1/video-001.mp4" 2>/dev/null)
+  case "$n" in 1280,720,[0-9]*) [ "${n##*,}" -ge 2 ] && ok || bad "video has ${n##*,} frames";;
+               *) bad "video-001.mp4 unreadable: '$n'";; esac
+else
+  [ -s "$W1/video-001.mp4" ] && ok || bad "no video-001.mp4"
+fi
 # the run the window made replays headless to the same samples
 expect_rc 0 "$KX" live --headless --replay "$W1" --out "$OUT/r1" --quiet
 cmp -s "$(rundir "$OUT/r1")/samples.csv" "$W1/samples.csv" && ok || bad "replay of the window's run differs"

@@ -1,0 +1,310 @@
+/*
+** test_render — the off-screen renderer, HUD, PNG and video writers.
+**
+**  - a frame of a known pose (knee 30 deg, side camera, HUD) against the
+**    golden tests/golden/render/side_knee30.png, with a tolerance: mean
+**    absolute difference per channel and the fraction of pixels that differ
+**    by more than 24 in some channel; a frame of another pose must fail the
+**    same comparison;
+**  - geometry: points I, H, B and E projected with the camera's matrix land
+**    on pixels of the element that carries them (tibia, tibia, rocker 3,
+**    rocker 5); a point in empty space does not;
+**  - the HUD: text-coloured pixels in its panel, none without the HUD;
+**  - the leg on and off, PNG round trip, a short MP4 read back with
+**    libavformat (codec, pixel format, frame count, duration), an
+**    unwritable video path reported as I/O.
+**
+** Re-bless the golden image (after a deliberate change to the look):
+**     KX_BLESS=1 build/test_render      (from the repository root)
+*/
+#define _POSIX_C_SOURCE 200809L
+#include "kx_test.h"
+
+#include "kx_hud.h"
+#include "kx_kin.h"
+#include "kx_png.h"
+#include "kx_render.h"
+#include "kx_setup.h"
+#include "kx_video.h"
+
+#include <libavformat/avformat.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define DEG (3.14159265358979323846 / 180.0)
+#define W 640
+#define H 360
+#define GOLDEN "tests/golden/render/side_knee30.png"
+
+typedef struct diff {
+    double mean;        /* mean |a - b| over RGB, 0..255 */
+    double frac;        /* fraction of pixels with some channel differing by > 24 */
+} diff;
+
+static diff compare(const unsigned char *a, const unsigned char *b, int n)
+{
+    double s = 0;
+    long bad = 0;
+    for (int i = 0; i < n; i++) {
+        int mx = 0;
+        for (int c = 0; c < 3; c++) {
+            int d = abs(a[4 * i + c] - b[4 * i + c]);
+            s += d;
+            if (d > mx) mx = d;
+        }
+        if (mx > 24) bad++;
+    }
+    diff r = { s / (3.0 * n), (double)bad / n };
+    return r;
+}
+
+/* Tolerances for the golden comparison. */
+static int within(diff d) { return d.mean <= 1.5 && d.frac <= 0.005; }
+
+/* The element whose colour (up to brightness) is nearest the pixel's, by
+** the angle between RGB vectors; -1 if no colour is within 8 degrees.  The
+** coloured elements (3..7) are told apart reliably; the greys (0..2) and the
+** blue-grey background are not. */
+static int classify(const unsigned char *px)
+{
+    int best = -1;
+    double bc = 0;
+    double p[3] = { px[0], px[1], px[2] };
+    double pl = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    if (pl < 20) return -1;
+    for (int b = 0; b < KX_NBODY; b++) {
+        unsigned char c[3];
+        kx_render_body_rgb(b, c);
+        double cl = sqrt((double)c[0] * c[0] + (double)c[1] * c[1] + (double)c[2] * c[2]);
+        double cosang = (p[0] * c[0] + p[1] * c[1] + p[2] * c[2]) / (pl * cl);
+        if (cosang > bc) { bc = cosang; best = b; }
+    }
+    return bc >= cos(8 * DEG) ? best : -1;
+}
+
+static int body_at(const kx_render *r, const double pt[2], double z, double px[2])
+{
+    double p[3] = { pt[0], pt[1], z };
+    kx_render_project(r, KX_CAM_SIDE, p, px);
+    int x = (int)floor(px[0]), y = (int)floor(px[1]);
+    if (x < 0 || y < 0 || x >= W || y >= H) return -2;
+    return classify(kx_render_pixels(r) + ((size_t)y * W + x) * 4);
+}
+
+static long hud_pixels(const kx_render *r, const kx_hud *hud)
+{
+    int x0, y0, x1, y1;
+    kx_hud_panel(hud, &x0, &y0, &x1, &y1);
+    const unsigned char *p = kx_render_pixels(r);
+    long n = 0;
+    for (int y = y0; y < y1; y++)
+        for (int x = x0; x < x1; x++) {
+            const unsigned char *q = p + ((size_t)y * W + x) * 4;
+            if (abs(q[0] - KX_HUD_TEXT_R) < 30 && abs(q[1] - KX_HUD_TEXT_G) < 30 &&
+                abs(q[2] - KX_HUD_TEXT_B) < 30)
+                n++;
+        }
+    return n;
+}
+
+/* Reads a video back: codec, pixel format, frames (packets), duration. */
+static int probe(const char *path, int *codec, int *fmt, long *frames, double *dur)
+{
+    AVFormatContext *ic = NULL;
+    if (avformat_open_input(&ic, path, NULL, NULL) < 0) return -1;
+    if (avformat_find_stream_info(ic, NULL) < 0 || ic->nb_streams != 1) {
+        avformat_close_input(&ic);
+        return -1;
+    }
+    AVStream *st = ic->streams[0];
+    *codec = st->codecpar->codec_id;
+    *fmt = st->codecpar->format;
+    *dur = ic->duration / (double)AV_TIME_BASE;
+    AVPacket *pkt = av_packet_alloc();
+    *frames = 0;
+    while (av_read_frame(ic, pkt) >= 0) {
+        if (pkt->stream_index == 0) (*frames)++;
+        av_packet_unref(pkt);
+    }
+    av_packet_free(&pkt);
+    avformat_close_input(&ic);
+    return 0;
+}
+
+int main(void)
+{
+    kx_model m;
+    char err[1024];
+    if (kx_setup_model(NULL, NULL, NULL, &m, err, sizeof err) != 0) {
+        fprintf(stderr, "test_render: %s\n", err);
+        return 1;
+    }
+    kx_render *r;
+    if (kx_render_create(W, H, &m, &r, err, sizeof err) != 0) {
+        fprintf(stderr, "test_render: %s\n", err);
+        return 1;
+    }
+    CHECK(kx_camera_parse("side") == KX_CAM_SIDE);
+    CHECK(kx_camera_parse("three-quarter") == KX_CAM_THREE_QUARTER);
+    CHECK(kx_camera_parse("top") == -1);
+    kx_render *bad;
+    CHECK(kx_render_create(641, 360, &m, &bad, err, sizeof err) == -1);
+
+    kx_pose p30, p60;
+    CHECK(kx_kin_solve_knee(&m, 30 * DEG, NULL, &p30, err, sizeof err) == 0);
+    CHECK(kx_kin_solve_knee(&m, 60 * DEG, p30.q, &p60, err, sizeof err) == 0);
+    kx_hud_info hud = { "golden session", "swing", 1, 3, 1.25, 20.0, 31.0, 30.0,
+                        -415.0, 1200.0, KX_HUD_OK, NULL };
+    size_t nb = (size_t)W * H * 4;
+    unsigned char *frame = malloc(nb), *other = malloc(nb);
+
+    /* --- the golden frame --- */
+    CHECK(kx_render_draw(r, &p30, KX_CAM_SIDE, &hud, err, sizeof err) == 0);
+    memcpy(frame, kx_render_pixels(r), nb);
+    int opaque = 1;
+    for (size_t i = 3; i < nb; i += 4) opaque &= frame[i] == 255;
+    CHECK(opaque);
+    const char *bless = getenv("KX_BLESS");
+    if (bless && *bless == '1') {
+        CHECK(kx_png_write(GOLDEN, frame, W, H, err, sizeof err) == 0);
+        printf("test_render: blessed %s\n", GOLDEN);
+    }
+    unsigned char *gold = NULL;
+    int gw = 0, gh = 0;
+    if (kx_png_read(GOLDEN, &gold, &gw, &gh, err, sizeof err) != 0) {
+        fprintf(stderr, "test_render: %s (KX_BLESS=1 writes it)\n", err);
+        CHECK(0);
+    } else {
+        CHECK(gw == W && gh == H);
+        if (gw == W && gh == H) {
+            diff d = compare(frame, gold, W * H);
+            printf("golden: mean abs diff %.3f, %.4f%% of pixels differ\n", d.mean, 100 * d.frac);
+            CHECK(within(d));
+        }
+    }
+    /* the comparison can fail: another pose is outside the tolerance */
+    CHECK(kx_render_draw(r, &p60, KX_CAM_SIDE, &hud, err, sizeof err) == 0);
+    memcpy(other, kx_render_pixels(r), nb);
+    diff d60 = compare(frame, other, W * H);
+    CHECK(!within(d60));
+    /* drawing is repeatable */
+    CHECK(kx_render_draw(r, &p30, KX_CAM_SIDE, &hud, err, sizeof err) == 0);
+    CHECK(memcmp(frame, kx_render_pixels(r), nb) == 0);
+
+    /* --- geometry: projected points land on their elements --- */
+    double px[2];
+    CHECK(body_at(r, p30.pt[KX_PT_I], 0.046, px) == 7);    /* tibia plate, z 38..46 mm */
+    CHECK(body_at(r, p30.pt[KX_PT_H], 0.046, px) == 7);
+    CHECK(body_at(r, p30.pt[KX_PT_B], 0.010, px) == 3);    /* rocker 3, z 2..10 mm */
+    CHECK(body_at(r, p30.pt[KX_PT_E], 0.010, px) == 5);    /* rocker 5 */
+    double empty[2] = { p30.pt[KX_PT_I][0] + 0.20, p30.pt[KX_PT_I][1] };
+    int e = body_at(r, empty, 0.046, px);      /* background: no coloured element */
+    CHECK(e != 7 && e != 3 && e != 4 && e != 5 && e != 6);
+    /* and they move with the pose: I at 60 deg is elsewhere, on the tibia */
+    CHECK(kx_render_draw(r, &p60, KX_CAM_SIDE, NULL, err, sizeof err) == 0);
+    CHECK(body_at(r, p60.pt[KX_PT_I], 0.046, px) == 7);
+    double dI = hypot(p60.pt[KX_PT_I][0] - p30.pt[KX_PT_I][0],
+                      p60.pt[KX_PT_I][1] - p30.pt[KX_PT_I][1]);
+    CHECK(dI > 0.05);
+    CHECK(body_at(r, p30.pt[KX_PT_I], 0.046, px) != 7);    /* where I was is empty now */
+    /* the view-projection matrix agrees with kx_render_project */
+    double vp[16], q[3] = { 0.1, -0.3, 0.02 }, c[4];
+    kx_render_view_proj(r, KX_CAM_SIDE, vp);
+    for (int i = 0; i < 4; i++) c[i] = vp[i] * q[0] + vp[4 + i] * q[1] + vp[8 + i] * q[2] + vp[12 + i];
+    kx_render_project(r, KX_CAM_SIDE, q, px);
+    CHECK_NEAR(px[0], (c[0] / c[3] + 1) * W / 2, 1e-9);
+    CHECK_NEAR(px[1], (1 - c[1] / c[3]) * H / 2, 1e-9);
+
+    /* --- the HUD --- */
+    kx_hud *hh;
+    CHECK(kx_hud_create(W, H, NULL, &hh, err, sizeof err) == 0);
+    CHECK(kx_render_draw(r, &p30, KX_CAM_SIDE, &hud, err, sizeof err) == 0);
+    long with = hud_pixels(r, hh);
+    CHECK(kx_render_draw(r, &p30, KX_CAM_SIDE, NULL, err, sizeof err) == 0);
+    long without = hud_pixels(r, hh);
+    printf("HUD text pixels: %ld with, %ld without\n", with, without);
+    CHECK(with > 300);
+    CHECK(without < 10);
+    CHECK(kx_hud_text_width(hh, "force") > kx_hud_text_width(hh, "f"));
+    kx_hud_destroy(hh);
+    kx_hud *missing;
+    CHECK(kx_hud_create(W, H, "/nonexistent/font.ttf", &missing, err, sizeof err) == -1);
+    CHECK(strstr(err, "/nonexistent/font.ttf") != NULL);
+
+    /* --- the leg and the cameras --- */
+    long tri_leg = kx_render_triangles(r);
+    kx_render_set_leg(r, 0);
+    CHECK(kx_render_triangles(r) < tri_leg);
+    CHECK(kx_render_draw(r, &p30, KX_CAM_SIDE, &hud, err, sizeof err) == 0);
+    diff dleg = compare(frame, kx_render_pixels(r), W * H);
+    CHECK(dleg.frac > 0.01);
+    kx_render_set_leg(r, 1);
+    CHECK(kx_render_draw(r, &p30, KX_CAM_FRONT, &hud, err, sizeof err) == 0);
+    CHECK(compare(frame, kx_render_pixels(r), W * H).frac > 0.01);
+    CHECK(kx_render_draw(r, &p30, KX_CAM_THREE_QUARTER, &hud, err, sizeof err) == 0);
+    CHECK(compare(frame, kx_render_pixels(r), W * H).frac > 0.01);
+
+    /* --- PNG round trip --- */
+    char dir[] = "/tmp/kx_test_render.XXXXXX";
+    CHECK(mkdtemp(dir) != NULL);
+    char path[256];
+    snprintf(path, sizeof path, "%s/f.png", dir);
+    CHECK(kx_png_write(path, frame, W, H, err, sizeof err) == 0);
+    unsigned char *back = NULL;
+    int bw, bh;
+    CHECK(kx_png_read(path, &back, &bw, &bh, err, sizeof err) == 0);
+    CHECK(back && bw == W && bh == H && memcmp(back, frame, nb) == 0);
+    free(back);
+    remove(path);
+    CHECK(kx_png_write("/nonexistent/dir/f.png", frame, W, H, err, sizeof err) == -1);
+
+    /* --- a short video, read back --- */
+    snprintf(path, sizeof path, "%s/v.mp4", dir);
+    kx_video *v;
+    int io = 0;
+    CHECK(kx_video_open(path, W, H, 30, NULL, &v, &io, err, sizeof err) == 0);
+    for (int k = 0; k < 45; k++) {
+        kx_pose pk;
+        kx_kin_solve_knee(&m, k * DEG, NULL, &pk, err, sizeof err);
+        kx_render_draw(r, &pk, KX_CAM_SIDE, &hud, err, sizeof err);
+        CHECK(kx_video_push(v, kx_render_pixels(r), &io, err, sizeof err) == 0);
+    }
+    CHECK(kx_video_frames(v) == 45);
+    CHECK(kx_video_close(v, &io, err, sizeof err) == 0);
+    int codec = 0, fmt = -1;
+    long frames = 0;
+    double dur = 0;
+    CHECK(probe(path, &codec, &fmt, &frames, &dur) == 0);
+    CHECK(codec == AV_CODEC_ID_H264);
+    CHECK(fmt == AV_PIX_FMT_YUV420P);
+    CHECK(frames == 45);
+    CHECK_NEAR(dur, 1.5, 0.002);
+    remove(path);
+    /* no temporary file left beside it */
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "test -z \"$(ls -A '%s')\"", dir);
+    CHECK(system(cmd) == 0);
+    /* an aborted video leaves nothing */
+    CHECK(kx_video_open(path, W, H, 30, NULL, &v, &io, err, sizeof err) == 0);
+    CHECK(kx_video_push(v, frame, &io, err, sizeof err) == 0);
+    kx_video_abort(v);
+    CHECK(access(path, F_OK) != 0);
+    CHECK(system(cmd) == 0);
+    /* an unwritable place is an I/O failure */
+    io = 0;
+    CHECK(kx_video_open("/nonexistent/dir/v.mp4", W, H, 30, NULL, &v, &io, err, sizeof err) == -1);
+    CHECK(io == 1);
+    CHECK(kx_video_open(path, 641, H, 30, NULL, &v, &io, err, sizeof err) == -1);
+    CHECK(io == 0);
+    rmdir(dir);
+
+    free(gold);
+    free(frame);
+    free(other);
+    kx_render_destroy(r);
+    kx_model_free(&m);
+    return TEST_DONE();
+}
