@@ -11,6 +11,8 @@
 #include "kx_session.h"
 #include "kx_setup.h"
 #include "kx_model_file.h"
+#include "kx_render.h"
+#include "kx_replay.h"
 
 #include <errno.h>
 #include <math.h>
@@ -26,7 +28,7 @@
 int kx_cmd_run(int argc, char **argv)
 {
     const char *script = NULL, *out = "runs";
-    int quiet = 0;
+    int quiet = 0, video = 0;
     double rate = 0;
     char err[1024];
     for (int i = 0; i < argc; i++) {
@@ -38,6 +40,8 @@ int kx_cmd_run(int argc, char **argv)
             i++;
         } else if (!strcmp(a, "--quiet")) {
             quiet = 1;
+        } else if (!strcmp(a, "--video")) {
+            video = 1;
         } else if (!strcmp(a, "--rate")) {
             if (kx_arg_number(a, v, 1, 1000, &rate, err, sizeof err) != 0)
                 return kx_cmd_fail("run", KX_EXIT_USAGE, err);
@@ -58,8 +62,30 @@ int kx_cmd_run(int argc, char **argv)
     }
     if (rate <= 0) rate = s.script.output.log_rate_hz;
     s.script.output.log_rate_hz = rate;   /* run.json records the rate used */
-    int rc = kx_cmd_run_session("run", &s, out, quiet, rate, NULL, 0);
+    char dir[1024] = "";
+    int rc = kx_cmd_run_session("run", &s, out, quiet, rate, dir, sizeof dir);
+    /* The video of the run (--video, or output: video: true), rendered from
+    ** its log like `kneexo render` would; a stopped run is rendered too. */
+    if ((video || s.script.output.video) && dir[0] &&
+        (rc == KX_EXIT_OK || rc == KX_EXIT_SAFETY)) {
+        kx_render_opts o;
+        kx_render_opts_default(&o);
+        o.fps = s.script.output.fps;
+        o.width = s.script.output.width;
+        o.height = s.script.output.height;
+        o.camera = kx_camera_parse(s.script.output.camera);
+        if (o.camera < 0) o.camera = 0;
+        o.progress = !quiet && isatty(2);
+        char path[1200];
+        int vr = kx_render_run_dir(dir, &o, path, sizeof path, err, sizeof err);
+        if (vr != KX_EXIT_OK) {
+            kx_session_free(&s);
+            return kx_cmd_fail("run", vr, err);
+        }
+        if (!quiet) printf("video: %s\n", path);
+    }
     kx_session_free(&s);
+    if (rc == KX_EXIT_OK) return kx_cmd_finish_stdout("run");
     return rc;
 }
 

@@ -62,7 +62,7 @@ static diff compare(const unsigned char *a, const unsigned char *b, int n)
 }
 
 /* Tolerances for the golden comparison. */
-static int within(diff d) { return d.mean <= 1.5 && d.frac <= 0.005; }
+static int within(diff d) { return d.mean <= 0.3 && d.frac <= 0.003; }
 
 /* The element whose colour (up to brightness) is nearest the pixel's, by
 ** the angle between RGB vectors; -1 if no colour is within 8 degrees.  The
