@@ -66,9 +66,12 @@ target_compile_definitions(kxapp PUBLIC
   KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"
   KX_VERSION="${PROJECT_VERSION}")
 # kxapp's renderer, video encoder (its own thread), PNG and HUD (issue 5).
-target_link_libraries(kxapp PUBLIC PkgConfig::OSMESA PkgConfig::AVFORMAT
-  PkgConfig::AVCODEC PkgConfig::AVUTIL PkgConfig::PNG
-  PkgConfig::FREETYPE Threads::Threads)
+# FFmpeg only for its headers: app/kx_video.c loads the libraries with dlopen
+# (linking libavcodec pulls libhwy, whose start-up code stops valgrind).
+target_link_libraries(kxapp PUBLIC PkgConfig::OSMESA PkgConfig::PNG
+  PkgConfig::FREETYPE Threads::Threads ${CMAKE_DL_LIBS})
+target_include_directories(kxapp PRIVATE ${AVFORMAT_INCLUDE_DIRS}
+  ${AVCODEC_INCLUDE_DIRS} ${AVUTIL_INCLUDE_DIRS})
 target_link_libraries(kxapp PUBLIC PkgConfig::X11)
 
 # libFuzzer targets (scripts/fuzz.sh configures a clang build with this on).

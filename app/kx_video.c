@@ -22,11 +22,99 @@
 #include <libavutil/imgutils.h>
 #include <libavutil/opt.h>
 
+#include <dlfcn.h>
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+
+/*
+** FFmpeg is loaded at the first video, not linked: Debian's libavcodec
+** pulls in libjxl and libhwy, whose start-up code executes RDTSCP, which
+** valgrind 3.19 cannot run, so linking it would stop every kneexo command
+** under memcheck.  The sonames follow the headers' major versions, so the
+** ABI is the one compiled against.
+*/
+#define KX_AV_FUNCS(X) \
+    X(avutil, av_strerror) \
+    X(avutil, av_log_set_level) \
+    X(avutil, av_opt_set) \
+    X(avutil, av_frame_alloc) \
+    X(avutil, av_frame_free) \
+    X(avutil, av_frame_get_buffer) \
+    X(avutil, av_frame_is_writable) \
+    X(avutil, av_frame_make_writable) \
+    X(avutil, av_get_pix_fmt_name) \
+    X(avcodec, avcodec_send_frame) \
+    X(avcodec, avcodec_receive_packet) \
+    X(avcodec, av_packet_rescale_ts) \
+    X(avcodec, av_packet_unref) \
+    X(avcodec, av_packet_alloc) \
+    X(avcodec, av_packet_free) \
+    X(avcodec, avcodec_free_context) \
+    X(avcodec, avcodec_find_encoder_by_name) \
+    X(avcodec, avcodec_alloc_context3) \
+    X(avcodec, avcodec_open2) \
+    X(avcodec, avcodec_parameters_from_context) \
+    X(avcodec, avcodec_get_name) \
+    X(avformat, av_interleaved_write_frame) \
+    X(avformat, av_write_trailer) \
+    X(avformat, avio_closep) \
+    X(avformat, avio_open) \
+    X(avformat, avformat_free_context) \
+    X(avformat, avformat_alloc_output_context2) \
+    X(avformat, avformat_new_stream) \
+    X(avformat, avformat_write_header) \
+    X(avformat, avformat_open_input) \
+    X(avformat, avformat_find_stream_info) \
+    X(avformat, av_read_frame) \
+    X(avformat, avformat_close_input)
+
+enum { LIB_avutil, LIB_avcodec, LIB_avformat, NLIB };
+
+static struct {
+#define X(lib, f) __typeof__(&f) f;
+    KX_AV_FUNCS(X)
+#undef X
+} av;
+
+static pthread_once_t av_once = PTHREAD_ONCE_INIT;
+static char av_failure[512];      /* empty: loaded */
+
+static void av_load(void)
+{
+    static const char *const base[NLIB] = { "libavutil", "libavcodec", "libavformat" };
+    const int major[NLIB] = { LIBAVUTIL_VERSION_MAJOR, LIBAVCODEC_VERSION_MAJOR,
+                              LIBAVFORMAT_VERSION_MAJOR };
+    void *h[NLIB];
+    for (int i = 0; i < NLIB; i++) {
+        char name[64];
+        snprintf(name, sizeof name, "%s.so.%d", base[i], major[i]);
+        if (!(h[i] = dlopen(name, RTLD_NOW | RTLD_LOCAL))) {
+            snprintf(av_failure, sizeof av_failure, "cannot load %s (Debian packages "
+                     "libavcodec-dev libavformat-dev): %s", name, dlerror());
+            return;
+        }
+    }
+#define X(lib, f) \
+    if (!(*(void **)&av.f = dlsym(h[LIB_##lib], #f))) { \
+        snprintf(av_failure, sizeof av_failure, "%s.so.%d has no %s", base[LIB_##lib], \
+                 major[LIB_##lib], #f); \
+        return; \
+    }
+    KX_AV_FUNCS(X)
+#undef X
+}
+
+/* Returns 0 when FFmpeg is loaded, else -1 with the reason in err. */
+static int av_ready(const char *path, char *err, size_t errsz)
+{
+    pthread_once(&av_once, av_load);
+    if (!av_failure[0]) return 0;
+    snprintf(err, errsz, "%s: %s", path, av_failure);
+    return -1;
+}
 
 struct kx_video {
     int w, h, fps;
@@ -53,7 +141,7 @@ struct kx_video {
 
 static void averr(char *buf, size_t n, int e)
 {
-    if (av_strerror(e, buf, n) < 0) snprintf(buf, n, "error %d", e);
+    if (av.av_strerror(e, buf, n) < 0) snprintf(buf, n, "error %d", e);
 }
 
 /* Sends a frame (NULL: flush) and writes the packets that come out.
@@ -61,14 +149,14 @@ static void averr(char *buf, size_t n, int e)
 static int encode(kx_video *v, AVFrame *f)
 {
     char e[128];
-    int rc = avcodec_send_frame(v->cc, f);
+    int rc = av.avcodec_send_frame(v->cc, f);
     if (rc < 0) {
         averr(e, sizeof e, rc);
         snprintf(v->fail_msg, sizeof v->fail_msg, "%s: encoding failed: %s", v->path, e);
         return -1;
     }
     for (;;) {
-        rc = avcodec_receive_packet(v->cc, v->pkt);
+        rc = av.avcodec_receive_packet(v->cc, v->pkt);
         if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF) return 0;
         if (rc < 0) {
             averr(e, sizeof e, rc);
@@ -77,9 +165,9 @@ static int encode(kx_video *v, AVFrame *f)
         }
         v->pkt->duration = 1;
         v->pkt->stream_index = v->st->index;
-        av_packet_rescale_ts(v->pkt, v->cc->time_base, v->st->time_base);
-        rc = av_interleaved_write_frame(v->oc, v->pkt);
-        av_packet_unref(v->pkt);
+        av.av_packet_rescale_ts(v->pkt, v->cc->time_base, v->st->time_base);
+        rc = av.av_interleaved_write_frame(v->oc, v->pkt);
+        av.av_packet_unref(v->pkt);
         if (rc < 0) {
             averr(e, sizeof e, rc);
             snprintf(v->fail_msg, sizeof v->fail_msg, "%s: writing failed: %s", v->path, e);
@@ -163,15 +251,15 @@ static void *encoder_main(void *arg)
 
 static void release(kx_video *v)
 {
-    if (v->cc) avcodec_free_context(&v->cc);
+    if (v->cc) av.avcodec_free_context(&v->cc);
     if (v->oc) {
-        if (v->file_open) avio_closep(&v->oc->pb);
-        avformat_free_context(v->oc);
+        if (v->file_open) av.avio_closep(&v->oc->pb);
+        av.avformat_free_context(v->oc);
     }
     if (v->file_open) remove(v->tmp);
-    av_packet_free(&v->pkt);
+    av.av_packet_free(&v->pkt);
     if (v->slot)
-        for (int i = 0; i < v->nslot; i++) av_frame_free(&v->slot[i]);
+        for (int i = 0; i < v->nslot; i++) av.av_frame_free(&v->slot[i]);
     free(v->slot);
     pthread_mutex_destroy(&v->mu);
     pthread_cond_destroy(&v->not_empty);
@@ -189,7 +277,8 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
         snprintf(err, errsz, "%s: bad video format %dx%d at %d fps", path, w, h, fps);
         return -1;
     }
-    av_log_set_level(AV_LOG_WARNING);
+    if (av_ready(path, err, errsz) != 0) return -1;
+    av.av_log_set_level(AV_LOG_WARNING);
     kx_video *v = calloc(1, sizeof *v);
     if (!v) { snprintf(err, errsz, "%s: out of memory", path); return -1; }
     pthread_mutex_init(&v->mu, NULL);
@@ -209,21 +298,21 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     v->nslot = opts && opts->queue > 0 ? opts->queue : 4;
 
     /* The container from the file name; MP4 when the name says nothing. */
-    int rc = avformat_alloc_output_context2(&v->oc, NULL, NULL, path);
-    if (rc < 0 || !v->oc) rc = avformat_alloc_output_context2(&v->oc, NULL, "mp4", path);
+    int rc = av.avformat_alloc_output_context2(&v->oc, NULL, NULL, path);
+    if (rc < 0 || !v->oc) rc = av.avformat_alloc_output_context2(&v->oc, NULL, "mp4", path);
     if (rc < 0 || !v->oc) {
         snprintf(err, errsz, "%s: no MP4 muxer in this FFmpeg", path);
         release(v);
         return -1;
     }
-    const AVCodec *codec = avcodec_find_encoder_by_name("libx264");
+    const AVCodec *codec = av.avcodec_find_encoder_by_name("libx264");
     if (!codec) {
         snprintf(err, errsz, "%s: this FFmpeg has no libx264 encoder", path);
         release(v);
         return -1;
     }
-    v->cc = avcodec_alloc_context3(codec);
-    v->pkt = av_packet_alloc();
+    v->cc = av.avcodec_alloc_context3(codec);
+    v->pkt = av.av_packet_alloc();
     v->slot = calloc((size_t)v->nslot, sizeof *v->slot);
     if (!v->cc || !v->pkt || !v->slot) {
         snprintf(err, errsz, "%s: out of memory", path);
@@ -231,13 +320,13 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
         return -1;
     }
     for (int i = 0; i < v->nslot; i++) {
-        AVFrame *f = v->slot[i] = av_frame_alloc();
+        AVFrame *f = v->slot[i] = av.av_frame_alloc();
         if (f) {
             f->format = AV_PIX_FMT_YUV420P;
             f->width = w;
             f->height = h;
         }
-        if (!f || av_frame_get_buffer(f, 0) < 0) {
+        if (!f || av.av_frame_get_buffer(f, 0) < 0) {
             snprintf(err, errsz, "%s: out of memory", path);
             release(v);
             return -1;
@@ -255,27 +344,27 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     if (v->oc->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
     char crfs[16];
     snprintf(crfs, sizeof crfs, "%d", crf);
-    if (av_opt_set(c->priv_data, "preset", preset, 0) < 0 ||
-        av_opt_set(c->priv_data, "crf", crfs, 0) < 0) {
+    if (av.av_opt_set(c->priv_data, "preset", preset, 0) < 0 ||
+        av.av_opt_set(c->priv_data, "crf", crfs, 0) < 0) {
         snprintf(err, errsz, "%s: libx264 refused preset '%s' or crf %d", path, preset, crf);
         release(v);
         return -1;
     }
-    if ((rc = avcodec_open2(c, codec, NULL)) < 0) {
+    if ((rc = av.avcodec_open2(c, codec, NULL)) < 0) {
         averr(e, sizeof e, rc);
         snprintf(err, errsz, "%s: cannot start libx264: %s", path, e);
         release(v);
         return -1;
     }
-    v->st = avformat_new_stream(v->oc, NULL);
-    if (!v->st || avcodec_parameters_from_context(v->st->codecpar, c) < 0) {
+    v->st = av.avformat_new_stream(v->oc, NULL);
+    if (!v->st || av.avcodec_parameters_from_context(v->st->codecpar, c) < 0) {
         snprintf(err, errsz, "%s: out of memory", path);
         release(v);
         return -1;
     }
     v->st->time_base = c->time_base;
     v->st->avg_frame_rate = c->framerate;
-    if ((rc = avio_open(&v->oc->pb, v->tmp, AVIO_FLAG_WRITE)) < 0) {
+    if ((rc = av.avio_open(&v->oc->pb, v->tmp, AVIO_FLAG_WRITE)) < 0) {
         averr(e, sizeof e, rc);
         snprintf(err, errsz, "%s: cannot create: %s", path, e);
         *io = 1;
@@ -283,7 +372,7 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
         return -1;
     }
     v->file_open = 1;
-    if ((rc = avformat_write_header(v->oc, NULL)) < 0) {
+    if ((rc = av.avformat_write_header(v->oc, NULL)) < 0) {
         averr(e, sizeof e, rc);
         snprintf(err, errsz, "%s: writing the header failed: %s", path, e);
         *io = 1;
@@ -317,7 +406,7 @@ int kx_video_push(kx_video *v, const unsigned char *rgba, int *io, char *err,
     /* the slot at tail is the producer's until it is counted in; x264 has
     ** copied what it was given, but check that nothing still holds it */
     AVFrame *f = v->slot[tail];
-    if (!av_frame_is_writable(f) && av_frame_make_writable(f) < 0) {
+    if (!av.av_frame_is_writable(f) && av.av_frame_make_writable(f) < 0) {
         snprintf(err, errsz, "%s: out of memory", v->path);
         return -1;
     }
@@ -353,14 +442,14 @@ int kx_video_close(kx_video *v, int *io, char *err, size_t errsz)
         release(v);
         return -1;
     }
-    if ((rc = av_write_trailer(v->oc)) < 0) {
+    if ((rc = av.av_write_trailer(v->oc)) < 0) {
         averr(e, sizeof e, rc);
         snprintf(err, errsz, "%s: finishing the file failed: %s", v->path, e);
         *io = 1;
         release(v);
         return -1;
     }
-    rc = avio_closep(&v->oc->pb);
+    rc = av.avio_closep(&v->oc->pb);
     if (rc < 0) {
         averr(e, sizeof e, rc);
         v->file_open = 0;
@@ -394,3 +483,53 @@ void kx_video_abort(kx_video *v)
 }
 
 long kx_video_frames(const kx_video *v) { return v->pushed; }
+
+int kx_video_probe(const char *path, kx_video_info *out, char *err, size_t errsz)
+{
+    char e[128];
+    memset(out, 0, sizeof *out);
+    if (av_ready(path, err, errsz) != 0) return -1;
+    AVFormatContext *ic = NULL;
+    int rc = av.avformat_open_input(&ic, path, NULL, NULL);
+    if (rc < 0) {
+        averr(e, sizeof e, rc);
+        snprintf(err, errsz, "%s: cannot open: %s", path, e);
+        return -1;
+    }
+    if ((rc = av.avformat_find_stream_info(ic, NULL)) < 0) {
+        averr(e, sizeof e, rc);
+        snprintf(err, errsz, "%s: cannot read: %s", path, e);
+        av.avformat_close_input(&ic);
+        return -1;
+    }
+    int vs = -1;
+    for (unsigned i = 0; i < ic->nb_streams && vs < 0; i++)
+        if (ic->streams[i]->codecpar->codec_type == AVMEDIA_TYPE_VIDEO) vs = (int)i;
+    if (vs < 0) {
+        snprintf(err, errsz, "%s: no video stream", path);
+        av.avformat_close_input(&ic);
+        return -1;
+    }
+    const AVStream *st = ic->streams[vs];
+    const AVCodecParameters *cp = st->codecpar;
+    snprintf(out->codec, sizeof out->codec, "%s", av.avcodec_get_name(cp->codec_id));
+    const char *pf = av.av_get_pix_fmt_name((enum AVPixelFormat)cp->format);
+    snprintf(out->pix_fmt, sizeof out->pix_fmt, "%s", pf ? pf : "unknown");
+    out->width = cp->width;
+    out->height = cp->height;
+    out->fps = st->avg_frame_rate.den ? (double)st->avg_frame_rate.num / st->avg_frame_rate.den : 0;
+    out->duration = ic->duration > 0 ? ic->duration / (double)AV_TIME_BASE : 0;
+    AVPacket *pkt = av.av_packet_alloc();
+    if (!pkt) {
+        av.avformat_close_input(&ic);
+        snprintf(err, errsz, "%s: out of memory", path);
+        return -1;
+    }
+    while (av.av_read_frame(ic, pkt) >= 0) {
+        if (pkt->stream_index == vs) out->frames++;
+        av.av_packet_unref(pkt);
+    }
+    av.av_packet_free(&pkt);
+    av.avformat_close_input(&ic);
+    return 0;
+}

@@ -9,6 +9,10 @@
 ** into place by kx_video_close, so a failed or aborted export leaves no
 ** partial video.  Every failing call sets *io to 1 when the cause is I/O (the
 ** directory, the disk: exit 4 upstream) and 0 otherwise.
+**
+** FFmpeg's libraries are loaded (dlopen) at the first open or probe rather
+** than linked, so programs that never write a video do not load them (they
+** carry start-up code valgrind cannot run).
 */
 #ifndef KX_VIDEO_H
 #define KX_VIDEO_H
@@ -42,5 +46,19 @@ void kx_video_abort(kx_video *v);
 
 /* Frames pushed so far. */
 long kx_video_frames(const kx_video *v);
+
+/* What a video file holds (its first video stream). */
+typedef struct kx_video_info {
+    char codec[32];          /* "h264" */
+    char pix_fmt[32];        /* "yuv420p" */
+    int width, height;
+    double fps;              /* average frame rate */
+    long frames;             /* packets of the stream (one a frame for H.264) */
+    double duration;         /* s, the container's */
+} kx_video_info;
+
+/* Reads a video back (for tests and checks).  Returns 0, or -1 with the
+** reason in err. */
+int kx_video_probe(const char *path, kx_video_info *out, char *err, size_t errsz);
 
 #endif

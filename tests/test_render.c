@@ -10,8 +10,8 @@
 **    on pixels of the element that carries them (tibia, tibia, rocker 3,
 **    rocker 5); a point in empty space does not;
 **  - the HUD: text-coloured pixels in its panel, none without the HUD;
-**  - the leg on and off, PNG round trip, a short MP4 read back with
-**    libavformat (codec, pixel format, frame count, duration), an
+**  - the leg on and off, PNG round trip, a short MP4 read back
+**    (kx_video_probe: codec, pixel format, size, rate, frames, duration), an
 **    unwritable video path reported as I/O.
 **
 ** Re-bless the golden image (after a deliberate change to the look):
@@ -26,8 +26,6 @@
 #include "kx_render.h"
 #include "kx_setup.h"
 #include "kx_video.h"
-
-#include <libavformat/avformat.h>
 
 #include <math.h>
 #include <stdlib.h>
@@ -108,30 +106,6 @@ static long hud_pixels(const kx_render *r, const kx_hud *hud)
                 n++;
         }
     return n;
-}
-
-/* Reads a video back: codec, pixel format, frames (packets), duration. */
-static int probe(const char *path, int *codec, int *fmt, long *frames, double *dur)
-{
-    AVFormatContext *ic = NULL;
-    if (avformat_open_input(&ic, path, NULL, NULL) < 0) return -1;
-    if (avformat_find_stream_info(ic, NULL) < 0 || ic->nb_streams != 1) {
-        avformat_close_input(&ic);
-        return -1;
-    }
-    AVStream *st = ic->streams[0];
-    *codec = st->codecpar->codec_id;
-    *fmt = st->codecpar->format;
-    *dur = ic->duration / (double)AV_TIME_BASE;
-    AVPacket *pkt = av_packet_alloc();
-    *frames = 0;
-    while (av_read_frame(ic, pkt) >= 0) {
-        if (pkt->stream_index == 0) (*frames)++;
-        av_packet_unref(pkt);
-    }
-    av_packet_free(&pkt);
-    avformat_close_input(&ic);
-    return 0;
 }
 
 int main(void)
@@ -274,14 +248,15 @@ int main(void)
     }
     CHECK(kx_video_frames(v) == 45);
     CHECK(kx_video_close(v, &io, err, sizeof err) == 0);
-    int codec = 0, fmt = -1;
-    long frames = 0;
-    double dur = 0;
-    CHECK(probe(path, &codec, &fmt, &frames, &dur) == 0);
-    CHECK(codec == AV_CODEC_ID_H264);
-    CHECK(fmt == AV_PIX_FMT_YUV420P);
-    CHECK(frames == 45);
-    CHECK_NEAR(dur, 1.5, 0.002);
+    kx_video_info vi;
+    CHECK(kx_video_probe(path, &vi, err, sizeof err) == 0);
+    CHECK(!strcmp(vi.codec, "h264"));
+    CHECK(!strcmp(vi.pix_fmt, "yuv420p"));
+    CHECK(vi.width == W && vi.height == H);
+    CHECK_NEAR(vi.fps, 30, 1e-9);
+    CHECK(vi.frames == 45);
+    CHECK_NEAR(vi.duration, 1.5, 0.002);
+    CHECK(kx_video_probe("/nonexistent/v.mp4", &vi, err, sizeof err) == -1);
     remove(path);
     /* no temporary file left beside it */
     char cmd[512];

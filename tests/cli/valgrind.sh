@@ -13,6 +13,23 @@ if grep -qa '__asan_init' "$KX"; then
   echo "note: $KX is built with AddressSanitizer; valgrind.sh skipped"
   done_tests; exit $?
 fi
+# Debian's libhwy (Highway, loaded through ffmpeg's libavcodec -> libjxl)
+# executes RDTSCP in a constructor (hwy::platform::TimerResolution) without
+# asking CPUID; on a CPU (or VM) that does not advertise RDTSCP, valgrind
+# 3.19 refuses the instruction and kneexo dies of SIGILL before main.  Then
+# a one-function preload library stands in for that constructor's helper
+# (nothing of kneexo's is replaced; libjxl is never used by `run`).
+valgrind -q --log-file="$TMP/probe.vg" "$KX" version >/dev/null 2>&1 || {
+  if grep -q 'TimerResolution' "$TMP/probe.vg" && grep -q 'nrecognised instruction' "$TMP/probe.vg"; then
+    echo "note: valgrind cannot run libhwy's RDTSCP probe on this CPU; preloading a stand-in for hwy::platform::TimerResolution"
+    printf 'unsigned long _ZN3hwy8platform15TimerResolutionEv(void) { return 1; }\n' > "$TMP/hwy_shim.c"
+    if cc -shared -fPIC -O2 -o "$TMP/hwy_shim.so" "$TMP/hwy_shim.c"; then
+      LD_PRELOAD="$TMP/hwy_shim.so${LD_PRELOAD:+:$LD_PRELOAD}"; export LD_PRELOAD
+    else bad "cannot build the libhwy stand-in"; fi
+  fi
+  valgrind -q --log-file="$TMP/probe.vg" "$KX" version >/dev/null 2>&1 && ok ||
+    { bad "valgrind cannot run $KX at all:"; head -n 30 "$TMP/probe.vg" >&2; }
+}
 VG="valgrind --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --show-leak-kinds=definite,indirect --track-origins=yes --num-callers=30"
 
 # vg_check NAME WANT_RC CMD...: runs CMD under memcheck; exit WANT_RC, a clean log
