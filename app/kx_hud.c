@@ -232,7 +232,10 @@ void kx_hud_draw(const kx_hud *hud, unsigned char *rgba, const kx_hud_info *in)
     text(hud, rgba, xv, y, xr, buf, fg);
     y += L;
     text(hud, rgba, xl, y, xr, "time", dim);
-    snprintf(buf, sizeof buf, "%.2f s  of %.2f s", in->t, in->t_end);
+    if (isfinite(in->t_end))
+        snprintf(buf, sizeof buf, "%.2f s  of %.2f s", in->t, in->t_end);
+    else   /* a live session changed as it goes has no end yet */
+        snprintf(buf, sizeof buf, "%.2f s  (live)", in->t);
     text(hud, rgba, xv, y, xr, buf, fg);
     y += L;
     text(hud, rgba, xl, y, xr, "knee", dim);

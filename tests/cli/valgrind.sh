@@ -20,7 +20,7 @@ fi
 # a one-function preload library stands in for that constructor's helper
 # (nothing of kneexo's is replaced; libjxl is never used by `run`).
 valgrind -q --log-file="$TMP/probe.vg" "$KX" version >/dev/null 2>&1 || {
-  if grep -q 'TimerResolution' "$TMP/probe.vg" && grep -q 'nrecognised instruction' "$TMP/probe.vg"; then
+  if grep -q 'TimerResolution' "$TMP/probe.vg" && grep -q 'SIGILL\|Illegal opcode\|nrecognised instruction' "$TMP/probe.vg"; then
     echo "note: valgrind cannot run libhwy's RDTSCP probe on this CPU; preloading a stand-in for hwy::platform::TimerResolution"
     printf 'unsigned long _ZN3hwy8platform15TimerResolutionEv(void) { return 1; }\n' > "$TMP/hwy_shim.c"
     if cc -shared -fPIC -O2 -o "$TMP/hwy_shim.so" "$TMP/hwy_shim.c"; then
