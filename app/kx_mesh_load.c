@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 
 typedef struct {
@@ -151,6 +152,16 @@ int kx_mesh_load(const char *path, double scale, kx_mesh *out,
     }
     if (!S_ISREG(st.st_mode)) {
         snprintf(err, errsz, "%s: not a regular file", path);
+        return -1;
+    }
+    /* Only the formats the project's meshes use.  assimp 5.2's other
+    ** importers were found (by fuzzing) to abort, crash or hang on malformed
+    ** files (OFF, PLY); OBJ and STL survived the same fuzzing. */
+    const char *dot = strrchr(path, '.');
+    const char *slash = strrchr(path, '/');
+    if (!dot || (slash && dot < slash) ||
+        (strcasecmp(dot, ".obj") != 0 && strcasecmp(dot, ".stl") != 0)) {
+        snprintf(err, errsz, "%s: not a supported mesh file (expected .obj or .stl)", path);
         return -1;
     }
     const struct aiScene *sc = aiImportFile(path, aiProcess_Triangulate

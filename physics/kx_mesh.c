@@ -200,6 +200,11 @@ int kx_mesh_check(const kx_mesh *m, char *err, size_t errsz)
                  "outside)", vol);
         return -1;
     }
+    if (vol < KX_MESH_MIN_VOLUME) {
+        snprintf(err, errsz, "mesh is degenerate: its volume %.6g m^3 is under "
+                 "%g m^3 (1 mm^3)", vol, KX_MESH_MIN_VOLUME);
+        return -1;
+    }
     return 0;
 }
 
@@ -262,6 +267,13 @@ int kx_mesh_massprops(const kx_mesh *m, double density, double mass_override,
     for (int p = 0; p < 3; p++)
         for (int q = 0; q < 3; q++)
             out->inertia[p][q] = rho * ((p == q ? tr : 0.0) - C[p][q]);
+    int finite = isfinite(out->mass) && out->mass > 0;
+    for (int k = 0; k < 3; k++) finite = finite && isfinite(out->com[k]);
+    for (int p = 0; p < 9; p++) finite = finite && isfinite(out->inertia[p / 3][p % 3]);
+    if (!finite) {
+        snprintf(err, errsz, "mesh mass properties are not finite (mass %g kg)", out->mass);
+        return -1;
+    }
     return 0;
 }
 

@@ -23,6 +23,9 @@ typedef struct kx_massprops {
     double inertia[3][3];    /* inertia tensor about the centre of mass, kg m^2 */
 } kx_massprops;
 
+/* Smallest volume a mesh may bound, m^3 (1 mm^3). */
+#define KX_MESH_MIN_VOLUME 1e-9
+
 /* Deep copy; returns 0 or -1 (out of memory, message in err). */
 int kx_mesh_copy(kx_mesh *dst, const kx_mesh *src, char *err, size_t errsz);
 void kx_mesh_free(kx_mesh *m);
@@ -30,8 +33,9 @@ void kx_mesh_free(kx_mesh *m);
 /*
 ** Checks that the mesh bounds a solid: every edge shared by exactly two
 ** triangles with opposite orientation (closed, consistently oriented), no
-** degenerate triangle (area below 1e-14 m^2), positive volume, finite
-** coordinates.  Returns 0, or -1 with the reason in err.
+** degenerate triangle (area below 1e-14 m^2), a volume of at least
+** KX_MESH_MIN_VOLUME, finite coordinates.  Self-intersection is not
+** detected.  Returns 0, or -1 with the reason in err.
 */
 int kx_mesh_check(const kx_mesh *m, char *err, size_t errsz);
 

@@ -363,7 +363,15 @@ static void test_loader(void)
     CHECK(write_file(path, junk, sizeof junk) == 0);
     CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == -1);
     printf("garbage .bin: %s\n", err);
-    CHECK(strstr(err, "not a mesh (assimp: ") != NULL);
+    CHECK(strstr(err, "not a supported mesh file (expected .obj or .stl)") != NULL);
+    remove(path);
+
+    /* a garbage .stl reaches assimp and is refused by it */
+    snprintf(path, sizeof path, "/tmp/kx_test_mesh_%d_garbage.stl", pid);
+    CHECK(write_file(path, junk, sizeof junk) == 0);
+    CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == -1);
+    printf("garbage .stl: %s\n", err);
+    CHECK(strstr(err, path) == err);
     remove(path);
 
     /* lines only: no triangles */

@@ -187,16 +187,15 @@ refuse_assets modelgarbage "$A/kneexo-model.yaml:1:1: "
 # Mesh files that crash or hang assimp 5.2 itself (found by fuzz_mesh_load):
 # an OFF file that trips an internal assertion (abort), an OFF file read out
 # of bounds (SIGSEGV), a PLY header that never finishes parsing (hang).
-# kneexo must refuse them with exit 2 too; until app/kx_mesh_load.c guards
-# against them these are reported as known bugs, and fail only with
-# KX_BADINPUT_STRICT=1.
+# kneexo must refuse them with exit 2 too: app/kx_mesh_load.c accepts only
+# .obj and .stl (KX_BADINPUT_STRICT=0 turns a failure here into a note).
 for f in assimp_assert.off assimp_segv.off assimp_hang.ply; do
   A=$(copy_assets "$f")
   cp "$BI/$f" "$A/meshes/$f"
   sed "s/mesh: rod.obj,/mesh: $f,/" assets/kneexo-model.yaml > "$A/kneexo-model.yaml"
   timeout 5 env KNEEXO_ASSETS="$A" "$KX" model >"$TMP/out" 2>"$TMP/err"; rc=$?
   if [ "$rc" = 2 ] && grep -q "$A/meshes/$f" "$TMP/err"; then ok
-  elif [ "${KX_BADINPUT_STRICT:-0}" = 1 ]; then bad "assimp case $f: exit $rc"
+  elif [ "${KX_BADINPUT_STRICT:-1}" = 1 ]; then bad "assimp case $f: exit $rc"
   else
     case $rc in 124) what="hangs (killed after 5 s)";; 13[0-9]|1[4-9][0-9]) what="crashes (signal $((rc-128)))";; *) what="exits $rc";; esac
     echo "KNOWN BUG (reported): kneexo model $what on tests/badinput/$f (inside assimp)"
