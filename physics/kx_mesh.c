@@ -123,6 +123,12 @@ int kx_mesh_check(const kx_mesh *m, char *err, size_t errsz)
                      i, v[0], v[1], v[2]);
             return -1;
         }
+        if (fabs(v[0]) > KX_MESH_MAX_COORD || fabs(v[1]) > KX_MESH_MAX_COORD ||
+            fabs(v[2]) > KX_MESH_MAX_COORD) {
+            snprintf(err, errsz, "vertex %d (%g, %g, %g) m is more than %g m from the "
+                     "origin (wrong units?)", i, v[0], v[1], v[2], KX_MESH_MAX_COORD);
+            return -1;
+        }
     }
     for (int i = 0; i < m->ntri; i++) {
         const int *t = m->tri + 3 * i;

@@ -25,6 +25,8 @@ typedef struct kx_massprops {
 
 /* Smallest volume a mesh may bound, m^3 (1 mm^3). */
 #define KX_MESH_MIN_VOLUME 1e-9
+/* Largest coordinate a vertex may have, m (a mesh in the wrong units). */
+#define KX_MESH_MAX_COORD 100.0
 
 /* Deep copy; returns 0 or -1 (out of memory, message in err). */
 int kx_mesh_copy(kx_mesh *dst, const kx_mesh *src, char *err, size_t errsz);
