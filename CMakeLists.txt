@@ -11,6 +11,8 @@ endif()
 option(KX_WERROR "Treat warnings as errors" OFF)
 option(KX_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(KX_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+option(KX_CI_SANITIZE "Register the whole suite under ASan+UBSan (scripts/sanitize.sh) as a ctest" OFF)
+option(KX_CI_FUZZ "Register bounded fuzzing (scripts/fuzz.sh, KX_FUZZ_SECONDS per target) as a ctest" OFF)
 
 add_compile_options(-Wall -Wextra)
 # Programs depend only on the shared libraries they use (the memcheck test
@@ -117,3 +119,17 @@ foreach(sh ${KX_CLI_TESTS})
   add_test(NAME cli_${name} COMMAND sh ${sh} $<TARGET_FILE:kneexo>
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()
+
+# The CI stages as tests (scripts/test.sh turns them on): each uses both
+# cores, so ctest runs it alone.  sanitize.sh builds build-asan without these
+# options, so the suite it runs does not contain itself.
+if(KX_CI_SANITIZE)
+  add_test(NAME sanitizer_suite COMMAND sh ${CMAKE_SOURCE_DIR}/scripts/sanitize.sh
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(sanitizer_suite PROPERTIES PROCESSORS 2 TIMEOUT 3600)
+endif()
+if(KX_CI_FUZZ)
+  add_test(NAME fuzz_bounded COMMAND sh ${CMAKE_SOURCE_DIR}/scripts/fuzz.sh
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(fuzz_bounded PROPERTIES PROCESSORS 2 TIMEOUT 1800)
+endif()

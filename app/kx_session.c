@@ -11,7 +11,10 @@ int kx_session_prepare(kx_session *s, char *err, size_t errsz)
 {
     char msg[1024];
     if (kx_script_load_gait(&s->script, kx_asset_dir(), &s->curve, msg, sizeof msg) != 0) {
-        snprintf(err, errsz, "%s: gait: %s", s->script.path, msg);
+        if (s->script.where_gait[0])
+            snprintf(err, errsz, "%s: gait: %s", s->script.where_gait, msg);
+        else
+            snprintf(err, errsz, "%s: gait: %s", s->script.path, msg);
         return -1;
     }
     if (kx_setup_model_from_spec(NULL, &s->spec, &s->script.patient, &s->model,

@@ -10,17 +10,16 @@ if ! sh scripts/setup.sh --check >/dev/null 2>&1; then
     echo "test.sh: missing packages; run 'sh scripts/setup.sh' as root" >&2; exit 2; fi
 fi
 BUILD=${KX_TEST_BUILD:-build-test}
-cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKX_WERROR=ON >/dev/null
+# The sanitizer suite and bounded fuzzing run as ctests (sanitizer_suite,
+# fuzz_bounded); KX_TEST_SANITIZE=0 or KX_TEST_FUZZ=0 leaves one out for a
+# quick local run.  CI runs both, KX_FUZZ_SECONDS (default 60) per target.
+SAN=ON; FUZ=ON
+[ "${KX_TEST_SANITIZE:-1}" = 0 ] && SAN=OFF
+[ "${KX_TEST_FUZZ:-1}" = 0 ] && FUZ=OFF
+export KX_FUZZ_SECONDS=${KX_FUZZ_SECONDS:-60}
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKX_WERROR=ON \
+      -DKX_CI_SANITIZE=$SAN -DKX_CI_FUZZ=$FUZ >/dev/null
 cmake --build "$BUILD" -j"$(nproc)"
 cd "$BUILD"
 ctest --output-on-failure -j"$(nproc)" --timeout 1500
-
-# ---- issue 6: the same suite under ASan+UBSan, then the fuzzers for a
-# bounded time (KX_FUZZ_SECONDS per target, default 60).  KX_TEST_SANITIZE=0
-# or KX_TEST_FUZZ=0 skips a stage for a quick local run; CI runs both.
-cd "$KX_ROOT"; KX_T1=$(date +%s)
-if [ "${KX_TEST_SANITIZE:-1}" != 0 ]; then sh scripts/sanitize.sh; fi
-KX_T2=$(date +%s)
-if [ "${KX_TEST_FUZZ:-1}" != 0 ]; then KX_FUZZ_SECONDS=${KX_FUZZ_SECONDS:-60} sh scripts/fuzz.sh; fi
-KX_T3=$(date +%s)
-echo "test.sh: build+ctest $((KX_T1 - KX_T0)) s, sanitize $((KX_T2 - KX_T1)) s, fuzz $((KX_T3 - KX_T2)) s, total $((KX_T3 - KX_T0)) s"
+echo "test.sh: done in $(( $(date +%s) - KX_T0 )) s"

@@ -227,6 +227,7 @@ static int parse_gait(const kx_yaml_node *root, const char *dir, kx_script *s,
     }
     if (kx_yaml_string(v, NULL, sizeof given - 1, given, sizeof given, err, errsz))
         return -1;
+    kx_yaml_where(v, s->where_gait, sizeof s->where_gait);
     if (is_builtin(given)) {
         memcpy(s->gait, given, sizeof given);
         s->gait_is_file = 0;

@@ -51,6 +51,7 @@ typedef struct kx_script {
     kx_limits limits;                /* effective device limits (tightened, never loosened) */
     char gait[1024];                 /* built-in name or CSV path (resolved relative to the script) */
     int gait_is_file;
+    char where_gait[KX_SCRIPT_WHERE_MAX]; /* location of `gait:` ("" if not given) */
     int steady;                      /* 1: start and end on the periodic cycle */
     kx_script_output output;
     int nphases;
