@@ -25,6 +25,7 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#include <sys/stat.h>
 
 #define DEG (3.14159265358979323846 / 180.0)
 
@@ -122,8 +123,10 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
     kx_session *s = &L->s;
     double dt = s->model.solver.dt;
     msg[0] = 0;
-    /* Time: at T (not before the simulation's present), else now. */
+    /* Time: at T (not before the simulation's present), else now; never
+    ** before the session's start (the runner's pre-roll runs before t = 0). */
     double t = kx_runner_time(L->r);
+    if (t < 0) t = 0;
     if (c->has_at && c->at > t) {
         int io = 0;
         int st = kx_runner_advance(L->r, c->at - dt, &io, err, sizeof err);
@@ -224,7 +227,10 @@ int kx_live_finish(kx_live *L, char *msg, size_t msgsz)
     ** any more, so it ramps down to rest and ends now. */
     if (!L->stopped && !isfinite(kx_motion_end_time(s->motion)) &&
         kx_runner_status(L->r) == KX_RUN_RUNNING) {
-        kx_control c = { 0, 0, KX_CTL_END, L->ramp_s, 0, 1 };
+        /* It keeps the script's length: the ramp-down ends at the script's
+        ** end time, or starts now if that has passed. */
+        double t_end = s->script.total_s - L->ramp_s;
+        kx_control c = { t_end > kx_runner_time(L->r), t_end, KX_CTL_END, L->ramp_s, 0, 1 };
         code = kx_live_apply(L, &c, 0, "(end of control input)", msg, msgsz);
         if (code) return code;
     }
@@ -280,7 +286,7 @@ char *kx_live_script_from_json(const char *json)
     return out;
 }
 
-static int headless(kx_live *L, const char *control, char *msg, size_t msgsz)
+static int headless(kx_live *L, const char *control, FILE *f, char *msg, size_t msgsz)
 {
     if (L->have_replay) {
         /* The control events of the run, as they were applied. */
@@ -302,11 +308,6 @@ static int headless(kx_live *L, const char *control, char *msg, size_t msgsz)
         }
         /* A stop is logged by the runner as a control event too. */
         return KX_EXIT_OK;
-    }
-    FILE *f = strcmp(control, "-") ? fopen(control, "r") : stdin;
-    if (!f) {
-        snprintf(msg, msgsz, "%s: %s", control, strerror(errno));
-        return KX_EXIT_USAGE;
     }
     const char *src = strcmp(control, "-") ? control : "<stdin>";
     char line[1024];
@@ -385,14 +386,29 @@ int kx_cmd_live(int argc, char **argv)
     /* No display: refuse before a run directory is made. */
     if (!is_headless && kx_live_window_probe(err, sizeof err) != 0)
         return kx_cmd_fail("live", KX_EXIT_USAGE, err);
+    /* The control file is checked before anything runs. */
+    FILE *cf = NULL;
+    if (is_headless && control && !replay) {
+        struct stat st;
+        if (strcmp(control, "-") && stat(control, &st) == 0 && S_ISDIR(st.st_mode)) {
+            snprintf(err, sizeof err, "%s: is a directory, not a control file", control);
+            return kx_cmd_fail("live", KX_EXIT_USAGE, err);
+        }
+        cf = strcmp(control, "-") ? fopen(control, "r") : stdin;
+        if (!cf) {
+            snprintf(err, sizeof err, "%s: %s", control, strerror(errno));
+            return kx_cmd_fail("live", KX_EXIT_USAGE, err);
+        }
+    }
     static kx_live L;
     int code = kx_live_open(&L, script, replay, out, quiet, ramp, err, sizeof err);
     if (code) {
+        if (cf && cf != stdin) fclose(cf);
         kx_live_close(&L);
         return kx_cmd_fail("live", code, err);
     }
     char msg[1200] = "";
-    if (is_headless) code = headless(&L, control, msg, sizeof msg);
+    if (is_headless) code = headless(&L, control, cf, msg, sizeof msg);
     else code = kx_live_window(&L, speed, msg, sizeof msg);
     if (code == KX_EXIT_OK) code = kx_live_finish(&L, msg, sizeof msg);
     else {

@@ -9,6 +9,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <strings.h>
 #include <unistd.h>
 
 #define RENDER_USAGE "usage: kneexo render RUN_DIR [--out FILE.mp4] [--fps N] [--size WxH] " \
@@ -103,6 +104,14 @@ int kx_cmd_render(int argc, char **argv)
         }
     }
     if (!dir) return kx_cmd_fail(cmd, KX_EXIT_USAGE, "no run directory\n" RENDER_USAGE);
+    if (o.out) {
+        size_t n = strlen(o.out);
+        if (n < 5 || strcasecmp(o.out + n - 4, ".mp4") != 0) {
+            snprintf(err, sizeof err, "--out: expected a FILE.mp4 (the video is MP4, "
+                     "H.264), got '%.200s'", o.out);
+            return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+        }
+    }
     o.progress = !quiet && isatty(2);
     kx_render_stats st;
     o.stats = &st;

@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 typedef struct png_ctx {
@@ -36,6 +37,14 @@ int kx_png_write(const char *path, const unsigned char *rgba, int w, int h,
     char tmp[1100];
     if (w <= 0 || h <= 0 || !rgba) {
         snprintf(err, errsz, "%s: no image to write (%dx%d)", path, w, h);
+        return -1;
+    }
+    /* Written beside the target and renamed over it: only onto a regular
+    ** file (a device such as /dev/full or /dev/null must not be replaced). */
+    struct stat st;
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        snprintf(err, errsz, "%s: exists and is not a regular file", path);
+        errno = EEXIST;
         return -1;
     }
     if (snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid()) >= (int)sizeof tmp) {

@@ -27,6 +27,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 /*
@@ -273,6 +274,14 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     char e[128];
     *out = NULL;
     *io = 0;
+    /* The file is written beside the target and renamed over it: only onto
+    ** a regular file (never replace a device such as /dev/full). */
+    struct stat st;
+    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        snprintf(err, errsz, "%s: exists and is not a regular file", path);
+        *io = 1;
+        return -1;
+    }
     if (w < 16 || h < 16 || (w | h) & 1 || fps < 1 || fps > 240) {
         snprintf(err, errsz, "%s: bad video format %dx%d at %d fps", path, w, h, fps);
         return -1;
@@ -297,9 +306,8 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     int crf = opts && opts->crf > 0 ? opts->crf : 23;
     v->nslot = opts && opts->queue > 0 ? opts->queue : 4;
 
-    /* The container from the file name; MP4 when the name says nothing. */
-    int rc = av.avformat_alloc_output_context2(&v->oc, NULL, NULL, path);
-    if (rc < 0 || !v->oc) rc = av.avformat_alloc_output_context2(&v->oc, NULL, "mp4", path);
+    /* Always MP4, whatever the file is called. */
+    int rc = av.avformat_alloc_output_context2(&v->oc, NULL, "mp4", path);
     if (rc < 0 || !v->oc) {
         snprintf(err, errsz, "%s: no MP4 muxer in this FFmpeg", path);
         release(v);

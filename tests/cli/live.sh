@@ -131,4 +131,20 @@ else
   echo "note: no render command in this build; (6) skipped"
 fi
 
+# (7) Commands without `at` apply at once, from the start of the session
+# (not refused during the pre-roll), and a control file that ends without
+# `end` or `stop` keeps the script's length (short_demo: 20 s).
+printf 'speed 1.1\nrange 0 50\n' > "$TMP/noat.ctl"
+expect_rc 0 "$KX" live --headless --control "$TMP/noat.ctl" --out "$OUT/noat" --quiet sessions/examples/short_demo.yaml
+NA=$(rundir "$OUT/noat")
+grep -q ',control,.*at 0 speed 1.1 | change' "$NA/events.csv" && ok || bad "a command without at was not applied at t = 0"
+grep -q 'refused' "$NA/events.csv" && bad "a command without at was refused" || ok
+tail -1 "$NA/samples.csv" | grep -q '^20.0000,' && ok || bad "a session changed live did not keep its 20 s ($(tail -1 "$NA/samples.csv" | cut -d, -f1))"
+printf 'at 2 speed 1.1\n' > "$TMP/at2.ctl"
+expect_rc 0 "$KX" live --headless --control "$TMP/at2.ctl" --out "$OUT/at2" --quiet sessions/examples/short_demo.yaml
+tail -1 "$(rundir "$OUT/at2")/samples.csv" | grep -q '^20.0000,' && ok || bad "at 2 speed 1.1 cut the session short"
+# (8) A directory as the control file: exit 2 and no run directory.
+expect_rc 2 "$KX" live --headless --control "$TMP" --out "$OUT/ctldir" --quiet; expect_err "is a directory"
+[ -d "$OUT/ctldir" ] && bad "a refused control file left a run directory" || ok
+
 done_tests
