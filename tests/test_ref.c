@@ -65,6 +65,27 @@ static void check_cycle(const kx_model *m, const kx_gait_curve *g)
         CHECK_NEAR(sum[1], ma[1], 1e-9 * (1 + fabs(ma[1])));
     }
     printf("power balance: max |F dS1/dt - d(T+V)/dt| = %.3g W of %.3g W\n", maxerr, maxp);
+    /* The same balance against an independent derivative: T + V from the
+    ** poses at t +- h (velocities only, no accelerations), differenced in
+    ** time, against the actuator's power from the solve at t. */
+    double maxfd = 0;
+    for (int k = 1; k < 28; k++) {
+        double t = k * 0.1, h = 1e-5, E[2];
+        for (int side = 0; side < 2; side++) {
+            double ts = t + (side ? h : -h), th, thd, thdd;
+            kx_gait_at_time(g, ts, T, &th, &thd, &thdd);
+            CHECK(kx_ref_at_knee(m, th, thd, thdd, NULL, &p, &o, err, sizeof err) == 0);
+            E[side] = o.energy_kinetic + o.energy_potential;
+        }
+        double th, thd, thdd;
+        kx_gait_at_time(g, t, T, &th, &thd, &thdd);
+        CHECK(kx_ref_at_knee(m, th, thd, thdd, NULL, &p, &o, err, sizeof err) == 0);
+        double fd = (E[1] - E[0]) / (2 * h);
+        if (fabs(fd - o.actuator_power) > maxfd) maxfd = fabs(fd - o.actuator_power);
+    }
+    printf("power balance against d(T+V)/dt by central differences: max error %.3g W of %.3g W\n",
+           maxfd, maxp);
+    CHECK(maxfd <= 1e-6 * maxp + 1e-9);
     CHECK(maxp > 0.01);
     CHECK(maxerr <= 1e-6 * maxp);
 }
