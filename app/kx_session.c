@@ -23,7 +23,11 @@ int kx_session_prepare(kx_session *s, char *err, size_t errsz)
     s->have_model = 1;
     if (kx_script_check(&s->script, &s->model, &s->curve, err, errsz) != 0) return -1;
     if (kx_motion_build(&s->script, &s->curve, &s->motion, msg, sizeof msg) != 0) {
-        snprintf(err, errsz, "%s: %s", s->script.path, msg);
+        size_t n = strlen(s->script.path);
+        if (n && !strncmp(msg, s->script.path, n))   /* already "FILE:LINE:COL: ..." */
+            snprintf(err, errsz, "%s", msg);
+        else
+            snprintf(err, errsz, "%s: %s", s->script.path, msg);
         return -1;
     }
     return 0;

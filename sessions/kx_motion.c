@@ -323,8 +323,10 @@ void kx_motion_free(kx_motion *m)
 static int phase_fail(const kx_phase *p, int i, char *err, size_t errsz,
                       const char *what, double v)
 {
-    return fail(err, errsz, "phase %d '%s'%s%s: %s (got %g)", i + 1, p->name,
-                p->where[0] ? " at " : "", p->where, what, v);
+    if (p->where[0])
+        return fail(err, errsz, "%s: phase %d '%s': %s (got %g)", p->where, i + 1,
+                    p->name, what, v);
+    return fail(err, errsz, "phase %d '%s': %s (got %g)", i + 1, p->name, what, v);
 }
 
 int kx_motion_build(const kx_script *s, const kx_gait_curve *c,
@@ -396,6 +398,13 @@ int kx_motion_build(const kx_script *s, const kx_gait_curve *c,
                 ? "ramp_s must be > 0 s: the phase changes speed or range or starts from rest, "
                   "and a step would break the C2 motion"
                 : "ramp_s must be > 0 s: the phase ramps down to rest", p->ramp_s);
+        }
+        if (p->ramp_given && need_in && down && p->ramp_s > 0.5 * d * (1 + 1e-12)) {
+            kx_motion_free(m);
+            return phase_fail(p, i, err, errsz,
+                "ramp_s does not fit: this phase ramps up and then down to rest, both "
+                "inside its walking time, so each ramp can take at most half of it "
+                "(a default ramp_s is shortened to fit; a given one is not)", p->ramp_s);
         }
         double r_in = 0.0, r_out = 0.0;
         if (need_in) r_in = fmin(p->ramp_s, down ? 0.5 * d : d);

@@ -288,8 +288,8 @@ static int parse_size(const char *t, int *w, int *h)
     return 0;
 }
 
-static int parse_output(const kx_yaml_node *root, kx_script_output *o,
-                        char *err, size_t errsz)
+static int parse_output(const kx_yaml_node *root, const kx_model_spec *spec,
+                        kx_script_output *o, char *err, size_t errsz)
 {
     static const char *const keys[] = { "video", "fps", "size", "camera", "log_rate_hz", NULL };
     const kx_yaml_node *n = kx_yaml_map_find(root, "output"), *v;
@@ -309,6 +309,15 @@ static int parse_output(const kx_yaml_node *root, kx_script_output *o,
         kx_yaml_get_number(n, "log_rate_hz", 1.0, 1000.0, 1, 200.0, &o->log_rate_hz,
                            err, errsz))
         return -1;
+    /* A logged sample is a physics step: the rate must divide the physics
+    ** rate (1/dt of the model). */
+    if ((v = kx_yaml_map_find(n, "log_rate_hz")) && spec && spec->solver.dt > 0) {
+        double k = 1.0 / (o->log_rate_hz * spec->solver.dt);
+        if (fabs(k - floor(k + 0.5)) > 1e-6 || floor(k + 0.5) < 1)
+            return kx_yaml_error(v, err, errsz, "expected a rate that divides the physics "
+                                 "rate of %g Hz (time step %g s), e.g. 200, 100, 50; got %g",
+                                 1.0 / spec->solver.dt, spec->solver.dt, o->log_rate_hz);
+    }
     o->fps = (int)fps;
     if ((v = kx_yaml_map_find(n, "size"))) {
         char what[96];
@@ -427,6 +436,7 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
     if ((v = kx_yaml_map_find(item, "ramp_s"))) {
         if (num_any(v, &ph->ramp_s, err, errsz))
             return -1;
+        ph->ramp_given = 1;
         if (ph->ramp_s < 0)
             return kx_yaml_error(v, err, errsz, "expected a time >= 0 s, got %.15g", ph->ramp_s);
         if (ph->ramp_s > ph->duration)
@@ -478,7 +488,7 @@ static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_
         parse_device(root, spec, &s->limits, err, errsz) ||
         parse_gait(root, dir, s, err, errsz) ||
         kx_yaml_get_bool(root, "steady", 1, 0, &s->steady, err, errsz) ||
-        parse_output(root, &s->output, err, errsz) ||
+        parse_output(root, spec, &s->output, err, errsz) ||
         kx_yaml_get_sequence(root, "phases", 1, KX_SCRIPT_MAX_PHASES, &seq, err, errsz))
         return -1;
 

@@ -31,6 +31,7 @@ typedef struct kx_phase {
     int normative;                   /* 1: knee range is the curve unscaled */
     double knee_lo, knee_hi;         /* rad (resolved from the curve if normative) */
     double ramp_s;                   /* s, transition at the start of the phase */
+    int ramp_given;                  /* 1: ramp_s was given in the script */
     double rest_s;                   /* s, standing still at the end (0: none) */
     char where[KX_SCRIPT_WHERE_MAX]; /* location of the phase's mapping, for messages */
     char where_knee[KX_SCRIPT_WHERE_MAX]; /* location of knee_deg (or the phase) */

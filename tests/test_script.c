@@ -122,7 +122,7 @@ static void test_full(kx_script *full)
     CHECK(s->output.video == 1 && s->output.fps == 25);
     CHECK(s->output.width == 640 && s->output.height == 480);
     CHECK(strcmp(s->output.camera, "three-quarter") == 0);
-    CHECK(s->output.log_rate_hz == 500.0);
+    CHECK(s->output.log_rate_hz == 400.0);
     CHECK(s->nphases == 3);
     if (s->nphases != 3)
         return;

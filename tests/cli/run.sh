@@ -44,6 +44,10 @@ expect_rc 2 "$KX" validate "$TMP/bad.yaml"; expect_err "bad.yaml:3:"
 expect_rc 2 "$KX" run "$TMP/nosuch.yaml" --out "$OUT"
 expect_rc 2 "$KX" run "$TMP" --out "$OUT"
 expect_rc 2 "$KX" run --rate 7 --out "$OUT"; expect_err "log rate"
+printf 'session: r\nphases:\n  - {name: a, duration_s: 3, cycle_s: 2.8, ramp_s: 2.5}\n' > "$TMP/ramp.yaml"
+expect_rc 2 "$KX" run "$TMP/ramp.yaml" --out "$OUT"; expect_err "ramp.yaml:3:5: phase 1 'a': ramp_s does not fit"
+printf 'session: r\nphases:\n  - {name: a, duration_s: 3, cycle_s: 2.8}\noutput: {log_rate_hz: 3}\n' > "$TMP/rate.yaml"
+expect_rc 2 "$KX" validate "$TMP/rate.yaml"; expect_err "rate.yaml:4:23: output.log_rate_hz"
 after=$(ls "$OUT" | wc -l)
 [ "$before" = "$after" ] && ok || bad "a refused run left a run directory"
 expect_rc 0 "$KX" validate "$EX/first_session.yaml"; expect_out "valid"
@@ -71,16 +75,30 @@ wait $p1; r1=$?; wait $p2; r2=$?
 [ "$(ls "$C" | wc -l)" = 2 ] && ok || bad "concurrent runs share a directory"
 for d in "$C"/*; do grep -q '"status":	"complete"' "$d/run.json" && ok || bad "$d not complete"; done
 
-# An unwritable output folder: exit 4.
+# An output folder that cannot be made (a path through a device): exit 4.
 expect_rc 4 "$KX" run --out /dev/full/runs --quiet; expect_err "/dev/full"
+# The MLCP falling back to PGS (cfm 0 in a copy of the model) is counted and
+# is a warning in run.json and in the summary.
+A="$TMP/assets-cfm0"; cp -r assets "$A"
+sed 's/^  cfm: .*/  cfm: 0/' assets/kneexo-model.yaml > "$A/kneexo-model.yaml"
+KNEEXO_ASSETS="$A" "$KX" run --out "$TMP/cfm0" >"$TMP/out" 2>"$TMP/err"
+FB="$TMP/cfm0/$(ls "$TMP/cfm0")"
+grep -q '"mlcp_fallbacks":	[1-9]' "$FB/run.json" && ok || bad "fallbacks not counted in run.json"
+grep -q 'fell back to PGS' "$FB/run.json" && ok || bad "no fallback warning in run.json"
+grep -q 'warning: the MLCP solver fell back' "$TMP/out" && ok || bad "no fallback warning in the summary"
 # A full disk (a tiny tmpfs, when this machine lets us mount one): exit 4,
 # a clear message, and the earlier run is untouched.
 mkdir -p "$TMP/tiny"
-if mount -t tmpfs -o size=48k tmpfs "$TMP/tiny" 2>/dev/null; then
-  expect_rc 4 "$KX" run "$EX/short_demo.yaml" --out "$TMP/tiny/runs" --quiet
+if mount -t tmpfs -o size=400k tmpfs "$TMP/tiny" 2>/dev/null; then
+  # an earlier run on the same small disk, then one that does not fit
+  expect_rc 0 "$KX" run --out "$TMP/tiny/runs" --quiet
+  EARLY="$TMP/tiny/runs/$(ls "$TMP/tiny/runs")"
+  cp "$EARLY/samples.csv" "$TMP/early.csv"
+  expect_rc 4 "$KX" run "$EX/first_session.yaml" --out "$TMP/tiny/runs" --quiet
   expect_err "No space left"
+  grep -q '"status":	"complete"' "$EARLY/run.json" && ok || bad "earlier run's status damaged"
+  cmp -s "$EARLY/samples.csv" "$TMP/early.csv" && ok || bad "earlier run's samples damaged"
   umount "$TMP/tiny"
-  grep -q '"status":	"complete"' "$RUN/run.json" && ok || bad "earlier run damaged"
 else
   echo "note: cannot mount a tmpfs here; full-disk case skipped"
 fi

@@ -23,7 +23,7 @@ output:
   fps: 25
   size: 640x480
   camera: three-quarter
-  log_rate_hz: 500
+  log_rate_hz: 400
 phases:   # three phases
   # first
   - name: warm          # named

@@ -16,7 +16,7 @@ output:
   fps: 25
   size: 640x480
   camera: three-quarter
-  log_rate_hz: 500
+  log_rate_hz: 400
 phases:
   - name: warm
     cycles: 10

@@ -12,7 +12,7 @@ phases:
     cycles: 2.5
     name: last
 output:
-  log_rate_hz: 500
+  log_rate_hz: 400
   camera: three-quarter
   size: 640x480
   fps: 25
