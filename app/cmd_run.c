@@ -160,6 +160,9 @@ static int sim_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
     char row[1024];
     kx_runlog_row(s, row, sizeof row);
     fputs(row, stdout);
+    /* and every joint's reaction, Bullet then reference */
+    for (int j = 0; j < 9; j++) printf(",%.5f,%.5f", s->react[j][0], s->react[j][1]);
+    for (int j = 0; j < 9; j++) printf(",%.5f,%.5f", s->ref_react[j][0], s->ref_react[j][1]);
     fputc('\n', stdout);
     c->rows++;
     return 0;
@@ -234,7 +237,12 @@ int kx_cmd_simulate(int argc, char **argv)
         kx_session_free(&s);
         return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
     }
-    printf("%s\n", kx_runlog_header);
+    printf("%s", kx_runlog_header);
+    static const char jn[] = "oabcdefgh";
+    for (int pass = 0; pass < 2; pass++)
+        for (int j = 0; j < 9; j++)
+            printf(",%s%c_fx_N,%s%c_fy_N", pass ? "ref_" : "", jn[j], pass ? "ref_" : "", jn[j]);
+    printf("\n");
     sim_ctx ctx = { 0 };
     kx_run_sink sink = { sim_sample, NULL, NULL, &ctx };
     kx_runner *r;

@@ -353,6 +353,10 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             smp.i[0] = so.pt[KX_PT_I][0];
             smp.i[1] = so.pt[KX_PT_I][1];
             smp.loop_err = so.loop_err_max;
+            for (int j = 0; j < KX_SIM_NJOINT && j < 9; j++) {
+                smp.react[j][0] = so.reaction[j][0];
+                smp.react[j][1] = so.reaction[j][1];
+            }
             smp.state = state;
             kx_pose pr;
             kx_ref_out ro;
@@ -367,9 +371,14 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                 smp.ref_b[1] = ro.joint[KX_J_B][1];
                 smp.ref_i[0] = pr.pt[KX_PT_I][0];
                 smp.ref_i[1] = pr.pt[KX_PT_I][1];
+                for (int j = 0; j < KX_NJOINT; j++) {
+                    smp.ref_react[j][0] = ro.joint[j][0];
+                    smp.ref_react[j][1] = ro.joint[j][1];
+                }
             } else {
                 smp.ref_force = smp.ref_power = smp.ref_b[0] = smp.ref_b[1] = NAN;
                 smp.ref_i[0] = smp.ref_i[1] = NAN;
+                for (int j = 0; j < KX_NJOINT; j++) smp.ref_react[j][0] = smp.ref_react[j][1] = NAN;
             }
             if (state == ST_RUNNING) {
                 double sim[KX_NVAL] = { smp.force, smp.b[0], smp.b[1], smp.i[0], smp.i[1] };

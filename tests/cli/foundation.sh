@@ -56,4 +56,15 @@ if [ -w /dev/full ]; then
   [ "$rc" = 4 ] && ok || bad "inverse to /dev/full exited $rc, want 4"
   expect_err "writing the output failed"
 fi
+
+# simulate: the samples' columns plus every joint from Bullet and the reference
+expect_rc 0 "$KX" simulate --cycles 1
+head -1 "$TMP/out" > "$TMP/shdr"
+for c in t_s knee_cmd_deg knee_deg s1_cmd_mm s1_mm actuator_force_N actuator_power_W b_fx_N b_fy_N \
+         i_x_mm i_y_mm loop_err_mm ref_actuator_force_N ref_b_fx_N ref_i_y_mm o_fx_N h_fy_N ref_o_fx_N ref_h_fy_N; do
+  grep -q "\(^\|,\)$c\(,\|$\)" "$TMP/shdr" && ok || bad "simulate header lacks $c"
+done
+expect_err "Bullet vs reference"
+expect_rc 2 "$KX" simulate --dt 0.003;   expect_err "log rate"
+expect_rc 2 "$KX" simulate --cycles 0;   expect_err "cycles"
 done_tests
