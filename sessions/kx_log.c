@@ -121,13 +121,17 @@ int kx_log_open(const char *out_dir, const char *session, const char *sample_hea
     if (!l) { snprintf(err, errsz, "out of memory"); return -1; }
     l->samples.fd = l->events.fd = -1;
     struct stat st;
+    /* Two runs may create the output folder at the same moment: EEXIST from
+    ** mkdir is fine as long as what exists is a directory. */
     if (stat(out_dir, &st) != 0) {
-        if (errno != ENOENT || mkdir(out_dir, 0755) != 0) {
+        if (errno != ENOENT || (mkdir(out_dir, 0755) != 0 && errno != EEXIST) ||
+            stat(out_dir, &st) != 0) {
             fail(l, "creating the output folder", out_dir, err, errsz);
             free(l);
             return -1;
         }
-    } else if (!S_ISDIR(st.st_mode)) {
+    }
+    if (!S_ISDIR(st.st_mode)) {
         snprintf(err, errsz, "output folder %s exists and is not a directory", out_dir);
         l->io_failed = 1;
         free(l);
