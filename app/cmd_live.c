@@ -5,6 +5,7 @@
 ** canonical text ("at T COMMAND ARGS"), so a run can be replayed:
 ** `kneexo live --headless --replay RUN_DIR`.
 */
+#include "kx_clock.h"
 #include "kx_args.h"
 #include "kx_cmd.h"
 #include "kx_control.h"
@@ -18,6 +19,7 @@
 #include "kx_session.h"
 #include "kx_setup.h"
 
+#include <cjson/cJSON.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -36,11 +38,15 @@ static const char live_default_yaml[] =
     "phases:\n"
     "  - {name: walk, duration_s: 3600, cycle_s: 2.8, knee_deg: normative, ramp_s: 2}\n";
 
-static double now_s(void)
+/* The script's text from a run.json (caller frees). */
+static char *script_from_json(const char *json)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
+    cJSON *root = cJSON_Parse(json);
+    const cJSON *t = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(root, "script"), "text");
+    char *out = cJSON_IsString(t) ? strdup(t->valuestring) : NULL;
+    cJSON_Delete(root);
+    return out;
 }
 
 int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const char *out,
@@ -50,35 +56,27 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
     L->ramp_s = ramp_s;
     L->quiet = quiet;
     kx_session *s = &L->s;
-    char p[4096];
-    snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_asset_dir());
-    if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return KX_EXIT_USAGE;
     int rc;
     if (replay_dir) {
         if (kx_runread_load(replay_dir, &L->replay, err, errsz) != 0) return KX_EXIT_USAGE;
         L->have_replay = 1;
-        const char *text = NULL;
         /* the script's text is in run.json */
-        char *j = L->replay.json_text;
-        extern char *kx_live_script_from_json(const char *json);
-        char *t = j ? kx_live_script_from_json(j) : NULL;
+        char *t = L->replay.json_text ? script_from_json(L->replay.json_text) : NULL;
         if (!t) {
             snprintf(err, errsz, "%s/run.json: no script text to replay", replay_dir);
             return KX_EXIT_USAGE;
         }
-        text = t;
         char name[1100];
         snprintf(name, sizeof name, "%s/run.json (script)", replay_dir);
-        rc = kx_script_load_buffer(text, strlen(text), name, &s->spec, &s->script, err, errsz);
+        rc = kx_session_begin(NULL, t, strlen(t), name, s, err, errsz);
         free(t);
     } else if (script) {
-        rc = kx_script_load(script, &s->spec, &s->script, err, errsz);
+        rc = kx_session_begin(script, NULL, 0, NULL, s, err, errsz);
     } else {
-        rc = kx_script_load_buffer(live_default_yaml, strlen(live_default_yaml), "live (default)",
-                                   &s->spec, &s->script, err, errsz);
+        rc = kx_session_begin(NULL, live_default_yaml, strlen(live_default_yaml),
+                              "live (default)", s, err, errsz);
     }
     if (rc != 0) return KX_EXIT_USAGE;
-    s->have_script = 1;
     if (kx_session_prepare(s, err, errsz) != 0) return KX_EXIT_USAGE;
     L->ctx.script = &s->script;
     L->ctx.tty = 0;
@@ -90,7 +88,7 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
                     err, errsz) != 0)
         return KX_EXIT_IO;
     L->ctx.log = L->log;
-    L->wall0 = now_s();
+    L->wall0 = kx_clock_s();
     char *text = kx_runlog_json(s, NULL, "incomplete", L->dir, 0, NULL);
     if (!text || kx_log_write_json(L->log, text, err, errsz) != 0) {
         free(text);
@@ -242,7 +240,7 @@ int kx_live_finish(kx_live *L, char *msg, size_t msgsz)
         snprintf(msg, msgsz, "%s", err);
         code = io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
     }
-    char *text = kx_runlog_json(s, L->r, status, L->dir, now_s() - L->wall0,
+    char *text = kx_runlog_json(s, L->r, status, L->dir, kx_clock_s() - L->wall0,
                                 st == KX_RUN_FAILED ? err : NULL);
     char e2[600];
     if (!text || kx_log_write_json(L->log, text, e2, sizeof e2) != 0) {
@@ -274,17 +272,6 @@ void kx_live_close(kx_live *L)
     memset(L, 0, sizeof *L);
 }
 
-/* The script's text from a run.json (caller frees). */
-#include <cjson/cJSON.h>
-char *kx_live_script_from_json(const char *json)
-{
-    cJSON *root = cJSON_Parse(json);
-    const cJSON *t = cJSON_GetObjectItemCaseSensitive(
-        cJSON_GetObjectItemCaseSensitive(root, "script"), "text");
-    char *out = cJSON_IsString(t) ? strdup(t->valuestring) : NULL;
-    cJSON_Delete(root);
-    return out;
-}
 
 static int headless(kx_live *L, const char *control, FILE *f, char *msg, size_t msgsz)
 {

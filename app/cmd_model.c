@@ -244,12 +244,8 @@ int kx_cmd_inverse(int argc, char **argv)
             i++;
         } else if (!strcmp(a, "--knee-range-deg")) {
             const char *v2 = i + 2 < argc ? argv[i + 2] : NULL;
-            if (kx_arg_number("--knee-range-deg LO", v, -180, 180, &lo, err, sizeof err) != 0 ||
-                kx_arg_number("--knee-range-deg HI", v2, -180, 180, &hi, err, sizeof err) != 0)
+            if (kx_arg_range(a, v, v2, -180, 180, &lo, &hi, err, sizeof err) != 0)
                 return kx_cmd_fail("inverse", KX_EXIT_USAGE, err);
-            if (!(lo < hi))
-                return kx_cmd_fail("inverse", KX_EXIT_USAGE,
-                                   "--knee-range-deg: expected LO < HI");
             scaled = 1;
             i += 2;
         } else {

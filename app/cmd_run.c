@@ -201,11 +201,8 @@ int kx_cmd_simulate(int argc, char **argv)
             i++;
         } else if (!strcmp(a, "--knee-range-deg")) {
             const char *v2 = i + 2 < argc ? argv[i + 2] : NULL;
-            if (kx_arg_number("--knee-range-deg LO", v, -180, 180, &lo, err, sizeof err) != 0 ||
-                kx_arg_number("--knee-range-deg HI", v2, -180, 180, &hi, err, sizeof err) != 0)
+            if (kx_arg_range(a, v, v2, -180, 180, &lo, &hi, err, sizeof err) != 0)
                 return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
-            if (!(lo < hi))
-                return kx_cmd_fail("simulate", KX_EXIT_USAGE, "--knee-range-deg: expected LO < HI");
             scaled = 1;
             i += 2;
         } else {
@@ -222,16 +219,10 @@ int kx_cmd_simulate(int argc, char **argv)
              "patient: {height_m: %.17g, mass_kg: %.17g, limb_load: %s}\n"
              "phases:\n  - {name: steady, cycles: %ld, cycle_s: %.17g, knee_deg: %s}\n",
              pt.height, pt.mass, pt.limb_load ? "true" : "false", cycles, T, range);
-    {
-        char p[4096];
-        snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_asset_dir());
-        if (kx_model_file_load(p, &s.spec, err, sizeof err) != 0)
-            return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
-    }
-    if (kx_script_load_buffer(yaml, strlen(yaml), "simulate", &s.spec, &s.script, err,
-                              sizeof err) != 0)
+    if (kx_session_begin(NULL, yaml, strlen(yaml), "simulate", &s, err, sizeof err) != 0) {
+        kx_session_free(&s);
         return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
-    s.have_script = 1;
+    }
     if (dt > 0) s.spec.solver.dt = dt;
     if (kx_session_prepare(&s, err, sizeof err) != 0) {
         kx_session_free(&s);

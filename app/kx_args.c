@@ -68,6 +68,21 @@ int kx_arg_int(const char *flag, const char *text, long lo, long hi,
     return 0;
 }
 
+int kx_arg_range(const char *flag, const char *text_lo, const char *text_hi,
+                 double lo, double hi, double *a, double *b, char *err, size_t errsz)
+{
+    char name[96];
+    snprintf(name, sizeof name, "%s LO", flag);
+    if (kx_arg_number(name, text_lo, lo, hi, a, err, errsz) != 0) return -1;
+    snprintf(name, sizeof name, "%s HI", flag);
+    if (kx_arg_number(name, text_hi, lo, hi, b, err, errsz) != 0) return -1;
+    if (!(*a < *b)) {
+        snprintf(err, errsz, "%s: expected LO < HI", flag);
+        return -1;
+    }
+    return 0;
+}
+
 int kx_arg_size(const char *flag, const char *text, int lo, int hi,
                 int *w, int *h, char *err, size_t errsz)
 {

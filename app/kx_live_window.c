@@ -57,6 +57,7 @@
 **       called (`--size`).
 */
 #define _POSIX_C_SOURCE 200809L      /* clock_gettime, nanosleep, strdup, strtok_r */
+#include "kx_clock.h"
 #include "kx_live_window.h"
 
 #include "kx_cmd.h"
@@ -414,13 +415,6 @@ typedef struct win {
     double t_render, t_put, t_sim, t_gl, t_compose, wall_first, wall_last;
 } win;
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 static void sleep_s(double s)
 {
     if (s <= 0) return;
@@ -439,7 +433,7 @@ static void note(win *W, int bad, const char *prefix, const char *a)
     memcpy(W->note + n, a, k);
     W->note[n + k] = 0;
     W->note_bad = bad;
-    W->note_until = now_s() + MSG_S;
+    W->note_until = kx_clock_s() + MSG_S;
 }
 
 static int key_by_name(const char *k)
@@ -946,7 +940,7 @@ static void compose(win *W, double fps)
     snprintf(b, sizeof b, "%.0f fps  %s", fps, st);
     text(F, f, kx0 + pad, y, b, C_DIM);
     /* the message of the last change */
-    if (W->note[0] && now_s() < W->note_until) {
+    if (W->note[0] && kx_clock_s() < W->note_until) {
         int tw = text_width(f, W->note);
         if (tw > W->w - 2 * m - 2 * pad) tw = W->w - 2 * m - 2 * pad;
         int nx0 = (W->w - tw) / 2 - pad, ny1 = cy0 - m, ny0 = ny1 - f->line - 2 * pad;
@@ -995,11 +989,11 @@ static int draw(win *W, double fps, char *err, size_t errsz)
         .state = smp.state == 2 ? KX_HUD_HELD : smp.state == 1 ? KX_HUD_STOPPING : KX_HUD_OK,
         .cause = cause && cause[0] ? cause : (L->stopped ? "stop requested" : NULL),
     };
-    double c0 = now_s();
+    double c0 = kx_clock_s();
     if (kx_render_draw(W->rend, &W->pose, W->camera, &hi, err, errsz) != 0) return -1;
-    double c1 = now_s();
+    double c1 = kx_clock_s();
     compose(W, fps);
-    W->t_compose += now_s() - c1;
+    W->t_compose += kx_clock_s() - c1;
     W->t_gl += c1 - c0;
     return 0;
 }
@@ -1090,11 +1084,11 @@ static int open_window(win *W, char *err, size_t errsz)
     W->bs = mask_shift(im->blue_mask);
     XMapWindow(W->dpy, W->win);
     /* Wait (up to 2 s) for the window to be mapped, so the first frame shows. */
-    double t0 = now_s();
+    double t0 = kx_clock_s();
     for (;;) {
         XEvent ev;
         if (XCheckTypedWindowEvent(W->dpy, W->win, MapNotify, &ev)) break;
-        if (now_s() - t0 > 2.0) break;
+        if (kx_clock_s() - t0 > 2.0) break;
         sleep_s(0.005);
     }
     return 0;
@@ -1115,13 +1109,13 @@ static int run(win *W)
     kx_live *L = W->L;
     char err[1200];
     double frame_dt = 1.0 / FPS_MAX;
-    double base_wall = now_s(), base_sim = kx_runner_time(L->r);
+    double base_wall = kx_clock_s(), base_sim = kx_runner_time(L->r);
     if (base_sim < 0) base_sim = 0;
     double end_wall = -1, fps = 0, fps_wall = base_wall;
     long fps_frames = 0;
     W->wall_first = base_wall;
     for (;;) {
-        double wall = now_s();
+        double wall = kx_clock_s();
         /* keys from the server */
         while (XPending(W->dpy)) {
             XEvent ev;
@@ -1160,7 +1154,7 @@ static int run(win *W)
             if (W->code) return -1;
             running = kx_runner_status(L->r) == KX_RUN_RUNNING;
         }
-        double c0 = now_s();
+        double c0 = kx_clock_s();
         if (running) {
             int io = 0;
             int st = kx_runner_advance(L->r, t_frame, &io, err, sizeof err);
@@ -1170,15 +1164,15 @@ static int run(win *W)
                 return -1;
             }
         }
-        double c1 = now_s();
+        double c1 = kx_clock_s();
         if (draw(W, fps, err, sizeof err) != 0) {
             snprintf(W->msg, W->msgsz, "live window: %s", err);
             W->code = KX_EXIT_INTERNAL;
             return -1;
         }
-        double c2 = now_s();
+        double c2 = kx_clock_s();
         show(W);
-        double c3 = now_s();
+        double c3 = kx_clock_s();
         if (shot) take_env_shot(W, shot);
         if (W->video) {
             int io = 0;
@@ -1207,7 +1201,7 @@ static int run(win *W)
             if (end_wall < 0) end_wall = c3;
             else if (c3 - end_wall >= LINGER_S) return 0;
         }
-        sleep_s(wall + frame_dt - now_s());
+        sleep_s(wall + frame_dt - kx_clock_s());
     }
 }
 

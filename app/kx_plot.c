@@ -6,6 +6,7 @@
 ** and formats read it; the script is a temporary file in the output folder.
 */
 #define _POSIX_C_SOURCE 200809L
+#include "kx_clock.h"
 #include "kx_plot.h"
 
 #include <errno.h>
@@ -109,13 +110,6 @@ const char *const *kx_plot_figures(int *n)
     for (int i = 0; i < NFIG; i++) names[i] = figs[i].name;
     *n = NFIG;
     return names;
-}
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
 /* mkdir -p */
@@ -644,7 +638,7 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
         return -1;
     }
 
-    double w0 = now_s();
+    double w0 = kx_clock_s();
     /* Buckets: min and max of `bucket` rows keep a trace under max_points;
     ** the differences are shown as their maximum over windows of `win`
     ** rows (about 400 windows), which keeps every peak and drops the dips
@@ -701,7 +695,7 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
     }
     int werr = ferror(f);
     int cerr = fclose(f);
-    res->data_s = now_s() - w0;
+    res->data_s = kx_clock_s() - w0;
     if (werr || cerr != 0) {
         snprintf(err, errsz, "%s: writing failed: %s", script, strerror(errno));
         unlink(script);
@@ -709,9 +703,9 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
     }
 
     *why = KX_PLOT_FAIL_GNUPLOT;
-    double g0 = now_s();
+    double g0 = kx_clock_s();
     int rc = run_gnuplot(o.gnuplot, script, err, errsz);
-    res->gnuplot_s = now_s() - g0;
+    res->gnuplot_s = kx_clock_s() - g0;
     unlink(script);
     if (rc != 0) return -1;
     for (int i = 0; i < res->nfiles; i++) {

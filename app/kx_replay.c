@@ -5,6 +5,7 @@
 ** (kx_render); frames go to the encoder thread (kx_video) or to a PNG.
 */
 #define _POSIX_C_SOURCE 200809L
+#include "kx_clock.h"
 #include "kx_replay.h"
 
 #include "kx_cmd.h"
@@ -34,13 +35,6 @@ void kx_render_opts_default(kx_render_opts *o)
     o->to = NAN;
     o->leg = 1;
     o->hud = 1;
-}
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
 /* A loaded run, ready to give frames. */
@@ -179,7 +173,7 @@ int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
                       size_t out_sz, char *err, size_t errsz)
 {
     if (check_opts(o, err, errsz) != 0) return KX_EXIT_USAGE;
-    double w0 = now_s();
+    double w0 = kx_clock_s();
     replay r;
     int code = replay_load(dir, &r, err, errsz);
     if (code != KX_EXIT_OK) { replay_free(&r); return code; }
@@ -241,7 +235,7 @@ int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
     if (o->stats) {
         o->stats->frames = code == KX_EXIT_OK ? n : 0;
         o->stats->seconds = (double)n / o->fps;
-        o->stats->wall = now_s() - w0;
+        o->stats->wall = kx_clock_s() - w0;
         o->stats->triangles = kx_render_triangles(rd);
         o->stats->pose_fallbacks = r.fallbacks;
     }

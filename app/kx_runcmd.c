@@ -4,6 +4,7 @@
 ** Kept apart from the commands so programs that only run sessions (the
 ** memcheck test) link no rendering.
 */
+#include "kx_clock.h"
 #include "kx_cmd.h"
 #include "kx_log.h"
 #include "kx_runlog.h"
@@ -17,21 +18,16 @@
 #include <time.h>
 #include <unistd.h>
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
+/* Writes run.json; the text goes to *keep (the caller frees it) if asked. */
 static int write_json(kx_log *log, const kx_session *s, const kx_runner *r,
                       const char *status, double wall, const char *failure,
-                      char *err, size_t errsz)
+                      char **keep, char *err, size_t errsz)
 {
     char *text = kx_runlog_json(s, r, status, kx_log_dir(log), wall, failure);
     if (!text) { snprintf(err, errsz, "out of memory"); return -1; }
     int rc = kx_log_write_json(log, text, err, errsz);
-    free(text);
+    if (keep) *keep = text;
+    else free(text);
     return rc;
 }
 
@@ -57,8 +53,8 @@ int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
     }
     ctx.log = log;
     if (run_dir) snprintf(run_dir, run_dir_sz, "%s", dir);
-    double w0 = now_s();
-    if (write_json(log, s, NULL, "incomplete", 0, NULL, err, sizeof err) != 0) {
+    double w0 = kx_clock_s();
+    if (write_json(log, s, NULL, "incomplete", 0, NULL, NULL, err, sizeof err) != 0) {
         kx_log_close(log, err + 512, 512);
         kx_runner_destroy(r);
         return kx_cmd_fail(cmd, KX_EXIT_IO, err);
@@ -66,7 +62,7 @@ int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
     if (!quiet) fprintf(stderr, "kneexo %s: %s -> %s\n", cmd, s->script.name, dir);
     int io = 0;
     int st = kx_runner_advance(r, INFINITY, &io, err, sizeof err);
-    double wall = now_s() - w0;
+    double wall = kx_clock_s() - w0;
     const char *status = st == KX_RUN_COMPLETE ? "complete"
                        : st == KX_RUN_STOPPED ? "stopped" : "failed";
     char e2[1024];
@@ -76,22 +72,21 @@ int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
         fprintf(stderr, "kneexo %s: %s\n", cmd, err);
         code = io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
     }
+    char *text = NULL;
     int jrc = write_json(log, s, r, status, wall, st == KX_RUN_FAILED ? err : NULL,
-                         e2, sizeof e2);
+                         &text, e2, sizeof e2);
     int crc = kx_log_close(log, e2 + 512, 512);
     if (jrc != 0 || crc != 0) {
         fprintf(stderr, "kneexo %s: %s\n", cmd, jrc != 0 ? e2 : e2 + 512);
+        free(text);
         kx_runner_destroy(r);
         return KX_EXIT_IO;
     }
     if (!quiet && st != KX_RUN_FAILED) {
-        char *text = kx_runlog_json(s, r, status, dir, wall, NULL);
-        if (text) {
-            kx_runlog_print_summary(stdout, text, e2, sizeof e2);
-            free(text);
-        }
+        kx_runlog_print_summary(stdout, text, e2, sizeof e2);   /* from run.json itself */
         printf("run directory: %s\n", dir);
     }
+    free(text);
     if (st == KX_RUN_STOPPED) {
         double ts;
         const char *cause = kx_runner_stop_cause(r, &ts);

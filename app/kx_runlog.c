@@ -1,3 +1,4 @@
+#include "kx_clock.h"
 #include "kx_runlog.h"
 #include "kx_sha256.h"
 
@@ -28,13 +29,6 @@ void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz)
              s->state);
 }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 static int sink_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
 {
     kx_runlog_ctx *c = ud;
@@ -59,7 +53,7 @@ static void sink_progress(void *ud, double t, double t_end, int phase)
     double frac = (t_end > 0 && isfinite(t_end)) ? t / t_end : 0;
     if (frac > 1) frac = 1;
     if (frac < 0) frac = 0;
-    double el = now_s() - c->wall0;
+    double el = kx_clock_s() - c->wall0;
     double eta = frac > 1e-6 ? el * (1 - frac) / frac : 0;
     char bar[31];
     int nb = (int)(frac * 30);
@@ -79,7 +73,7 @@ void kx_runlog_sink(kx_runlog_ctx *ctx, kx_run_sink *sink)
     sink->event = sink_event;
     sink->progress = sink_progress;
     sink->ud = ctx;
-    ctx->wall0 = now_s();
+    ctx->wall0 = kx_clock_s();
 }
 
 static cJSON *summary_json(const kx_run_summary *u)

@@ -33,16 +33,24 @@ int kx_session_prepare(kx_session *s, char *err, size_t errsz)
     return 0;
 }
 
-int kx_session_load(const char *path, kx_session *s, char *err, size_t errsz)
+int kx_session_begin(const char *path, const char *text, size_t len, const char *name,
+                     kx_session *s, char *err, size_t errsz)
 {
     memset(s, 0, sizeof *s);
     char p[4096];
     snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_asset_dir());
     if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
     int rc = path ? kx_script_load(path, &s->spec, &s->script, err, errsz)
+           : text ? kx_script_load_buffer(text, len, name, &s->spec, &s->script, err, errsz)
                   : kx_script_paper(&s->spec, &s->script, err, errsz);
     if (rc != 0) return -1;
     s->have_script = 1;
+    return 0;
+}
+
+int kx_session_load(const char *path, kx_session *s, char *err, size_t errsz)
+{
+    if (kx_session_begin(path, NULL, 0, NULL, s, err, errsz) != 0) return -1;
     return kx_session_prepare(s, err, errsz);
 }
 

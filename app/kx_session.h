@@ -21,8 +21,19 @@ typedef struct kx_session {
     int have_script, have_model;
 } kx_session;
 
-/* path NULL: the paper's case.  Returns 0, or -1 with the message (all
-** failures here are bad input: exit 2). */
+/*
+** The model file into s->spec and the script into s->script, nothing built
+** yet (a caller may adjust s->spec, e.g. the time step, then call
+** kx_session_prepare): the script from the file `path`, else from `text`
+** (len bytes, `name` for messages), else the paper's case.  Returns 0, or
+** -1 with the message (bad input).  kx_session_free in either case.
+*/
+int kx_session_begin(const char *path, const char *text, size_t len, const char *name,
+                     kx_session *s, char *err, size_t errsz);
+
+/* kx_session_begin (path NULL: the paper's case) then kx_session_prepare.
+** Returns 0, or -1 with the message (all failures here are bad input:
+** exit 2). */
 int kx_session_load(const char *path, kx_session *s, char *err, size_t errsz);
 
 /* Same from a script already parsed into s->script (with s->spec filled). */

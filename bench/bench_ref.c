@@ -4,6 +4,8 @@
 ** the 21 x 21 Newton-Euler solve, over the paper's 2.8 s cycle.
 ** Median of 7 runs.  Target (issue 2): >= 100,000 samples/s.
 */
+#include "kx_bench.h"
+#include "kx_clock.h"
 #include "kx_gait_csv.h"
 #include "kx_ref.h"
 #include "kx_setup.h"
@@ -12,19 +14,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 int main(void)
 {
@@ -43,7 +32,7 @@ int main(void)
         kx_ref_out o;
         double q[KX_NQ];
         const double *gp = NULL;
-        double t0 = now();
+        double t0 = kx_clock_s();
         for (int k = 0; k < n; k++) {
             double t = 2.8 * (k % 2800) / 2800.0, th, thd, thdd;
             kx_gait_at_time(&g, t, 2.8, &th, &thd, &thdd);
@@ -55,9 +44,9 @@ int main(void)
             gp = q;
             sink += o.actuator_force;
         }
-        rates[r] = n / (now() - t0);
+        rates[r] = n / (kx_clock_s() - t0);
     }
-    qsort(rates, 7, sizeof rates[0], cmp);
+    kx_bench_sort(rates, 7);
     printf("reference dynamics (pose + rates + 21x21 solve): median %.0f samples/s "
            "(min %.0f, max %.0f, 7 runs of %d) [target >= 100000]%s\n",
            rates[3], rates[0], rates[6], n, sink == 12345.0 ? " " : "");

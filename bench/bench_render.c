@@ -10,6 +10,8 @@
 ** usage: bench_render [SECONDS]   (session length, default 60)
 */
 #define _POSIX_C_SOURCE 200809L
+#include "kx_bench.h"
+#include "kx_clock.h"
 #include "kx_cmd.h"
 #include "kx_kin.h"
 #include "kx_render.h"
@@ -24,25 +26,12 @@
 #include <time.h>
 #include <unistd.h>
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 static double cpu_s(void)
 {
     struct rusage u;
     getrusage(RUSAGE_SELF, &u);
     return u.ru_utime.tv_sec + u.ru_utime.tv_usec * 1e-6 + u.ru_stime.tv_sec +
            u.ru_stime.tv_usec * 1e-6;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
 }
 
 /* Renderer alone: n frames of a swinging knee, with the HUD. */
@@ -56,14 +45,14 @@ static double render_only_fps(const kx_model *m, int w, int h, int n)
     }
     kx_pose p;
     kx_hud_info hud = { "bench", "walk", 0, 1, 0, 60, 0, 0, 100, 2500, 0, NULL };
-    double t0 = now();
+    double t0 = kx_clock_s();
     for (int k = 0; k < n; k++) {
         double th = 0.5 * (1 - cos(k * 0.1)) * 60 * 3.14159265358979 / 180;
         kx_kin_solve_knee(m, th, k ? p.q : NULL, &p, err, sizeof err);
         hud.t = k / 30.0;
         if (kx_render_draw(r, &p, KX_CAM_SIDE, &hud, err, sizeof err) != 0) break;
     }
-    double fps = n / (now() - t0);
+    double fps = n / (kx_clock_s() - t0);
     kx_render_destroy(r);
     return fps;
 }
@@ -110,9 +99,9 @@ int main(int argc, char **argv)
             o.height = size[z][1];
             o.out = out;
             o.stats = &st;
-            double c0 = cpu_s(), t0 = now();
+            double c0 = cpu_s(), t0 = kx_clock_s();
             int rc = kx_render_run_dir(rundir, &o, NULL, 0, err, sizeof err);
-            wall[k] = now() - t0;
+            wall[k] = kx_clock_s() - t0;
             cpu[k] = cpu_s() - c0;
             if (rc != 0) {
                 fprintf(stderr, "bench_render: %s\n", err);
@@ -123,8 +112,8 @@ int main(int argc, char **argv)
         }
         double ws[3];
         memcpy(ws, wall, sizeof ws);
-        qsort(ws, 3, sizeof ws[0], cmp);
-        qsort(cpu, 3, sizeof cpu[0], cmp);
+        kx_bench_sort(ws, 3);
+        kx_bench_sort(cpu, 3);
         double rt = frames / 30.0 / ws[1];
         double ro = render_only_fps(&s.model, size[z][0], size[z][1], 300);
         printf("  %4dx%-4d  %ld frames  %.2f s (runs %.2f %.2f %.2f)  %.1f fps  %.2fx real time"

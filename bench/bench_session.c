@@ -6,6 +6,8 @@
 ** Median of 3 runs.  Targets: >= 100x real time (<= 18 s), <= 50 MB.
 ** One process, one thread: one core.
 */
+#include "kx_bench.h"
+#include "kx_clock.h"
 #include "kx_cmd.h"
 #include "kx_session.h"
 
@@ -15,19 +17,6 @@
 #include <sys/resource.h>
 #include <time.h>
 #include <unistd.h>
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 int main(int argc, char **argv)
 {
@@ -41,20 +30,20 @@ int main(int argc, char **argv)
     for (int r = 0; r < runs; r++) {
         kx_session s;
         char err[1024];
-        double t0 = now();
+        double t0 = kx_clock_s();
         if (kx_session_load(script, &s, err, sizeof err) != 0) {
             fprintf(stderr, "bench_session: %s\n", err);
             return 1;
         }
         simulated = s.script.total_s;
         int rc = kx_cmd_run_session("bench", &s, out, 1, s.script.output.log_rate_hz, NULL, 0);
-        wall[r] = now() - t0;
+        wall[r] = kx_clock_s() - t0;
         kx_session_free(&s);
         if (rc != 0) { fprintf(stderr, "bench_session: run failed (%d)\n", rc); return 1; }
     }
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
-    qsort(wall, (size_t)runs, sizeof wall[0], cmp);
+    kx_bench_sort(wall, (size_t)runs);
     double med = wall[runs / 2];
     printf("session %.0f s simulated with its log: median %.2f s wall (min %.2f, max %.2f, "
            "%d runs) = %.0fx real time [target >= 100x, <= 18 s]; peak memory %.1f MB "

@@ -6,6 +6,8 @@
 ** 20 cycles of the paper's 2.8 s gait with the limb load.
 ** Target: >= 100x real time.
 */
+#include "kx_bench.h"
+#include "kx_clock.h"
 #include "kx_bullet.h"
 #include "kx_kin.h"
 #include "kx_model_file.h"
@@ -18,19 +20,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 static int nosample(void *ud, const kx_run_sample *s, char *e, size_t n)
 {
@@ -46,17 +35,9 @@ int main(void)
         "patient: {height_m: 1.70, mass_kg: 72, limb_load: true}\n"
         "phases:\n  - {name: steady, cycles: 20, cycle_s: 2.8}\n";
     kx_session s;
-    memset(&s, 0, sizeof s);
-    char err[1024], p[4096];
-    snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_asset_dir());
-    if (kx_model_file_load(p, &s.spec, err, sizeof err) != 0 ||
-        kx_script_load_buffer(yaml, strlen(yaml), "bench", &s.spec, &s.script, err,
-                              sizeof err) != 0) {
-        fprintf(stderr, "bench_sim: %s\n", err);
-        return 1;
-    }
-    s.have_script = 1;
-    if (kx_session_prepare(&s, err, sizeof err) != 0) {
+    char err[1024];
+    if (kx_session_begin(NULL, yaml, strlen(yaml), "bench", &s, err, sizeof err) != 0 ||
+        kx_session_prepare(&s, err, sizeof err) != 0) {
         fprintf(stderr, "bench_sim: %s\n", err);
         return 1;
     }
@@ -96,13 +77,13 @@ int main(void)
             return 1;
         }
         kx_sim_out o;
-        double t0 = now();
+        double t0 = kx_clock_s();
         for (long k = 0; k < nsteps; k++)
             if (kx_sim_step(sim, s1[k], (s1[k + 1] - s1[k]) / dt, &o, err, sizeof err) != 0) {
                 fprintf(stderr, "bench_sim: %s\n", err);
                 return 1;
             }
-        phys[r] = nsteps / (now() - t0);
+        phys[r] = nsteps / (kx_clock_s() - t0);
         kx_sim_destroy(sim);
 
         kx_motion_free(s.motion);
@@ -115,14 +96,14 @@ int main(void)
             fprintf(stderr, "bench_sim: %s\n", err);
             return 1;
         }
-        t0 = now();
+        t0 = kx_clock_s();
         int st = kx_runner_advance(run, INFINITY, NULL, err, sizeof err);
-        full[r] = kx_runner_steps(run) / (now() - t0);
+        full[r] = kx_runner_steps(run) / (kx_clock_s() - t0);
         if (st != KX_RUN_COMPLETE) { fprintf(stderr, "bench_sim: %s\n", err); return 1; }
         kx_runner_destroy(run);
     }
-    qsort(phys, 5, sizeof phys[0], cmp);
-    qsort(full, 5, sizeof full[0], cmp);
+    kx_bench_sort(phys, 5);
+    kx_bench_sort(full, 5);
     printf("Bullet, dt %.4g s, %s, %d cycles with limb load, median of 5:\n", dt,
            m->solver.solver == KX_SOLVER_DANTZIG ? "Dantzig" :
            m->solver.solver == KX_SOLVER_LEMKE ? "Lemke" : "PGS", cycles);

@@ -4,6 +4,7 @@
 ** (worst of force, B_x, B_y, I_x, I_y, % of range), loop violation, MLCP
 ** fallbacks and steps per second with readout.  The README's sweep table.
 */
+#include "kx_clock.h"
 #include "kx_model_file.h"
 #include "kx_runner.h"
 #include "kx_session.h"
@@ -13,13 +14,6 @@
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
 
 static int nosample(void *ud, const kx_run_sample *s, char *e, size_t n)
 {
@@ -61,16 +55,11 @@ int main(void)
     printf("|---|---|---|---|---|\n");
     for (size_t i = 0; i < sizeof S / sizeof S[0]; i++) {
         kx_session s;
-        memset(&s, 0, sizeof s);
-        char err[1024], p[4096];
-        snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_asset_dir());
-        if (kx_model_file_load(p, &s.spec, err, sizeof err) != 0 ||
-            kx_script_load_buffer(yaml, strlen(yaml), "sweep", &s.spec, &s.script, err,
-                                  sizeof err) != 0) {
+        char err[1024];
+        if (kx_session_begin(NULL, yaml, strlen(yaml), "sweep", &s, err, sizeof err) != 0) {
             fprintf(stderr, "bench_sweep: %s\n", err);
             return 1;
         }
-        s.have_script = 1;
         s.spec.solver.dt = S[i].dt;
         s.spec.solver.erp = S[i].erp;
         s.spec.solver.cfm = S[i].cfm;
@@ -90,9 +79,9 @@ int main(void)
             kx_session_free(&s);
             continue;
         }
-        double t0 = now();
+        double t0 = kx_clock_s();
         int st = kx_runner_advance(r, INFINITY, NULL, err, sizeof err);
-        double sps = kx_runner_steps(r) / (now() - t0);
+        double sps = kx_runner_steps(r) / (kx_clock_s() - t0);
         const kx_run_summary *u = kx_runner_total(r);
         double worst = 0;
         for (int j = 0; j < KX_NVAL; j++) if (u->val_err_pct[j] > worst) worst = u->val_err_pct[j];

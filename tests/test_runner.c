@@ -54,15 +54,10 @@ static int run_buffer(const char *yaml, kx_session *s, cap *c, kx_runner **rout)
     memset(s, 0, sizeof *s);
     memset(c, 0, sizeof *c);
     c->monotone = 1;
-    char p[4096];
-    snprintf(p, sizeof p, "%s/kneexo-model.yaml", KX_ASSET_DIR);
-    if (kx_model_file_load(p, &s->spec, err, sizeof err) != 0 ||
-        kx_script_load_buffer(yaml, strlen(yaml), "test.yaml", &s->spec, &s->script,
-                              err, sizeof err) != 0) {
+    if (kx_session_begin(NULL, yaml, strlen(yaml), "test.yaml", s, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return -1;
     }
-    s->have_script = 1;
     if (kx_session_prepare(s, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return -1;
