@@ -10,7 +10,7 @@ PKGS="
   libcjson-dev
   libpng-dev
   libosmesa6-dev
-  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
+  libavcodec-dev libavformat-dev libavutil-dev
   ffmpeg
   gnuplot-nox
   libfreetype-dev fonts-dejavu-core
