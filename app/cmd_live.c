@@ -255,8 +255,13 @@ int kx_live_finish(kx_live *L, char *msg, size_t msgsz)
     free(text);
     if (st == KX_RUN_STOPPED && code == KX_EXIT_OK) {
         double ts;
-        const char *cause = kx_runner_stop_cause(L->r, &ts);
-        snprintf(msg, msgsz, "safety stop at %.3f s: %s", ts, cause);
+        const char *command;
+        if (kx_runner_operator_stop(L->r, &ts, &command)) {
+            snprintf(msg, msgsz, "stopped at %.3f s by the operator (%.200s)", ts, command);
+        } else {
+            const char *cause = kx_runner_stop_cause(L->r, &ts);
+            snprintf(msg, msgsz, "safety stop at %.3f s: %s", ts, cause);
+        }
         code = KX_EXIT_SAFETY;
     }
     return code;

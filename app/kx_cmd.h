@@ -12,7 +12,7 @@ enum {
     KX_EXIT_OK = 0,
     KX_EXIT_INTERNAL = 1,     /* internal failure or a failed comparison */
     KX_EXIT_USAGE = 2,        /* bad input or usage */
-    KX_EXIT_SAFETY = 3,       /* a safety stop */
+    KX_EXIT_SAFETY = 3,       /* a stop: safety, or the operator's (live) */
     KX_EXIT_IO = 4            /* an I/O failure */
 };
 

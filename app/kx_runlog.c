@@ -133,6 +133,13 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
             cJSON_AddStringToObject(st, "cause", cause);
             cJSON_AddNumberToObject(st, "t_s", ts);
         }
+        const char *command;
+        if (kx_runner_operator_stop(r, &ts, &command)) {
+            cJSON *st = cJSON_AddObjectToObject(root, "stop");
+            cJSON_AddStringToObject(st, "cause", "operator");
+            cJSON_AddNumberToObject(st, "t_s", ts);
+            cJSON_AddStringToObject(st, "command", command);
+        }
     }
     cJSON *scr = cJSON_AddObjectToObject(root, "script");
     cJSON_AddStringToObject(scr, "path", sc->path);
@@ -267,6 +274,11 @@ int kx_runlog_print_summary(FILE *f, const char *json_text, char *err, size_t er
     if (cJSON_IsObject(ss)) {
         const cJSON *c = cJSON_GetObjectItemCaseSensitive(ss, "cause");
         fprintf(f, " at %.3f s (%s)", num(ss, "t_s"), cJSON_IsString(c) ? c->valuestring : "");
+    }
+    const cJSON *os = cJSON_GetObjectItemCaseSensitive(root, "stop");
+    if (cJSON_IsObject(os)) {
+        const cJSON *c = cJSON_GetObjectItemCaseSensitive(os, "cause");
+        fprintf(f, " at %.3f s (%s)", num(os, "t_s"), cJSON_IsString(c) ? c->valuestring : "");
     }
     const cJSON *fl = cJSON_GetObjectItemCaseSensitive(root, "failure");
     if (cJSON_IsString(fl)) fprintf(f, " (%s)", fl->valuestring);

@@ -68,7 +68,8 @@ static void usage(FILE *f)
 "              a session changed as it runs (window, or control commands)\n"
 "  version     print the version\n"
 "\n"
-"exit codes: 0 ok, 1 internal failure, 2 bad input, 3 safety stop, 4 I/O failure\n");
+"exit codes: 0 ok, 1 internal failure, 2 bad input, 3 a stop (safety or operator),\n"
+"            4 I/O failure, 130/143 SIGINT/SIGTERM\n");
 }
 
 int main(int argc, char **argv)

@@ -39,6 +39,8 @@ struct kx_runner {
     int state;
     double t_stop, t_hold_end;
     char cause[520];
+    int operator_stop;      /* 1: stopped on request (live "stop") */
+    char op_command[200];   /* the request's text */
     int ev_emitted;
     kx_run_summary total;
     kx_run_summary *phase;
@@ -216,10 +218,17 @@ int kx_runner_request_stop(kx_runner *r, const char *cause, char *err, size_t er
         snprintf(err, errsz, "already stopping");
         return -1;
     }
+    /* Honoured at once: in the pre-roll (before t = 0) the stop starts at
+    ** the session's start, from rest. */
     double t = (double)r->k * r->dt;
-    int rc = begin_stop(r, t, t + r->dt, "control", cause,
+    double t_event = t < 0 ? 0 : t, t_stop = t < 0 ? 0 : t + r->dt;
+    int rc = begin_stop(r, t_event, t_stop, "control", cause,
                         r->last_phase < 0 ? 0 : r->last_phase, err, errsz);
-    if (rc == 0) r->cause[0] = 0;   /* a requested stop is not a safety stop */
+    if (rc == 0) {
+        r->cause[0] = 0;            /* a requested stop is not a safety stop */
+        r->operator_stop = 1;
+        snprintf(r->op_command, sizeof r->op_command, "%s", cause);
+    }
     return rc;
 }
 
@@ -398,9 +407,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             r->next_progress_t = t + 0.25;
         }
     }
-    /* Finished.  A stop the operator asked for (no safety cause) ends a
-    ** complete run. */
-    if (r->status == KX_RUN_STOPPED && !r->cause[0]) r->status = KX_RUN_COMPLETE;
+    /* Finished.  A stop the operator asked for is a stop too (status
+    ** stopped), told from a safety stop by its cause, "operator". */
     double t_fin = (double)(r->k - 1) * dt;
     r->fallbacks = kx_sim_fallbacks(r->sim);
     if (r->status == KX_RUN_COMPLETE && emit_events_until(r, t_fin + 1.0, err, errsz) != 0) {
@@ -412,8 +420,10 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
     for (int i = 0; i < r->nphase; i++) summary_finish(&r->phase[i]);
     if (r->sink.event) {
         char detail[560];
+        const char *why = r->cause[0] ? r->cause
+                        : r->status == KX_RUN_STOPPED && r->operator_stop ? "operator" : "";
         snprintf(detail, sizeof detail, "%s%s%s", kx_run_status_name[r->status],
-                 r->cause[0] ? ": " : "", r->cause);
+                 why[0] ? ": " : "", why);
         if (r->sink.event(r->sink.ud, t_fin, "end",
                           r->last_phase < 0 ? 0 : r->last_phase, detail, err, errsz) != 0) {
             if (io_failure) *io_failure = 1;
@@ -431,6 +441,12 @@ const char *kx_runner_stop_cause(const kx_runner *r, double *t_stop)
 {
     if (t_stop) *t_stop = r->cause[0] ? r->t_stop : NAN;
     return r->cause;
+}
+int kx_runner_operator_stop(const kx_runner *r, double *t_stop, const char **command)
+{
+    if (t_stop) *t_stop = r->operator_stop ? r->t_stop : NAN;
+    if (command) *command = r->operator_stop ? r->op_command : "";
+    return r->operator_stop;
 }
 const kx_run_summary *kx_runner_total(const kx_runner *r) { return &r->total; }
 const kx_run_summary *kx_runner_phase(const kx_runner *r, int i)

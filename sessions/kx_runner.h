@@ -114,8 +114,13 @@ const kx_run_summary *kx_runner_total(const kx_runner *r);
 const kx_run_summary *kx_runner_phase(const kx_runner *r, int i);
 int kx_runner_fallbacks(const kx_runner *r);
 long kx_runner_steps(const kx_runner *r);
-/* Requests a controlled stop now (live "stop"): returns -1 if already stopping. */
+/* Requests a controlled stop now (live "stop"; in the pre-roll it starts at
+** t = 0): logged as a `control` event with the text given, the run ends
+** "stopped" with the cause "operator".  Returns -1 if already stopping. */
 int kx_runner_request_stop(kx_runner *r, const char *cause, char *err, size_t errsz);
+/* 1 if the run was stopped on request (its time and the request's text);
+** kx_runner_stop_cause stays "" for such a stop. */
+int kx_runner_operator_stop(const kx_runner *r, double *t_stop, const char **command);
 void kx_runner_destroy(kx_runner *r);
 
 #endif

@@ -66,13 +66,18 @@ if cmp_cols "$(rundir "$OUT/plain")/samples.csv" "$EQUIV/samples.csv"; then
   bad "the comparison does not see a missing change"
 else ok; fi
 
-# (2) A stop halts the motion: logged, status complete, the knee at rest
-# for the last 0.4 s (it was moving before), the run over after the hold.
+# (2) A stop halts the motion: logged, status stopped with the cause
+# "operator" (exit 3, like a safety stop, told apart by the cause), the knee
+# at rest for the last 0.4 s (it was moving before), the run over after the hold.
 printf 'at 12 stop\n' > "$TMP/stop.txt"
-expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/stop.txt" --out "$OUT/stop" --quiet
+expect_rc 3 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/stop.txt" --out "$OUT/stop" --quiet
+expect_err "stopped at 12.000 s by the operator (at 12 stop)"
 STOP=$(rundir "$OUT/stop")
 grep -q ',control,.*at 12 stop' "$STOP/events.csv" && ok || bad "no control event for the stop"
-grep -q '"status":	"complete"' "$STOP/run.json" && ok || bad "stopped run not complete"
+grep -q '"status":	"stopped"' "$STOP/run.json" && ok || bad "stopped run's status is not stopped"
+grep -q '"cause":	"operator"' "$STOP/run.json" && ok || bad "stopped run's cause is not operator"
+grep -q '"safety_stop"' "$STOP/run.json" && bad "an operator stop recorded as a safety stop" || ok
+grep -q ',end,.*"stopped: operator"' "$STOP/events.csv" && ok || bad "end event does not say 'stopped: operator'"
 ! grep -q ',safety_stop,' "$STOP/events.csv" && ok || bad "a requested stop logged as a safety stop"
 awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
          { t[NR] = $c["t_s"]; v[NR] = $c["knee_vel_deg_s"]; n = NR }
@@ -116,9 +121,9 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
 expect_rc 0 "$KX" live --headless --replay "$LIVE" --out "$OUT/replay" --quiet
 cmp -s "$(rundir "$OUT/replay")/samples.csv" "$LIVE/samples.csv" && ok || bad "replay of the live run differs"
 printf 'at 6 speed 1.1\nat 8 range 0 55\nat 12 stop\n' > "$TMP/stop2.txt"
-expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/stop2.txt" --out "$OUT/stop2" --quiet
+expect_rc 3 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/stop2.txt" --out "$OUT/stop2" --quiet
 STOP2=$(rundir "$OUT/stop2")
-expect_rc 0 "$KX" live --headless --replay "$STOP2" --out "$OUT/replay2" --quiet
+expect_rc 3 "$KX" live --headless --replay "$STOP2" --out "$OUT/replay2" --quiet
 cmp -s "$(rundir "$OUT/replay2")/samples.csv" "$STOP2/samples.csv" && ok \
   || bad "replay of a stopped live run differs ($(wc -l < "$(rundir "$OUT/replay2")/samples.csv") rows, want $(wc -l < "$STOP2/samples.csv"))"
 expect_rc 2 "$KX" live --headless --replay "$TMP/nosuch" --out "$OUT/replay3" --quiet
@@ -146,5 +151,26 @@ tail -1 "$(rundir "$OUT/at2")/samples.csv" | grep -q '^20.0000,' && ok || bad "a
 # (8) A directory as the control file: exit 2 and no run directory.
 expect_rc 2 "$KX" live --headless --control "$TMP" --out "$OUT/ctldir" --quiet; expect_err "is a directory"
 [ -d "$OUT/ctldir" ] && bad "a refused control file left a run directory" || ok
+
+# (9) A stop is honoured at once, also in the pre-roll and after a pause:
+# `stop`, `at 0 stop`, `pause` then `stop` end the run 0.75 s into it
+# (0.25 s to rest, 0.5 s held), status stopped, cause operator, exit 3.
+i=0
+for c in 'stop' 'at 0 stop' 'pause\nstop' 'speed 1.1\nstop'; do
+  i=$((i+1))
+  printf "$c\n" > "$TMP/early$i.ctl"
+  expect_rc 3 "$KX" live sessions/examples/short_demo.yaml --headless --control "$TMP/early$i.ctl" --out "$OUT/early$i" --quiet
+  expect_err "stopped at 0.000 s by the operator"
+  grep -q 'refused' "$TMP/err" && bad "early stop '$c' refused: $(head -c 300 "$TMP/err")" || ok
+  E=$(rundir "$OUT/early$i")
+  grep -q '"status":	"stopped"' "$E/run.json" && ok || bad "early stop '$c': status not stopped"
+  grep -q '"cause":	"operator"' "$E/run.json" && ok || bad "early stop '$c': cause not operator"
+  last=$(tail -1 "$E/samples.csv" | cut -d, -f1)
+  [ "$last" = 0.7500 ] && ok || bad "early stop '$c': the run went on to $last s"
+done
+# the same stop from standard input
+printf 'pause\nstop\n' | "$KX" live sessions/examples/short_demo.yaml --headless --control - --out "$OUT/early-stdin" --quiet 2>"$TMP/err"
+[ $? = 3 ] && ok || bad "stop from stdin: exit not 3: $(head -c 300 "$TMP/err")"
+[ "$(tail -1 "$(rundir "$OUT/early-stdin")/samples.csv" | cut -d, -f1)" = 0.7500 ] && ok || bad "stop from stdin not honoured at once"
 
 done_tests

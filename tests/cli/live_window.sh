@@ -2,7 +2,7 @@
 # kneexo live in its X11 window, under Xvfb: injected keys (faster, wider,
 # pause, a refused change, stop, the close button) at simulated times
 # ($KX_LIVE_SCRIPT_KEYS) and screenshots of the window as the X server holds
-# it ($KX_LIVE_SCREENSHOT): exit 0, the screenshot's size, the HUD, the strip
+# it ($KX_LIVE_SCREENSHOT): exit 3 (q and the close button are a stop), the screenshot's size, the HUD, the strip
 # chart and the key list in it, the refusal on screen, a complete run
 # directory with the keys' control events, and a replay of the window's run.
 # Without a display: exit 2 and no run directory.
@@ -47,7 +47,7 @@ KX_LIVE_SCRIPT_KEYS="1:v,2.5:v,3:+,5:],5.5:s,7:q" \
 KX_LIVE_SCREENSHOT="6:$TMP/shot.png,6:$TMP/shot.ppm" \
   XR "$KX" live "$EX/short_demo.yaml" --out "$OUT/w1" --realtime 4 >"$TMP/out" 2>"$TMP/err"
 rc=$?
-[ $rc = 0 ] && ok || bad "window run: exit $rc: $(head -c 400 "$TMP/err")"
+[ $rc = 3 ] && ok || bad "window run (stopped by 'q'): exit $rc, not 3: $(head -c 400 "$TMP/err")"
 expect_out "frames in"                     # the window's frame statistics
 W1=$(rundir "$OUT/w1")
 [ -s "$TMP/shot.png" ] && ok || bad "no PNG screenshot"
@@ -77,7 +77,8 @@ keys=$(count "$TMP/shot.ppm" 200 214 235 900 0 1280 260)
 [ "$keys" -gt 200 ] && ok || bad "no key list ($keys pixels)"
 # the run directory
 for f in samples.csv events.csv run.json; do [ -s "$W1/$f" ] && ok || bad "window run: missing $f"; done
-grep -q '"status":	"complete"' "$W1/run.json" && ok || bad "window run not complete"
+grep -q '"status":	"stopped"' "$W1/run.json" && ok || bad "window run (q) not stopped"
+grep -q '"cause":	"operator"' "$W1/run.json" && ok || bad "window run (q): cause not operator"
 rows=$(($(wc -l < "$W1/samples.csv") - 1))
 [ "$rows" -ge 1540 ] && [ "$rows" -le 1560 ] && ok || bad "window run: $rows samples, want ~1551 (7.75 s)"
 grep -q ',control,.*at 3 speed 1.05 |' "$W1/events.csv" && ok || bad "no speed event for '+'"
@@ -97,7 +98,7 @@ else
   [ -s "$W1/video-001.mp4" ] && ok || bad "no video-001.mp4"
 fi
 # the run the window made replays headless to the same samples
-expect_rc 0 "$KX" live --headless --replay "$W1" --out "$OUT/r1" --quiet
+expect_rc 3 "$KX" live --headless --replay "$W1" --out "$OUT/r1" --quiet
 cmp -s "$(rundir "$OUT/r1")/samples.csv" "$W1/samples.csv" && ok || bad "replay of the window's run differs"
 
 # Run 2: pause and resume, ten ']' (the tenth asks for 95 deg: refused and
@@ -108,7 +109,7 @@ KX_LIVE_SCRIPT_KEYS="$K,4.6:close" KX_LIVE_SCREENSHOT="4.2:$TMP/ref.ppm" \
   XR "$KX" live "$EX/short_demo.yaml" --out "$OUT/w2" --realtime 4 --size 640x480 --quiet \
   >"$TMP/out" 2>"$TMP/err"
 rc=$?
-[ $rc = 0 ] && ok || bad "window run 2: exit $rc: $(head -c 400 "$TMP/err")"
+[ $rc = 3 ] && ok || bad "window run 2 (closed: a stop): exit $rc, not 3: $(head -c 400 "$TMP/err")"
 W2=$(rundir "$OUT/w2")
 [ "$(sed -n 2p "$TMP/ref.ppm")" = "640 480" ] && ok || bad "--size 640x480 not honoured"
 grep -q ',control,.*at 1 pause |' "$W2/events.csv" && ok || bad "no pause event"
@@ -123,7 +124,7 @@ red=$(count "$TMP/ref.ppm" 255 110 90 0 0 640 480 30)
 red1=$(count "$TMP/shot.ppm" 255 110 90 0 0 1280 720 30)
 [ "$red1" -lt 10 ] && ok || bad "refusal colour in a frame without a refusal ($red1 pixels)"
 grep -q ',control,.*at 4.6 stop' "$W2/events.csv" && ok || bad "closing the window did not stop"
-grep -q '"status":	"complete"' "$W2/run.json" && ok || bad "window run 2 not complete"
+grep -q '"status":	"stopped"' "$W2/run.json" && ok || bad "window run 2 not stopped"
 awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
          $c["knee_cmd_deg"] > m { m = $c["knee_cmd_deg"] } END { exit !(m < 90.001) }' \
   "$W2/samples.csv" && ok || bad "the knee went above 90 deg"
