@@ -50,7 +50,8 @@ static char *script_from_json(const char *json)
 }
 
 int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const char *out,
-                 int quiet, double ramp_s, char *err, size_t errsz)
+                 int quiet, double ramp_s, kx_live_check check, void *check_ud,
+                 char *err, size_t errsz)
 {
     memset(L, 0, sizeof *L);
     L->ramp_s = ramp_s;
@@ -84,6 +85,7 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
     if (kx_runner_create(&s->model, &s->script, &s->curve, s->motion,
                          s->script.output.log_rate_hz, &L->sink, &L->r, err, errsz) != 0)
         return KX_EXIT_USAGE;
+    if (check && (rc = check(L, check_ud, err, errsz)) != 0) return rc;
     if (kx_log_open(out, s->script.name, kx_runlog_header, &L->log, L->dir, sizeof L->dir,
                     err, errsz) != 0)
         return KX_EXIT_IO;
@@ -278,7 +280,17 @@ void kx_live_close(kx_live *L)
 }
 
 
-static int headless(kx_live *L, const char *control, FILE *f, char *msg, size_t msgsz)
+/* The control file, read and checked in full once the script is known (its
+** length bounds the `at` times) and before the run directory is made. */
+typedef struct file_check {
+    FILE *f;
+    const char *name;
+    kx_control_item *items;
+    int nitems;
+} file_check;
+
+static int headless(kx_live *L, const char *control, FILE *f, const file_check *fc,
+                    char *msg, size_t msgsz)
 {
     if (L->have_replay) {
         /* The control events of the run, as they were applied. */
@@ -302,21 +314,56 @@ static int headless(kx_live *L, const char *control, FILE *f, char *msg, size_t 
         return KX_EXIT_OK;
     }
     const char *src = strcmp(control, "-") ? control : "<stdin>";
-    char line[1024];
-    int lineno = 0, code = KX_EXIT_OK;
-    while (fgets(line, sizeof line, f)) {
+    int code = KX_EXIT_OK;
+    if (fc) {
+        /* A control file, checked in full before the session started. */
+        for (int i = 0; i < fc->nitems; i++) {
+            code = kx_live_apply(L, &fc->items[i].c, fc->items[i].lineno, src, msg, msgsz);
+            if (code) break;
+            if (msg[0]) { fprintf(stderr, "kneexo live: %s\n", msg); msg[0] = 0; }
+            if (L->stopped || L->ended) break;
+        }
+        return code;
+    }
+    /* A stream (standard input, a pipe): line by line, the same rules; a
+    ** refused line is reported, logged, and changes nothing. */
+    kx_control_line line;
+    kx_control_seq seq;
+    kx_control_seq_init(&seq, L->s.script.total_s);
+    int lineno = 0;
+    for (;;) {
+        int got = kx_control_read_line(f, &line);
+        if (got < 0) {
+            snprintf(msg, msgsz, "%s: reading failed: %s", src, strerror(errno));
+            code = KX_EXIT_IO;
+            break;
+        }
+        if (got == 0) break;
         lineno++;
         kx_control c;
-        char err[300];
-        int r = kx_control_parse(line, &c, err, sizeof err);
+        char err[400];
+        int r = kx_control_check(&line, &seq, &c, err, sizeof err);
         if (r == 0) continue;
         if (r < 0) {
+            if (line.binary) {
+                /* the input ends here; the session ends as at the input's end */
+                snprintf(msg, msgsz, "%s:%d: %s: control input refused from here", src,
+                         lineno, err);
+                code = KX_EXIT_USAGE;
+                break;
+            }
             fprintf(stderr, "kneexo live: %s:%d: %s (line ignored)\n", src, lineno, err);
-            char what[400], e2[400];
+            char what[500], e2[400], shown[80];
             snprintf(what, sizeof what, "refused: line %d: %s", lineno, err);
-            line[strcspn(line, "\r\n")] = 0;
+            /* the line as text: printable bytes of its start */
+            size_t k = 0;
+            for (; k + 1 < sizeof shown && line.text[k]; k++)
+                shown[k] = (unsigned char)line.text[k] >= 32 && line.text[k] != 127
+                         ? line.text[k] : '?';
+            shown[k] = 0;
+            shown[strcspn(shown, "\r")] = 0;
             double t = kx_runner_time(L->r);
-            if (log_control(L, t, 0, line, what, e2, sizeof e2) != 0) {
+            if (log_control(L, t < 0 ? 0 : t, 0, shown, what, e2, sizeof e2) != 0) {
                 snprintf(msg, msgsz, "%s", e2);
                 code = KX_EXIT_IO;
                 break;
@@ -329,7 +376,28 @@ static int headless(kx_live *L, const char *control, FILE *f, char *msg, size_t 
         if (msg[0]) { fprintf(stderr, "kneexo live: %s\n", msg); msg[0] = 0; }
         if (L->stopped || L->ended) break;
     }
-    if (f != stdin) fclose(f);
+    return code;
+}
+
+static int check_control_file(kx_live *L, void *ud, char *err, size_t errsz)
+{
+    file_check *fc = ud;
+    int io = 0;
+    if (kx_control_load(fc->f, fc->name, L->s.script.total_s, &fc->items, &fc->nitems, &io,
+                        err, errsz) != 0)
+        return io ? KX_EXIT_IO : KX_EXIT_USAGE;
+    return KX_EXIT_OK;
+}
+
+/* Prints a message of several lines, each as "kneexo live: LINE". */
+static int fail_lines(int code, const char *msg)
+{
+    const char *p = msg;
+    do {
+        size_t n = strcspn(p, "\n");
+        fprintf(stderr, "kneexo live: %.*s\n", (int)n, p);
+        p += n;
+    } while (*p && *++p);
     return code;
 }
 
@@ -378,30 +446,56 @@ int kx_cmd_live(int argc, char **argv)
     /* No display: refuse before a run directory is made. */
     if (!is_headless && kx_live_window_probe(err, sizeof err) != 0)
         return kx_cmd_fail("live", KX_EXIT_USAGE, err);
-    /* The control file is checked before anything runs. */
+    /* The control input: a regular file is read and checked in full before
+    ** anything runs; standard input, a pipe or a terminal is read line by
+    ** line as the session goes; anything else (a device) is refused. */
     FILE *cf = NULL;
+    file_check fc = { 0 };
+    int from_file = 0;
     if (is_headless && control && !replay) {
+        int is_stdin = !strcmp(control, "-");
         struct stat st;
-        if (strcmp(control, "-") && stat(control, &st) == 0 && S_ISDIR(st.st_mode)) {
+        if (!is_stdin && stat(control, &st) == 0 && S_ISDIR(st.st_mode)) {
             snprintf(err, sizeof err, "%s: is a directory, not a control file", control);
             return kx_cmd_fail("live", KX_EXIT_USAGE, err);
         }
-        cf = strcmp(control, "-") ? fopen(control, "r") : stdin;
+        cf = is_stdin ? stdin : fopen(control, "r");
         if (!cf) {
             snprintf(err, sizeof err, "%s: %s", control, strerror(errno));
             return kx_cmd_fail("live", KX_EXIT_USAGE, err);
         }
+        const char *name = is_stdin ? "standard input" : control;
+        if (fstat(fileno(cf), &st) != 0) {
+            snprintf(err, sizeof err, "%s: %s", name, strerror(errno));
+            if (!is_stdin) fclose(cf);
+            return kx_cmd_fail("live", KX_EXIT_IO, err);
+        }
+        int stream = S_ISFIFO(st.st_mode) || S_ISSOCK(st.st_mode) || isatty(fileno(cf));
+        if (!S_ISREG(st.st_mode) && !stream) {
+            snprintf(err, sizeof err, "%s: not a regular file, a pipe or a terminal "
+                     "(a device?); refused", name);
+            if (!is_stdin) fclose(cf);
+            return kx_cmd_fail("live", KX_EXIT_USAGE, err);
+        }
+        from_file = !is_stdin && S_ISREG(st.st_mode);
+        fc.f = cf;
+        fc.name = control;
     }
     static kx_live L;
-    int code = kx_live_open(&L, script, replay, out, quiet, ramp, err, sizeof err);
+    static char big[8192];
+    int code = kx_live_open(&L, script, replay, out, quiet, ramp,
+                            from_file ? check_control_file : NULL, &fc, big, sizeof big);
     if (code) {
         if (cf && cf != stdin) fclose(cf);
+        free(fc.items);
         kx_live_close(&L);
-        return kx_cmd_fail("live", code, err);
+        return fail_lines(code, big);
     }
     char msg[1200] = "";
-    if (is_headless) code = headless(&L, control, cf, msg, sizeof msg);
+    if (is_headless) code = headless(&L, control, cf, from_file ? &fc : NULL, msg, sizeof msg);
     else code = kx_live_window(&L, speed, msg, sizeof msg);
+    if (cf && cf != stdin) fclose(cf);
+    free(fc.items);
     if (code == KX_EXIT_OK) code = kx_live_finish(&L, msg, sizeof msg);
     else {
         char m2[600];

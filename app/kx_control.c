@@ -2,6 +2,7 @@
 #include "kx_args.h"
 
 #include <ctype.h>
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -117,4 +118,154 @@ void kx_control_format(const kx_control *c, char *buf, size_t bufsz)
     default:
         snprintf(buf, bufsz, "%s%s", at, names[c->kind]);
     }
+}
+
+int kx_control_read_line(FILE *f, kx_control_line *out)
+{
+    size_t n = 0;
+    int c;
+    out->len = 0;
+    out->too_long = out->binary = 0;
+    out->text[0] = 0;
+    for (;;) {
+        c = getc(f);
+        if (c == EOF) {
+            if (ferror(f)) return -1;
+            if (n == 0) return 0;
+            break;
+        }
+        if (c == '\n') break;
+        if (c == 0) {
+            /* binary: the line is refused and the input ends here */
+            out->binary = 1;
+            break;
+        }
+        if (n < KX_CONTROL_LINE_MAX) out->text[n] = (char)c;
+        n++;
+        if (n > KX_CONTROL_RUN_MAX) {
+            out->binary = 1;
+            break;
+        }
+    }
+    out->len = n;
+    out->too_long = n > KX_CONTROL_LINE_MAX;
+    out->text[n < KX_CONTROL_LINE_MAX ? n : KX_CONTROL_LINE_MAX] = 0;
+    return 1;
+}
+
+void kx_control_seq_init(kx_control_seq *q, double t_script)
+{
+    q->last_at = 0;
+    q->t_script = t_script;
+}
+
+int kx_control_check(const kx_control_line *l, kx_control_seq *q, kx_control *out,
+                     char *err, size_t errsz)
+{
+    memset(out, 0, sizeof *out);
+    if (l->binary) {
+        if (l->len > KX_CONTROL_RUN_MAX)
+            snprintf(err, errsz, "binary input (more than %d bytes without a newline); "
+                     "not a control file", KX_CONTROL_RUN_MAX);
+        else
+            snprintf(err, errsz, "binary input (a NUL byte after %zu bytes of the line); "
+                     "not a control file", l->len);
+        return -1;
+    }
+    if (l->too_long) {
+        snprintf(err, errsz, "line too long (%zu bytes, at most %d); refused whole",
+                 l->len, KX_CONTROL_LINE_MAX);
+        return -1;
+    }
+    int r = kx_control_parse(l->text, out, err, errsz);
+    if (r != 1) return r;
+    if (out->has_at) {
+        double t_max = q->t_script + KX_CONTROL_EXTEND_MAX_S;
+        if (out->at < q->last_at) {
+            snprintf(err, errsz, "at %g: before the previous command's time (at %g); "
+                     "`at` times must not go back", out->at, q->last_at);
+            return -1;
+        }
+        if (out->at > t_max) {
+            snprintf(err, errsz, "at %g: more than %g s past the script's end (%g s): "
+                     "at most at %g", out->at, KX_CONTROL_EXTEND_MAX_S, q->t_script, t_max);
+            return -1;
+        }
+        q->last_at = out->at;
+    }
+    return 1;
+}
+
+int kx_control_load(FILE *f, const char *name, double t_script, kx_control_item **items,
+                    int *nitems, int *io_failure, char *err, size_t errsz)
+{
+    enum { MAX_REPORTED = 20 };
+    kx_control_line l;
+    kx_control_seq q;
+    kx_control_item *v = NULL;
+    int n = 0, cap = 0, lineno = 0, nbad = 0;
+    long total = 0;
+    size_t used = 0;
+    *items = NULL;
+    *nitems = 0;
+    *io_failure = 0;
+    err[0] = 0;
+    kx_control_seq_init(&q, t_script);
+    for (;;) {
+        int r = kx_control_read_line(f, &l);
+        if (r < 0) {
+            snprintf(err, errsz, "%s: reading failed: %s", name, strerror(errno));
+            *io_failure = 1;
+            free(v);
+            return -1;
+        }
+        if (r == 0) break;
+        lineno++;
+        total += (long)l.len + 1;
+        if (total > KX_CONTROL_FILE_MAX) {
+            snprintf(err, errsz, "%s:%d: control file too large (more than %ld bytes)",
+                     name, lineno, KX_CONTROL_FILE_MAX);
+            free(v);
+            return -1;
+        }
+        kx_control c;
+        char why[400];
+        int k = kx_control_check(&l, &q, &c, why, sizeof why);
+        if (k == 0) continue;
+        if (k < 0) {
+            nbad++;
+            if (nbad <= MAX_REPORTED && used < errsz) {
+                int w = snprintf(err + used, errsz - used, "%s%s:%d: %s", used ? "\n" : "",
+                                 name, lineno, why);
+                if (w > 0) used += (size_t)w;
+                if (used >= errsz) used = errsz - 1;
+            }
+            if (l.binary) break;          /* nothing after binary data is read */
+            continue;
+        }
+        if (n == cap) {
+            int nc = cap ? 2 * cap : 64;
+            kx_control_item *nv = realloc(v, (size_t)nc * sizeof *nv);
+            if (!nv) {
+                snprintf(err, errsz, "%s: out of memory", name);
+                free(v);
+                return -1;
+            }
+            v = nv;
+            cap = nc;
+        }
+        v[n].c = c;
+        v[n].lineno = lineno;
+        n++;
+    }
+    if (nbad) {
+        if (nbad > MAX_REPORTED && used < errsz)
+            snprintf(err + used, errsz - used, "\n%s: %d more refused lines", name,
+                     nbad - MAX_REPORTED);
+        free(v);
+        return -1;
+    }
+    *items = v;
+    *nitems = n;
+    return 0;
 }

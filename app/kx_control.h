@@ -20,6 +20,7 @@
 #define KX_CONTROL_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 enum kx_control_kind {
     KX_CTL_SPEED, KX_CTL_CYCLE, KX_CTL_RANGE, KX_CTL_PAUSE, KX_CTL_RESUME,
@@ -40,5 +41,53 @@ int kx_control_parse(const char *line, kx_control *out, char *err, size_t errsz)
 
 /* The canonical text of a command ("at 10 speed 1.2"), full precision. */
 void kx_control_format(const kx_control *c, char *buf, size_t bufsz);
+
+/*
+** Reading.  A line is a line whatever its length: one longer than
+** KX_CONTROL_LINE_MAX bytes is read whole and refused whole (its tail is
+** never taken as a command); a NUL byte makes the input binary: that line is
+** refused and the input ends there.  A line of more than KX_CONTROL_RUN_MAX
+** bytes (no newline in sight) is binary too.
+*/
+#define KX_CONTROL_LINE_MAX 511          /* bytes, without the newline */
+#define KX_CONTROL_RUN_MAX 65536         /* bytes: a longer "line" is binary input */
+#define KX_CONTROL_FILE_MAX (8L << 20)   /* bytes of a control file */
+#define KX_CONTROL_EXTEND_MAX_S 600.0    /* an `at` at most this past the script's end */
+
+typedef struct kx_control_line {
+    char text[KX_CONTROL_LINE_MAX + 1];  /* the line (cut if too long), no newline */
+    size_t len;                          /* bytes of the whole line */
+    int too_long;                        /* len > KX_CONTROL_LINE_MAX */
+    int binary;                          /* a NUL byte, or longer than KX_CONTROL_RUN_MAX */
+} kx_control_line;
+
+/* Reads one line.  Returns 1 (a line), 0 (end of input), -1 (a read error,
+** errno set). */
+int kx_control_read_line(FILE *f, kx_control_line *out);
+
+/* The order of the commands: `at` times never go back, and stay within
+** t_max (the script's length plus KX_CONTROL_EXTEND_MAX_S). */
+typedef struct kx_control_seq {
+    double last_at;     /* s; the latest `at` so far (0 at the start) */
+    double t_script;    /* s, the script's length */
+} kx_control_seq;
+void kx_control_seq_init(kx_control_seq *q, double t_script);
+
+/* Checks one line read: its length, bytes, syntax, numbers, and its place
+** in the sequence (which it advances when the line is accepted).  Returns
+** 1 for a command, 0 for a blank or comment line, -1 refused (the reason in
+** err, without the location). */
+int kx_control_check(const kx_control_line *l, kx_control_seq *q, kx_control *out,
+                     char *err, size_t errsz);
+
+/* A control file checked in full: every command with its line number, or
+** every refusal (up to a bound), one a line "FILE:LINE: reason", in err.
+** Returns 0, or -1 (err filled; *io_failure set for a read failure). */
+typedef struct kx_control_item {
+    kx_control c;
+    int lineno;
+} kx_control_item;
+int kx_control_load(FILE *f, const char *name, double t_script, kx_control_item **items,
+                    int *nitems, int *io_failure, char *err, size_t errsz);
 
 #endif

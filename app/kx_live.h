@@ -31,8 +31,12 @@ typedef struct kx_live {
 
 /* Opens the session (script, or the run to replay, or the default live
 ** session), the runner and the run directory.  Returns a KX_EXIT_* code. */
+typedef int (*kx_live_check)(kx_live *L, void *ud, char *err, size_t errsz);
+/* check (if not NULL) runs once the session is prepared and before the run
+** directory is made; a code other than KX_EXIT_OK refuses the session. */
 int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const char *out,
-                 int quiet, double ramp_s, char *err, size_t errsz);
+                 int quiet, double ramp_s, kx_live_check check, void *check_ud,
+                 char *err, size_t errsz);
 
 /* Applies one command (advancing the simulation to its `at` time first).
 ** A refused command is logged and reported in msg, and returns KX_EXIT_OK;

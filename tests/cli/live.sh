@@ -91,15 +91,22 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
            if (moving < 10) { print "knee not moving before the stop"; exit 1 }
          }' "$STOP/samples.csv" > "$TMP/cmp" && ok || bad "stop: $(cat "$TMP/cmp")"
 
-# (3) Malformed and unknown commands: refused with FILE:LINE, logged, and
-# they change nothing (the run equals the one without them, byte for byte).
+# (3) Malformed and unknown commands.  A control FILE is checked in full
+# before the session starts, like a script: every bad line refused with
+# FILE:LINE, exit 2, no run directory.  From standard input the same lines
+# are refused one by one as they come, logged, and change nothing (the run
+# equals the one without them, byte for byte).
 printf 'at 10 cycle 2.4\nbogus 3\n  speed\nat 10 range 0 60\nrange 10\nat 10x cycle 2\nat 20 speed fast\n# a comment\n\nat 28 end 2\n' > "$TMP/bad.txt"
-expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/bad.txt" --out "$OUT/bad" --quiet
-BAD=$(rundir "$OUT/bad")
+expect_rc 2 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/bad.txt" --out "$OUT/bad" --quiet
 for n in 2 3 5 6 7; do expect_err "bad.txt:$n:"; done
 for n in 1 4 8 9 10; do
   grep -q "bad.txt:$n:" "$TMP/err" && bad "good line $n reported" || ok
 done
+[ -e "$OUT/bad" ] && bad "a refused control file left a run directory" || ok
+"$KX" live "$TMP/base.yaml" --headless --control - --out "$OUT/bad" --quiet < "$TMP/bad.txt" 2>"$TMP/err"
+[ $? = 0 ] && ok || bad "bad lines from stdin: exit $?: $(head -c 300 "$TMP/err")"
+BAD=$(rundir "$OUT/bad")
+for n in 2 3 5 6 7; do expect_err "<stdin>:$n:"; done
 [ "$(grep -c ',control,.*refused' "$BAD/events.csv")" = 5 ] && ok || bad "malformed lines not logged as refused"
 cmp -s "$BAD/samples.csv" "$LIVE/samples.csv" && ok || bad "malformed lines changed the run"
 
@@ -151,6 +158,54 @@ tail -1 "$(rundir "$OUT/at2")/samples.csv" | grep -q '^20.0000,' && ok || bad "a
 # (8) A directory as the control file: exit 2 and no run directory.
 expect_rc 2 "$KX" live --headless --control "$TMP" --out "$OUT/ctldir" --quiet; expect_err "is a directory"
 [ -d "$OUT/ctldir" ] && bad "a refused control file left a run directory" || ok
+
+# (10) Control input is read as lines whatever their length, and checked:
+# a line over 511 bytes is refused whole (its tail never runs: `range 0 80`
+# after 1100 bytes), a NUL byte in a line is refused (not cut off: `at 2
+# stop\0junk`), binary input (/dev/zero, as a file, on stdin or through a
+# pipe) is refused without spinning, `at` times that go back are refused
+# with their line (not re-timed), and an `at` more than 600 s past the
+# script's end (short_demo: 20 s) is refused with its line.
+SD=sessions/examples/short_demo.yaml
+{ printf 'at 2 speed 1.1 '; head -c 1100 /dev/zero | tr '\0' x; printf ' range 0 80\n'; } > "$TMP/long.ctl"
+printf 'at 2 stop\000junk\n' > "$TMP/nul.ctl"
+printf 'at 3 speed 1.5\nat 2 speed 0.8\n' > "$TMP/order.ctl"
+printf 'at 2 speed 1.1\nat 86400 end\n' > "$TMP/far.ctl"
+expect_rc 2 "$KX" live $SD --headless --control "$TMP/long.ctl" --out "$OUT/c-long" --quiet
+expect_err "long.ctl:1: line too long (1126 bytes, at most 511); refused whole"
+expect_rc 2 "$KX" live $SD --headless --control "$TMP/nul.ctl" --out "$OUT/c-nul" --quiet
+expect_err "nul.ctl:1: binary input (a NUL byte"
+expect_rc 2 "$KX" live $SD --headless --control "$TMP/order.ctl" --out "$OUT/c-order" --quiet
+expect_err "order.ctl:2: at 2: before the previous command's time (at 3)"
+expect_rc 2 "$KX" live $SD --headless --control "$TMP/far.ctl" --out "$OUT/c-far" --quiet
+expect_err "far.ctl:2: at 86400: more than 600 s past the script's end (20 s)"
+grep -q "far.ctl:1:" "$TMP/err" && bad "a good line of far.ctl reported" || ok
+for d in c-long c-nul c-order c-far; do [ -e "$OUT/$d" ] && bad "$d: a refused control file left a run directory" || ok; done
+# ... within 600 s past the end an `at` extends the session
+printf 'at 2 speed 1.1\nat 25 end 1\n' > "$TMP/ext.ctl"
+expect_rc 0 "$KX" live $SD --headless --control "$TMP/ext.ctl" --out "$OUT/c-ext" --quiet
+[ "$(tail -1 "$(rundir "$OUT/c-ext")/samples.csv" | cut -d, -f1)" = 26.0000 ] && ok || bad "at 25 end 1 did not extend the session to 26 s"
+expect_rc 2 "$KX" live $SD --headless --control /dev/zero --out "$OUT/c-zero" --quiet
+expect_err "/dev/zero: not a regular file"
+"$KX" live $SD --headless --control - --out "$OUT/c-zero" --quiet < /dev/zero 2>"$TMP/err"
+[ $? = 2 ] && ok || bad "/dev/zero on stdin: exit not 2"
+[ -e "$OUT/c-zero" ] && bad "/dev/zero: a run directory was made" || ok
+# through a pipe: refused at the first NUL, the session ends as at the end of input
+head -c 10000000 /dev/zero | "$KX" live $SD --headless --control - --out "$OUT/c-zpipe" --quiet 2>"$TMP/err"
+[ $? = 2 ] && ok || bad "/dev/zero through a pipe: exit not 2"
+expect_err "<stdin>:1: binary input"
+# stdin: the same rules, line by line; the refused lines change nothing
+cat "$TMP/long.ctl" "$TMP/order.ctl" | "$KX" live $SD --headless --control - --out "$OUT/c-stdin" --quiet 2>"$TMP/err"
+[ $? = 0 ] && ok || bad "refused lines on stdin: exit not 0"
+expect_err "<stdin>:1: line too long (1126 bytes"
+expect_err "<stdin>:3: at 2: before the previous command's time"
+CS=$(rundir "$OUT/c-stdin")
+grep -q 'range 0 80 |' "$CS/events.csv" && bad "the tail of a long line ran as a command" || ok
+grep -q 'at 3 speed 0.8' "$CS/events.csv" && bad "an out-of-order at was re-timed" || ok
+grep -q ',control,.*at 3 speed 1.5 | change' "$CS/events.csv" && ok || bad "at 3 speed 1.5 not applied"
+printf 'at 2 stop\000junk\n' | "$KX" live $SD --headless --control - --out "$OUT/c-nulpipe" --quiet 2>"$TMP/err"
+[ $? = 2 ] && ok || bad "a NUL byte on stdin: exit not 2"
+grep -q 'at 2 stop' "$(rundir "$OUT/c-nulpipe")/events.csv" && bad "at 2 stop\\0junk ran as at 2 stop" || ok
 
 # (9) A stop is honoured at once, also in the pre-roll and after a pause:
 # `stop`, `at 0 stop`, `pause` then `stop` end the run 0.75 s into it
