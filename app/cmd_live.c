@@ -16,6 +16,7 @@
 #include "kx_runlog.h"
 #include "kx_runner.h"
 #include "kx_runread.h"
+#include "kx_script.h"
 #include "kx_session.h"
 #include "kx_setup.h"
 
@@ -162,7 +163,12 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
     case KX_CTL_SPEED: {
         int ph = ms.phase >= 0 && ms.phase < s->script.nphases ? ms.phase : 0;
         cycle = s->script.phases[ph].cycle_s / c->a;
-        rc = kx_motion_change(s->motion, t, cycle, lo, hi, L->ramp_s, err, sizeof err);
+        char what[120];
+        snprintf(what, sizeof what, "the cycle time (%g s / %g)", s->script.phases[ph].cycle_s,
+                 c->a);
+        rc = kx_script_check_cycle(cycle, what, err, sizeof err);
+        if (rc == 0)
+            rc = kx_motion_change(s->motion, t, cycle, lo, hi, L->ramp_s, err, sizeof err);
         break;
     }
     case KX_CTL_CYCLE:

@@ -3,6 +3,7 @@
 */
 #include "kx_args.h"
 #include "kx_cmd.h"
+#include "kx_script.h"
 #include "kx_gait.h"
 #include "kx_gait_csv.h"
 #include "kx_kin.h"
@@ -231,7 +232,9 @@ int kx_cmd_inverse(int argc, char **argv)
         if (r < 0) return kx_cmd_fail("inverse", KX_EXIT_USAGE, err);
         if (r > 0) continue;
         if (!strcmp(a, "--cycle-s")) {
-            if (kx_arg_number(a, v, 0.3, 60.0, &T, err, sizeof err) != 0)
+            /* the bounds of a script's cycle_s (and of simulate's --cycle-s) */
+            if (kx_arg_number(a, v, -1e9, 1e9, &T, err, sizeof err) != 0 ||
+                kx_script_check_cycle(T, a, err, sizeof err) != 0)
                 return kx_cmd_fail("inverse", KX_EXIT_USAGE, err);
             i++;
         } else if (!strcmp(a, "--samples")) {
@@ -280,9 +283,11 @@ int kx_cmd_inverse(int argc, char **argv)
     kx_ref_out o;
     double guess[KX_NQ];
     const double *gp = NULL;
+    double vmax = 0;
     for (long k = 0; k < n; k++) {
         double t = T * (double)k / (double)(n - 1), th, thd, thdd;
         kx_gait_scaled_at_time(&curve, t, T, rlo, rhi, &th, &thd, &thdd);
+        if (fabs(thd) > vmax) vmax = fabs(thd);
         if (kx_ref_at_knee(&m, th, thd, thdd, gp, &p, &o, err, sizeof err) != 0) {
             kx_model_free(&m);
             fflush(stdout);
@@ -300,6 +305,10 @@ int kx_cmd_inverse(int argc, char **argv)
             printf(",%.6f,%.6f", o.joint[j][0], o.joint[j][1]);
         printf("\n");
     }
+    if (vmax > m.limits.knee_vel_max)
+        fprintf(stderr, "kneexo inverse: warning: the knee velocity reaches %.1f deg/s, above "
+                "the device's limit %.1f deg/s (a run of this gait would stop)\n", vmax / DEG,
+                m.limits.knee_vel_max / DEG);
     kx_model_free(&m);
     return kx_cmd_finish_stdout("inverse");
 }

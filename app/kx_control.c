@@ -1,5 +1,6 @@
 #include "kx_control.h"
 #include "kx_args.h"
+#include "kx_script.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -71,7 +72,9 @@ int kx_control_parse(const char *line, kx_control *out, char *err, size_t errsz)
     case KX_CTL_SPEED:
         return kx_arg_number("speed", arg[0], 0.05, 20, &out->a, err, errsz) ? -1 : 1;
     case KX_CTL_CYCLE:
-        return kx_arg_number("cycle", arg[0], 0.3, 60, &out->a, err, errsz) ? -1 : 1;
+        /* the bounds of a script's cycle_s, checked in one place */
+        return kx_arg_number("cycle", arg[0], -1e9, 1e9, &out->a, err, errsz) ||
+               kx_script_check_cycle(out->a, "cycle", err, errsz) ? -1 : 1;
     case KX_CTL_RANGE:
         if (kx_arg_number("range LO", arg[0], -180, 180, &out->a, err, errsz) ||
             kx_arg_number("range HI", arg[1], -180, 180, &out->b, err, errsz))

@@ -4,8 +4,9 @@
 **     [at T] COMMAND ARGS          (T: seconds of simulated time)
 **
 **   speed F        walking speed relative to the script's (1 = as scripted;
-**                  the cycle time is the script's divided by F)
-**   cycle S        cycle time, s
+**                  the cycle time is the script's divided by F, and must
+**                  lie in a script's bounds too)
+**   cycle S        cycle time, s (a script's bounds: [0.8, 20])
 **   range LO HI    knee range, degrees
 **   pause          ramp down to rest and hold (simulated time goes on)
 **   resume         ramp back up

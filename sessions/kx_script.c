@@ -376,7 +376,7 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
     if (nt) {
         ph->speed_kind = KX_SPEED_CYCLE_S;
         ph->speed_kmh = 0.0;
-        if (kx_yaml_number(nt, NULL, 0.8, 20.0, &ph->cycle_s, err, errsz))
+        if (kx_yaml_number(nt, NULL, KX_SCRIPT_CYCLE_MIN_S, KX_SCRIPT_CYCLE_MAX_S, &ph->cycle_s, err, errsz))
             return -1;
     } else {
         ph->speed_kind = KX_SPEED_KMH;
@@ -506,6 +506,15 @@ static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_
 /* ------------------------------------------------------------------ */
 /* public                                                              */
 /* ------------------------------------------------------------------ */
+
+int kx_script_check_cycle(double cycle_s, const char *name, char *err, size_t errsz)
+{
+    if (isfinite(cycle_s) && cycle_s >= KX_SCRIPT_CYCLE_MIN_S && cycle_s <= KX_SCRIPT_CYCLE_MAX_S)
+        return 0;
+    snprintf(err, errsz, "%s: expected a number in [%g, %g], got %g", name,
+             KX_SCRIPT_CYCLE_MIN_S, KX_SCRIPT_CYCLE_MAX_S, cycle_s);
+    return -1;
+}
 
 void kx_script_free(kx_script *s)
 {

@@ -16,6 +16,10 @@
 #define KX_SCRIPT_NAME_MAX 128            /* characters in a name */
 #define KX_SCRIPT_MAX_SESSION_S 86400.0   /* a session is at most 24 h */
 #define KX_SCRIPT_WHERE_MAX 320           /* "FILE:LINE:COL" text */
+/* The stride time a script (cycle_s), a flag (--cycle-s) or a live command
+** (cycle, speed) may ask for, s: checked by kx_script_check_cycle only. */
+#define KX_SCRIPT_CYCLE_MIN_S 0.8
+#define KX_SCRIPT_CYCLE_MAX_S 20.0
 
 enum kx_len_kind { KX_LEN_CYCLES, KX_LEN_DURATION };
 enum kx_speed_kind { KX_SPEED_CYCLE_S, KX_SPEED_KMH };
@@ -82,6 +86,11 @@ int kx_script_load_buffer(const char *buf, size_t len, const char *name,
 ** the normative range), equal to sessions/examples/paper.yaml. */
 int kx_script_paper(const kx_model_spec *spec, kx_script *out,
                     char *err, size_t errsz);
+
+/* A stride time in [KX_SCRIPT_CYCLE_MIN_S, KX_SCRIPT_CYCLE_MAX_S]: 0, or -1
+** with "NAME: expected a number in [0.8, 20], got V" in err (the words of
+** a script key's and a flag's refusal). */
+int kx_script_check_cycle(double cycle_s, const char *name, char *err, size_t errsz);
 
 void kx_script_free(kx_script *s);
 

@@ -42,6 +42,15 @@ expect_rc 2 "$KX" model --mass-kg 10;               expect_err "mass-kg"
 expect_rc 2 "$KX" model --bogus;                    expect_err "unknown option"
 expect_rc 2 "$KX" inverse --samples 1;              expect_err "samples"
 expect_rc 2 "$KX" inverse --cycle-s inf;            expect_err "cycle-s"
+# the stride-time bounds of a script (cycle_s: [0.8, 20] s), refused with
+# simulate's words; inside them, a gait faster than the device's knee
+# velocity limit is said
+expect_rc 2 "$KX" inverse --cycle-s 0.5;            expect_err "cycle-s: expected a number in \[0.8, 20\], got 0.5"
+expect_rc 2 "$KX" simulate --cycle-s 0.5;           expect_err "cycle-s: expected a number in \[0.8, 20\], got 0.5"
+expect_rc 2 "$KX" inverse --cycle-s 30;             expect_err "got 30"
+expect_rc 0 "$KX" inverse --cycle-s 0.8 --samples 11; expect_err "warning: the knee velocity reaches .* above the device's limit"
+expect_rc 0 "$KX" inverse --cycle-s 2.8 --samples 11
+[ -s "$TMP/err" ] && bad "inverse at 2.8 s warned: $(head -c 200 "$TMP/err")" || ok
 expect_rc 2 "$KX" inverse --knee-range-deg 10 5;    expect_err "LO < HI"
 expect_rc 2 "$KX" inverse --knee-range-deg -20 60;  expect_err "outside the device"
 expect_rc 2 "$KX" inverse --gait nosuch;            expect_err "cgm23"

@@ -111,14 +111,14 @@ for n in 2 3 5 6 7; do expect_err "<stdin>:$n:"; done
 cmp -s "$BAD/samples.csv" "$LIVE/samples.csv" && ok || bad "malformed lines changed the run"
 
 # (4) Changes beyond the device limits: refused, logged, never clamped.
-printf 'at 10 cycle 2.4\nat 10 range 0 60\nat 11 range 0 120\nat 12 cycle 0.3\nat 13 speed 9\nat 28 end 2\n' > "$TMP/lim.txt"
+printf 'at 10 cycle 2.4\nat 10 range 0 60\nat 11 range 0 120\nat 12 cycle 0.8\nat 13 speed 9\nat 28 end 2\n' > "$TMP/lim.txt"
 expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/lim.txt" --out "$OUT/lim" --quiet
 LIM=$(rundir "$OUT/lim")
 expect_err "lim.txt:3: at 11 range 0 120: refused"
-expect_err "lim.txt:4: at 12 cycle 0.3: refused"
-expect_err "lim.txt:5: at 13 speed 9: refused"
+expect_err "lim.txt:4: at 12 cycle 0.8: refused"
+expect_err "lim.txt:5: at 13 speed 9: refused: the cycle time (2.8 s / 9): expected a number in \[0.8, 20\]"
 grep -q ',control,.*at 11 range 0 120 | refused' "$LIM/events.csv" && ok || bad "range refusal not logged"
-grep -q ',control,.*at 12 cycle 0.3 | refused.*velocity' "$LIM/events.csv" && ok || bad "velocity refusal not logged"
+grep -q ',control,.*at 12 cycle 0.8 | refused.*velocity' "$LIM/events.csv" && ok || bad "velocity refusal not logged"
 cmp -s "$LIM/samples.csv" "$LIVE/samples.csv" && ok || bad "a refused change altered the run (clamped?)"
 awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
          $c["knee_cmd_deg"] > m { m = $c["knee_cmd_deg"] } END { exit !(m < 60.001) }' \
@@ -158,6 +158,15 @@ tail -1 "$(rundir "$OUT/at2")/samples.csv" | grep -q '^20.0000,' && ok || bad "a
 # (8) A directory as the control file: exit 2 and no run directory.
 expect_rc 2 "$KX" live --headless --control "$TMP" --out "$OUT/ctldir" --quiet; expect_err "is a directory"
 [ -d "$OUT/ctldir" ] && bad "a refused control file left a run directory" || ok
+
+# (11) Live bounds are a script's: `cycle 30` (cycle_s: [0.8, 20] s) is
+# refused with its line, as the script key is.
+SD=sessions/examples/short_demo.yaml
+printf 'at 2 cycle 30\n' > "$TMP/c30.ctl"
+expect_rc 2 "$KX" live $SD --headless --control "$TMP/c30.ctl" --out "$OUT/c30" --quiet
+expect_err "c30.ctl:1: cycle: expected a number in \[0.8, 20\], got 30"
+printf 'session: x\nphases:\n  - {name: a, duration_s: 30, cycle_s: 30, knee_deg: [0, 50]}\n' > "$TMP/c30.yaml"
+expect_rc 2 "$KX" validate "$TMP/c30.yaml"; expect_err "0.8, 20"
 
 # (10) Control input is read as lines whatever their length, and checked:
 # a line over 511 bytes is refused whole (its tail never runs: `range 0 80`
