@@ -2,7 +2,7 @@
 # Bad input through the real command, in two lists.
 #
 # Must refuse: every case exits 2 (never a crash, 128+signal; never a hang,
-# each command runs under `timeout 20`), names the location (FILE:LINE:COL
+# each command runs under a hang guard, `timeout $KX_HANG_S`), names the location (FILE:LINE:COL
 # for YAML, the path for other files) and leaves no run directory behind.
 # Cases: the parser's corpus (tests/scripts/bad_*.yaml, every file of it,
 # with the exact location for the kinds listed below), generated scripts
@@ -22,11 +22,11 @@ BI=tests/badinput
 OUT="$TMP/runs"
 mkdir -p "$OUT"
 
-# check_rc CMD... : runs CMD under timeout 20 into $TMP/out, $TMP/err; sets
+# check_rc CMD... : runs CMD under a hang guard into $TMP/out, $TMP/err; sets
 # $rc and reports a hang or a crash as such.
 check_rc() {
-  timeout 20 "$@" >"$TMP/out" 2>"$TMP/err"; rc=$?
-  if [ "$rc" = 124 ]; then bad "hang (killed after 20 s): $*"
+  timeout "$KX_HANG_S" "$@" >"$TMP/out" 2>"$TMP/err"; rc=$?
+  if [ "$rc" = 124 ]; then bad "hang (killed after $KX_HANG_S s): $*"
   elif [ "$rc" -gt 128 ]; then bad "crash (signal $((rc-128))): $* :: $(head -c 300 "$TMP/err")"
   elif [ "$rc" != 2 ]; then bad "exit $rc (want 2): $* :: $(head -c 300 "$TMP/err")"
   else ok; fi
@@ -120,10 +120,10 @@ refuse_script "$TMP/nul.yaml" "nul.yaml:4:1: "
 
 # The bounds themselves are accepted: 10,000 phases, a 128-character name.
 phases 10000 "$TMP/p10000.yaml"
-expect_rc 0 timeout 20 "$KX" validate "$TMP/p10000.yaml"; expect_out "10000 phases"
+expect_rc 0 timeout "$KX_HANG_S" "$KX" validate "$TMP/p10000.yaml"; expect_out "10000 phases"
 n128=$(printf '%s' "$long" | cut -c2-)
 printf 'session: %s\nphases:\n  - {name: %s, cycles: 1, cycle_s: 2}\n' "$n128" "$n128" > "$TMP/name128.yaml"
-expect_rc 0 timeout 20 "$KX" validate "$TMP/name128.yaml"
+expect_rc 0 timeout "$KX_HANG_S" "$KX" validate "$TMP/name128.yaml"
 
 # ---- must refuse: missing files, directories, binary garbage ----
 refuse_script "$TMP/nosuch.yaml" "$TMP/nosuch.yaml"
@@ -193,11 +193,11 @@ for f in assimp_assert.off assimp_segv.off assimp_hang.ply; do
   A=$(copy_assets "$f")
   cp "$BI/$f" "$A/meshes/$f"
   sed "s/mesh: rod.obj,/mesh: $f,/" assets/kneexo-model.yaml > "$A/kneexo-model.yaml"
-  timeout 5 env KNEEXO_ASSETS="$A" "$KX" model >"$TMP/out" 2>"$TMP/err"; rc=$?
+  timeout "$KX_HANG_S" env KNEEXO_ASSETS="$A" "$KX" model >"$TMP/out" 2>"$TMP/err"; rc=$?
   if [ "$rc" = 2 ] && grep -q "$A/meshes/$f" "$TMP/err"; then ok
   elif [ "${KX_BADINPUT_STRICT:-1}" = 1 ]; then bad "assimp case $f: exit $rc"
   else
-    case $rc in 124) what="hangs (killed after 5 s)";; 13[0-9]|1[4-9][0-9]) what="crashes (signal $((rc-128)))";; *) what="exits $rc";; esac
+    case $rc in 124) what="hangs (killed after $KX_HANG_S s)";; 13[0-9]|1[4-9][0-9]) what="crashes (signal $((rc-128)))";; *) what="exits $rc";; esac
     echo "KNOWN BUG (reported): kneexo model $what on tests/badinput/$f (inside assimp)"
   fi
 done
@@ -217,9 +217,9 @@ for f in bom crlf bom_crlf accept_flow accept_comments accept_reordered; do
   cmp -s "$P/plain.yaml" "$P/$f.yaml" && bad "$f.yaml equals the plain script" || ok
 done
 run_one() { # NAME: validates and runs $P/NAME.yaml into $P/NAME.out
-  expect_rc 0 timeout 20 "$KX" validate "$P/$1.yaml"
+  expect_rc 0 timeout "$KX_HANG_S" "$KX" validate "$P/$1.yaml"
   expect_out "valid: session 'accept', 2 phases, 6.7 s, patient 1.76 m 80.0 kg"
-  expect_rc 0 timeout 60 "$KX" run "$P/$1.yaml" --out "$P/$1.out" --quiet
+  expect_rc 0 timeout "$KX_HANG_S" "$KX" run "$P/$1.yaml" --out "$P/$1.out" --quiet
   d=$(ls "$P/$1.out" 2>/dev/null | head -1)
   if [ -n "$d" ] && [ -s "$P/$1.out/$d/samples.csv" ]; then
     cp "$P/$1.out/$d/samples.csv" "$P/$1.samples.csv"
@@ -239,5 +239,5 @@ for f in bom crlf bom_crlf accept_flow accept_comments accept_reordered; do
   cmp "$P/plain.events.csv" "$P/$f.events.csv" >/dev/null 2>&1 && ok || bad "$f: events.csv differs from the plain script's"
 done
 # the parser's own accepted corpus validates as well
-for f in "$SC"/good_*.yaml; do expect_rc 0 timeout 20 "$KX" validate "$f"; done
+for f in "$SC"/good_*.yaml; do expect_rc 0 timeout "$KX_HANG_S" "$KX" validate "$f"; done
 done_tests

@@ -16,4 +16,18 @@ expect_rc() {
 # expect_err TEXT : the last command's stderr contains TEXT
 expect_err() { if grep -q -- "$1" "$TMP/err"; then ok; else bad "stderr lacks '$1': $(head -c 300 "$TMP/err")"; fi; }
 expect_out() { if grep -q -- "$1" "$TMP/out"; then ok; else bad "stdout lacks '$1'"; fi; }
+# A hang guard, not a speed test: a command that runs longer than this is
+# taken as hung.  Generous, so that a busy machine or a sanitizer build
+# never trips it; a working command finishes far sooner.
+KX_HANG_S=${KX_HANG_S:-600}
+# wait_for SECONDS CMD... : polls CMD (every 0.05 s) until it succeeds;
+# returns 1 if SECONDS pass first.  Tests wait for a condition this way,
+# never for a fixed time.
+wait_for() {
+  wf_end=$(( $(date +%s) + $1 )); shift
+  until "$@"; do
+    [ "$(date +%s)" -ge "$wf_end" ] && return 1
+    sleep 0.05
+  done
+}
 done_tests() { echo "$((CHECKS-FAILS)) passed, $FAILS failed"; [ "$FAILS" = 0 ]; }

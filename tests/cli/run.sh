@@ -56,8 +56,15 @@ expect_rc 0 "$KX" validate "$EX/first_session.yaml"; expect_out "valid"
 K="$TMP/killed"
 "$KX" run "$EX/first_session.yaml" --out "$K" --quiet >/dev/null 2>&1 &
 pid=$!
-sleep 1.5
-kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+# wait for the run itself (its samples.csv holding rows), not for a time
+rows_over() {  # DIR N: DIR/*/samples.csv has more than N lines, or the run ended
+  kill -0 $pid 2>/dev/null || return 0
+  set -- "$1"/*/samples.csv "$2"
+  [ -f "$1" ] && [ "$(wc -l < "$1")" -gt "$2" ]
+}
+wait_for "$KX_HANG_S" rows_over "$K" 20 || bad "the run to kill logged no rows in $KX_HANG_S s"
+kill -9 $pid 2>/dev/null && ok || bad "the run to kill ended before the kill"
+wait $pid 2>/dev/null
 KD="$K/$(ls "$K")"
 [ -f "$KD/run.json" ] && ok || bad "killed run has no run.json"
 grep -q '"status":	"incomplete"' "$KD/run.json" && ok || bad "killed run's status is not incomplete"
