@@ -9,24 +9,17 @@
 */
 #include "kx_args.h"
 #include "kx_cmd.h"
+#include "kx_usage.h"
 #include "kx_compare.h"
 #include "kx_runread.h"
 
 #include <stdio.h>
 #include <string.h>
 
-static const char usage[] =
-    "usage: kneexo compare RUN_DIR GOLDEN_DIR [--tol NAME=ABS[,REL] ...]\n"
+/* the usage text is kx_usage's (kneexo compare --help) */
+static const char usage[] = "usage: kneexo compare RUN_DIR GOLDEN_DIR [--tol NAME=ABS[,REL] ...]\n"
     "       kneexo compare --write-golden RUN_DIR GOLDEN_DIR [--every N]\n"
-    "A sample passes when |run - golden| <= ABS + REL*|golden|.  NAME is a column,\n"
-    "'events' (event and stop times, s) or 'summary.KEY'.  Defaults by family:\n"
-    "  positions *_mm 1e-3 mm + 1e-6 rel   loop errors *loop* 1e-4 mm\n"
-    "  angles *_deg 1e-4 deg + 1e-6 rel    *_deg_s 1e-3 + 1e-6   *_deg_s2 1e-2 + 1e-6\n"
-    "  forces *_N 1e-3 N + 1e-5 rel        power *_W, work *_J 1e-4 + 1e-5 rel\n"
-    "  *_pct 1e-3 + 1e-2 rel   phase, state, counts exact   events 1e-3 s\n"
-    "Output: a table per column, then 'MISMATCH NAME ...' per failure and\n"
-    "'RESULT: PASS' or 'RESULT: FAIL (N mismatches)'.\n"
-    "Exit 0 within tolerance, 1 mismatch, 2 bad input.\n";
+    "(kneexo compare --help: the tolerances)";
 
 static int write_golden(int argc, char **argv)
 {
@@ -42,8 +35,7 @@ static int write_golden(int argc, char **argv)
                 return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
             i++;
         } else if (argv[i][0] == '-' && argv[i][1]) {
-            snprintf(err, sizeof err, "unknown option '%.100s'\n%s", argv[i], usage);
-            return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option("compare", argv[i]);
         } else if (npos < 2) {
             pos[npos++] = argv[i];
         } else {
@@ -65,7 +57,7 @@ int kx_cmd_compare(int argc, char **argv)
     char err[1400];
     for (int i = 0; i < argc; i++) {
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            fputs(usage, stdout);
+            kx_usage_print(stdout, kx_usage_of("compare"));
             return kx_cmd_finish_stdout("compare");
         }
         if (!strcmp(argv[i], "--write-golden")) return write_golden(argc, argv);
@@ -84,8 +76,7 @@ int kx_cmd_compare(int argc, char **argv)
             if (kx_compare_parse_tol(a + 6, &opts, err, sizeof err) != 0)
                 return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
         } else if (a[0] == '-' && a[1]) {
-            snprintf(err, sizeof err, "unknown option '%.100s'\n%s", a, usage);
-            return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option("compare", a);
         } else if (npos < 2) {
             pos[npos++] = a;
         } else {

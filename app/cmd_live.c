@@ -9,6 +9,7 @@
 #include "kx_args.h"
 #include "kx_cmd.h"
 #include "kx_control.h"
+#include "kx_latest.h"
 #include "kx_live.h"
 #include "kx_live_window.h"
 #include "kx_log.h"
@@ -91,6 +92,9 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
                     err, errsz) != 0)
         return KX_EXIT_IO;
     L->ctx.log = L->log;
+    char e3[1200];
+    if (kx_latest_update(out, L->dir, e3, sizeof e3) != 0)
+        fprintf(stderr, "kneexo live: warning: %s\n", e3);
     L->wall0 = kx_clock_s();
     char *text = kx_runlog_json(s, NULL, "incomplete", L->dir, 0, NULL);
     if (!text || kx_log_write_json(L->log, text, err, errsz) != 0) {
@@ -259,6 +263,8 @@ int kx_live_finish(kx_live *L, char *msg, size_t msgsz)
     if (!L->quiet && st != KX_RUN_FAILED) {
         kx_runlog_print_summary(stdout, text, e2, sizeof e2);
         printf("run directory: %s\n", L->dir);
+    } else if (L->quiet) {
+        printf("%s\n", L->dir);    /* all --quiet prints */
     }
     free(text);
     if (st == KX_RUN_STOPPED && code == KX_EXIT_OK) {
@@ -440,8 +446,7 @@ int kx_cmd_live(int argc, char **argv)
                 return kx_cmd_fail("live", KX_EXIT_USAGE, err);
             i++;
         } else if (a[0] == '-' && a[1]) {
-            snprintf(err, sizeof err, "unknown option '%s'", a);
-            return kx_cmd_fail("live", KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option("live", a);
         } else if (!script) script = a;
         else return kx_cmd_fail("live", KX_EXIT_USAGE, "more than one session script given");
     }

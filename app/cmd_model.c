@@ -126,8 +126,7 @@ int kx_cmd_model(int argc, char **argv)
         if (r < 0) return kx_cmd_fail("model", KX_EXIT_USAGE, err);
         if (r > 0) continue;
         if (!strcmp(argv[i], "--json")) { json = 1; continue; }
-        snprintf(err, sizeof err, "unknown option '%s'", argv[i]);
-        return kx_cmd_fail("model", KX_EXIT_USAGE, err);
+        return kx_cmd_unknown_option("model", argv[i]);
     }
     kx_model m;
     int rc = load("model", &pt, &m);
@@ -170,8 +169,7 @@ int kx_cmd_kinematics(int argc, char **argv)
             have = 1;
             continue;
         }
-        snprintf(err, sizeof err, "unknown option '%s'", argv[i]);
-        return kx_cmd_fail("kinematics", KX_EXIT_USAGE, err);
+        return kx_cmd_unknown_option("kinematics", argv[i]);
     }
     if (!have) return kx_cmd_fail("kinematics", KX_EXIT_USAGE, "--knee-deg THETA is required");
     kx_model m;
@@ -252,8 +250,7 @@ int kx_cmd_inverse(int argc, char **argv)
             scaled = 1;
             i += 2;
         } else {
-            snprintf(err, sizeof err, "unknown option '%s'", a);
-            return kx_cmd_fail("inverse", KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option("inverse", a);
         }
     }
     kx_model m;

@@ -48,8 +48,7 @@ int kx_cmd_plot(int argc, char **argv)
         } else if (!strcmp(a, "--quiet")) {
             quiet = 1;
         } else if (a[0] == '-' && a[1]) {
-            snprintf(err, sizeof err, "unknown option '%s'", a);
-            return kx_cmd_fail("plot", KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option("plot", a);
         } else if (!dir) {
             dir = a;
         } else {

@@ -94,8 +94,7 @@ int kx_cmd_render(int argc, char **argv)
         } else if (!strcmp(a, "--quiet")) {
             quiet = 1;
         } else if (a[0] == '-' && a[1]) {
-            snprintf(err, sizeof err, "unknown option '%.60s'\n" RENDER_USAGE, a);
-            return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option(cmd, a);
         } else if (!dir) {
             dir = a;
         } else {
@@ -144,8 +143,7 @@ int kx_cmd_snapshot(int argc, char **argv)
                 return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
             i++;
         } else if (a[0] == '-' && a[1]) {
-            snprintf(err, sizeof err, "unknown option '%.60s'\n" SNAPSHOT_USAGE, a);
-            return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option(cmd, a);
         } else if (!dir) {
             dir = a;
         } else {

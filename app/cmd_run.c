@@ -47,8 +47,7 @@ int kx_cmd_run(int argc, char **argv)
                 return kx_cmd_fail("run", KX_EXIT_USAGE, err);
             i++;
         } else if (a[0] == '-' && a[1]) {
-            snprintf(err, sizeof err, "unknown option '%s'", a);
-            return kx_cmd_fail("run", KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option("run", a);
         } else if (!script) {
             script = a;
         } else {
@@ -206,8 +205,7 @@ int kx_cmd_simulate(int argc, char **argv)
             scaled = 1;
             i += 2;
         } else {
-            snprintf(err, sizeof err, "unknown option '%s'", a);
-            return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option("simulate", a);
         }
     }
     /* The steady gait as a session script, through the same parser. */

@@ -1,5 +1,6 @@
 #include "kx_cmd.h"
 #include "kx_args.h"
+#include "kx_usage.h"
 
 #include <errno.h>
 #include <string.h>
@@ -40,4 +41,17 @@ int kx_cmd_finish_stdout(const char *cmd)
         return KX_EXIT_IO;
     }
     return KX_EXIT_OK;
+}
+
+int kx_cmd_unknown_option(const char *cmd, const char *arg)
+{
+    char near[80];
+    kx_usage_suggest(cmd, arg, near, sizeof near);
+    if (near[0])
+        fprintf(stderr, "kneexo %s: unknown option '%.100s' (did you mean '%s'?); "
+                "kneexo %s --help lists them\n", cmd, arg, near, cmd);
+    else
+        fprintf(stderr, "kneexo %s: unknown option '%.100s'; kneexo %s --help lists the "
+                "options\n", cmd, arg, cmd);
+    return KX_EXIT_USAGE;
 }

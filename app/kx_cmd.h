@@ -31,6 +31,11 @@ int kx_cmd_patient_flag(int argc, char **argv, int *i, kx_patient *p,
 /* Prints "kneexo CMD: MSG" to stderr and returns code. */
 int kx_cmd_fail(const char *cmd, int code, const char *msg);
 
+/* An unknown option: "kneexo CMD: unknown option 'ARG' (did you mean
+** '--FLAG'?)", the nearest of the command's flags (kx_usage); returns
+** KX_EXIT_USAGE. */
+int kx_cmd_unknown_option(const char *cmd, const char *arg);
+
 /* Flushes stdout; on a write error reports it and returns KX_EXIT_IO. */
 int kx_cmd_finish_stdout(const char *cmd);
 

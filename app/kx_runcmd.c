@@ -6,6 +6,7 @@
 */
 #include "kx_clock.h"
 #include "kx_cmd.h"
+#include "kx_latest.h"
 #include "kx_log.h"
 #include "kx_runlog.h"
 #include "kx_runner.h"
@@ -53,6 +54,8 @@ int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
     }
     ctx.log = log;
     if (run_dir) snprintf(run_dir, run_dir_sz, "%s", dir);
+    if (kx_latest_update(out_dir, dir, err, sizeof err) != 0)
+        fprintf(stderr, "kneexo %s: warning: %s\n", cmd, err);
     double w0 = kx_clock_s();
     if (write_json(log, s, NULL, "incomplete", 0, NULL, NULL, err, sizeof err) != 0) {
         kx_log_close(log, err + 512, 512);
@@ -85,6 +88,8 @@ int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
     if (!quiet && st != KX_RUN_FAILED) {
         kx_runlog_print_summary(stdout, text, e2, sizeof e2);   /* from run.json itself */
         printf("run directory: %s\n", dir);
+    } else if (quiet) {
+        printf("%s\n", dir);       /* all --quiet prints: R=$(kneexo run --quiet) */
     }
     free(text);
     if (st == KX_RUN_STOPPED) {

@@ -1,11 +1,12 @@
 /*
 ** kneexo — the command.  Only this file (and app/) prints or exits.
 ** Exit codes: 0 success, 1 internal failure or failed comparison, 2 bad
-** input or usage, 3 a safety stop, 4 an I/O failure.
+** input or usage, 3 a stop (safety or operator), 4 an I/O failure.
 */
 #include "kx_args.h"
 #include "kx_setup.h"
 #include "kx_cmd.h"
+#include "kx_usage.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -36,40 +37,27 @@ const kx_command *kx_command_find(const char *name)
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-"usage: kneexo COMMAND [OPTIONS]\n"
-"\n"
-"commands:\n"
-"  model       [--height-m H] [--mass-kg M] [--limb-load] [--json]\n"
-"              the mechanism model (geometry, limits, mass properties)\n"
-"  kinematics  --knee-deg THETA [--height-m H] [--json]\n"
-"              the solved pose for a knee angle\n"
-"  inverse     [--cycle-s T] [--knee-range-deg LO HI] [--samples N]\n"
-"              [--height-m H] [--mass-kg M] [--limb-load] [--gait NAME]\n"
-"              reference inverse dynamics over one steady gait cycle (CSV)\n"
-"  simulate    [--cycle-s T] [--cycles N] [--knee-range-deg LO HI]\n"
-"              [--height-m H] [--mass-kg M] [--limb-load] [--dt S] [--rate HZ]\n"
-"              steady gait on the Bullet model beside the reference (CSV)\n"
-"  run         [SESSION.yaml] [--out DIR] [--quiet] [--rate HZ] [--video]\n"
-"              simulate a session script (default: the paper's case) into a new\n"
-"              run directory under DIR (default runs/)\n"
-"  validate    SESSION.yaml      check a script without running it\n"
-"  summary     RUN_DIR           the summary table of a run\n"
-"  compare     RUN_DIR GOLDEN_DIR [--tol COLUMN=ABS,REL ...]\n"
-"              compare a run with a golden log (exit 1 on a mismatch)\n"
-"  render      RUN_DIR [--out FILE.mp4] [--fps 30] [--size 1280x720]\n"
-"              [--camera side|front|three-quarter] [--from T] [--to T]\n"
-"              render a run to an H.264 MP4\n"
-"  snapshot    RUN_DIR --t SECONDS [--out FILE.png]   a still of a run\n"
-"  plot        RUN_DIR [--out DIR] [--size WxH] [--format png|svg|both]\n"
-"              figures like the paper's (B force, point I, actuator, knee)\n"
-"  live        [SESSION.yaml] [--realtime X] | --headless --control FILE|-\n"
-"              [--out DIR] [--ramp-s S] | --headless --replay RUN_DIR\n"
-"              a session changed as it runs (window, or control commands)\n"
-"  version     print the version\n"
-"\n"
-"exit codes: 0 ok, 1 internal failure, 2 bad input, 3 a stop (safety or operator),\n"
-"            4 I/O failure, 130/143 SIGINT/SIGTERM\n");
+    int n;
+    const kx_usage *u = kx_usage_all(&n);
+    fprintf(f, "usage: kneexo COMMAND [OPTIONS]      (kneexo COMMAND --help for one)\n\n"
+               "commands:\n");
+    for (int i = 0; i < n; i++) {
+        fprintf(f, "  %-11s ", u[i].name);
+        /* the synopsis, its later lines indented under the first */
+        for (const char *p = u[i].synopsis; *p; p++) {
+            fputc(*p, f);
+            if (*p == '\n') fputs("       ", f);
+        }
+        fputs("\n              ", f);
+        for (const char *p = u[i].summary; *p; p++) {
+            fputc(*p, f);
+            if (*p == '\n') fputs("              ", f);
+        }
+        fputc('\n', f);
+    }
+    fprintf(f, "  version     print the version\n\n"
+               "exit codes: 0 ok, 1 internal failure, 2 bad input, 3 a stop (safety or operator),\n"
+               "            4 I/O failure, 130/143 SIGINT/SIGTERM\n");
 }
 
 int main(int argc, char **argv)
@@ -86,9 +74,26 @@ int main(int argc, char **argv)
     }
     const kx_command *c = kx_command_find(cmd);
     if (!c) {
-        fprintf(stderr, "kneexo: unknown command '%s'\n", cmd);
+        char near[32] = "";
+        int n, best = 3;
+        const kx_usage *u = kx_usage_all(&n);
+        for (int i = 0; i < n; i++) {
+            int d = kx_usage_distance(cmd, u[i].name);
+            if (d < best) { best = d; snprintf(near, sizeof near, "%s", u[i].name); }
+        }
+        if (near[0]) fprintf(stderr, "kneexo: unknown command '%.100s' (did you mean '%s'?)\n",
+                             cmd, near);
+        else fprintf(stderr, "kneexo: unknown command '%.100s'\n", cmd);
         usage(stderr);
         return KX_EXIT_USAGE;
     }
+    /* --help (or -h) anywhere after the command: its usage, never an
+    ** argument ("validate --help" is not a file). */
+    const kx_usage *cu = kx_usage_of(cmd);
+    for (int i = 2; cu && i < argc; i++)
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            kx_usage_print(stdout, cu);
+            return kx_cmd_finish_stdout(cmd);
+        }
     return c->run(argc - 2, argv + 2);
 }

@@ -35,7 +35,7 @@ grep -v '^[[:space:]]*\(#\|$\)' "$LIST" | while read -r name script every; do
   if [ "$rc" != 0 ] && [ "$rc" != 3 ]; then   # 3: a safety stop (safety_demo)
     echo "bless-goldens: $name: kneexo run exited $rc" >&2; cat "$TMP/$name.err" >&2; exit 1
   fi
-  run="$TMP/$name/$(ls "$TMP/$name")"
+  run="$TMP/$name/$(ls "$TMP/$name" | grep -vx latest)"   # the run, not its latest link
   "$KNEEXO" compare --write-golden "$run" "tests/golden/$name" --every "$every" >/dev/null
   printf '%-14s %-42s exit %s  %6s bytes\n' "$name" "$script" "$rc" \
     "$(cat tests/golden/$name/* | wc -c)"

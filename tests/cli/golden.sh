@@ -32,7 +32,7 @@ grep -q '"status":	"stopped"' tests/golden/safety_demo/run.json && ok || bad "sa
 grep -q '"cause":	"force limit' tests/golden/safety_demo/run.json && ok || bad "safety_demo golden lacks its cause"
 
 # 2. compare itself, on the paper run and copies of its golden.
-RUN="$TMP/runs/paper/$(ls "$TMP/runs/paper")"
+RUN="$TMP/runs/paper/$(runs_in "$TMP/runs/paper")"
 G=tests/golden/paper
 cp -r "$G" "$TMP/g"
 hdr=$(head -1 "$G/samples.csv")
@@ -74,7 +74,7 @@ cp "$G/events.csv" "$TMP/g/events.csv"
 # (e) status, safety stop, a summary value.
 sed 's/"status":	"complete"/"status":	"stopped"/' "$G/run.json" > "$TMP/g/run.json"
 expect_rc 1 "$KX" compare "$RUN" "$TMP/g"; expect_out '^MISMATCH status run .complete. golden .stopped.'
-SD="$TMP/runs/safety_demo/$(ls "$TMP/runs/safety_demo")"
+SD="$TMP/runs/safety_demo/$(runs_in "$TMP/runs/safety_demo")"
 expect_rc 1 "$KX" compare "$SD" tests/golden/short_demo; expect_out '^MISMATCH safety_stop the run stopped (force limit'
 expect_out '^MISMATCH status'
 awk '/"peak_force_N"/ && !d {sub(/:[^,]*,/, ":\t123.0,"); d=1} {print}' "$G/run.json" > "$TMP/g/run.json"
@@ -116,9 +116,9 @@ expect_rc 2 "$KX" compare "$RUN" "$G" --tol
 # 4. Other log rates: the golden's 40 Hz times are all in a 200, 100 or 40 Hz
 # run (aligned by t_s); a 20 Hz run lacks half of them.
 "$KX" run sessions/examples/paper.yaml --rate 40 --out "$TMP/r40" --quiet >/dev/null 2>&1
-expect_rc 0 "$KX" compare "$TMP/r40/$(ls "$TMP/r40")" "$G"; expect_out "summary not compared"
+expect_rc 0 "$KX" compare "$TMP/r40/$(runs_in "$TMP/r40")" "$G"; expect_out "summary not compared"
 "$KX" run sessions/examples/paper.yaml --rate 20 --out "$TMP/r20" --quiet >/dev/null 2>&1
-expect_rc 1 "$KX" compare "$TMP/r20/$(ls "$TMP/r20")" "$G"; expect_out '^MISMATCH t_s 56 of 113 golden times'
+expect_rc 1 "$KX" compare "$TMP/r20/$(runs_in "$TMP/r20")" "$G"; expect_out '^MISMATCH t_s 56 of 113 golden times'
 
 # 5. --write-golden: every 9th row and the last, events verbatim, no paths.
 expect_rc 0 "$KX" compare --write-golden "$RUN" "$TMP/w" --every 9

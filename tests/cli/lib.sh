@@ -16,6 +16,9 @@ expect_rc() {
 # expect_err TEXT : the last command's stderr contains TEXT
 expect_err() { if grep -q -- "$1" "$TMP/err"; then ok; else bad "stderr lacks '$1': $(head -c 300 "$TMP/err")"; fi; }
 expect_out() { if grep -q -- "$1" "$TMP/out"; then ok; else bad "stdout lacks '$1'"; fi; }
+# runs_in DIR : the run directories in a runs folder (its `latest` symlink
+# to the newest one skipped, as every scan of a runs folder does)
+runs_in() { ls "$1" | grep -vx latest; }
 # A hang guard, not a speed test: a command that runs longer than this is
 # taken as hung.  Generous, so that a busy machine or a sanitizer build
 # never trips it; a working command finishes far sooner.

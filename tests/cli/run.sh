@@ -8,8 +8,8 @@ OUT="$TMP/runs"
 
 # The default job: the paper's case.
 expect_rc 0 "$KX" run --out "$OUT" --quiet
-n=$(ls "$OUT" | wc -l); [ "$n" = 1 ] && ok || bad "expected one run directory, got $n"
-RUN="$OUT/$(ls "$OUT")"
+n=$(runs_in "$OUT" | wc -l); [ "$n" = 1 ] && ok || bad "expected one run directory, got $n"
+RUN="$OUT/$(runs_in "$OUT")"
 for f in samples.csv events.csv run.json; do [ -s "$RUN/$f" ] && ok || bad "missing $f"; done
 head -1 "$RUN/samples.csv" > "$TMP/hdr"
 for c in t_s phase knee_cmd_deg knee_cmd_vel_deg_s knee_cmd_acc_deg_s2 knee_deg s1_cmd_mm s1_mm \
@@ -59,13 +59,13 @@ pid=$!
 # wait for the run itself (its samples.csv holding rows), not for a time
 rows_over() {  # DIR N: DIR/*/samples.csv has more than N lines, or the run ended
   kill -0 $pid 2>/dev/null || return 0
-  set -- "$1"/*/samples.csv "$2"
-  [ -f "$1" ] && [ "$(wc -l < "$1")" -gt "$2" ]
+  ro_d=$(runs_in "$1" 2>/dev/null | head -1)
+  [ -n "$ro_d" ] && [ -f "$1/$ro_d/samples.csv" ] && [ "$(wc -l < "$1/$ro_d/samples.csv")" -gt "$2" ]
 }
 wait_for "$KX_HANG_S" rows_over "$K" 20 || bad "the run to kill logged no rows in $KX_HANG_S s"
 kill -9 $pid 2>/dev/null && ok || bad "the run to kill ended before the kill"
 wait $pid 2>/dev/null
-KD="$K/$(ls "$K")"
+KD="$K/$(runs_in "$K")"
 [ -f "$KD/run.json" ] && ok || bad "killed run has no run.json"
 grep -q '"status":	"incomplete"' "$KD/run.json" && ok || bad "killed run's status is not incomplete"
 krows=$(($(wc -l < "$KD/samples.csv") - 1))
@@ -79,7 +79,7 @@ C="$TMP/conc"
 "$KX" run --out "$C" --quiet >/dev/null 2>&1 & p2=$!
 wait $p1; r1=$?; wait $p2; r2=$?
 [ "$r1" = 0 ] && [ "$r2" = 0 ] && ok || bad "concurrent runs failed ($r1, $r2)"
-[ "$(ls "$C" | wc -l)" = 2 ] && ok || bad "concurrent runs share a directory"
+[ "$(runs_in "$C" | wc -l)" = 2 ] && ok || bad "concurrent runs share a directory"
 for d in "$C"/*; do grep -q '"status":	"complete"' "$d/run.json" && ok || bad "$d not complete"; done
 
 # An output folder that cannot be made (a path through a device): exit 4.
@@ -89,7 +89,7 @@ expect_rc 4 "$KX" run --out /dev/full/runs --quiet; expect_err "/dev/full"
 A="$TMP/assets-cfm0"; cp -r assets "$A"
 sed 's/^  cfm: .*/  cfm: 0/' assets/kneexo-model.yaml > "$A/kneexo-model.yaml"
 KNEEXO_ASSETS="$A" "$KX" run --out "$TMP/cfm0" >"$TMP/out" 2>"$TMP/err"
-FB="$TMP/cfm0/$(ls "$TMP/cfm0")"
+FB="$TMP/cfm0/$(runs_in "$TMP/cfm0")"
 grep -q '"mlcp_fallbacks":	[1-9]' "$FB/run.json" && ok || bad "fallbacks not counted in run.json"
 grep -q 'fell back to PGS' "$FB/run.json" && ok || bad "no fallback warning in run.json"
 grep -q 'warning: the MLCP solver fell back' "$TMP/out" && ok || bad "no fallback warning in the summary"
@@ -99,7 +99,7 @@ mkdir -p "$TMP/tiny"
 if mount -t tmpfs -o size=400k tmpfs "$TMP/tiny" 2>/dev/null; then
   # an earlier run on the same small disk, then one that does not fit
   expect_rc 0 "$KX" run --out "$TMP/tiny/runs" --quiet
-  EARLY="$TMP/tiny/runs/$(ls "$TMP/tiny/runs")"
+  EARLY="$TMP/tiny/runs/$(runs_in "$TMP/tiny/runs")"
   cp "$EARLY/samples.csv" "$TMP/early.csv"
   expect_rc 4 "$KX" run "$EX/first_session.yaml" --out "$TMP/tiny/runs" --quiet
   expect_err "No space left"
