@@ -481,7 +481,11 @@ int kx_cmd_live(int argc, char **argv)
             if (!is_stdin) fclose(cf);
             return kx_cmd_fail("live", KX_EXIT_IO, err);
         }
-        int stream = S_ISFIFO(st.st_mode) || S_ISSOCK(st.st_mode) || isatty(fileno(cf));
+        struct stat nul;
+        int is_null = S_ISCHR(st.st_mode) && stat("/dev/null", &nul) == 0 &&
+                      st.st_rdev == nul.st_rdev;    /* empty input: no control */
+        int stream = S_ISFIFO(st.st_mode) || S_ISSOCK(st.st_mode) || isatty(fileno(cf)) ||
+                     is_null;
         if (!S_ISREG(st.st_mode) && !stream) {
             snprintf(err, sizeof err, "%s: not a regular file, a pipe or a terminal "
                      "(a device?); refused", name);

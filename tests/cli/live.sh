@@ -196,6 +196,8 @@ expect_rc 0 "$KX" live $SD --headless --control "$TMP/ext.ctl" --out "$OUT/c-ext
 [ "$(tail -1 "$(rundir "$OUT/c-ext")/samples.csv" | cut -d, -f1)" = 26.0000 ] && ok || bad "at 25 end 1 did not extend the session to 26 s"
 expect_rc 2 "$KX" live $SD --headless --control /dev/zero --out "$OUT/c-zero" --quiet
 expect_err "/dev/zero: not a regular file"
+# (/dev/null is an empty input, not a device refused: the script as written)
+expect_rc 0 "$KX" live $SD --headless --control /dev/null --out "$OUT/c-null" --quiet
 "$KX" live $SD --headless --control - --out "$OUT/c-zero" --quiet < /dev/zero 2>"$TMP/err"
 [ $? = 2 ] && ok || bad "/dev/zero on stdin: exit not 2"
 [ -e "$OUT/c-zero" ] && bad "/dev/zero: a run directory was made" || ok
