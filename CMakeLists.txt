@@ -51,11 +51,17 @@ add_library(kxphysics STATIC ${KX_PHYSICS_SRC})
 target_include_directories(kxphysics PUBLIC ${CMAKE_SOURCE_DIR}/physics)
 target_link_libraries(kxphysics PUBLIC PkgConfig::BULLET m)
 
+# io: files (atomic replacement through mkstemp + rename, io/kx_file.h).
+file(GLOB KX_IO_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/io/*.c)
+add_library(kxio STATIC ${KX_IO_SRC})
+target_include_directories(kxio PUBLIC ${CMAKE_SOURCE_DIR}/io)
+target_compile_definitions(kxio PRIVATE _GNU_SOURCE)
+
 # sessions: YAML reading, scripts, motion law, runner, logs.
 file(GLOB KX_SESSIONS_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sessions/*.c)
 add_library(kxsessions STATIC ${KX_SESSIONS_SRC})
 target_include_directories(kxsessions PUBLIC ${CMAKE_SOURCE_DIR}/sessions)
-target_link_libraries(kxsessions PUBLIC kxphysics PkgConfig::YAML)
+target_link_libraries(kxsessions PUBLIC kxio kxphysics PkgConfig::YAML)
 target_compile_definitions(kxsessions PRIVATE _POSIX_C_SOURCE=200809L)
 
 # app: everything but main() as a library, so tests and bench can use it.

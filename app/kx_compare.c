@@ -1,5 +1,6 @@
 #include "kx_compare.h"
 #include "kx_args.h"
+#include "kx_file.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -7,6 +8,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
 #include <sys/stat.h>
 
 #define EVENT_TOL_S 1e-3         /* event and stop times: under one 2.5 ms step */
@@ -536,19 +538,12 @@ static char *slurp(const char *path, size_t *len, char *err, size_t errsz)
 static int put_file(const char *dir, const char *name, const char *text, size_t len,
                     char *err, size_t errsz)
 {
-    char tmp[1200], fin[1200];
-    snprintf(tmp, sizeof tmp, "%s/%s.tmp", dir, name);
-    snprintf(fin, sizeof fin, "%s/%s", dir, name);
-    FILE *f = fopen(tmp, "wb");
-    if (!f) { snprintf(err, errsz, "%s: %s", tmp, strerror(errno)); return -1; }
-    int bad = fwrite(text, 1, len, f) != len;
-    bad |= fclose(f) != 0;
-    if (bad || rename(tmp, fin) != 0) {
-        snprintf(err, errsz, "writing %s: %s", fin, strerror(errno));
-        remove(tmp);
+    char fin[1200];
+    if (snprintf(fin, sizeof fin, "%s/%s", dir, name) >= (int)sizeof fin) {
+        snprintf(err, errsz, "%.200s...: path too long", dir);
         return -1;
     }
-    return 0;
+    return kx_file_write_atomic(fin, text, len, 0, err, errsz);
 }
 
 static int write_samples(const char *run_dir, const char *gdir, int every,
@@ -585,8 +580,79 @@ static int write_samples(const char *run_dir, const char *gdir, int every,
     return rc;
 }
 
+/* The names a golden folder holds: its three files, and the temporaries of
+** an interrupted write of one of them (kx_file.h: ".NAME.XXXXXX"). */
+static int golden_entry(const char *name)
+{
+    static const char *const files[] = { "samples.csv", "events.csv", "run.json" };
+    for (size_t k = 0; k < 3; k++) {
+        size_t n = strlen(files[k]);
+        if (!strcmp(name, files[k])) return 1;
+        if (name[0] == '.' && !strncmp(name + 1, files[k], n) && name[1 + n] == '.' &&
+            strlen(name + 2 + n) == 6)
+            return 1;
+    }
+    return 0;
+}
+
+int kx_golden_target_check(const char *gdir, char *err, size_t errsz)
+{
+    struct stat sb;
+    if (stat(gdir, &sb) != 0) {
+        if (errno == ENOENT) return 0;                      /* a new golden folder */
+        snprintf(err, errsz, "%s: %s", gdir, strerror(errno));
+        return -1;
+    }
+    if (!S_ISDIR(sb.st_mode)) {
+        snprintf(err, errsz, "%s: exists and is not a directory", gdir);
+        return -1;
+    }
+    DIR *dp = opendir(gdir);
+    if (!dp) { snprintf(err, errsz, "%s: %s", gdir, strerror(errno)); return -1; }
+    int has_json = 0, other = 0;
+    char stranger[256] = "";
+    struct dirent *de;
+    while ((de = readdir(dp))) {
+        if (!strcmp(de->d_name, ".") || !strcmp(de->d_name, "..")) continue;
+        if (!strcmp(de->d_name, "run.json")) has_json = 1;
+        else if (!golden_entry(de->d_name) && !other++)
+            snprintf(stranger, sizeof stranger, "%.200s", de->d_name);
+    }
+    closedir(dp);
+    if (other) {
+        snprintf(err, errsz, "%s is not a golden folder (it holds %s); refusing to write a "
+                 "golden there: give a new folder or an existing golden", gdir, stranger);
+        return -1;
+    }
+    if (!has_json) return 0;          /* empty, or only a golden's data files */
+    char path[1100];
+    if (snprintf(path, sizeof path, "%s/run.json", gdir) >= (int)sizeof path) {
+        snprintf(err, errsz, "%.200s...: path too long", gdir);
+        return -1;
+    }
+    size_t len;
+    char *text = slurp(path, &len, err, errsz);
+    if (!text) return -1;
+    cJSON *root = cJSON_ParseWithLength(text, len);
+    free(text);
+    const cJSON *g = root ? cJSON_GetObjectItemCaseSensitive(root, "golden") : NULL;
+    int is_golden = cJSON_IsObject(g) &&
+                    cJSON_IsNumber(cJSON_GetObjectItemCaseSensitive(g, "every"));
+    cJSON_Delete(root);
+    if (!is_golden) {
+        snprintf(err, errsz, "%s is a run directory, not a golden folder (its run.json has "
+                 "no \"golden\" record); refusing to overwrite it: give a new folder or "
+                 "an existing golden", gdir);
+        return -1;
+    }
+    return 0;
+}
+
 int kx_golden_write(const char *run_dir, const char *gdir, int every, char *err, size_t errsz)
 {
+    /* Never into a run directory or any folder that is not a golden
+    ** (issue 10, item 1): checked before anything is read or written. */
+    if (kx_golden_target_check(gdir, err, errsz) != 0) return -1;
     if (every < 1) { snprintf(err, errsz, "every: expected >= 1, got %d", every); return -1; }
     kx_run_data d;
     if (kx_runread_load(run_dir, &d, err, errsz) != 0) return -1;

@@ -4,6 +4,7 @@
 ** error path can free them.
 */
 #include "kx_png.h"
+#include "kx_file.h"
 
 #include <errno.h>
 #include <png.h>
@@ -34,43 +35,29 @@ static void on_warning(png_structp png, png_const_charp msg)
 int kx_png_write(const char *path, const unsigned char *rgba, int w, int h,
                  char *err, size_t errsz)
 {
-    char tmp[1100];
     if (w <= 0 || h <= 0 || !rgba) {
         snprintf(err, errsz, "%s: no image to write (%dx%d)", path, w, h);
         return -1;
     }
-    /* Written beside the target and renamed over it: only onto a regular
-    ** file (a device such as /dev/full or /dev/null must not be replaced). */
-    struct stat st;
-    if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
-        snprintf(err, errsz, "%s: exists and is not a regular file", path);
-        errno = EEXIST;
-        return -1;
-    }
-    if (snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid()) >= (int)sizeof tmp) {
-        snprintf(err, errsz, "%.200s...: path too long", path);
-        return -1;
-    }
-    FILE *volatile f = fopen(tmp, "wb");
-    if (!f) {
-        snprintf(err, errsz, "%s: cannot create: %s", path, strerror(errno));
-        return -1;
-    }
+    /* Written to a temporary beside the target and renamed over it, only
+    ** onto a regular file (kx_file.h: never /dev/full or /dev/null). */
+    kx_file_replace r;
+    if (kx_file_replace_begin(&r, path, err, errsz) != 0) return -1;
+    FILE *volatile f = kx_file_replace_stream(&r, err, errsz);
+    if (!f) { kx_file_replace_abort(&r); return -1; }
     png_ctx ctx = { "" };
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &ctx,
                                               on_error, on_warning);
     png_infop info = png ? png_create_info_struct(png) : NULL;
     if (!png || !info) {
         png_destroy_write_struct(&png, NULL);
-        fclose(f);
-        remove(tmp);
+        kx_file_replace_abort(&r);
         snprintf(err, errsz, "%s: out of memory", path);
         return -1;
     }
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
-        fclose(f);
-        remove(tmp);
+        kx_file_replace_abort(&r);
         snprintf(err, errsz, "%s: writing failed: %s", path, ctx.msg);
         return -1;
     }
@@ -84,21 +71,7 @@ int kx_png_write(const char *path, const unsigned char *rgba, int w, int h,
         png_write_row(png, (png_const_bytep)(rgba + (size_t)y * (size_t)w * 4));
     png_write_end(png, NULL);
     png_destroy_write_struct(&png, &info);
-    int bad = ferror(f);
-    if (fclose(f) != 0) bad = 1;
-    if (bad) {
-        int e = errno;
-        remove(tmp);
-        snprintf(err, errsz, "%s: writing failed: %s", path, strerror(e));
-        return -1;
-    }
-    if (rename(tmp, path) != 0) {
-        int e = errno;
-        remove(tmp);
-        snprintf(err, errsz, "%s: cannot rename into place: %s", path, strerror(e));
-        return -1;
-    }
-    return 0;
+    return kx_file_replace_commit(&r, 0, err, errsz);
 }
 
 int kx_png_read(const char *path, unsigned char **rgba, int *w, int *h,

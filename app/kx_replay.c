@@ -191,6 +191,7 @@ int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
     if (o->out) snprintf(path, sizeof path, "%s", o->out);
     else snprintf(path, sizeof path, "%s/video.mp4", dir);
     if (out_path) snprintf(out_path, out_sz, "%s", path);
+    if (kx_runread_output_check(path, err, errsz) != 0) { replay_free(&r); return KX_EXIT_USAGE; }
 
     kx_render *rd = NULL;
     kx_video *v = NULL;
@@ -270,6 +271,7 @@ int kx_snapshot_run_dir(const char *dir, double t, const kx_render_opts *o,
         snprintf(path, sizeof path, "%s/snapshot_%s.png", dir, ts);
     }
     if (out_path) snprintf(out_path, out_sz, "%s", path);
+    if (kx_runread_output_check(path, err, errsz) != 0) { replay_free(&r); return KX_EXIT_USAGE; }
     kx_render *rd = NULL;
     if (kx_render_create(o->width, o->height, &r.m, &rd, err, errsz) != 0) {
         replay_free(&r);

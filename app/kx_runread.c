@@ -273,3 +273,26 @@ long kx_runread_row_at(const kx_run_data *d, double t)
     }
     return lo;
 }
+
+int kx_runread_output_check(const char *path, char *err, size_t errsz)
+{
+    static const char *const records[] = { "run.json", "samples.csv", "events.csv" };
+    const char *slash = strrchr(path, '/');
+    const char *base = slash ? slash + 1 : path;
+    int record = 0;
+    for (size_t k = 0; k < sizeof records / sizeof records[0]; k++)
+        if (!strcmp(base, records[k])) record = 1;
+    if (!record) return 0;
+    size_t dl = slash ? (size_t)(slash - path) : 0;
+    char *json = malloc(dl + 16);
+    if (!json) { snprintf(err, errsz, "out of memory"); return -1; }
+    if (slash) memcpy(json, path, dl);
+    snprintf(json + dl, 16, "%srun.json", slash ? "/" : "");
+    struct stat st;
+    int run = stat(json, &st) == 0;
+    free(json);
+    if (!run) return 0;
+    snprintf(err, errsz, "%s: is one of a run's own records; refusing to overwrite it "
+             "(write the output elsewhere)", path);
+    return -1;
+}

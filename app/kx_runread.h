@@ -42,6 +42,14 @@ typedef struct kx_run_data {
 int kx_runread_load(const char *dir, kx_run_data *out, char *err, size_t errsz);
 void kx_runread_free(kx_run_data *d);
 
+/*
+** Outputs of commands that read a run (render, snapshot, plot) go beside its
+** records, never over them: returns -1 with the reason when path names a
+** run.json, samples.csv or events.csv in a folder that holds a run.json (a
+** run directory or a golden), else 0.
+*/
+int kx_runread_output_check(const char *path, char *err, size_t errsz);
+
 /* Column index by name, or -1. */
 int kx_runread_col(const kx_run_data *d, const char *name);
 

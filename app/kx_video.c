@@ -16,6 +16,7 @@
 */
 #define _POSIX_C_SOURCE 200809L
 #include "kx_video.h"
+#include "kx_file.h"
 
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -119,7 +120,9 @@ static int av_ready(const char *path, char *err, size_t errsz)
 
 struct kx_video {
     int w, h, fps;
-    char path[1024], tmp[1100];
+    char path[1024];
+    kx_file_replace out;          /* the temporary beside path (kx_file.h) */
+    char out_proc[64];            /* /proc/self/fd/N: FFmpeg opens it by this name */
     AVFormatContext *oc;
     AVCodecContext *cc;
     AVStream *st;
@@ -257,7 +260,7 @@ static void release(kx_video *v)
         if (v->file_open) av.avio_closep(&v->oc->pb);
         av.avformat_free_context(v->oc);
     }
-    if (v->file_open) remove(v->tmp);
+    if (v->file_open) kx_file_replace_abort(&v->out);
     av.av_packet_free(&v->pkt);
     if (v->slot)
         for (int i = 0; i < v->nslot; i++) av.av_frame_free(&v->slot[i]);
@@ -301,7 +304,6 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
         release(v);
         return -1;
     }
-    snprintf(v->tmp, sizeof v->tmp, "%s.part%ld", path, (long)getpid());
     const char *preset = opts && opts->preset ? opts->preset : "veryfast";
     int crf = opts && opts->crf > 0 ? opts->crf : 23;
     v->nslot = opts && opts->queue > 0 ? opts->queue : 4;
@@ -372,7 +374,17 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     }
     v->st->time_base = c->time_base;
     v->st->avg_frame_rate = c->framerate;
-    if ((rc = av.avio_open(&v->oc->pb, v->tmp, AVIO_FLAG_WRITE)) < 0) {
+    /* The temporary is created by mkstemp (kx_file.h) and handed to FFmpeg
+    ** as /proc/self/fd/N, which names the file already open, never a path
+    ** someone could have replaced by a symlink. */
+    if (kx_file_replace_begin(&v->out, path, err, errsz) != 0) {
+        *io = 1;
+        release(v);
+        return -1;
+    }
+    v->file_open = 1;
+    snprintf(v->out_proc, sizeof v->out_proc, "/proc/self/fd/%d", v->out.fd);
+    if ((rc = av.avio_open(&v->oc->pb, v->out_proc, AVIO_FLAG_WRITE)) < 0) {
         averr(e, sizeof e, rc);
         snprintf(err, errsz, "%s: cannot create: %s", path, e);
         *io = 1;
@@ -460,22 +472,17 @@ int kx_video_close(kx_video *v, int *io, char *err, size_t errsz)
     rc = av.avio_closep(&v->oc->pb);
     if (rc < 0) {
         averr(e, sizeof e, rc);
-        v->file_open = 0;
-        remove(v->tmp);
         snprintf(err, errsz, "%s: closing the file failed: %s", v->path, e);
         *io = 1;
         release(v);
         return -1;
     }
-    if (rename(v->tmp, v->path) != 0) {
-        snprintf(err, errsz, "%s: cannot rename into place", v->path);
-        v->file_open = 0;
-        remove(v->tmp);
+    v->file_open = 0;
+    if (kx_file_replace_commit(&v->out, 0, err, errsz) != 0) {
         *io = 1;
         release(v);
         return -1;
     }
-    v->file_open = 0;
     release(v);
     return 0;
 }

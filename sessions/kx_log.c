@@ -1,5 +1,7 @@
 #include "kx_log.h"
 
+#include "kx_file.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -32,25 +34,10 @@ static int fail(kx_log *l, const char *what, const char *path, char *err,
     return -1;
 }
 
-static int write_all(int fd, const char *p, size_t n)
-{
-    while (n > 0) {
-        ssize_t w = write(fd, p, n);
-        if (w < 0) {
-            if (errno == EINTR) continue;
-            return -1;
-        }
-        if (w == 0) { errno = EIO; return -1; }
-        p += w;
-        n -= (size_t)w;
-    }
-    return 0;
-}
-
 static int ob_flush(kx_log *l, outbuf *b, char *err, size_t errsz)
 {
     if (b->len == 0) return 0;
-    if (write_all(b->fd, b->buf, b->len) != 0)
+    if (kx_file_write_all(b->fd, b->buf, b->len) != 0)
         return fail(l, "writing", b->path, err, errsz);
     b->len = 0;
     return 0;
@@ -61,7 +48,7 @@ static int ob_append(kx_log *l, outbuf *b, const char *s, size_t n, char *err,
 {
     if (b->len + n + 1 > BUFCAP && ob_flush(l, b, err, errsz) != 0) return -1;
     if (n + 1 > BUFCAP) {
-        if (write_all(b->fd, s, n) != 0 || write_all(b->fd, "\n", 1) != 0)
+        if (kx_file_write_all(b->fd, s, n) != 0 || kx_file_write_all(b->fd, "\n", 1) != 0)
             return fail(l, "writing", b->path, err, errsz);
         return 0;
     }
@@ -212,26 +199,21 @@ int kx_log_flush(kx_log *l, char *err, size_t errsz)
 
 int kx_log_write_json(kx_log *l, const char *text, char *err, size_t errsz)
 {
-    char tmp[1100], fin[1100];
-    snprintf(tmp, sizeof tmp, "%s/run.json.tmp", l->dir);
+    char fin[1100];
     snprintf(fin, sizeof fin, "%s/run.json", l->dir);
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) return fail(l, "creating", tmp, err, errsz);
-    if (write_all(fd, text, strlen(text)) != 0 || write_all(fd, "\n", 1) != 0 ||
-        fsync(fd) != 0) {
-        fail(l, "writing", tmp, err, errsz);
-        close(fd);
-        unlink(tmp);
+    kx_file_replace r;
+    if (kx_file_replace_begin(&r, fin, err, errsz) != 0) {
+        l->io_failed = 1;
         return -1;
     }
-    if (close(fd) != 0) {
-        fail(l, "writing", tmp, err, errsz);
-        unlink(tmp);
+    if (kx_file_replace_write(&r, text, strlen(text), err, errsz) != 0 ||
+        kx_file_replace_write(&r, "\n", 1, err, errsz) != 0) {
+        kx_file_replace_abort(&r);
+        l->io_failed = 1;
         return -1;
     }
-    if (rename(tmp, fin) != 0) {
-        fail(l, "renaming to", fin, err, errsz);
-        unlink(tmp);
+    if (kx_file_replace_commit(&r, 1, err, errsz) != 0) {
+        l->io_failed = 1;
         return -1;
     }
     return 0;

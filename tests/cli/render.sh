@@ -28,7 +28,7 @@ expect_out "$V"
 [ "$(probe "$V" width)x$(probe "$V" height)" = 320x240 ] && ok || bad "size $(probe "$V" width)x$(probe "$V" height)"
 [ "$(probe "$V" r_frame_rate)" = 30/1 ] && ok || bad "frame rate $(probe "$V" r_frame_rate)"
 awk -v d="$(fdur "$V")" 'BEGIN { exit !(d > 1.999 && d < 2.001) }' && ok || bad "duration $(fdur "$V"), want 2.000"
-ls "$TMP" | grep -q '\.part' && bad "temporary video left behind" || ok
+ls -A "$TMP" | grep -q '\.part\|^\.clip' && bad "temporary video left behind" || ok
 
 # Another rate and a fractional interval: ceil(1.25 s x 24) = 30 frames.
 V2="$TMP/clip24.mp4"

@@ -1,0 +1,55 @@
+/*
+** kx_file: replacing a file atomically, and reading a whole file.
+**
+** The temporary-file rule (issue 10, item 2): every file kneexo writes in
+** place of another goes through kx_file_replace_begin/commit/abort.  The
+** temporary is created by mkstemp(3) (O_CREAT|O_EXCL, so never through a
+** symlink or onto an existing file) in the target's own folder, with a name
+** no other process can predict (".NAME.XXXXXX"), then renamed over the
+** target; the target itself is replaced only when it is absent or a regular
+** file (a device such as /dev/null or a folder is refused).  The new file
+** gets mode 0666 less the umask, as fopen(3) would have given it.
+*/
+#ifndef KX_FILE_H
+#define KX_FILE_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+/* One replacement in progress: fill with kx_file_replace_begin, end with
+** exactly one of commit or abort. */
+typedef struct kx_file_replace {
+    char *path;      /* the target (malloc'd copy) */
+    char *tmp;       /* the temporary beside it (malloc'd) */
+    int fd;          /* open for writing, or -1 once handed to the stream */
+    FILE *f;         /* set by kx_file_replace_stream */
+} kx_file_replace;
+
+/* Creates the temporary for path.  Returns 0, or -1 with the reason in err
+** (errno kept: EEXIST when path is not a regular file, else the system's). */
+int kx_file_replace_begin(kx_file_replace *r, const char *path, char *err, size_t errsz);
+
+/* The temporary as a stdio stream ("wb"); NULL with err filled on failure.
+** After this call write through the stream only. */
+FILE *kx_file_replace_stream(kx_file_replace *r, char *err, size_t errsz);
+
+/* Writes n bytes to the temporary; 0, or -1 with err. */
+int kx_file_replace_write(kx_file_replace *r, const void *p, size_t n, char *err, size_t errsz);
+
+/* Flushes (fsync when sync != 0), closes and renames the temporary over the
+** target.  On failure the temporary is removed and the target is untouched.
+** Either way r is released. */
+int kx_file_replace_commit(kx_file_replace *r, int sync, char *err, size_t errsz);
+
+/* Closes and removes the temporary; the target is untouched; r is released.
+** Safe on a zeroed or already released r. */
+void kx_file_replace_abort(kx_file_replace *r);
+
+/* begin + write + commit in one call. */
+int kx_file_write_atomic(const char *path, const void *data, size_t len, int sync,
+                         char *err, size_t errsz);
+
+/* write(2) until all n bytes are out (EINTR retried); 0 or -1 with errno. */
+int kx_file_write_all(int fd, const void *p, size_t n);
+
+#endif
