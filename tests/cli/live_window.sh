@@ -24,7 +24,16 @@ if ! command -v xvfb-run >/dev/null 2>&1 || ! command -v xauth >/dev/null 2>&1; 
   done_tests
   exit $?
 fi
-XR() { xvfb-run -a -s "-screen 0 1280x800x24" "$@"; }
+# The command's own exit status, not xvfb-run's: xvfb-run exits 5 when its
+# clean-up of its temporary folder races (seen on a busy machine) whatever
+# the command did.
+XR() {
+  rm -f "$TMP/xr.rc"
+  xvfb-run -a -s "-screen 0 1280x800x24" sh -c '"$@"; echo $? > "$0"' "$TMP/xr.rc" "$@"
+  xr=$?
+  [ -s "$TMP/xr.rc" ] && return "$(cat "$TMP/xr.rc")"
+  return $xr
+}
 rundir() { echo "$1/$(ls "$1" | tail -1)"; }
 
 # Pixels of colour R G B (each channel within TOL, default 0) in the
