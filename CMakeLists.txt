@@ -44,43 +44,82 @@ pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(X11 REQUIRED IMPORTED_TARGET x11)
 find_package(Threads REQUIRED)
 
-# physics: the model, kinematics, reference dynamics, gait law, Bullet shim.
+# The layers (README, "Layout"): each folder one static library, depending
+# only on the layers below it:
+#   physics <- io <- sessions <- {render, report} <- app
+# physics: the model, mesh mass properties, kinematics, reference dynamics,
+# gait law, the Bullet shim, kx_base.h.  No files, YAML or GL.
 file(GLOB KX_PHYSICS_SRC CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/physics/*.c ${CMAKE_SOURCE_DIR}/physics/*.cpp)
 add_library(kxphysics STATIC ${KX_PHYSICS_SRC})
 target_include_directories(kxphysics PUBLIC ${CMAKE_SOURCE_DIR}/physics)
 target_link_libraries(kxphysics PUBLIC PkgConfig::BULLET m)
 
-# io: files (atomic replacement through mkstemp + rename, io/kx_file.h).
+# io: YAML reading, the model file, mesh import (assimp), gait CSV, PNG,
+# SHA-256, atomic file replacement, checked numbers from text, the clock,
+# the assets.
 file(GLOB KX_IO_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/io/*.c)
 add_library(kxio STATIC ${KX_IO_SRC})
 target_include_directories(kxio PUBLIC ${CMAKE_SOURCE_DIR}/io)
-target_compile_definitions(kxio PRIVATE _GNU_SOURCE)
+target_link_libraries(kxio PUBLIC kxphysics
+  PRIVATE PkgConfig::YAML PkgConfig::ASSIMP PkgConfig::PNG)
+target_compile_definitions(kxio PUBLIC
+  KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"
+  KX_VERSION="${PROJECT_VERSION}")
 
-# sessions: YAML reading, scripts, motion law, runner, logs.
+# sessions: scripts, checks, motion law, runner, session, live control, the
+# run directory written (kx_log, kx_runlog) and read (kx_runread).
 file(GLOB KX_SESSIONS_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sessions/*.c)
 add_library(kxsessions STATIC ${KX_SESSIONS_SRC})
 target_include_directories(kxsessions PUBLIC ${CMAKE_SOURCE_DIR}/sessions)
-target_link_libraries(kxsessions PUBLIC kxio kxphysics PkgConfig::YAML)
-target_compile_definitions(kxsessions PRIVATE _POSIX_C_SOURCE=200809L)
+target_link_libraries(kxsessions PUBLIC kxio PRIVATE PkgConfig::CJSON)
 
-# app: everything but main() as a library, so tests and bench can use it.
+# render: renderer (OSMesa), HUD (FreeType), video (FFmpeg through dlopen,
+# its own thread), replay of a run directory.  FFmpeg only for its headers:
+# kx_video.c loads the libraries with dlopen (linking libavcodec pulls
+# libhwy, whose start-up code stops valgrind).
+file(GLOB KX_RENDER_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/*.c)
+add_library(kxrender STATIC ${KX_RENDER_SRC})
+target_include_directories(kxrender PUBLIC ${CMAKE_SOURCE_DIR}/render)
+target_link_libraries(kxrender PUBLIC kxsessions
+  PRIVATE PkgConfig::OSMESA PkgConfig::FREETYPE Threads::Threads ${CMAKE_DL_LIBS})
+target_include_directories(kxrender PRIVATE ${AVFORMAT_INCLUDE_DIRS}
+  ${AVCODEC_INCLUDE_DIRS} ${AVUTIL_INCLUDE_DIRS})
+
+# report: compare and goldens, plots (gnuplot).
+file(GLOB KX_REPORT_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/report/*.c)
+add_library(kxreport STATIC ${KX_REPORT_SRC})
+target_include_directories(kxreport PUBLIC ${CMAKE_SOURCE_DIR}/report)
+target_link_libraries(kxreport PUBLIC kxsessions PRIVATE PkgConfig::CJSON)
+
+# app: the command table, argument handling, one file per command, the live
+# window (Xlib) -- everything but main() as a library for tests and bench.
 file(GLOB KX_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 list(REMOVE_ITEM KX_APP_SRC ${CMAKE_SOURCE_DIR}/app/main.c)
 add_library(kxapp STATIC ${KX_APP_SRC})
 target_include_directories(kxapp PUBLIC ${CMAKE_SOURCE_DIR}/app)
-target_link_libraries(kxapp PUBLIC kxsessions kxphysics PkgConfig::ASSIMP PkgConfig::CJSON)
-target_compile_definitions(kxapp PUBLIC
-  KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"
-  KX_VERSION="${PROJECT_VERSION}")
-# kxapp's renderer, video encoder (its own thread), PNG and HUD (issue 5).
-# FFmpeg only for its headers: app/kx_video.c loads the libraries with dlopen
-# (linking libavcodec pulls libhwy, whose start-up code stops valgrind).
-target_link_libraries(kxapp PUBLIC PkgConfig::OSMESA PkgConfig::PNG
-  PkgConfig::FREETYPE Threads::Threads ${CMAKE_DL_LIBS})
-target_include_directories(kxapp PRIVATE ${AVFORMAT_INCLUDE_DIRS}
-  ${AVCODEC_INCLUDE_DIRS} ${AVUTIL_INCLUDE_DIRS})
-target_link_libraries(kxapp PUBLIC PkgConfig::X11)
+target_link_libraries(kxapp PUBLIC kxrender kxreport kxsessions
+  PRIVATE PkgConfig::X11 PkgConfig::OSMESA PkgConfig::FREETYPE Threads::Threads)
+
+# The layer a program needs: every kx_*.h it includes names its folder's
+# library (a test links only the layers it uses; kx_test.h is the tests').
+function(kx_layers_of src out)
+  file(STRINGS ${src} incs REGEX "^#include \"kx_[A-Za-z0-9_]+\\.h\"")
+  set(libs)
+  foreach(line ${incs})
+    string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" h "${line}")
+    foreach(layer physics io sessions render report app)
+      if(EXISTS ${CMAKE_SOURCE_DIR}/${layer}/${h})
+        list(APPEND libs kx${layer})
+      endif()
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES libs)
+  if(NOT libs)
+    set(libs kxapp)
+  endif()
+  set(${out} ${libs} PARENT_SCOPE)
+endfunction()
 
 # libFuzzer targets (scripts/fuzz.sh configures a clang build with this on).
 if(KX_FUZZ)
@@ -113,7 +152,8 @@ foreach(src ${KX_TEST_SRC})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-  target_link_libraries(${name} PRIVATE kxapp)
+  kx_layers_of(${src} layers)
+  target_link_libraries(${name} PRIVATE ${layers})
   set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()

@@ -5,7 +5,7 @@
 **   kneexo compare --write-golden RUN_DIR GOLDEN_DIR [--every N]
 **
 ** Exit 0 when everything is within tolerance, 1 on a mismatch, 2 on bad
-** input.  See app/kx_compare.h and tests/golden/README.md.
+** input.  See report/kx_compare.h and tests/golden/README.md.
 */
 #include "kx_args.h"
 #include "kx_cmd.h"

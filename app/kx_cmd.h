@@ -6,15 +6,9 @@
 #define KX_CMD_H
 
 #include <stdio.h>
+#include "kx_base.h"   /* KX_EXIT_* */
 #include "kx_model.h"
 
-enum {
-    KX_EXIT_OK = 0,
-    KX_EXIT_INTERNAL = 1,     /* internal failure or a failed comparison */
-    KX_EXIT_USAGE = 2,        /* bad input or usage */
-    KX_EXIT_SAFETY = 3,       /* a safety stop */
-    KX_EXIT_IO = 4            /* an I/O failure */
-};
 
 typedef struct kx_command {
     const char *name;

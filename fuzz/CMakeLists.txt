@@ -1,10 +1,10 @@
 # libFuzzer targets (configure with clang and -DKX_FUZZ=ON; scripts/fuzz.sh
-# does it in build-fuzz).  The sources of physics/ and sessions/ and the
-# file loaders of app/ are compiled a second time here with coverage
-# instrumentation (-fsanitize=fuzzer-no-link) and ASan+UBSan, so the
-# fuzzers see inside them; assimp, libyaml and Bullet are the system's,
-# uninstrumented.  Only the loaders of app/ are taken (not the renderer,
-# video or window code, whose libraries the fuzzers do not need).
+# does it in build-fuzz).  The sources of physics/, io/ and sessions/ are
+# compiled a second time here with coverage instrumentation
+# (-fsanitize=fuzzer-no-link) and ASan+UBSan, so the fuzzers see inside
+# them; assimp, libyaml and Bullet are the system's, uninstrumented.  The
+# layers above (render, report, app) are not taken: the fuzzers need none
+# of their libraries.
 if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang" OR NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "KX_FUZZ needs clang: configure with -DCMAKE_C_COMPILER=clang "
                       "-DCMAKE_CXX_COMPILER=clang++ (scripts/fuzz.sh does)")
@@ -19,20 +19,22 @@ target_include_directories(kxfz_physics PUBLIC ${CMAKE_SOURCE_DIR}/physics)
 target_link_libraries(kxfz_physics PUBLIC PkgConfig::BULLET m)
 target_compile_options(kxfz_physics PRIVATE ${KX_FZ_LIB_FLAGS})
 
-add_library(kxfz_sessions STATIC ${KX_SESSIONS_SRC})
-target_include_directories(kxfz_sessions PUBLIC ${CMAKE_SOURCE_DIR}/sessions)
-target_link_libraries(kxfz_sessions PUBLIC kxfz_physics PkgConfig::YAML)
-target_compile_definitions(kxfz_sessions PRIVATE _POSIX_C_SOURCE=200809L)
-target_compile_options(kxfz_sessions PRIVATE ${KX_FZ_LIB_FLAGS})
-
-set(KX_FZ_APP_SRC ${CMAKE_SOURCE_DIR}/app/kx_model_file.c ${CMAKE_SOURCE_DIR}/app/kx_mesh_load.c
-                  ${CMAKE_SOURCE_DIR}/app/kx_setup.c)
-add_library(kxfz_app STATIC ${KX_FZ_APP_SRC} ${CMAKE_CURRENT_SOURCE_DIR}/kx_fuzz_util.c)
-target_include_directories(kxfz_app PUBLIC ${CMAKE_SOURCE_DIR}/app ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(kxfz_app PUBLIC kxfz_sessions kxfz_physics PkgConfig::ASSIMP PkgConfig::CJSON)
-target_compile_definitions(kxfz_app PUBLIC
+add_library(kxfz_io STATIC ${KX_IO_SRC})
+target_include_directories(kxfz_io PUBLIC ${CMAKE_SOURCE_DIR}/io)
+target_link_libraries(kxfz_io PUBLIC kxfz_physics PkgConfig::YAML PkgConfig::ASSIMP PkgConfig::PNG)
+target_compile_definitions(kxfz_io PUBLIC
   KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"
   KX_VERSION="${PROJECT_VERSION}")
+target_compile_options(kxfz_io PRIVATE ${KX_FZ_LIB_FLAGS})
+
+add_library(kxfz_sessions STATIC ${KX_SESSIONS_SRC})
+target_include_directories(kxfz_sessions PUBLIC ${CMAKE_SOURCE_DIR}/sessions)
+target_link_libraries(kxfz_sessions PUBLIC kxfz_io PkgConfig::CJSON)
+target_compile_options(kxfz_sessions PRIVATE ${KX_FZ_LIB_FLAGS})
+
+add_library(kxfz_app STATIC ${CMAKE_CURRENT_SOURCE_DIR}/kx_fuzz_util.c)
+target_include_directories(kxfz_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kxfz_app PUBLIC kxfz_sessions kxfz_io kxfz_physics)
 target_compile_options(kxfz_app PRIVATE ${KX_FZ_LIB_FLAGS})
 # kx_fuzz_util.c uses mkdtemp
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/kx_fuzz_util.c

@@ -1,3 +1,4 @@
+#define _GNU_SOURCE                /* mkostemp */
 #include "kx_file.h"
 
 #include <errno.h>

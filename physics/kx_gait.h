@@ -2,7 +2,7 @@
 ** kx_gait — a normative knee-flexion curve over one gait cycle, periodic,
 ** in one of two kinds:
 **
-**   KX_GAIT_FOURIER (the default of the loaders in sessions/kx_gait_csv.h)
+**   KX_GAIT_FOURIER (the default of the loaders in io/kx_gait_csv.h)
 **     a truncated Fourier series fitted by least squares,
 **       f(u) = a0 + sum_{k=1..K} (a_k cos 2 pi k u + b_k sin 2 pi k u),
 **     smooth (C-infinity) everywhere including the wrap.  Use it for

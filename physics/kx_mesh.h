@@ -1,6 +1,6 @@
 /*
 ** kx_mesh — triangle meshes of the exoskeleton's elements and their mass
-** properties.  Pure geometry: no files here (importing is app/kx_mesh_load).
+** properties.  Pure geometry: no files here (importing is io/kx_mesh_load).
 ** Coordinates are in metres, in the element's own frame.
 */
 #ifndef KX_MESH_H

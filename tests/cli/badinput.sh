@@ -187,7 +187,7 @@ refuse_assets modelgarbage "$A/kneexo-model.yaml:1:1: "
 # Mesh files that crash or hang assimp 5.2 itself (found by fuzz_mesh_load):
 # an OFF file that trips an internal assertion (abort), an OFF file read out
 # of bounds (SIGSEGV), a PLY header that never finishes parsing (hang).
-# kneexo must refuse them with exit 2 too: app/kx_mesh_load.c accepts only
+# kneexo must refuse them with exit 2 too: io/kx_mesh_load.c accepts only
 # .obj and .stl (KX_BADINPUT_STRICT=0 turns a failure here into a note).
 for f in assimp_assert.off assimp_segv.off assimp_hang.ply; do
   A=$(copy_assets "$f")

@@ -8,7 +8,7 @@
 #include "kx_clock.h"
 #include "kx_replay.h"
 
-#include "kx_cmd.h"
+#include "kx_base.h"
 #include "kx_kin.h"
 #include "kx_png.h"
 #include "kx_render.h"
