@@ -95,9 +95,7 @@
 #define SPEED_STEP 1.05
 #define RANGE_STEP_DEG 5.0
 
-static int g_w, g_h;            /* set by kx_live_window_size */
-
-int kx_live_window_size(const char *arg, char *err, size_t errsz)
+int kx_live_window_size(const char *arg, int *w_out, int *h_out, char *err, size_t errsz)
 {
     int w, h;
     char tail;
@@ -109,8 +107,8 @@ int kx_live_window_size(const char *arg, char *err, size_t errsz)
         snprintf(err, errsz, "--size %s: width 320..4096 and height 240..4096, both even", arg);
         return -1;
     }
-    g_w = w;
-    g_h = h;
+    *w_out = w;
+    *h_out = h;
     return 0;
 }
 
@@ -127,7 +125,7 @@ typedef struct timed { double t; int act; char file[1024]; } timed;
 static int parse_timed(const char *var, int is_keys, timed **out, int *n,
                        char *err, size_t errsz);
 
-int kx_live_window_probe(char *err, size_t errsz)
+int kx_live_window_probe(kx_live_window_opts *o, char *err, size_t errsz)
 {
     timed *t;
     int n;
@@ -136,9 +134,9 @@ int kx_live_window_probe(char *err, size_t errsz)
     if (parse_timed("KX_LIVE_SCREENSHOT", 0, &t, &n, err, errsz) != 0) return -1;
     free(t);
     const char *e = getenv("KX_LIVE_SIZE");
-    if (!g_w && e && *e) {
+    if (!o->w && e && *e) {
         char m[300];
-        if (kx_live_window_size(e, m, sizeof m) != 0) {
+        if (kx_live_window_size(e, &o->w, &o->h, m, sizeof m) != 0) {
             snprintf(err, errsz, "$KX_LIVE_SIZE: %s", m);
             return -1;
         }
@@ -151,85 +149,53 @@ int kx_live_window_probe(char *err, size_t errsz)
     return 0;
 }
 
-/* ---- the tap: samples forwarded to the run log and kept for the chart ---- */
+/* ---- the tap: the samples the run logs, kept for the chart (the window's
+** observer of the live session, kx_live_observe) ---- */
 
 typedef struct chart_pt { double t; float cmd, knee, force; } chart_pt;
 
 typedef struct tap {
-    kx_run_sink inner;
-    chart_pt *ring;             /* NULL once the window is gone */
+    chart_pt *ring;
     int cap, n, head;           /* head: next slot */
     kx_run_sample last;
     int have_last;
 } tap;
 
-/* Static: the runner keeps calling the sink after the window returns
-** (kx_live_finish runs to the end). */
-static tap g_tap;
-
-static int tap_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
+static void tap_sample(void *ud, const kx_run_sample *s)
 {
     tap *T = ud;
-    if (T->ring) {
-        T->last = *s;
-        T->have_last = 1;
-        chart_pt *p = &T->ring[T->head];
-        p->t = s->t;
-        p->cmd = (float)(s->knee_cmd / DEG);
-        p->knee = (float)(s->knee / DEG);
-        p->force = (float)s->force;
-        T->head = (T->head + 1) % T->cap;
-        if (T->n < T->cap) T->n++;
-    }
-    return T->inner.sample ? T->inner.sample(T->inner.ud, s, err, errsz) : 0;
+    T->last = *s;
+    T->have_last = 1;
+    chart_pt *p = &T->ring[T->head];
+    p->t = s->t;
+    p->cmd = (float)(s->knee_cmd / DEG);
+    p->knee = (float)(s->knee / DEG);
+    p->force = (float)s->force;
+    T->head = (T->head + 1) % T->cap;
+    if (T->n < T->cap) T->n++;
 }
 
-static int tap_event(void *ud, double t, const char *kind, int phase, const char *detail,
-                     char *err, size_t errsz)
+/* Attaches the tap to the live session (detached by tap_detach before the
+** window returns: the run goes on to its end without it). */
+static int tap_install(kx_live *L, tap *T, char *err, size_t errsz)
 {
-    tap *T = ud;
-    return T->inner.event ? T->inner.event(T->inner.ud, t, kind, phase, detail, err, errsz) : 0;
-}
-
-static void tap_progress(void *ud, double t, double t_end, int phase)
-{
-    tap *T = ud;
-    if (T->inner.progress) T->inner.progress(T->inner.ud, t, t_end, phase);
-}
-
-/* Re-creates the (untouched) runner with the forwarding sink. */
-static int tap_install(kx_live *L, char *err, size_t errsz)
-{
-    if (kx_runner_steps(L->r) != 0 || kx_runner_status(L->r) != KX_RUN_RUNNING) {
-        snprintf(err, errsz, "live window: the run has already started");
-        return -1;
-    }
-    kx_session *s = &L->s;
-    double rate = s->script.output.log_rate_hz;
+    double rate = L->s.script.output.log_rate_hz;
     int cap = (int)ceil(rate * (CHART_S + 2.0)) + 16;
     chart_pt *ring = calloc((size_t)cap, sizeof *ring);
     if (!ring) { snprintf(err, errsz, "out of memory"); return -1; }
-    tap T = { 0 };
-    T.inner = L->sink;
-    T.ring = ring;
-    T.cap = cap;
-    kx_run_sink sink = { tap_sample, tap_event, tap_progress, &g_tap };
-    kx_runner *r;
-    if (kx_runner_create(&s->model, &s->script, &s->curve, s->motion, rate, &sink, &r,
-                         err, errsz) != 0) {
-        free(ring);
-        return -1;
-    }
-    kx_runner_destroy(L->r);
-    L->r = r;
-    g_tap = T;
+    memset(T, 0, sizeof *T);
+    T->ring = ring;
+    T->cap = cap;
+    kx_live_observer obs = { tap_sample, T };
+    kx_live_observe(L, &obs);
     return 0;
 }
 
-static void tap_detach(void)
+static void tap_detach(kx_live *L, tap *T)
 {
-    free(g_tap.ring);
-    g_tap.ring = NULL;
+    kx_live_observe(L, NULL);
+    free(T->ring);
+    T->ring = NULL;
 }
 
 /* ---- text (FreeType, DejaVu Sans: the HUD's font) ---- */
@@ -384,6 +350,8 @@ enum act { ACT_NONE, ACT_FASTER, ACT_SLOWER, ACT_WIDER, ACT_NARROWER, ACT_PAUSE,
 
 typedef struct win {
     kx_live *L;
+    tap tap;                      /* the run's samples, for the chart */
+    int quiet;
     double speed;                 /* real-time factor */
     int w, h;
     Display *dpy;
@@ -857,7 +825,7 @@ static void plot(win *W, int x0, int y0, int x1, int y1, double t_now, double vm
     }
     text(F, f, x1 - pad - text_width(f, unit), ty, unit, C_DIM);
     /* the series, newest last */
-    const tap *T = &g_tap;
+    const tap *T = &W->tap;
     if (!T->ring || T->n < 2) return;
     for (int series = 0; series < (which == 0 ? 2 : 1); series++) {
         const unsigned char *c = which ? C_FORCE : series == 0 ? C_CMD : C_KNEE;
@@ -885,7 +853,7 @@ static void compose(win *W, double fps)
     const wfont *f = &W->font;
     memcpy(F->px, kx_render_pixels(W->rend), (size_t)W->w * (size_t)W->h * 4);
     int m = W->h / 48 > 6 ? W->h / 48 : 6;
-    double t = g_tap.have_last ? g_tap.last.t : kx_runner_time(L->r);
+    double t = W->tap.have_last ? W->tap.last.t : kx_runner_time(L->r);
     /* strip chart along the bottom: knee | force */
     int ch = (int)lround(W->h * 0.27);
     int cy0 = W->h - m - ch, cy1 = W->h - m, cmid = W->w / 2;
@@ -897,8 +865,8 @@ static void compose(win *W, double fps)
     kmax = ceil(kmax / kstep) * kstep;
     /* force: symmetric, scaled to the largest |F| of the last 10 s */
     double fpeak = 0;
-    for (int k = 0; k < g_tap.n; k++) {
-        const chart_pt *p = &g_tap.ring[(g_tap.head - g_tap.n + k + 2 * g_tap.cap) % g_tap.cap];
+    for (int k = 0; k < W->tap.n; k++) {
+        const chart_pt *p = &W->tap.ring[(W->tap.head - W->tap.n + k + 2 * W->tap.cap) % W->tap.cap];
         if (p->t >= t - CHART_S && fabs(p->force) > fpeak) fpeak = fabs(p->force);
     }
     double fstep = nice_step(fpeak > 10 ? fpeak / 2 : 5);
@@ -955,7 +923,7 @@ static int draw(win *W, double fps, char *err, size_t errsz)
     kx_live *L = W->L;
     const kx_session *s = &L->s;
     kx_run_sample smp;
-    if (g_tap.have_last) smp = g_tap.last;
+    if (W->tap.have_last) smp = W->tap.last;
     else {
         kx_motion_sample ms;
         kx_motion_eval(s->motion, 0, &ms);
@@ -1205,75 +1173,81 @@ static int run(win *W)
     }
 }
 
-int kx_live_window(kx_live *L, double speed, char *msg, size_t msgsz)
+static int window(win *W, kx_live *L, const kx_live_window_opts *o, char *msg, size_t msgsz)
 {
-    static win W;
-    memset(&W, 0, sizeof W);
-    W.L = L;
-    W.speed = speed > 0 ? speed : 1.0;
-    W.msg = msg;
-    W.msgsz = msgsz;
-    W.w = g_w ? g_w : KX_LIVE_WIN_W;
-    W.h = g_h ? g_h : KX_LIVE_WIN_H;
+    W->L = L;
+    W->speed = o->speed > 0 ? o->speed : 1.0;
+    W->quiet = o->quiet;
+    W->msg = msg;
+    W->msgsz = msgsz;
+    W->w = o->w ? o->w : KX_LIVE_WIN_W;
+    W->h = o->h ? o->h : KX_LIVE_WIN_H;
     msg[0] = 0;
     char err[1200];
     const char *env_size = getenv("KX_LIVE_SIZE");
-    if (!g_w && env_size && *env_size) {
-        if (kx_live_window_size(env_size, err, sizeof err) != 0) {
+    if (!o->w && env_size && *env_size) {
+        if (kx_live_window_size(env_size, &W->w, &W->h, err, sizeof err) != 0) {
             snprintf(msg, msgsz, "$KX_LIVE_SIZE: %s", err);
             return KX_EXIT_USAGE;
         }
-        W.w = g_w;
-        W.h = g_h;
     }
-    if (parse_timed("KX_LIVE_SCRIPT_KEYS", 1, &W.keys, &W.nkey, err, sizeof err) != 0 ||
-        parse_timed("KX_LIVE_SCREENSHOT", 0, &W.shots, &W.nshot, err, sizeof err) != 0) {
+    if (parse_timed("KX_LIVE_SCRIPT_KEYS", 1, &W->keys, &W->nkey, err, sizeof err) != 0 ||
+        parse_timed("KX_LIVE_SCREENSHOT", 0, &W->shots, &W->nshot, err, sizeof err) != 0) {
         snprintf(msg, msgsz, "%s", err);
-        free(W.keys);
+        free(W->keys);
         return KX_EXIT_USAGE;
     }
     int code = KX_EXIT_OK;
     kx_hud *probe = NULL;
-    if (open_window(&W, err, sizeof err) != 0) {
+    if (open_window(W, err, sizeof err) != 0) {
         snprintf(msg, msgsz, "%s", err);
-        code = W.dpy ? KX_EXIT_INTERNAL : KX_EXIT_USAGE;
+        code = W->dpy ? KX_EXIT_INTERNAL : KX_EXIT_USAGE;
         goto done;
     }
-    if (tap_install(L, err, sizeof err) != 0 ||
-        kx_render_create(W.w, W.h, &L->s.model, &W.rend, err, sizeof err) != 0 ||
-        kx_hud_create(W.w, W.h, NULL, &probe, err, sizeof err) != 0 ||
-        font_load(&W.font, W.h / 48 > 10 ? W.h / 48 : 10, err, sizeof err) != 0) {
+    if (tap_install(L, &W->tap, err, sizeof err) != 0 ||
+        kx_render_create(W->w, W->h, &L->s.model, &W->rend, err, sizeof err) != 0 ||
+        kx_hud_create(W->w, W->h, NULL, &probe, err, sizeof err) != 0 ||
+        font_load(&W->font, W->h / 48 > 10 ? W->h / 48 : 10, err, sizeof err) != 0) {
         snprintf(msg, msgsz, "live window: %s", err);
         code = KX_EXIT_INTERNAL;
         goto done;
     }
-    kx_hud_panel(probe, &W.hud[0], &W.hud[1], &W.hud[2], &W.hud[3]);
-    W.F.w = W.w;
-    W.F.h = W.h;
-    W.F.px = calloc((size_t)W.w * (size_t)W.h, 4);
-    if (!W.F.px) { snprintf(msg, msgsz, "out of memory"); code = KX_EXIT_INTERNAL; goto done; }
-    if (run(&W) != 0) code = W.code ? W.code : KX_EXIT_INTERNAL;
-    if (W.video) {
-        if (code == KX_EXIT_OK) video_toggle(&W);      /* finishes and logs it */
-        else { kx_video_abort(W.video); W.video = NULL; }
-        if (W.code && code == KX_EXIT_OK) code = W.code;
+    kx_hud_panel(probe, &W->hud[0], &W->hud[1], &W->hud[2], &W->hud[3]);
+    W->F.w = W->w;
+    W->F.h = W->h;
+    W->F.px = calloc((size_t)W->w * (size_t)W->h, 4);
+    if (!W->F.px) { snprintf(msg, msgsz, "out of memory"); code = KX_EXIT_INTERNAL; goto done; }
+    if (run(W) != 0) code = W->code ? W->code : KX_EXIT_INTERNAL;
+    if (W->video) {
+        if (code == KX_EXIT_OK) video_toggle(W);      /* finishes and logs it */
+        else { kx_video_abort(W->video); W->video = NULL; }
+        if (W->code && code == KX_EXIT_OK) code = W->code;
     }
-    if (!L->quiet && W.frames > 1) {
-        double span = W.wall_last - W.wall_first;
+    if (!W->quiet && W->frames > 1) {
+        double span = W->wall_last - W->wall_first;
         printf("window: %ld frames in %.2f s (%.1f fps); per frame: simulation %.1f ms, "
-               "render %.1f ms (OSMesa %.1f, overlay %.1f), display %.1f ms\n", W.frames, span,
-               span > 0 ? (W.frames - 1) / span : 0.0, 1e3 * W.t_sim / W.frames,
-               1e3 * W.t_render / W.frames, 1e3 * W.t_gl / W.frames,
-               1e3 * W.t_compose / W.frames, 1e3 * W.t_put / W.frames);
+               "render %.1f ms (OSMesa %.1f, overlay %.1f), display %.1f ms\n", W->frames, span,
+               span > 0 ? (W->frames - 1) / span : 0.0, 1e3 * W->t_sim / W->frames,
+               1e3 * W->t_render / W->frames, 1e3 * W->t_gl / W->frames,
+               1e3 * W->t_compose / W->frames, 1e3 * W->t_put / W->frames);
     }
 done:
     kx_hud_destroy(probe);
-    tap_detach();
-    close_window(&W);
-    kx_render_destroy(W.rend);
-    font_free(&W.font);
-    free(W.F.px);
-    free(W.keys);
-    free(W.shots);
+    tap_detach(L, &W->tap);
+    close_window(W);
+    kx_render_destroy(W->rend);
+    font_free(&W->font);
+    free(W->F.px);
+    free(W->keys);
+    free(W->shots);
+    return code;
+}
+
+int kx_live_window(kx_live *L, const kx_live_window_opts *o, char *msg, size_t msgsz)
+{
+    win *W = calloc(1, sizeof *W);
+    if (!W) { snprintf(msg, msgsz, "out of memory"); return KX_EXIT_INTERNAL; }
+    int code = window(W, L, o, msg, msgsz);
+    free(W);
     return code;
 }

@@ -1,28 +1,40 @@
 /*
 ** kx_live_window — the live session's window (plain Xlib, no GL context:
 ** the frames are drawn by OSMesa through kx_render and shown with
-** XPutImage).  kx_live_window itself is declared in kx_live.h; this header
-** holds the settings cmd_live.c can pass before calling it.
+** XPutImage), showing a live session (sessions/kx_live.h) as it runs.
 */
 #ifndef KX_LIVE_WINDOW_H_
 #define KX_LIVE_WINDOW_H_
 
 #include <stddef.h>
+#include "kx_live.h"
 
 #define KX_LIVE_WIN_W 1280             /* default size, pixels */
 #define KX_LIVE_WIN_H 720
 
-/*
-** Parses a window size "WxH" (both even, 320..4096 by 240..4096) for the
-** next kx_live_window call (`--size`).  Returns 0, or -1 with the reason.
-*/
-int kx_live_window_size(const char *arg, char *err, size_t errsz);
+typedef struct kx_live_window_opts {
+    double speed;                      /* real-time factor */
+    int w, h;                          /* pixels; 0: $KX_LIVE_SIZE or the default */
+    int quiet;                         /* no frame statistics on stdout */
+} kx_live_window_opts;
 
 /*
-** Checks that an X display can be opened (and closes it again), so a caller
-** can refuse before it creates a run directory.  Returns 0, or -1 with
-** "cannot open the X display ...; use --headless" in err.
+** Parses a window size "WxH" (both even, 320..4096 by 240..4096, `--size`)
+** into *w, *h.  Returns 0, or -1 with the reason.
 */
-int kx_live_window_probe(char *err, size_t errsz);
+int kx_live_window_size(const char *arg, int *w, int *h, char *err, size_t errsz);
+
+/*
+** Checks the window's test settings from the environment (o->w, o->h set
+** from $KX_LIVE_SIZE when still 0) and that an X display can be opened (and
+** closes it again), so a caller can refuse before it creates a run
+** directory.  Returns 0, or -1 with "cannot open the X display ...; use
+** --headless" in err.
+*/
+int kx_live_window_probe(kx_live_window_opts *o, char *err, size_t errsz);
+
+/* The window: renders the run in real time (o->speed x), keys change it.
+** Returns a KX_EXIT_* code (KX_EXIT_USAGE when no display can be opened). */
+int kx_live_window(kx_live *L, const kx_live_window_opts *o, char *msg, size_t msgsz);
 
 #endif
