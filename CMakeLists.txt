@@ -26,6 +26,11 @@ if(KX_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libkneexo (a shared library of physics + io + sessions) is made of the
+# same objects as the static layers, so they are position independent.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
@@ -101,6 +106,17 @@ target_include_directories(kxapp PUBLIC ${CMAKE_SOURCE_DIR}/app)
 target_link_libraries(kxapp PUBLIC kxrender kxreport kxsessions
   PRIVATE PkgConfig::X11 PkgConfig::OSMESA PkgConfig::FREETYPE Threads::Threads)
 
+# libkneexo: physics + io + sessions as one shared library for other
+# programs (installed with its public headers and kneexo.pc; Bullet,
+# assimp, libyaml, libpng and cJSON are private to it: no header of it
+# includes theirs).
+add_library(libkneexo SHARED $<TARGET_OBJECTS:kxphysics> $<TARGET_OBJECTS:kxio>
+  $<TARGET_OBJECTS:kxsessions>)
+set_target_properties(libkneexo PROPERTIES OUTPUT_NAME kneexo LINKER_LANGUAGE CXX
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(libkneexo PRIVATE PkgConfig::BULLET PkgConfig::YAML
+  PkgConfig::ASSIMP PkgConfig::PNG PkgConfig::CJSON m)
+
 # The layer a program needs: every kx_*.h it includes names its folder's
 # library (a test links only the layers it uses; kx_test.h is the tests').
 function(kx_layers_of src out)
@@ -129,6 +145,23 @@ endif()
 add_executable(kneexo app/main.c)
 target_link_libraries(kneexo PRIVATE kxapp)
 set_target_properties(kneexo PROPERTIES LINKER_LANGUAGE CXX)
+
+# Installation: the command, the data folder (found at run time by
+# io/kx_assets.c: $KNEEXO_DATA, then ../share/kneexo beside the executable
+# or the library, then the source tree), the library, headers, kneexo.pc.
+install(TARGETS kneexo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/kneexo
+        PATTERN meshgen EXCLUDE)
+install(TARGETS libkneexo LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+file(GLOB KX_PUBLIC_HEADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/physics/*.h
+     ${CMAKE_SOURCE_DIR}/io/*.h ${CMAKE_SOURCE_DIR}/sessions/*.h)
+install(FILES ${KX_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kneexo)
+# kneexo.pc is relocatable: its prefix is found from where it lies
+# (${pcfiledir}), so `cmake --install --prefix DIR` works anywhere.
+string(REGEX REPLACE "[^/]+" ".." KX_PC_UP "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+configure_file(${CMAKE_SOURCE_DIR}/scripts/kneexo.pc.in ${CMAKE_BINARY_DIR}/kneexo.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/kneexo.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
 
 # Mesh generator (regenerates assets/meshes/*.obj).
 if(EXISTS ${CMAKE_SOURCE_DIR}/assets/meshgen/kx_meshgen.c)

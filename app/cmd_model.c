@@ -7,7 +7,7 @@
 #include "kx_gait_csv.h"
 #include "kx_kin.h"
 #include "kx_ref.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -102,7 +102,7 @@ static cJSON *model_json(const kx_model *m)
 static int load(const char *cmd, const kx_patient *pt, kx_model *m)
 {
     char err[512];
-    if (kx_setup_model(NULL, pt, NULL, m, err, sizeof err) != 0)
+    if (kx_assets_load_model(NULL, pt, NULL, m, err, sizeof err) != 0)
         return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
     return 0;
 }
@@ -257,7 +257,7 @@ int kx_cmd_inverse(int argc, char **argv)
     int rc = load("inverse", &pt, &m);
     if (rc) return rc;
     static kx_gait_curve curve;
-    if (kx_gait_builtin(kx_asset_dir(), gait, &curve, err, sizeof err) != 0) {
+    if (kx_gait_builtin(kx_assets_dir(), gait, &curve, err, sizeof err) != 0) {
         kx_model_free(&m);
         return kx_cmd_fail("inverse", KX_EXIT_USAGE, err);
     }

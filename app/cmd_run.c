@@ -9,7 +9,7 @@
 #include "kx_runner.h"
 #include "kx_script_check.h"
 #include "kx_session.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 #include "kx_model_file.h"
 #include "kx_render.h"
 #include "kx_replay.h"

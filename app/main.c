@@ -4,7 +4,7 @@
 ** input or usage, 3 a safety stop, 4 an I/O failure.
 */
 #include "kx_args.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 #include "kx_cmd.h"
 
 #include <stdio.h>

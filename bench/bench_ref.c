@@ -8,7 +8,7 @@
 #include "kx_clock.h"
 #include "kx_gait_csv.h"
 #include "kx_ref.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,8 +20,8 @@ int main(void)
     kx_model m;
     static kx_gait_curve g;
     char err[512];
-    if (kx_setup_model(NULL, NULL, NULL, &m, err, sizeof err) != 0 ||
-        kx_gait_builtin(kx_asset_dir(), NULL, &g, err, sizeof err) != 0) {
+    if (kx_assets_load_model(NULL, NULL, NULL, &m, err, sizeof err) != 0 ||
+        kx_gait_builtin(kx_assets_dir(), NULL, &g, err, sizeof err) != 0) {
         fprintf(stderr, "bench_ref: %s\n", err);
         return 1;
     }

@@ -8,7 +8,7 @@
 #include "kx_model_file.h"
 #include "kx_runner.h"
 #include "kx_session.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -1,6 +1,6 @@
 /*
 ** kx_replay — a run directory back into pictures.  Reads the log
-** (kx_runread), builds the model for the run's patient (kx_setup), and for
+** (kx_runread), builds the model for the run's patient (kx_assets), and for
 ** each frame time interpolates the log, solves the pose and draws it
 ** (kx_render); frames go to the encoder thread (kx_video) or to a PNG.
 */
@@ -13,7 +13,7 @@
 #include "kx_png.h"
 #include "kx_render.h"
 #include "kx_runread.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 #include "kx_video.h"
 
 #include <math.h>
@@ -87,7 +87,7 @@ static int replay_load(const char *dir, replay *r, char *err, size_t errsz)
         }
     kx_patient p = { r->d.height, r->d.mass, r->d.limb_load };
     char e2[512];
-    if (kx_setup_model(NULL, &p, NULL, &r->m, e2, sizeof e2) != 0) {
+    if (kx_assets_load_model(NULL, &p, NULL, &r->m, e2, sizeof e2) != 0) {
         snprintf(err, errsz, "%s: the run's patient: %s", dir, e2);
         return KX_EXIT_USAGE;
     }

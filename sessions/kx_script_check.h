@@ -46,7 +46,7 @@ double kx_script_phase_peak_velocity(const kx_phase *ph, const kx_gait_curve *c)
 
 /*
 ** The script's gait curve: a built-in one from asset_dir (the assets
-** directory, e.g. kx_asset_dir() in app/) or the CSV file s->gait
+** directory, e.g. kx_assets_dir() in app/) or the CSV file s->gait
 ** (already resolved against the script's directory; knee_deg column).
 ** Returns 0, or -1 with the reason in err.
 */

@@ -1,7 +1,7 @@
 #include "kx_session.h"
 #include "kx_model_file.h"
 #include "kx_script_check.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,14 +10,14 @@
 int kx_session_prepare(kx_session *s, char *err, size_t errsz)
 {
     char msg[1024];
-    if (kx_script_load_gait(&s->script, kx_asset_dir(), &s->curve, msg, sizeof msg) != 0) {
+    if (kx_script_load_gait(&s->script, kx_assets_dir(), &s->curve, msg, sizeof msg) != 0) {
         if (s->script.where_gait[0])
             snprintf(err, errsz, "%s: gait: %s", s->script.where_gait, msg);
         else
             snprintf(err, errsz, "%s: gait: %s", s->script.path, msg);
         return -1;
     }
-    if (kx_setup_model_from_spec(NULL, &s->spec, &s->script.patient, &s->model,
+    if (kx_assets_build_model(NULL, &s->spec, &s->script.patient, &s->model,
                                  err, errsz) != 0)
         return -1;
     s->have_model = 1;
@@ -38,7 +38,7 @@ int kx_session_begin(const char *path, const char *text, size_t len, const char 
 {
     memset(s, 0, sizeof *s);
     char p[4096];
-    snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_asset_dir());
+    snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_assets_dir());
     if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
     int rc = path ? kx_script_load(path, &s->spec, &s->script, err, errsz)
            : text ? kx_script_load_buffer(text, len, name, &s->spec, &s->script, err, errsz)

@@ -6,7 +6,7 @@
 #include "kx_test.h"
 #include "kx_bullet.h"
 #include "kx_ref.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -342,8 +342,8 @@ int main(void)
     char err[512];
     kx_model m, ml;
     kx_patient pat = {1.70, 72.0, 0}, patl = {1.70, 72.0, 1};
-    if (kx_setup_model(NULL, &pat, NULL, &m, err, sizeof err) != 0 ||
-        kx_setup_model(NULL, &patl, NULL, &ml, err, sizeof err) != 0) {
+    if (kx_assets_load_model(NULL, &pat, NULL, &m, err, sizeof err) != 0 ||
+        kx_assets_load_model(NULL, &patl, NULL, &ml, err, sizeof err) != 0) {
         fprintf(stderr, "model: %s\n", err);
         CHECK(0);
         return TEST_DONE();

@@ -2,7 +2,7 @@
 ** finite differences, stroke-driven solving, patient scaling, refusals. */
 #include "kx_test.h"
 #include "kx_kin.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 
 #include <string.h>
 
@@ -145,7 +145,7 @@ static void check_scaling(void)
     kx_model m;
     char err[512];
     kx_patient tall = { 1.90, 90.0, 0 };
-    CHECK(kx_setup_model(NULL, &tall, NULL, &m, err, sizeof err) == 0);
+    CHECK(kx_assets_load_model(NULL, &tall, NULL, &m, err, sizeof err) == 0);
     double d = 245.0 * (1.90 - 1.70);
     CHECK_NEAR(m.geom.E[1] * 1e3, -385.74 - d, 1e-9);
     CHECK_NEAR(m.geom.H[1] * 1e3, -419.87 - d, 1e-9);
@@ -161,7 +161,7 @@ int main(void)
 {
     kx_model m;
     char err[512];
-    if (kx_setup_model(NULL, NULL, NULL, &m, err, sizeof err) != 0) {
+    if (kx_assets_load_model(NULL, NULL, NULL, &m, err, sizeof err) != 0) {
         fprintf(stderr, "model: %s\n", err);
         return 1;
     }

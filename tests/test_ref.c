@@ -3,7 +3,7 @@
 #include "kx_test.h"
 #include "kx_gait_csv.h"
 #include "kx_ref.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 
 #include <string.h>
 
@@ -114,13 +114,13 @@ int main(void)
     kx_model m, ml;
     char err[512];
     static kx_gait_curve g;
-    if (kx_setup_model(NULL, NULL, NULL, &m, err, sizeof err) != 0 ||
-        kx_gait_builtin(kx_asset_dir(), NULL, &g, err, sizeof err) != 0) {
+    if (kx_assets_load_model(NULL, NULL, NULL, &m, err, sizeof err) != 0 ||
+        kx_gait_builtin(kx_assets_dir(), NULL, &g, err, sizeof err) != 0) {
         fprintf(stderr, "setup: %s\n", err);
         return 1;
     }
     kx_patient pl = { 1.70, 72.0, 1 };
-    CHECK(kx_setup_model(NULL, &pl, NULL, &ml, err, sizeof err) == 0);
+    CHECK(kx_assets_load_model(NULL, &pl, NULL, &ml, err, sizeof err) == 0);
     check_cycle(&m, &g);
     check_cycle(&ml, &g);
     check_static(&m);

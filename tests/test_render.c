@@ -24,7 +24,7 @@
 #include "kx_kin.h"
 #include "kx_png.h"
 #include "kx_render.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 #include "kx_video.h"
 
 #include <math.h>
@@ -112,7 +112,7 @@ int main(void)
 {
     kx_model m;
     char err[1024];
-    if (kx_setup_model(NULL, NULL, NULL, &m, err, sizeof err) != 0) {
+    if (kx_assets_load_model(NULL, NULL, NULL, &m, err, sizeof err) != 0) {
         fprintf(stderr, "test_render: %s\n", err);
         return 1;
     }

@@ -14,7 +14,7 @@
 #include "kx_gait_csv.h"
 #include "kx_kin.h"
 #include "kx_ref.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
@@ -607,7 +607,7 @@ static void test_paper(void)
 /* Loads the model for a script's patient. */
 static int model_for(const kx_script *s, kx_model *m)
 {
-    if (kx_setup_model(KX_ASSET_DIR, &s->patient, NULL, m, err, sizeof err)) {
+    if (kx_assets_load_model(KX_ASSET_DIR, &s->patient, NULL, m, err, sizeof err)) {
         fprintf(stderr, "model: %s\n", err);
         return -1;
     }
@@ -621,7 +621,7 @@ static void test_examples(void)
     kx_model_spec fspec;
     kx_model m0;
     /* The model file's spec (the source of truth at run time). */
-    CHECK(kx_setup_model(KX_ASSET_DIR, NULL, &fspec, &m0, err, sizeof err) == 0);
+    CHECK(kx_assets_load_model(KX_ASSET_DIR, NULL, &fspec, &m0, err, sizeof err) == 0);
     kx_model_free(&m0);
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
         char path[256];
@@ -718,7 +718,7 @@ static void test_check(void)
     kx_script s;
     kx_model m;
     kx_patient pd = spec.patient_default;
-    if (kx_setup_model(KX_ASSET_DIR, &pd, NULL, &m, err, sizeof err)) {
+    if (kx_assets_load_model(KX_ASSET_DIR, &pd, NULL, &m, err, sizeof err)) {
         CHECK(!"model loads");
         fprintf(stderr, "%s\n", err);
         return;

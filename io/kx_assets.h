@@ -1,30 +1,37 @@
 /*
-** kx_setup — loads the mechanism for a patient from the asset directory:
+** kx_assets — loads the mechanism for a patient from the asset directory:
 ** the model file (assets/kneexo-model.yaml), the element meshes
 ** (assets/meshes/, millimetres, through assimp) and the patient scaling.
 */
-#ifndef KX_SETUP_H
-#define KX_SETUP_H
+#ifndef KX_ASSETS_H
+#define KX_ASSETS_H
 
 #include <stddef.h>
 #include "kx_model.h"
 
-/* The asset directory: $KNEEXO_ASSETS if set, else the build's KX_ASSET_DIR. */
-const char *kx_asset_dir(void);
+/*
+** The data folder (the assets: kneexo-model.yaml, meshes/, gait/), found
+** in this order: $KNEEXO_DATA; $KNEEXO_ASSETS (its older name); the
+** folder ../share/kneexo beside the executable (an installed kneexo); the
+** same beside the shared libkneexo this code is in (a program built against
+** an installed library); else the source tree's assets/ (KX_ASSET_DIR, a
+** build that was not installed).
+*/
+const char *kx_assets_dir(void);
 
 /*
-** Loads the model file and meshes under asset_dir (NULL: kx_asset_dir())
+** Loads the model file and meshes under asset_dir (NULL: kx_assets_dir())
 ** and builds the model for the patient (NULL: the model file's default
 ** patient).  The spec read from the file is returned in *spec if non-NULL.
 ** Returns 0; -1 with the message in err: 2-class errors (a bad file, a
 ** patient out of range) are the only kind, all of them bad input.
 */
-int kx_setup_model(const char *asset_dir, const kx_patient *patient,
+int kx_assets_load_model(const char *asset_dir, const kx_patient *patient,
                    kx_model_spec *spec, kx_model *out, char *err, size_t errsz);
 
 /* Same from a spec already loaded (and possibly adjusted, e.g. a time step
 ** given on the command line). */
-int kx_setup_model_from_spec(const char *asset_dir, const kx_model_spec *spec,
+int kx_assets_build_model(const char *asset_dir, const kx_model_spec *spec,
                              const kx_patient *patient, kx_model *out,
                              char *err, size_t errsz);
 
