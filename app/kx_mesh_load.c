@@ -12,7 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 typedef struct {
     double p[3];
@@ -133,27 +135,70 @@ static int weld(kx_mesh *m, const char *path, char *err, size_t errsz)
     return 0;
 }
 
-int kx_mesh_load(const char *path, double scale, kx_mesh *out,
-                 char *err, size_t errsz)
+int kx_mesh_read_file(const char *path, void **data, size_t *len,
+                      char *err, size_t errsz)
 {
-    memset(out, 0, sizeof *out);
-    if (!(isfinite(scale) && scale > 0.0)) {
-        snprintf(err, errsz, "%s: scale %g is not a positive number", path, scale);
-        return -1;
-    }
+    *data = NULL;
+    *len = 0;
+    int fd = open(path, O_RDONLY | O_CLOEXEC);
     struct stat st;
-    if (stat(path, &st) != 0) {
+    if (fd < 0 || fstat(fd, &st) != 0) {
         snprintf(err, errsz, "%s: cannot open (%s)", path, strerror(errno));
+        if (fd >= 0) close(fd);
         return -1;
     }
-    if (S_ISDIR(st.st_mode)) {
-        snprintf(err, errsz, "%s: is a directory, not a mesh file", path);
+    if (!S_ISREG(st.st_mode) || st.st_size > KX_MESH_FILE_MAX) {
+        snprintf(err, errsz, "%s: %s", path, S_ISREG(st.st_mode)
+                 ? "too large for a mesh file" : "not a regular file");
+        close(fd);
         return -1;
     }
-    if (!S_ISREG(st.st_mode)) {
-        snprintf(err, errsz, "%s: not a regular file", path);
+    size_t cap = (size_t)st.st_size + 1, n = 0;
+    char *buf = malloc(cap);
+    if (!buf) {
+        snprintf(err, errsz, "%s: out of memory", path);
+        close(fd);
         return -1;
     }
+    for (;;) {
+        if (n == cap) {   /* the file grew since fstat */
+            if (cap > (size_t)KX_MESH_FILE_MAX) {
+                snprintf(err, errsz, "%s: too large for a mesh file", path);
+                free(buf);
+                close(fd);
+                return -1;
+            }
+            char *nb = realloc(buf, cap * 2);
+            if (!nb) {
+                snprintf(err, errsz, "%s: out of memory", path);
+                free(buf);
+                close(fd);
+                return -1;
+            }
+            buf = nb;
+            cap *= 2;
+        }
+        ssize_t r = read(fd, buf + n, cap - n);
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) {
+            snprintf(err, errsz, "%s: reading: %s", path, strerror(errno));
+            free(buf);
+            close(fd);
+            return -1;
+        }
+        if (r == 0) break;
+        n += (size_t)r;
+    }
+    close(fd);
+    *data = buf;
+    *len = n;
+    return 0;
+}
+
+/* The extension check shared by both entry points: the hint for assimp
+** (after the dot), or NULL with the message. */
+static const char *mesh_ext(const char *path, char *err, size_t errsz)
+{
     /* Only the formats the project's meshes use.  assimp 5.2's other
     ** importers were found (by fuzzing) to abort, crash or hang on malformed
     ** files (OFF, PLY); OBJ and STL survived the same fuzzing. */
@@ -162,11 +207,35 @@ int kx_mesh_load(const char *path, double scale, kx_mesh *out,
     if (!dot || (slash && dot < slash) ||
         (strcasecmp(dot, ".obj") != 0 && strcasecmp(dot, ".stl") != 0)) {
         snprintf(err, errsz, "%s: not a supported mesh file (expected .obj or .stl)", path);
+        return NULL;
+    }
+    return dot;
+}
+
+int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
+                        double scale, kx_mesh *out, char *err, size_t errsz)
+{
+    memset(out, 0, sizeof *out);
+    if (!(isfinite(scale) && scale > 0.0)) {
+        snprintf(err, errsz, "%s: scale %g is not a positive number", path, scale);
         return -1;
     }
-    const struct aiScene *sc = aiImportFile(path, aiProcess_Triangulate
-                                            | aiProcess_JoinIdenticalVertices
-                                            | aiProcess_PreTransformVertices);
+    const char *dot = mesh_ext(path, err, errsz);
+    if (!dot) return -1;
+    if (len == 0) {
+        snprintf(err, errsz, "%s: not a mesh (the file is empty)", path);
+        return -1;
+    }
+    if (len > KX_MESH_FILE_MAX) {
+        snprintf(err, errsz, "%s: too large (%zu bytes, at most %d)", path, len,
+                 KX_MESH_FILE_MAX);
+        return -1;
+    }
+    const struct aiScene *sc = aiImportFileFromMemory(data, (unsigned)len,
+                                                      aiProcess_Triangulate
+                                                      | aiProcess_JoinIdenticalVertices
+                                                      | aiProcess_PreTransformVertices,
+                                                      dot + 1);
     if (!sc) {
         const char *why = aiGetErrorString();
         snprintf(err, errsz, "%s: not a mesh (assimp: %s)", path,
@@ -198,4 +267,39 @@ int kx_mesh_load(const char *path, double scale, kx_mesh *out,
     }
     *out = m;
     return 0;
+}
+
+int kx_mesh_load(const char *path, double scale, kx_mesh *out,
+                 char *err, size_t errsz)
+{
+    memset(out, 0, sizeof *out);
+    if (!(isfinite(scale) && scale > 0.0)) {
+        snprintf(err, errsz, "%s: scale %g is not a positive number", path, scale);
+        return -1;
+    }
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        snprintf(err, errsz, "%s: cannot open (%s)", path, strerror(errno));
+        return -1;
+    }
+    if (S_ISDIR(st.st_mode)) {
+        snprintf(err, errsz, "%s: is a directory, not a mesh file", path);
+        return -1;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        snprintf(err, errsz, "%s: not a regular file", path);
+        return -1;
+    }
+    if (!mesh_ext(path, err, errsz)) return -1;
+    if (st.st_size > KX_MESH_FILE_MAX) {
+        snprintf(err, errsz, "%s: too large (%lld bytes, at most %d)", path,
+                 (long long)st.st_size, KX_MESH_FILE_MAX);
+        return -1;
+    }
+    void *data = NULL;
+    size_t len = 0;
+    if (kx_mesh_read_file(path, &data, &len, err, errsz) != 0) return -1;
+    int rc = kx_mesh_load_buffer(data, len, path, scale, out, err, errsz);
+    free(data);
+    return rc;
 }

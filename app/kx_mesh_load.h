@@ -22,4 +22,20 @@
 int kx_mesh_load(const char *path, double scale, kx_mesh *out,
                  char *err, size_t errsz);
 
+/* Largest mesh file accepted, bytes. */
+#define KX_MESH_FILE_MAX (256 * 1024 * 1024)
+
+/*
+** kx_mesh_load of a file's bytes already in memory (the same import, from
+** memory: what kx_mesh_load does after reading the file).  path names the
+** file in messages and gives the format by its extension (.obj, .stl).
+*/
+int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
+                        double scale, kx_mesh *out, char *err, size_t errsz);
+
+/* Reads a whole regular file (at most KX_MESH_FILE_MAX bytes) into a
+** malloc'd buffer (free it).  Returns 0, or -1 with "PATH: why". */
+int kx_mesh_read_file(const char *path, void **data, size_t *len,
+                      char *err, size_t errsz);
+
 #endif

@@ -1,5 +1,5 @@
 #include "kx_setup.h"
-#include "kx_mesh_load.h"
+#include "kx_mesh_cache.h"
 #include "kx_model_file.h"
 
 #include <stdio.h>
@@ -24,7 +24,7 @@ int kx_setup_model_from_spec(const char *asset_dir, const kx_model_spec *sp,
     int rc = 0;
     for (int i = 0; i < KX_NBODY && rc == 0; i++) {
         snprintf(path, sizeof path, "%s/meshes/%s", asset_dir, spec.element[i].mesh);
-        rc = kx_mesh_load(path, 1e-3, &meshes[i], err, errsz);
+        rc = kx_mesh_load_cached(path, 1e-3, &meshes[i], NULL, err, errsz);
     }
     if (rc == 0) rc = kx_model_build(&spec, meshes, patient, out, err, errsz);
     for (int i = 0; i < KX_NBODY; i++) kx_mesh_free(&meshes[i]);

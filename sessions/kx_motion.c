@@ -54,6 +54,7 @@ struct kx_motion {
     double t_stop, tau_stop, th_s, V, A, c3, c4, th_end, jerk;
     kx_motion_sample at_stop;
     double glx[GL_N], glw[GL_N];
+    unsigned long rev;      /* counts calls that may rewrite the schedule */
 };
 
 static int fail(char *err, size_t errsz, const char *fmt, ...)
@@ -549,6 +550,7 @@ void kx_motion_eval(const kx_motion *m, double t, kx_motion_sample *out)
 }
 
 double kx_motion_end_time(const kx_motion *m) { return m->t_end; }
+unsigned long kx_motion_revision(const kx_motion *m) { return m->rev; }
 
 int kx_motion_nsegments(const kx_motion *m)
 {
@@ -719,6 +721,7 @@ static int heading_to_rest(const kx_motion *m)
 int kx_motion_change(kx_motion *m, double t, double cycle_s, double lo,
                      double hi, double ramp_s, char *err, size_t errsz)
 {
+    m->rev++;
     if (!isfinite(cycle_s) || cycle_s <= 0.0)
         return fail(err, errsz, "change at t = %.6g s: refused, cycle_s must be > 0 s (got %g)",
                     t, cycle_s);
@@ -814,16 +817,19 @@ bad:
 
 int kx_motion_pause(kx_motion *m, double t, double ramp_s, char *err, size_t errsz)
 {
+    m->rev++;
     return to_rest(m, t, ramp_s, 0, err, errsz);
 }
 
 int kx_motion_finish(kx_motion *m, double t, double ramp_s, char *err, size_t errsz)
 {
+    m->rev++;
     return to_rest(m, t, ramp_s, 1, err, errsz);
 }
 
 int kx_motion_resume(kx_motion *m, double t, double ramp_s, char *err, size_t errsz)
 {
+    m->rev++;
     kx_motion *n = control_begin(m, "resume", t, ramp_s, err, errsz);
     if (!n) return -1;
     int ph = n->nph_kept - 1, added;
@@ -848,6 +854,7 @@ bad:
 
 int kx_motion_stop(kx_motion *m, double t_stop, double tau, char *err, size_t errsz)
 {
+    m->rev++;
     if (m->stopped)
         return fail(err, errsz, "stop at t = %.6g s: refused, already stopped at %.6g s",
                     t_stop, m->t_stop);

@@ -187,6 +187,11 @@ void kx_motion_eval(const kx_motion *m, double t, kx_motion_sample *out);
 void kx_motion_eval_cursor(const kx_motion *m, kx_motion_cursor *cur,
                            double t, kx_motion_sample *out);
 
+/* Changes whenever a call (_change, _pause, _resume, _finish, _stop, even
+** a refused one) may have rewritten the schedule: a sample evaluated under
+** the same revision at the same t is still the command. */
+unsigned long kx_motion_revision(const kx_motion *m);
+
 /* End of the session, s: the script's end (walking + rest of every phase),
 ** INFINITY after a live control until _finish or _stop sets it. */
 double kx_motion_end_time(const kx_motion *m);

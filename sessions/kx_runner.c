@@ -46,6 +46,13 @@ struct kx_runner {
     int last_phase;
     double next_progress_t;
     int fallbacks;
+    /* The command evaluated for t_{n+1} in the last step, reused as the
+    ** sample of t_n in this one while the motion's revision is unchanged
+    ** (one motion-law evaluation per step instead of two). */
+    kx_motion_sample next_ms;
+    double next_t;
+    unsigned long next_rev;
+    int next_have;
 };
 
 static void summary_init(kx_run_summary *u)
@@ -246,10 +253,17 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
 
         /* The command at t_{n+1}. */
         kx_pose pc;
-        kx_motion_sample mc;
+        kx_motion_sample mc, ms;
         double q1[KX_NQ];
+        int have_ms = r->next_have && r->next_t == t;
+        if (have_ms) ms = r->next_ms;
+        unsigned long ms_rev = r->next_rev;
         memcpy(q1, r->cmd_q, sizeof q1);
+        r->next_rev = kx_motion_revision(r->mo);
         kx_motion_eval(r->mo, t1, &mc);
+        r->next_ms = mc;
+        r->next_t = t1;
+        r->next_have = 1;
         double s1_next = r->s1_n;
         int reach = kx_kin_solve_knee(r->m, mc.theta, q1, &pc, msg, sizeof msg);
         if (reach == 0) {
@@ -279,8 +293,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         r->k++;
         if (t < -1e-12) continue;   /* pre-roll: not logged */
 
-        kx_motion_sample ms;
-        kx_motion_eval(r->mo, t, &ms);
+        if (!have_ms || ms_rev != kx_motion_revision(r->mo))
+            kx_motion_eval(r->mo, t, &ms);
         int ph = ms.phase;
         if (ph < 0) ph = 0;
         if (ph >= r->nphase) ph = r->nphase - 1;
