@@ -1,4 +1,5 @@
 #include "kx_clock.h"
+#include "kx_fmt.h"
 #include "kx_runlog.h"
 #include "kx_sha256.h"
 
@@ -16,17 +17,36 @@ const char kx_runlog_header[] =
     "b_fy_N,i_x_mm,i_y_mm,loop_err_mm,ref_actuator_force_N,ref_b_fx_N,ref_b_fy_N,"
     "ref_i_x_mm,ref_i_y_mm,state";
 
+/* The row's text: the same as
+**   snprintf(buf, bufsz, "%.4f,%d,%.6f,%.5f,%.4f,%.6f,%.5f,%.6f,%.6f,%.5f,%.5f,"
+**            "%.5f,%.5f,%.5f,%.5f,%.3e,%.5f,%.5f,%.5f,%.5f,%.5f,%d", ...)
+** with the fixed-point numbers written by kx_fmt_fixed (printf's digits,
+** several times faster; bench/bench_startup measures it). */
 void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz)
 {
-    snprintf(buf, bufsz,
-             "%.4f,%d,%.6f,%.5f,%.4f,%.6f,%.5f,%.6f,%.6f,%.5f,%.5f,%.5f,%.5f,"
-             "%.5f,%.5f,%.3e,%.5f,%.5f,%.5f,%.5f,%.5f,%d",
-             s->t, s->phase, s->knee_cmd / DEG, s->knee_cmd_vel / DEG,
-             s->knee_cmd_acc / DEG, s->knee / DEG, s->knee_vel / DEG,
-             s->s1_cmd * 1e3, s->s1 * 1e3, s->force, s->power, s->b[0], s->b[1],
-             s->i[0] * 1e3, s->i[1] * 1e3, s->loop_err * 1e3, s->ref_force,
-             s->ref_b[0], s->ref_b[1], s->ref_i[0] * 1e3, s->ref_i[1] * 1e3,
-             s->state);
+    const double v[18] = {
+        s->knee_cmd / DEG, s->knee_cmd_vel / DEG, s->knee_cmd_acc / DEG,
+        s->knee / DEG, s->knee_vel / DEG, s->s1_cmd * 1e3, s->s1 * 1e3, s->force,
+        s->power, s->b[0], s->b[1], s->i[0] * 1e3, s->i[1] * 1e3,
+        /* loop_err (%.3e) goes between */
+        s->ref_force, s->ref_b[0], s->ref_b[1], s->ref_i[0] * 1e3, s->ref_i[1] * 1e3
+    };
+    static const signed char dec[18] = { 6, 5, 4, 6, 5, 6, 6, 5, 5, 5, 5, 5, 5,
+                                         5, 5, 5, 5, 5 };
+    char tmp[24 * KX_FMT_FIXED_MAX];
+    char *p = kx_fmt_fixed(tmp, s->t, 4);
+    p += sprintf(p, ",%d", s->phase);
+    for (int i = 0; i < 18; i++) {
+        *p++ = ',';
+        p = kx_fmt_fixed(p, v[i], dec[i]);
+        if (i == 12) p += sprintf(p, ",%.3e", s->loop_err * 1e3);
+    }
+    p += sprintf(p, ",%d", s->state);
+    size_t n = (size_t)(p - tmp);
+    if (bufsz == 0) return;
+    if (n >= bufsz) n = bufsz - 1;
+    memcpy(buf, tmp, n);
+    buf[n] = 0;
 }
 
 static int sink_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)

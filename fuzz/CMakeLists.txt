@@ -26,9 +26,10 @@ target_compile_definitions(kxfz_sessions PRIVATE _POSIX_C_SOURCE=200809L)
 target_compile_options(kxfz_sessions PRIVATE ${KX_FZ_LIB_FLAGS})
 
 set(KX_FZ_APP_SRC ${CMAKE_SOURCE_DIR}/app/kx_model_file.c ${CMAKE_SOURCE_DIR}/app/kx_mesh_load.c
-                  ${CMAKE_SOURCE_DIR}/app/kx_setup.c)
+                  ${CMAKE_SOURCE_DIR}/app/kx_setup.c ${CMAKE_SOURCE_DIR}/io/kx_mesh_cache.c)
 add_library(kxfz_app STATIC ${KX_FZ_APP_SRC} ${CMAKE_CURRENT_SOURCE_DIR}/kx_fuzz_util.c)
-target_include_directories(kxfz_app PUBLIC ${CMAKE_SOURCE_DIR}/app ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(kxfz_app PUBLIC ${CMAKE_SOURCE_DIR}/app ${CMAKE_SOURCE_DIR}/io
+                           ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kxfz_app PUBLIC kxfz_sessions kxfz_physics PkgConfig::ASSIMP PkgConfig::CJSON)
 target_compile_definitions(kxfz_app PUBLIC
   KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"

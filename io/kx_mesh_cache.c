@@ -14,6 +14,7 @@
 ** The checksum only detects damage (a torn or truncated write, a flipped
 ** bit), so it is a cheap 64-bit hash; the key is the SHA-256.
 */
+#define _POSIX_C_SOURCE 200809L   /* mkstemp */
 #include "kx_mesh_cache.h"
 #include "kx_mesh_load.h"
 #include "kx_sha256.h"
