@@ -57,6 +57,22 @@ struct Element {
     double mass;       /* kg */
 };
 
+/*
+** The world without collision detection.  Every collider is added with
+** collision mask 0 (they exist only so the island manager hands the
+** multibody constraints to the solver), so the broadphase never pairs
+** anything and the narrowphase never runs: the results are the same with
+** and without it, bit for bit.  What it still cost per step was the AABB
+** update of every collider and the broadphase's tree maintenance, about 2 %
+** of a session (callgrind).  A collider that should collide would need the
+** base class's performDiscreteCollisionDetection back.
+*/
+class NoContactWorld : public btMultiBodyDynamicsWorld {
+public:
+    using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+    void performDiscreteCollisionDetection() override {}
+};
+
 } /* namespace */
 
 struct kx_sim {
@@ -382,7 +398,7 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
         s->mlcp_solver = new btMultiBodyMLCPConstraintSolver(s->mlcp);
         s->solver = s->mlcp_solver;
     }
-    s->world = new btMultiBodyDynamicsWorld(s->disp, s->bp, s->solver, s->cconf);
+    s->world = new NoContactWorld(s->disp, s->bp, s->solver, s->cconf);
     s->world->setGravity(btVector3(0, -m->gravity, 0));
     btContactSolverInfo &si = s->world->getSolverInfo();
     si.m_globalCfm = so->cfm;
