@@ -53,6 +53,9 @@ target_link_libraries(kxphysics PUBLIC PkgConfig::BULLET m)
 
 # io: files (atomic replacement through mkstemp + rename, io/kx_file.h).
 file(GLOB KX_IO_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/io/*.c)
+# The mesh cache calls the mesh loader (app/ until the house moves it to
+# io/): built in kxapp for now.
+list(REMOVE_ITEM KX_IO_SRC ${CMAKE_SOURCE_DIR}/io/kx_mesh_cache.c)
 add_library(kxio STATIC ${KX_IO_SRC})
 target_include_directories(kxio PUBLIC ${CMAKE_SOURCE_DIR}/io)
 target_compile_definitions(kxio PRIVATE _GNU_SOURCE)
@@ -69,9 +72,7 @@ file(GLOB KX_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 list(REMOVE_ITEM KX_APP_SRC ${CMAKE_SOURCE_DIR}/app/main.c)
 add_library(kxapp STATIC ${KX_APP_SRC})
 target_include_directories(kxapp PUBLIC ${CMAKE_SOURCE_DIR}/app)
-# io/ (issue 11's layout): the mesh cache, in kxapp until io is a target.
 target_sources(kxapp PRIVATE ${CMAKE_SOURCE_DIR}/io/kx_mesh_cache.c)
-target_include_directories(kxapp PUBLIC ${CMAKE_SOURCE_DIR}/io)
 target_link_libraries(kxapp PUBLIC kxsessions kxphysics PkgConfig::ASSIMP PkgConfig::CJSON)
 target_compile_definitions(kxapp PUBLIC
   KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"

@@ -14,8 +14,8 @@
 ** The checksum only detects damage (a torn or truncated write, a flipped
 ** bit), so it is a cheap 64-bit hash; the key is the SHA-256.
 */
-#define _POSIX_C_SOURCE 200809L   /* mkstemp */
 #include "kx_mesh_cache.h"
+#include "kx_file.h"
 #include "kx_mesh_load.h"
 #include "kx_sha256.h"
 
@@ -134,20 +134,8 @@ static int entry_parse(const char *b, size_t n, const char key[65], kx_mesh *out
     return 0;
 }
 
-static int write_all(int fd, const void *p, size_t n)
-{
-    const char *c = p;
-    while (n > 0) {
-        ssize_t w = write(fd, c, n);
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) return -1;
-        c += w;
-        n -= (size_t)w;
-    }
-    return 0;
-}
-
-/* Stores an entry: unique temporary file in the folder, then rename.
+/* Stores an entry (kx_file_write_atomic: a unique temporary file beside
+** it, then rename).
 ** Failures are ignored (the next start imports again). */
 static void entry_store(const char *dir, const char *file, const char key[65],
                         const kx_mesh *m)
@@ -181,13 +169,9 @@ static void entry_store(const char *dir, const char *file, const char key[65],
         *sl = '/';
     }
 
-    char tmp[4200];
-    snprintf(tmp, sizeof tmp, "%s/.mesh-tmp-XXXXXX", dir);
-    int fd = mkstemp(tmp);
-    if (fd < 0) { free(b); return; }
-    int ok = write_all(fd, b, n) == 0;
-    if (close(fd) != 0) ok = 0;
-    if (!ok || rename(tmp, file) != 0) unlink(tmp);
+    /* No fsync: a torn entry after a crash is detected and rewritten. */
+    char err[64];
+    (void)kx_file_write_atomic(file, b, n, 0, err, sizeof err);
     free(b);
 }
 

@@ -51,7 +51,9 @@ static void count_dir(const char *dir, int *entries, int *temps)
     struct dirent *e;
     while ((e = readdir(d)) != NULL) {
         if (strncmp(e->d_name, "mesh-", 5) == 0) (*entries)++;
-        if (strncmp(e->d_name, ".mesh-tmp-", 10) == 0) (*temps)++;
+        /* kx_file_write_atomic's temporaries: ".NAME.XXXXXX" */
+        if (e->d_name[0] == '.' && strcmp(e->d_name, ".") != 0 &&
+            strcmp(e->d_name, "..") != 0) (*temps)++;
     }
     closedir(d);
 }
