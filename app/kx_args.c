@@ -1,4 +1,5 @@
 #include "kx_args.h"
+#include "kx_bounds.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -102,5 +103,20 @@ int kx_arg_size(const char *flag, const char *text, int lo, int hi,
         return -1;
     *w = (int)a;
     *h = (int)b;
+    return 0;
+}
+
+int kx_arg_bound(const char *flag, const char *text, int id, double *out,
+                 char *err, size_t errsz)
+{
+    const kx_bound *b = kx_bound_get(id);
+    double v;
+    if (!b) {
+        snprintf(err, errsz, "%s: unknown bound", flag);
+        return -1;
+    }
+    if (kx_arg_number(flag, text, -INFINITY, INFINITY, &v, err, errsz) != 0) return -1;
+    if (kx_bound_check(id, v, flag, err, errsz) != 0) return -1;
+    *out = v;
     return 0;
 }

@@ -13,6 +13,9 @@ int kx_arg_number(const char *flag, const char *text, double lo, double hi,
 /* Strict integer in [lo, hi]. */
 int kx_arg_int(const char *flag, const char *text, long lo, long hi,
                long *out, char *err, size_t errsz);
+/* A number in the bounds table's row id (kx_bounds.h). */
+int kx_arg_bound(const char *flag, const char *text, int id, double *out,
+                 char *err, size_t errsz);
 /* A range flag's two values "LO HI", each in [lo, hi], with LO < HI. */
 int kx_arg_range(const char *flag, const char *text_lo, const char *text_hi,
                  double lo, double hi, double *a, double *b, char *err, size_t errsz);

@@ -1,5 +1,6 @@
 #include "kx_cmd.h"
 #include "kx_args.h"
+#include "kx_bounds.h"
 
 #include <errno.h>
 #include <string.h>
@@ -10,12 +11,12 @@ int kx_cmd_patient_flag(int argc, char **argv, int *i, kx_patient *p,
     const char *a = argv[*i];
     const char *v = (*i + 1 < argc) ? argv[*i + 1] : NULL;
     if (!strcmp(a, "--height-m")) {
-        if (kx_arg_number(a, v, 1.20, 2.20, &p->height, err, errsz) != 0) return -1;
+        if (kx_arg_bound(a, v, KX_BOUND_HEIGHT_M, &p->height, err, errsz) != 0) return -1;
         (*i)++;
         return 1;
     }
     if (!strcmp(a, "--mass-kg")) {
-        if (kx_arg_number(a, v, 30.0, 200.0, &p->mass, err, errsz) != 0) return -1;
+        if (kx_arg_bound(a, v, KX_BOUND_MASS_KG, &p->mass, err, errsz) != 0) return -1;
         (*i)++;
         return 1;
     }

@@ -48,6 +48,23 @@ int kx_session_begin(const char *path, const char *text, size_t len, const char 
     return 0;
 }
 
+int kx_session_validate(const char *path, int max_errors, kx_session *s, int *nerrors,
+                        char *err, size_t errsz)
+{
+    memset(s, 0, sizeof *s);
+    *nerrors = 1;
+    char p[4096];
+    snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_asset_dir());
+    if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
+    if (kx_script_load_all(path, &s->spec, max_errors, nerrors, &s->script, err, errsz) != 0)
+        return -1;
+    s->have_script = 1;
+    *nerrors = 1;
+    if (kx_session_prepare(s, err, errsz) != 0) return -1;
+    *nerrors = 0;
+    return 0;
+}
+
 int kx_session_load(const char *path, kx_session *s, char *err, size_t errsz)
 {
     if (kx_session_begin(path, NULL, 0, NULL, s, err, errsz) != 0) return -1;

@@ -36,6 +36,12 @@ int kx_session_begin(const char *path, const char *text, size_t len, const char 
 ** exit 2). */
 int kx_session_load(const char *path, kx_session *s, char *err, size_t errsz);
 
+/* kx_session_load of a file, collecting up to max_errors refusals of the
+** script (kx_script_load_all; newline-separated in err, *nerrors found);
+** the checks against the mechanism add one.  Returns 0 (*nerrors = 0) or -1. */
+int kx_session_validate(const char *path, int max_errors, kx_session *s, int *nerrors,
+                        char *err, size_t errsz);
+
 /* Same from a script already parsed into s->script (with s->spec filled). */
 int kx_session_prepare(kx_session *s, char *err, size_t errsz);
 

@@ -25,6 +25,7 @@ static const kx_command commands[] = {
     { "plot", kx_cmd_plot },
     { "live", kx_cmd_live },
     { "compare", kx_cmd_compare },
+    { "keys", kx_cmd_keys },
 };
 
 const kx_command *kx_command_find(const char *name)
@@ -53,7 +54,8 @@ static void usage(FILE *f)
 "  run         [SESSION.yaml] [--out DIR] [--quiet] [--rate HZ] [--video]\n"
 "              simulate a session script (default: the paper's case) into a new\n"
 "              run directory under DIR (default runs/)\n"
-"  validate    SESSION.yaml      check a script without running it\n"
+"  validate    SESSION.yaml ...  check scripts without running them (every\n"
+"              error of each, up to 20)\n"
 "  summary     RUN_DIR           the summary table of a run\n"
 "  compare     RUN_DIR GOLDEN_DIR [--tol COLUMN=ABS,REL ...]\n"
 "              compare a run with a golden log (exit 1 on a mismatch)\n"
@@ -66,6 +68,7 @@ static void usage(FILE *f)
 "  live        [SESSION.yaml] [--realtime X] | --headless --control FILE|-\n"
 "              [--out DIR] [--ramp-s S] | --headless --replay RUN_DIR\n"
 "              a session changed as it runs (window, or control commands)\n"
+"  keys        [--markdown]      the session-script keys (the README's table)\n"
 "  version     print the version\n"
 "\n"
 "exit codes: 0 ok, 1 internal failure, 2 bad input, 3 safety stop, 4 I/O failure\n");

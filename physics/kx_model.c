@@ -2,6 +2,7 @@
 ** kx_model — building the immutable mechanism model for a patient.
 */
 #include "kx_model.h"
+#include "kx_bounds.h"
 #include "kx_kin.h"
 
 #include <math.h>
@@ -115,16 +116,9 @@ int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
 {
     memset(out, 0, sizeof *out);
     const kx_patient *pt = patient ? patient : &spec->patient_default;
-    if (!(isfinite(pt->height) && pt->height >= 1.20 && pt->height <= 2.20)) {
-        snprintf(err, errsz, "patient height %g m is outside [1.20, 2.20] m",
-                 pt->height);
+    if (kx_bound_check(KX_BOUND_HEIGHT_M, pt->height, "patient height", err, errsz) ||
+        kx_bound_check(KX_BOUND_MASS_KG, pt->mass, "patient mass", err, errsz))
         return -1;
-    }
-    if (!(isfinite(pt->mass) && pt->mass >= 30.0 && pt->mass <= 200.0)) {
-        snprintf(err, errsz, "patient mass %g kg is outside [30, 200] kg",
-                 pt->mass);
-        return -1;
-    }
     const kx_geometry *g0 = &spec->geom;
     double lens[] = { g0->L2, g0->AB, g0->BC, g0->CD, g0->ED, g0->EF,
                       g0->DF, g0->GF, g0->GH, g0->HI };

@@ -409,6 +409,17 @@ int kx_motion_build(const kx_script *s, const kx_gait_curve *c,
         double r_in = 0.0, r_out = 0.0;
         if (need_in) r_in = fmin(p->ramp_s, down ? 0.5 * d : d);
         if (down) r_out = fmin(p->ramp_s, need_in ? 0.5 * d : d);
+        /* A ramp faster than the safety stop's own deceleration is a step
+        ** for the device (a default ramp_s shortened to a short phase). */
+        if ((need_in && r_in < KX_MOTION_STOP_MAX_S * (1 - 1e-12)) ||
+            (down && r_out < KX_MOTION_STOP_MAX_S * (1 - 1e-12))) {
+            kx_motion_free(m);
+            return phase_fail(p, i, err, errsz, need_in && down
+                ? "the walking time is too short: this phase ramps up and down, and each ramp "
+                  "needs at least 0.25 s (the safety stop's deceleration); walking time"
+                : "the walking time is too short for its ramp of at least 0.25 s (the safety "
+                  "stop's deceleration); walking time", d);
+        }
         m->ph_t[i] = t;
         m->ph_cycle[i] = p->cycle_s;
         TRY(add_event(m, t, KX_MOTION_EV_PHASE_START, i, err, errsz,

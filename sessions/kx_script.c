@@ -13,10 +13,13 @@
 #include "kx_script.h"
 #include "kx_yaml.h"
 #include "kx_gait_csv.h"
+#include "kx_keys.h"
+#include "kx_bounds.h"
 
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -65,6 +68,27 @@ static void what_of(const kx_yaml_node *n, char *buf, size_t bufsz)
                  n->len > 48 ? "..." : "", n->plain ? "" : "\"");
 }
 
+/* Records a warning at node n (kept up to KX_SCRIPT_MAX_WARNINGS, counted). */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+static void warn(kx_script *s, const kx_yaml_node *n, const char *fmt, ...)
+{
+    char where[KX_SCRIPT_WHERE_MAX], path[256];
+    va_list ap;
+    if (s->nwarnings < KX_SCRIPT_MAX_WARNINGS) {
+        char *w = s->warnings[s->nwarnings];
+        int k = snprintf(w, KX_SCRIPT_WARNING_MAX, "%s: %s: warning: ",
+                         kx_yaml_where(n, where, sizeof where), kx_yaml_path(n, path, sizeof path));
+        if (k > 0 && k < KX_SCRIPT_WARNING_MAX) {
+            va_start(ap, fmt);
+            vsnprintf(w + k, KX_SCRIPT_WARNING_MAX - (size_t)k, fmt, ap);
+            va_end(ap);
+        }
+    }
+    s->nwarnings++;
+}
+
 /* Later of two nodes in the file (for "both given" messages). */
 static const kx_yaml_node *later(const kx_yaml_node *a, const kx_yaml_node *b)
 {
@@ -110,14 +134,14 @@ static double snap(double v, double lim, double lim_si, double to_si)
 static int parse_patient(const kx_yaml_node *root, const kx_model_spec *spec,
                          kx_patient *p, char *err, size_t errsz)
 {
-    static const char *const keys[] = { "height_m", "mass_kg", "limb_load", NULL };
+    const char *const *keys = kx_keys_allowed("patient");
     const kx_yaml_node *n = kx_yaml_map_find(root, "patient");
     *p = spec->patient_default;
     if (!n)
         return 0;
     if (kx_yaml_map_check_keys(n, keys, NULL, err, errsz) ||
-        kx_yaml_get_number(n, "height_m", 1.20, 2.20, 1, p->height, &p->height, err, errsz) ||
-        kx_yaml_get_number(n, "mass_kg", 30.0, 200.0, 1, p->mass, &p->mass, err, errsz) ||
+        kx_keys_get_number(n, "patient", "height_m", 1, p->height, &p->height, err, errsz) ||
+        kx_keys_get_number(n, "patient", "mass_kg", 1, p->mass, &p->mass, err, errsz) ||
         kx_yaml_get_bool(n, "limb_load", 1, p->limb_load, &p->limb_load, err, errsz))
         return -1;
     return 0;
@@ -126,8 +150,7 @@ static int parse_patient(const kx_yaml_node *root, const kx_model_spec *spec,
 static int parse_device(const kx_yaml_node *root, const kx_model_spec *spec,
                         kx_limits *L, char *err, size_t errsz)
 {
-    static const char *const keys[] = { "max_force_N", "stroke_mm", "knee_range_deg",
-                                        "max_knee_velocity_deg_s", NULL };
+    const char *const *keys = kx_keys_allowed("device");
     const kx_limits *M = &spec->limits;
     const kx_yaml_node *n = kx_yaml_map_find(root, "device"), *v;
     double a, b;
@@ -291,7 +314,7 @@ static int parse_size(const char *t, int *w, int *h)
 static int parse_output(const kx_yaml_node *root, const kx_model_spec *spec,
                         kx_script_output *o, char *err, size_t errsz)
 {
-    static const char *const keys[] = { "video", "fps", "size", "camera", "log_rate_hz", NULL };
+    const char *const *keys = kx_keys_allowed("output");
     const kx_yaml_node *n = kx_yaml_map_find(root, "output"), *v;
     char buf[64];
     long fps = 30;
@@ -305,9 +328,9 @@ static int parse_output(const kx_yaml_node *root, const kx_model_spec *spec,
         return 0;
     if (kx_yaml_map_check_keys(n, keys, NULL, err, errsz) ||
         kx_yaml_get_bool(n, "video", 1, 0, &o->video, err, errsz) ||
-        kx_yaml_get_int(n, "fps", 1, 120, 1, 30, &fps, err, errsz) ||
-        kx_yaml_get_number(n, "log_rate_hz", 1.0, 1000.0, 1, 200.0, &o->log_rate_hz,
-                           err, errsz))
+        kx_yaml_get_int(n, "fps", (long)kx_bound_get(KX_BOUND_FPS)->lo,
+                        (long)kx_bound_get(KX_BOUND_FPS)->hi, 1, 30, &fps, err, errsz) ||
+        kx_keys_get_number(n, "output", "log_rate_hz", 0, 0, &o->log_rate_hz, err, errsz))
         return -1;
     /* A logged sample is a physics step: the rate must divide the physics
     ** rate (1/dt of the model). */
@@ -348,8 +371,7 @@ static int parse_output(const kx_yaml_node *root, const kx_model_spec *spec,
 static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *total,
                        char *err, size_t errsz)
 {
-    static const char *const keys[] = { "name", "cycles", "duration_s", "cycle_s",
-                                        "speed_kmh", "knee_deg", "ramp_s", "rest_s", NULL };
+    const char *const *keys = kx_keys_allowed("phases");
     kx_phase *ph = &s->phases[i];
     const kx_yaml_node *nc, *nd, *nt, *nv, *nk, *v;
     char defname[32];
@@ -376,11 +398,11 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
     if (nt) {
         ph->speed_kind = KX_SPEED_CYCLE_S;
         ph->speed_kmh = 0.0;
-        if (kx_yaml_number(nt, NULL, 0.8, 20.0, &ph->cycle_s, err, errsz))
+        if (kx_keys_number(nt, "phases", "cycle_s", &ph->cycle_s, err, errsz))
             return -1;
     } else {
         ph->speed_kind = KX_SPEED_KMH;
-        if (kx_yaml_number(nv, NULL, 0.5, 9.0, &ph->speed_kmh, err, errsz))
+        if (kx_keys_number(nv, "phases", "speed_kmh", &ph->speed_kmh, err, errsz))
             return -1;
         ph->cycle_s = 0.52 + 0.72 / (ph->speed_kmh / 3.6);
     }
@@ -395,14 +417,19 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
                              "missing the length: give cycles (> 0) or duration_s (s, > 0)");
     if (nc) {
         ph->length_kind = KX_LEN_CYCLES;
-        if (kx_yaml_number_b(nc, NULL, 0.0, 100000.0, KX_YAML_LO_OPEN, &ph->cycles,
-                             err, errsz))
+        if (kx_keys_number(nc, "phases", "cycles", &ph->cycles, err, errsz))
             return -1;
         ph->duration = ph->cycles * ph->cycle_s;
+        if (ph->duration < kx_bound_get(KX_BOUND_DURATION_S)->lo) {
+            char range[64];
+            return kx_yaml_error(nc, err, errsz, "%.15g cycles of %.15g s walk for %.15g s, "
+                                 "expected a walking time in %s (the run needs at least a "
+                                 "few physics steps)", ph->cycles, ph->cycle_s, ph->duration,
+                                 kx_bound_text(KX_BOUND_DURATION_S, range, sizeof range));
+        }
     } else {
         ph->length_kind = KX_LEN_DURATION;
-        if (kx_yaml_number_b(nd, NULL, 0.0, KX_SCRIPT_MAX_SESSION_S, KX_YAML_LO_OPEN,
-                             &ph->duration, err, errsz))
+        if (kx_keys_number(nd, "phases", "duration_s", &ph->duration, err, errsz))
             return -1;
         ph->cycles = ph->duration / ph->cycle_s;
     }
@@ -428,17 +455,28 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
                                  "[%.15g, %.15g] deg is outside the device knee range "
                                  "[%.15g, %.15g] deg", a, b, lo, hi);
         ph->normative = 0;
+        if (fabs(a) <= 3.2 && fabs(b) <= 3.2 && b - a < 3.2)
+            warn(s, nk, "[%.15g, %.15g] deg is a range of %.3g degrees: knee_deg is in "
+                 "degrees, were these radians ([%.1f, %.1f] deg)?", a, b, b - a, a / DEG, b / DEG);
         ph->knee_lo = fmax(snap(a, lo, s->limits.knee_min, DEG), s->limits.knee_min);
         ph->knee_hi = fmin(snap(b, hi, s->limits.knee_max, DEG), s->limits.knee_max);
     }
 
     /* Ramp and rest. */
     if ((v = kx_yaml_map_find(item, "ramp_s"))) {
+        char range[64];
         if (num_any(v, &ph->ramp_s, err, errsz))
             return -1;
         ph->ramp_given = 1;
         if (ph->ramp_s < 0)
             return kx_yaml_error(v, err, errsz, "expected a time >= 0 s, got %.15g", ph->ramp_s);
+        if (!kx_bound_ok(KX_BOUND_RAMP_S, ph->ramp_s))
+            return kx_yaml_error(v, err, errsz,
+                                 "expected a ramp time in %s, got %.15g: a ramp faster than "
+                                 "the safety stop's own deceleration (%g s) is a step for the "
+                                 "device (0 only where nothing changes)",
+                                 kx_bound_text(KX_BOUND_RAMP_S, range, sizeof range), ph->ramp_s,
+                                 kx_bound_get(KX_BOUND_RAMP_S)->lo);
         if (ph->ramp_s > ph->duration)
             return kx_yaml_error(v, err, errsz,
                                  "the ramp (%.15g s) is longer than the phase's walking time "
@@ -473,34 +511,61 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
     return 0;
 }
 
-static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_spec *spec,
-                      kx_script *s, char *err, size_t errsz)
+/* Refusals collected while parsing: up to max (1: stop at the first). */
+typedef struct errs {
+    char *buf;
+    size_t sz, len;
+    int n, max;
+} errs;
+
+/* Records msg; returns 1 when parsing must stop (the bound is reached). */
+static int note(errs *e, const char *msg)
 {
-    static const char *const keys[] = { "session", "patient", "device", "gait", "steady",
-                                        "output", "phases", NULL };
+    if (e->n == 0) {
+        snprintf(e->buf, e->sz, "%s", msg);
+        e->len = strlen(e->buf);
+    } else if (e->n < e->max && e->len + 1 < e->sz) {
+        snprintf(e->buf + e->len, e->sz - e->len, "\n%s", msg);
+        e->len += strlen(e->buf + e->len);
+    }
+    e->n++;
+    return e->max == 1;   /* collecting: go on counting, keep the first max */
+}
+
+static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_spec *spec,
+                      kx_script *s, errs *E)
+{
+    const char *const *keys = kx_keys_allowed("");
     const kx_yaml_node *seq;
     double total = 0.0;
+    char m[1024];
+#define STEP(call) do { if ((call) && note(E, m)) return -1; } while (0)
 
-    if (kx_yaml_map_check_keys(root, keys, "", err, errsz) ||
-        kx_yaml_get_string(root, "session", KX_SCRIPT_NAME_MAX, NULL, s->name, sizeof s->name,
-                           err, errsz) ||
-        parse_patient(root, spec, &s->patient, err, errsz) ||
-        parse_device(root, spec, &s->limits, err, errsz) ||
-        parse_gait(root, dir, s, err, errsz) ||
-        kx_yaml_get_bool(root, "steady", 1, 0, &s->steady, err, errsz) ||
-        parse_output(root, spec, &s->output, err, errsz) ||
-        kx_yaml_get_sequence(root, "phases", 1, KX_SCRIPT_MAX_PHASES, &seq, err, errsz))
+    STEP(kx_yaml_map_check_keys(root, keys, "", m, sizeof m));
+    STEP(kx_yaml_get_string(root, "session", KX_SCRIPT_NAME_MAX, NULL, s->name, sizeof s->name,
+                            m, sizeof m));
+    STEP(parse_patient(root, spec, &s->patient, m, sizeof m));
+    STEP(parse_device(root, spec, &s->limits, m, sizeof m));
+    STEP(parse_gait(root, dir, s, m, sizeof m));
+    STEP(kx_yaml_get_bool(root, "steady", 1, 0, &s->steady, m, sizeof m));
+    STEP(parse_output(root, spec, &s->output, m, sizeof m));
+    if (kx_yaml_get_sequence(root, "phases", 1, KX_SCRIPT_MAX_PHASES, &seq, m, sizeof m)) {
+        note(E, m);
         return -1;
+    }
 
     s->phases = calloc(seq->n, sizeof *s->phases);
-    if (!s->phases)
-        return kx_yaml_error(seq, err, errsz, "out of memory for %zu phases", seq->n);
+    if (!s->phases) {
+        kx_yaml_error(seq, m, sizeof m, "out of memory for %zu phases", seq->n);
+        note(E, m);
+        return -1;
+    }
     s->nphases = (int)seq->n;
     for (size_t i = 0; i < seq->n; i++)
-        if (parse_phase(kx_yaml_seq_item(seq, i), (int)i, s, &total, err, errsz))
-            return -1;
+        STEP(parse_phase(kx_yaml_seq_item(seq, i), (int)i, s, &total, m, sizeof m));
+#undef STEP
     s->total_s = total;
-    return 0;
+    return E->n ? -1 : 0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -518,11 +583,16 @@ void kx_script_free(kx_script *s)
 
 /* Loads from bytes; path is the name in messages and s->path, dir the gait base. */
 static int load(const char *buf, size_t len, const char *path, const char *dir,
-                const kx_model_spec *spec, kx_script *out, char *err, size_t errsz)
+                const kx_model_spec *spec, int max_errors, int *nerrors, kx_script *out,
+                char *err, size_t errsz)
 {
+    errs E = { err, errsz, 0, 0, max_errors < 1 ? 1 : max_errors };
     kx_yaml_doc doc;
     const kx_yaml_node *root;
     int rc;
+
+    if (nerrors)
+        *nerrors = 1;
 
     memset(out, 0, sizeof *out);
     if (strlen(path) >= sizeof out->path) {
@@ -535,7 +605,11 @@ static int load(const char *buf, size_t len, const char *path, const char *dir,
         return -1;
     rc = kx_yaml_doc_mapping(&doc, &root, err, errsz);
     if (rc == 0)
-        rc = parse_root(root, dir, spec, out, err, errsz);
+        rc = parse_root(root, dir, spec, out, &E);
+    else
+        E.n = 1;
+    if (nerrors)
+        *nerrors = E.n;
     kx_yaml_free(&doc);
     if (rc == 0) {
         out->text = malloc(len + 1);
@@ -561,11 +635,11 @@ int kx_script_load_buffer(const char *buf, size_t len, const char *name,
                           const kx_model_spec *spec, kx_script *out,
                           char *err, size_t errsz)
 {
-    return load(buf, len, name ? name : "<buffer>", "", spec, out, err, errsz);
+    return load(buf, len, name ? name : "<buffer>", "", spec, 1, NULL, out, err, errsz);
 }
 
-int kx_script_load(const char *path, const kx_model_spec *spec,
-                   kx_script *out, char *err, size_t errsz)
+static int load_path(const char *path, const kx_model_spec *spec, int max_errors,
+                     int *nerrors, kx_script *out, char *err, size_t errsz)
 {
     struct stat st;
     char dir[1024], *buf;
@@ -624,13 +698,27 @@ int kx_script_load(const char *path, const kx_model_spec *spec,
         snprintf(dir, sizeof dir, "/");
     else
         snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
-    rc = load(buf, len, path, dir, spec, out, err, errsz);
+    rc = load(buf, len, path, dir, spec, max_errors, nerrors, out, err, errsz);
     free(buf);
     return rc;
+}
+
+int kx_script_load(const char *path, const kx_model_spec *spec,
+                   kx_script *out, char *err, size_t errsz)
+{
+    return load_path(path, spec, 1, NULL, out, err, errsz);
+}
+
+int kx_script_load_all(const char *path, const kx_model_spec *spec, int max_errors,
+                       int *nerrors, kx_script *out, char *err, size_t errsz)
+{
+    if (nerrors)
+        *nerrors = 1;
+    return load_path(path, spec, max_errors, nerrors, out, err, errsz);
 }
 
 int kx_script_paper(const kx_model_spec *spec, kx_script *out, char *err, size_t errsz)
 {
     return load(paper_yaml, sizeof paper_yaml - 1, "sessions/examples/paper.yaml (built in)",
-                "", spec, out, err, errsz);
+                "", spec, 1, NULL, out, err, errsz);
 }

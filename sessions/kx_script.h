@@ -16,6 +16,8 @@
 #define KX_SCRIPT_NAME_MAX 128            /* characters in a name */
 #define KX_SCRIPT_MAX_SESSION_S 86400.0   /* a session is at most 24 h */
 #define KX_SCRIPT_WHERE_MAX 320           /* "FILE:LINE:COL" text */
+#define KX_SCRIPT_MAX_WARNINGS 8          /* warnings kept (more are counted) */
+#define KX_SCRIPT_WARNING_MAX 512         /* bytes of one warning */
 
 enum kx_len_kind { KX_LEN_CYCLES, KX_LEN_DURATION };
 enum kx_speed_kind { KX_SPEED_CYCLE_S, KX_SPEED_KMH };
@@ -58,6 +60,8 @@ typedef struct kx_script {
     int nphases;
     kx_phase *phases;                /* nphases, owned */
     double total_s;                  /* session length, s (phases' walking + rest) */
+    int nwarnings;                   /* warnings found (e.g. knee_deg in radians?) */
+    char warnings[KX_SCRIPT_MAX_WARNINGS][KX_SCRIPT_WARNING_MAX]; /* "FILE:LINE:COL: ..." */
     char *text;                      /* the script file's bytes, NUL-terminated, owned */
     size_t text_len;
 } kx_script;
@@ -71,6 +75,19 @@ typedef struct kx_script {
 */
 int kx_script_load(const char *path, const kx_model_spec *spec,
                    kx_script *out, char *err, size_t errsz);
+
+/*
+** kx_script_load collecting every refusal, up to max_errors: one per
+** top-level section and one per phase (a phase or section stops at its
+** first), newline-separated in err; the first line is exactly
+** kx_script_load's message.  *nerrors is the number found (it may exceed
+** max_errors, the lines kept are the first max_errors).  Refusals that
+** stop the reading (syntax, a file that cannot be read, no phases list)
+** are the only one.
+*/
+#define KX_SCRIPT_MAX_ERRORS 20
+int kx_script_load_all(const char *path, const kx_model_spec *spec, int max_errors,
+                       int *nerrors, kx_script *out, char *err, size_t errsz);
 
 /* Same from a buffer (name used in messages; gait paths resolve relative to
 ** the current directory). */

@@ -17,6 +17,7 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <locale.h>
+#include <ctype.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -844,6 +845,55 @@ int kx_yaml_expect_sequence(const kx_yaml_node *node, const char *name,
     return 0;
 }
 
+/* Edit distance (optimal string alignment: insertions, deletions,
+** substitutions, adjacent swaps; case differences cost nothing) between
+** a[0..na) and b, capped: returns cap + 1 when it is larger. */
+static size_t key_distance(const char *a, size_t na, const char *b, size_t cap)
+{
+    size_t nb = strlen(b), d[3][65];
+    if (na > 64 || nb > 64)
+        return cap + 1;
+    for (size_t j = 0; j <= nb; j++)
+        d[0][j] = j;
+    for (size_t i = 1; i <= na; i++) {
+        size_t *r = d[i % 3], *p = d[(i + 2) % 3], *pp = d[(i + 1) % 3];
+        r[0] = i;
+        for (size_t j = 1; j <= nb; j++) {
+            int ca = tolower((unsigned char)a[i - 1]), cb = tolower((unsigned char)b[j - 1]);
+            size_t v = p[j - 1] + (ca != cb);
+            if (p[j] + 1 < v) v = p[j] + 1;
+            if (r[j - 1] + 1 < v) v = r[j - 1] + 1;
+            if (i > 1 && j > 1 && ca == tolower((unsigned char)b[j - 2]) &&
+                tolower((unsigned char)a[i - 2]) == cb && pp[j - 2] + 1 < v)
+                v = pp[j - 2] + 1;
+            r[j] = v;
+        }
+    }
+    return d[na % 3][nb] > cap ? cap + 1 : d[na % 3][nb];
+}
+
+/* The allowed key nearest to the unknown one (at most 2 edits, and fewer
+** than half its length), or NULL; a tie is no suggestion. */
+static const char *nearest_key(const char *k, size_t len, const char *const allowed[])
+{
+    const char *best = NULL;
+    size_t bd = 3;
+    int tie = 0;
+    for (size_t j = 0; allowed && allowed[j]; j++) {
+        size_t dd = key_distance(k, len, allowed[j], 2);
+        if (dd > 2 || 2 * dd >= strlen(allowed[j]))
+            continue;
+        if (dd < bd) {
+            bd = dd;
+            best = allowed[j];
+            tie = 0;
+        } else if (dd == bd) {
+            tie = 1;
+        }
+    }
+    return tie ? NULL : best;
+}
+
 int kx_yaml_map_check_keys(const kx_yaml_node *map, const char *const allowed[],
                            const char *path, char *err, size_t errsz)
 {
@@ -864,12 +914,16 @@ int kx_yaml_map_check_keys(const kx_yaml_node *map, const char *const allowed[],
             char msg[1024];
             size_t pos = 0;
             msg[0] = '\0';
+            const char *near = nearest_key(k->str, k->len, allowed);
             app(msg, sizeof msg, &pos, "unknown key '");
             app_text(msg, sizeof msg, &pos, k->str, k->len, TEXT_MAX);
             if (!allowed || !allowed[0]) {
                 app(msg, sizeof msg, &pos, "' (no keys allowed here)");
             } else {
-                app(msg, sizeof msg, &pos, "' (expected one of:");
+                if (near)
+                    app(msg, sizeof msg, &pos, "': did you mean '%s'? (expected one of:", near);
+                else
+                    app(msg, sizeof msg, &pos, "' (expected one of:");
                 for (j = 0; allowed[j]; j++)
                     app(msg, sizeof msg, &pos, "%s %s", j ? "," : "", allowed[j]);
                 app(msg, sizeof msg, &pos, ")");
@@ -985,10 +1039,43 @@ static double parse_double(const char *s, size_t len)
     return strtod(tmp, &end);
 }
 
+/* 1 if a plain scalar reads as a number with a decimal comma ("2,5", "-0,8"). */
+static int decimal_comma(const kx_yaml_node *node)
+{
+    size_t i = 0, ncomma = 0, ndig = 0;
+    if (node->kind != KX_YAML_SCALAR || !node->plain || node->len == 0 || node->len > 64)
+        return 0;
+    if (node->str[0] == '-' || node->str[0] == '+')
+        i++;
+    for (; i < node->len; i++) {
+        char c = node->str[i];
+        if (c == ',') {
+            if (ndig == 0 || i + 1 >= node->len)
+                return 0;
+            ncomma++;
+        } else if (c >= '0' && c <= '9') {
+            ndig++;
+        } else {
+            return 0;
+        }
+    }
+    return ncomma == 1;
+}
+
+/* The scalar with its comma as a point, into buf (for decimal_comma ones). */
+static const char *comma_fixed(const kx_yaml_node *node, char *buf, size_t bufsz)
+{
+    size_t i;
+    for (i = 0; i < node->len && i + 1 < bufsz; i++)
+        buf[i] = node->str[i] == ',' ? '.' : node->str[i];
+    buf[i] = '\0';
+    return buf;
+}
+
 int kx_yaml_number_b(const kx_yaml_node *node, const char *name, double lo, double hi,
                      int bounds, double *out, char *err, size_t errsz)
 {
-    char pbuf[512], what[TEXT_MAX * 4 + 32], range[96];
+    char pbuf[512], what[TEXT_MAX * 4 + 32], range[96], fixed[80];
     const char *nm;
     double v;
     int unbounded = isinf(lo) && lo < 0 && isinf(hi) && hi > 0;
@@ -1001,6 +1088,11 @@ int kx_yaml_number_b(const kx_yaml_node *node, const char *name, double lo, doub
     describe(node, what, sizeof what);
     if (node->kind != KX_YAML_SCALAR || !node->plain ||
         !number_syntax(node->str, node->len) || node->len > NUMBER_MAX) {
+        if (decimal_comma(node))
+            return node_fail(node, nm, err, errsz,
+                             "expected a number%s%s, got %s: the decimal separator is a "
+                             "point (write %s)", unbounded ? "" : " in ", unbounded ? "" : range,
+                             what, comma_fixed(node, fixed, sizeof fixed));
         if (unbounded)
             return node_fail(node, nm, err, errsz, "expected a number, got %s", what);
         return node_fail(node, nm, err, errsz, "expected a number in %s, got %s", range, what);
@@ -1090,6 +1182,9 @@ int kx_yaml_string(const kx_yaml_node *node, const char *name, size_t maxlen,
                         strcmp(node->str, "NULL") == 0))
         return node_fail(node, nm, err, errsz, "expected a string, got %s%s",
                          node->len ? "null " : "", what);
+    if (node->len == 0 || strspn(node->str, " ") == node->len)
+        return node_fail(node, nm, err, errsz, "expected a string that is not empty, got %s",
+                         what);
     if (node->len > maxlen)
         return node_fail(node, nm, err, errsz,
                          "string too long (%zu bytes, at most %zu), got %s",

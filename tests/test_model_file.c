@@ -269,7 +269,7 @@ static void test_variants(void)
 
     /* refusals: unknown key, negative length, NaN, missing key, ... */
     REFUSE("  CD_mm: 392", "  CD_mmm: 392", 2,
-           "geometry: unknown key 'CD_mmm' (expected one of: O_mm, B_mm, E_mm, H_mm, L2_mm, "
+           "geometry: unknown key 'CD_mmm': did you mean 'CD_mm'? (expected one of: O_mm, B_mm, E_mm, H_mm, L2_mm, "
            "AB_mm, BC_mm, beta_deg, CD_mm, ED_mm, EF_mm, DF_mm, GF_mm, GH_mm, delta_deg, "
            "HI_mm)");
     REFUSE("  CD_mm: 392", "  CD_mm: -392", 9,

@@ -470,7 +470,7 @@ static void test_getters(void)
     CHECK(kx_yaml_map_check_keys(kx_yaml_seq_item(phases, 3), phase_keys, NULL, err,
                                  sizeof err) == -1);
     CHECK(msg_is("t.yaml:6:6: phases[3]: ",
-                 "unknown key 'cyle_s' (expected one of: cycle_s, knee_deg)"));
+                 "unknown key 'cyle_s': did you mean 'cycle_s'? (expected one of: cycle_s, knee_deg)"));
     CHECK(kx_yaml_map_check_keys(kx_yaml_seq_item(phases, 3), phase_keys, "phase 4", err,
                                  sizeof err) == -1);
     CHECK(msg_is("t.yaml:6:6: phase 4: unknown key 'cyle_s'", NULL));
@@ -528,8 +528,8 @@ static void test_getters(void)
     CHECK(kx_yaml_get_string(m, "none", 15, NULL, s, sizeof s, err, sizeof err) == -1);
     CHECK(msg_is("t.yaml:24:9: m.none: ", "expected a string, got null"));
     CHECK(kx_yaml_get_string(m, "nul2", 15, NULL, s, sizeof s, err, sizeof err) == -1);
-    CHECK(kx_yaml_get_string(m, "empty", 15, NULL, s, sizeof s, err, sizeof err) == 0 &&
-          s[0] == '\0');
+    CHECK(kx_yaml_get_string(m, "empty", 15, NULL, s, sizeof s, err, sizeof err) == -1);
+    CHECK(strstr(err, "expected a string that is not empty") != NULL);
     CHECK(kx_yaml_get_string(m, "utf", 15, NULL, s, sizeof s, err, sizeof err) == 0 &&
           strcmp(s, "h\xc3\xa9") == 0);
     CHECK(kx_yaml_get_string(m, "seq", 15, NULL, s, sizeof s, err, sizeof err) == -1);

@@ -88,6 +88,15 @@ bad_tag.yaml 4:14
 bad_two_docs.yaml 5:1
 bad_gait_missing.yaml 2:7
 bad_gait_directory.yaml 2:7
+bad_ramp_tiny.yaml 6:13
+bad_ramp_1e-300.yaml 6:13
+bad_duration_denormal.yaml 4:17
+bad_cycles_tiny.yaml 4:13
+bad_session_empty.yaml 2:10
+bad_session_blank.yaml 2:10
+bad_phase_name_empty.yaml 4:11
+bad_decimal_comma.yaml 5:14
+bad_key_case.yaml 4:3
 EOF
 # ... and every other file of the corpus: exit 2 and some FILE:LINE:COL.
 for f in "$SC"/bad_*.yaml; do
@@ -117,6 +126,47 @@ printf 'session: x\nphases:\n  - {cycles: 1, cycle_s: 2}\n  - {cycles: 1, cycle_
 refuse_script "$TMP/trunc.yaml" "trunc.yaml:5:1: syntax error"
 printf 'session: x\nphases:\n  - {cycles: 1, cycle_s: 2}\n\0\n' > "$TMP/nul.yaml"
 refuse_script "$TMP/nul.yaml" "nul.yaml:4:1: "
+
+# A phase too short for its default ramps (0.25 s each, the safety stop's
+# deceleration): refused at the phase, by validate and run alike.
+printf 'session: x\nphases:\n  - {cycles: 1, cycle_s: 2}\n  - {duration_s: 0.3, cycle_s: 1}\n' > "$TMP/shortramp.yaml"
+refuse_script "$TMP/shortramp.yaml" "shortramp.yaml:4:5: phase 2 'phase 2': the walking time is too short"
+printf 'session: x\nphases:\n  - {duration_s: 0.2, cycle_s: 1}\n' > "$TMP/shortramp1.yaml"
+refuse_script "$TMP/shortramp1.yaml" "shortramp1.yaml:3:5: phase 1 'phase 1': the walking time is too short"
+# ... and a ramp of exactly 0.25 s is accepted
+printf 'session: x\nphases:\n  - {duration_s: 1, cycle_s: 1, ramp_s: 0.25}\n' > "$TMP/ramp025.yaml"
+expect_rc 0 timeout 20 "$KX" validate "$TMP/ramp025.yaml"
+
+# validate: several files, every error of a script (one per section and
+# phase), the first line the same as run's one error.
+printf 'session: ""\npatient: {height_m: 3}\nphases:\n  - {cycles: 1, cyle_s: 2}\n  - cycles: 1\n    cycle_s: 2,5\n  - {cycles: 1, cycle_s: 2, ramp_s: 0.1}\n' > "$TMP/many.yaml"
+check_rc "$KX" validate "$TMP/many.yaml" sessions/examples/paper.yaml "$BI/accept_plain.yaml"
+n=$(grep -c "many.yaml:[0-9]*:[0-9]*: " "$TMP/err")
+[ "$n" = 5 ] && ok || bad "validate reported $n errors of many.yaml, want 5: $(head -c 600 "$TMP/err")"
+head -1 "$TMP/err" | grep -q "many.yaml:1:10: session: expected a string that is not empty" && ok || bad "first error is not the session's: $(head -1 "$TMP/err")"
+for t in "2:21: patient.height_m" "4:17: phases\[0\]: unknown key 'cyle_s': did you mean 'cycle_s'" \
+         "6:14: phases\[1\].cycle_s: .*decimal separator is a point (write 2.5)" "7:37: phases\[2\].ramp_s"; do
+  expect_err "many.yaml:$t"
+done
+expect_out "paper.yaml: valid"; expect_out "accept_plain.yaml: valid"
+"$KX" run "$TMP/many.yaml" --out "$OUT" --quiet 2>&1 | sed 's/^kneexo run: //' > "$TMP/err1"
+head -1 "$TMP/err" | sed 's/^kneexo validate: //' > "$TMP/first"
+cmp -s "$TMP/err1" "$TMP/first" && ok || bad "run's error differs from validate's first: $(cat "$TMP/err1")"
+no_run_dir many.yaml
+# the bound: 30 bad phases give 20 lines and a count of the rest
+{ printf 'session: x\nphases:\n'; i=0; while [ $i -lt 30 ]; do printf '  - {cycles: 1, cycle_s: 99}\n'; i=$((i+1)); done; } > "$TMP/bound.yaml"
+check_rc "$KX" validate "$TMP/bound.yaml"
+n=$(grep -c "bound.yaml:[0-9]*:[0-9]*: " "$TMP/err")
+[ "$n" = 20 ] && ok || bad "validate printed $n errors, want the bound of 20"
+expect_err "and 10 more errors"
+
+# Warnings: knee_deg that looks like radians (the script still validates).
+printf 'session: x\nphases:\n  - {cycles: 2, cycle_s: 2, knee_deg: [0, 1.2]}\n' > "$TMP/rad.yaml"
+expect_rc 0 timeout 20 "$KX" validate "$TMP/rad.yaml"
+expect_err "rad.yaml:3:39: phases\[0\].knee_deg: warning: .*were these radians (\[0.0, 68.8\] deg)?"
+printf 'session: x\nphases:\n  - {cycles: 2, cycle_s: 2, knee_deg: [0, 40]}\n' > "$TMP/deg.yaml"
+expect_rc 0 timeout 20 "$KX" validate "$TMP/deg.yaml"
+grep -q warning "$TMP/err" && bad "a degree range warned: $(cat "$TMP/err")" || ok
 
 # The bounds themselves are accepted: 10,000 phases, a 128-character name.
 phases 10000 "$TMP/p10000.yaml"

@@ -1,4 +1,4 @@
-# expect: 5:5: unknown key 'cyle_s'
+# expect: 5:5: unknown key 'cyle_s': did you mean 'cycle_s'?
 session: x
 phases:
   - cycles: 1

@@ -1,0 +1,255 @@
+/*
+** kx_keys — the key table of session scripts (see kx_keys.h).
+*/
+#include "kx_keys.h"
+#include "kx_bounds.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define REQ KX_KEYF_REQUIRED
+#define NB -1, 0.0, 0.0      /* no bounds of its own */
+
+/* Sections in the order they are documented. */
+static const char *const sections[] = { "", "patient", "device", "output", "phases" };
+static const char *const section_title[] = { "Top level", "`patient`", "`device`",
+                                             "`output`", "`phases` (each item)" };
+#define NSECTIONS (sizeof sections / sizeof sections[0])
+
+static const kx_key table[] = {
+    /* ---- top level ---- */
+    { "", "session", KX_KEY_STRING, "", NB, REQ, 0, "(required)",
+      "not empty, at most 128 bytes (an accented letter takes 2); used in the run "
+      "directory's name", "kx_script.name" },
+    { "", "patient", KX_KEY_MAPPING, "", NB, 0, 0, "see below", "the patient's keys",
+      "kx_script.patient" },
+    { "", "device", KX_KEY_MAPPING, "", NB, 0, 0, "the model's limits",
+      "the device limits, tightened only", "kx_script.limits" },
+    { "", "gait", KX_KEY_STRING, "", NB, 0, 0, "`cgm23`",
+      "a built-in name or a CSV file (below)", "kx_script.gait" },
+    { "", "steady", KX_KEY_BOOL, "", NB, 0, 0, "false",
+      "`true`: start and end on the periodic cycle (the paper's case), see below",
+      "kx_script.steady" },
+    { "", "output", KX_KEY_MAPPING, "", NB, 0, 0, "see below", "video and log settings",
+      "kx_script.output" },
+    { "", "phases", KX_KEY_LIST, "", NB, REQ, 0, "(required)", "1 to 10,000 phases",
+      "kx_script.phases" },
+    /* ---- patient ---- */
+    { "patient", "height_m", KX_KEY_NUMBER, "m", KX_BOUND_HEIGHT_M, 0, 0, 0, 1.70,
+      "1.70 (the model's `patient_default`)", NULL, "patient.height (m)" },
+    { "patient", "mass_kg", KX_KEY_NUMBER, "kg", KX_BOUND_MASS_KG, 0, 0, 0, 72.0,
+      "72 (the model's `patient_default`)", NULL, "patient.mass (kg)" },
+    { "patient", "limb_load", KX_KEY_BOOL, "", NB, 0, 0, "false",
+      "`true`: the tibia element (7) carries the patient's passive shank and foot "
+      "(Winter's anthropometry: 0.061 of body mass, scaled with height)",
+      "patient.limb_load" },
+    /* ---- device ---- */
+    { "device", "max_force_N", KX_KEY_NUMBER, "N", NB, KX_KEYF_MODEL, 0, "2500 (the model's)",
+      "(0, model's]", "limits.force_max (N)" },
+    { "device", "stroke_mm", KX_KEY_RANGE, "mm", NB, KX_KEYF_MODEL, 0, "[10, 100] (the model's)",
+      "lo < hi, inside the model's", "limits.stroke_min, stroke_max (m)" },
+    { "device", "knee_range_deg", KX_KEY_RANGE, "deg", NB, KX_KEYF_MODEL, 0,
+      "[−5, 90] (the model's)", "lo < hi, inside the model's",
+      "limits.knee_min, knee_max (rad)" },
+    { "device", "max_knee_velocity_deg_s", KX_KEY_NUMBER, "deg/s", NB, KX_KEYF_MODEL, 0,
+      "360 (the model's)", "(0, model's]", "limits.knee_vel_max (rad/s)" },
+    /* ---- output ---- */
+    { "output", "video", KX_KEY_BOOL, "", NB, 0, 0, "false",
+      "`true`: render `video.mp4` into the run directory", "output.video" },
+    { "output", "fps", KX_KEY_INT, "1/s", KX_BOUND_FPS, 0, 0, 0, 30, "30", NULL, "output.fps" },
+    { "output", "size", KX_KEY_SIZE, "px", NB, 0, 0, "`1280x720`",
+      "W and H integers in [16, 4096], both even (H.264)", "output.width, height" },
+    { "output", "camera", KX_KEY_STRING, "", NB, 0, 0, "`side`",
+      "`side`, `front`, `three-quarter`", "output.camera" },
+    { "output", "log_rate_hz", KX_KEY_NUMBER, "Hz", KX_BOUND_LOG_RATE_HZ, 0, 0, 0, 200,
+      "200", "rows per second in `samples.csv`; must divide the physics rate "
+      "(400 Hz at the default 2.5 ms step: 400, 200, 100, 80, 50, …)", "output.log_rate_hz" },
+    /* ---- phases ---- */
+    { "phases", "name", KX_KEY_STRING, "", NB, 0, 0, "`phase N` (N from 1)",
+      "not empty, at most 128 bytes", "phases[i].name" },
+    { "phases", "cycles", KX_KEY_NUMBER, "", KX_BOUND_CYCLES, 0, 0, REQ, 0, "—",
+      "**exactly one** of `cycles`, `duration_s`",
+      "phases[i].cycles; duration = cycles × cycle_s" },
+    { "phases", "duration_s", KX_KEY_NUMBER, "s", KX_BOUND_DURATION_S, 0, 0, REQ, 0, "—",
+      NULL, "phases[i].duration (s)" },
+    { "phases", "cycle_s", KX_KEY_NUMBER, "s", KX_BOUND_CYCLE_S, 0, 0, REQ, 0, "—",
+      "the stride time; **exactly one** of `cycle_s`, `speed_kmh`",
+      "phases[i].cycle_s (s)" },
+    { "phases", "speed_kmh", KX_KEY_NUMBER, "km/h", KX_BOUND_SPEED_KMH, 0, 0, REQ, 0, "—",
+      "mapped to a stride time (below)", "phases[i].speed_kmh, cycle_s" },
+    { "phases", "knee_deg", KX_KEY_KNEE, "deg", NB, 0, 0, "`normative`",
+      "lo < hi, both inside the device's `knee_range_deg`", "phases[i].knee_lo, knee_hi (rad)" },
+    { "phases", "ramp_s", KX_KEY_NUMBER, "s", KX_BOUND_RAMP_S, 0, 0, 0, 2.0,
+      "2 (shortened to fit the phase)",
+      "at most the walking time (half of it when the phase also ramps down); 0 only where "
+      "nothing changes; 0.25 s is the safety stop's deceleration", "phases[i].ramp_s (s)" },
+    { "phases", "rest_s", KX_KEY_NUMBER, "s", KX_BOUND_REST_S, 0, 0, 0, 0.0, "0", NULL,
+      "phases[i].rest_s (s)" },
+};
+#define NKEYS (sizeof table / sizeof table[0])
+
+const kx_key *kx_keys_table(size_t *n)
+{
+    if (n)
+        *n = NKEYS;
+    return table;
+}
+
+const kx_key *kx_keys_find(const char *section, const char *name)
+{
+    for (size_t i = 0; i < NKEYS; i++)
+        if (!strcmp(table[i].section, section) && !strcmp(table[i].name, name))
+            return &table[i];
+    return NULL;
+}
+
+const char *const *kx_keys_allowed(const char *section)
+{
+    /* Built on first use, per section: (NKEYS + 1) slots each. */
+    static const char *lists[NSECTIONS][NKEYS + 1];
+    static int built[NSECTIONS];
+    static const char *const none[] = { NULL };
+    size_t s;
+    for (s = 0; s < NSECTIONS && strcmp(sections[s], section); s++)
+        ;
+    if (s == NSECTIONS)
+        return none;
+    if (!built[s]) {
+        size_t k = 0;
+        for (size_t i = 0; i < NKEYS; i++)
+            if (!strcmp(table[i].section, section))
+                lists[s][k++] = table[i].name;
+        lists[s][k] = NULL;
+        built[s] = 1;
+    }
+    return lists[s];
+}
+
+void kx_keys_bounds(const kx_key *k, double *lo, double *hi, int *yaml_bounds)
+{
+    const kx_bound *b = k ? kx_bound_get(k->bound) : NULL;
+    if (b) {
+        *lo = b->lo;
+        *hi = b->hi;
+        *yaml_bounds = ((b->flags & KX_BOUND_LO_OPEN) ? KX_YAML_LO_OPEN : 0) |
+                       ((b->flags & KX_BOUND_HI_OPEN) ? KX_YAML_HI_OPEN : 0);
+        if (k->bound == KX_BOUND_RAMP_S)
+            *lo = 0.0;   /* 0 or >= the stop time: the caller checks the gap */
+    } else if (k) {
+        *lo = k->lo;
+        *hi = k->hi;
+        *yaml_bounds = (k->flags & KX_KEYF_LO_OPEN) ? KX_YAML_LO_OPEN : 0;
+    } else {
+        *lo = -INFINITY;
+        *hi = INFINITY;
+        *yaml_bounds = 0;
+    }
+}
+
+int kx_keys_number(const kx_yaml_node *node, const char *section, const char *name,
+                   double *out, char *err, size_t errsz)
+{
+    double lo, hi;
+    int fl;
+    kx_keys_bounds(kx_keys_find(section, name), &lo, &hi, &fl);
+    return kx_yaml_number_b(node, NULL, lo, hi, fl, out, err, errsz);
+}
+
+int kx_keys_get_number(const kx_yaml_node *map, const char *section, const char *name,
+                       int have_default, double def, double *out, char *err, size_t errsz)
+{
+    const kx_key *k = kx_keys_find(section, name);
+    double lo, hi;
+    int fl;
+    kx_keys_bounds(k, &lo, &hi, &fl);
+    if (!have_default && k && !(k->flags & KX_KEYF_REQUIRED)) {
+        have_default = 1;
+        def = k->def;
+    }
+    return kx_yaml_get_number_b(map, name, lo, hi, fl, have_default, def, out, err, errsz);
+}
+
+/* ---- Markdown ---- */
+
+typedef struct sbuf { char *p; size_t len, cap; int oom; } sbuf;
+
+static void put(sbuf *b, const char *fmt, ...)
+{
+    va_list ap;
+    int n;
+    if (b->oom)
+        return;
+    for (;;) {
+        va_start(ap, fmt);
+        n = vsnprintf(b->p ? b->p + b->len : NULL, b->p ? b->cap - b->len : 0, fmt, ap);
+        va_end(ap);
+        if (n < 0) {
+            b->oom = 1;
+            return;
+        }
+        if (b->p && b->len + (size_t)n < b->cap) {
+            b->len += (size_t)n;
+            return;
+        }
+        size_t nc = b->cap ? b->cap * 2 : 4096;
+        while (nc < b->len + (size_t)n + 1)
+            nc *= 2;
+        char *np = realloc(b->p, nc);
+        if (!np) {
+            b->oom = 1;
+            return;
+        }
+        b->p = np;
+        b->cap = nc;
+    }
+}
+
+static const char *type_name(int t)
+{
+    switch (t) {
+    case KX_KEY_NUMBER: return "number";
+    case KX_KEY_INT: return "integer";
+    case KX_KEY_BOOL: return "bool";
+    case KX_KEY_STRING: return "string";
+    case KX_KEY_RANGE: return "`[lo, hi]`";
+    case KX_KEY_KNEE: return "`[lo, hi]` or `normative`";
+    case KX_KEY_SIZE: return "string `\"WxH\"`";
+    case KX_KEY_MAPPING: return "mapping";
+    case KX_KEY_LIST: return "list of mappings";
+    }
+    return "?";
+}
+
+char *kx_keys_markdown(void)
+{
+    sbuf b = { NULL, 0, 0, 0 };
+    for (size_t s = 0; s < NSECTIONS; s++) {
+        put(&b, "%s**%s**\n\n", s ? "\n" : "", section_title[s]);
+        put(&b, "| key | unit | type | default | accepted | goes to |\n");
+        put(&b, "|-----|------|------|---------|----------|---------|\n");
+        for (size_t i = 0; i < NKEYS; i++) {
+            const kx_key *k = &table[i];
+            const kx_bound *bd = kx_bound_get(k->bound);
+            char acc[128] = "";
+            if (strcmp(k->section, sections[s]))
+                continue;
+            /* the bounds from the bounds table, then the row's notes */
+            if (bd)
+                snprintf(acc, sizeof acc, "%s%s%.15g, %.15g%s%s",
+                         k->bound == KX_BOUND_RAMP_S ? "0 or " : "",
+                         (bd->flags & KX_BOUND_LO_OPEN) ? "(" : "[", bd->lo, bd->hi,
+                         (bd->flags & KX_BOUND_HI_OPEN) ? ")" : "]", k->accepted ? "; " : "");
+            put(&b, "| `%s` | %s | %s | %s | %s%s | `%s` |\n", k->name,
+                k->unit[0] ? k->unit : "—", type_name(k->type), k->def_text ? k->def_text : "—",
+                acc, k->accepted ? k->accepted : (bd ? "" : "—"), k->goes);
+        }
+    }
+    if (b.oom) {
+        free(b.p);
+        return NULL;
+    }
+    return b.p;
+}

@@ -1,0 +1,94 @@
+/*
+** kx_keys — every key of a session script, declared once (issue 11, "declare
+** once"; the model is Redis' standardConfig table).  One row per key: its
+** section, name, type, unit, bounds, default, what is accepted, and where
+** its value goes.  From this table
+**   - the script parser (kx_script.c) takes each mapping's allowed keys
+**     (kx_keys_allowed) and each number's bounds (kx_keys_get_number);
+**   - unknown keys get a "did you mean" from the same names (kx_yaml);
+**   - `kneexo keys --markdown` prints the key tables that sessions/README.md
+**     carries (kx_keys_markdown; tests/cli/keys.sh diffs the two).
+**
+** Extending (e.g. a new `patient:` key): add one row to the table in
+** kx_keys.c, in the section's order as documented, with
+**     { "patient", "effort_pct", KX_KEY_NUMBER, "%", KX_BOUND_..., or -1 with
+**       lo/hi given in the row, "0", NULL, "kx_script.patient.effort (0..1)",
+**       "notes" },
+** then read it in the parser with kx_keys_get_number(map, "patient",
+** "effort_pct", ...) (bounds and default come from the row), and re-run
+** `kneexo keys --markdown` into sessions/README.md between its markers.
+** Sections: "" (top level), "patient", "device", "output", "phases" (each
+** item of the list); a new section is a new string (keep KX_KEYS_SECTIONS
+** in kx_keys.c in order).
+*/
+#ifndef KX_KEYS_H
+#define KX_KEYS_H
+
+#include <stddef.h>
+#include "kx_yaml.h"
+
+enum kx_key_type {
+    KX_KEY_NUMBER,    /* plain decimal number */
+    KX_KEY_INT,       /* plain integer */
+    KX_KEY_BOOL,      /* true | false */
+    KX_KEY_STRING,    /* string */
+    KX_KEY_RANGE,     /* [lo, hi], lo < hi */
+    KX_KEY_KNEE,      /* [lo, hi] or normative */
+    KX_KEY_SIZE,      /* "WxH" */
+    KX_KEY_MAPPING,   /* a section */
+    KX_KEY_LIST       /* a list of mappings */
+};
+
+/* Flags of a row. */
+enum {
+    KX_KEYF_REQUIRED = 1,    /* no default: the key must be given */
+    KX_KEYF_LO_OPEN = 2,     /* (lo, hi] when the row gives its own bounds */
+    KX_KEYF_MODEL = 4        /* bounds from the model file (device limits) */
+};
+
+typedef struct kx_key {
+    const char *section;     /* "", "patient", "device", "output", "phases" */
+    const char *name;        /* the key */
+    int type;                /* enum kx_key_type */
+    const char *unit;        /* "m", "km/h", ... ("" none) */
+    int bound;               /* enum kx_bound_id (kx_bounds.h), or -1: lo/hi below */
+    double lo, hi;           /* if bound < 0 and a number/int (else unused) */
+    int flags;               /* KX_KEYF_* */
+    double def;              /* numeric default (numbers, ints, bools) */
+    const char *def_text;    /* the default as documented */
+    const char *accepted;    /* notes on what is accepted, after the bounds (NULL: none) */
+    const char *goes;        /* where the value goes (the field it fills, in SI) */
+} kx_key;
+
+/* The whole table and its length. */
+const kx_key *kx_keys_table(size_t *n);
+
+/* The row of section.name, or NULL. */
+const kx_key *kx_keys_find(const char *section, const char *name);
+
+/* The keys of a section as a NULL-terminated list for kx_yaml_map_check_keys
+** (static storage, built once; never NULL). */
+const char *const *kx_keys_allowed(const char *section);
+
+/* The bounds of a number row (from kx_bounds or the row). */
+void kx_keys_bounds(const kx_key *k, double *lo, double *hi, int *yaml_bounds);
+
+/*
+** map[name] as a number inside the row's bounds (section.name must be a
+** number row): a missing key gives def (have_default) or the row's default
+** (when the row is not required), else an error.  Messages as kx_yaml's.
+*/
+int kx_keys_get_number(const kx_yaml_node *map, const char *section, const char *name,
+                       int have_default, double def, double *out, char *err, size_t errsz);
+/* The node alone (for a value the caller found), inside the row's bounds. */
+int kx_keys_number(const kx_yaml_node *node, const char *section, const char *name,
+                   double *out, char *err, size_t errsz);
+
+/*
+** The key tables in Markdown, one per section (the text sessions/README.md
+** carries between "<!-- keys:begin -->" and "<!-- keys:end -->").  Returns
+** a malloc'd NUL-terminated string (NULL when out of memory).
+*/
+char *kx_keys_markdown(void);
+
+#endif

@@ -1,0 +1,25 @@
+#!/bin/sh
+# The key table, declared once (sessions/kx_keys.c): `kneexo keys --markdown`
+# is what sessions/README.md carries between its keys markers, and the parser
+# works from the same table (an unknown key lists exactly the table's keys).
+. "$(dirname "$0")/lib.sh"
+expect_rc 0 "$KX" keys --markdown
+cp "$TMP/out" "$TMP/keys.md"
+sed -n '/^<!-- keys:begin -->$/,/^<!-- keys:end -->$/p' sessions/README.md | sed '1d;$d' > "$TMP/readme.md"
+[ -s "$TMP/readme.md" ] && ok || bad "sessions/README.md has no keys block"
+if diff -u "$TMP/readme.md" "$TMP/keys.md" > "$TMP/diff"; then ok
+else bad "sessions/README.md's key table differs from 'kneexo keys --markdown' (rerun it): $(head -c 600 "$TMP/diff")"; fi
+# every key of the table appears in its section's table rows
+for k in session height_m mass_kg limb_load max_force_N stroke_mm knee_range_deg \
+         max_knee_velocity_deg_s video fps size camera log_rate_hz name cycles duration_s \
+         cycle_s speed_kmh knee_deg ramp_s rest_s; do
+  grep -q "^| \`$k\` |" "$TMP/keys.md" && ok || bad "key $k missing from the table"
+done
+# the parser's allowed list is the table's: an unknown phase key lists the phase rows
+printf 'session: x\nphases:\n  - {cycles: 1, cycle_s: 2, bogus_key: 1}\n' > "$TMP/u.yaml"
+expect_rc 2 "$KX" validate "$TMP/u.yaml"
+expect_err "expected one of: name, cycles, duration_s, cycle_s, speed_kmh, knee_deg, ramp_s, rest_s)"
+expect_rc 0 "$KX" keys
+expect_out "^phases.cycle_s	s	"
+expect_rc 2 "$KX" keys --bogus
+done_tests
