@@ -2,6 +2,7 @@
 ** kneexo run | validate | summary | simulate
 */
 #include "kx_args.h"
+#include "kx_bounds.h"
 #include "kx_cmd.h"
 #include "kx_kin.h"
 #include "kx_log.h"
@@ -24,6 +25,7 @@
 
 #define DEG (3.14159265358979323846 / 180.0)
 
+static void print_warnings(const kx_script *sc);
 
 int kx_cmd_run(int argc, char **argv)
 {
@@ -60,6 +62,7 @@ int kx_cmd_run(int argc, char **argv)
         kx_session_free(&s);
         return kx_cmd_fail("run", KX_EXIT_USAGE, err);
     }
+    if (!quiet) print_warnings(&s.script);
     if (rate <= 0) rate = s.script.output.log_rate_hz;
     s.script.output.log_rate_hz = rate;   /* run.json records the rate used */
     char dir[1024] = "";
@@ -89,29 +92,63 @@ int kx_cmd_run(int argc, char **argv)
     return rc;
 }
 
+/* Prints err's lines (newline-separated) as "kneexo CMD: LINE". */
+static void print_lines(const char *cmd, const char *err)
+{
+    const char *p = err;
+    while (*p) {
+        size_t n = strcspn(p, "\n");
+        fprintf(stderr, "kneexo %s: %.*s\n", cmd, (int)n, p);
+        p += n;
+        if (*p) p++;
+    }
+}
+
+/* Prints the script's warnings to stderr. */
+static void print_warnings(const kx_script *sc)
+{
+    int n = sc->nwarnings < KX_SCRIPT_MAX_WARNINGS ? sc->nwarnings : KX_SCRIPT_MAX_WARNINGS;
+    for (int i = 0; i < n; i++) fprintf(stderr, "%s\n", sc->warnings[i]);
+    if (sc->nwarnings > n)
+        fprintf(stderr, "%s: and %d more warnings\n", sc->path, sc->nwarnings - n);
+}
+
 int kx_cmd_validate(int argc, char **argv)
 {
-    if (argc != 1) return kx_cmd_fail("validate", KX_EXIT_USAGE, "usage: kneexo validate SESSION.yaml");
-    kx_session s;
-    char err[1024];
-    if (kx_session_load(argv[0], &s, err, sizeof err) != 0) {
+    if (argc < 1)
+        return kx_cmd_fail("validate", KX_EXIT_USAGE,
+                           "usage: kneexo validate SESSION.yaml [SESSION.yaml ...]");
+    int bad = 0;
+    static char err[KX_SCRIPT_MAX_ERRORS * 1100];
+    for (int k = 0; k < argc; k++) {
+        kx_session s;
+        int nerr = 0;
+        if (kx_session_validate(argv[k], KX_SCRIPT_MAX_ERRORS, &s, &nerr, err, sizeof err) != 0) {
+            print_lines("validate", err);
+            if (nerr > KX_SCRIPT_MAX_ERRORS)
+                fprintf(stderr, "kneexo validate: %s: and %d more errors\n", argv[k],
+                        nerr - KX_SCRIPT_MAX_ERRORS);
+            kx_session_free(&s);
+            bad = 1;
+            continue;
+        }
+        printf("%s: valid: session '%s', %d phase%s, %.1f s, patient %.2f m %.1f kg%s\n",
+               argv[k], s.script.name, s.script.nphases, s.script.nphases == 1 ? "" : "s",
+               s.script.total_s, s.script.patient.height, s.script.patient.mass,
+               s.script.patient.limb_load ? ", limb load" : "");
+        print_warnings(&s.script);
+        for (int i = 0; i < s.script.nphases; i++) {
+            const kx_phase *p = &s.script.phases[i];
+            double v = kx_script_phase_peak_velocity(p, &s.curve);
+            if (v > s.script.limits.knee_vel_max)
+                fprintf(stderr, "%s: warning: phase '%s' peaks at %.0f deg/s, over the "
+                        "%.0f deg/s limit: expect a safety stop\n", p->where, p->name,
+                        v / DEG, s.script.limits.knee_vel_max / DEG);
+        }
         kx_session_free(&s);
-        return kx_cmd_fail("validate", KX_EXIT_USAGE, err);
     }
-    printf("%s: valid: session '%s', %d phase%s, %.1f s, patient %.2f m %.1f kg%s\n",
-           argv[0], s.script.name, s.script.nphases, s.script.nphases == 1 ? "" : "s",
-           s.script.total_s, s.script.patient.height, s.script.patient.mass,
-           s.script.patient.limb_load ? ", limb load" : "");
-    for (int i = 0; i < s.script.nphases; i++) {
-        const kx_phase *p = &s.script.phases[i];
-        double v = kx_script_phase_peak_velocity(p, &s.curve);
-        if (v > s.script.limits.knee_vel_max)
-            fprintf(stderr, "%s: warning: phase '%s' peaks at %.0f deg/s, over the "
-                    "%.0f deg/s limit: expect a safety stop\n", p->where, p->name,
-                    v / DEG, s.script.limits.knee_vel_max / DEG);
-    }
-    kx_session_free(&s);
-    return kx_cmd_finish_stdout("validate");
+    int f = kx_cmd_finish_stdout("validate");
+    return bad ? KX_EXIT_USAGE : f;
 }
 
 int kx_cmd_summary(int argc, char **argv)
@@ -184,7 +221,7 @@ int kx_cmd_simulate(int argc, char **argv)
         if (r < 0) return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
         if (r > 0) continue;
         if (!strcmp(a, "--cycle-s")) {
-            if (kx_arg_number(a, v, 0.8, 20, &T, err, sizeof err) != 0)
+            if (kx_arg_bound(a, v, KX_BOUND_CYCLE_S, &T, err, sizeof err) != 0)
                 return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
             i++;
         } else if (!strcmp(a, "--cycles")) {
@@ -232,7 +269,8 @@ int kx_cmd_simulate(int argc, char **argv)
     static const char jn[] = "oabcdefgh";
     for (int pass = 0; pass < 2; pass++)
         for (int j = 0; j < 9; j++)
-            printf(",%s%c_fx_N,%s%c_fy_N", pass ? "ref_" : "", jn[j], pass ? "ref_" : "", jn[j]);
+            printf(",%sjoint_%c_fx_N,%sjoint_%c_fy_N", pass ? "ref_" : "", jn[j],
+                   pass ? "ref_" : "", jn[j]);
     printf("\n");
     sim_ctx ctx = { 0 };
     kx_run_sink sink = { sim_sample, NULL, NULL, &ctx };
@@ -254,9 +292,9 @@ int kx_cmd_simulate(int argc, char **argv)
         fprintf(stderr, "; loop %.2e mm; knee tracking %.2e deg; fallbacks %d\n",
                 u->max_loop_err * 1e3, u->max_track_err / DEG, kx_runner_fallbacks(r));
         if (st == KX_RUN_STOPPED) {
-            double ts;
-            fprintf(stderr, "kneexo simulate: safety stop at %.3f s: %s\n", ts = 0,
-                    kx_runner_stop_cause(r, &ts));
+            double ts = 0;
+            const char *cause = kx_runner_stop_cause(r, &ts);   /* fills ts first */
+            fprintf(stderr, "kneexo simulate: safety stop at %.3f s: %s\n", ts, cause);
             code = KX_EXIT_SAFETY;
         }
     }

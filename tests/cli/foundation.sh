@@ -61,9 +61,24 @@ fi
 expect_rc 0 "$KX" simulate --cycles 1
 head -1 "$TMP/out" > "$TMP/shdr"
 for c in t_s knee_cmd_deg knee_deg s1_cmd_mm s1_mm actuator_force_N actuator_power_W b_fx_N b_fy_N \
-         i_x_mm i_y_mm loop_err_mm ref_actuator_force_N ref_b_fx_N ref_i_y_mm o_fx_N h_fy_N ref_o_fx_N ref_h_fy_N; do
+         i_x_mm i_y_mm loop_err_mm ref_actuator_force_N ref_b_fx_N ref_i_y_mm joint_o_fx_N joint_h_fy_N \
+         joint_b_fx_N ref_joint_o_fx_N ref_joint_h_fy_N; do
   grep -q "\(^\|,\)$c\(,\|$\)" "$TMP/shdr" && ok || bad "simulate header lacks $c"
 done
+# every column name once (b_fx_N was there twice, from the samples and the joints)
+dups=$(tr ',' '\n' < "$TMP/shdr" | sort | uniq -d | tr '\n' ' ')
+[ -z "$dups" ] && ok || bad "simulate header repeats: $dups"
+# a safety stop reports its real time (was always 0.000 s): a force limit the
+# swing trips, from the model file copy with a 25 N force limit (the paper case peaks at 40 N)
+A="$TMP/assets_force"; cp -r assets "$A"
+sed 's/^\(  *force_max_N: *\)[0-9.]*/\125/' assets/kneexo-model.yaml > "$A/kneexo-model.yaml"
+if grep -q "force_max_N: *25" "$A/kneexo-model.yaml"; then ok; else bad "could not lower the force limit"; fi
+KNEEXO_ASSETS="$A" "$KX" simulate --cycles 1 >"$TMP/out" 2>"$TMP/err"; rc=$?
+[ "$rc" = 3 ] && ok || bad "simulate with a 25 N limit exited $rc, want 3: $(head -c 300 "$TMP/err")"
+t=$(sed -n 's/.*safety stop at \([0-9.]*\) s.*/\1/p' "$TMP/err")
+case "$t" in ""|0.000) bad "simulate's safety stop time is '$t': $(head -c 300 "$TMP/err")";; *) ok;; esac
+last=$(tail -1 "$TMP/out" | cut -d, -f1)
+awk -v a="$t" -v b="$last" 'BEGIN { exit !(a > 0 && a <= b) }' && ok || bad "stop at $t s is not inside the log (last row $last s)"
 expect_err "Bullet vs reference"
 expect_rc 2 "$KX" simulate --dt 0.003;   expect_err "log rate"
 expect_rc 2 "$KX" simulate --cycles 0;   expect_err "cycles"
