@@ -388,6 +388,49 @@ static int compare_samples(const kx_run_data *run, const kx_run_data *gold,
 
 /* ------------------------------------------------------------------ compare */
 
+/* A JSON number anywhere under o that is not finite (cJSON reads 1e999 as
+** inf): its key path into path, 1; else 0. */
+static int json_nonfinite(const cJSON *o, char *path, size_t pathsz, size_t at)
+{
+    for (const cJSON *c = o ? o->child : NULL; c; c = c->next) {
+        int w = c->string ? snprintf(path + at, pathsz - at, "%s%s", at ? "." : "", c->string)
+                          : snprintf(path + at, pathsz - at, "[]");
+        size_t nat = (w < 0 || (size_t)w >= pathsz - at) ? pathsz - 1 : at + (size_t)w;
+        if (cJSON_IsNumber(c) && !isfinite(c->valuedouble)) return 1;
+        if (json_nonfinite(c, path, pathsz, nat)) return 1;
+        path[at] = '\0';
+    }
+    return 0;
+}
+
+/* A golden holds finite numbers only: an inf there makes its tolerance
+** infinite (abs + rel x inf), a NaN matches only NaN. */
+static int golden_finite(const kx_run_data *gold, const cJSON *gj, char *err, size_t errsz)
+{
+    char path[256] = "";
+    for (int j = 0; j < gold->ncols; j++)
+        for (long i = 0; i < gold->nrows; i++)
+            if (!isfinite(gold->col[j][i])) {
+                snprintf(err, errsz, "%s/samples.csv: row %ld (data line %ld), column %s: %g is "
+                         "not a finite number; a golden log holds finite values only",
+                         gold->dir, i + 2, i + 1, gold->col_name[j], gold->col[j][i]);
+                return -1;
+            }
+    for (int k = 0; k < gold->nevents; k++)
+        if (!isfinite(gold->events[k].t)) {
+            snprintf(err, errsz, "%s/events.csv: event %d (%s): its time is not a finite "
+                     "number; a golden log holds finite values only", gold->dir, k + 1,
+                     gold->events[k].kind);
+            return -1;
+        }
+    if (json_nonfinite(gj, path, sizeof path, 0)) {
+        snprintf(err, errsz, "%s/run.json: %s is not a finite number; a golden log holds "
+                 "finite values only", gold->dir, path);
+        return -1;
+    }
+    return 0;
+}
+
 int kx_compare_runs(const kx_run_data *run, const kx_run_data *gold, const kx_cmp_opts *o,
                     kx_cmp_report *rep, char *err, size_t errsz)
 {
@@ -401,6 +444,7 @@ int kx_compare_runs(const kx_run_data *run, const kx_run_data *gold, const kx_cm
         snprintf(err, errsz, "%s/run.json: no \"status\" (not a golden log)", gold->dir);
         goto out;
     }
+    if (golden_finite(gold, gj, err, errsz) != 0) goto out;
     for (int i = 0; o && i < o->ntol; i++) {
         const char *nm = o->tol[i].name;
         int known;

@@ -82,6 +82,20 @@ expect_rc 1 "$KX" compare "$RUN" "$TMP/g"; expect_out '^MISMATCH summary.total.p
 expect_rc 0 "$KX" compare "$RUN" "$TMP/g" --tol summary.peak_force_N=200,0
 cp "$G/run.json" "$TMP/g/run.json"
 expect_rc 0 "$KX" compare "$RUN" "$TMP/g"
+# non-finite values in a golden are refused (an inf made the tolerance
+# infinite: a run 10x off passed), in samples.csv, events.csv and run.json
+awk -F, -v OFS=, -v c="$F" 'NR==12{$c="inf"} {print}' "$G/samples.csv" > "$TMP/g/samples.csv"
+expect_rc 2 "$KX" compare "$RUN" "$TMP/g"; expect_err "g/samples.csv: row 12 .*column actuator_force_N: inf is not a finite number"
+awk -F, -v OFS=, -v c="$F" 'NR==12{$c="nan"} {print}' "$G/samples.csv" > "$TMP/g/samples.csv"
+expect_rc 2 "$KX" compare "$RUN" "$TMP/g"; expect_err "column actuator_force_N: nan is not a finite number"
+cp "$G/samples.csv" "$TMP/g/samples.csv"
+awk '/"peak_force_N"/ && !d {sub(/:[^,]*,/, ":\t1e999,"); d=1} {print}' "$G/run.json" > "$TMP/g/run.json"
+expect_rc 2 "$KX" compare "$RUN" "$TMP/g"; expect_err "g/run.json: summary.total.peak_force_N is not a finite number"
+cp "$G/run.json" "$TMP/g/run.json"
+awk -F, -v OFS=, 'NR==2{$1="inf"} {print}' "$G/events.csv" > "$TMP/g/events.csv"
+expect_rc 2 "$KX" compare "$RUN" "$TMP/g"; expect_err "g/events.csv: event 1"
+cp "$G/events.csv" "$TMP/g/events.csv"
+expect_rc 0 "$KX" compare "$RUN" "$TMP/g"
 
 # 3. Bad input: exit 2 with the file and line.
 expect_rc 2 "$KX" compare "$TMP/nosuch" "$G"; expect_err "nosuch"
