@@ -616,6 +616,27 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
         snprintf(err, errsz, "%s/samples.csv: no samples to plot", d->dir);
         return -1;
     }
+    /* Every value gnuplot will read must be one it can draw: a value of
+    ** 1e308 (a hand-edited log) or an infinity makes gnuplot fail with its
+    ** own message.  NaN is a gap in a trace. */
+    for (int j = 0; j < d->ncols; j++)
+        for (long i = 0; i < d->nrows; i++) {
+            double v = d->col[j][i];
+            if (!isnan(v) && !(fabs(v) <= KX_PLOT_MAX_ABS)) {
+                snprintf(err, errsz, "%s/samples.csv:%ld: column %s: %g is outside the "
+                         "plottable range [-%g, %g]", d->dir, i + 2, d->col_name[j], v,
+                         KX_PLOT_MAX_ABS, KX_PLOT_MAX_ABS);
+                return -1;
+            }
+        }
+    /* The output folder's name goes into the gnuplot script as a string:
+    ** a control character (a newline) would change the file written. */
+    for (const char *c = out_dir; *c; c++)
+        if ((unsigned char)*c < 0x20 || *c == 0x7f) {
+            snprintf(err, errsz, "--out: the folder name has a control character (byte %d "
+                     "at %zu): refused", (unsigned char)*c, (size_t)(c - out_dir));
+            return -1;
+        }
     int state_col = kx_runread_col(d, "state");
     double t0 = d->col[0][0], t1 = d->col[0][d->nrows - 1];
     if (!(t1 > t0)) { t0 -= 0.5; t1 += 0.5; }
@@ -623,7 +644,9 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
     *why = KX_PLOT_FAIL_IO;
     if (make_dirs(out_dir, err, errsz) != 0) return -1;
     char script[1200];
-    snprintf(script, sizeof script, "%s/.kx_plot-XXXXXX", out_dir);
+    /* "./" before a relative folder: a folder named "-p..." is no option */
+    snprintf(script, sizeof script, "%s%s/.kx_plot-XXXXXX", out_dir[0] == '/' ? "" : "./",
+             out_dir);
     int fd = mkstemp(script);
     if (fd < 0) {
         snprintf(err, errsz, "%s: cannot write a temporary file there: %s", out_dir,

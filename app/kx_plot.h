@@ -20,6 +20,10 @@
 
 enum { KX_PLOT_PNG = 1, KX_PLOT_SVG = 2 };
 
+/* The largest |value| plotted (any column, in its unit); beyond it the run
+** is refused as bad data (gnuplot cannot scale axes there). */
+#define KX_PLOT_MAX_ABS 1e9
+
 /* Why kx_plot_write failed: the caller maps these to exit codes. */
 enum {
     KX_PLOT_FAIL_DATA = 1,     /* the run lacks a column or samples (exit 2) */

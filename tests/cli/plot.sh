@@ -58,6 +58,23 @@ expect_rc 2 "$KX" plot "$BAD"; expect_err "samples.csv:6:"
 sed '1s/ref_b_fy_N/ref_b_fy_X/' "$RUN/samples.csv" > "$BAD/samples.csv"
 expect_rc 2 "$KX" plot "$BAD"; expect_err "ref_b_fy_N"
 expect_rc 4 "$KX" plot "$RUN" --out /dev/full/plots; expect_err "/dev/full"
+# values gnuplot cannot draw (a hand-edited knee of 1e308, an infinity): exit 2
+# naming the column, never gnuplot's own failure (exit 1)
+KC=$(head -1 "$RUN/samples.csv" | tr ',' '\n' | grep -n '^knee_deg$' | cut -d: -f1)
+awk -F, -v OFS=, -v c="$KC" 'NR==40{$c="1e308"} {print}' "$RUN/samples.csv" > "$BAD/samples.csv"
+expect_rc 2 "$KX" plot "$BAD" --out "$TMP/pbad"; expect_err "samples.csv:40: column knee_deg: 1e+308 is outside the plottable range"
+awk -F, -v OFS=, -v c="$KC" 'NR==40{$c="-inf"} {print}' "$RUN/samples.csv" > "$BAD/samples.csv"
+expect_rc 2 "$KX" plot "$BAD" --out "$TMP/pbad"; expect_err "column knee_deg: -inf"
+# an --out with a newline: exit 2 with the flag (it reached gnuplot's script)
+expect_rc 2 "$KX" plot "$RUN" --out "$TMP/new
+line" --format png; expect_err "\-\-out: the folder name has a control character"
+[ ! -e "$TMP/new" ] && [ ! -e "$TMP/new
+line" ] && ok || bad "a refused --out left a folder"
+# a relative --out named like an option (-p...): not taken by gnuplot as one
+KXA=$(cd "$(dirname "$KX")" && pwd)/$(basename "$KX"); RUNA=$(cd "$RUN" && pwd)
+(cd "$TMP" && "$KXA" plot "$RUNA" --out -persist --format png --quiet) >"$TMP/out" 2>"$TMP/err"; rc=$?
+[ "$rc" = 0 ] && ok || bad "plot --out -persist exited $rc: $(head -c 300 "$TMP/err")"
+[ -s "$TMP/-persist/knee.png" ] && ok || bad "plot --out -persist wrote no knee.png"
 # gnuplot missing, then failing (a fake one that says why)
 mkdir -p "$TMP/bin"
 expect_rc 1 env PATH="$TMP/bin" "$KX" plot "$RUN" --out "$TMP/p3"; expect_err "gnuplot"
