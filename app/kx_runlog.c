@@ -76,6 +76,51 @@ void kx_runlog_sink(kx_runlog_ctx *ctx, kx_run_sink *sink)
     ctx->wall0 = kx_clock_s();
 }
 
+/* s as valid UTF-8 for JSON: each byte that is not part of a well-formed
+** UTF-8 sequence becomes the text "\\xHH" (so a path with Latin-1 bytes is
+** readable and run.json stays valid UTF-8).  Returns a malloc'd string. */
+static char *utf8_escape(const char *s)
+{
+    size_t n = strlen(s);
+    char *o = malloc(4 * n + 1), *q = o;
+    if (!o) return NULL;
+    for (size_t i = 0; i < n;) {
+        const unsigned char *u = (const unsigned char *)s + i;
+        size_t len = u[0] < 0x80 ? 1 : (u[0] & 0xE0) == 0xC0 ? 2 : (u[0] & 0xF0) == 0xE0 ? 3
+                   : (u[0] & 0xF8) == 0xF0 ? 4 : 0;
+        int okseq = len > 0 && i + len <= n;
+        for (size_t k = 1; okseq && k < len; k++)
+            if ((u[k] & 0xC0) != 0x80) okseq = 0;
+        if (okseq && len > 1) {   /* no overlong forms, surrogates, > U+10FFFF */
+            unsigned cp = len == 2 ? (u[0] & 0x1Fu) << 6 | (u[1] & 0x3Fu)
+                        : len == 3 ? (u[0] & 0x0Fu) << 12 | (u[1] & 0x3Fu) << 6 | (u[2] & 0x3Fu)
+                        : (u[0] & 0x07u) << 18 | (u[1] & 0x3Fu) << 12 | (u[2] & 0x3Fu) << 6 |
+                          (u[3] & 0x3Fu);
+            if ((len == 2 && cp < 0x80) || (len == 3 && cp < 0x800) || (len == 4 && cp < 0x10000) ||
+                cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))
+                okseq = 0;
+        }
+        if (okseq) {
+            memcpy(q, u, len);
+            q += len;
+            i += len;
+        } else {
+            q += sprintf(q, "\\x%02X", u[0]);
+            i++;
+        }
+    }
+    *q = 0;
+    return o;
+}
+
+/* cJSON_AddStringToObject with the text made valid UTF-8. */
+static void add_str(cJSON *o, const char *key, const char *text)
+{
+    char *t = utf8_escape(text ? text : "");
+    cJSON_AddStringToObject(o, key, t ? t : "");
+    free(t);
+}
+
 static cJSON *summary_json(const kx_run_summary *u)
 {
     cJSON *o = cJSON_CreateObject();
@@ -115,27 +160,27 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
     const kx_model *m = &s->model;
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "status", status);
-    cJSON_AddStringToObject(root, "session", sc->name);
+    add_str(root, "session", sc->name);
     cJSON_AddStringToObject(root, "software", "kneexo " KX_VERSION);
-    cJSON_AddStringToObject(root, "run_dir", run_dir);
+    add_str(root, "run_dir", run_dir);
     time_t now = time(NULL);
     char stamp[32];
     struct tm tm;
     gmtime_r(&now, &tm);
     strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", &tm);
     cJSON_AddStringToObject(root, "written_utc", stamp);
-    if (failure) cJSON_AddStringToObject(root, "failure", failure);
+    if (failure) add_str(root, "failure", failure);
     if (r) {
         double ts;
         const char *cause = kx_runner_stop_cause(r, &ts);
         if (cause && cause[0]) {
             cJSON *st = cJSON_AddObjectToObject(root, "safety_stop");
-            cJSON_AddStringToObject(st, "cause", cause);
+            add_str(st, "cause", cause);
             cJSON_AddNumberToObject(st, "t_s", ts);
         }
     }
     cJSON *scr = cJSON_AddObjectToObject(root, "script");
-    cJSON_AddStringToObject(scr, "path", sc->path);
+    add_str(scr, "path", sc->path);
     char hex[65];
     kx_sha256_hex(sc->text ? sc->text : "", sc->text ? sc->text_len : 0, hex);
     cJSON_AddStringToObject(scr, "sha256", hex);
@@ -144,9 +189,12 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
     for (int i = 0; i < sc->nphases; i++) {
         const kx_phase *p = &sc->phases[i];
         cJSON *o = cJSON_CreateObject();
-        cJSON_AddStringToObject(o, "name", p->name);
+        add_str(o, "name", p->name);
         cJSON_AddNumberToObject(o, "duration_s", p->duration);
         cJSON_AddNumberToObject(o, "cycle_s", p->cycle_s);
+        /* the speed as given (null when the phase gave cycle_s) */
+        if (p->speed_kind == KX_SPEED_KMH) cJSON_AddNumberToObject(o, "speed_kmh", p->speed_kmh);
+        else cJSON_AddNullToObject(o, "speed_kmh");
         cJSON_AddItemToObject(o, "knee_deg", pair(p->knee_lo / DEG, p->knee_hi / DEG));
         cJSON_AddNumberToObject(o, "ramp_s", p->ramp_s);
         cJSON_AddNumberToObject(o, "rest_s", p->rest_s);
@@ -219,7 +267,7 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
         for (int i = 0; i < sc->nphases; i++) {
             const kx_run_summary *u = kx_runner_phase(r, i);
             cJSON *o = summary_json(u);
-            cJSON_AddStringToObject(o, "name", sc->phases[i].name);
+            add_str(o, "name", sc->phases[i].name);
             cJSON_AddItemToArray(ps, o);
         }
     }
@@ -234,6 +282,22 @@ static double num(const cJSON *o, const char *k)
     return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 
+/* name in a column of w characters: cut at a character boundary (UTF-8),
+** padded with spaces to w characters. */
+static void put_name(FILE *f, const char *name, int w)
+{
+    int chars = 0;
+    const char *p = name;
+    while (*p && chars < w) {
+        const char *q = p + 1;
+        while (((unsigned char)*q & 0xC0) == 0x80) q++;
+        fwrite(p, 1, (size_t)(q - p), f);
+        p = q;
+        chars++;
+    }
+    for (; chars < w; chars++) fputc(' ', f);
+}
+
 static void row(FILE *f, const char *name, const cJSON *u)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(u, "bullet_vs_reference_error_pct");
@@ -243,8 +307,9 @@ static void row(FILE *f, const char *name, const cJSON *u)
         double e = num(v, kx_val_name[j]);
         if (isfinite(e)) { have = 1; if (e > worst) worst = e; }
     }
-    fprintf(f, "%-18.18s %8.2f %9.1f %8.1f %8.2f %8.2f %8.1f %8.1f %8.3f %9.2e ",
-            name, num(u, "t_end_s") - num(u, "t_start_s"), num(u, "peak_force_N"),
+    put_name(f, name, 18);
+    fprintf(f, " %8.2f %9.1f %8.1f %8.2f %8.2f %8.1f %8.1f %8.3f %9.2e ",
+            num(u, "t_end_s") - num(u, "t_start_s"), num(u, "peak_force_N"),
             num(u, "rms_force_N"), num(u, "work_positive_J"), num(u, "work_negative_J"),
             num(u, "peak_power_W"), num(u, "peak_b_force_N"),
             num(u, "max_knee_tracking_error_deg"), num(u, "max_loop_violation_mm"));
@@ -284,6 +349,9 @@ int kx_runlog_print_summary(FILE *f, const char *json_text, char *err, size_t er
             row(f, cJSON_IsString(n) ? n->valuestring : "?", p);
         }
         row(f, "TOTAL", cJSON_GetObjectItemCaseSensitive(sum, "total"));
+        fprintf(f, "(each phase's row includes its ramp at its start, the transition from the "
+                "previous phase's speed and range or from rest: a peak there may be the "
+                "previous phase's)\n");
         const cJSON *v = cJSON_GetObjectItemCaseSensitive(
             cJSON_GetObjectItemCaseSensitive(sum, "total"), "bullet_vs_reference_error_pct");
         fprintf(f, "Bullet vs reference (max |sim - ref| / ref range):");
