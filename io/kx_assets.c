@@ -1,5 +1,6 @@
 #define _GNU_SOURCE                /* dladdr */
 #include "kx_assets.h"
+#include "kx_mesh_cache.h"
 #include "kx_mesh_load.h"
 #include "kx_model_file.h"
 
@@ -67,7 +68,7 @@ int kx_assets_build_model(const char *asset_dir, const kx_model_spec *sp,
     int rc = 0;
     for (int i = 0; i < KX_NBODY && rc == 0; i++) {
         snprintf(path, sizeof path, "%s/meshes/%s", asset_dir, spec.element[i].mesh);
-        rc = kx_mesh_load(path, 1e-3, &meshes[i], err, errsz);
+        rc = kx_mesh_load_cached(path, 1e-3, &meshes[i], NULL, err, errsz);
     }
     if (rc == 0) rc = kx_model_build(&spec, meshes, patient, out, err, errsz);
     for (int i = 0; i < KX_NBODY; i++) kx_mesh_free(&meshes[i]);
