@@ -54,7 +54,7 @@ int kx_session_validate(const char *path, int max_errors, kx_session *s, int *ne
     memset(s, 0, sizeof *s);
     *nerrors = 1;
     char p[4096];
-    snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_asset_dir());
+    snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_assets_dir());
     if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
     if (kx_script_load_all(path, &s->spec, max_errors, nerrors, &s->script, err, errsz) != 0)
         return -1;
