@@ -21,8 +21,8 @@ static const kx_usage table[] = {
       "directory under DIR (default runs/)",
       "The run directory's path is the last line on stdout (with --quiet, the only\n"
       "one: R=$(kneexo run --quiet)); DIR/latest is a symlink to the newest run.\n" },
-    { "validate", "SESSION.yaml",
-      "check a script without running it", "" },
+    { "validate", "SESSION.yaml ...",
+      "check scripts without running them (every error of each, up to 20)", "" },
     { "summary", "RUN_DIR", "the summary table of a run", "" },
     { "compare", "RUN_DIR GOLDEN_DIR [--tol NAME=ABS[,REL] ...]\n"
       "       kneexo compare --write-golden RUN_DIR GOLDEN_DIR [--every N]",
@@ -54,6 +54,8 @@ static const kx_usage table[] = {
       "Control commands, one a line: [at T] speed F | cycle S | range LO HI |\n"
       "pause | resume | stop | end [RAMP_S].  A stop ends the run 'stopped' with\n"
       "the cause 'operator', exit 3.\n" },
+    { "keys", "[--markdown]",
+      "the session-script keys (the README's table)", "" },
 };
 
 const kx_usage *kx_usage_of(const char *cmd)

@@ -4,7 +4,7 @@
 ** input or usage, 3 a stop (safety or operator), 4 an I/O failure.
 */
 #include "kx_args.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 #include "kx_cmd.h"
 #include "kx_usage.h"
 
@@ -26,6 +26,7 @@ static const kx_command commands[] = {
     { "plot", kx_cmd_plot },
     { "live", kx_cmd_live },
     { "compare", kx_cmd_compare },
+    { "keys", kx_cmd_keys },
 };
 
 const kx_command *kx_command_find(const char *name)

@@ -5,7 +5,7 @@
 # it) on stdout, and DIR/latest, a symlink to the newest run.
 . "$(dirname "$0")/lib.sh"
 
-for c in model kinematics inverse simulate run validate summary compare render snapshot plot live; do
+for c in model kinematics inverse simulate run validate summary compare render snapshot plot live keys; do
   for h in --help -h; do
     "$KX" $c $h >"$TMP/out" 2>"$TMP/err"; rc=$?
     [ $rc = 0 ] && ok || bad "$c $h: exit $rc: $(head -c 200 "$TMP/err")"

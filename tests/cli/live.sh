@@ -116,7 +116,7 @@ expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/lim.txt" --ou
 LIM=$(rundir "$OUT/lim")
 expect_err "lim.txt:3: at 11 range 0 120: refused"
 expect_err "lim.txt:4: at 12 cycle 0.8: refused"
-expect_err "lim.txt:5: at 13 speed 9: refused: the cycle time (2.8 s / 9): expected a number in \[0.8, 20\]"
+expect_err "lim.txt:5: at 13 speed 9: refused: the cycle time (2.8 s / 9): expected a stride time in \[0.8, 20\] s"
 grep -q ',control,.*at 11 range 0 120 | refused' "$LIM/events.csv" && ok || bad "range refusal not logged"
 grep -q ',control,.*at 12 cycle 0.8 | refused.*velocity' "$LIM/events.csv" && ok || bad "velocity refusal not logged"
 cmp -s "$LIM/samples.csv" "$LIVE/samples.csv" && ok || bad "a refused change altered the run (clamped?)"
@@ -164,7 +164,7 @@ expect_rc 2 "$KX" live --headless --control "$TMP" --out "$OUT/ctldir" --quiet; 
 SD=sessions/examples/short_demo.yaml
 printf 'at 2 cycle 30\n' > "$TMP/c30.ctl"
 expect_rc 2 "$KX" live $SD --headless --control "$TMP/c30.ctl" --out "$OUT/c30" --quiet
-expect_err "c30.ctl:1: cycle: expected a number in \[0.8, 20\], got 30"
+expect_err "c30.ctl:1: cycle: expected a stride time in \[0.8, 20\] s, got 30"
 printf 'session: x\nphases:\n  - {name: a, duration_s: 30, cycle_s: 30, knee_deg: [0, 50]}\n' > "$TMP/c30.yaml"
 expect_rc 2 "$KX" validate "$TMP/c30.yaml"; expect_err "0.8, 20"
 
