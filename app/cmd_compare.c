@@ -70,7 +70,7 @@ int kx_cmd_compare(int argc, char **argv)
         }
         if (!strcmp(argv[i], "--write-golden")) return write_golden(argc, argv);
     }
-    kx_cmp_opts opts = { 0 };
+    kx_compare_opts opts = { 0 };
     const char *pos[2] = { NULL, NULL };
     int npos = 0;
     for (int i = 0; i < argc; i++) {
@@ -103,7 +103,7 @@ int kx_cmd_compare(int argc, char **argv)
         kx_runread_free(&run);
         return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
     }
-    kx_cmp_report rep;
+    kx_compare_report rep;
     int code;
     if (kx_compare_runs(&run, &gold, &opts, &rep, err, sizeof err) != 0) {
         code = kx_cmd_fail("compare", KX_EXIT_USAGE, err);

@@ -20,7 +20,7 @@
 
 /* The flags render and snapshot share.  Returns 1 if argv[*i] was one, 0
 ** if not, -1 on a bad value (message in err). */
-static int common_flag(int argc, char **argv, int *i, kx_render_opts *o,
+static int common_flag(int argc, char **argv, int *i, kx_replay_opts *o,
                        char *err, size_t errsz)
 {
     const char *a = argv[*i], *v = *i + 1 < argc ? argv[*i + 1] : NULL;
@@ -58,8 +58,8 @@ int kx_cmd_render(int argc, char **argv)
 {
     const char *cmd = "render";
     char err[1024];
-    kx_render_opts o;
-    kx_render_opts_default(&o);
+    kx_replay_opts o;
+    kx_replay_opts_default(&o);
     const char *dir = NULL;
     int quiet = 0;
     for (int i = 0; i < argc; i++) {
@@ -113,10 +113,10 @@ int kx_cmd_render(int argc, char **argv)
         }
     }
     o.progress = !quiet && isatty(2);
-    kx_render_stats st;
+    kx_replay_stats st;
     o.stats = &st;
     char path[1024];
-    int code = kx_render_run_dir(dir, &o, path, sizeof path, err, sizeof err);
+    int code = kx_replay_video(dir, &o, path, sizeof path, err, sizeof err);
     if (code != KX_EXIT_OK) return kx_cmd_fail(cmd, code, err);
     if (!quiet)
         fprintf(stderr, "kneexo render: %ld frames, %.2f s at %d fps, %dx%d, in %.1f s "
@@ -130,8 +130,8 @@ int kx_cmd_snapshot(int argc, char **argv)
 {
     const char *cmd = "snapshot";
     char err[1024];
-    kx_render_opts o;
-    kx_render_opts_default(&o);
+    kx_replay_opts o;
+    kx_replay_opts_default(&o);
     const char *dir = NULL;
     double t = NAN;
     for (int i = 0; i < argc; i++) {
@@ -156,7 +156,7 @@ int kx_cmd_snapshot(int argc, char **argv)
     if (!dir) return kx_cmd_fail(cmd, KX_EXIT_USAGE, "no run directory\n" SNAPSHOT_USAGE);
     if (isnan(t)) return kx_cmd_fail(cmd, KX_EXIT_USAGE, "--t SECONDS is required\n" SNAPSHOT_USAGE);
     char path[1024];
-    int code = kx_snapshot_run_dir(dir, t, &o, path, sizeof path, err, sizeof err);
+    int code = kx_replay_snapshot(dir, t, &o, path, sizeof path, err, sizeof err);
     if (code != KX_EXIT_OK) return kx_cmd_fail(cmd, code, err);
     printf("%s\n", path);
     return kx_cmd_finish_stdout(cmd);

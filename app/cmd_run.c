@@ -2,6 +2,7 @@
 ** kneexo run | validate | summary | simulate
 */
 #include "kx_args.h"
+#include "kx_file.h"
 #include "kx_cmd.h"
 #include "kx_kin.h"
 #include "kx_log.h"
@@ -68,8 +69,8 @@ int kx_cmd_run(int argc, char **argv)
     ** its log like `kneexo render` would; a stopped run is rendered too. */
     if ((video || s.script.output.video) && dir[0] &&
         (rc == KX_EXIT_OK || rc == KX_EXIT_SAFETY)) {
-        kx_render_opts o;
-        kx_render_opts_default(&o);
+        kx_replay_opts o;
+        kx_replay_opts_default(&o);
         o.fps = s.script.output.fps;
         o.width = s.script.output.width;
         o.height = s.script.output.height;
@@ -77,7 +78,7 @@ int kx_cmd_run(int argc, char **argv)
         if (o.camera < 0) o.camera = 0;
         o.progress = !quiet && isatty(2);
         char path[1200];
-        int vr = kx_render_run_dir(dir, &o, path, sizeof path, err, sizeof err);
+        int vr = kx_replay_video(dir, &o, path, sizeof path, err, sizeof err);
         if (vr != KX_EXIT_OK) {
             kx_session_free(&s);
             return kx_cmd_fail("run", vr, err);
@@ -119,26 +120,9 @@ int kx_cmd_summary(int argc, char **argv)
     if (argc != 1) return kx_cmd_fail("summary", KX_EXIT_USAGE, "usage: kneexo summary RUN_DIR");
     char path[1024], err[1400];
     snprintf(path, sizeof path, "%s/run.json", argv[0]);
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, sizeof err, "%s: %s", path, strerror(errno));
+    char *buf;
+    if (kx_file_read_all(path, (size_t)64 << 20, &buf, NULL, err, sizeof err) != 0)
         return kx_cmd_fail("summary", KX_EXIT_USAGE, err);
-    }
-    size_t cap = 1 << 16, len = 0;
-    char *buf = malloc(cap);
-    size_t n;
-    while (buf && (n = fread(buf + len, 1, cap - len - 1, f)) > 0) {
-        len += n;
-        if (len + 1 >= cap) {
-            if (cap > (64u << 20)) break;
-            char *nb = realloc(buf, cap *= 2);
-            if (!nb) { free(buf); buf = NULL; }
-            else buf = nb;
-        }
-    }
-    fclose(f);
-    if (!buf) return kx_cmd_fail("summary", KX_EXIT_INTERNAL, "out of memory");
-    buf[len] = 0;
     int rc = kx_runlog_print_summary(stdout, buf, err, sizeof err);
     free(buf);
     if (rc != 0) {
@@ -161,8 +145,8 @@ static int sim_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
     kx_runlog_row(s, row, sizeof row);
     fputs(row, stdout);
     /* and every joint's reaction, Bullet then reference */
-    for (int j = 0; j < 9; j++) printf(",%.5f,%.5f", s->react[j][0], s->react[j][1]);
-    for (int j = 0; j < 9; j++) printf(",%.5f,%.5f", s->ref_react[j][0], s->ref_react[j][1]);
+    for (int j = 0; j < KX_NJOINT; j++) printf(",%.5f,%.5f", s->react[j][0], s->react[j][1]);
+    for (int j = 0; j < KX_NJOINT; j++) printf(",%.5f,%.5f", s->ref_react[j][0], s->ref_react[j][1]);
     fputc('\n', stdout);
     c->rows++;
     return 0;
@@ -231,7 +215,7 @@ int kx_cmd_simulate(int argc, char **argv)
     printf("%s", kx_runlog_header);
     static const char jn[] = "oabcdefgh";
     for (int pass = 0; pass < 2; pass++)
-        for (int j = 0; j < 9; j++)
+        for (int j = 0; j < KX_NJOINT; j++)
             printf(",%s%c_fx_N,%s%c_fy_N", pass ? "ref_" : "", jn[j], pass ? "ref_" : "", jn[j]);
     printf("\n");
     sim_ctx ctx = { 0 };

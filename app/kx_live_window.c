@@ -59,6 +59,7 @@
 #define _POSIX_C_SOURCE 200809L      /* clock_gettime, nanosleep, strdup, strtok_r */
 #include "kx_clock.h"
 #include "kx_live_window.h"
+#include "kx_args.h"
 
 #include "kx_cmd.h"
 #include "kx_control.h"
@@ -98,12 +99,8 @@
 int kx_live_window_size(const char *arg, int *w_out, int *h_out, char *err, size_t errsz)
 {
     int w, h;
-    char tail;
-    if (!arg || sscanf(arg, "%dx%d%c", &w, &h, &tail) != 2) {
-        snprintf(err, errsz, "--size '%s': expected WxH, e.g. 1280x720", arg ? arg : "");
-        return -1;
-    }
-    if (w < 320 || w > 4096 || h < 240 || h > 4096 || w % 2 || h % 2) {
+    if (kx_arg_size("--size", arg, 240, 4096, &w, &h, err, errsz) != 0) return -1;
+    if (w < 320 || w % 2 || h % 2) {
         snprintf(err, errsz, "--size %s: width 320..4096 and height 240..4096, both even", arg);
         return -1;
     }

@@ -1,6 +1,6 @@
 /*
 ** bench_render — video export speed (issue 5, item 7).  Runs a 60 s
-** session into a temporary directory, then exports it (kx_render_run_dir:
+** session into a temporary directory, then exports it (kx_replay_video:
 ** log -> kinematics -> OSMesa frame + HUD -> x264 on the encoding thread ->
 ** MP4) at 1280x720 and 640x480, 30 fps, three times each; prints the median
 ** frames per second and real-time factor, and the renderer alone (no
@@ -92,15 +92,15 @@ int main(int argc, char **argv)
         char out[1300];
         snprintf(out, sizeof out, "%s/bench.mp4", dir);
         for (int k = 0; k < 3; k++) {
-            kx_render_opts o;
-            kx_render_stats st;
-            kx_render_opts_default(&o);
+            kx_replay_opts o;
+            kx_replay_stats st;
+            kx_replay_opts_default(&o);
             o.width = size[z][0];
             o.height = size[z][1];
             o.out = out;
             o.stats = &st;
             double c0 = cpu_s(), t0 = kx_clock_s();
-            int rc = kx_render_run_dir(rundir, &o, NULL, 0, err, sizeof err);
+            int rc = kx_replay_video(rundir, &o, NULL, 0, err, sizeof err);
             wall[k] = kx_clock_s() - t0;
             cpu[k] = cpu_s() - c0;
             if (rc != 0) {

@@ -8,7 +8,7 @@
 */
 #include "kx_bench.h"
 #include "kx_clock.h"
-#include "kx_bullet.h"
+#include "kx_sim.h"
 #include "kx_kin.h"
 #include "kx_model_file.h"
 #include "kx_runner.h"

@@ -49,6 +49,15 @@ void kx_file_replace_abort(kx_file_replace *r);
 int kx_file_write_atomic(const char *path, const void *data, size_t len, int sync,
                          char *err, size_t errsz);
 
+/*
+** Reads a whole regular file (opened with O_NONBLOCK, so a FIFO never
+** blocks: anything but a regular file is refused) of at most max bytes into
+** a new NUL-terminated buffer *out (caller frees), its length in *len (may be
+** NULL).  Returns 0, or -1 with "PATH: reason" in err.
+*/
+int kx_file_read_all(const char *path, size_t max, char **out, size_t *len,
+                     char *err, size_t errsz);
+
 /* write(2) until all n bytes are out (EINTR retried); 0 or -1 with errno. */
 int kx_file_write_all(int fd, const void *p, size_t n);
 

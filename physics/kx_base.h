@@ -1,7 +1,8 @@
 /*
 ** kx_base — what every layer shares (physics <- io <- sessions <- render,
-** report <- app).  For now the process exit codes that library functions
-** still return (issue 11, item 2 replaces them by a status below app/).
+** report <- app): the process exit codes that library functions still
+** return (issue 11, item 2 replaces them by a status below app/), and the
+** camera names.
 */
 #ifndef KX_BASE_H
 #define KX_BASE_H
@@ -13,5 +14,10 @@ enum {
     KX_EXIT_SAFETY = 3,       /* a safety stop */
     KX_EXIT_IO = 4            /* an I/O failure */
 };
+
+/* The render cameras, by name in scripts (output: camera:) and flags
+** (--camera); declared once here for sessions/ and render/. */
+enum kx_camera { KX_CAM_SIDE, KX_CAM_FRONT, KX_CAM_THREE_QUARTER, KX_NCAM };
+extern const char *const kx_camera_name[KX_NCAM];   /* "side", "front", "three-quarter" */
 
 #endif

@@ -17,6 +17,12 @@ const char *const kx_body_name[KX_NBODY] = {
     "thigh_frame", "cylinder", "rod", "rocker3", "coupler", "rocker5",
     "link6", "tibia"
 };
+const char *const kx_joint_name[KX_NJOINT] = {
+    "O", "A", "B", "C", "D", "E", "F", "G", "H"
+};
+const int kx_joint_body[KX_NJOINT][2] = {
+    {0, 1}, {2, 3}, {0, 3}, {3, 4}, {4, 5}, {0, 5}, {5, 6}, {6, 7}, {0, 7}
+};
 
 static const char *const default_mesh[KX_NBODY] = {
     "thigh_frame.obj", "cylinder.obj", "rod.obj", "rocker3.obj",

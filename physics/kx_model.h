@@ -32,6 +32,14 @@ enum kx_point {
 extern const char *const kx_point_name[KX_NPOINT];   /* "O", "A", ... "I" */
 extern const char *const kx_body_name[KX_NBODY];     /* "thigh_frame", "cylinder", ... */
 
+/* The joints (declared once: the reference's and Bullet's reactions, the
+** runner's samples and the logs all use this order). */
+enum kx_joint { KX_J_O, KX_J_A, KX_J_B, KX_J_C, KX_J_D, KX_J_E, KX_J_F,
+                KX_J_G, KX_J_H, KX_NJOINT };
+extern const char *const kx_joint_name[KX_NJOINT];   /* "O", "A", ... "H" */
+/* The two elements each joint connects: kx_joint_body[j] = {lower, higher}. */
+extern const int kx_joint_body[KX_NJOINT][2];
+
 /* Geometry at the reference patient height (the paper's table), SI. */
 typedef struct kx_geometry {
     double O[2], B[2], E[2], H[2];   /* fixed pivots in the thigh frame, m */

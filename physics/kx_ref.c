@@ -18,12 +18,6 @@
 #define X_NRM 19
 #define X_MOM 20
 
-const char *const kx_joint_name[KX_NJOINT] = {
-    "O", "A", "B", "C", "D", "E", "F", "G", "H"
-};
-const int kx_joint_body[KX_NJOINT][2] = {
-    {0, 1}, {2, 3}, {0, 3}, {3, 4}, {4, 5}, {0, 5}, {5, 6}, {6, 7}, {0, 7}
-};
 static const int joint_point[KX_NJOINT] = {
     KX_PT_O, KX_PT_A, KX_PT_B, KX_PT_C, KX_PT_D, KX_PT_E, KX_PT_F, KX_PT_G,
     KX_PT_H

@@ -24,11 +24,7 @@
 #include "kx_model.h"
 #include "kx_kin.h"
 
-enum kx_joint { KX_J_O, KX_J_A, KX_J_B, KX_J_C, KX_J_D, KX_J_E, KX_J_F,
-                KX_J_G, KX_J_H, KX_NJOINT };
-extern const char *const kx_joint_name[KX_NJOINT];   /* "O", "A", ... "H" */
-/* The two elements each joint connects: kx_joint_body[j] = {lower, higher}. */
-extern const int kx_joint_body[KX_NJOINT][2];
+/* The joints: enum kx_joint, kx_joint_name, kx_joint_body (kx_model.h). */
 
 typedef struct kx_ref_out {
     double actuator_force;            /* N, + pushes A away from O */

@@ -33,7 +33,6 @@
 
 #define PI 3.14159265358979323846
 
-const char *const kx_camera_name[KX_NCAM] = { "side", "front", "three-quarter" };
 
 int kx_camera_parse(const char *name)
 {

@@ -15,12 +15,12 @@
 #define KX_RENDER_H
 
 #include <stddef.h>
+#include "kx_base.h"
 #include "kx_hud.h"
 #include "kx_kin.h"
 #include "kx_model.h"
 
-enum kx_camera { KX_CAM_SIDE, KX_CAM_FRONT, KX_CAM_THREE_QUARTER, KX_NCAM };
-extern const char *const kx_camera_name[KX_NCAM];   /* "side", "front", "three-quarter" */
+/* enum kx_camera and kx_camera_name: kx_base.h */
 
 /* Camera id by name, or -1. */
 int kx_camera_parse(const char *name);

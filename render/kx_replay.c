@@ -24,7 +24,7 @@
 
 #define DEG (3.14159265358979323846 / 180.0)
 
-void kx_render_opts_default(kx_render_opts *o)
+void kx_replay_opts_default(kx_replay_opts *o)
 {
     memset(o, 0, sizeof *o);
     o->fps = 30;
@@ -151,7 +151,7 @@ static void replay_at(replay *r, double t, kx_hud_info *h)
     h->cause = st != 0 ? r->cause : NULL;
 }
 
-static int check_opts(const kx_render_opts *o, char *err, size_t errsz)
+static int check_opts(const kx_replay_opts *o, char *err, size_t errsz)
 {
     if (o->fps < 1 || o->fps > 120) {
         snprintf(err, errsz, "fps %d: expected 1..120", o->fps);
@@ -169,7 +169,7 @@ static int check_opts(const kx_render_opts *o, char *err, size_t errsz)
     return 0;
 }
 
-int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
+int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
                       size_t out_sz, char *err, size_t errsz)
 {
     if (check_opts(o, err, errsz) != 0) return KX_EXIT_USAGE;
@@ -245,10 +245,10 @@ int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
     return code;
 }
 
-int kx_snapshot_run_dir(const char *dir, double t, const kx_render_opts *o,
+int kx_replay_snapshot(const char *dir, double t, const kx_replay_opts *o,
                         char *out_path, size_t out_sz, char *err, size_t errsz)
 {
-    kx_render_opts oo = *o;
+    kx_replay_opts oo = *o;
     oo.fps = 30;
     if (check_opts(&oo, err, errsz) != 0) return KX_EXIT_USAGE;
     replay r;

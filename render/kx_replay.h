@@ -11,16 +11,16 @@
 
 #include <stddef.h>
 
-typedef struct kx_render_stats {
+typedef struct kx_replay_stats {
     long frames;             /* frames written */
     double seconds;          /* video duration, s */
     double wall;             /* wall time of the export, s */
     long triangles;          /* triangles drawn a frame */
     int pose_fallbacks;      /* frames whose knee angle the solver refused
                                 (drawn from the closed-form assembly) */
-} kx_render_stats;
+} kx_replay_stats;
 
-typedef struct kx_render_opts {
+typedef struct kx_replay_opts {
     const char *out;         /* NULL: RUN_DIR/video.mp4 (snapshot: RUN_DIR/snapshot_T.png) */
     int fps;                 /* 1..120 */
     int width, height;       /* even, 16..4096 */
@@ -30,11 +30,11 @@ typedef struct kx_render_opts {
     int hud;                 /* 1: the HUD */
     int progress;            /* 1: a progress line on stderr (the caller checks for a TTY) */
     const char *preset;      /* x264 preset; NULL: veryfast */
-    kx_render_stats *stats;  /* filled if non-NULL */
-} kx_render_opts;
+    kx_replay_stats *stats;  /* filled if non-NULL */
+} kx_replay_opts;
 
 /* 30 fps, 1280x720, side camera, the whole run, leg and HUD on, no progress. */
-void kx_render_opts_default(kx_render_opts *o);
+void kx_replay_opts_default(kx_replay_opts *o);
 
 /*
 ** Renders RUN_DIR (or o->from..o->to of it) to an H.264 MP4.  Returns an
@@ -43,12 +43,12 @@ void kx_render_opts_default(kx_render_opts *o);
 ** written; KX_EXIT_INTERNAL for a renderer or encoder failure.  The reason
 ** goes to err; the file written (its path) to out_path if non-NULL.
 */
-int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
+int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
                       size_t out_sz, char *err, size_t errsz);
 
 /* One PNG still at time t (s) of RUN_DIR; o's fps, from, to unused.  Same
 ** exit codes. */
-int kx_snapshot_run_dir(const char *dir, double t, const kx_render_opts *o,
+int kx_replay_snapshot(const char *dir, double t, const kx_replay_opts *o,
                         char *out_path, size_t out_sz, char *err, size_t errsz);
 
 #endif

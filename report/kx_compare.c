@@ -28,27 +28,27 @@ static int ends_with(const char *s, const char *suffix)
 ** builds (measured: none between -O2 and -O0 with sanitizers).  Exact for
 ** the integer columns (phase, state) and counts.
 */
-kx_tol kx_compare_default_tol(const char *name)
+kx_compare_tol kx_compare_default_tol(const char *name)
 {
     static const char *exact[] = { "phase", "state", "validation_samples", "steps",
                                    "mlcp_fallbacks" };
     for (size_t i = 0; i < sizeof exact / sizeof exact[0]; i++)
-        if (!strcmp(name, exact[i])) return (kx_tol){ 0, 0 };
+        if (!strcmp(name, exact[i])) return (kx_compare_tol){ 0, 0 };
     if (!strcmp(name, "events") || !strcmp(name, "t_s") || !strcmp(name, "simulated_s"))
-        return (kx_tol){ EVENT_TOL_S, 0 };
-    if (strstr(name, "loop")) return (kx_tol){ 1e-4, 0 };      /* mm, a residual */
-    if (ends_with(name, "_deg_s2")) return (kx_tol){ 1e-2, 1e-6 };
-    if (ends_with(name, "_deg_s")) return (kx_tol){ 1e-3, 1e-6 };
-    if (ends_with(name, "_deg")) return (kx_tol){ 1e-4, 1e-6 };
-    if (ends_with(name, "_mm")) return (kx_tol){ 1e-3, 1e-6 };
-    if (ends_with(name, "_N")) return (kx_tol){ 1e-3, 1e-5 };
-    if (ends_with(name, "_W") || ends_with(name, "_J")) return (kx_tol){ 1e-4, 1e-5 };
-    if (ends_with(name, "_pct")) return (kx_tol){ 1e-3, 1e-2 };
-    if (ends_with(name, "_s")) return (kx_tol){ 1e-6, 0 };
-    return (kx_tol){ 1e-6, 1e-6 };
+        return (kx_compare_tol){ EVENT_TOL_S, 0 };
+    if (strstr(name, "loop")) return (kx_compare_tol){ 1e-4, 0 };      /* mm, a residual */
+    if (ends_with(name, "_deg_s2")) return (kx_compare_tol){ 1e-2, 1e-6 };
+    if (ends_with(name, "_deg_s")) return (kx_compare_tol){ 1e-3, 1e-6 };
+    if (ends_with(name, "_deg")) return (kx_compare_tol){ 1e-4, 1e-6 };
+    if (ends_with(name, "_mm")) return (kx_compare_tol){ 1e-3, 1e-6 };
+    if (ends_with(name, "_N")) return (kx_compare_tol){ 1e-3, 1e-5 };
+    if (ends_with(name, "_W") || ends_with(name, "_J")) return (kx_compare_tol){ 1e-4, 1e-5 };
+    if (ends_with(name, "_pct")) return (kx_compare_tol){ 1e-3, 1e-2 };
+    if (ends_with(name, "_s")) return (kx_compare_tol){ 1e-6, 0 };
+    return (kx_compare_tol){ 1e-6, 1e-6 };
 }
 
-int kx_compare_parse_tol(const char *spec, kx_cmp_opts *o, char *err, size_t errsz)
+int kx_compare_parse_tol(const char *spec, kx_compare_opts *o, char *err, size_t errsz)
 {
     const char *eq = spec ? strchr(spec, '=') : NULL;
     if (!spec || !eq || eq == spec || (size_t)(eq - spec) >= sizeof o->tol[0].name) {
@@ -66,15 +66,15 @@ int kx_compare_parse_tol(const char *spec, kx_cmp_opts *o, char *err, size_t err
     snprintf(a, sizeof a, "%.*s", (int)alen, eq + 1);
     if (comma) snprintf(r, sizeof r, "%s", comma + 1);
     char flag[96];
-    kx_tol t;
+    kx_compare_tol t;
     snprintf(flag, sizeof flag, "--tol %s ABS", name);
     if (kx_arg_number(flag, a, 0, 1e12, &t.abs, err, errsz) != 0) return -1;
     snprintf(flag, sizeof flag, "--tol %s REL", name);
     if (kx_arg_number(flag, r, 0, 1e6, &t.rel, err, errsz) != 0) return -1;
     for (int i = 0; i < o->ntol; i++)
         if (!strcmp(o->tol[i].name, name)) { o->tol[i].tol = t; return 0; }
-    if (o->ntol >= KX_CMP_MAX_TOL) {
-        snprintf(err, errsz, "--tol: more than %d overrides", KX_CMP_MAX_TOL);
+    if (o->ntol >= KX_COMPARE_MAX_TOL) {
+        snprintf(err, errsz, "--tol: more than %d overrides", KX_COMPARE_MAX_TOL);
         return -1;
     }
     snprintf(o->tol[o->ntol].name, sizeof o->tol[0].name, "%s", name);
@@ -82,7 +82,7 @@ int kx_compare_parse_tol(const char *spec, kx_cmp_opts *o, char *err, size_t err
     return 0;
 }
 
-static const kx_tol *find_override(const kx_cmp_opts *o, const char *name)
+static const kx_compare_tol *find_override(const kx_compare_opts *o, const char *name)
 {
     if (!o) return NULL;
     for (int i = 0; i < o->ntol; i++)
@@ -90,9 +90,9 @@ static const kx_tol *find_override(const kx_cmp_opts *o, const char *name)
     return NULL;
 }
 
-static kx_tol column_tol(const kx_cmp_opts *o, const char *name)
+static kx_compare_tol column_tol(const kx_compare_opts *o, const char *name)
 {
-    const kx_tol *t = find_override(o, name);
+    const kx_compare_tol *t = find_override(o, name);
     return t ? *t : kx_compare_default_tol(name);
 }
 
@@ -112,11 +112,11 @@ static int path_has(const char *path, const char *comp)
 /* The tolerance of a result value (a leaf of run.json) at path, whose key
 ** is key, under the top-level section top.  Values under a *_pct object are
 ** percentages. */
-static kx_tol result_tol(const kx_cmp_opts *o, const char *top, const char *path,
+static kx_compare_tol result_tol(const kx_compare_opts *o, const char *top, const char *path,
                          const char *key)
 {
     if (!strcmp(key, "t_s") || !strcmp(key, "simulated_s")) {
-        const kx_tol *t = find_override(o, "events");
+        const kx_compare_tol *t = find_override(o, "events");
         return t ? *t : kx_compare_default_tol("events");
     }
     if (!strcmp(top, "summary") && o) {
@@ -128,7 +128,7 @@ static kx_tol result_tol(const kx_cmp_opts *o, const char *top, const char *path
     return kx_compare_default_tol(key);
 }
 
-static int within(double a, double b, kx_tol t, double *diff)
+static int within(double a, double b, kx_compare_tol t, double *diff)
 {
     if (isnan(a) || isnan(b)) {
         *diff = (isnan(a) && isnan(b)) ? 0 : INFINITY;
@@ -140,20 +140,20 @@ static int within(double a, double b, kx_tol t, double *diff)
 
 /* ------------------------------------------------------------------ report */
 
-static void add_item(kx_cmp_report *rep, const char *name, const char *fmt, ...)
+static void add_item(kx_compare_report *rep, const char *name, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
-static void add_item(kx_cmp_report *rep, const char *name, const char *fmt, ...)
+static void add_item(kx_compare_report *rep, const char *name, const char *fmt, ...)
 {
     rep->nmismatch++;
     if (rep->nitems == rep->cap_items) {
         int cap = rep->cap_items ? 2 * rep->cap_items : 16;
-        kx_cmp_item *n = realloc(rep->items, sizeof *n * (size_t)cap);
+        kx_compare_item *n = realloc(rep->items, sizeof *n * (size_t)cap);
         if (!n) return;          /* counted, not described */
         rep->items = n;
         rep->cap_items = cap;
     }
-    kx_cmp_item *it = &rep->items[rep->nitems++];
+    kx_compare_item *it = &rep->items[rep->nitems++];
     snprintf(it->name, sizeof it->name, "%s", name);
     va_list ap;
     va_start(ap, fmt);
@@ -161,7 +161,7 @@ static void add_item(kx_cmp_report *rep, const char *name, const char *fmt, ...)
     va_end(ap);
 }
 
-void kx_compare_report_free(kx_cmp_report *rep)
+void kx_compare_report_free(kx_compare_report *rep)
 {
     free(rep->items);
     memset(rep, 0, sizeof *rep);
@@ -214,7 +214,7 @@ static const char *type_name(const cJSON *v)
 
 /* Compares golden value g with run value r at path; key is the leaf's key. */
 static void walk(const cJSON *g, const cJSON *r, const char *path, const char *top,
-                 const char *key, const kx_cmp_opts *o, kx_cmp_report *rep)
+                 const char *key, const kx_compare_opts *o, kx_compare_report *rep)
 {
     int same_type = r && ((cJSON_IsNumber(g) && cJSON_IsNumber(r)) ||
                           (cJSON_IsString(g) && cJSON_IsString(r)) ||
@@ -227,7 +227,7 @@ static void walk(const cJSON *g, const cJSON *r, const char *path, const char *t
         return;
     }
     if (cJSON_IsNumber(g)) {
-        kx_tol t = result_tol(o, top, path, key);
+        kx_compare_tol t = result_tol(o, top, path, key);
         double d;
         if (!strcmp(top, "summary")) rep->summary_values++;
         if (!within(r->valuedouble, g->valuedouble, t, &d))
@@ -262,8 +262,8 @@ static const char *const result_keys[] = {
     "status", "safety_stop", "simulated_s", "steps", "mlcp_fallbacks", "warnings", "summary"
 };
 
-static void compare_result(const cJSON *g, const cJSON *r, const kx_cmp_opts *o,
-                           kx_cmp_report *rep)
+static void compare_result(const cJSON *g, const cJSON *r, const kx_compare_opts *o,
+                           kx_compare_report *rep)
 {
     for (size_t k = 0; k < sizeof result_keys / sizeof result_keys[0]; k++) {
         const char *key = result_keys[k];
@@ -293,9 +293,9 @@ static void compare_result(const cJSON *g, const cJSON *r, const kx_cmp_opts *o,
 /* ------------------------------------------------------------------ events */
 
 static void compare_events(const kx_run_data *run, const kx_run_data *gold,
-                           const kx_cmp_opts *o, kx_cmp_report *rep)
+                           const kx_compare_opts *o, kx_compare_report *rep)
 {
-    kx_tol t = column_tol(o, "events");
+    kx_compare_tol t = column_tol(o, "events");
     rep->golden_events = gold->nevents;
     rep->run_events = run->nevents;
     int n = gold->nevents > run->nevents ? gold->nevents : run->nevents;
@@ -331,13 +331,13 @@ static long find_row(const kx_run_data *run, double t)
 {
     long r = kx_runread_row_at(run, t);
     if (r < 0) return -1;
-    if (fabs(run->col[0][r] - t) <= KX_CMP_T_ALIGN) return r;
-    if (r + 1 < run->nrows && fabs(run->col[0][r + 1] - t) <= KX_CMP_T_ALIGN) return r + 1;
+    if (fabs(run->col[0][r] - t) <= KX_COMPARE_T_ALIGN) return r;
+    if (r + 1 < run->nrows && fabs(run->col[0][r + 1] - t) <= KX_COMPARE_T_ALIGN) return r + 1;
     return -1;
 }
 
 static int compare_samples(const kx_run_data *run, const kx_run_data *gold,
-                           const kx_cmp_opts *o, kx_cmp_report *rep, char *err, size_t errsz)
+                           const kx_compare_opts *o, kx_compare_report *rep, char *err, size_t errsz)
 {
     rep->golden_rows = gold->nrows;
     rep->run_rows = run->nrows;
@@ -357,7 +357,7 @@ static int compare_samples(const kx_run_data *run, const kx_run_data *gold,
             add_item(rep, "t_s", "the run has no samples (the golden has %ld)", gold->nrows);
     }
     for (int j = 1; j < gold->ncols; j++) {
-        kx_cmp_col *c = &rep->col[rep->ncols++];
+        kx_compare_col *c = &rep->col[rep->ncols++];
         memset(c, 0, sizeof *c);
         snprintf(c->name, sizeof c->name, "%s", gold->col_name[j]);
         c->tol = column_tol(o, c->name);
@@ -390,8 +390,8 @@ static int compare_samples(const kx_run_data *run, const kx_run_data *gold,
 
 /* ------------------------------------------------------------------ compare */
 
-int kx_compare_runs(const kx_run_data *run, const kx_run_data *gold, const kx_cmp_opts *o,
-                    kx_cmp_report *rep, char *err, size_t errsz)
+int kx_compare_runs(const kx_run_data *run, const kx_run_data *gold, const kx_compare_opts *o,
+                    kx_compare_report *rep, char *err, size_t errsz)
 {
     memset(rep, 0, sizeof *rep);
     cJSON *gj = parse_json(gold, err, errsz);
@@ -408,7 +408,7 @@ int kx_compare_runs(const kx_run_data *run, const kx_run_data *gold, const kx_cm
         int known;
         if (!strcmp(nm, "t_s")) {
             snprintf(err, errsz, "--tol t_s: rows are aligned by t_s (within %g s), not "
-                     "compared; use --tol events=ABS for event times", KX_CMP_T_ALIGN);
+                     "compared; use --tol events=ABS for event times", KX_COMPARE_T_ALIGN);
             goto out;
         }
         if (!strcmp(nm, "events")) known = 1;
@@ -428,7 +428,7 @@ int kx_compare_runs(const kx_run_data *run, const kx_run_data *gold, const kx_cm
         cJSON_GetObjectItemCaseSensitive(gj, "golden"), "run_sample_dt_s");
     if (cJSON_IsNumber(gdt) && run->nrows >= 2) {
         double rdt = run->col[0][1] - run->col[0][0];
-        if (fabs(rdt - gdt->valuedouble) > KX_CMP_T_ALIGN) {
+        if (fabs(rdt - gdt->valuedouble) > KX_COMPARE_T_ALIGN) {
             rep->summary_rate_run = 1 / rdt;
             rep->summary_rate_golden = 1 / gdt->valuedouble;
         }
@@ -447,16 +447,16 @@ out:
 /* -------------------------------------------------------------------- print */
 
 void kx_compare_print(FILE *f, const kx_run_data *run, const kx_run_data *gold,
-                      const kx_cmp_report *rep)
+                      const kx_compare_report *rep)
 {
     fprintf(f, "compare %s\n   with %s\n", run->dir, gold->dir);
     fprintf(f, "samples: %ld golden rows, %ld in the run, %ld golden times missing "
             "(rows aligned by t_s within %g s)\n", rep->golden_rows, rep->run_rows,
-            rep->missing_times, KX_CMP_T_ALIGN);
+            rep->missing_times, KX_COMPARE_T_ALIGN);
     fprintf(f, "%-22s %8s %8s %10s %9s %9s  %s\n", "column", "abs_tol", "rel_tol",
             "max|diff|", "at_t_s", "bad/n", "first out of tolerance: t_s run golden");
     for (int j = 0; j < rep->ncols; j++) {
-        const kx_cmp_col *c = &rep->col[j];
+        const kx_compare_col *c = &rep->col[j];
         if (c->missing) {
             fprintf(f, "%-22s %8.3g %8.3g %10s %9s %9s  MISSING from the run\n", c->name,
                     c->tol.abs, c->tol.rel, "-", "-", "-");
@@ -488,7 +488,7 @@ void kx_compare_print(FILE *f, const kx_run_data *run, const kx_run_data *gold,
         fprintf(f, "(summary not compared: the run logged at %g Hz, the golden's run at "
                 "%g Hz)\n", rep->summary_rate_run, rep->summary_rate_golden);
     for (int j = 0; j < rep->ncols; j++) {
-        const kx_cmp_col *c = &rep->col[j];
+        const kx_compare_col *c = &rep->col[j];
         if (c->missing)
             fprintf(f, "MISMATCH %s column missing from the run\n", c->name);
         else if (c->nbad)
@@ -509,29 +509,8 @@ void kx_compare_print(FILE *f, const kx_run_data *run, const kx_run_data *gold,
 
 static char *slurp(const char *path, size_t *len, char *err, size_t errsz)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) { snprintf(err, errsz, "%s: %s", path, strerror(errno)); return NULL; }
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        size_t got = fread(buf + n, 1, cap - n - 1, f);
-        n += got;
-        if (n < cap - 1) break;
-        char *nb = realloc(buf, cap * 2);
-        if (!nb) { free(buf); buf = NULL; break; }
-        buf = nb;
-        cap *= 2;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (!buf || bad) {
-        free(buf);
-        snprintf(err, errsz, "%s: %s", path, buf ? "read error" : "out of memory");
-        return NULL;
-    }
-    buf[n] = 0;
-    *len = n;
-    return buf;
+    char *buf;
+    return kx_file_read_all(path, (size_t)1 << 31, &buf, len, err, errsz) == 0 ? buf : NULL;
 }
 
 /* Writes text to dir/name through a temporary file and a rename. */

@@ -3,7 +3,7 @@
 ** monitor, samples and events to a sink.
 */
 #include "kx_runner.h"
-#include "kx_bullet.h"
+#include "kx_sim.h"
 #include "kx_kin.h"
 #include "kx_ref.h"
 
@@ -325,7 +325,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         }
 
         double power = so.actuator_force * so.s1_vel;
-        double bmag = hypot(so.reaction[KX_SIM_J_B][0], so.reaction[KX_SIM_J_B][1]);
+        double bmag = hypot(so.reaction[KX_J_B][0], so.reaction[KX_J_B][1]);
         double track = fabs(so.knee - ms.theta);
         summary_step(&r->total, t, dt, so.actuator_force, power, bmag, track, so.loop_err_max);
         summary_step(&r->phase[ph], t, dt, so.actuator_force, power, bmag, track,
@@ -348,12 +348,12 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             smp.s1_vel = so.s1_vel;
             smp.force = so.actuator_force;
             smp.power = power;
-            smp.b[0] = so.reaction[KX_SIM_J_B][0];
-            smp.b[1] = so.reaction[KX_SIM_J_B][1];
+            smp.b[0] = so.reaction[KX_J_B][0];
+            smp.b[1] = so.reaction[KX_J_B][1];
             smp.i[0] = so.pt[KX_PT_I][0];
             smp.i[1] = so.pt[KX_PT_I][1];
             smp.loop_err = so.loop_err_max;
-            for (int j = 0; j < KX_SIM_NJOINT && j < 9; j++) {
+            for (int j = 0; j < KX_NJOINT; j++) {
                 smp.react[j][0] = so.reaction[j][0];
                 smp.react[j][1] = so.reaction[j][1];
             }

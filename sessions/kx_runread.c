@@ -1,4 +1,5 @@
 #include "kx_runread.h"
+#include "kx_file.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -8,29 +9,11 @@
 #include <string.h>
 #include <sys/stat.h>
 
+/* A file of the run directory, whole (io/kx_file.h; 2 GB at most). */
 static char *slurp(const char *path, size_t *len, char *err, size_t errsz)
 {
-    struct stat st;
-    if (stat(path, &st) != 0) {
-        snprintf(err, errsz, "%s: %s", path, strerror(errno));
-        return NULL;
-    }
-    if (!S_ISREG(st.st_mode)) {
-        snprintf(err, errsz, "%s: not a regular file", path);
-        return NULL;
-    }
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, errsz, "%s: %s", path, strerror(errno));
-        return NULL;
-    }
-    char *buf = malloc((size_t)st.st_size + 1);
-    if (!buf) { fclose(f); snprintf(err, errsz, "%s: out of memory", path); return NULL; }
-    size_t n = fread(buf, 1, (size_t)st.st_size, f);
-    fclose(f);
-    buf[n] = 0;
-    if (len) *len = n;
-    return buf;
+    char *buf;
+    return kx_file_read_all(path, (size_t)1 << 31, &buf, len, err, errsz) == 0 ? buf : NULL;
 }
 
 /* Splits a CSV line in place on commas outside quotes; returns the count. */

@@ -11,6 +11,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "kx_script.h"
+#include "kx_base.h"
 #include "kx_yaml.h"
 #include "kx_gait_csv.h"
 
@@ -330,13 +331,13 @@ static int parse_output(const kx_yaml_node *root, const kx_model_spec *spec,
         }
     }
     if ((v = kx_yaml_map_find(n, "camera"))) {
-        static const char *const cams[] = { "side", "front", "three-quarter" };
+        const char *const *cams = kx_camera_name;
         int k;
         if (kx_yaml_string(v, NULL, sizeof buf - 1, buf, sizeof buf, err, errsz))
             return -1;
-        for (k = 0; k < 3 && strcmp(buf, cams[k]) != 0; k++)
+        for (k = 0; k < KX_NCAM && strcmp(buf, cams[k]) != 0; k++)
             ;
-        if (k == 3)
+        if (k == KX_NCAM)
             return kx_yaml_error(v, err, errsz,
                                  "expected one of side, front, three-quarter, got '%s'", buf);
         snprintf(o->camera, sizeof o->camera, "%s", cams[k]);

@@ -134,6 +134,24 @@ int main(void)
     CHECK(kx_file_replace_commit(&r3, 0, err, sizeof err) == -1);
     CHECK(access(t3, F_OK) != 0 && same(a, "streamed\n"));
 
+    /* Reading a whole file: contents and length; anything but a regular
+    ** file refused (a FIFO without blocking); the size bound. */
+    char *buf = NULL;
+    size_t len = 0;
+    CHECK(kx_file_read_all(a, 1 << 20, &buf, &len, err, sizeof err) == 0);
+    CHECK(buf && len == 9 && !strcmp(buf, "streamed\n"));
+    free(buf);
+    CHECK(kx_file_read_all(a, 4, &buf, &len, err, sizeof err) == -1 && buf == NULL);
+    CHECK(strstr(err, "too large") != NULL);
+    CHECK(kx_file_read_all("/dev/null", 1 << 20, &buf, &len, err, sizeof err) == -1);
+    CHECK(strstr(err, "not a regular file") != NULL);
+    const char *fifo = path_in("fifo");
+    CHECK(mkfifo(fifo, 0600) == 0);
+    CHECK(kx_file_read_all(fifo, 1 << 20, &buf, &len, err, sizeof err) == -1);
+    CHECK(strstr(err, "not a regular file") != NULL);
+    unlink(fifo);
+    CHECK(kx_file_read_all(path_in("nosuch"), 10, &buf, &len, err, sizeof err) == -1);
+
     int n = entries();
     CHECK(n == 7);    /* a.txt, victim, b.png, 3 planted links, c.csv */
     if (n != 7) fprintf(stderr, "entries: %d\n", n);

@@ -1,10 +1,10 @@
-/* Bullet multibody simulation (physics/kx_bullet.cpp) against the reference
+/* Bullet multibody simulation (physics/kx_sim.cpp) against the reference
 ** dynamics (physics/kx_ref.c): one steady 2.8 s cycle with and without the
 ** limb load, the 2 ms step, a static hold against virtual work, the force
 ** limit, loops over 100 cycles, MLCP fallbacks, refusals. */
 #define _POSIX_C_SOURCE 200809L
 #include "kx_test.h"
-#include "kx_bullet.h"
+#include "kx_sim.h"
 #include "kx_ref.h"
 #include "kx_assets.h"
 
@@ -101,8 +101,8 @@ static void run_cycle(const kx_model *m, double force_limit, cycle_result *r)
             goto done;
         }
         if (n < pre) continue;
-        double sim[NV] = {o.actuator_force, o.reaction[KX_SIM_J_B][0],
-                          o.reaction[KX_SIM_J_B][1], o.pt[KX_PT_I][0], o.pt[KX_PT_I][1]};
+        double sim[NV] = {o.actuator_force, o.reaction[KX_J_B][0],
+                          o.reaction[KX_J_B][1], o.pt[KX_PT_I][0], o.pt[KX_PT_I][1]};
         double rv[NV] = {ref.actuator_force, ref.joint[KX_J_B][0], ref.joint[KX_J_B][1],
                          p.pt[KX_PT_I][0], p.pt[KX_PT_I][1]};
         for (int k = 0; k < NV; k++) {
@@ -198,7 +198,7 @@ static void check_static_hold(const kx_model *m)
         fdev = fmax(fdev, fabs(o.actuator_force - f_vw));
         kdev = fmax(kdev, fabs(o.knee - 30.0 * DEG));
         double sx = 0, sy = 0;
-        static const int ground[] = {KX_SIM_J_O, KX_SIM_J_B, KX_SIM_J_E, KX_SIM_J_H};
+        static const int ground[] = {KX_J_O, KX_J_B, KX_J_E, KX_J_H};
         for (int j = 0; j < 4; j++) {
             sx += o.reaction[ground[j]][0];
             sy += o.reaction[ground[j]][1];

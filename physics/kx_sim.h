@@ -1,6 +1,6 @@
 /*
-** kx_bullet — the Bullet 3.24 multibody simulation of the linkage (C API
-** over the project's only C++ file, kx_bullet.cpp).
+** kx_sim — the Bullet 3.24 multibody simulation of the linkage (C API
+** over the project's only C++ file, kx_sim.cpp).
 **
 ** World = thigh frame (fixed), z out of the plane, gravity -y with
 ** magnitude model->gravity.  Layouts (model->solver.layout):
@@ -54,8 +54,8 @@
 **
 ** Every entry point catches all C++ exceptions and reports them in err.
 */
-#ifndef KX_BULLET_H
-#define KX_BULLET_H
+#ifndef KX_SIM_H
+#define KX_SIM_H
 
 #include <stddef.h>
 #include "kx_model.h"
@@ -65,11 +65,7 @@
 extern "C" {
 #endif
 
-/* Joints of the reaction readout, in the order of kx_sim_out.reaction. */
-enum kx_sim_joint {
-    KX_SIM_J_O, KX_SIM_J_A, KX_SIM_J_B, KX_SIM_J_C, KX_SIM_J_D,
-    KX_SIM_J_E, KX_SIM_J_F, KX_SIM_J_G, KX_SIM_J_H, KX_SIM_NJOINT
-};
+/* Joints of the reaction readout: enum kx_joint (kx_model.h). */
 
 /* Loop closures, in the order of kx_sim_out.loop_err. */
 enum kx_sim_loop { KX_SIM_LOOP_A, KX_SIM_LOOP_D, KX_SIM_LOOP_G, KX_SIM_NLOOP };
@@ -88,7 +84,7 @@ typedef struct kx_sim_out {
                                        E,F on 5, G,H,I on the tibia 7 */
     double loop_err[KX_SIM_NLOOP];  /* closure gaps |A2-A3|, |D4-D5|, |G6-G7|, m */
     double loop_err_max;            /* m */
-    double reaction[KX_SIM_NJOINT][2]; /* N, thigh frame, convention above */
+    double reaction[KX_NJOINT][2]; /* N, thigh frame, convention above */
     int fallbacks;                  /* MLCP failures that fell back to PGS so far */
 } kx_sim_out;
 

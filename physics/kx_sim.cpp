@@ -1,6 +1,6 @@
 /*
-** kx_bullet — the Bullet multibody simulation of the linkage; the project's
-** only C++ translation unit.  The contract is in kx_bullet.h.
+** kx_sim — the Bullet multibody simulation of the linkage; the project's
+** only C++ translation unit.  The contract is in kx_sim.h.
 **
 ** Bullet link frames: Bullet wants each link's frame at its centre of mass
 ** with a diagonal inertia, so link e's frame is the element frame e
@@ -12,7 +12,7 @@
 ** relative angle (4: phi4 - phi3 at C, 6: phi6 - phi5 at F); the prismatic
 ** joint carries S1 (A = O + (S1 + L2) x1).
 */
-#include "kx_bullet.h"
+#include "kx_sim.h"
 
 #include <cmath>
 #include <cstdarg>
@@ -37,7 +37,7 @@
 #pragma GCC diagnostic pop
 
 #ifndef BT_USE_DOUBLE_PRECISION
-#error "kx_bullet needs Bullet in double precision (pkg-config bullet-float64)"
+#error "kx_sim needs Bullet in double precision (pkg-config bullet-float64)"
 #endif
 
 namespace {
@@ -611,15 +611,15 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
         double (*r)[2] = o.reaction;
         for (int i = 0; i < 2; i++) {
             double FA = fc[KX_SIM_LOOP_A][i], FD = fc[KX_SIM_LOOP_D][i], FG = fc[KX_SIM_LOOP_G][i];
-            r[KX_SIM_J_A][i] = FA;
-            r[KX_SIM_J_D][i] = FD;
-            r[KX_SIM_J_G][i] = FG;
-            r[KX_SIM_J_H][i] = w[7][i] - FG;
-            r[KX_SIM_J_F][i] = w[6][i] + FG;
-            r[KX_SIM_J_E][i] = w[5][i] - FD + r[KX_SIM_J_F][i];
-            r[KX_SIM_J_C][i] = w[4][i] + FD;
-            r[KX_SIM_J_B][i] = w[3][i] - FA + r[KX_SIM_J_C][i];
-            r[KX_SIM_J_O][i] = w[1][i] + w[2][i] + FA;
+            r[KX_J_A][i] = FA;
+            r[KX_J_D][i] = FD;
+            r[KX_J_G][i] = FG;
+            r[KX_J_H][i] = w[7][i] - FG;
+            r[KX_J_F][i] = w[6][i] + FG;
+            r[KX_J_E][i] = w[5][i] - FD + r[KX_J_F][i];
+            r[KX_J_C][i] = w[4][i] + FD;
+            r[KX_J_B][i] = w[3][i] - FA + r[KX_J_C][i];
+            r[KX_J_O][i] = w[1][i] + w[2][i] + FA;
         }
         o.fallbacks = s->mlcp_solver ? s->mlcp_solver->getNumFallbacks() : 0;
         *out = o;
