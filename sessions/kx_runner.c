@@ -191,9 +191,12 @@ static int emit_events_until(kx_runner *r, double t, char *err, size_t errsz)
     return 0;
 }
 
+/* Starts a controlled stop.  Returns 0, or -1 with err; *io (may be NULL)
+** is set to 1 only when the failure was the sink's (the log's I/O), not the
+** motion's refusal to plan the stop. */
 static int begin_stop(kx_runner *r, double t_event, double t_stop,
                       const char *kind, const char *cause, int phase,
-                      char *err, size_t errsz)
+                      int *io, char *err, size_t errsz)
 {
     char msg[300];
     if (kx_motion_stop(r->mo, t_stop, KX_RUN_STOP_S, msg, sizeof msg) != 0) {
@@ -205,8 +208,10 @@ static int begin_stop(kx_runner *r, double t_event, double t_stop,
     r->t_hold_end = t_stop + KX_RUN_STOP_S + KX_RUN_HOLD_S;
     snprintf(r->cause, sizeof r->cause, "%s", cause);
     if (r->sink.event &&
-        r->sink.event(r->sink.ud, t_event, kind, phase, cause, err, errsz) != 0)
+        r->sink.event(r->sink.ud, t_event, kind, phase, cause, err, errsz) != 0) {
+        if (io) *io = 1;
         return -1;
+    }
     return 0;
 }
 
@@ -218,7 +223,7 @@ int kx_runner_request_stop(kx_runner *r, const char *cause, char *err, size_t er
     }
     double t = (double)r->k * r->dt;
     int rc = begin_stop(r, t, t + r->dt, "control", cause,
-                        r->last_phase < 0 ? 0 : r->last_phase, err, errsz);
+                        r->last_phase < 0 ? 0 : r->last_phase, NULL, err, errsz);
     if (rc == 0) r->cause[0] = 0;   /* a requested stop is not a safety stop */
     return rc;
 }
@@ -258,7 +263,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         } else if (r->state == ST_RUNNING && t >= 0) {
             char cause[500];
             snprintf(cause, sizeof cause, "command out of reach: %s", msg);
-            if (begin_stop(r, t, t1, "safety_stop", cause, mc.phase, err, errsz) != 0) {
+            if (begin_stop(r, t, t1, "safety_stop", cause, mc.phase, io_failure,
+                           err, errsz) != 0) {
                 r->status = KX_RUN_FAILED;
                 return r->status;
             }
@@ -313,8 +319,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                 snprintf(cause, sizeof cause, "knee velocity: %.1f deg/s over %.1f deg/s",
                          so.knee_vel / DEG, L->knee_vel_max / DEG);
             if (cause[0] &&
-                begin_stop(r, t, t1, "safety_stop", cause, ph, err, errsz) != 0) {
-                if (io_failure) *io_failure = 1;
+                begin_stop(r, t, t1, "safety_stop", cause, ph, io_failure, err, errsz) != 0) {
+                /* an I/O failure only if the log failed (begin_stop says) */
                 r->status = KX_RUN_FAILED;
                 return r->status;
             }
