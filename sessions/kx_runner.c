@@ -3,7 +3,7 @@
 ** monitor, samples and events to a sink.
 */
 #include "kx_runner.h"
-#include "kx_bullet.h"
+#include "kx_sim.h"
 #include "kx_kin.h"
 #include "kx_ref.h"
 
@@ -200,9 +200,12 @@ static int emit_events_until(kx_runner *r, double t, char *err, size_t errsz)
     return 0;
 }
 
+/* Starts a controlled stop.  Returns 0, or -1 with err; *io (may be NULL)
+** is set to 1 only when the failure was the sink's (the log's I/O), not the
+** motion's refusal to plan the stop. */
 static int begin_stop(kx_runner *r, double t_event, double t_stop,
                       const char *kind, const char *cause, int phase,
-                      char *err, size_t errsz)
+                      int *io, char *err, size_t errsz)
 {
     char msg[300];
     if (kx_motion_stop(r->mo, t_stop, KX_RUN_STOP_S, msg, sizeof msg) != 0) {
@@ -214,8 +217,10 @@ static int begin_stop(kx_runner *r, double t_event, double t_stop,
     r->t_hold_end = t_stop + KX_RUN_STOP_S + KX_RUN_HOLD_S;
     snprintf(r->cause, sizeof r->cause, "%s", cause);
     if (r->sink.event &&
-        r->sink.event(r->sink.ud, t_event, kind, phase, cause, err, errsz) != 0)
+        r->sink.event(r->sink.ud, t_event, kind, phase, cause, err, errsz) != 0) {
+        if (io) *io = 1;
         return -1;
+    }
     return 0;
 }
 
@@ -230,7 +235,7 @@ int kx_runner_request_stop(kx_runner *r, const char *cause, char *err, size_t er
     double t = (double)r->k * r->dt;
     double t_event = t < 0 ? 0 : t, t_stop = t < 0 ? 0 : t + r->dt;
     int rc = begin_stop(r, t_event, t_stop, "control", cause,
-                        r->last_phase < 0 ? 0 : r->last_phase, err, errsz);
+                        r->last_phase < 0 ? 0 : r->last_phase, NULL, err, errsz);
     if (rc == 0) {
         r->cause[0] = 0;            /* a requested stop is not a safety stop */
         r->operator_stop = 1;
@@ -281,7 +286,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         } else if (r->state == ST_RUNNING && t >= 0) {
             char cause[500];
             snprintf(cause, sizeof cause, "command out of reach: %s", msg);
-            if (begin_stop(r, t, t1, "safety_stop", cause, mc.phase, err, errsz) != 0) {
+            if (begin_stop(r, t, t1, "safety_stop", cause, mc.phase, io_failure,
+                           err, errsz) != 0) {
                 r->status = KX_RUN_FAILED;
                 return r->status;
             }
@@ -336,8 +342,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                 snprintf(cause, sizeof cause, "knee velocity: %.1f deg/s over %.1f deg/s",
                          so.knee_vel / DEG, L->knee_vel_max / DEG);
             if (cause[0] &&
-                begin_stop(r, t, t1, "safety_stop", cause, ph, err, errsz) != 0) {
-                if (io_failure) *io_failure = 1;
+                begin_stop(r, t, t1, "safety_stop", cause, ph, io_failure, err, errsz) != 0) {
+                /* an I/O failure only if the log failed (begin_stop says) */
                 r->status = KX_RUN_FAILED;
                 return r->status;
             }
@@ -348,7 +354,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         }
 
         double power = so.actuator_force * so.s1_vel;
-        double bmag = hypot(so.reaction[KX_SIM_J_B][0], so.reaction[KX_SIM_J_B][1]);
+        double bmag = hypot(so.reaction[KX_J_B][0], so.reaction[KX_J_B][1]);
         double track = fabs(so.knee - ms.theta);
         summary_step(&r->total, t, dt, so.actuator_force, power, bmag, track, so.loop_err_max);
         summary_step(&r->phase[ph], t, dt, so.actuator_force, power, bmag, track,
@@ -371,12 +377,12 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             smp.s1_vel = so.s1_vel;
             smp.force = so.actuator_force;
             smp.power = power;
-            smp.b[0] = so.reaction[KX_SIM_J_B][0];
-            smp.b[1] = so.reaction[KX_SIM_J_B][1];
+            smp.b[0] = so.reaction[KX_J_B][0];
+            smp.b[1] = so.reaction[KX_J_B][1];
             smp.i[0] = so.pt[KX_PT_I][0];
             smp.i[1] = so.pt[KX_PT_I][1];
             smp.loop_err = so.loop_err_max;
-            for (int j = 0; j < KX_SIM_NJOINT && j < 9; j++) {
+            for (int j = 0; j < KX_NJOINT; j++) {
                 smp.react[j][0] = so.reaction[j][0];
                 smp.react[j][1] = so.reaction[j][1];
             }
