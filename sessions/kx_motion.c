@@ -51,7 +51,7 @@ struct kx_motion {
     kx_limits lim;
     int have_range, have_vel;
     int stopped;
-    double t_stop, tau_stop, th_s, V, A, c3, c4, th_end, jerk;
+    double t_stop, tau_stop, th_s, th_end, jerk;
     kx_motion_sample at_stop;
     double glx[GL_N], glw[GL_N];
 };
@@ -486,25 +486,45 @@ static int phase_find(const kx_motion *m, double t, int hint)
     return ans;
 }
 
+static void path_eval(const kx_motion *m, kx_motion_cursor *cur, double t,
+                      kx_motion_sample *o);
+
+/* Inside a controlled stop the gait's own clock decelerates: the command
+** follows the scheduled path theta_p at the warped time
+**     tau_w(t) = t_stop + tau (x - x^3 + x^4 / 2),   x = (t - t_stop) / tau,
+** whose rate w = 1 - 3x^2 + 2x^3 goes smoothly from 1 to 0 (w' = 0 at both
+** ends), so theta = theta_p(tau_w), theta' = theta_p' w, theta'' = theta_p'' w^2
+** + theta_p' w'.  The stop thus stays on the path the script set (inside its
+** knee range) and ends at theta_p(t_stop + tau/2). */
 static void stop_eval(const kx_motion *m, double t, kx_motion_sample *o)
 {
-    *o = m->at_stop;
-    o->t = t;
     double x = (t - m->t_stop) / m->tau_stop, tau = m->tau_stop;
     if (x >= 1.0) {
+        *o = m->at_stop;
+        o->t = t;
         o->theta = m->th_end;
         o->theta_d = 0.0;
         o->theta_dd = 0.0;
+        o->nu = 0.0;
+        o->cycle_s = 0.0;
         o->state = KX_MOTION_HELD;
         o->ramping = 0;
         o->resting = 1;
         return;
     }
     if (x < 0.0) x = 0.0;
-    double V = m->V, A = m->A, c3 = m->c3, c4 = m->c4;
-    o->theta = m->th_s + x * (V + x * (0.5 * A + x * (c3 + x * c4)));
-    o->theta_d = (V + x * (A + x * (3.0 * c3 + x * 4.0 * c4))) / tau;
-    o->theta_dd = (A + x * (6.0 * c3 + x * 12.0 * c4)) / (tau * tau);
+    double sw = tau * x * (1.0 - x * x * (1.0 - 0.5 * x));
+    double wv = 1.0 - x * x * (3.0 - 2.0 * x);
+    double wa = 6.0 * x * (x - 1.0) / tau;
+    kx_motion_sample p;
+    path_eval(m, NULL, m->t_stop + sw, &p);
+    *o = p;
+    o->t = t;
+    o->theta_d = p.theta_d * wv;
+    o->theta_dd = p.theta_dd * wv * wv + p.theta_d * wa;
+    o->nu = p.nu * wv;
+    o->cycle_s = o->nu > 0.0 ? 1.0 / o->nu : 0.0;
+    o->phase = m->at_stop.phase;
     o->state = KX_MOTION_STOPPING;
     o->ramping = 1;
     o->resting = 0;
@@ -514,6 +534,13 @@ void kx_motion_eval_cursor(const kx_motion *m, kx_motion_cursor *cur,
                            double t, kx_motion_sample *o)
 {
     if (m->stopped && t >= m->t_stop) { stop_eval(m, t, o); return; }
+    path_eval(m, cur, t, o);
+}
+
+/* The scheduled path (phases, transitions, controls) at t, no stop. */
+static void path_eval(const kx_motion *m, kx_motion_cursor *cur, double t,
+                      kx_motion_sample *o)
+{
     double v[KX_MOTION_NCHAN], d[KX_MOTION_NCHAN], dd[KX_MOTION_NCHAN];
     int k[KX_MOTION_NCHAN], ramping = 0;
     for (int i = 0; i < KX_MOTION_NCHAN; i++) {
@@ -872,8 +899,9 @@ int kx_motion_stop(kx_motion *m, double t_stop, double tau, char *err, size_t er
     kx_motion_sample o;
     kx_motion_eval(m, t_stop, &o);
     ph = o.phase;
-    double V = o.theta_d * tau, A = o.theta_dd * tau * tau;
-    double D = 0.5 * V + A / 12.0;
+    kx_motion_sample pe;
+    path_eval(m, NULL, t_stop + 0.5 * tau, &pe);   /* where the warped clock ends */
+    double D = pe.theta - o.theta;
     /* the event list may need to grow: do that before changing anything */
     while (m->nev > 0 && m->ev[m->nev - 1].t > t_stop + DONE_EPS) m->nev--;
     int nev0 = m->nev;
@@ -888,13 +916,21 @@ int kx_motion_stop(kx_motion *m, double t_stop, double tau, char *err, size_t er
     m->t_stop = t_stop;
     m->tau_stop = tau;
     m->th_s = o.theta;
-    m->V = V;
-    m->A = A;
-    m->c3 = -V - 2.0 * A / 3.0;
-    m->c4 = 0.5 * V + 0.25 * A;
-    m->th_end = o.theta + D;
-    m->jerk = fmax(fabs(6.0 * V + 4.0 * A), fabs(6.0 * V + 2.0 * A)) / (tau * tau * tau);
+    m->th_end = pe.theta;
     m->at_stop = o;
+    /* the largest |jerk| of the stop, from theta'' sampled densely */
+    m->jerk = 0.0;
+    {
+        const int NJ = 4000;
+        kx_motion_sample q0, q1;
+        stop_eval(m, t_stop, &q0);
+        for (int k = 1; k <= NJ; k++) {
+            stop_eval(m, t_stop + tau * k / NJ * (1 - 1e-12), &q1);
+            double j = fabs(q1.theta_dd - q0.theta_dd) / (tau / NJ);
+            if (j > m->jerk) m->jerk = j;
+            q0 = q1;
+        }
+    }
     m->t_end = t_stop + tau;
     m->t_last = t_stop;
     return 0;

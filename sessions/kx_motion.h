@@ -83,19 +83,18 @@
 ** or the final ramp-down) moves the range (and so the rest pose) through
 ** its ramp and only records the cycle time for kx_motion_resume.
 **
-** Controlled stop (kx_motion_stop).  From the state (theta, theta', theta'')
-** at t_stop, the command comes to rest at t_stop + tau (0 < tau <= 0.25 s)
-** with the velocity profile
-**     theta'(t) = (1 - x)^2 (V + (2V + A) x) / tau,   x = (t - t_stop)/tau,
-**     V = theta'(t_stop) tau,  A = theta''(t_stop) tau^2
-** (the polynomial of lowest degree matching position, velocity and
-** acceleration at t_stop and reaching theta' = theta'' = 0 at the end), so
-**     theta_end = theta + theta' tau/2 + theta'' tau^2/12
-** (theta' tau/2, the distance a smoothstep deceleration covers, when
-** theta'' = 0).  Jerk is linear in x and bounded by
-** max(|6V + 4A|, |6V + 2A|)/tau^3.  Afterwards the pose is held.  The stop
-** may carry theta slightly beyond [lo, hi] (it keeps moving while it
-** decelerates); the runner's monitor is what watches the device limits.
+** Controlled stop (kx_motion_stop).  From t_stop the gait's own clock
+** decelerates to rest over tau (0 < tau <= 0.25 s): the command follows the
+** path the schedule would have taken, at the warped time
+**     tau_w(t) = t_stop + tau (x - x^3 + x^4/2),   x = (t - t_stop)/tau
+** (its rate 1 - 3x^2 + 2x^3 goes from 1 to 0 with zero slope at both ends:
+** position, velocity and acceleration continuous at t_stop, theta' =
+** theta'' = 0 at the end), so theta_end is the path at t_stop + tau/2.
+** The stop therefore never leaves the knee range the script set (the old
+** polynomial extrapolation overshot it, e.g. to -3.59 deg in [0, 90]).
+** kx_motion_stop_info's jerk is the largest |jerk| of the stop, from
+** theta'' sampled densely.  Afterwards the pose is held; the runner's
+** monitor is what watches the device limits.
 **
 ** Memory and cost.  The schedule grows only with phases and controls,
 ** never with session length.  Evaluation finds each channel's segment by

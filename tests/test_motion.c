@@ -345,6 +345,38 @@ static void test_steady(void)
 
 /* ---- controlled stop ---- */
 
+/* A stop at full speed near the end of the range stays inside it: phase
+** [0, 90] deg, the stop where the command heads fastest towards 0 deg
+** nearest to it (there the old extrapolation overshot below 0). */
+static void test_stop_in_range(void)
+{
+    kx_phase p[1] = { ph("a", 1.2, 0, 90, 30, 2, 0) };
+    kx_motion *m = build(p, 1, 0);
+    if (!m) return;
+    char err[256];
+    const double tau = 0.25;
+    double best = 0, worst_old = 1e9;
+    for (double t = 5; t < 6.2; t += 1e-3) {
+        kx_motion_sample o;
+        kx_motion_eval(m, t, &o);
+        double old_end = o.theta + o.theta_d * tau / 2 + o.theta_dd * tau * tau / 12;
+        if (old_end < worst_old) { worst_old = old_end; best = t; }
+    }
+    CHECK(worst_old < -1e-3 * DEG);   /* the case where the old stop left [0, 90] */
+    CHECK(kx_motion_stop(m, best, tau, err, sizeof err) == 0);
+    double lo = 1e9, hi = -1e9;
+    for (double t = best; t <= best + tau + 0.01; t += 1e-4) {
+        kx_motion_sample o;
+        kx_motion_eval(m, t, &o);
+        if (o.theta < lo) lo = o.theta;
+        if (o.theta > hi) hi = o.theta;
+    }
+    printf("stop at %.3f s: old end %.3f deg, new path %.4f..%.4f deg\n", best,
+           worst_old / DEG, lo / DEG, hi / DEG);
+    CHECK(lo >= -1e-12 && hi <= 90 * DEG + 1e-12);
+    kx_motion_free(m);
+}
+
 static void test_stop(void)
 {
     kx_phase p[2] = { ph("a", 2.5, 0, 55, 12, 2, 0), ph("b", 1.8, 0, 65, 12, 2, 0) };
@@ -352,8 +384,9 @@ static void test_stop(void)
     if (!m) return;
     char err[256];
     double ts = 13.0, tau = 0.2;            /* inside phase b's transition */
-    kx_motion_sample s0, o;
+    kx_motion_sample s0, o, sh;
     kx_motion_eval(m, ts, &s0);
+    kx_motion_eval(m, ts + tau / 2, &sh);   /* the path where the stop's clock ends */
     CHECK(kx_motion_stop(m, ts, 0.3, err, sizeof err) == -1);     /* tau > 0.25 s */
     CHECK(kx_motion_stop(m, ts, 0.0, err, sizeof err) == -1);
     CHECK(kx_motion_stop(m, ts, tau, err, sizeof err) == 0);
@@ -364,7 +397,7 @@ static void test_stop(void)
     check_c2_at(m, ts + tau, "stop end");
     double th_end, jerk;
     CHECK(kx_motion_stop_info(m, &th_end, &jerk) == 1);
-    CHECK_NEAR(th_end, s0.theta + s0.theta_d * tau / 2 + s0.theta_dd * tau * tau / 12, 1e-14);
+    CHECK_NEAR(th_end, sh.theta, 1e-14);
     kx_motion_eval(m, ts + tau, &o);
     CHECK_NEAR(o.theta, th_end, 1e-13);
     CHECK(fabs(o.theta_d) < 1e-12 && fabs(o.theta_dd) < 1e-9);
@@ -391,7 +424,7 @@ static void test_stop(void)
     }
     printf("stop: from %.2f deg/s, %.1f deg/s^2; jerk max %.1f rad/s^3 (bound %.1f); FD %.1e %.1e\n",
            s0.theta_d / DEG, s0.theta_dd / DEG, jmax, jerk, e1, e2);
-    CHECK(jmax <= jerk * (1 + 1e-4));
+    CHECK(jmax <= jerk * 1.01);
     CHECK(jmax >= jerk * 0.95);
     CHECK(e1 < 1e-6 && e2 < 1e-4);
     int ne;
@@ -603,6 +636,7 @@ int main(void)
     test_script();
     test_steady();
     test_stop();
+    test_stop_in_range();
     test_live();
     test_refusals();
     test_scale();
