@@ -13,7 +13,7 @@
 ** Safety monitor (every step from t = 0): the actuator force reaching its
 ** limit, the stroke leaving its limits, the knee leaving its range or
 ** exceeding its velocity limit make a controlled stop: the command
-** decelerates to rest within KX_RUN_STOP_S (quintic, bounded jerk) and
+** decelerates to rest within KX_RUN_STOP_S (the gait clock decelerates along the path, bounded jerk) and
 ** holds for KX_RUN_HOLD_S, a safety_stop event is logged with its time and
 ** cause, and the run ends with status "stopped".  When the cause is the
 ** force limit, the motor stays at its limit and the log shows the knee
