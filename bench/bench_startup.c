@@ -7,7 +7,8 @@
 **   bench_startup --base BASE/kneexo [--new NEW/kneexo] [--reps N] [--quick]
 **
 ** For each figure: median of N (default 5) runs of each binary, wall time
-** (fork to wait4) and peak resident memory (wait4's ru_maxrss):
+** (fork to wait4), CPU time (user + system, wait4's rusage: the steadier
+** figure on a loaded machine) and peak resident memory (ru_maxrss):
 **   validate   kneexo validate bench/session_60s.yaml
 **   run        kneexo run of the paper's case (the built-in script), run
 **              directory on a tmpfs (/dev/shm); "fsync" is the same run
@@ -53,9 +54,10 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* Runs argv with XDG_CACHE_HOME=cache, output discarded; wall s and peak
-** RSS MB.  Returns the exit status (or 128 + signal). */
-static int spawn(char *const argv[], const char *cache, double *wall, double *rss_mb)
+/* Runs argv with XDG_CACHE_HOME=cache, output discarded; wall s, peak
+** RSS MB and CPU s (user + system; NULL: not wanted).  Returns the exit status (or 128 + signal). */
+static int spawn(char *const argv[], const char *cache, double *wall, double *rss_mb,
+                 double *cpu)
 {
     double t0 = now_s();
     pid_t pid = fork();
@@ -72,6 +74,9 @@ static int spawn(char *const argv[], const char *cache, double *wall, double *rs
     if (wait4(pid, &st, 0, &ru) != pid) { perror("wait4"); exit(1); }
     *wall = now_s() - t0;
     *rss_mb = (double)ru.ru_maxrss / 1024.0;
+    if (cpu)
+        *cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+               (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
     return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
@@ -100,8 +105,8 @@ static int first_run_dir(const char *out, char *dir, size_t dirsz)
 
 typedef struct {
     const char *name;
-    double wall[2][MAXREP], rss[2][MAXREP];
-    double med_wall[2], min_wall[2], max_wall[2], med_rss[2];
+    double wall[2][MAXREP], rss[2][MAXREP], cpu[2][MAXREP];
+    double med_wall[2], min_wall[2], max_wall[2], med_rss[2], med_cpu[2];
 } figure;
 
 enum { T_VALIDATE, T_VALIDATE_COLD, T_RUN, T_RUN_DISK, T_RENDER, T_S60, T_S30M, T_N };
@@ -146,7 +151,7 @@ static void one(int t, int b, int rep, figure *f, int slot, const char *paper_di
         break;
     }
     argv[n] = NULL;
-    int rc = spawn(argv, cache_use, &f->wall[b][slot], &f->rss[b][slot]);
+    int rc = spawn(argv, cache_use, &f->wall[b][slot], &f->rss[b][slot], &f->cpu[b][slot]);
     if (rc != 0) {
         fprintf(stderr, "bench_startup: %s: %s %s exited %d\n", f->name, bin[b], argv[1], rc);
         exit(1);
@@ -159,11 +164,14 @@ static void one(int t, int b, int rep, figure *f, int slot, const char *paper_di
 static void summarize(figure *f, int reps)
 {
     for (int b = 0; b < 2; b++) {
-        double w[MAXREP], r[MAXREP];
+        double w[MAXREP], r[MAXREP], c[MAXREP];
         memcpy(w, f->wall[b], sizeof w);
         memcpy(r, f->rss[b], sizeof r);
+        memcpy(c, f->cpu[b], sizeof c);
         kx_bench_sort(w, (size_t)reps);
         kx_bench_sort(r, (size_t)reps);
+        kx_bench_sort(c, (size_t)reps);
+        f->med_cpu[b] = c[reps / 2];
         f->med_wall[b] = w[reps / 2];
         f->min_wall[b] = w[0];
         f->max_wall[b] = w[reps - 1];
@@ -231,13 +239,13 @@ int main(int argc, char **argv)
     for (int b = 0; b < 2; b++) {
         double w, r;
         char *va[] = { (char *)bin[b], "validate", KX_ASSET_DIR "/../bench/session_60s.yaml", NULL };
-        if (spawn(va, cache_warm, &w, &r) != 0) {
+        if (spawn(va, cache_warm, &w, &r, NULL) != 0) {
             fprintf(stderr, "bench_startup: %s validate failed\n", bin[b]);
             return 1;
         }
         snprintf(paper_out[b], sizeof paper_out[b], "%s/paper-%d", root, b);
         char *ra[] = { (char *)bin[b], "run", "--out", paper_out[b], "--quiet", NULL };
-        if (spawn(ra, cache_warm, &w, &r) != 0 ||
+        if (spawn(ra, cache_warm, &w, &r, NULL) != 0 ||
             first_run_dir(paper_out[b], paper_dir_s[b], sizeof paper_dir_s[b]) != 0) {
             fprintf(stderr, "bench_startup: %s run (paper) failed\n", bin[b]);
             return 1;
@@ -259,7 +267,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "  %s done\n", fig[t].name);
     }
 
-    printf("\n%-27s %21s %21s %8s\n", "figure (median)", "base", "new", "new/base");
+    printf("\n%-27s %21s %21s %8s\n", "figure (median)", "base", "new", "base/new");
     for (int t = 0; t < T_N; t++) {
         if (quick && t == T_S30M) continue;
         figure *f = &fig[t];
@@ -267,6 +275,8 @@ int main(int argc, char **argv)
                f->name, 1e3 * f->med_wall[0], f->med_rss[0], 1e3 * f->med_wall[1],
                f->med_rss[1], f->med_wall[0] / f->med_wall[1],
                1e3 * f->min_wall[1], 1e3 * f->max_wall[1]);
+        printf("%-27s %8.1f ms cpu    %11.1f ms cpu    %7.2fx\n", "", 1e3 * f->med_cpu[0],
+               1e3 * f->med_cpu[1], f->med_cpu[0] / f->med_cpu[1]);
     }
     double fs[2];
     for (int b = 0; b < 2; b++)
