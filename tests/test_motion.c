@@ -356,7 +356,9 @@ static void test_stop(void)
     kx_motion_eval(m, ts, &s0);
     CHECK(kx_motion_stop(m, ts, 0.3, err, sizeof err) == -1);     /* tau > 0.25 s */
     CHECK(kx_motion_stop(m, ts, 0.0, err, sizeof err) == -1);
+    unsigned long rev = kx_motion_revision(m);
     CHECK(kx_motion_stop(m, ts, tau, err, sizeof err) == 0);
+    CHECK(kx_motion_revision(m) != rev);
     CHECK(kx_motion_stop(m, ts + 1, tau, err, sizeof err) == -1);
     CHECK(kx_motion_change(m, ts + 1, 2.0, 0, 1, 1, err, sizeof err) == -1);
     CHECK_NEAR(kx_motion_end_time(m), ts + tau, 1e-15);
@@ -414,7 +416,14 @@ static void test_live(void)
     if (!m) return;
     char err[256];
     CHECK(kx_motion_end_time(m) == 150.0);
+    /* The revision moves with every control (the runner reuses a sample
+    ** only under the revision it was evaluated in). */
+    unsigned long rev0 = kx_motion_revision(m);
+    kx_motion_sample r_before;
+    kx_motion_eval(m, 4.0, &r_before);
+    CHECK(kx_motion_revision(m) == rev0);              /* evaluating changes nothing */
     CHECK(kx_motion_change(m, 5.0, 2.0, 0, 60 * DEG, 2.0, err, sizeof err) == 0);
+    CHECK(kx_motion_revision(m) != rev0);
     CHECK(kx_motion_end_time(m) == INFINITY);
     /* mid-transition, twice nested */
     CHECK(kx_motion_change(m, 6.0, 1.6, 10 * DEG, 55 * DEG, 1.5, err, sizeof err) == 0);
@@ -437,7 +446,9 @@ static void test_live(void)
     CHECK(kx_motion_pause(m, 10.0, 1.5, err, sizeof err) == 0);
     CHECK(kx_motion_pause(m, 10.2, 1.5, err, sizeof err) == -1);              /* already */
     CHECK(kx_motion_resume(m, 10.7, 2.0, err, sizeof err) == 0);
+    unsigned long rev1 = kx_motion_revision(m);
     CHECK(kx_motion_pause(m, 15.0, 1.0, err, sizeof err) == 0);
+    CHECK(kx_motion_revision(m) != rev1);
     kx_motion_sample o;
     kx_motion_eval(m, 17.0, &o);
     CHECK(o.state == KX_MOTION_RESTING && o.a == 0.0 && o.nu == 0.0);
@@ -447,11 +458,15 @@ static void test_live(void)
     kx_motion_eval(m, 19.0, &o);
     CHECK(o.state == KX_MOTION_RESTING && o.nu == 0.0);
     CHECK_NEAR(o.theta, g0_pose(5 * DEG, 55 * DEG), 1e-12);
+    rev1 = kx_motion_revision(m);
     CHECK(kx_motion_resume(m, 19.0, 1.5, err, sizeof err) == 0);
+    CHECK(kx_motion_revision(m) != rev1);
     kx_motion_eval(m, 21.0, &o);
     CHECK(o.state == KX_MOTION_WALKING && fabs(o.cycle_s - 1.9) < 1e-14 && o.phase == 0);
     CHECK(kx_motion_change(m, 25.0, 2.2, 0, 58 * DEG, 2.0, err, sizeof err) == 0);
+    rev1 = kx_motion_revision(m);
     CHECK(kx_motion_finish(m, 30.0, 2.0, err, sizeof err) == 0);
+    CHECK(kx_motion_revision(m) != rev1);
     CHECK(kx_motion_end_time(m) == 32.0);
     kx_motion_eval(m, 32.0, &o);
     CHECK(fabs(o.theta_d) < 1e-12 && fabs(o.theta_dd) < 1e-12);
