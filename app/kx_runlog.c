@@ -14,19 +14,24 @@ const char kx_runlog_header[] =
     "t_s,phase,knee_cmd_deg,knee_cmd_vel_deg_s,knee_cmd_acc_deg_s2,knee_deg,"
     "knee_vel_deg_s,s1_cmd_mm,s1_mm,actuator_force_N,actuator_power_W,b_fx_N,"
     "b_fy_N,i_x_mm,i_y_mm,loop_err_mm,ref_actuator_force_N,ref_b_fx_N,ref_b_fy_N,"
-    "ref_i_x_mm,ref_i_y_mm,state";
+    "ref_i_x_mm,ref_i_y_mm,state,hip_deg,hip_vel_deg_s,hip_acc_deg_s2,patient_torque_Nm,"
+    "passive_torque_Nm,spastic_torque_Nm,voluntary_torque_Nm,resistance_torque_Nm,"
+    "ref_patient_torque_Nm";
 
 void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz)
 {
     snprintf(buf, bufsz,
              "%.4f,%d,%.6f,%.5f,%.4f,%.6f,%.5f,%.6f,%.6f,%.5f,%.5f,%.5f,%.5f,"
-             "%.5f,%.5f,%.3e,%.5f,%.5f,%.5f,%.5f,%.5f,%d",
+             "%.5f,%.5f,%.3e,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%.6f,%.5f,%.4f,%.5f,%.5f,"
+             "%.5f,%.5f,%.5f,%.5f",
              s->t, s->phase, s->knee_cmd / DEG, s->knee_cmd_vel / DEG,
              s->knee_cmd_acc / DEG, s->knee / DEG, s->knee_vel / DEG,
              s->s1_cmd * 1e3, s->s1 * 1e3, s->force, s->power, s->b[0], s->b[1],
              s->i[0] * 1e3, s->i[1] * 1e3, s->loop_err * 1e3, s->ref_force,
              s->ref_b[0], s->ref_b[1], s->ref_i[0] * 1e3, s->ref_i[1] * 1e3,
-             s->state);
+             s->state, s->hip / DEG, s->hip_vel / DEG, s->hip_acc / DEG,
+             s->patient_torque, s->passive_torque, s->spastic_torque,
+             s->voluntary_torque, s->resistance_torque, s->ref_patient_torque);
 }
 
 static int sink_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
@@ -97,6 +102,15 @@ static cJSON *summary_json(const kx_run_summary *u)
             cJSON_AddNullToObject(v, kx_val_name[j]);
     }
     cJSON_AddNumberToObject(o, "validation_samples", (double)u->val_n);
+    /* issue 12: the patient's share (zero without patient torques) */
+    cJSON_AddNumberToObject(o, "peak_patient_torque_Nm", u->peak_patient_torque);
+    cJSON_AddNumberToObject(o, "patient_work_positive_J", u->patient_work_pos);
+    cJSON_AddNumberToObject(o, "patient_work_negative_J", u->patient_work_neg);
+    cJSON *pk = cJSON_AddObjectToObject(o, "peak_reference_force");
+    cJSON_AddNumberToObject(pk, "force_N", u->peak_ref_force);
+    cJSON_AddNumberToObject(pk, "t_s", u->peak_ref_t);
+    for (int j = 0; j < KX_NPART; j++)
+        cJSON_AddNumberToObject(pk, kx_part_name[j], u->peak_ref_part[j]);
     return o;
 }
 

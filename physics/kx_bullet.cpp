@@ -66,6 +66,8 @@ struct kx_sim {
     double t;           /* t_n = t0 + steps dt */
     long steps;
     double fmax;
+    double knee_torque;  /* N m, flexing, for the next step */
+    double gvec[2];      /* gravity in the thigh frame, m/s^2 */
 
     btDefaultCollisionConfiguration *cconf;
     btCollisionDispatcher *disp;
@@ -331,6 +333,9 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
     s->t = t0;
     s->steps = 0;
     s->fmax = m->limits.force_max;
+    s->knee_torque = 0.0;
+    s->gvec[0] = 0.0;
+    s->gvec[1] = -m->gravity;
 
     /* mass properties */
     for (int e = 1; e < KX_NBODY; e++) {
@@ -573,7 +578,13 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
     s->motor->setPositionTarget(s1_target, 1.0);
     s->motor->setVelocityTarget(s1_vel_target, 1.0);
     s->motor->setMaxAppliedImpulse(s->fmax * s->dt);
+    if (s->knee_torque != 0.0) {
+        /* theta = -pi/2 - phi7: a flexing torque is -tau on phi7's joint */
+        const Element &e7 = s->el[7];
+        s->mb[e7.mb]->addJointTorque(e7.link, -s->knee_torque);
+    }
     s->world->stepSimulation(s->dt, 0, s->dt);
+    s->knee_torque = 0.0;
     s->steps++;
     s->t = s->t0 + (double)s->steps * s->dt;
 
@@ -601,11 +612,11 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
         }
         /* w_e = m_e (a_e - g): the net force of the joints on element e */
         double w[KX_NBODY][2];
-        double gy = -s->m->gravity;
+        double gx = s->gvec[0], gy = s->gvec[1];
         for (int e = 1; e < KX_NBODY; e++) {
             double ax = (pc_next[e][0] - 2.0 * s->pc_cur[e][0] + s->pc_prev[e][0]) * inv_dt * inv_dt;
             double ay = (pc_next[e][1] - 2.0 * s->pc_cur[e][1] + s->pc_prev[e][1]) * inv_dt * inv_dt;
-            w[e][0] = s->el[e].mass * ax;
+            w[e][0] = s->el[e].mass * (ax - gx);
             w[e][1] = s->el[e].mass * (ay - gy);
         }
         double (*r)[2] = o.reaction;
@@ -669,6 +680,28 @@ int kx_sim_step(kx_sim *s, double s1_target, double s1_vel_target,
         set_err(err, errsz, "kx_sim_step: unknown exception");
     }
     return -1;
+}
+
+void kx_sim_set_knee_torque(kx_sim *s, double tau)
+{
+    if (s && std::isfinite(tau)) s->knee_torque = tau;
+}
+
+void kx_sim_set_hip(kx_sim *s, double psi)
+{
+    if (!s || !std::isfinite(psi)) return;
+    double g = s->m->gravity;
+    s->gvec[0] = psi != 0.0 ? -g * std::sin(psi) : 0.0;
+    s->gvec[1] = psi != 0.0 ? -g * std::cos(psi) : -g;
+    s->world->setGravity(btVector3(s->gvec[0], s->gvec[1], 0));
+}
+
+void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half)
+{
+    const Element &e7 = s->el[7];
+    const btMultiBody *mb = s->mb[e7.mb];
+    *theta = wrap(-0.5 * kPi - mb->getJointPos(e7.link));
+    *theta_vel_half = -mb->getJointVel(e7.link);
 }
 
 void kx_sim_set_force_limit(kx_sim *s, double f_max)

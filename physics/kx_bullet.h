@@ -116,6 +116,19 @@ int kx_sim_create(const kx_model *m, double t0, const kx_pose *start,
 int kx_sim_step(kx_sim *s, double s1_target, double s1_vel_target,
                 kx_sim_out *out, char *err, size_t errsz);
 
+/*
+** Patient and thigh (issue 12).  kx_sim_set_knee_torque: a torque tau
+** (N m, flexing positive, i.e. a -z moment on element 7 from the thigh, its
+** reaction on the thigh) applied during the next step only.
+** kx_sim_set_hip: the thigh's hip flexion psi (rad) for the next steps:
+** gravity in the thigh frame becomes g (-sin psi, -cos psi) (0: the
+** paper's -y).  kx_sim_knee_now: the knee angle at t_n and its rate at
+** t_n - dt/2 (the state the next step starts from), rad and rad/s.
+*/
+void kx_sim_set_knee_torque(kx_sim *s, double tau);
+void kx_sim_set_hip(kx_sim *s, double psi);
+void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half);
+
 /* Sets the actuator force limit (N, > 0) from the next step on. */
 void kx_sim_set_force_limit(kx_sim *s, double f_max);
 

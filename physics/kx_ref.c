@@ -98,23 +98,45 @@ static void build(const kx_model *m, const kx_pose *p, body_kin bk[KX_NBODY],
 int kx_ref_solve(const kx_model *m, const kx_pose *p, kx_ref_out *out,
                  char *err, size_t errsz)
 {
+    return kx_ref_solve_load(m, p, NULL, out, err, errsz);
+}
+
+int kx_ref_solve_load(const kx_model *m, const kx_pose *p, const kx_ref_load *ld,
+                      kx_ref_out *out, char *err, size_t errsz)
+{
+    static const kx_ref_load none = { 0, 0, 0, 0 };
     double A[NX][NX], b[NX], x[NX];
     body_kin bk[KX_NBODY];
+    if (!ld) ld = &none;
     build(m, p, bk, A);
     double g = m->gravity;
+    int moving = ld->hip_d != 0.0 || ld->hip_dd != 0.0;
+    double gx = ld->hip != 0.0 ? -g * sin(ld->hip) : 0.0;
+    double gy = ld->hip != 0.0 ? -g * cos(ld->hip) : -g;
+    double w = ld->hip_d, dw = ld->hip_dd;
     double T = 0, V = 0, dTV = 0;
     for (int i = 1; i < KX_NBODY; i++) {
         double mass = m->body[i].mass, Izz = m->body[i].inertia[2][2];
         int r = 3 * (i - 1);
-        b[r] = mass * bk[i].ac[0];
-        b[r + 1] = mass * bk[i].ac[1] + mass * g;
-        b[r + 2] = Izz * bk[i].dw;
+        /* external force on the CoM: gravity, and the frame's fictitious forces */
+        double fx = mass * gx, fy = mass * gy, mz = 0.0;
+        if (moving) {
+            const double *c = bk[i].c, *v = bk[i].vc;
+            fx -= mass * (-dw * c[1] - w * w * c[0] - 2.0 * w * v[1]);
+            fy -= mass * (dw * c[0] - w * w * c[1] + 2.0 * w * v[0]);
+            mz -= Izz * dw;
+        }
+        b[r] = mass * bk[i].ac[0] - fx;
+        b[r + 1] = mass * bk[i].ac[1] - fy;
+        b[r + 2] = Izz * bk[i].dw - mz;
         T += 0.5 * mass * (bk[i].vc[0] * bk[i].vc[0] + bk[i].vc[1] * bk[i].vc[1])
            + 0.5 * Izz * bk[i].w * bk[i].w;
-        V += mass * g * bk[i].c[1];
+        V -= mass * (gx * bk[i].c[0] + gy * bk[i].c[1]);
         dTV += mass * (bk[i].ac[0] * bk[i].vc[0] + bk[i].ac[1] * bk[i].vc[1])
-             + Izz * bk[i].w * bk[i].dw + mass * g * bk[i].vc[1];
+             + Izz * bk[i].w * bk[i].dw - mass * (gx * bk[i].vc[0] + gy * bk[i].vc[1]);
     }
+    /* the knee torque: a -z moment tau on element 7 (row of its moments) */
+    b[3 * 6 + 2] += ld->knee_torque;
     /* Gaussian elimination with partial pivoting. */
     for (int k = 0; k < NX; k++) {
         int piv = k;
@@ -156,6 +178,7 @@ int kx_ref_solve(const kx_model *m, const kx_pose *p, kx_ref_out *out,
     out->energy_potential = V;
     out->power_dTV = dTV;
     out->actuator_power = x[X_ACT] * p->qd[KX_Q_S1];
+    out->knee_torque_power = -ld->knee_torque * p->qd[KX_Q_PHI7];
     return 0;
 }
 
@@ -167,6 +190,16 @@ int kx_ref_at_knee(const kx_model *m, double theta, double theta_d,
         kx_kin_rates_knee(m, pose, theta_d, theta_dd, err, errsz) != 0)
         return -1;
     return kx_ref_solve(m, pose, out, err, errsz);
+}
+
+int kx_ref_at_knee_load(const kx_model *m, double theta, double theta_d,
+                        double theta_dd, const double *guess, const kx_ref_load *ld,
+                        kx_pose *pose, kx_ref_out *out, char *err, size_t errsz)
+{
+    if (kx_kin_solve_knee(m, theta, guess, pose, err, errsz) != 0 ||
+        kx_kin_rates_knee(m, pose, theta_d, theta_dd, err, errsz) != 0)
+        return -1;
+    return kx_ref_solve_load(m, pose, ld, out, err, errsz);
 }
 
 int kx_ref_constraint_rank(const kx_model *m, const kx_pose *p, int with_driver,

@@ -39,7 +39,22 @@ typedef struct kx_ref_out {
     double energy_potential;          /* J, zero at y = 0 */
     double power_dTV;                 /* d/dt (T + V), W */
     double actuator_power;            /* F * dS1/dt, W */
+    double knee_torque_power;         /* tau * dtheta/dt of the added knee torque, W */
 } kx_ref_out;
+
+/*
+** What acts besides the actuator (issue 12): a knee torque from the patient
+** and the thigh's pose about the hip.  The thigh frame rotates with the hip
+** flexion psi (counter-clockwise about +z); gravity in it is
+** g (-sin psi, -cos psi), and with psi' or psi'' != 0 every element carries
+** the fictitious force -m (psi'' z x r + psi' z x (psi' z x r) + 2 psi' z x v)
+** (r its CoM from the thigh frame's origin, v its velocity in the frame) and
+** the moment -Izz psi''.  All zero: the paper's case.
+*/
+typedef struct kx_ref_load {
+    double knee_torque;               /* N m, flexing positive: a -z moment on 7 from the thigh */
+    double hip, hip_d, hip_dd;        /* rad, rad/s, rad/s^2 */
+} kx_ref_load;
 
 /*
 ** Solves the inverse dynamics for a pose whose rates are filled (kx_kin_*,
@@ -47,6 +62,9 @@ typedef struct kx_ref_out {
 */
 int kx_ref_solve(const kx_model *m, const kx_pose *p, kx_ref_out *out,
                  char *err, size_t errsz);
+/* The same with a load (NULL: none). */
+int kx_ref_solve_load(const kx_model *m, const kx_pose *p, const kx_ref_load *ld,
+                      kx_ref_out *out, char *err, size_t errsz);
 
 /*
 ** Convenience for a knee-driven motion: solves the pose for theta (rad) from
@@ -56,6 +74,9 @@ int kx_ref_solve(const kx_model *m, const kx_pose *p, kx_ref_out *out,
 int kx_ref_at_knee(const kx_model *m, double theta, double theta_d,
                    double theta_dd, const double *guess, kx_pose *pose,
                    kx_ref_out *out, char *err, size_t errsz);
+int kx_ref_at_knee_load(const kx_model *m, double theta, double theta_d,
+                        double theta_dd, const double *guess, const kx_ref_load *ld,
+                        kx_pose *pose, kx_ref_out *out, char *err, size_t errsz);
 
 /*
 ** Rank of the constraint Jacobian in body coordinates at a pose: the 20

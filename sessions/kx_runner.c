@@ -5,6 +5,7 @@
 #include "kx_runner.h"
 #include "kx_bullet.h"
 #include "kx_kin.h"
+#include "kx_patient.h"
 #include "kx_ref.h"
 
 #include <math.h>
@@ -16,6 +17,9 @@
 
 const char *const kx_val_name[KX_NVAL] = {
     "actuator_force", "b_fx", "b_fy", "i_x", "i_y"
+};
+const char *const kx_part_name[KX_NPART] = {
+    "gravity_inertia_N", "passive_N", "spastic_N", "voluntary_N", "resistance_N"
 };
 const char *const kx_run_status_name[] = { "running", "complete", "stopped", "failed" };
 
@@ -46,7 +50,24 @@ struct kx_runner {
     int last_phase;
     double next_progress_t;
     int fallbacks;
+    /* patient torques (issue 12): off in the paper's case */
+    int pat_on;
+    kx_patient_run pat;
+    kx_patient_torque pat_m, pat_c;   /* this step's, on Bullet's knee / the command */
+    double hip;                       /* rad, fixed thigh */
 };
+
+/* Before the Bullet step at t: the patient's torques, applied to Bullet. */
+static void patient_before_step(kx_runner *r, double t)
+{
+    kx_motion_sample c;
+    double th, vh;
+    kx_motion_eval(r->mo, t, &c);
+    kx_sim_knee_now(r->sim, &th, &vh);
+    kx_patient_run_step(&r->pat, t, c.theta, c.theta_d, c.theta_dd, th, vh, &r->pat_m,
+                        &r->pat_c);
+    kx_sim_set_knee_torque(r->sim, r->pat_m.total);
+}
 
 static void summary_init(kx_run_summary *u)
 {
@@ -72,6 +93,21 @@ static void summary_step(kx_run_summary *u, double t, double dt, double F,
     if (bmag > u->peak_b) u->peak_b = bmag;
     if (track > u->max_track_err) u->max_track_err = track;
     if (loop > u->max_loop_err) u->max_loop_err = loop;
+}
+
+static void summary_patient(kx_run_summary *u, double dt, double tau, double P)
+{
+    if (fabs(tau) > u->peak_patient_torque) u->peak_patient_torque = fabs(tau);
+    if (P > 0) u->patient_work_pos += P * dt; else u->patient_work_neg += P * dt;
+}
+
+/* The peak |reference force| and its parts at that instant. */
+static void summary_parts(kx_run_summary *u, double t, double F, const double part[KX_NPART])
+{
+    if (!isfinite(F) || fabs(F) <= fabs(u->peak_ref_force)) return;
+    u->peak_ref_force = F;
+    u->peak_ref_t = t;
+    memcpy(u->peak_ref_part, part, sizeof u->peak_ref_part);
 }
 
 static void summary_val(kx_run_summary *u, const double sim[KX_NVAL],
@@ -167,6 +203,23 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
         return -1;
     }
     kx_sim_set_force_limit(r->sim, s->limits.force_max);
+    r->hip = s->ptq.hip;
+    if (r->hip != 0.0) kx_sim_set_hip(r->sim, r->hip);
+    if (kx_patient_active(&s->ptq.spec)) {
+        kx_patient_spec ps = s->ptq.spec;
+        ps.limb_mass = m->limb.mass;
+        ps.limb_com[0] = m->limb.com[0];
+        ps.limb_com[1] = m->limb.com[1];
+        ps.limb_izz = m->limb.inertia[2][2];
+        ps.gravity = m->gravity;
+        ps.hip = r->hip;
+        if (kx_patient_run_init(&r->pat, &ps, dt) != 0) {
+            snprintf(err, errsz, "out of memory");
+            kx_runner_destroy(r);
+            return -1;
+        }
+        r->pat_on = 1;
+    }
     memcpy(r->ref_q, p0.q, sizeof r->ref_q);
     r->ref_have = 1;
     *out = r;
@@ -268,6 +321,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             return r->status;
         }
         kx_sim_out so;
+        if (r->pat_on) patient_before_step(r, t);
         if (kx_sim_step(r->sim, r->s1_n, (s1_next - r->s1_n) / dt, &so, msg,
                         sizeof msg) != 0) {
             snprintf(err, errsz, "t = %.4f s: Bullet: %s", t, msg);
@@ -277,6 +331,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         double s1_cmd_n = r->s1_n;
         r->s1_n = s1_next;
         r->k++;
+        if (r->pat_on) kx_patient_run_measured(&r->pat, t, so.knee_vel);
         if (t < -1e-12) continue;   /* pre-roll: not logged */
 
         kx_motion_sample ms;
@@ -331,6 +386,11 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         summary_step(&r->phase[ph], t, dt, so.actuator_force, power, bmag, track,
                      so.loop_err_max);
         r->last_phase = ph;
+        if (r->pat_on) {
+            double pp = r->pat_m.total * so.knee_vel;
+            summary_patient(&r->total, dt, r->pat_m.total, pp);
+            summary_patient(&r->phase[ph], dt, r->pat_m.total, pp);
+        }
 
         /* k was incremented: this sample is step k-1, logged on multiples */
         if (((r->k - 1) % r->steps_per_sample) == 0) {
@@ -358,11 +418,35 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                 smp.react[j][1] = so.reaction[j][1];
             }
             smp.state = state;
+            smp.hip = r->hip;
+            smp.patient_torque = r->pat_m.total;
+            smp.passive_torque = r->pat_m.passive;
+            smp.spastic_torque = r->pat_m.spastic;
+            smp.voluntary_torque = r->pat_m.voluntary;
+            smp.resistance_torque = r->pat_m.resistance;
             kx_pose pr;
             kx_ref_out ro;
-            if (kx_ref_at_knee(r->m, ms.theta, ms.theta_d, ms.theta_dd,
-                               r->ref_have ? r->ref_q : NULL, &pr, &ro, msg,
-                               sizeof msg) == 0) {
+            kx_ref_load ld = { r->pat_on ? r->pat_c.total : 0.0, r->hip, 0.0, 0.0 };
+            if (kx_ref_at_knee_load(r->m, ms.theta, ms.theta_d, ms.theta_dd,
+                                    r->ref_have ? r->ref_q : NULL, &ld, &pr, &ro, msg,
+                                    sizeof msg) == 0) {
+                /* the force is linear in the knee torque: dF/dtau = -1/(dS1/dtheta) */
+                double part[KX_NPART] = { ro.actuator_force, 0, 0, 0, 0 };
+                kx_pose pu = pr;
+                if (r->pat_on && kx_kin_rates_knee(r->m, &pu, 1.0, 0.0, msg, sizeof msg) == 0 &&
+                    pu.qd[KX_Q_S1] != 0.0) {
+                    double c = -1.0 / pu.qd[KX_Q_S1];
+                    part[KX_PART_PASSIVE] = c * r->pat_c.passive;
+                    part[KX_PART_SPASTIC] = c * r->pat_c.spastic;
+                    part[KX_PART_VOLUNTARY] = c * r->pat_c.voluntary;
+                    part[KX_PART_RESISTANCE] = c * r->pat_c.resistance;
+                    part[KX_PART_GRAVITY_INERTIA] = ro.actuator_force - c * r->pat_c.total;
+                }
+                smp.ref_patient_torque = ld.knee_torque;
+                if (state == ST_RUNNING) {
+                    summary_parts(&r->total, t, ro.actuator_force, part);
+                    summary_parts(&r->phase[ph], t, ro.actuator_force, part);
+                }
                 memcpy(r->ref_q, pr.q, sizeof r->ref_q);
                 r->ref_have = 1;
                 smp.ref_force = ro.actuator_force;
@@ -444,6 +528,7 @@ void kx_runner_destroy(kx_runner *r)
 {
     if (!r) return;
     if (r->sim) kx_sim_destroy(r->sim);
+    if (r->pat_on) kx_patient_run_free(&r->pat);
     free(r->phase);
     free(r);
 }

@@ -51,7 +51,18 @@ typedef struct kx_run_sample {
     double ref_force, ref_power, ref_b[2], ref_i[2];
     int state;                                /* 0 running, 1 stopping, 2 held */
     double react[9][2], ref_react[9][2];      /* N, joints O..H, kx_ref.h convention */
+    /* issue 12: thigh and patient (knee torques N m, positive flexing; on
+    ** Bullet's knee, voluntary and resistance from the command) */
+    double hip, hip_vel, hip_acc;             /* rad, rad/s, rad/s^2 */
+    double patient_torque, passive_torque, spastic_torque, voluntary_torque,
+           resistance_torque;
+    double ref_patient_torque;                /* the reference's, on the command */
 } kx_run_sample;
+
+/* Parts of the reference's actuator force (the force is linear in the knee torque). */
+enum { KX_PART_GRAVITY_INERTIA, KX_PART_PASSIVE, KX_PART_SPASTIC, KX_PART_VOLUNTARY,
+       KX_PART_RESISTANCE, KX_NPART };
+extern const char *const kx_part_name[KX_NPART];  /* "gravity_inertia_N", ... */
 
 /* Running summary of an interval (a phase or the whole run). */
 typedef struct kx_run_summary {
@@ -66,6 +77,11 @@ typedef struct kx_run_summary {
     double max_loop_err;            /* m */
     double val_err_pct[KX_NVAL];    /* max |sim - ref| / (max ref - min ref), % */
     long val_n;                     /* samples in the validation (before a stop) */
+    double peak_patient_torque;     /* max |patient torque| on Bullet's knee, N m */
+    double patient_work_pos, patient_work_neg; /* J, the patient's work on the knee */
+    double peak_ref_force;          /* reference force of largest |F| (logged, running), N */
+    double peak_ref_t;              /* its time, s */
+    double peak_ref_part[KX_NPART]; /* its parts, N */
     /* accumulators */
     double sum_f2, val_maxdiff[KX_NVAL], val_min[KX_NVAL], val_max[KX_NVAL];
     double last_t, last_p;

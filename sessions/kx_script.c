@@ -110,12 +110,11 @@ static double snap(double v, double lim, double lim_si, double to_si)
 static int parse_patient(const kx_yaml_node *root, const kx_model_spec *spec,
                          kx_patient *p, char *err, size_t errsz)
 {
-    static const char *const keys[] = { "height_m", "mass_kg", "limb_load", NULL };
     const kx_yaml_node *n = kx_yaml_map_find(root, "patient");
     *p = spec->patient_default;
     if (!n)
         return 0;
-    if (kx_yaml_map_check_keys(n, keys, NULL, err, errsz) ||
+    if (kx_yaml_map_check_keys(n, kx_script_patient_keys, NULL, err, errsz) ||
         kx_yaml_get_number(n, "height_m", 1.20, 2.20, 1, p->height, &p->height, err, errsz) ||
         kx_yaml_get_number(n, "mass_kg", 30.0, 200.0, 1, p->mass, &p->mass, err, errsz) ||
         kx_yaml_get_bool(n, "limb_load", 1, p->limb_load, &p->limb_load, err, errsz))
@@ -349,7 +348,8 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
                        char *err, size_t errsz)
 {
     static const char *const keys[] = { "name", "cycles", "duration_s", "cycle_s",
-                                        "speed_kmh", "knee_deg", "ramp_s", "rest_s", NULL };
+                                        "speed_kmh", "knee_deg", "ramp_s", "rest_s", "patient",
+                                        NULL };
     kx_phase *ph = &s->phases[i];
     const kx_yaml_node *nc, *nd, *nt, *nv, *nk, *v;
     char defname[32];
@@ -477,7 +477,7 @@ static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_
                       kx_script *s, char *err, size_t errsz)
 {
     static const char *const keys[] = { "session", "patient", "device", "gait", "steady",
-                                        "output", "phases", NULL };
+                                        "output", "phases", "thigh", NULL };
     const kx_yaml_node *seq;
     double total = 0.0;
 
@@ -500,7 +500,7 @@ static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_
         if (parse_phase(kx_yaml_seq_item(seq, i), (int)i, s, &total, err, errsz))
             return -1;
     s->total_s = total;
-    return 0;
+    return kx_script_patient_parse(root, spec, s, err, errsz);
 }
 
 /* ------------------------------------------------------------------ */
@@ -513,6 +513,7 @@ void kx_script_free(kx_script *s)
         return;
     free(s->phases);
     free(s->text);
+    kx_script_patient_free(&s->ptq);
     memset(s, 0, sizeof *s);
 }
 

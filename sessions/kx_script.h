@@ -11,6 +11,7 @@
 
 #include <stddef.h>
 #include "kx_model.h"
+#include "kx_script_patient.h"
 
 #define KX_SCRIPT_MAX_PHASES 10000
 #define KX_SCRIPT_NAME_MAX 128            /* characters in a name */
@@ -49,6 +50,7 @@ typedef struct kx_script {
     char path[1024];                 /* as given */
     char name[KX_SCRIPT_NAME_MAX + 1];
     kx_patient patient;
+    kx_script_patient ptq;           /* patient torques and thigh (kx_script_patient) */
     kx_limits limits;                /* effective device limits (tightened, never loosened) */
     char gait[1024];                 /* built-in name or CSV path (resolved relative to the script) */
     int gait_is_file;

@@ -108,6 +108,40 @@ static void paper_case(int limb)
     kx_session_free(&s);
 }
 
+/* Issue 12: the paper's cycle with the limb load and patient torques;
+** Bullet (passive and spastic on its own knee) against the reference (all on
+** the command), the same limits as the paper's rows. */
+static void patient_case(const char *label, const char *patient_extra)
+{
+    char yaml[1024];
+    snprintf(yaml, sizeof yaml,
+             "session: patient\nsteady: true\n"
+             "patient: {height_m: 1.70, mass_kg: 72, limb_load: true, %s}\n"
+             "phases:\n  - {name: cycle, cycles: 1, cycle_s: 2.8}\n", patient_extra);
+    kx_session s;
+    cap c;
+    kx_runner *r = NULL;
+    int st = run_buffer(yaml, &s, &c, &r);
+    CHECK(st == KX_RUN_COMPLETE);
+    if (r) {
+        const kx_run_summary *u = kx_runner_total(r);
+        printf("patient %-12s:", label);
+        for (int j = 0; j < KX_NVAL; j++) {
+            printf(" %s %.2e %%", kx_val_name[j], u->val_err_pct[j]);
+            CHECK(u->val_err_pct[j] <= 0.1);
+        }
+        printf("; loop %.2e mm; tracking %.2e deg; peak patient torque %.2f N m; "
+               "peak force %.1f N\n", u->max_loop_err * 1e3, u->max_track_err / DEG,
+               u->peak_patient_torque, u->peak_force);
+        CHECK(u->max_loop_err <= 1e-6);
+        CHECK(u->max_track_err <= 0.05 * DEG);
+        CHECK(u->peak_patient_torque > 0.5);      /* the torque is really there */
+        CHECK(u->val_n == 561);
+    }
+    kx_runner_destroy(r);
+    kx_session_free(&s);
+}
+
 static void safety_stop(void)
 {
     /* A force limit that a heavy patient's slow high-range walk passes. */
@@ -143,6 +177,11 @@ int main(void)
 {
     paper_case(0);
     paper_case(1);
+    patient_case("passive", "passive: {model: riener1999}");
+    patient_case("spasticity", "spasticity: {gain_Nm_s_rad: 5, threshold_deg_s: 30}");
+    patient_case("effort 0.5", "effort: 0.5");
+    patient_case("all", "passive: {model: riener1999}, spasticity: {gain_Nm_s_rad: 5, "
+                 "threshold_deg_s: 30}, effort: 0.5, resistance_Nm: 3");
     safety_stop();
     return TEST_DONE();
 }

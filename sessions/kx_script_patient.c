@@ -1,0 +1,219 @@
+/*
+** kx_script_patient — patient-torque and thigh keys of a session script
+** (see kx_script_patient.h and sessions/README.md).
+*/
+#include "kx_script_patient.h"
+#include "kx_script.h"
+#include "kx_yaml.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+
+const char *const kx_script_patient_keys[] = {
+    "height_m", "mass_kg", "limb_load", "passive", "spasticity", "effort", "resistance_Nm",
+    NULL
+};
+
+/* Bounds (user units). */
+#define SCALE_MAX 5.0
+#define DAMP_MAX 10.0
+#define ANKLE_MAX 50.0
+#define GAIN_MAX 100.0
+#define THRESH_MAX 500.0
+#define DELAY_MAX 0.2
+#define RESIST_MAX 50.0
+#define HIP_MIN -30.0
+#define HIP_MAX 120.0
+
+/* The per-phase scalars (session level or a phase's override). */
+static int parse_scalars(const kx_yaml_node *n, int session, double v[KX_PAT_NCHAN],
+                         const kx_yaml_node *where[KX_PAT_NCHAN], char *err, size_t errsz)
+{
+    const kx_yaml_node *x;
+    if ((x = kx_yaml_map_find(n, "passive"))) {
+        if (kx_yaml_expect_mapping(x, NULL, err, errsz)) return -1;
+        if (!session) {
+            static const char *const k[] = { "scale", NULL };
+            if (kx_yaml_map_check_keys(x, k, NULL, err, errsz)) return -1;
+        }
+        if (kx_yaml_get_number(x, "scale", 0.0, SCALE_MAX, 1, v[KX_PAT_SCALE],
+                               &v[KX_PAT_SCALE], err, errsz))
+            return -1;
+        if ((where[KX_PAT_SCALE] = kx_yaml_map_find(x, "scale")) == NULL && !session)
+            where[KX_PAT_SCALE] = x;
+    }
+    if ((x = kx_yaml_map_find(n, "spasticity"))) {
+        double g;
+        if (kx_yaml_expect_mapping(x, NULL, err, errsz)) return -1;
+        if (!session) {
+            static const char *const k[] = { "gain_Nm_s_rad", NULL };
+            if (kx_yaml_map_check_keys(x, k, NULL, err, errsz)) return -1;
+        }
+        if (kx_yaml_get_number(x, "gain_Nm_s_rad", 0.0, GAIN_MAX, 1, v[KX_PAT_GAIN], &g,
+                               err, errsz))
+            return -1;
+        v[KX_PAT_GAIN] = g;
+        if ((where[KX_PAT_GAIN] = kx_yaml_map_find(x, "gain_Nm_s_rad")) == NULL && !session)
+            where[KX_PAT_GAIN] = x;
+    }
+    if (kx_yaml_get_number(n, "effort", 0.0, 1.0, 1, v[KX_PAT_EFFORT], &v[KX_PAT_EFFORT],
+                           err, errsz) ||
+        kx_yaml_get_number(n, "resistance_Nm", 0.0, RESIST_MAX, 1, v[KX_PAT_RESIST],
+                           &v[KX_PAT_RESIST], err, errsz))
+        return -1;
+    if ((x = kx_yaml_map_find(n, "effort"))) where[KX_PAT_EFFORT] = x;
+    if ((x = kx_yaml_map_find(n, "resistance_Nm"))) where[KX_PAT_RESIST] = x;
+    return 0;
+}
+
+static int parse_session(const kx_yaml_node *pn, const kx_model_spec *mspec,
+                         kx_script_patient *p, const kx_yaml_node *where[KX_PAT_NCHAN],
+                         char *err, size_t errsz)
+{
+    kx_patient_spec *sp = &p->spec;
+    const kx_yaml_node *x;
+    sp->v0[KX_PAT_SCALE] = 1.0;
+    sp->damping = 0.1;
+    sp->delay = 0.04;
+    if (!pn) return 0;
+    kx_yaml_where(pn, p->where, sizeof p->where);
+    if ((x = kx_yaml_map_find(pn, "passive"))) {
+        static const char *const k[] = { "model", "scale", "damping_Nm_s_rad", "ankle_deg", NULL };
+        char model[32];
+        double ankle;
+        if (kx_yaml_expect_mapping(x, NULL, err, errsz) ||
+            kx_yaml_map_check_keys(x, k, NULL, err, errsz) ||
+            kx_yaml_get_string(x, "model", sizeof model - 1, "none", model, sizeof model,
+                               err, errsz))
+            return -1;
+        if (strcmp(model, "riener1999") == 0)
+            sp->passive_model = KX_PASSIVE_RIENER1999;
+        else if (strcmp(model, "none") == 0)
+            sp->passive_model = KX_PASSIVE_NONE;
+        else
+            return kx_yaml_error(kx_yaml_map_find(x, "model"), err, errsz,
+                                 "expected riener1999 or none, got '%s'", model);
+        if (kx_yaml_get_number(x, "damping_Nm_s_rad", 0.0, DAMP_MAX, 1, 0.1, &sp->damping,
+                               err, errsz) ||
+            kx_yaml_get_number(x, "ankle_deg", -ANKLE_MAX, ANKLE_MAX, 1, 0.0, &ankle,
+                               err, errsz))
+            return -1;
+        sp->ankle = ankle * DEG;
+    }
+    if ((x = kx_yaml_map_find(pn, "spasticity"))) {
+        static const char *const k[] = { "gain_Nm_s_rad", "threshold_deg_s", "delay_s", NULL };
+        double th;
+        const kx_yaml_node *d;
+        if (kx_yaml_expect_mapping(x, NULL, err, errsz) ||
+            kx_yaml_map_check_keys(x, k, NULL, err, errsz) ||
+            kx_yaml_get_number(x, "threshold_deg_s", 0.0, THRESH_MAX, 1, 0.0, &th, err, errsz) ||
+            kx_yaml_get_number(x, "delay_s", 0.0, DELAY_MAX, 1, 0.04, &sp->delay, err, errsz))
+            return -1;
+        sp->threshold = th * DEG;
+        /* the delay is a whole number of physics steps */
+        if ((d = kx_yaml_map_find(x, "delay_s")) && mspec && mspec->solver.dt > 0) {
+            double k2 = sp->delay / mspec->solver.dt;
+            if (fabs(k2 - floor(k2 + 0.5)) > 1e-6)
+                return kx_yaml_error(d, err, errsz, "expected a delay that is a whole number "
+                                     "of physics steps (%g s), got %.15g s",
+                                     mspec->solver.dt, sp->delay);
+        }
+    }
+    return parse_scalars(pn, 1, sp->v0, where, err, errsz);
+}
+
+static int parse_thigh(const kx_yaml_node *root, kx_script_patient *p, char *err,
+                       size_t errsz)
+{
+    static const char *const k[] = { "motion", "hip_deg", NULL };
+    const kx_yaml_node *t = kx_yaml_map_find(root, "thigh");
+    char motion[16];
+    double hip;
+    if (!t) return 0;
+    if (kx_yaml_expect_mapping(t, NULL, err, errsz) ||
+        kx_yaml_map_check_keys(t, k, NULL, err, errsz) ||
+        kx_yaml_get_string(t, "motion", sizeof motion - 1, "fixed", motion, sizeof motion,
+                           err, errsz) ||
+        kx_yaml_get_number(t, "hip_deg", HIP_MIN, HIP_MAX, 1, 0.0, &hip, err, errsz))
+        return -1;
+    if (strcmp(motion, "curve") == 0)
+        return kx_yaml_error(kx_yaml_map_find(t, "motion"), err, errsz,
+                             "thigh motion 'curve' (the thigh swinging along the gait's hip "
+                             "column) is not implemented yet; use fixed");
+    if (strcmp(motion, "fixed") != 0)
+        return kx_yaml_error(kx_yaml_map_find(t, "motion"), err, errsz,
+                             "expected fixed or curve, got '%s'", motion);
+    p->hip = hip * DEG;
+    p->spec.hip = p->hip;
+    return 0;
+}
+
+int kx_script_patient_parse(const kx_yaml_node *root, const kx_model_spec *mspec,
+                            kx_script *s, char *err, size_t errsz)
+{
+    kx_script_patient *p = &s->ptq;
+    const kx_yaml_node *where[KX_PAT_NCHAN] = { NULL, NULL, NULL, NULL };
+    const kx_yaml_node *pn = kx_yaml_map_find(root, "patient");
+    memset(p, 0, sizeof *p);
+    if (parse_session(pn, mspec, p, where, err, errsz) || parse_thigh(root, p, err, errsz))
+        return -1;
+    const kx_yaml_node *effort_at = where[KX_PAT_EFFORT] && p->spec.v0[KX_PAT_EFFORT] != 0
+                                  ? where[KX_PAT_EFFORT] : NULL;
+    if (s->nphases > 0) {
+        p->steps = calloc((size_t)s->nphases, sizeof *p->steps);
+        if (!p->steps) return kx_yaml_error(root, err, errsz, "out of memory");
+    }
+    const kx_yaml_node *seq = kx_yaml_map_find(root, "phases");
+    double t = 0.0;
+    const double *prev = p->spec.v0;
+    for (int i = 0; i < s->nphases; i++) {
+        const kx_phase *ph = &s->phases[i];
+        kx_pat_step *st = &p->steps[i];
+        const kx_yaml_node *item = seq ? kx_yaml_seq_item(seq, (size_t)i) : NULL;
+        const kx_yaml_node *o = item ? kx_yaml_map_find(item, "patient") : NULL;
+        const kx_yaml_node *w[KX_PAT_NCHAN] = { NULL, NULL, NULL, NULL };
+        static const char *const k[] = { "passive", "spasticity", "effort", "resistance_Nm",
+                                         NULL };
+        memcpy(st->v, prev, sizeof st->v);
+        st->t0 = t;
+        int down = ph->rest_s > 0 || (i == s->nphases - 1 && !s->steady);
+        st->tau = fmin(ph->ramp_s, down ? 0.5 * ph->duration : ph->duration);
+        if (o) {
+            if (kx_yaml_expect_mapping(o, NULL, err, errsz) ||
+                kx_yaml_map_check_keys(o, k, NULL, err, errsz) ||
+                parse_scalars(o, 0, st->v, w, err, errsz))
+                return -1;
+            if (w[KX_PAT_SCALE] && p->spec.passive_model == KX_PASSIVE_NONE)
+                return kx_yaml_error(w[KX_PAT_SCALE], err, errsz,
+                                     "passive.scale needs the session's patient.passive.model "
+                                     "(riener1999)");
+            for (int c = 0; c < KX_PAT_NCHAN; c++)
+                if (st->v[c] != prev[c] && !(st->tau > 0))
+                    return kx_yaml_error(w[c] ? w[c] : o, err, errsz,
+                                         "a change of the patient's values needs the phase's "
+                                         "ramp (ramp_s > 0): a step in torque is not C2");
+            if (w[KX_PAT_EFFORT] && st->v[KX_PAT_EFFORT] != 0 && !effort_at)
+                effort_at = w[KX_PAT_EFFORT];
+        }
+        prev = st->v;
+        t += ph->duration + ph->rest_s;
+    }
+    if (effort_at && !s->patient.limb_load)
+        return kx_yaml_error(effort_at, err, errsz,
+                             "a voluntary effort moves the patient's own shank and foot: it "
+                             "needs patient.limb_load: true");
+    p->spec.nstep = s->nphases;
+    p->spec.step = p->steps;
+    return 0;
+}
+
+void kx_script_patient_free(kx_script_patient *p)
+{
+    free(p->steps);
+    memset(p, 0, sizeof *p);
+}

@@ -1,0 +1,314 @@
+/* The patient's knee torques (issue 12): Riener & Edrich 1999 check values,
+** the reflex, the schedule's ramps, the reflex delay; the reference with a
+** knee torque against virtual work and the power balance; a fixed hip's
+** gravity against virtual work; the script keys and their refusals. */
+#include "kx_test.h"
+#include "kx_gait_csv.h"
+#include "kx_patient.h"
+#include "kx_ref.h"
+#include "kx_script.h"
+#include "kx_setup.h"
+
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+
+static void riener_values(void)
+{
+    /* Issue 12 / Riener & Edrich 1999, hip 0, ankle 0 (two decimals). */
+    CHECK_NEAR(kx_patient_riener(0, 0, 0), 10.42, 0.005);
+    CHECK_NEAR(kx_patient_riener(13.9 * DEG, 0, 0), 0.00, 0.02);
+    CHECK_NEAR(kx_patient_riener(30 * DEG, 0, 0), -2.70, 0.005);
+    CHECK_NEAR(kx_patient_riener(60 * DEG, 0, 0), -4.45, 0.005);
+    CHECK_NEAR(kx_patient_riener(90 * DEG, 0, 0), -6.19, 0.005);
+    /* hip flexed: 16.0 at 0 (hip 30), 47 at 0 and 16.7 at 20 (hip 90) */
+    CHECK_NEAR(kx_patient_riener(0, 30 * DEG, 0), 16.0, 0.05);
+    CHECK_NEAR(kx_patient_riener(0, 90 * DEG, 0), 47.0, 0.5);
+    CHECK_NEAR(kx_patient_riener(20 * DEG, 90 * DEG, 0), 16.7, 0.05);
+    /* local stiffness about 91 N m/rad at 0 deg (the 0.150 term; 1.50 would give ~1000) */
+    double h = 1e-4;
+    double k0 = -(kx_patient_riener(h, 0, 0) - kx_patient_riener(-h, 0, 0)) / (2 * h);
+    CHECK_NEAR(k0, 91.0, 1.0);
+    /* plantarflexion lowers the first term */
+    CHECK(kx_patient_riener(0, 0, 20 * DEG) < kx_patient_riener(0, 0, 0));
+}
+
+static void torques(void)
+{
+    kx_patient_spec p;
+    memset(&p, 0, sizeof p);
+    p.passive_model = KX_PASSIVE_RIENER1999;
+    p.damping = 0.1;
+    p.threshold = 30 * DEG;
+    p.v0[KX_PAT_SCALE] = 2.0;
+    CHECK_NEAR(kx_patient_passive(&p, 2.0, 30 * DEG, 1.0), 2 * -2.70 - 0.1, 0.02);
+    /* spastic: resists the stretch beyond the threshold, both ways */
+    double v = 90 * DEG;
+    CHECK_NEAR(kx_patient_spastic(&p, 10.0, v), -10.0 * (60 * DEG), 1e-12);
+    CHECK_NEAR(kx_patient_spastic(&p, 10.0, -v), 10.0 * (60 * DEG), 1e-12);
+    CHECK(kx_patient_spastic(&p, 10.0, 20 * DEG) == 0.0);
+    /* tau_leg at rest: m g l sin(theta) (hip 0), flexing positive */
+    p.limb_mass = 4.0;
+    p.limb_com[0] = 0.25;
+    p.limb_izz = 0.05;
+    p.gravity = 9.81;
+    CHECK_NEAR(kx_patient_leg(&p, 40 * DEG, 0, 0), 4.0 * 9.81 * 0.25 * sin(40 * DEG), 1e-12);
+    CHECK_NEAR(kx_patient_leg(&p, 0, 0, 2.0), (0.05 + 4.0 * 0.0625) * 2.0, 1e-12);
+    /* seated (hip 90): the shank hangs at knee 90 deg */
+    p.hip = 90 * DEG;
+    CHECK_NEAR(kx_patient_leg(&p, 90 * DEG, 0, 0), 0.0, 1e-12);
+    CHECK(kx_patient_leg(&p, 30 * DEG, 0, 0) < 0);   /* extended: gravity flexes it */
+    p.hip = 0;
+    /* beta = 1: the patient supplies tau_leg in all (passive + spastic + vol) */
+    kx_patient_torque m, c;
+    p.v0[KX_PAT_EFFORT] = 1.0;
+    p.v0[KX_PAT_GAIN] = 10.0;
+    kx_patient_eval(&p, 1.0, 40 * DEG, 1.0, 3.0, 2.0, 40 * DEG, 1.0, 2.0, &m, &c);
+    CHECK_NEAR(c.total, kx_patient_leg(&p, 40 * DEG, 1.0, 3.0), 1e-9);
+    CHECK_NEAR(m.total, c.total, 1e-12);
+    /* resistance: -R tanh(v / 10 deg/s) */
+    memset(&p, 0, sizeof p);
+    p.v0[KX_PAT_RESIST] = 5.0;
+    kx_patient_eval(&p, 0, 0, 10 * DEG, 0, 0, 0, 0, 0, NULL, &c);
+    CHECK_NEAR(c.resistance, -5.0 * tanh(1.0), 1e-12);
+    CHECK(kx_patient_active(&p));
+    p.v0[KX_PAT_RESIST] = 0.0;
+    CHECK(!kx_patient_active(&p));
+}
+
+static void schedule_and_delay(void)
+{
+    kx_pat_step st[2] = { { 0, 0, { 1, 0, 0, 0 } }, { 10, 2, { 1, 0, 0.6, 0 } } };
+    kx_patient_spec p;
+    memset(&p, 0, sizeof p);
+    p.v0[KX_PAT_SCALE] = 1;
+    p.nstep = 2;
+    p.step = st;
+    double v[KX_PAT_NCHAN];
+    kx_patient_values(&p, 5, v);
+    CHECK(v[KX_PAT_EFFORT] == 0.0 && v[KX_PAT_SCALE] == 1.0);
+    kx_patient_values(&p, 11, v);
+    CHECK_NEAR(v[KX_PAT_EFFORT], 0.3, 1e-12);     /* S(1/2) = 1/2 */
+    kx_patient_values(&p, 12.5, v);
+    CHECK(v[KX_PAT_EFFORT] == 0.6);
+    /* C1 at the ramp's start: the slope there vanishes */
+    double a, b;
+    kx_patient_values(&p, 10 + 1e-4, v); a = v[KX_PAT_EFFORT];
+    kx_patient_values(&p, 10, v); b = v[KX_PAT_EFFORT];
+    CHECK(fabs(a - b) < 1e-10);
+
+    kx_patient_delay d;
+    CHECK(kx_patient_delay_init(&d, 3) == 0);
+    for (int k = 0; k < 3; k++) {
+        kx_patient_delay_push(&d, k + 1.0);
+        CHECK(kx_patient_delay_get(&d, 3) == 0.0);     /* before t = delay: 0 */
+    }
+    kx_patient_delay_push(&d, 4.0);
+    CHECK(kx_patient_delay_get(&d, 3) == 1.0);
+    kx_patient_delay_push(&d, 5.0);
+    CHECK(kx_patient_delay_get(&d, 3) == 2.0 && kx_patient_delay_get(&d, 0) == 5.0);
+    kx_patient_delay_free(&d);
+}
+
+/* Potential energy with gravity g (-sin psi, -cos psi) in the thigh frame. */
+static double potential(const kx_model *m, const kx_pose *p, double psi)
+{
+    double V = 0, gx = -m->gravity * sin(psi), gy = -m->gravity * cos(psi);
+    for (int i = 1; i < KX_NBODY; i++) {
+        kx_frame_state f;
+        kx_kin_frame(m, p, i, &f);
+        const double *c = m->body[i].com;
+        double x = f.p[0] + cos(f.ang) * c[0] - sin(f.ang) * c[1];
+        double y = f.p[1] + sin(f.ang) * c[0] + cos(f.ang) * c[1];
+        V -= m->body[i].mass * (gx * x + gy * y);
+    }
+    return V;
+}
+
+static void virtual_work(const kx_model *m)
+{
+    char err[256];
+    double worst = 0;
+    for (double th = 0; th <= 85; th += 17) {
+        kx_pose p, pp, pm;
+        kx_ref_out o0, o1;
+        kx_ref_load ld = { 5.0, 0, 0, 0 };
+        CHECK(kx_ref_at_knee(m, th * DEG, 0, 0, NULL, &p, &o0, err, sizeof err) == 0);
+        CHECK(kx_ref_at_knee_load(m, th * DEG, 0, 0, NULL, &ld, &p, &o1, err, sizeof err) == 0);
+        /* dS1/dtheta by the positions alone */
+        double h = 1e-6;
+        CHECK(kx_kin_solve_knee(m, th * DEG + h, p.q, &pp, err, sizeof err) == 0);
+        CHECK(kx_kin_solve_knee(m, th * DEG - h, p.q, &pm, err, sizeof err) == 0);
+        double dsdth = (pp.q[KX_Q_S1] - pm.q[KX_Q_S1]) / (2 * h);
+        double expect = -5.0 / dsdth;
+        double e = fabs((o1.actuator_force - o0.actuator_force) - expect) / fabs(expect);
+        if (e > worst) worst = e;
+        CHECK(e < 1e-6);
+        /* the torque is internal to thigh + linkage: the ground forces still
+        ** balance gravity alone */
+        double sum[2] = { 0, 0 };
+        static const int ground[] = { KX_J_O, KX_J_B, KX_J_E, KX_J_H };
+        for (int j = 0; j < 4; j++) { sum[0] += o1.joint[ground[j]][0]; sum[1] += o1.joint[ground[j]][1]; }
+        double mt = 0;
+        for (int i = 1; i < KX_NBODY; i++) mt += m->body[i].mass;
+        CHECK_NEAR(sum[0], 0.0, 1e-6);
+        CHECK_NEAR(sum[1], mt * m->gravity, 1e-6);
+        /* a fixed hip at 90 deg: F dS1 = dV with the rotated gravity */
+        kx_ref_load seat = { 0, 90 * DEG, 0, 0 };
+        kx_pose q1, q2;
+        CHECK(kx_ref_at_knee_load(m, th * DEG, 0, 0, NULL, &seat, &p, &o1, err, sizeof err) == 0);
+        CHECK(kx_kin_solve_stroke(m, p.q[KX_Q_S1] + h, p.q, &q1, err, sizeof err) == 0);
+        CHECK(kx_kin_solve_stroke(m, p.q[KX_Q_S1] - h, p.q, &q2, err, sizeof err) == 0);
+        double dV = (potential(m, &q1, 90 * DEG) - potential(m, &q2, 90 * DEG)) / (2 * h);
+        CHECK_NEAR(o1.actuator_force, dV, 1e-5 * (1 + fabs(dV)));
+    }
+    printf("virtual work: an added 5 N m at the knee changes F by -tau/(dS1/dtheta) "
+           "to %.2e relative\n", worst);
+}
+
+static void power_balance(const kx_model *m, const kx_gait_curve *g)
+{
+    char err[256];
+    kx_patient_spec ps;
+    memset(&ps, 0, sizeof ps);
+    ps.passive_model = KX_PASSIVE_RIENER1999;
+    ps.damping = 0.1;
+    double maxerr = 0, maxp = 0, maxtp = 0;
+    double prev[KX_NQ];
+    const double *gp = NULL;
+    for (int k = 0; k <= 2800; k += 7) {
+        double t = k * 1e-3, th, thd, thdd;
+        kx_gait_at_time(g, t, 2.8, &th, &thd, &thdd);
+        kx_ref_load ld = { kx_patient_passive(&ps, 1.0, th, thd), 0, 0, 0 };
+        kx_pose p;
+        kx_ref_out o;
+        CHECK(kx_ref_at_knee_load(m, th, thd, thdd, gp, &ld, &p, &o, err, sizeof err) == 0);
+        memcpy(prev, p.q, sizeof prev);
+        gp = prev;
+        CHECK_NEAR(o.knee_torque_power, ld.knee_torque * thd, 1e-9 * (1 + fabs(ld.knee_torque * thd)));
+        double e = fabs(o.actuator_power + o.knee_torque_power - o.power_dTV);
+        if (e > maxerr) maxerr = e;
+        if (fabs(o.power_dTV) > maxp) maxp = fabs(o.power_dTV);
+        if (fabs(o.knee_torque_power) > maxtp) maxtp = fabs(o.knee_torque_power);
+    }
+    printf("power balance with the passive knee: max |F dS1/dt + tau dtheta/dt - d(T+V)/dt| "
+           "= %.3g W (d(T+V)/dt up to %.3g W, patient up to %.3g W)\n", maxerr, maxp, maxtp);
+    CHECK(maxtp > 1.0);
+    CHECK(maxerr < 1e-9 * (1 + maxp + maxtp) + 1e-9);
+}
+
+static kx_model_spec spec;
+static char err[1024];
+
+static int load(const char *yaml, kx_script *s)
+{
+    return kx_script_load_buffer(yaml, strlen(yaml), "t.yaml", &spec, s, err, sizeof err);
+}
+
+static void refuse(int line, const char *yaml, const char *loc, const char *what)
+{
+    /* the yaml gets a first line "session: p"; loc counts from the yaml's own */
+    kx_script s;
+    char pre[64], buf[1024];
+    int ln = 0, col = 0;
+    sscanf(loc, "%d:%d", &ln, &col);
+    snprintf(buf, sizeof buf, "session: p\n%s", yaml);
+    int rc = load(buf, &s);
+    snprintf(pre, sizeof pre, "t.yaml:%d:%d: ", ln + 1, col);
+    kx_test_checks++;
+    if (rc != -1 || strncmp(err, pre, strlen(pre)) != 0 || !strstr(err, what)) {
+        kx_test_failures++;
+        fprintf(stderr, "%s:%d: expected refusal '%s...%s', got rc %d: %s\n", __FILE__, line,
+                pre, what, rc, rc ? err : "(accepted)");
+    }
+    kx_script_free(&s);
+}
+#define REFUSE(yaml, loc, what) refuse(__LINE__, yaml, loc, what)
+
+static void script_keys(void)
+{
+    kx_script s;
+    const char *ok =
+        "session: p\n"
+        "patient:\n"
+        "  limb_load: true\n"
+        "  passive: {model: riener1999, scale: 1.5, damping_Nm_s_rad: 0.2, ankle_deg: 10}\n"
+        "  spasticity: {gain_Nm_s_rad: 8, threshold_deg_s: 40, delay_s: 0.03}\n"
+        "  effort: 0.2\n"
+        "  resistance_Nm: 2\n"
+        "thigh: {motion: fixed, hip_deg: 90}\n"
+        "phases:\n"
+        "  - {name: a, duration_s: 10, cycle_s: 3, knee_deg: [25, 90]}\n"
+        "  - {name: b, duration_s: 10, cycle_s: 3, knee_deg: [25, 90], ramp_s: 2,\n"
+        "     patient: {effort: 0.6, passive: {scale: 0.5}, spasticity: {gain_Nm_s_rad: 2}}}\n";
+    CHECK(load(ok, &s) == 0);
+    if (s.phases) {
+        const kx_patient_spec *p = &s.ptq.spec;
+        CHECK(p->passive_model == KX_PASSIVE_RIENER1999);
+        CHECK_NEAR(p->damping, 0.2, 1e-15);
+        CHECK_NEAR(p->ankle, 10 * DEG, 1e-15);
+        CHECK_NEAR(p->threshold, 40 * DEG, 1e-15);
+        CHECK_NEAR(p->delay, 0.03, 1e-15);
+        CHECK_NEAR(p->hip, 90 * DEG, 1e-15);
+        CHECK(p->v0[KX_PAT_SCALE] == 1.5 && p->v0[KX_PAT_GAIN] == 8 &&
+              p->v0[KX_PAT_EFFORT] == 0.2 && p->v0[KX_PAT_RESIST] == 2);
+        CHECK(p->nstep == 2);
+        CHECK(p->step[1].t0 == 10.0 && p->step[1].tau == 2.0);
+        CHECK(p->step[1].v[KX_PAT_EFFORT] == 0.6 && p->step[1].v[KX_PAT_SCALE] == 0.5 &&
+              p->step[1].v[KX_PAT_GAIN] == 2 && p->step[1].v[KX_PAT_RESIST] == 2);
+        CHECK(p->step[0].v[KX_PAT_EFFORT] == 0.2);
+    }
+    kx_script_free(&s);
+    /* defaults: everything off */
+    CHECK(load("session: p\nphases:\n  - {duration_s: 5, cycle_s: 2}\n", &s) == 0);
+    CHECK(!kx_patient_active(&s.ptq.spec) && s.ptq.hip == 0.0);
+    kx_script_free(&s);
+
+    REFUSE("patient: {passive: {model: stiff}}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n",
+           "1:28", "expected riener1999 or none");
+    REFUSE("patient: {passive: {model: riener1999, scale: 9}}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n",
+           "1:47", "");
+    REFUSE("patient: {effort: 0.5}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n",
+           "1:19", "limb_load: true");
+    REFUSE("patient: {spasticity: {gain_Nm_s_rad: 5, delay_s: 0.0305}}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n",
+           "1:51", "whole number of physics steps");
+    REFUSE("patient: {effort: 1.5, limb_load: true}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n",
+           "1:19", "in [0, 1]");
+    REFUSE("thigh: {motion: fixed, hip_deg: 150}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n",
+           "1:33", "");
+    REFUSE("thigh: {motion: wobble}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n",
+           "1:17", "expected fixed or curve");
+    REFUSE("phases:\n  - {duration_s: 5, cycle_s: 2}\n"
+           "  - {duration_s: 5, cycle_s: 2, patient: {passive: {scale: 2}}}\n",
+           "3:60", "needs the session's patient.passive.model");
+    REFUSE("patient: {limb_load: true}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n"
+           "  - {duration_s: 5, cycle_s: 3, ramp_s: 0, patient: {effort: 0.3}}\n",
+           "4:62", "needs the phase's ramp");
+    REFUSE("phases:\n  - {duration_s: 5, cycle_s: 2, patient: {voluntary: 1}}\n",
+           "2:43", "voluntary");
+}
+
+int main(void)
+{
+    riener_values();
+    torques();
+    schedule_and_delay();
+    kx_model m, ml;
+    static kx_gait_curve g;
+    if (kx_setup_model(NULL, NULL, NULL, &m, err, sizeof err) != 0 ||
+        kx_gait_builtin(kx_asset_dir(), NULL, &g, err, sizeof err) != 0) {
+        fprintf(stderr, "setup: %s\n", err);
+        return 1;
+    }
+    kx_patient pl = { 1.70, 72.0, 1 };
+    CHECK(kx_setup_model(NULL, &pl, NULL, &ml, err, sizeof err) == 0);
+    virtual_work(&m);
+    virtual_work(&ml);
+    power_balance(&ml, &g);
+    kx_model_spec_default(&spec);
+    script_keys();
+    kx_model_free(&m);
+    kx_model_free(&ml);
+    return TEST_DONE();
+}
