@@ -17,6 +17,7 @@ int kx_session_prepare(kx_session *s, char *err, size_t errsz)
             snprintf(err, errsz, "%s: gait: %s", s->script.path, msg);
         return -1;
     }
+    if (kx_script_load_thigh(&s->script, kx_asset_dir(), err, errsz) != 0) return -1;
     if (kx_setup_model_from_spec(NULL, &s->spec, &s->script.patient, &s->model,
                                  err, errsz) != 0)
         return -1;

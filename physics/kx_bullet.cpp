@@ -68,6 +68,8 @@ struct kx_sim {
     double fmax;
     double knee_torque;  /* N m, flexing, for the next step */
     double gvec[2];      /* gravity in the thigh frame, m/s^2 */
+    double psi_d, psi_dd; /* the thigh's rates for the next step (0: an inertial frame) */
+    double fext[KX_NBODY][2]; /* fictitious forces of the step, N */
 
     btDefaultCollisionConfiguration *cconf;
     btCollisionDispatcher *disp;
@@ -87,6 +89,7 @@ struct kx_sim {
 
     double pc_prev[KX_NBODY][2]; /* CoM positions at t_{n-1} */
     double pc_cur[KX_NBODY][2];  /* CoM positions at t_n */
+    double pc_prev2[KX_NBODY][2]; /* CoM positions at t_{n-2} */
 };
 
 namespace {
@@ -503,6 +506,9 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
         mb->setJointPos(el.link, joint_value(e, start->q, false) - s->dt * mb->getJointVel(el.link));
     }
     com_positions(s, s->pc_prev);
+    for (int e = 1; e < KX_NBODY; e++)
+        for (int i = 0; i < 2; i++)
+            s->pc_prev2[e][i] = 2.0 * s->pc_prev[e][i] - s->pc_cur[e][i];
     for (int e = 1; e < KX_NBODY; e++) {
         const Element &el = s->el[e];
         s->mb[el.mb]->setJointPos(el.link, joint_value(e, start->q, false));
@@ -583,6 +589,27 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
         const Element &e7 = s->el[7];
         s->mb[e7.mb]->addJointTorque(e7.link, -s->knee_torque);
     }
+    int moving = s->psi_d != 0.0 || s->psi_dd != 0.0;
+    if (moving) {
+        double w = s->psi_d, dw = s->psi_dd, h2 = 0.5 / s->dt;
+        for (int e = 1; e < KX_NBODY; e++) {
+            const Element &el = s->el[e];
+            const double *r = s->pc_cur[e];
+            double v[2];
+            for (int i = 0; i < 2; i++)
+                v[i] = (3.0 * s->pc_cur[e][i] - 4.0 * s->pc_prev[e][i] + s->pc_prev2[e][i]) * h2;
+            double m = el.mass;
+            double fx = -m * (-dw * r[1] - w * w * r[0] - 2.0 * w * v[1]);
+            double fy = -m * (dw * r[0] - w * w * r[1] + 2.0 * w * v[0]);
+            s->fext[e][0] = fx;
+            s->fext[e][1] = fy;
+            s->mb[el.mb]->addLinkForce(el.link, btVector3(fx, fy, 0));
+            s->mb[el.mb]->addLinkTorque(el.link,
+                                        btVector3(0, 0, -s->m->body[e].inertia[2][2] * dw));
+        }
+    } else {
+        std::memset(s->fext, 0, sizeof s->fext);
+    }
     s->world->stepSimulation(s->dt, 0, s->dt);
     s->knee_torque = 0.0;
     s->steps++;
@@ -616,8 +643,8 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
         for (int e = 1; e < KX_NBODY; e++) {
             double ax = (pc_next[e][0] - 2.0 * s->pc_cur[e][0] + s->pc_prev[e][0]) * inv_dt * inv_dt;
             double ay = (pc_next[e][1] - 2.0 * s->pc_cur[e][1] + s->pc_prev[e][1]) * inv_dt * inv_dt;
-            w[e][0] = s->el[e].mass * (ax - gx);
-            w[e][1] = s->el[e].mass * (ay - gy);
+            w[e][0] = s->el[e].mass * (ax - gx) - s->fext[e][0];
+            w[e][1] = s->el[e].mass * (ay - gy) - s->fext[e][1];
         }
         double (*r)[2] = o.reaction;
         for (int i = 0; i < 2; i++) {
@@ -635,6 +662,7 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
         o.fallbacks = s->mlcp_solver ? s->mlcp_solver->getNumFallbacks() : 0;
         *out = o;
     }
+    std::memcpy(s->pc_prev2, s->pc_prev, sizeof s->pc_prev);
     std::memcpy(s->pc_prev, s->pc_cur, sizeof s->pc_cur);
     std::memcpy(s->pc_cur, pc_next, sizeof pc_next);
     return 0;
@@ -694,6 +722,14 @@ void kx_sim_set_hip(kx_sim *s, double psi)
     s->gvec[0] = psi != 0.0 ? -g * std::sin(psi) : 0.0;
     s->gvec[1] = psi != 0.0 ? -g * std::cos(psi) : -g;
     s->world->setGravity(btVector3(s->gvec[0], s->gvec[1], 0));
+}
+
+void kx_sim_set_frame(kx_sim *s, double psi, double psi_d, double psi_dd)
+{
+    if (!s || !std::isfinite(psi_d) || !std::isfinite(psi_dd)) return;
+    kx_sim_set_hip(s, psi);
+    s->psi_d = psi_d;
+    s->psi_dd = psi_dd;
 }
 
 void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half)

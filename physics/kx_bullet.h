@@ -127,6 +127,16 @@ int kx_sim_step(kx_sim *s, double s1_target, double s1_vel_target,
 */
 void kx_sim_set_knee_torque(kx_sim *s, double tau);
 void kx_sim_set_hip(kx_sim *s, double psi);
+/*
+** A moving thigh: psi and its rates at t_n for the next step.  Besides the
+** rotated gravity, every element gets the frame's fictitious force at its
+** CoM, -m (psi'' z x r + psi' z x (psi' z x r) + 2 psi' z x v) (r, v its CoM
+** position and velocity in the thigh frame at t_n; v by the second-order
+** backward difference of the CoM positions), and the moment -Izz psi'',
+** as external forces on the fixed-base multibodies (a fixed base cannot be
+** moved consistently).  The reactions are corrected for them.
+*/
+void kx_sim_set_frame(kx_sim *s, double psi, double psi_d, double psi_dd);
 void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half);
 
 /* Sets the actuator force limit (N, > 0) from the next step on. */

@@ -74,17 +74,27 @@ double kx_patient_spastic(const kx_patient_spec *p, double K, double v)
 double kx_patient_leg(const kx_patient_spec *p, double theta, double theta_d,
                       double theta_dd)
 {
-    (void)theta_d;   /* a fixed thigh: no velocity terms about the fixed H */
     if (!(p->limb_mass > 0)) return 0.0;
-    double phi7 = -0.5 * PI - theta, c = cos(phi7), s = sin(phi7);
+    double m = p->limb_mass;
+    double phi7 = -0.5 * PI - theta, w7 = -theta_d, dw7 = -theta_dd;
+    double c = cos(phi7), s = sin(phi7);
     double rx = c * p->limb_com[0] - s * p->limb_com[1];
     double ry = s * p->limb_com[0] + c * p->limb_com[1];
-    double IH = p->limb_izz + p->limb_mass * (p->limb_com[0] * p->limb_com[0] +
-                                              p->limb_com[1] * p->limb_com[1]);
-    double gx = -p->gravity * sin(p->hip), gy = -p->gravity * cos(p->hip);
-    /* about H: IH phi7'' = Mz + (r x m g)_z, with phi7'' = -theta'' */
-    double Mz = IH * (-theta_dd) - p->limb_mass * (rx * gy - ry * gx);
-    return -Mz;
+    /* CoM kinematics in the thigh frame (H fixed in it) */
+    double vx = -w7 * ry, vy = w7 * rx;
+    double ax = -dw7 * ry - w7 * w7 * rx, ay = dw7 * rx - w7 * w7 * ry;
+    /* external force: gravity and the frame's fictitious force */
+    double fx = -m * p->gravity * sin(p->hip), fy = -m * p->gravity * cos(p->hip);
+    double W = p->hip_d, dW = p->hip_dd;
+    if (W != 0.0 || dW != 0.0) {
+        double cx = p->knee_H[0] + rx, cy = p->knee_H[1] + ry;
+        fx -= m * (-dW * cy - W * W * cx - 2.0 * W * vy);
+        fy -= m * (dW * cx - W * W * cy + 2.0 * W * vx);
+    }
+    /* force at H on the limb, then moments about its CoM */
+    double Hx = m * ax - fx, Hy = m * ay - fy;
+    double Mk = p->limb_izz * (dw7 + dW) + (rx * Hy - ry * Hx);
+    return -Mk;
 }
 
 void kx_patient_eval(const kx_patient_spec *p, double t, double theta, double theta_d,
@@ -162,6 +172,14 @@ void kx_patient_run_free(kx_patient_run *r)
 {
     kx_patient_delay_free(&r->cmd);
     kx_patient_delay_free(&r->meas);
+}
+
+void kx_patient_run_frame(kx_patient_run *r, const double psi[3], double ankle)
+{
+    r->spec.hip = psi[0];
+    r->spec.hip_d = psi[1];
+    r->spec.hip_dd = psi[2];
+    r->spec.ankle = ankle;
 }
 
 void kx_patient_run_step(kx_patient_run *r, double t, double theta, double theta_d,

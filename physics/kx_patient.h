@@ -51,7 +51,8 @@ typedef struct kx_patient_spec {
     int passive_model;           /* enum kx_passive_model */
     double damping;              /* N m s/rad (used only with a passive model) */
     double ankle;                /* rad, plantarflexion positive */
-    double hip;                  /* rad, flexion positive (fixed thigh) */
+    double hip;                  /* rad, flexion positive (now: the runner updates it) */
+    double hip_d, hip_dd;        /* rad/s, rad/s^2 of a moving thigh (now) */
     double threshold;            /* spastic velocity threshold, rad/s */
     double delay;                /* reflex delay, s */
     double v0[KX_PAT_NCHAN];     /* values before the first phase: scale, K (N m s/rad),
@@ -62,6 +63,7 @@ typedef struct kx_patient_spec {
     double limb_mass;            /* kg */
     double limb_com[2];          /* m, element-7 frame (x along the tibia from H) */
     double limb_izz;             /* kg m^2 about its CoM */
+    double knee_H[2];            /* the knee axis H in the thigh frame, m */
     double gravity;              /* m/s^2 */
 } kx_patient_spec;
 
@@ -82,7 +84,9 @@ double kx_patient_passive(const kx_patient_spec *p, double scale, double theta,
 /* Spastic torque (N m) for the delayed velocity v (rad/s) and gain K. */
 double kx_patient_spastic(const kx_patient_spec *p, double K, double v);
 
-/* tau_leg: the knee torque the limb needs for (theta, theta_d, theta_dd). */
+/* tau_leg: the knee torque the limb needs for (theta, theta_d, theta_dd),
+** with gravity and, for a moving thigh (hip, hip_d, hip_dd of the spec), the
+** frame's fictitious forces (kx_ref.h) on the limb. */
 double kx_patient_leg(const kx_patient_spec *p, double theta, double theta_d,
                       double theta_dd);
 
@@ -142,6 +146,8 @@ void kx_patient_run_free(kx_patient_run *r);
 void kx_patient_run_step(kx_patient_run *r, double t, double theta, double theta_d,
                          double theta_dd, double theta_m, double theta_m_vhalf,
                          kx_patient_torque *on_measured, kx_patient_torque *on_command);
+/* The thigh now (psi, psi', psi'': rad, rad/s, rad/s^2) and the ankle (rad). */
+void kx_patient_run_frame(kx_patient_run *r, const double psi[3], double ankle);
 void kx_patient_run_measured(kx_patient_run *r, double t, double theta_m_vel);
 
 #endif

@@ -537,6 +537,9 @@ void kx_motion_eval_cursor(const kx_motion *m, kx_motion_cursor *cur,
     o->lo = lo;
     o->hi = v[CH_HI];
     o->a = a;
+    o->a_d = a1;
+    o->a_dd = a2;
+    o->nu_d = nu1;
     o->ramping = ramping;
     o->state = ramping ? KX_MOTION_RAMPING
                        : (a < 0.5 ? KX_MOTION_RESTING : KX_MOTION_WALKING);

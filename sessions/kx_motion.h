@@ -136,6 +136,8 @@ typedef struct kx_motion_sample {
     double cycle_s;            /* 1/nu, s; 0 when nu = 0 */
     double lo, hi;             /* knee range now, rad */
     double a;                  /* gait amplitude, [0, 1] */
+    double a_d, a_dd;          /* its rates, 1/s, 1/s^2 (the thigh's curve uses them) */
+    double nu_d;               /* d nu/dt, cycles/s^2 */
     int state;                 /* enum kx_motion_state */
     int ramping;               /* 1: some schedule in transition (or stopping) */
     int resting;               /* 1: standing still (RESTING or HELD) */

@@ -7,6 +7,7 @@
 #include "kx_kin.h"
 #include "kx_patient.h"
 #include "kx_ref.h"
+#include "kx_thigh.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -55,14 +56,21 @@ struct kx_runner {
     kx_patient_run pat;
     kx_patient_torque pat_m, pat_c;   /* this step's, on Bullet's knee / the command */
     double hip;                       /* rad, fixed thigh */
+    kx_thigh thigh;                   /* the thigh's motion (a copy: a stop changes it) */
+    double psi[3];                    /* the thigh at this step: rad, rad/s, rad/s^2 */
 };
 
-/* Before the Bullet step at t: the patient's torques, applied to Bullet. */
+/* Before the Bullet step at t: the thigh's frame and the patient's torques,
+** applied to Bullet. */
 static void patient_before_step(kx_runner *r, double t)
 {
     kx_motion_sample c;
-    double th, vh;
+    double th, vh, ankle;
     kx_motion_eval(r->mo, t, &c);
+    kx_thigh_eval(&r->thigh, &c, r->psi, &ankle);
+    if (r->thigh.curve) kx_sim_set_frame(r->sim, r->psi[0], r->psi[1], r->psi[2]);
+    if (!r->pat_on) return;
+    kx_patient_run_frame(&r->pat, r->psi, ankle);
     kx_sim_knee_now(r->sim, &th, &vh);
     kx_patient_run_step(&r->pat, t, c.theta, c.theta_d, c.theta_dd, th, vh, &r->pat_m,
                         &r->pat_c);
@@ -204,6 +212,14 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
     }
     kx_sim_set_force_limit(r->sim, s->limits.force_max);
     r->hip = s->ptq.hip;
+    r->thigh = s->ptq.thigh;
+    r->psi[0] = r->hip;
+    if (r->thigh.curve && !r->thigh.hip) {
+        snprintf(err, errsz, "thigh motion curve: the hip curve is not loaded "
+                 "(kx_script_load_thigh)");
+        kx_runner_destroy(r);
+        return -1;
+    }
     if (r->hip != 0.0) kx_sim_set_hip(r->sim, r->hip);
     if (kx_patient_active(&s->ptq.spec)) {
         kx_patient_spec ps = s->ptq.spec;
@@ -213,6 +229,8 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
         ps.limb_izz = m->limb.inertia[2][2];
         ps.gravity = m->gravity;
         ps.hip = r->hip;
+        ps.knee_H[0] = m->geom.H[0];
+        ps.knee_H[1] = m->geom.H[1];
         if (kx_patient_run_init(&r->pat, &ps, dt) != 0) {
             snprintf(err, errsz, "out of memory");
             kx_runner_destroy(r);
@@ -249,6 +267,12 @@ static int begin_stop(kx_runner *r, double t_event, double t_stop,
                       char *err, size_t errsz)
 {
     char msg[300];
+    if (r->thigh.curve) {
+        /* the thigh stops with the knee, from its own state at t_stop */
+        kx_motion_sample at;
+        kx_motion_eval(r->mo, t_stop, &at);
+        kx_thigh_stop(&r->thigh, &at, t_stop, KX_RUN_STOP_S);
+    }
     if (kx_motion_stop(r->mo, t_stop, KX_RUN_STOP_S, msg, sizeof msg) != 0) {
         snprintf(err, errsz, "controlled stop: %s", msg);
         return -1;
@@ -321,7 +345,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             return r->status;
         }
         kx_sim_out so;
-        if (r->pat_on) patient_before_step(r, t);
+        if (r->pat_on || r->thigh.curve) patient_before_step(r, t);
         if (kx_sim_step(r->sim, r->s1_n, (s1_next - r->s1_n) / dt, &so, msg,
                         sizeof msg) != 0) {
             snprintf(err, errsz, "t = %.4f s: Bullet: %s", t, msg);
@@ -418,7 +442,9 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                 smp.react[j][1] = so.reaction[j][1];
             }
             smp.state = state;
-            smp.hip = r->hip;
+            smp.hip = r->psi[0];
+            smp.hip_vel = r->psi[1];
+            smp.hip_acc = r->psi[2];
             smp.patient_torque = r->pat_m.total;
             smp.passive_torque = r->pat_m.passive;
             smp.spastic_torque = r->pat_m.spastic;
@@ -426,7 +452,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             smp.resistance_torque = r->pat_m.resistance;
             kx_pose pr;
             kx_ref_out ro;
-            kx_ref_load ld = { r->pat_on ? r->pat_c.total : 0.0, r->hip, 0.0, 0.0 };
+            kx_ref_load ld = { r->pat_on ? r->pat_c.total : 0.0, r->psi[0], r->psi[1],
+                               r->psi[2] };
             if (kx_ref_at_knee_load(r->m, ms.theta, ms.theta_d, ms.theta_dd,
                                     r->ref_have ? r->ref_q : NULL, &ld, &pr, &ro, msg,
                                     sizeof msg) == 0) {

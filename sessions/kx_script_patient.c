@@ -5,6 +5,7 @@
 #include "kx_script_patient.h"
 #include "kx_script.h"
 #include "kx_yaml.h"
+#include "kx_gait_csv.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -141,15 +142,23 @@ static int parse_thigh(const kx_yaml_node *root, kx_script_patient *p, char *err
                            err, errsz) ||
         kx_yaml_get_number(t, "hip_deg", HIP_MIN, HIP_MAX, 1, 0.0, &hip, err, errsz))
         return -1;
-    if (strcmp(motion, "curve") == 0)
-        return kx_yaml_error(kx_yaml_map_find(t, "motion"), err, errsz,
-                             "thigh motion 'curve' (the thigh swinging along the gait's hip "
-                             "column) is not implemented yet; use fixed");
+    kx_yaml_where(kx_yaml_map_find(t, "motion") ? kx_yaml_map_find(t, "motion") : t,
+                  p->where_thigh, sizeof p->where_thigh);
+    if (strcmp(motion, "curve") == 0) {
+        if (kx_yaml_map_find(t, "hip_deg"))
+            return kx_yaml_error(kx_yaml_map_find(t, "hip_deg"), err, errsz,
+                                 "hip_deg is for a fixed thigh; a curve follows the gait's "
+                                 "hip column");
+        p->thigh_curve = 1;
+        p->thigh.curve = 1;
+        return 0;
+    }
     if (strcmp(motion, "fixed") != 0)
         return kx_yaml_error(kx_yaml_map_find(t, "motion"), err, errsz,
                              "expected fixed or curve, got '%s'", motion);
     p->hip = hip * DEG;
     p->spec.hip = p->hip;
+    p->thigh.hip_fixed = p->hip;
     return 0;
 }
 
@@ -209,11 +218,52 @@ int kx_script_patient_parse(const kx_yaml_node *root, const kx_model_spec *mspec
                              "needs patient.limb_load: true");
     p->spec.nstep = s->nphases;
     p->spec.step = p->steps;
+    p->thigh.ankle_fixed = p->spec.ankle;
+    return 0;
+}
+
+int kx_script_load_thigh(kx_script *s, const char *asset_dir, char *err, size_t errsz)
+{
+    kx_script_patient *p = &s->ptq;
+    char path[1200], msg[900];
+    const char *hipcol, *file;
+    int ankle = 0;
+    if (!p->thigh_curve) return 0;
+    if (s->gait_is_file) {
+        file = s->gait;
+        hipcol = "hip_deg";
+    } else if (strcmp(s->gait, "cgm23") == 0) {
+        snprintf(path, sizeof path, "%s/gait/cgm23_spontaneous_sagittal.csv", asset_dir);
+        file = path;
+        hipcol = "hip_mean_deg";
+        ankle = 1;
+    } else {
+        snprintf(err, errsz, "%s: thigh motion curve: the gait '%s' has no hip column (cgm23 "
+                 "has one; a CSV gait may add hip_deg)", p->where_thigh, s->gait);
+        return -1;
+    }
+    p->hip_curve = malloc(sizeof *p->hip_curve);
+    if (ankle) p->ankle_curve = malloc(sizeof *p->ankle_curve);
+    if (!p->hip_curve || (ankle && !p->ankle_curve)) {
+        snprintf(err, errsz, "%s: out of memory", p->where_thigh);
+        return -1;
+    }
+    if (kx_gait_csv_load(file, hipcol, p->hip_curve, msg, sizeof msg) != 0 ||
+        (ankle && kx_gait_csv_load(file, "ankle_mean_deg", p->ankle_curve, msg, sizeof msg) != 0)) {
+        snprintf(err, errsz, "%s: thigh motion curve: %s", p->where_thigh, msg);
+        return -1;
+    }
+    p->thigh.hip = p->hip_curve;
+    p->thigh.ankle = p->ankle_curve;
+    kx_gait_eval(p->hip_curve, 0.0, &p->thigh.h0, NULL, NULL);
+    if (ankle) kx_gait_eval(p->ankle_curve, 0.0, &p->thigh.a0, NULL, NULL);
     return 0;
 }
 
 void kx_script_patient_free(kx_script_patient *p)
 {
+    free(p->hip_curve);
+    free(p->ankle_curve);
     free(p->steps);
     memset(p, 0, sizeof *p);
 }

@@ -9,6 +9,7 @@
 
 #include <stddef.h>
 #include "kx_patient.h"
+#include "kx_thigh.h"
 
 struct kx_script;
 struct kx_yaml_node;
@@ -22,6 +23,9 @@ typedef struct kx_script_patient {
     int thigh_curve;              /* 1: thigh.motion: curve */
     double hip;                   /* rad, thigh.hip_deg (fixed thigh) */
     char where[320];              /* location of patient: (or "") */
+    char where_thigh[320];        /* location of thigh.motion (or "") */
+    kx_gait_curve *hip_curve, *ankle_curve;  /* curve only, kx_script_load_thigh; owned */
+    kx_thigh thigh;               /* what the runner follows (curves filled by _load_thigh) */
 } kx_script_patient;
 
 /* Allowed keys, for the callers' key checks (NULL-terminated). */
@@ -35,6 +39,14 @@ extern const char *const kx_script_patient_keys[];   /* under patient: */
 int kx_script_patient_parse(const struct kx_yaml_node *root,
                             const struct kx_model_spec *mspec, struct kx_script *s,
                             char *err, size_t errsz);
+
+/*
+** For thigh.motion: curve, loads the hip (and ankle) curves from the
+** script's gait: the built-in cgm23 (its hip_mean_deg and ankle_mean_deg
+** columns) or a CSV gait's hip_deg column (the ankle is then ankle_deg).
+** Nothing to do for a fixed thigh.  Returns 0, or -1 with "FILE:LINE:COL: ...".
+*/
+int kx_script_load_thigh(struct kx_script *s, const char *asset_dir, char *err, size_t errsz);
 
 void kx_script_patient_free(kx_script_patient *p);
 

@@ -198,6 +198,114 @@ static void power_balance(const kx_model *m, const kx_gait_curve *g)
     CHECK(maxerr < 1e-9 * (1 + maxp + maxtp) + 1e-9);
 }
 
+/* The moving-frame formulation against the inertial frame: a knee motion
+** and a hip motion; the thigh-frame reference (gravity rotated, fictitious
+** forces) gives the joint forces; in the inertial frame (positions rotated
+** by psi(t), accelerations by central differences in time, no fictitious
+** terms) every element's Newton-Euler equations must hold with them. */
+static void frame_state(double t, double *th, double *thd, double *thdd, double psi[3])
+{
+    double w = 2 * PI / 1.3, v = 2 * PI / 1.1;
+    *th = (30 + 20 * sin(w * t)) * DEG;
+    *thd = 20 * DEG * w * cos(w * t);
+    *thdd = -20 * DEG * w * w * sin(w * t);
+    psi[0] = (15 + 20 * sin(v * t + 0.4)) * DEG;
+    psi[1] = 20 * DEG * v * cos(v * t + 0.4);
+    psi[2] = -20 * DEG * v * v * sin(v * t + 0.4);
+}
+
+/* Inertial CoM position and absolute angle of element i at time t. */
+static void inertial_body(const kx_model *m, double t, int i, const double *guess,
+                          double X[2], double *ang)
+{
+    char e[256];
+    double th, thd, thdd, psi[3];
+    kx_pose p;
+    frame_state(t, &th, &thd, &thdd, psi);
+    CHECK(kx_kin_solve_knee(m, th, guess, &p, e, sizeof e) == 0);
+    kx_frame_state f;
+    kx_kin_frame(m, &p, i, &f);
+    const double *c = m->body[i].com;
+    double x = f.p[0] + cos(f.ang) * c[0] - sin(f.ang) * c[1];
+    double y = f.p[1] + sin(f.ang) * c[0] + cos(f.ang) * c[1];
+    X[0] = cos(psi[0]) * x - sin(psi[0]) * y;
+    X[1] = sin(psi[0]) * x + cos(psi[0]) * y;
+    *ang = f.ang + psi[0];
+}
+
+static void moving_frame(const kx_model *m)
+{
+    char e[256];
+    static const int jpt[KX_NJOINT] = { KX_PT_O, KX_PT_A, KX_PT_B, KX_PT_C, KX_PT_D,
+                                        KX_PT_E, KX_PT_F, KX_PT_G, KX_PT_H };
+    double worst_f = 0, worst_m = 0, peak = 0, prev[KX_NQ];
+    const double *gp = NULL;
+    for (int k = 0; k <= 40; k++) {
+        double t = 0.05 * k, th, thd, thdd, psi[3];
+        frame_state(t, &th, &thd, &thdd, psi);
+        kx_ref_load ld = { 3.0, psi[0], psi[1], psi[2] };
+        kx_pose p;
+        kx_ref_out o;
+        CHECK(kx_ref_at_knee_load(m, th, thd, thdd, gp, &ld, &p, &o, e, sizeof e) == 0);
+        memcpy(prev, p.q, sizeof prev);
+        gp = prev;
+        for (int j = 0; j < KX_NJOINT; j++)
+            peak = fmax(peak, hypot(o.joint[j][0], o.joint[j][1]));
+        peak = fmax(peak, fabs(o.actuator_force));
+        /* forces (thigh frame) and moments about the CoM on each element */
+        double F[KX_NBODY][2] = { { 0 } }, M[KX_NBODY] = { 0 }, C[KX_NBODY][2];
+        for (int i = 1; i < KX_NBODY; i++) {
+            kx_frame_state f;
+            kx_kin_frame(m, &p, i, &f);
+            const double *c = m->body[i].com;
+            C[i][0] = f.p[0] + cos(f.ang) * c[0] - sin(f.ang) * c[1];
+            C[i][1] = f.p[1] + sin(f.ang) * c[0] + cos(f.ang) * c[1];
+        }
+        for (int j = 0; j < KX_NJOINT; j++)
+            for (int side = 0; side < 2; side++) {
+                int i = kx_joint_body[j][side];
+                double sg = side ? 1.0 : -1.0;
+                if (i == 0) continue;
+                const double *P = p.pt[jpt[j]];
+                double fx = sg * o.joint[j][0], fy = sg * o.joint[j][1];
+                F[i][0] += fx; F[i][1] += fy;
+                M[i] += (P[0] - C[i][0]) * fy - (P[1] - C[i][1]) * fx;
+            }
+        double p1 = p.q[KX_Q_PHI1];
+        double u[2] = { cos(p1), sin(p1) }, n[2] = { -sin(p1), cos(p1) };
+        const double *PA = p.pt[KX_PT_A];
+        for (int i = 1; i <= 2; i++) {
+            double sg = i == 2 ? 1.0 : -1.0;
+            double fx = sg * (o.actuator_force * u[0] + o.prismatic_normal * n[0]);
+            double fy = sg * (o.actuator_force * u[1] + o.prismatic_normal * n[1]);
+            F[i][0] += fx; F[i][1] += fy;
+            M[i] += (PA[0] - C[i][0]) * fy - (PA[1] - C[i][1]) * fx + sg * o.prismatic_moment;
+        }
+        M[7] -= ld.knee_torque;
+        /* inertial frame: rotate, compare with m a - m g, Izz dd(angle) */
+        double h = 1e-4;
+        for (int i = 1; i < KX_NBODY; i++) {
+            double Xm[2], X0[2], Xp[2], am, a0, ap;
+            inertial_body(m, t - h, i, p.q, Xm, &am);
+            inertial_body(m, t, i, p.q, X0, &a0);
+            inertial_body(m, t + h, i, p.q, Xp, &ap);
+            double acc[2] = { (Xp[0] - 2 * X0[0] + Xm[0]) / (h * h),
+                              (Xp[1] - 2 * X0[1] + Xm[1]) / (h * h) };
+            double dda = (ap - 2 * a0 + am) / (h * h);
+            double c = cos(psi[0]), sn = sin(psi[0]);
+            double Fi[2] = { c * F[i][0] - sn * F[i][1], sn * F[i][0] + c * F[i][1] };
+            double mass = m->body[i].mass;
+            double rx = Fi[0] - mass * acc[0], ry = Fi[1] - mass * (acc[1] + m->gravity);
+            worst_f = fmax(worst_f, hypot(rx, ry));
+            worst_m = fmax(worst_m, fabs(M[i] - m->body[i].inertia[2][2] * dda));
+        }
+    }
+    printf("moving thigh vs inertial frame: Newton residual %.2e N, moment residual "
+           "%.2e N m (joint forces up to %.1f N)\n", worst_f, worst_m, peak);
+    CHECK(worst_f < 1e-6 * peak);
+    CHECK(worst_m < 1e-6 * peak * 0.1);
+}
+
 static kx_model_spec spec;
 static char err[1024];
 
@@ -306,6 +414,7 @@ int main(void)
     virtual_work(&m);
     virtual_work(&ml);
     power_balance(&ml, &g);
+    moving_frame(&ml);
     kx_model_spec_default(&spec);
     script_keys();
     kx_model_free(&m);

@@ -111,13 +111,15 @@ static void paper_case(int limb)
 /* Issue 12: the paper's cycle with the limb load and patient torques;
 ** Bullet (passive and spastic on its own knee) against the reference (all on
 ** the command), the same limits as the paper's rows. */
-static void patient_case(const char *label, const char *patient_extra)
+static void patient_case(const char *label, const char *patient_extra, const char *thigh,
+                         const char *knee)
 {
     char yaml[1024];
     snprintf(yaml, sizeof yaml,
              "session: patient\nsteady: true\n"
-             "patient: {height_m: 1.70, mass_kg: 72, limb_load: true, %s}\n"
-             "phases:\n  - {name: cycle, cycles: 1, cycle_s: 2.8}\n", patient_extra);
+             "patient: {height_m: 1.70, mass_kg: 72, limb_load: true%s%s}\n%s"
+             "phases:\n  - {name: cycle, cycles: 1, cycle_s: 2.8%s}\n",
+             patient_extra[0] ? ", " : "", patient_extra, thigh, knee);
     kx_session s;
     cap c;
     kx_runner *r = NULL;
@@ -135,7 +137,7 @@ static void patient_case(const char *label, const char *patient_extra)
                u->peak_patient_torque, u->peak_force);
         CHECK(u->max_loop_err <= 1e-6);
         CHECK(u->max_track_err <= 0.05 * DEG);
-        CHECK(u->peak_patient_torque > 0.5);      /* the torque is really there */
+        if (patient_extra[0]) CHECK(u->peak_patient_torque > 0.5);  /* really there */
         CHECK(u->val_n == 561);
     }
     kx_runner_destroy(r);
@@ -177,11 +179,15 @@ int main(void)
 {
     paper_case(0);
     paper_case(1);
-    patient_case("passive", "passive: {model: riener1999}");
-    patient_case("spasticity", "spasticity: {gain_Nm_s_rad: 5, threshold_deg_s: 30}");
-    patient_case("effort 0.5", "effort: 0.5");
+    patient_case("passive", "passive: {model: riener1999}", "", "");
+    patient_case("spasticity", "spasticity: {gain_Nm_s_rad: 5, threshold_deg_s: 30}", "", "");
+    patient_case("effort 0.5", "effort: 0.5", "", "");
+    patient_case("thigh curve", "", "thigh: {motion: curve}\n", "");
+    patient_case("seated", "passive: {model: riener1999}", "thigh: {hip_deg: 90}\n",
+                 ", knee_deg: [25, 90]");
     patient_case("all", "passive: {model: riener1999}, spasticity: {gain_Nm_s_rad: 5, "
-                 "threshold_deg_s: 30}, effort: 0.5, resistance_Nm: 3");
+                 "threshold_deg_s: 30}, effort: 0.5, resistance_Nm: 3",
+                 "thigh: {motion: curve}\n", "");
     safety_stop();
     return TEST_DONE();
 }
