@@ -175,6 +175,44 @@ static void safety_stop(void)
     kx_session_free(&s);
 }
 
+/* Issue 12: the spastic patient's catch trips the force limit in the faster
+** phase and stops inside the range; without the reflex it completes. */
+static void spastic_stop(void)
+{
+    for (int gain = 10; gain >= 0; gain -= 10) {
+        char yaml[1024];
+        snprintf(yaml, sizeof yaml,
+                 "session: spastic\n"
+                 "patient: {height_m: 1.70, mass_kg: 72, limb_load: true,\n"
+                 "  spasticity: {gain_Nm_s_rad: %d, threshold_deg_s: 60, delay_s: 0.04}}\n"
+                 "device: {max_force_N: 1500}\n"
+                 "phases:\n"
+                 "  - {name: slow, duration_s: 12, cycle_s: 4.0, knee_deg: [0, 50], ramp_s: 2}\n"
+                 "  - {name: faster, duration_s: 12, cycle_s: 2.4, knee_deg: [0, 60], ramp_s: 3}\n",
+                 gain);
+        kx_session s;
+        cap c;
+        kx_runner *r = NULL;
+        int st = run_buffer(yaml, &s, &c, &r);
+        if (gain) {
+            double ts;
+            CHECK(st == KX_RUN_STOPPED);
+            CHECK(r && strstr(kx_runner_stop_cause(r, &ts), "force limit") != NULL);
+            CHECK(ts > 12.0);                                  /* in the faster phase */
+            CHECK(r && kx_runner_phase(r, 0)->peak_force < 1500.0 * 0.5);
+            CHECK(r && kx_runner_phase(r, 1)->peak_patient_torque > 5.0);
+            /* stopped inside the phase's range */
+            CHECK(c.stopped_seen && c.knee_min_after >= 0.0);
+            printf("spastic catch: force stop at %.3f s, peak reflex %.2f N m\n", ts,
+                   kx_runner_phase(r, 1)->peak_patient_torque);
+        } else {
+            CHECK(st == KX_RUN_COMPLETE);
+        }
+        kx_runner_destroy(r);
+        kx_session_free(&s);
+    }
+}
+
 int main(void)
 {
     paper_case(0);
@@ -189,5 +227,6 @@ int main(void)
                  "threshold_deg_s: 30}, effort: 0.5, resistance_Nm: 3",
                  "thigh: {motion: curve}\n", "");
     safety_stop();
+    spastic_stop();
     return TEST_DONE();
 }
