@@ -17,12 +17,48 @@
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include "kx_predict.h"
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
 
 #define DEG (3.14159265358979323846 / 180.0)
+
+/* The per-phase effort forecast (kx_predict): the table on `table` (NULL:
+** none) and a warning on stderr, with the phase's FILE:LINE:COL, for every
+** phase that will reach the force limit.  Returns the number of warnings,
+** or -1 with err. */
+static int forecast(const kx_session *s, FILE *table, char *err, size_t errsz)
+{
+    int n = s->script.nphases, warned = 0;
+    kx_phase_forecast *f = calloc((size_t)(n > 0 ? n : 1), sizeof *f);
+    if (!f) { snprintf(err, errsz, "out of memory"); return -1; }
+    if (kx_predict_phases(&s->model, &s->script, &s->curve, f, err, errsz) != 0) {
+        free(f);
+        return -1;
+    }
+    if (table)
+        fprintf(table, "forecast (reference, one steady cycle per phase, %d samples):\n"
+                "%-20s %12s %14s %16s %12s\n", KX_PREDICT_SAMPLES, "phase", "peak_F_N",
+                "peak_vel_deg_s", "patient_part_N", "patient_Nm");
+    for (int i = 0; i < n; i++) {
+        const kx_phase *p = &s->script.phases[i];
+        if (table)
+            fprintf(table, "%-20.20s %12.1f %14.1f %16.1f %12.2f\n", p->name, f[i].peak_force,
+                    f[i].peak_knee_vel / DEG, f[i].patient_force, f[i].peak_patient_torque);
+        if (f[i].over_limit) {
+            fprintf(stderr, "%s: warning: phase '%s' is predicted to need %.0f N (steady "
+                    "cycle, at %.0f %% of it; patient torques %.0f N of it), reaching the "
+                    "%.0f N force limit: expect a safety stop\n", p->where, p->name,
+                    f[i].peak_force, 100.0 * f[i].peak_force_u, f[i].patient_force,
+                    s->script.limits.force_max);
+            warned++;
+        }
+    }
+    free(f);
+    return warned;
+}
 
 
 int kx_cmd_run(int argc, char **argv)
@@ -57,6 +93,11 @@ int kx_cmd_run(int argc, char **argv)
     }
     kx_session s;
     if (kx_session_load(script, &s, err, sizeof err) != 0) {
+        kx_session_free(&s);
+        return kx_cmd_fail("run", KX_EXIT_USAGE, err);
+    }
+    /* the forecast's warnings, before the run starts */
+    if (forecast(&s, NULL, err, sizeof err) < 0) {
         kx_session_free(&s);
         return kx_cmd_fail("run", KX_EXIT_USAGE, err);
     }
@@ -109,6 +150,10 @@ int kx_cmd_validate(int argc, char **argv)
             fprintf(stderr, "%s: warning: phase '%s' peaks at %.0f deg/s, over the "
                     "%.0f deg/s limit: expect a safety stop\n", p->where, p->name,
                     v / DEG, s.script.limits.knee_vel_max / DEG);
+    }
+    if (forecast(&s, stdout, err, sizeof err) < 0) {
+        kx_session_free(&s);
+        return kx_cmd_fail("validate", KX_EXIT_USAGE, err);
     }
     kx_session_free(&s);
     return kx_cmd_finish_stdout("validate");
