@@ -76,6 +76,7 @@ struct kx_render {
     unsigned char *buf;           /* OSMesa's colour buffer, w x h RGBA */
     kx_hud *hud;
     int leg;
+    double hip;        /* thigh's hip flexion for the next frames, rad (issue 12) */
     int samples;                  /* multisampling (0: none) */
     unsigned char *bg[KX_NCAM];   /* background and floor per camera, lazily */
     GLuint fbo, rb_color, rb_depth;
@@ -597,6 +598,11 @@ void kx_render_destroy(kx_render *r)
     free(r);
 }
 
+void kx_render_set_hip(kx_render *r, double psi)
+{
+    if (r && isfinite(psi)) r->hip = psi;
+}
+
 void kx_render_set_leg(kx_render *r, int on) { r->leg = on != 0; }
 
 int kx_render_set_antialias(kx_render *r, int samples)
@@ -784,6 +790,15 @@ int kx_render_draw(kx_render *r, const kx_pose *pose, int camera,
         return -1;
     }
     const double *view = r->view[camera];
+    double view_hip[16];
+    if (r->hip != 0.0) {
+        /* the thigh (and everything strapped to it) swings about the hip
+        ** pivot, the thigh frame's origin; the floor and camera stay */
+        double rz[16];
+        frame_matrix(0.0, 0.0, r->hip, rz);
+        mat_mul(view, rz, view_hip);
+        view = view_hip;
+    }
     begin_pass(r);
     glClearColor(0, 0, 0, 0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);

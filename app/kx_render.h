@@ -39,6 +39,11 @@ void kx_render_destroy(kx_render *r);
 /* The translucent patient leg: on by default. */
 void kx_render_set_leg(kx_render *r, int on);
 
+/* The thigh's hip flexion (rad) for later frames: the mechanism and the leg
+** turn about the thigh frame's origin (the hip pivot), the floor and the
+** camera stay (issue 12; 0, the default, is the paper's vertical thigh). */
+void kx_render_set_hip(kx_render *r, double psi);
+
 /* Multisampling for later frames (0: off, the default; 4: smoother edges at
 ** several times the cost, for stills).  Returns the count in effect. */
 int kx_render_set_antialias(kx_render *r, int samples);

@@ -43,6 +43,8 @@ typedef struct replay {
     kx_model m;
     int have_model;
     int c_phase, c_knee_cmd, c_knee, c_force, c_state;
+    int c_hip;                  /* hip_deg (issue 12), -1 in older runs */
+    double hip;                 /* rad, at the last replay_at */
     double t0, t1;                /* first and last sample, s */
     const char *cause;            /* the safety stop's cause, or NULL */
     double cause_t;
@@ -77,6 +79,7 @@ static int replay_load(const char *dir, replay *r, char *err, size_t errsz)
     r->c_force = kx_runread_col(&r->d, "actuator_force_N");
     r->c_phase = kx_runread_col(&r->d, "phase");
     r->c_state = kx_runread_col(&r->d, "state");
+    r->c_hip = kx_runread_col(&r->d, "hip_deg");
     r->t0 = r->d.col[0][0];
     r->t1 = r->d.col[0][r->d.nrows - 1];
     for (int i = 0; i < r->d.nevents; i++)
@@ -149,6 +152,8 @@ static void replay_at(replay *r, double t, kx_hud_info *h)
     int st = r->c_state >= 0 && isfinite(d->col[r->c_state][i]) ? (int)d->col[r->c_state][i] : 0;
     h->state = st == 1 ? KX_HUD_STOPPING : st == 2 ? KX_HUD_HELD : KX_HUD_OK;
     h->cause = st != 0 ? r->cause : NULL;
+    double hip = col_at(r, r->c_hip, i, j, a);
+    r->hip = isfinite(hip) ? hip * 3.14159265358979323846 / 180.0 : 0.0;
 }
 
 static int check_opts(const kx_render_opts *o, char *err, size_t errsz)
@@ -212,6 +217,7 @@ int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
         double t = from + (double)k / o->fps;
         kx_hud_info h;
         replay_at(&r, t, &h);
+        kx_render_set_hip(rd, r.hip);
         if (kx_render_draw(rd, &r.pose, o->camera, o->hud ? &h : NULL, err, errsz) != 0) {
             code = KX_EXIT_INTERNAL;
             break;
@@ -283,6 +289,7 @@ int kx_snapshot_run_dir(const char *dir, double t, const kx_render_opts *o,
     long iend = kx_runread_row_at(&r.d, t);
     for (long i = 0; i < iend; i += 20) replay_at(&r, r.d.col[0][i], &h);
     replay_at(&r, t, &h);
+    kx_render_set_hip(rd, r.hip);
     code = KX_EXIT_OK;
     if (kx_render_draw(rd, &r.pose, o->camera, o->hud ? &h : NULL, err, errsz) != 0)
         code = KX_EXIT_INTERNAL;
