@@ -179,6 +179,17 @@ int kx_ref_solve_load(const kx_model *m, const kx_pose *p, const kx_ref_load *ld
     out->power_dTV = dTV;
     out->actuator_power = x[X_ACT] * p->qd[KX_Q_S1];
     out->knee_torque_power = -ld->knee_torque * p->qd[KX_Q_PHI7];
+    out->hip_power = 0.0;
+    if (ld->hip_d != 0.0) {
+        static const int ground[4] = { KX_J_O, KX_J_B, KX_J_E, KX_J_H };
+        double mz = 0.0;
+        for (int k = 0; k < 4; k++) {
+            const double *P = p->pt[joint_point[ground[k]]];
+            mz += P[0] * x[2 * ground[k] + 1] - P[1] * x[2 * ground[k]];
+        }
+        /* and the knee torque's couple on 7 (-tau about z) turns with the thigh */
+        out->hip_power = ld->hip_d * (mz - ld->knee_torque);
+    }
     return 0;
 }
 

@@ -40,6 +40,9 @@ typedef struct kx_ref_out {
     double power_dTV;                 /* d/dt (T + V), W */
     double actuator_power;            /* F * dS1/dt, W */
     double knee_torque_power;         /* tau * dtheta/dt of the added knee torque, W */
+    double hip_power;                 /* the moving thigh's power on the linkage: psi' times
+                                         the moment about the hip of the ground joints' forces
+                                         (O, B, E, H) and the knee torque's couple, W */
 } kx_ref_out;
 
 /*

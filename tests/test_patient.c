@@ -306,6 +306,54 @@ static void moving_frame(const kx_model *m)
     CHECK(worst_m < 1e-6 * peak * 0.1);
 }
 
+/* Energy in the inertial frame (J): kinetic + potential of the linkage at t
+** for the motion of frame_state, velocities by central differences. */
+static double inertial_energy(const kx_model *m, double t, const double *guess)
+{
+    double h = 1e-5, E = 0;
+    for (int i = 1; i < KX_NBODY; i++) {
+        double Xm[2], X0[2], Xp[2], am, a0, ap;
+        inertial_body(m, t - h, i, guess, Xm, &am);
+        inertial_body(m, t, i, guess, X0, &a0);
+        inertial_body(m, t + h, i, guess, Xp, &ap);
+        double vx = (Xp[0] - Xm[0]) / (2 * h), vy = (Xp[1] - Xm[1]) / (2 * h);
+        double w = (ap - am) / (2 * h);
+        E += 0.5 * m->body[i].mass * (vx * vx + vy * vy) +
+             0.5 * m->body[i].inertia[2][2] * w * w + m->body[i].mass * m->gravity * X0[1];
+    }
+    return E;
+}
+
+/* The power balance with a moving thigh, in the inertial frame:
+** dE/dt = F dS1/dt + tau dtheta/dt + the hip drive's power. */
+static void hip_power_balance(const kx_model *m)
+{
+    char e[256];
+    double worst = 0, peak = 0, peak_hip = 0, prev[KX_NQ];
+    const double *gp = NULL;
+    for (int k = 0; k <= 20; k++) {
+        double t = 0.1 * k + 0.05, th, thd, thdd, psi[3];
+        frame_state(t, &th, &thd, &thdd, psi);
+        kx_ref_load ld = { 3.0, psi[0], psi[1], psi[2] };
+        kx_pose p;
+        kx_ref_out o;
+        CHECK(kx_ref_at_knee_load(m, th, thd, thdd, gp, &ld, &p, &o, e, sizeof e) == 0);
+        memcpy(prev, p.q, sizeof prev);
+        gp = prev;
+        double h = 1e-3;
+        double dE = (inertial_energy(m, t + h, p.q) - inertial_energy(m, t - h, p.q)) / (2 * h);
+        double P = o.actuator_power + o.knee_torque_power + o.hip_power;
+        worst = fmax(worst, fabs(dE - P));
+        peak = fmax(peak, fabs(dE));
+        peak_hip = fmax(peak_hip, fabs(o.hip_power));
+    }
+    printf("power balance with the thigh moving (inertial frame): max |dE/dt - (F dS1/dt + "
+           "tau dtheta/dt + P_hip)| = %.2e W (dE/dt up to %.1f W, hip drive up to %.1f W)\n",
+           worst, peak, peak_hip);
+    CHECK(peak_hip > 1.0);
+    CHECK(worst < 1e-4 * peak);
+}
+
 static kx_model_spec spec;
 static char err[1024];
 
@@ -415,6 +463,7 @@ int main(void)
     virtual_work(&ml);
     power_balance(&ml, &g);
     moving_frame(&ml);
+    hip_power_balance(&ml);
     kx_model_spec_default(&spec);
     script_keys();
     kx_model_free(&m);

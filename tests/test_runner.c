@@ -20,6 +20,7 @@ typedef struct cap {
     double max_state_force;     /* |F| after the stop */
     double knee_at_stop, knee_min_after;
     int stopped_seen;
+    double last_hip_vel, hip_vel_max;  /* issue 12: the thigh at the end, while running */
 } cap;
 
 static int on_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
@@ -29,6 +30,8 @@ static int on_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
     if (c->n > 0 && !(s->t > c->t_prev)) c->monotone = 0;
     c->t_prev = s->t;
     c->n++;
+    c->last_hip_vel = s->hip_vel;
+    if (fabs(s->hip_vel) > c->hip_vel_max) c->hip_vel_max = fabs(s->hip_vel);
     if (s->state == 2) {
         if (!c->stopped_seen) { c->stopped_seen = 1; c->knee_at_stop = s->knee; c->knee_min_after = s->knee; }
         if (s->knee < c->knee_min_after) c->knee_min_after = s->knee;
@@ -213,6 +216,28 @@ static void spastic_stop(void)
     }
 }
 
+/* Issue 12: a stop with the thigh moving stops the thigh as well. */
+static void thigh_stop(void)
+{
+    const char *yaml =
+        "session: thigh stop\n"
+        "patient: {height_m: 1.70, mass_kg: 72, limb_load: true}\n"
+        "thigh: {motion: curve}\n"
+        "device: {max_force_N: 700}\n"
+        "phases:\n  - {name: walk, duration_s: 20, cycle_s: 1.2, knee_deg: [0, 70], ramp_s: 2}\n";
+    kx_session s;
+    cap c;
+    kx_runner *r = NULL;
+    int st = run_buffer(yaml, &s, &c, &r);
+    CHECK(st == KX_RUN_STOPPED);
+    CHECK(c.hip_vel_max > 0.5);                 /* the thigh was swinging */
+    CHECK(fabs(c.last_hip_vel) < 1e-9);         /* and is at rest at the end */
+    printf("thigh stop: hip velocity up to %.2f rad/s, %.2e at the end\n", c.hip_vel_max,
+           c.last_hip_vel);
+    kx_runner_destroy(r);
+    kx_session_free(&s);
+}
+
 int main(void)
 {
     paper_case(0);
@@ -228,5 +253,6 @@ int main(void)
                  "thigh: {motion: curve}\n", "");
     safety_stop();
     spastic_stop();
+    thigh_stop();
     return TEST_DONE();
 }
