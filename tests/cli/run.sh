@@ -56,7 +56,13 @@ expect_rc 0 "$KX" validate "$EX/first_session.yaml"; expect_out "valid"
 K="$TMP/killed"
 "$KX" run "$EX/first_session.yaml" --out "$K" --quiet >/dev/null 2>&1 &
 pid=$!
-sleep 1.5
+# poll (deadline 60 s) until the run has logged some rows, then kill it
+i=0
+while [ $i -lt 600 ]; do
+  f=$(ls "$K"/*/samples.csv 2>/dev/null | head -1)
+  [ -n "$f" ] && [ "$(wc -l < "$f")" -gt 200 ] && break
+  sleep 0.1; i=$((i+1))
+done
 kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 KD="$K/$(ls "$K")"
 [ -f "$KD/run.json" ] && ok || bad "killed run has no run.json"
