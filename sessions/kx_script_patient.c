@@ -15,10 +15,6 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-const char *const kx_script_patient_keys[] = {
-    "height_m", "mass_kg", "limb_load", "passive", "spasticity", "effort", "resistance_Nm",
-    NULL
-};
 
 /* Bounds (user units). */
 #define SCALE_MAX 5.0

@@ -28,8 +28,6 @@ typedef struct kx_script_patient {
     kx_thigh thigh;               /* what the runner follows (curves filled by _load_thigh) */
 } kx_script_patient;
 
-/* Allowed keys, for the callers' key checks (NULL-terminated). */
-extern const char *const kx_script_patient_keys[];   /* under patient: */
 
 /*
 ** Parses the keys after the phases are parsed (phases' start times,

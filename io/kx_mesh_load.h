@@ -1,0 +1,41 @@
+/*
+** kx_mesh_load — reads an element mesh file (OBJ, STL, PLY, ... anything
+** assimp reads) into a kx_mesh.
+*/
+#ifndef KX_MESH_LOAD_H
+#define KX_MESH_LOAD_H
+
+#include <stddef.h>
+#include "kx_mesh.h"
+
+/*
+** Loads every mesh of the file, in its node transforms, triangulated, with
+** vertices of equal position welded (so seams of normals or texture
+** coordinates do not open the surface), coordinates multiplied by `scale`
+** (1e-3 for a file in millimetres).  The result must pass kx_mesh_check.
+** Refuses a missing file, a directory, a file assimp cannot read ("PATH: not
+** a mesh (assimp: ...)"), a file with no faces or with faces that are not
+** triangles (points, lines), and a mesh that fails the check ("PATH: <why>").
+** Returns 0, or -1 with the reason in err (out is then empty).  Free the mesh
+** with kx_mesh_free.
+*/
+int kx_mesh_load(const char *path, double scale, kx_mesh *out,
+                 char *err, size_t errsz);
+
+/* Largest mesh file accepted, bytes. */
+#define KX_MESH_FILE_MAX (256 * 1024 * 1024)
+
+/*
+** kx_mesh_load of a file's bytes already in memory (the same import, from
+** memory: what kx_mesh_load does after reading the file).  path names the
+** file in messages and gives the format by its extension (.obj, .stl).
+*/
+int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
+                        double scale, kx_mesh *out, char *err, size_t errsz);
+
+/* Reads a whole regular file (at most KX_MESH_FILE_MAX bytes) into a
+** malloc'd buffer (free it).  Returns 0, or -1 with "PATH: why". */
+int kx_mesh_read_file(const char *path, void **data, size_t *len,
+                      char *err, size_t errsz);
+
+#endif

@@ -1,0 +1,50 @@
+/*
+** kx_session — everything a session needs, loaded and checked before
+** anything runs: the script, its gait curve, the model for its patient, the
+** script's checks against the mechanism, and the motion law.
+*/
+#ifndef KX_SESSION_H
+#define KX_SESSION_H
+
+#include <stddef.h>
+#include "kx_gait.h"
+#include "kx_model.h"
+#include "kx_motion.h"
+#include "kx_script.h"
+
+typedef struct kx_session {
+    kx_model_spec spec;
+    kx_script script;
+    kx_gait_curve curve;
+    kx_model model;
+    kx_motion *motion;
+    int have_script, have_model;
+} kx_session;
+
+/*
+** The model file into s->spec and the script into s->script, nothing built
+** yet (a caller may adjust s->spec, e.g. the time step, then call
+** kx_session_prepare): the script from the file `path`, else from `text`
+** (len bytes, `name` for messages), else the paper's case.  Returns 0, or
+** -1 with the message (bad input).  kx_session_free in either case.
+*/
+int kx_session_begin(const char *path, const char *text, size_t len, const char *name,
+                     kx_session *s, char *err, size_t errsz);
+
+/* kx_session_begin (path NULL: the paper's case) then kx_session_prepare.
+** Returns 0, or -1 with the message (all failures here are bad input:
+** exit 2). */
+int kx_session_load(const char *path, kx_session *s, char *err, size_t errsz);
+
+/* kx_session_load of a file, collecting up to max_errors refusals of the
+** script (kx_script_load_all; newline-separated in err, *nerrors found);
+** the checks against the mechanism add one.  Returns 0 (*nerrors = 0) or -1. */
+int kx_session_validate(const char *path, int max_errors, kx_session *s, int *nerrors,
+                        char *err, size_t errsz);
+
+/* Same from a script already parsed into s->script (with s->spec filled). */
+int kx_session_prepare(kx_session *s, char *err, size_t errsz);
+
+void kx_session_free(kx_session *s);
+
+#endif
