@@ -37,6 +37,8 @@ static const kx_key table[] = {
       "kx_script.output" },
     { "", "phases", KX_KEY_LIST, "", NB, REQ, 0, "(required)", "1 to 10,000 phases",
       "kx_script.phases" },
+    { "", "thigh", KX_KEY_MAPPING, "", NB, 0, 0, "fixed, vertical",
+      "`{motion: fixed | curve, hip_deg}` (issue 12), see below", "kx_script.ptq.thigh" },
     /* ---- patient ---- */
     { "patient", "height_m", KX_KEY_NUMBER, "m", KX_BOUND_HEIGHT_M, 0, 0, 0, 1.70,
       "1.70 (the model's `patient_default`)", NULL, "patient.height (m)" },
@@ -46,6 +48,17 @@ static const kx_key table[] = {
       "`true`: the tibia element (7) carries the patient's passive shank and foot "
       "(Winter's anthropometry: 0.061 of body mass, scaled with height)",
       "patient.limb_load" },
+    { "patient", "passive", KX_KEY_MAPPING, "", NB, 0, 0, "`{model: none}`",
+      "`{model: riener1999 | none, scale, damping_Nm_s_rad, ankle_deg}`, see *Patient "
+      "torques* below", "kx_script.ptq.spec" },
+    { "patient", "spasticity", KX_KEY_MAPPING, "", NB, 0, 0, "off",
+      "`{gain_Nm_s_rad, threshold_deg_s, delay_s}`, see *Patient torques* below",
+      "kx_script.ptq.spec" },
+    { "patient", "effort", KX_KEY_NUMBER, "", -1, 0.0, 1.0, 0, 0.0, "0",
+      "the voluntary effort β; ≠ 0 needs `limb_load: true`; per phase",
+      "kx_script.ptq.spec.v0[KX_PAT_EFFORT]" },
+    { "patient", "resistance_Nm", KX_KEY_NUMBER, "N·m", -1, 0.0, 50.0, 0, 0.0, "0",
+      "per phase", "kx_script.ptq.spec.v0[KX_PAT_RESIST] (N m)" },
     /* ---- device ---- */
     { "device", "max_force_N", KX_KEY_NUMBER, "N", NB, KX_KEYF_MODEL, 0, "2500 (the model's)",
       "(0, model's]", "limits.force_max (N)" },
@@ -88,6 +101,9 @@ static const kx_key table[] = {
       "nothing changes; 0.25 s is the safety stop's deceleration", "phases[i].ramp_s (s)" },
     { "phases", "rest_s", KX_KEY_NUMBER, "s", KX_BOUND_REST_S, 0, 0, 0, 0.0, "0", NULL,
       "phases[i].rest_s (s)" },
+    { "phases", "patient", KX_KEY_MAPPING, "", NB, 0, 0, "—",
+      "`{passive: {scale}, spasticity: {gain_Nm_s_rad}, effort, resistance_Nm}` from this "
+      "phase on, ramped (issue 12)", "kx_script.ptq.steps" },
 };
 #define NKEYS (sizeof table / sizeof table[0])
 

@@ -566,7 +566,13 @@ static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_
         STEP(parse_phase(kx_yaml_seq_item(seq, i), (int)i, s, &total, m, sizeof m));
 #undef STEP
     s->total_s = total;
-    return E->n ? -1 : 0;
+    if (E->n) return -1;
+    /* issue 12: patient torques, thigh and the phases' patient overrides */
+    if (kx_script_patient_parse(root, spec, s, m, sizeof m)) {
+        note(E, m);
+        return -1;
+    }
+    return 0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -584,6 +590,7 @@ void kx_script_free(kx_script *s)
         return;
     free(s->phases);
     free(s->text);
+    kx_script_patient_free(&s->ptq);
     memset(s, 0, sizeof *s);
 }
 

@@ -17,6 +17,7 @@ int kx_session_prepare(kx_session *s, char *err, size_t errsz)
             snprintf(err, errsz, "%s: gait: %s", s->script.path, msg);
         return -1;
     }
+    if (kx_script_load_thigh(&s->script, kx_assets_dir(), err, errsz) != 0) return -1;
     if (kx_assets_build_model(NULL, &s->spec, &s->script.patient, &s->model,
                                  err, errsz) != 0)
         return -1;
