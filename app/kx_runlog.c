@@ -14,19 +14,30 @@ const char kx_runlog_header[] =
     "t_s,phase,knee_cmd_deg,knee_cmd_vel_deg_s,knee_cmd_acc_deg_s2,knee_deg,"
     "knee_vel_deg_s,s1_cmd_mm,s1_mm,actuator_force_N,actuator_power_W,b_fx_N,"
     "b_fy_N,i_x_mm,i_y_mm,loop_err_mm,ref_actuator_force_N,ref_b_fx_N,ref_b_fy_N,"
-    "ref_i_x_mm,ref_i_y_mm,state";
+    "ref_i_x_mm,ref_i_y_mm,state,gait_pct";
+
+double kx_runlog_gait_pct(double u)
+{
+    if (!isfinite(u)) return NAN;
+    double f = u - floor(u);
+    double pct = 100.0 * f;
+    /* printed with 3 decimals: 99.9996 would read 100.000, which is the
+    ** next cycle's 0 % */
+    if (pct >= 99.9995) pct = 0.0;
+    return pct;
+}
 
 void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz)
 {
     snprintf(buf, bufsz,
              "%.4f,%d,%.6f,%.5f,%.4f,%.6f,%.5f,%.6f,%.6f,%.5f,%.5f,%.5f,%.5f,"
-             "%.5f,%.5f,%.3e,%.5f,%.5f,%.5f,%.5f,%.5f,%d",
+             "%.5f,%.5f,%.3e,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%.3f",
              s->t, s->phase, s->knee_cmd / DEG, s->knee_cmd_vel / DEG,
              s->knee_cmd_acc / DEG, s->knee / DEG, s->knee_vel / DEG,
              s->s1_cmd * 1e3, s->s1 * 1e3, s->force, s->power, s->b[0], s->b[1],
              s->i[0] * 1e3, s->i[1] * 1e3, s->loop_err * 1e3, s->ref_force,
              s->ref_b[0], s->ref_b[1], s->ref_i[0] * 1e3, s->ref_i[1] * 1e3,
-             s->state);
+             s->state, kx_runlog_gait_pct(s->gait_u));
 }
 
 static int sink_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)

@@ -15,6 +15,9 @@
 /* The header of samples.csv (units in the names). */
 extern const char kx_runlog_header[];
 
+/* The gait phase in percent [0, 100) of u (cycles): 100 (u - floor(u)). */
+double kx_runlog_gait_pct(double u);
+
 /* Formats one sample as a samples.csv row. */
 void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz);
 

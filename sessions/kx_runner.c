@@ -341,6 +341,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             smp.knee_cmd = ms.theta;
             smp.knee_cmd_vel = ms.theta_d;
             smp.knee_cmd_acc = ms.theta_dd;
+            smp.gait_u = ms.u;
             smp.knee = so.knee;
             smp.knee_vel = so.knee_vel;
             smp.s1_cmd = s1_cmd_n;

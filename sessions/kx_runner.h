@@ -50,6 +50,7 @@ typedef struct kx_run_sample {
     double loop_err;                          /* m */
     double ref_force, ref_power, ref_b[2], ref_i[2];
     int state;                                /* 0 running, 1 stopping, 2 held */
+    double gait_u;                            /* the motion law's gait phase u, cycles (not wrapped) */
     double react[9][2], ref_react[9][2];      /* N, joints O..H, kx_ref.h convention */
 } kx_run_sample;
 

@@ -27,6 +27,14 @@ grep -q ',phase_start,' "$RUN/events.csv" && ok || bad "no phase_start event"
 tail -1 "$RUN/events.csv" | grep -q ',end,' && ok || bad "events.csv does not end with end"
 # every row has the header's field count
 awk -F, 'NR==1{n=NF} NF!=n{bad=1} END{exit bad}' "$RUN/samples.csv" && ok || bad "ragged samples.csv"
+# gait_pct: the motion law's phase in % of the cycle, 0 <= gait_pct < 100,
+# rising through the paper's one 2.8 s cycle and wrapping to 0 at its end.
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+  { g = $(c["gait_pct"]) + 0; if (g < 0 || g >= 100) bad = 1
+    if (NR > 2 && g < p - 50) w++; else if (NR > 2 && g < p) bad = 1; p = g }
+  NR == 282 && (g < 49.9 || g > 50.1) { bad = 1 }
+  END { exit bad || w != 1 || !c["gait_pct"] }' "$RUN/samples.csv" \
+  && ok || bad "gait_pct of the paper run is not one cycle 0..100 %"
 expect_rc 0 "$KX" summary "$RUN"; expect_out TOTAL; expect_out "Bullet vs reference"
 expect_rc 2 "$KX" summary "$TMP/nosuch"
 
