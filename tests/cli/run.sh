@@ -64,7 +64,14 @@ expect_rc 0 "$KX" validate "$EX/first_session.yaml"; expect_out "valid"
 K="$TMP/killed"
 "$KX" run "$EX/first_session.yaml" --out "$K" --quiet >/dev/null 2>&1 &
 pid=$!
-sleep 1.5
+# kill it once it has logged some rows (polled with a deadline: a fixed
+# sleep fails on a loaded machine)
+i=0
+while [ $i -lt 600 ]; do
+  KD=$(ls -d "$K"/*/ 2>/dev/null | head -1)
+  [ -n "$KD" ] && [ -f "$KD/samples.csv" ] && [ "$(wc -l < "$KD/samples.csv")" -gt 20 ] && break
+  sleep 0.1; i=$((i+1))
+done
 kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 KD="$K/$(ls "$K")"
 [ -f "$KD/run.json" ] && ok || bad "killed run has no run.json"
