@@ -61,8 +61,19 @@ target_compile_definitions(kxsessions PRIVATE _POSIX_C_SOURCE=200809L)
 # app: everything but main() as a library, so tests and bench can use it.
 file(GLOB KX_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 list(REMOVE_ITEM KX_APP_SRC ${CMAKE_SOURCE_DIR}/app/main.c)
-add_library(kxapp STATIC ${KX_APP_SRC})
-target_include_directories(kxapp PUBLIC ${CMAKE_SOURCE_DIR}/app)
+# report/ (issue 15): the HTML report; its page script and style sheet are
+# compiled in as C strings by report/embed.cmake.
+file(GLOB KX_REPORT_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/report/*.c)
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/kx_report_assets.c
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/kx_report_assets.c
+          -DJS=${CMAKE_SOURCE_DIR}/report/kx_report.js
+          -DCSS=${CMAKE_SOURCE_DIR}/report/kx_report.css
+          -P ${CMAKE_SOURCE_DIR}/report/embed.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/report/kx_report.js ${CMAKE_SOURCE_DIR}/report/kx_report.css
+          ${CMAKE_SOURCE_DIR}/report/embed.cmake
+  VERBATIM)
+add_library(kxapp STATIC ${KX_APP_SRC} ${KX_REPORT_SRC} ${CMAKE_BINARY_DIR}/kx_report_assets.c)
+target_include_directories(kxapp PUBLIC ${CMAKE_SOURCE_DIR}/app ${CMAKE_SOURCE_DIR}/report)
 target_link_libraries(kxapp PUBLIC kxsessions kxphysics PkgConfig::ASSIMP PkgConfig::CJSON)
 target_compile_definitions(kxapp PUBLIC
   KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"

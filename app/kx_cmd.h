@@ -47,6 +47,7 @@ int kx_cmd_snapshot(int argc, char **argv);
 int kx_cmd_plot(int argc, char **argv);
 int kx_cmd_compare(int argc, char **argv);
 int kx_cmd_live(int argc, char **argv);
+int kx_cmd_report(int argc, char **argv);    /* app/cmd_report.c */
 
 /* Runs a prepared session into a new run directory under out_dir; returns
 ** the exit code.  The run directory's path goes to run_dir if non-NULL. */

@@ -62,6 +62,42 @@ static int split(char *line, char **f, int max)
     return n;
 }
 
+/* A field as a number, like strtod and with the same result: plain
+** decimals of at most 15 significant digits and 22 decimals ("-12.34567",
+** what kneexo writes) are an exact integer divided by an exact power of
+** ten, which IEEE division rounds correctly (Clinger's fast path); anything
+** else (exponents, "nan", long digit strings) goes to strtod.  A 45-minute
+** log has 12 million fields. */
+static double field_num(const char *s, char **end)
+{
+    static const double p10[23] = {
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12,
+        1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22 };
+    const char *p = s;
+    int neg = 0;
+    if (*p == '-' || *p == '+') neg = *p++ == '-';
+    unsigned long long m = 0;
+    int digits = 0, frac = 0, any = 0;
+    while (*p == '0') { p++; any = 1; }          /* leading zeros are not significant */
+    while (*p >= '0' && *p <= '9') { m = m * 10 + (unsigned)(*p++ - '0'); digits++; any = 1; }
+    if (*p == '.') {
+        p++;
+        if (digits == 0)
+            while (*p == '0') { p++; frac++; any = 1; }
+        while (*p >= '0' && *p <= '9') {
+            m = m * 10 + (unsigned)(*p++ - '0');
+            digits++;
+            frac++;
+            any = 1;
+        }
+    }
+    if (!any || digits > 15 || frac > 22 || *p == 'e' || *p == 'E')
+        return strtod(s, end);
+    *end = (char *)p;
+    double v = (double)m / p10[frac];
+    return neg ? -v : v;
+}
+
 static int load_samples(kx_run_data *d, char *err, size_t errsz)
 {
     char path[1100];
@@ -115,7 +151,7 @@ static int load_samples(kx_run_data *d, char *err, size_t errsz)
         }
         for (int j = 0; j < nc; j++) {
             char *end;
-            double v = strtod(f[j], &end);
+            double v = field_num(f[j], &end);
             if (end == f[j] || *end) {
                 snprintf(err, errsz, "%s:%ld: column %s: '%.30s' is not a number", path,
                          lineno, d->col_name[j], f[j]);

@@ -25,6 +25,7 @@ static const kx_command commands[] = {
     { "plot", kx_cmd_plot },
     { "live", kx_cmd_live },
     { "compare", kx_cmd_compare },
+    { "report", kx_cmd_report },
 };
 
 const kx_command *kx_command_find(const char *name)
@@ -63,6 +64,8 @@ static void usage(FILE *f)
 "  snapshot    RUN_DIR --t SECONDS [--out FILE.png]   a still of a run\n"
 "  plot        RUN_DIR [--out DIR] [--size WxH] [--format png|svg|both]\n"
 "              figures like the paper's (B force, point I, actuator, knee)\n"
+"  report      RUN_DIR [--out FILE.html] | RUN_A RUN_B [...] |\n"
+"              --patient ID --runs DIR   a self-contained HTML report\n"
 "  live        [SESSION.yaml] [--realtime X] | --headless --control FILE|-\n"
 "              [--out DIR] [--ramp-s S] | --headless --replay RUN_DIR\n"
 "              a session changed as it runs (window, or control commands)\n"

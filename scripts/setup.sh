@@ -17,6 +17,7 @@ PKGS="
   libx11-dev xvfb xauth
   clang libclang-rt-14-dev
   valgrind
+  chromium chromium-driver python3-selenium
 "
 if [ "${1:-}" = "--check" ]; then
   # exit 0 when every package is installed, 1 otherwise (no root needed)

@@ -1,0 +1,125 @@
+/*
+** kneexo report — self-contained HTML pages (report/kx_report.h).
+**
+**   kneexo report RUN_DIR [--out FILE.html]          one run
+**   kneexo report RUN_A RUN_B [...] [--out FILE.html] a comparison
+**   kneexo report --patient ID --runs DIR [--out FILE.html]
+**
+** Default output: RUN_DIR/report.html for one run, compare.html in the
+** current folder for a comparison, patient-ID.html for a patient.  Prints
+** the file written; a line of sizes and timings on stderr unless --quiet.
+** A study folder (no samples.csv, a study.json) is refused: `kneexo study`
+** does not exist yet.
+*/
+#include "kx_cmd.h"
+#include "kx_report.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static const char usage[] =
+    "usage: kneexo report RUN_DIR [--out FILE.html] [--quiet]\n"
+    "       kneexo report RUN_A RUN_B [...] [--out FILE.html] [--quiet]\n"
+    "       kneexo report --patient ID --runs DIR [--out FILE.html] [--quiet]\n";
+
+static int is_file(const char *dir, const char *name)
+{
+    char p[1200];
+    struct stat st;
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    return stat(p, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+/* A patient id is a pseudonymous key: letters, digits, '-', '_', 1-32 chars. */
+static int check_id(const char *id, char *err, size_t errsz)
+{
+    size_t n = strlen(id);
+    if (n < 1 || n > 32) {
+        snprintf(err, errsz, "--patient: '%.40s' must be 1 to 32 characters", id);
+        return -1;
+    }
+    for (size_t i = 0; i < n; i++) {
+        char c = id[i];
+        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+              c == '-' || c == '_')) {
+            snprintf(err, errsz, "--patient: '%.40s': only letters, digits, '-' and '_'", id);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+int kx_cmd_report(int argc, char **argv)
+{
+    const char *pos[KX_REPORT_MAX_RUNS + 1];
+    int npos = 0, quiet = 0;
+    const char *out = NULL, *patient = NULL, *runs = NULL;
+    char err[2048];
+    for (int i = 0; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "--out") || !strcmp(a, "--patient") || !strcmp(a, "--runs")) {
+            if (!v || !*v) {
+                snprintf(err, sizeof err, "%s: missing value\n%s", a, usage);
+                return kx_cmd_fail("report", KX_EXIT_USAGE, err);
+            }
+            if (a[2] == 'o') out = v; else if (a[2] == 'p') patient = v; else runs = v;
+            i++;
+        } else if (!strcmp(a, "--quiet")) {
+            quiet = 1;
+        } else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            fputs(usage, stdout);
+            return kx_cmd_finish_stdout("report");
+        } else if (a[0] == '-' && a[1]) {
+            snprintf(err, sizeof err, "unknown option '%.100s'\n%s", a, usage);
+            return kx_cmd_fail("report", KX_EXIT_USAGE, err);
+        } else if (npos < KX_REPORT_MAX_RUNS) {
+            pos[npos++] = a;
+        } else {
+            snprintf(err, sizeof err, "at most %d runs in one comparison", KX_REPORT_MAX_RUNS);
+            return kx_cmd_fail("report", KX_EXIT_USAGE, err);
+        }
+    }
+    if (out) {
+        size_t n = strlen(out);
+        if (n < 5 || (strcmp(out + n - 5, ".html") && strcmp(out + n - 4, ".htm")))
+            return kx_cmd_fail("report", KX_EXIT_USAGE, "--out: the file must end in .html");
+    }
+    kx_report_stats st;
+    int why = 0, rc;
+    char def[1200];
+    if (patient || runs) {
+        if (!patient || !runs || npos) {
+            snprintf(err, sizeof err, "--patient ID and --runs DIR go together, without run folders\n%s", usage);
+            return kx_cmd_fail("report", KX_EXIT_USAGE, err);
+        }
+        if (check_id(patient, err, sizeof err) != 0) return kx_cmd_fail("report", KX_EXIT_USAGE, err);
+        if (!out) { snprintf(def, sizeof def, "patient-%s.html", patient); out = def; }
+        rc = kx_report_patient(patient, runs, out, &st, &why, err, sizeof err);
+    } else if (npos == 0) {
+        snprintf(err, sizeof err, "expected RUN_DIR\n%s", usage);
+        return kx_cmd_fail("report", KX_EXIT_USAGE, err);
+    } else if (npos == 1) {
+        if (!is_file(pos[0], "samples.csv") && is_file(pos[0], "study.json")) {
+            snprintf(err, sizeof err, "%s: a study folder; study reports need `kneexo study`, "
+                     "which does not exist yet", pos[0]);
+            return kx_cmd_fail("report", KX_EXIT_USAGE, err);
+        }
+        if (!out) { snprintf(def, sizeof def, "%s/report.html", pos[0]); out = def; }
+        rc = kx_report_run(pos[0], out, &st, &why, err, sizeof err);
+    } else {
+        if (!out) out = "compare.html";
+        rc = kx_report_compare(npos, pos, out, &st, &why, err, sizeof err);
+    }
+    if (rc != 0)
+        return kx_cmd_fail("report", why == KX_REPORT_FAIL_IO ? KX_EXIT_IO
+                                     : why == KX_REPORT_FAIL_MEM ? KX_EXIT_INTERNAL
+                                     : KX_EXIT_USAGE, err);
+    printf("%s\n", out);
+    if (!quiet)
+        fprintf(stderr, "report: %.2f MB (video %.2f MB), %ld samples, %d cycles (%d full), "
+                "%d series; read %.2f s, build %.2f s, write %.2f s\n",
+                st.bytes / 1e6, st.video_bytes / 1e6, st.samples, st.cycles, st.full_cycles,
+                st.series, st.read_s, st.build_s, st.write_s);
+    return kx_cmd_finish_stdout("report");
+}

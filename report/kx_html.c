@@ -1,0 +1,208 @@
+#include "kx_html.h"
+
+#include <errno.h>
+#include <math.h>
+#include <png.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+void kx_sb_init(kx_sb *b) { memset(b, 0, sizeof *b); }
+
+void kx_sb_free(kx_sb *b)
+{
+    free(b->p);
+    memset(b, 0, sizeof *b);
+}
+
+static int grow(kx_sb *b, size_t extra)
+{
+    if (b->failed) return -1;
+    if (b->len + extra + 1 <= b->cap) return 0;
+    size_t cap = b->cap ? b->cap : 4096;
+    while (cap < b->len + extra + 1) cap *= 2;
+    char *p = realloc(b->p, cap);
+    if (!p) { b->failed = 1; return -1; }
+    b->p = p;
+    b->cap = cap;
+    return 0;
+}
+
+void kx_sb_put(kx_sb *b, const char *s, size_t n)
+{
+    if (grow(b, n) != 0) return;
+    memcpy(b->p + b->len, s, n);
+    b->len += n;
+    b->p[b->len] = 0;
+}
+
+void kx_sb_puts(kx_sb *b, const char *s) { kx_sb_put(b, s, strlen(s)); }
+
+void kx_sb_printf(kx_sb *b, const char *fmt, ...)
+{
+    char tmp[512];
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(tmp, sizeof tmp, fmt, ap);
+    va_end(ap);
+    if (n < 0) return;
+    if ((size_t)n < sizeof tmp) { kx_sb_put(b, tmp, (size_t)n); return; }
+    if (grow(b, (size_t)n) != 0) return;
+    va_start(ap, fmt);
+    vsnprintf(b->p + b->len, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    b->len += (size_t)n;
+}
+
+void kx_sb_html(kx_sb *b, const char *s)
+{
+    for (; s && *s; s++) {
+        switch (*s) {
+        case '&': kx_sb_puts(b, "&amp;"); break;
+        case '<': kx_sb_puts(b, "&lt;"); break;
+        case '>': kx_sb_puts(b, "&gt;"); break;
+        case '"': kx_sb_puts(b, "&quot;"); break;
+        case '\'': kx_sb_puts(b, "&#39;"); break;
+        default: kx_sb_put(b, s, 1);
+        }
+    }
+}
+
+void kx_sb_jstr(kx_sb *b, const char *s)
+{
+    kx_sb_put(b, "\"", 1);
+    char prev = 0;
+    for (; s && *s; prev = *s, s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') { kx_sb_put(b, "\\", 1); kx_sb_put(b, s, 1); }
+        else if (c == '/' && prev == '<') kx_sb_puts(b, "\\/");
+        else if (c < 0x20) kx_sb_printf(b, "\\u%04x", c);
+        else kx_sb_put(b, s, 1);
+    }
+    kx_sb_put(b, "\"", 1);
+}
+
+void kx_sb_jnum(kx_sb *b, double v, int sig)
+{
+    if (!isfinite(v)) { kx_sb_puts(b, "null"); return; }
+    if (v == 0) v = 0;   /* no "-0" */
+    kx_sb_printf(b, "%.*g", sig, v);
+}
+
+void kx_sb_base64(kx_sb *b, const unsigned char *d, size_t n)
+{
+    static const char A[] =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    size_t out = (n + 2) / 3 * 4;
+    if (grow(b, out) != 0) return;
+    char *w = b->p + b->len;
+    size_t i = 0;
+    for (; i + 2 < n; i += 3) {
+        unsigned v = (unsigned)d[i] << 16 | (unsigned)d[i + 1] << 8 | d[i + 2];
+        *w++ = A[v >> 18]; *w++ = A[(v >> 12) & 63]; *w++ = A[(v >> 6) & 63]; *w++ = A[v & 63];
+    }
+    if (i < n) {
+        unsigned v = (unsigned)d[i] << 16 | (i + 1 < n ? (unsigned)d[i + 1] << 8 : 0);
+        *w++ = A[v >> 18]; *w++ = A[(v >> 12) & 63];
+        *w++ = i + 1 < n ? A[(v >> 6) & 63] : '=';
+        *w++ = '=';
+    }
+    b->len += out;
+    b->p[b->len] = 0;
+}
+
+typedef struct membuf { unsigned char *p; size_t len, cap; int failed; } membuf;
+
+static void mem_write(png_structp png, png_bytep data, png_size_t n)
+{
+    membuf *m = png_get_io_ptr(png);
+    if (m->failed) return;
+    if (m->len + n > m->cap) {
+        size_t cap = m->cap ? m->cap : 8192;
+        while (cap < m->len + n) cap *= 2;
+        unsigned char *p = realloc(m->p, cap);
+        if (!p) { m->failed = 1; return; }
+        m->p = p;
+        m->cap = cap;
+    }
+    memcpy(m->p + m->len, data, n);
+    m->len += n;
+}
+
+static void mem_flush(png_structp png) { (void)png; }
+
+int kx_png_encode(const unsigned char *rgba, int w, int h, unsigned char **out,
+                  size_t *outlen, char *err, size_t errsz)
+{
+    *out = NULL;
+    *outlen = 0;
+    membuf m = { NULL, 0, 0, 0 };
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    png_infop info = png ? png_create_info_struct(png) : NULL;
+    if (!png || !info) {
+        png_destroy_write_struct(&png, &info);
+        snprintf(err, errsz, "PNG: out of memory");
+        return -1;
+    }
+    png_bytep *rows = malloc(sizeof *rows * (size_t)(h > 0 ? h : 1));
+    if (!rows) {
+        png_destroy_write_struct(&png, &info);
+        snprintf(err, errsz, "PNG: out of memory");
+        return -1;
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        free(rows);
+        free(m.p);
+        snprintf(err, errsz, "PNG: libpng failed encoding a %dx%d image", w, h);
+        return -1;
+    }
+    png_set_write_fn(png, &m, mem_write, mem_flush);
+    png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGBA,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_compression_level(png, 6);
+    for (int y = 0; y < h; y++) rows[y] = (png_bytep)(rgba + (size_t)y * (size_t)w * 4);
+    png_write_info(png, info);
+    png_write_image(png, rows);
+    png_write_end(png, NULL);
+    png_destroy_write_struct(&png, &info);
+    free(rows);
+    if (m.failed) {
+        free(m.p);
+        snprintf(err, errsz, "PNG: out of memory");
+        return -1;
+    }
+    *out = m.p;
+    *outlen = m.len;
+    return 0;
+}
+
+int kx_html_write_file(const char *path, const char *text, size_t len, char *err,
+                       size_t errsz)
+{
+    char tmp[1200];
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
+        snprintf(err, errsz, "%.200s: path too long", path);
+        return -1;
+    }
+    FILE *f = fopen(tmp, "wb");
+    if (!f) { snprintf(err, errsz, "%s: %s", tmp, strerror(errno)); return -1; }
+    size_t w = fwrite(text, 1, len, f);
+    int bad = w != len;
+    int e = errno;
+    if (fclose(f) != 0 && !bad) { bad = 1; e = errno; }
+    if (bad) {
+        unlink(tmp);
+        snprintf(err, errsz, "%s: %s", path, strerror(e ? e : EIO));
+        return -1;
+    }
+    if (rename(tmp, path) != 0) {
+        e = errno;
+        unlink(tmp);
+        snprintf(err, errsz, "%s: %s", path, strerror(e));
+        return -1;
+    }
+    return 0;
+}

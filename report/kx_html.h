@@ -1,0 +1,45 @@
+/*
+** kx_html — what the HTML report writer needs: a growing text buffer
+** (kx_sb), HTML escaping, base64, numbers for JSON, and PNG images encoded
+** into memory through libpng (for dense overlays embedded as data: URLs).
+** A buffer that failed to grow remembers it (sb->failed); the writer checks
+** once at the end.
+*/
+#ifndef KX_HTML_H
+#define KX_HTML_H
+
+#include <stddef.h>
+
+typedef struct kx_sb {
+    char *p;
+    size_t len, cap;
+    int failed;                /* 1: out of memory at some append */
+} kx_sb;
+
+void kx_sb_init(kx_sb *b);
+void kx_sb_free(kx_sb *b);
+void kx_sb_put(kx_sb *b, const char *s, size_t n);
+void kx_sb_puts(kx_sb *b, const char *s);
+void kx_sb_printf(kx_sb *b, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+/* s with & < > " ' escaped for HTML text and attribute values. */
+void kx_sb_html(kx_sb *b, const char *s);
+/* s as a JSON string literal, quotes included ("</" written as "<\/" so it
+** can sit inside a <script> element). */
+void kx_sb_jstr(kx_sb *b, const char *s);
+/* A number for JSON: %.*g with sig digits, "null" when not finite. */
+void kx_sb_jnum(kx_sb *b, double v, int sig);
+/* n bytes as base64 (no line breaks). */
+void kx_sb_base64(kx_sb *b, const unsigned char *data, size_t n);
+
+/* Encodes w x h RGBA8 pixels (top row first) as a PNG in memory; *out is
+** malloc'd (free with free()).  Returns 0, or -1 with the reason. */
+int kx_png_encode(const unsigned char *rgba, int w, int h, unsigned char **out,
+                  size_t *outlen, char *err, size_t errsz);
+
+/* Writes text to path through path.tmp renamed into place (a failed write
+** leaves no partial file).  Returns 0, or -1 with "path: reason". */
+int kx_html_write_file(const char *path, const char *text, size_t len,
+                       char *err, size_t errsz);
+
+#endif

@@ -1,0 +1,189 @@
+#!/usr/bin/python3
+"""Opens kneexo report pages in headless Chromium (Selenium + chromedriver,
+Debian's chromium, chromium-driver and python3-selenium) and checks them
+structurally (issue 15):
+
+  - the page loads with no console errors (the browser log, SEVERE);
+  - every number of run.json's summary appears in the element with its
+    data-key, as printed (6 significant digits), and the status as well;
+  - every figure canvas (canvas.kxfig) was drawn (data-drawn) and is not
+    blank: it has pixels other than its white background;
+  - a 1280x800 screenshot is not blank (many distinct colours).
+
+usage: check_report.py [--bench] [--shot FILE.png] PAGE.html [RUN_DIR ...]
+One RUN_DIR: a run's page; several: a comparison (keys run1., run2., ...).
+--bench prints the page's own load time (performance measure kx-load).
+Exit 0 when every check passes, 1 otherwise (each failure on stderr).
+"""
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+import time
+
+from selenium import webdriver
+from selenium.webdriver.chrome.service import Service
+
+FAILS = []
+
+
+def fail(msg):
+    FAILS.append(msg)
+    print("FAIL: " + msg, file=sys.stderr)
+
+
+def summary_numbers(js):
+    """(data-key, value) for every number of the summary (and the stop)."""
+    out = []
+    summ = js.get("summary", {})
+
+    def walk(prefix, obj):
+        for k, v in obj.items():
+            if isinstance(v, bool):
+                continue
+            if isinstance(v, (int, float)):
+                out.append((prefix + k, float(v)))
+            elif isinstance(v, dict) and k == "bullet_vs_reference_error_pct":
+                for kk, vv in v.items():
+                    if isinstance(vv, (int, float)):
+                        out.append((prefix + k + "." + kk, float(vv)))
+    if "total" in summ:
+        walk("total.", summ["total"])
+    for i, ph in enumerate(summ.get("phases", [])):
+        walk("phases[%d]." % i, ph)
+    if isinstance(js.get("safety_stop"), dict):
+        out.append(("safety_stop.t_s", float(js["safety_stop"]["t_s"])))
+    return out
+
+
+def driver():
+    opts = webdriver.ChromeOptions()
+    opts.binary_location = shutil.which("chromium") or "/usr/bin/chromium"
+    prof = tempfile.mkdtemp(prefix="kxchrome.")
+    for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic",
+              "--no-first-run", "--disable-background-networking",
+              "--disable-component-update", "--disable-sync",
+              "--disable-dev-shm-usage", "--window-size=1280,800",
+              "--hide-scrollbars", "--user-data-dir=" + prof):
+        opts.add_argument(a)
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    svc = Service(shutil.which("chromedriver") or "/usr/bin/chromedriver")
+    return webdriver.Chrome(service=svc, options=opts), prof
+
+
+def main(argv):
+    bench = "--bench" in argv
+    argv = [a for a in argv if a != "--bench"]
+    shot = None
+    if "--shot" in argv:
+        i = argv.index("--shot")
+        shot = argv[i + 1]
+        del argv[i:i + 2]
+    if not argv:
+        print(__doc__, file=sys.stderr)
+        return 2
+    page, runs = os.path.abspath(argv[0]), argv[1:]
+    drv, prof = driver()
+    try:
+        drv.set_page_load_timeout(120)
+        drv.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
+                            {"width": 1280, "height": 800, "deviceScaleFactor": 1,
+                             "mobile": False})
+        drv.get("file://" + page)
+        deadline = time.time() + 60
+        while time.time() < deadline:
+            if drv.execute_script("return document.body && document.body.getAttribute('data-kx-drawn')"):
+                break
+            time.sleep(0.05)
+        else:
+            fail("%s: the page did not finish drawing (body data-kx-drawn)" % page)
+        for e in drv.get_log("browser"):
+            if e.get("level") == "SEVERE":
+                fail("%s: console: %s" % (page, e.get("message")))
+        # summary numbers as run.json has them
+        docs = []
+        for d in runs:
+            with open(os.path.join(d, "run.json")) as f:
+                docs.append(json.load(f))
+        # a comparison shows the phases every run has (by index)
+        shared = min(len(j.get("summary", {}).get("phases", [])) for j in docs) if docs else 0
+        for r, d in enumerate(runs):
+            js = docs[r]
+            prefix = "" if len(runs) == 1 else "run%d." % (r + 1)
+            keys = summary_numbers(js)
+            if len(runs) > 1:
+                keys = [k for k in keys if not k[0].startswith("safety_stop") and
+                        not any(k[0].startswith("phases[%d]." % p) for p in
+                                range(shared, len(js["summary"].get("phases", []))))]
+            if not keys:
+                fail("%s: run.json has no summary" % d)
+            texts = drv.execute_script(
+                "var o = {}; document.querySelectorAll('[data-key]').forEach("
+                "function (e) { o[e.getAttribute('data-key')] = e.textContent; }); return o;")
+            for key, v in keys:
+                t = texts.get(prefix + key)
+                if t is None:
+                    fail("%s: no element data-key=%s" % (page, prefix + key))
+                    continue
+                try:
+                    got = float(t.replace("\u2212", "-"))
+                except ValueError:
+                    fail("%s: %s shows '%s', run.json has %r" % (page, prefix + key, t, v))
+                    continue
+                if float("%.6g" % v) != got:
+                    fail("%s: %s shows %s, run.json has %r" % (page, prefix + key, t, v))
+            st = texts.get(prefix + "status")
+            if st != js.get("status"):
+                fail("%s: status shows %r, run.json has %r" % (page, st, js.get("status")))
+        # every figure drawn and not blank
+        figs = drv.execute_script("""
+            var out = [];
+            document.querySelectorAll('canvas.kxfig').forEach(function (c) {
+              var g = c.getContext('2d'), w = c.width, h = c.height, n = 0;
+              if (w && h) {
+                var d = g.getImageData(0, 0, w, h).data;
+                for (var i = 0; i < d.length; i += 4)
+                  if (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200) n++;
+              }
+              out.push([c.getAttribute('data-kind') + ' ' + c.getAttribute('data-i'),
+                        c.getAttribute('data-drawn'), n, w * h]);
+            });
+            return out;""")
+        if not figs:
+            fail("%s: no figure" % page)
+        for name, drawn, n, area in figs:
+            if drawn != "1":
+                fail("%s: figure %s not drawn" % (page, name))
+            elif n < area * 0.002:
+                fail("%s: figure %s is blank (%d dark pixels)" % (page, name, n))
+        # a screenshot that is not blank
+        drv.execute_script("window.scrollTo(0, 0)")
+        png = drv.get_screenshot_as_png()
+        if shot:
+            with open(shot, "wb") as f:
+                f.write(png)
+        w = int.from_bytes(png[16:20], "big")
+        h = int.from_bytes(png[20:24], "big")
+        if (w, h) != (1280, 800):
+            fail("%s: screenshot is %dx%d, not 1280x800" % (page, w, h))
+        if len(png) < 20000:
+            fail("%s: screenshot of %d bytes looks blank" % (page, len(png)))
+        if bench:
+            ms = drv.execute_script(
+                "var m = performance.getEntriesByName('kx-load'); return m.length ? m[0].duration : null;")
+            dom = drv.execute_script(
+                "var n = performance.getEntriesByType('navigation')[0];"
+                "return n ? n.domContentLoadedEventEnd : null;")
+            print("%s: %d figures; page load to figures drawn %.0f ms (DOMContentLoaded %.0f ms)"
+                  % (page, len(figs), ms or float("nan"), dom or float("nan")))
+        print("%s: %d figures checked, %d failures" % (page, len(figs), len(FAILS)))
+    finally:
+        drv.quit()
+        shutil.rmtree(prof, ignore_errors=True)
+    return 1 if FAILS else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,75 @@
+#!/bin/sh
+# kneexo report end to end (issue 15): every example session's page and a
+# comparison, written and then opened in headless Chromium
+# (tests/browser/check_report.py: no console errors, run.json's summary
+# numbers in the page, every figure drawn, a screenshot that is not blank);
+# a page with an embedded video; what the page must not contain (anything
+# fetched); refusals.
+. "$(dirname "$0")/lib.sh"
+EX=sessions/examples
+OUT="$TMP/runs"; mkdir -p "$OUT"
+PY=/usr/bin/python3
+CHECK=tests/browser/check_report.py
+command -v chromium >/dev/null && command -v chromedriver >/dev/null &&
+  "$PY" -c 'import selenium' 2>/dev/null && ok ||
+  bad "headless browser checks need chromium, chromium-driver and python3-selenium (scripts/setup.sh)"
+
+# A page fetches nothing: no src/href to a URL, no external script or style.
+offline() {
+  if grep -Eq '(src|href)="(https?:)?//|<script[^>]* src=|<link[^>]*stylesheet|@import|url\(https?:' "$1"
+  then bad "$1 refers to something outside itself"; else ok; fi
+}
+
+for s in paper short_demo safety_demo first_session progression; do
+  rc=0; "$KX" run "$EX/$s.yaml" --out "$OUT/$s" --quiet >/dev/null 2>"$TMP/err" || rc=$?
+  { [ "$rc" = 0 ] || { [ "$s" = safety_demo ] && [ "$rc" = 3 ]; }; } && ok || bad "run $s exited $rc"
+  RUN="$OUT/$s/$(ls "$OUT/$s")"
+  expect_rc 0 "$KX" report "$RUN" --out "$TMP/$s.html"
+  expect_out "$TMP/$s.html"
+  grep -q "report: .* MB" "$TMP/err" && ok || bad "report $s printed no sizes"
+  offline "$TMP/$s.html"
+  "$PY" "$CHECK" "$TMP/$s.html" "$RUN" >"$TMP/chk" 2>&1 && ok || bad "browser check of $s: $(cat "$TMP/chk")"
+  eval "RUN_$s=\$RUN"
+done
+
+# The paper's steady cycle: one full cycle from 0 %; the safety stop in red at the top.
+grep -q '<td>1 (1 full)</td>' "$TMP/paper.html" && ok || bad "paper page does not count its one cycle"
+grep -q 'id="kx-stop">SAFETY STOP at <span data-key="safety_stop.t_s">3.8275</span> s: <span class="cause">force limit' \
+  "$TMP/safety_demo.html" && ok || bad "safety demo page lacks the stop banner"
+! grep -q 'id="kx-stop"' "$TMP/short_demo.html" && ok || bad "a complete run shows a stop banner"
+# the default output is RUN_DIR/report.html
+expect_rc 0 "$KX" report "$RUN_short_demo" --quiet
+[ -s "$RUN_short_demo/report.html" ] && ok || bad "no RUN_DIR/report.html by default"
+
+# A comparison: two runs of the same script (differences all zero, same
+# script) and the paper's case (another script: noted), checked in the browser.
+"$KX" run "$EX/short_demo.yaml" --out "$OUT/again" --quiet >/dev/null 2>&1
+AGAIN="$OUT/again/$(ls "$OUT/again")"
+expect_rc 0 "$KX" report "$RUN_short_demo" "$AGAIN" "$RUN_paper" --out "$TMP/cmp.html"
+offline "$TMP/cmp.html"
+grep -q 'class="differs">The script (SHA-256) differs: run 1 and run 3' "$TMP/cmp.html" && ok || bad "comparison does not note the other script"
+grep -q '<li>Same software version in every run.</li>' "$TMP/cmp.html" && ok || bad "comparison: software note"
+# run 2 - run 1 is zero for every figure (the same deterministic run)
+awk -F'<td' '/data-key="run2.total.peak_force_N"/ { print }' "$TMP/cmp.html" | grep -q 'class="zero">±0</td>' \
+  && ok || bad "identical runs do not differ by ±0"
+"$PY" "$CHECK" "$TMP/cmp.html" "$RUN_short_demo" "$AGAIN" "$RUN_paper" >"$TMP/chk" 2>&1 && ok ||
+  bad "browser check of the comparison: $(cat "$TMP/chk")"
+
+# A run with a video: embedded as a data: URL, and the browser can play it.
+expect_rc 0 "$KX" render "$RUN_safety_demo" --out "$RUN_safety_demo/video.mp4" --from 3 --to 4 --size 320x240 --fps 10
+expect_rc 0 "$KX" report "$RUN_safety_demo" --out "$TMP/video.html"
+grep -q '<video id="kx-video" controls preload="metadata" src="data:video/mp4;base64,AAAA' "$TMP/video.html" && ok ||
+  bad "the run's video is not embedded"
+"$PY" "$CHECK" "$TMP/video.html" "$RUN_safety_demo" >"$TMP/chk" 2>&1 && ok || bad "browser check of the video page: $(cat "$TMP/chk")"
+
+# Refusals.
+expect_rc 2 "$KX" report; expect_err "expected RUN_DIR"
+expect_rc 2 "$KX" report "$TMP/nosuch"; expect_err "nosuch"
+expect_rc 2 "$KX" report "$RUN_paper" --out "$TMP/x.txt"; expect_err "must end in .html"
+mkdir -p "$TMP/study"; echo '{}' > "$TMP/study/study.json"
+expect_rc 2 "$KX" report "$TMP/study"; expect_err "kneexo study"
+expect_rc 4 "$KX" report "$RUN_paper" --out "$TMP/nodir/r.html"; expect_err "nodir"
+mkdir -p "$TMP/old"; cp "$RUN_paper/events.csv" "$RUN_paper/run.json" "$TMP/old/"
+cut -d, -f1-22 "$RUN_paper/samples.csv" > "$TMP/old/samples.csv"
+expect_rc 2 "$KX" report "$TMP/old"; expect_err "no gait_pct column"
+done_tests
