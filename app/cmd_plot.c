@@ -15,7 +15,7 @@
 int kx_cmd_plot(int argc, char **argv)
 {
     const char *dir = NULL, *out = NULL;
-    kx_plot_opts o = { 1200, 800, KX_PLOT_PNG | KX_PLOT_SVG, 20000, NULL };
+    kx_plot_opts o = { 1200, 800, KX_PLOT_PNG | KX_PLOT_SVG, 0, NULL };
     int quiet = 0;
     char err[4096];
     for (int i = 0; i < argc; i++) {

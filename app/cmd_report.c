@@ -117,9 +117,10 @@ int kx_cmd_report(int argc, char **argv)
                                      : KX_EXIT_USAGE, err);
     printf("%s\n", out);
     if (!quiet)
-        fprintf(stderr, "report: %.2f MB (video %.2f MB), %ld samples, %d cycles (%d full), "
-                "%d series; read %.2f s, build %.2f s, write %.2f s\n",
-                st.bytes / 1e6, st.video_bytes / 1e6, st.samples, st.cycles, st.full_cycles,
-                st.series, st.read_s, st.build_s, st.write_s);
+        fprintf(stderr, "report: %.2f MB (video %.2f MB), %d run%s, %ld samples, %d cycles "
+                "(%d full) in the first, %d series; read %.2f s, build %.2f s, write %.2f s\n",
+                st.bytes / 1e6, st.video_bytes / 1e6, st.runs, st.runs == 1 ? "" : "s",
+                st.samples, st.cycles, st.full_cycles, st.series, st.read_s, st.build_s,
+                st.write_s);
     return kx_cmd_finish_stdout("report");
 }

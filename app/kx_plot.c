@@ -7,6 +7,7 @@
 */
 #define _POSIX_C_SOURCE 200809L
 #include "kx_clock.h"
+#include "kx_cycles.h"
 #include "kx_plot.h"
 
 #include <errno.h>
@@ -244,6 +245,9 @@ typedef struct marks {
     int prow[64];                /* label row above the top panel */
     int nstop;
     double st[8];
+    int nctl;                    /* live control changes (events "control") */
+    double ct[256];
+    int pright[64];              /* 1: the phase name would pass the image's right edge */
     char sdetail[8][400];
     double shade_from;           /* first sample not running (NaN: none) */
 } marks;
@@ -259,6 +263,8 @@ static void collect_marks(const kx_run_data *d, int state_col, double t0, double
             m->pt[m->nphase] = e->t;
             snprintf(m->pname[m->nphase], sizeof m->pname[0], "%s", e->phase);
             m->nphase++;
+        } else if (!strcmp(e->kind, "control") && m->nctl < 256) {
+            m->ct[m->nctl++] = e->t;
         } else if (!strcmp(e->kind, "safety_stop") && m->nstop < 8) {
             m->st[m->nstop] = e->t;
             snprintf(m->sdetail[m->nstop], sizeof m->sdetail[0], "%s", e->detail);
@@ -283,6 +289,8 @@ static void collect_marks(const kx_run_data *d, int state_col, double t0, double
         }
         row_end[row] = x + wpx;
         m->prow[i] = row;
+        /* text never past the image's edge: right-aligned at its line */
+        m->pright[i] = L->l * L->w + x + wpx > L->w - 0.5 * L->fs;
     }
 }
 
@@ -358,6 +366,13 @@ static int write_figure(FILE *f, const kx_run_data *d, int fig, const char *out_
         rgb(f, KX_PLOT_RGB_PHASE);
         fprintf(f, " lw %.2f dt (5,3)\n", 1.5 * L->lw);
     }
+    for (int i = 0; i < m->nctl; i++) {
+        if (m->ct[i] < t0 || m->ct[i] > t1) continue;
+        fprintf(f, "set arrow %d from %.9g, graph 0 to %.9g, graph 1 nohead back lc ",
+                arrow++, m->ct[i], m->ct[i]);
+        rgb(f, KX_PLOT_RGB_CONTROL);
+        fprintf(f, " lw %.2f dt (2,2)\n", 1.25 * L->lw);
+    }
     for (int i = 0; i < m->nstop; i++) {
         fprintf(f, "set arrow %d from %.9g, graph 0 to %.9g, graph 1 nohead front lc ",
                 arrow++, m->st[i], m->st[i]);
@@ -378,8 +393,9 @@ static int write_figure(FILE *f, const kx_run_data *d, int fig, const char *out_
             for (int i = 0; i < m->nphase; i++) {
                 if (m->pt[i] < t0 || m->pt[i] > t1) continue;
                 fputs("set label ", f); gp_str(f, m->pname[i]);
-                fprintf(f, " at %.9g, graph 1 offset char 0.3, char %.2f left noenhanced "
-                        "font ',%.1f' tc ", m->pt[i], 0.55 + 1.15 * m->prow[i], 0.9 * L->fs);
+                fprintf(f, " at %.9g, graph 1 offset char %s, char %.2f %s noenhanced "
+                        "font ',%.1f' tc ", m->pt[i], m->pright[i] ? "-0.3" : "0.3",
+                        0.55 + 1.15 * m->prow[i], m->pright[i] ? "right" : "left", 0.9 * L->fs);
                 rgb(f, KX_PLOT_RGB_PHASE);
                 fputc('\n', f);
             }
@@ -504,6 +520,98 @@ static int write_figure(FILE *f, const kx_run_data *d, int fig, const char *out_
     return 0;
 }
 
+/* The per-cycle figure: knee (top) and actuator force (bottom) against %
+** of the gait cycle, each phase's mean over its full cycles (kx_cycles)
+** with a +- 1 SD band.  Its data are datablocks $CYC<k>_<phase> of
+** "pct mean lo hi"; writes nothing and returns 0 when the run has no full
+** cycle (or no gait_pct column). */
+static const char *const cyc_cols[NPANEL] = { "knee_deg", "actuator_force_N" };
+static const char *const cyc_ylabel[NPANEL] = { "knee angle [deg]", "actuator force F [N]" };
+static const unsigned cyc_rgb[8] = { 0x1F5FA8, 0xD9480F, 0x2B8A3E, 0x862E9C, 0xC2255C,
+                                     0x5C940D, 0x0B7285, 0xE67700 };
+
+static int cycles_data(FILE *f, const kx_run_data *d, int *nph, int *ncyc)
+{
+    kx_cycles cy;
+    char e[256];
+    *nph = 0;
+    if (kx_cycles_find(d, &cy, e, sizeof e) != 0) return 0;
+    if (cy.nfull == 0) { kx_cycles_free(&cy); return 0; }
+    int maxph = 0;
+    for (int i = 0; i < cy.n; i++) if (cy.c[i].phase > maxph) maxph = cy.c[i].phase;
+    if (maxph > 7) maxph = 7;            /* eight phases at most in one figure */
+    for (int k = 0; k < NPANEL; k++) {
+        int j = kx_runread_col(d, cyc_cols[k]);
+        if (j < 0) continue;
+        for (int p = 0; p <= maxph; p++) {
+            double s1[101] = { 0 }, s2[101] = { 0 }, y[101];
+            int n = 0;
+            for (int i = 0; i < cy.n; i++) {
+                if (!cy.c[i].full || cy.c[i].phase != p) continue;
+                kx_cycles_resample(d, d->col[j], &cy.c[i], 101, y);
+                for (int q = 0; q < 101; q++) { s1[q] += y[q]; s2[q] += y[q] * y[q]; }
+                n++;
+            }
+            ncyc[p] = n;
+            fprintf(f, "$CYC%d_%d << EOD\n", k, p);
+            for (int q = 0; q < 101 && n > 0; q++) {
+                double m = s1[q] / n, v = n > 1 ? (s2[q] - n * m * m) / (n - 1) : 0;
+                double sd = v > 0 ? sqrt(v) : 0;
+                fprintf(f, "%d %.7g %.7g %.7g\n", q, m, m - sd, m + sd);
+            }
+            fputs("EOD\n", f);
+        }
+    }
+    *nph = maxph + 1;
+    kx_cycles_free(&cy);
+    return 1;
+}
+
+static void write_cycles_figure(FILE *f, const kx_run_data *d, const char *out_path,
+                                const layout *L, int nph, const int *ncyc)
+{
+    fprintf(f, "\n# ---- cycles\nreset\n");
+    fputs("set output ", f); gp_str(f, out_path); fputc('\n', f);
+    char title[600];
+    snprintf(title, sizeof title, "Per gait cycle: mean ± 1 SD of each phase's full cycles "
+             "— session '%s'", d->session[0] ? d->session : "?");
+    fputs("set multiplot title ", f);
+    gp_str(f, title);
+    fputs(".\"\\n\".", f);
+    gp_str(f, "against % of the gait cycle (gait_pct, segmented at its 0 % crossings)");
+    fputs(" noenhanced\n", f);
+    fputs("set xrange [0:100]\nset grid xtics ytics lt 1 lc rgb '#DDDDDD' lw 1\n"
+          "set tics out nomirror\nset xlabel 'gait cycle [%]'\n"
+          "set offsets 0, 0, graph 0.06, graph 0.06\n", f);
+    for (int k = 0; k < NPANEL; k++) {
+        fprintf(f, "set lmargin at screen %.4f\nset rmargin at screen %.4f\n"
+                "set tmargin at screen %.4f\nset bmargin at screen %.4f\n",
+                L->l, L->r, L->top[k], L->bot[k]);
+        fputs("set ylabel ", f); gp_str(f, cyc_ylabel[k]); fputc('\n', f);
+        fprintf(f, "set key at screen %.4f, screen %.4f left top Left reverse samplen 3 "
+                "spacing 1.15 noautotitle\n", L->key_x, L->top[k]);
+        fputs("plot ", f);
+        int first = 1;
+        for (int p = 0; p < nph; p++) {
+            if (ncyc[p] == 0) continue;
+            char key[240];
+            const char *nm = p < d->nphases ? d->phase_name[p] : "";
+            snprintf(key, sizeof key, "%.60s (%d cycles)", nm, ncyc[p]);
+            fprintf(f, "%s$CYC%d_%d using 1:3:4 with filledcurves fc ", first ? "" : ", ", k, p);
+            rgb(f, cyc_rgb[p]);
+            fprintf(f, " fs transparent solid 0.18 noborder notitle, $CYC%d_%d using 1:2 "
+                    "with lines lw %.2f lc ", k, p, L->lw);
+            rgb(f, cyc_rgb[p]);
+            fputs(" title ", f);
+            gp_str(f, key);
+            fputs(" noenhanced", f);
+            first = 0;
+        }
+        fputc('\n', f);
+    }
+    fputs("unset multiplot\nset output\n", f);
+}
+
 static void set_layout(layout *L, int w, int h, int label_rows, int bucket_lines)
 {
     L->w = w;
@@ -596,8 +704,8 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
     kx_plot_opts o = opts ? *opts : (kx_plot_opts){ 0 };
     if (o.width <= 0 || o.height <= 0) { o.width = 1200; o.height = 800; }
     if (!(o.formats & (KX_PLOT_PNG | KX_PLOT_SVG))) o.formats = KX_PLOT_PNG | KX_PLOT_SVG;
-    if (o.max_points <= 0) o.max_points = 20000;
-    if (o.max_points < 4) o.max_points = 4;
+    if (o.max_points < 0) o.max_points = 0;
+    if (o.max_points > 0 && o.max_points < 4) o.max_points = 4;
     if (!o.gnuplot) o.gnuplot = "gnuplot";
     memset(res, 0, sizeof *res);
     *why = KX_PLOT_FAIL_DATA;
@@ -644,10 +752,23 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
     ** rows (about 400 windows), which keeps every peak and drops the dips
     ** to zero at each change of sign. */
     long n = d->nrows;
-    long bucket = n > o.max_points ? (2 * n + o.max_points - 1) / o.max_points : 1;
+    layout L;
+    set_layout(&L, o.width, o.height, 1, 3);
+    /* By default one bucket a pixel column of the plot: its minimum and
+    ** maximum, so a column shows exactly the range its samples cover
+    ** (never aliasing, no moire); every sample when there are at most two
+    ** a column.  --max-points caps the points a trace instead. */
+    long plot_px = (long)((L.r - L.l) * o.width);
+    if (plot_px < 1) plot_px = 1;
+    long bucket;
+    if (o.max_points > 0)
+        bucket = n > o.max_points ? (2 * n + o.max_points - 1) / o.max_points : 1;
+    else
+        bucket = n > 2 * plot_px ? (n + plot_px - 1) / plot_px : 1;
+    res->bucket = bucket;
+    res->plot_px = plot_px;
     long win = n / 400 > bucket ? n / 400 : bucket;
     if (win < 1) win = 1;
-    layout L;
     set_layout(&L, o.width, o.height, 1, bucket > 1 ? 3 : 2);
     marks m;
     collect_marks(d, state_col, t0, t1, &L, &m);
@@ -668,6 +789,8 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
         write_block(f, d, ca, cb, state_col, t, max_only ? win : bucket, max_only, &td[t]);
         if (td[t].npts > res->points_per_trace) res->points_per_trace = td[t].npts;
     }
+    int ncyc[8] = { 0 }, nph = 0;
+    int have_cycles = cycles_data(f, d, &nph, ncyc);
     char font[64];
     snprintf(font, sizeof font, "Sans,%.1f", L.fs);
     for (int fmt = 0; fmt < 2; fmt++) {
@@ -691,6 +814,12 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
                 snprintf(err, errsz, "out of memory writing the gnuplot script");
                 return -1;
             }
+        }
+        if (have_cycles && res->nfiles < (int)(sizeof res->files / sizeof res->files[0])) {
+            char *path = res->files[res->nfiles++];
+            snprintf(path, sizeof res->files[0], "%s/cycles.%s", out_dir,
+                     bit == KX_PLOT_PNG ? "png" : "svg");
+            write_cycles_figure(f, d, path, &L, nph, ncyc);
         }
     }
     int werr = ferror(f);

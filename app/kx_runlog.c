@@ -135,6 +135,16 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
     gmtime_r(&now, &tm);
     strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", &tm);
     cJSON_AddStringToObject(root, "written_utc", stamp);
+    /* the start: the run directory's name begins with it (kx_log) */
+    const char *base = strrchr(run_dir, '/');
+    base = base ? base + 1 : run_dir;
+    int Y, Mo, D, h, mi, se;
+    char z;
+    if (sscanf(base, "%4d%2d%2dT%2d%2d%2d%c", &Y, &Mo, &D, &h, &mi, &se, &z) == 7 && z == 'Z') {
+        char st[40];
+        snprintf(st, sizeof st, "%04d-%02d-%02dT%02d:%02d:%02dZ", Y, Mo, D, h, mi, se);
+        cJSON_AddStringToObject(root, "started_utc", st);
+    }
     if (failure) cJSON_AddStringToObject(root, "failure", failure);
     if (r) {
         double ts;
@@ -170,6 +180,7 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
     cJSON_AddNumberToObject(pat, "height_m", m->patient.height);
     cJSON_AddNumberToObject(pat, "mass_kg", m->patient.mass);
     cJSON_AddBoolToObject(pat, "limb_load", m->patient.limb_load);
+    if (sc->patient_id[0]) cJSON_AddStringToObject(pat, "id", sc->patient_id);
     cJSON_AddNumberToObject(pat, "femur_shift_mm", m->delta_femur * 1e3);
     cJSON *geo = cJSON_AddObjectToObject(mo, "geometry_mm");
     const kx_geometry *g = &m->geom;

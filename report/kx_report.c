@@ -585,14 +585,14 @@ static int cyc_raster(const run *r, const double *v, int phase, double lo, doubl
     }
     double a0 = ncyc > 0 ? 3.0 / ncyc : 0.5;
     if (a0 > 0.45) a0 = 0.45;
-    if (a0 < 0.03) a0 = 0.03;
+    if (a0 < 0.1) a0 = 0.1;        /* a single outlying cycle stays visible */
     double la = log(1 - a0);
     for (long o = 0; o < (long)RAST_W * RAST_H; o++) {
         double al = cnt[o] ? 1 - exp(la * cnt[o]) : 0;
         px[4 * o] = rast_rgb[0];
         px[4 * o + 1] = rast_rgb[1];
         px[4 * o + 2] = rast_rgb[2];
-        px[4 * o + 3] = (unsigned char)lround(al * 200);
+        px[4 * o + 3] = (unsigned char)lround(al * 230);
     }
     unsigned char *png = NULL;
     size_t pl = 0;
@@ -865,6 +865,7 @@ int kx_report_run(const char *run_dir, const char *out_path, kx_report_stats *st
     if (run_load(run_dir, &r, err, errsz) != 0) return -1;
     st->read_s = kx_clock_s() - t0;
     st->samples = r.d.nrows;
+    st->runs = 1;
     st->cycles = r.cy.n;
     st->full_cycles = r.cy.nfull;
     t0 = kx_clock_s();
@@ -1031,6 +1032,7 @@ int kx_report_compare(int n, const char *const *dirs, const char *out_path,
         st->samples += R[loaded].d.nrows;
     }
     st->read_s = kx_clock_s() - t0;
+    st->runs = n;
     st->cycles = R[0].cy.n;
     st->full_cycles = R[0].cy.nfull;
     t0 = kx_clock_s();
@@ -1343,7 +1345,7 @@ int kx_report_patient(const char *id, const char *runs_dir, const char *out_path
     for (int i = 0; i < n; i++) cJSON_Delete(P[i].json);
     free(P);
     st->build_s = kx_clock_s() - t0;
-    st->cycles = n;
+    st->runs = n;
     int rc = finish(&h, out_path, st, why, err, errsz);
     kx_sb_free(&h);
     kx_sb_free(&b);

@@ -47,6 +47,7 @@ typedef struct kx_report_stats {
     long samples;              /* rows read (all runs) */
     int cycles, full_cycles;   /* of the (first) run */
     int series;                /* time series embedded */
+    int runs;                  /* runs on the page */
     size_t video_bytes;        /* the embedded video, 0 if none */
     double read_s, build_s, write_s;   /* wall time of each stage */
 } kx_report_stats;

@@ -305,7 +305,7 @@
       for (i = n - 1; i >= 0; i--) g.lineTo(X(i), Y(mean[i] - sd[i]));
       g.closePath(); g.fill(); g.globalAlpha = 1;
     }
-    g.strokeStyle = color; g.lineWidth = 2; g.beginPath();
+    g.strokeStyle = color; g.lineWidth = 1.5; g.beginPath();
     for (i = 0; i < n; i++) { if (i) g.lineTo(X(i), Y(mean[i])); else g.moveTo(X(i), Y(mean[i])); }
     g.stroke();
   }

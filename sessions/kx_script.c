@@ -107,18 +107,40 @@ static double snap(double v, double lim, double lim_si, double to_si)
 /* sections                                                            */
 /* ------------------------------------------------------------------ */
 
-static int parse_patient(const kx_yaml_node *root, const kx_model_spec *spec,
-                         kx_patient *p, char *err, size_t errsz)
+/* patient.id: an optional pseudonymous key (not a name), 1 to
+** KX_SCRIPT_PATIENT_ID_MAX letters, digits, '-' or '_'. */
+static int parse_patient_id(const kx_yaml_node *n, char *id, size_t idsz, char *err,
+                            size_t errsz)
 {
-    static const char *const keys[] = { "height_m", "mass_kg", "limb_load", NULL };
+    id[0] = 0;
+    const kx_yaml_node *v = kx_yaml_map_find(n, "id");
+    if (!v) return 0;
+    if (kx_yaml_string(v, "patient.id", KX_SCRIPT_PATIENT_ID_MAX, id, idsz, err, errsz) != 0)
+        return -1;
+    if (!id[0])
+        return kx_yaml_error(v, err, errsz, "an empty id (leave the key out instead)");
+    for (const char *c = id; *c; c++)
+        if (!((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') ||
+              (*c >= '0' && *c <= '9') || *c == '-' || *c == '_'))
+            return kx_yaml_error(v, err, errsz, "'%s': only letters, digits, '-' and '_' "
+                                 "(a pseudonymous key, not a name)", id);
+    return 0;
+}
+
+static int parse_patient(const kx_yaml_node *root, const kx_model_spec *spec,
+                         kx_patient *p, char *id, size_t idsz, char *err, size_t errsz)
+{
+    static const char *const keys[] = { "height_m", "mass_kg", "limb_load", "id", NULL };
     const kx_yaml_node *n = kx_yaml_map_find(root, "patient");
     *p = spec->patient_default;
+    id[0] = 0;
     if (!n)
         return 0;
     if (kx_yaml_map_check_keys(n, keys, NULL, err, errsz) ||
         kx_yaml_get_number(n, "height_m", 1.20, 2.20, 1, p->height, &p->height, err, errsz) ||
         kx_yaml_get_number(n, "mass_kg", 30.0, 200.0, 1, p->mass, &p->mass, err, errsz) ||
-        kx_yaml_get_bool(n, "limb_load", 1, p->limb_load, &p->limb_load, err, errsz))
+        kx_yaml_get_bool(n, "limb_load", 1, p->limb_load, &p->limb_load, err, errsz) ||
+        parse_patient_id(n, id, idsz, err, errsz))
         return -1;
     return 0;
 }
@@ -484,7 +506,7 @@ static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_
     if (kx_yaml_map_check_keys(root, keys, "", err, errsz) ||
         kx_yaml_get_string(root, "session", KX_SCRIPT_NAME_MAX, NULL, s->name, sizeof s->name,
                            err, errsz) ||
-        parse_patient(root, spec, &s->patient, err, errsz) ||
+        parse_patient(root, spec, &s->patient, s->patient_id, sizeof s->patient_id, err, errsz) ||
         parse_device(root, spec, &s->limits, err, errsz) ||
         parse_gait(root, dir, s, err, errsz) ||
         kx_yaml_get_bool(root, "steady", 1, 0, &s->steady, err, errsz) ||

@@ -14,6 +14,7 @@
 
 #define KX_SCRIPT_MAX_PHASES 10000
 #define KX_SCRIPT_NAME_MAX 128            /* characters in a name */
+#define KX_SCRIPT_PATIENT_ID_MAX 32       /* patient.id: letters, digits, '-', '_' */
 #define KX_SCRIPT_MAX_SESSION_S 86400.0   /* a session is at most 24 h */
 #define KX_SCRIPT_WHERE_MAX 320           /* "FILE:LINE:COL" text */
 
@@ -49,6 +50,7 @@ typedef struct kx_script {
     char path[1024];                 /* as given */
     char name[KX_SCRIPT_NAME_MAX + 1];
     kx_patient patient;
+    char patient_id[KX_SCRIPT_PATIENT_ID_MAX + 1]; /* patient.id: a pseudonymous key, "" if none */
     kx_limits limits;                /* effective device limits (tightened, never loosened) */
     char gait[1024];                 /* built-in name or CSV path (resolved relative to the script) */
     int gait_is_file;

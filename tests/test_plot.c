@@ -120,8 +120,23 @@ static void check_run(const char *run_dir, const char *out, int stopped, int lim
     int nfig;
     const char *const *figs = kx_plot_figures(&nfig);
     CHECK(nfig == 5);
-    CHECK(r.nfiles == 2 * nfig);
-    CHECK(r.points_per_trace == d.nrows);       /* short runs: every sample */
+    /* and the per-cycle figure when the run has full cycles (not the
+    ** safety demo: stopped inside its first 5 s cycle) */
+    CHECK(r.nfiles == 2 * nfig + (stopped ? 0 : 2));
+    if (!stopped) {
+        char cp[1200];
+        snprintf(cp, sizeof cp, "%s/cycles.svg", out);
+        CHECK(file_has(cp, "<svg") && file_has(cp, "Per gait cycle: mean"));
+    }
+    /* one min/max bucket a pixel column; every sample when at most two a column */
+    CHECK(r.plot_px > 500 && r.plot_px < 1000);
+    if (d.nrows <= 2 * r.plot_px) {
+        CHECK(r.bucket == 1);
+        CHECK(r.points_per_trace == d.nrows);
+    } else {
+        CHECK(r.bucket == (d.nrows + r.plot_px - 1) / r.plot_px);
+        CHECK(r.points_per_trace <= 2 * r.plot_px + 2 && r.points_per_trace > r.plot_px);
+    }
     int ntr;
     const kx_plot_trace_info *tr = kx_plot_traces(&ntr);
     for (int g = 0; g < nfig; g++) {
@@ -169,7 +184,7 @@ static void check_run(const char *run_dir, const char *out, int stopped, int lim
         if (!strncmp(e->d_name, ".kx_plot", 8)) temps++;
     }
     if (dir) closedir(dir);
-    CHECK(entries == 2 * nfig && temps == 0);
+    CHECK(entries == 2 * nfig + (stopped ? 0 : 2) && temps == 0);
     kx_runread_free(&d);
 }
 
@@ -199,7 +214,7 @@ int main(void)
     kx_plot_opts o = { 600, 400, KX_PLOT_PNG, 500, NULL };
     snprintf(out, sizeof out, "%s/small", tmp);
     CHECK(kx_plot_write(&d, out, &o, &r, &why, err, sizeof err) == 0);
-    CHECK(r.nfiles == 5);
+    CHECK(r.nfiles == 6);                       /* five figures and cycles */
     CHECK(r.points_per_trace <= 500 && r.points_per_trace > 250);
     img im = { 0, 0, NULL };
     snprintf(out, sizeof out, "%s/small/b_force.png", tmp);

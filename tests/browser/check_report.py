@@ -10,8 +10,10 @@ structurally (issue 15):
     blank: it has pixels other than its white background;
   - a 1280x800 screenshot is not blank (many distinct colours).
 
-usage: check_report.py [--bench] [--shot FILE.png] PAGE.html [RUN_DIR ...]
-One RUN_DIR: a run's page; several: a comparison (keys run1., run2., ...).
+usage: check_report.py [--bench] [--patient] [--shot FILE.png] PAGE.html [RUN_DIR ...]
+One RUN_DIR: a run's page; several: a comparison (keys run1., run2., ...);
+--patient: a patient's page, RUN_DIRs in the page's order (it shows five
+totals a run, no phases, no status key).
 --bench prints the page's own load time (performance measure kx-load).
 Exit 0 when every check passes, 1 otherwise (each failure on stderr).
 """
@@ -75,7 +77,8 @@ def driver():
 
 def main(argv):
     bench = "--bench" in argv
-    argv = [a for a in argv if a != "--bench"]
+    patient = "--patient" in argv
+    argv = [a for a in argv if a not in ("--bench", "--patient")]
     shot = None
     if "--shot" in argv:
         i = argv.index("--shot")
@@ -122,6 +125,10 @@ def main(argv):
             texts = drv.execute_script(
                 "var o = {}; document.querySelectorAll('[data-key]').forEach("
                 "function (e) { o[e.getAttribute('data-key')] = e.textContent; }); return o;")
+            if patient:
+                keys = [k for k in keys if prefix + k[0] in texts]
+                if len(keys) < 5:
+                    fail("%s: run %d shows %d summary numbers, expected 5" % (page, r + 1, len(keys)))
             for key, v in keys:
                 t = texts.get(prefix + key)
                 if t is None:
@@ -135,7 +142,7 @@ def main(argv):
                 if float("%.6g" % v) != got:
                     fail("%s: %s shows %s, run.json has %r" % (page, prefix + key, t, v))
             st = texts.get(prefix + "status")
-            if st != js.get("status"):
+            if not patient and st != js.get("status"):
                 fail("%s: status shows %r, run.json has %r" % (page, st, js.get("status")))
         # every figure drawn and not blank
         figs = drv.execute_script("""

@@ -6,7 +6,7 @@
 # (tests/test_plot.c checks the traces' colours in the pixels.)
 . "$(dirname "$0")/lib.sh"
 EX=sessions/examples
-FIGS="b_force i_point actuator knee validation"
+FIGS="b_force i_point actuator knee validation cycles"   # cycles: short_demo has full cycles
 # png_size FILE: "W H" from the IHDR chunk (bytes 16-23, big-endian)
 png_size() {
   od -An -tu1 -j16 -N8 "$1" | awk '{print $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}'
@@ -18,7 +18,7 @@ RUN="$TMP/runs/$(ls "$TMP/runs" | grep short_demo)"
 
 # Defaults: RUN_DIR/plots, 1200x800, png and svg; the files on stdout.
 expect_rc 0 "$KX" plot "$RUN"
-expect_err "10 files"
+expect_err "12 files"
 for f in $FIGS; do
   p="$RUN/plots/$f.png"
   if is_png "$p"; then ok; else bad "$p is not a PNG"; continue; fi
@@ -26,7 +26,7 @@ for f in $FIGS; do
   grep -q '<svg' "$RUN/plots/$f.svg" && ok || bad "$f.svg has no <svg"
   grep -qx "$p" "$TMP/out" && ok || bad "stdout does not list $p"
 done
-[ "$(ls -A "$RUN/plots" | wc -l)" = 10 ] && ok || bad "plots/ holds $(ls -A "$RUN/plots" | tr '\n' ' ')"
+[ "$(ls -A "$RUN/plots" | wc -l)" = 12 ] && ok || bad "plots/ holds $(ls -A "$RUN/plots" | tr '\n' ' ')"
 # each figure's trace colours are in the SVG too
 grep -q '#0072b2\|#0072B2\|rgb(  0, 114, 178)' "$RUN/plots/b_force.svg" && ok || bad "b_force.svg lacks the Bullet colour"
 
@@ -37,7 +37,7 @@ for f in $FIGS; do
 done
 [ "$(ls "$TMP/p1/sub" | grep -c svg)" = 0 ] && ok || bad "--format png wrote SVGs"
 expect_rc 0 "$KX" plot "$RUN" --out "$TMP/p2" --format svg --quiet
-[ "$(ls "$TMP/p2" | grep -c png)" = 0 ] && [ "$(ls "$TMP/p2" | grep -c svg)" = 5 ] && ok || bad "--format svg"
+[ "$(ls "$TMP/p2" | grep -c png)" = 0 ] && [ "$(ls "$TMP/p2" | grep -c svg)" = 6 ] && ok || bad "--format svg"
 
 # The safety stop.
 expect_rc 3 "$KX" run "$EX/safety_demo.yaml" --out "$TMP/runs" --quiet
@@ -45,6 +45,18 @@ SD="$TMP/runs/$(ls "$TMP/runs" | grep safety_demo)"
 expect_rc 0 "$KX" plot "$SD" --quiet
 grep -q 'safety stop at 3.83 s' "$SD/plots/actuator.svg" && ok || bad "actuator.svg lacks the stop label"
 grep -qi 'e41a1c\|rgb(228,  26,  28)' "$SD/plots/knee.svg" && ok || bad "knee.svg lacks the stop colour"
+
+# A live run's control changes: dotted orange lines at their times.
+printf 'at 5 cycle 2.0\n' > "$TMP/ctl"
+expect_rc 0 "$KX" live "$EX/short_demo.yaml" --headless --control "$TMP/ctl" --out "$TMP/live"
+LV="$TMP/live/$(ls "$TMP/live")"
+expect_rc 0 "$KX" plot "$LV" --format svg --quiet
+grep -q "stroke='rgb(230, 119,   0)' stroke-dasharray" "$LV/plots/knee.svg" && ok || bad "knee.svg does not mark the control change"
+# one min/max bucket a pixel column by default: at most ~2 points a column
+expect_rc 0 "$KX" plot "$LV" --out "$TMP/p4" --format svg --size 600x400
+grep -q 'at most [0-9]* points a trace' "$TMP/err" && ok || bad "plot printed no point count"
+pts=$(sed -n 's/.*at most \([0-9]*\) points a trace.*/\1/p' "$TMP/err")
+[ "$pts" -le 900 ] && [ "$pts" -ge 400 ] && ok || bad "600 px wide plot has $pts points a trace, want 2 a pixel column"
 
 # Refusals.
 expect_rc 2 "$KX" plot "$TMP/nosuch"; expect_err "nosuch"

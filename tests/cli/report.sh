@@ -62,6 +62,38 @@ grep -q '<video id="kx-video" controls preload="metadata" src="data:video/mp4;ba
   bad "the run's video is not embedded"
 "$PY" "$CHECK" "$TMP/video.html" "$RUN_safety_demo" >"$TMP/chk" 2>&1 && ok || bad "browser check of the video page: $(cat "$TMP/chk")"
 
+# One patient's sessions: the runs with patient.id P-007 in the order they
+# started (run.json started_utc, set here to three different days), not
+# another patient's; a name as id is refused at its location.
+mkdir -p "$TMP/pat"
+for k in 40 50 45; do
+  printf 'session: week\npatient: {id: P-007, height_m: 1.75}\nphases:\n  - {name: walk, duration_s: 5, cycle_s: 2.0, knee_deg: [0, %s], ramp_s: 1}\n' $k > "$TMP/p$k.yaml"
+  expect_rc 0 "$KX" run "$TMP/p$k.yaml" --out "$TMP/pat/$k" --quiet
+done
+sed 's/P-007/Q-1/' "$TMP/p40.yaml" > "$TMP/q.yaml"
+expect_rc 0 "$KX" run "$TMP/q.yaml" --out "$TMP/pat/q" --quiet
+mkdir -p "$TMP/patruns"
+for k in 40 50 45 q; do d=$(ls -d "$TMP/pat/$k"/*/); mv "$d" "$TMP/patruns/run-$k"; done
+grep -q '"started_utc":	"20[0-9-]*T[0-9:]*Z"' "$TMP/patruns/run-40/run.json" && ok || bad "run.json has no started_utc"
+grep -q '"id":	"P-007"' "$TMP/patruns/run-40/run.json" && ok || bad "run.json has no patient.id"
+sed -i 's/"started_utc":	"[^"]*"/"started_utc":	"2026-03-03T09:00:00Z"/' "$TMP/patruns/run-40/run.json"
+sed -i 's/"started_utc":	"[^"]*"/"started_utc":	"2026-03-01T09:00:00Z"/' "$TMP/patruns/run-50/run.json"
+sed -i 's/"started_utc":	"[^"]*"/"started_utc":	"2026-03-02T09:00:00Z"/' "$TMP/patruns/run-45/run.json"
+expect_rc 0 "$KX" report --patient P-007 --runs "$TMP/patruns" --out "$TMP/patient.html"
+grep -o 'patruns/run-[0-9q]*' "$TMP/patient.html" | tr '\n' ' ' > "$TMP/order"
+[ "$(cat "$TMP/order")" = "patruns/run-50 patruns/run-45 patruns/run-40 " ] && ok ||
+  bad "patient runs out of order: $(cat "$TMP/order")"
+offline "$TMP/patient.html"
+"$PY" "$CHECK" --patient "$TMP/patient.html" "$TMP/patruns/run-50" "$TMP/patruns/run-45" "$TMP/patruns/run-40" \
+  >"$TMP/chk" 2>&1 && ok || bad "browser check of the patient page: $(cat "$TMP/chk")"
+expect_rc 2 "$KX" report --patient NOBODY --runs "$TMP/patruns"; expect_err "no run of patient 'NOBODY'"
+expect_rc 2 "$KX" report --patient "Jane Doe" --runs "$TMP/patruns"; expect_err "only letters"
+sed 's/P-007/Jane Doe/' "$TMP/p40.yaml" > "$TMP/name.yaml"
+expect_rc 2 "$KX" validate "$TMP/name.yaml"; expect_err "name.yaml:2:15: patient.id: 'Jane Doe'"
+printf 'session: x\npatient: {id: %s}\nphases:\n  - {name: w, duration_s: 5, cycle_s: 2.0, knee_deg: [0, 40], ramp_s: 1}\n' \
+  ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456 > "$TMP/long.yaml"
+expect_rc 2 "$KX" validate "$TMP/long.yaml"; expect_err "patient.id"
+
 # Refusals.
 expect_rc 2 "$KX" report; expect_err "expected RUN_DIR"
 expect_rc 2 "$KX" report "$TMP/nosuch"; expect_err "nosuch"
