@@ -1,13 +1,12 @@
 #include "kx_html.h"
+#include "kx_file.h"
 
-#include <errno.h>
 #include <math.h>
 #include <png.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 void kx_sb_init(kx_sb *b) { memset(b, 0, sizeof *b); }
 
@@ -182,27 +181,5 @@ int kx_png_encode(const unsigned char *rgba, int w, int h, unsigned char **out,
 int kx_html_write_file(const char *path, const char *text, size_t len, char *err,
                        size_t errsz)
 {
-    char tmp[1200];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
-        snprintf(err, errsz, "%.200s: path too long", path);
-        return -1;
-    }
-    FILE *f = fopen(tmp, "wb");
-    if (!f) { snprintf(err, errsz, "%s: %s", tmp, strerror(errno)); return -1; }
-    size_t w = fwrite(text, 1, len, f);
-    int bad = w != len;
-    int e = errno;
-    if (fclose(f) != 0 && !bad) { bad = 1; e = errno; }
-    if (bad) {
-        unlink(tmp);
-        snprintf(err, errsz, "%s: %s", path, strerror(e ? e : EIO));
-        return -1;
-    }
-    if (rename(tmp, path) != 0) {
-        e = errno;
-        unlink(tmp);
-        snprintf(err, errsz, "%s: %s", path, strerror(e));
-        return -1;
-    }
-    return 0;
+    return kx_file_write_atomic(path, text, len, 0, err, errsz);
 }

@@ -37,8 +37,9 @@ void kx_sb_base64(kx_sb *b, const unsigned char *data, size_t n);
 int kx_png_encode(const unsigned char *rgba, int w, int h, unsigned char **out,
                   size_t *outlen, char *err, size_t errsz);
 
-/* Writes text to path through path.tmp renamed into place (a failed write
-** leaves no partial file).  Returns 0, or -1 with "path: reason". */
+/* Writes text to path atomically (io/kx_file: a temporary beside it
+** renamed into place; a failed write leaves no partial file).  Returns 0,
+** or -1 with "path: reason". */
 int kx_html_write_file(const char *path, const char *text, size_t len,
                        char *err, size_t errsz);
 
