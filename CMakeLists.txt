@@ -91,11 +91,21 @@ target_link_libraries(kxrender PUBLIC kxsessions
 target_include_directories(kxrender PRIVATE ${AVFORMAT_INCLUDE_DIRS}
   ${AVCODEC_INCLUDE_DIRS} ${AVUTIL_INCLUDE_DIRS})
 
-# report: compare and goldens, plots (gnuplot).
+# report: compare and goldens, plots (gnuplot), the HTML report (issue 15):
+# its page script and style sheet are compiled in as C strings by
+# report/embed.cmake; its dense overlays are PNGs (libpng).
 file(GLOB KX_REPORT_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/report/*.c)
-add_library(kxreport STATIC ${KX_REPORT_SRC})
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/kx_report_assets.c
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/kx_report_assets.c
+          -DJS=${CMAKE_SOURCE_DIR}/report/kx_report.js
+          -DCSS=${CMAKE_SOURCE_DIR}/report/kx_report.css
+          -P ${CMAKE_SOURCE_DIR}/report/embed.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/report/kx_report.js ${CMAKE_SOURCE_DIR}/report/kx_report.css
+          ${CMAKE_SOURCE_DIR}/report/embed.cmake
+  VERBATIM)
+add_library(kxreport STATIC ${KX_REPORT_SRC} ${CMAKE_BINARY_DIR}/kx_report_assets.c)
 target_include_directories(kxreport PUBLIC ${CMAKE_SOURCE_DIR}/report)
-target_link_libraries(kxreport PUBLIC kxsessions PRIVATE PkgConfig::CJSON)
+target_link_libraries(kxreport PUBLIC kxsessions PRIVATE PkgConfig::CJSON PkgConfig::PNG)
 
 # app: the command table, argument handling, one file per command, the live
 # window (Xlib) -- everything but main() as a library for tests and bench.

@@ -54,6 +54,10 @@ static const kx_usage table[] = {
       "Control commands, one a line: [at T] speed F | cycle S | range LO HI |\n"
       "pause | resume | stop | end [RAMP_S].  A stop ends the run 'stopped' with\n"
       "the cause 'operator', exit 3.\n" },
+    { "report", "RUN_DIR [--out FILE.html] [--quiet]\n"
+      "       kneexo report RUN_A RUN_B [...] [--out FILE.html]\n"
+      "       kneexo report --patient ID --runs DIR [--out FILE.html]",
+      "one self-contained HTML page per run, per comparison, per patient", "" },
     { "keys", "[--markdown]",
       "the session-script keys (the README's table)", "" },
 };

@@ -27,6 +27,7 @@ static const kx_command commands[] = {
     { "live", kx_cmd_live },
     { "compare", kx_cmd_compare },
     { "keys", kx_cmd_keys },
+    { "report", kx_cmd_report },
 };
 
 const kx_command *kx_command_find(const char *name)

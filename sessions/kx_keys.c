@@ -48,6 +48,10 @@ static const kx_key table[] = {
       "`true`: the tibia element (7) carries the patient's passive shank and foot "
       "(Winter's anthropometry: 0.061 of body mass, scaled with height)",
       "patient.limb_load" },
+    { "patient", "id", KX_KEY_STRING, "", NB, 0, 0, "none",
+      "an optional **pseudonymous** key for `kneexo report --patient ID` (1–32 letters, "
+      "digits, `-`, `_`): never a name or anything identifying — it is written in the clear "
+      "into run.json and the reports", "kx_script.patient_id" },
     { "patient", "passive", KX_KEY_MAPPING, "", NB, 0, 0, "`{model: none}`",
       "`{model: riener1999 | none, scale, damping_Nm_s_rad, ankle_deg}`, see *Patient "
       "torques* below", "kx_script.ptq.spec" },

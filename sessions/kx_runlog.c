@@ -17,7 +17,19 @@ const char kx_runlog_header[] =
     "b_fy_N,i_x_mm,i_y_mm,loop_err_mm,ref_actuator_force_N,ref_b_fx_N,ref_b_fy_N,"
     "ref_i_x_mm,ref_i_y_mm,state,hip_deg,hip_vel_deg_s,hip_acc_deg_s2,patient_torque_Nm,"
     "passive_torque_Nm,spastic_torque_Nm,voluntary_torque_Nm,resistance_torque_Nm,"
-    "ref_patient_torque_Nm";
+    "ref_patient_torque_Nm,gait_pct";
+
+
+double kx_runlog_gait_pct(double u)
+{
+    if (!isfinite(u)) return NAN;
+    double f = u - floor(u);
+    double pct = 100.0 * f;
+    /* printed with 3 decimals: 99.9996 would read 100.000, which is the
+    ** next cycle's 0 % */
+    if (pct >= 99.9995) pct = 0.0;
+    return pct;
+}
 
 /* The row's text: the same as
 **   snprintf(buf, bufsz, "%.4f,%d,%.6f,%.5f,%.4f,%.6f,%.5f,%.6f,%.6f,%.5f,%.5f,"
@@ -54,6 +66,8 @@ void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz)
         *p++ = ',';
         p = kx_fmt_fixed(p, w[i], dw[i]);
     }
+    *p++ = ',';
+    p = kx_fmt_fixed(p, kx_runlog_gait_pct(s->gait_u), 3);
     size_t n = (size_t)(p - tmp);
     if (bufsz == 0) return;
     if (n >= bufsz) n = bufsz - 1;
@@ -210,6 +224,16 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
     gmtime_r(&now, &tm);
     strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", &tm);
     cJSON_AddStringToObject(root, "written_utc", stamp);
+    /* the start: the run directory's name begins with it (kx_log) */
+    const char *base = strrchr(run_dir, '/');
+    base = base ? base + 1 : run_dir;
+    int Y, Mo, D, h, mi, se;
+    char z;
+    if (sscanf(base, "%4d%2d%2dT%2d%2d%2d%c", &Y, &Mo, &D, &h, &mi, &se, &z) == 7 && z == 'Z') {
+        char st[40];
+        snprintf(st, sizeof st, "%04d-%02d-%02dT%02d:%02d:%02dZ", Y, Mo, D, h, mi, se);
+        add_str(root, "started_utc", st);
+    }
     if (failure) add_str(root, "failure", failure);
     if (r) {
         double ts;
@@ -255,6 +279,7 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
     cJSON_AddNumberToObject(pat, "height_m", m->patient.height);
     cJSON_AddNumberToObject(pat, "mass_kg", m->patient.mass);
     cJSON_AddBoolToObject(pat, "limb_load", m->patient.limb_load);
+    if (sc->patient_id[0]) cJSON_AddStringToObject(pat, "id", sc->patient_id);
     cJSON_AddNumberToObject(pat, "femur_shift_mm", m->delta_femur * 1e3);
     cJSON *geo = cJSON_AddObjectToObject(mo, "geometry_mm");
     const kx_geometry *g = &m->geom;
