@@ -270,7 +270,7 @@ run_one() { # NAME: validates and runs $P/NAME.yaml into $P/NAME.out
   expect_rc 0 timeout "$KX_HANG_S" "$KX" validate "$P/$1.yaml"
   expect_out "valid: session 'accept', 2 phases, 6.7 s, patient 1.76 m 80.0 kg"
   expect_rc 0 timeout "$KX_HANG_S" "$KX" run "$P/$1.yaml" --out "$P/$1.out" --quiet
-  d=$(ls "$P/$1.out" 2>/dev/null | head -1)
+  d=$(runs_in "$P/$1.out" 2>/dev/null | head -1)
   if [ -n "$d" ] && [ -s "$P/$1.out/$d/samples.csv" ]; then
     cp "$P/$1.out/$d/samples.csv" "$P/$1.samples.csv"
     cp "$P/$1.out/$d/events.csv" "$P/$1.events.csv"

@@ -20,7 +20,7 @@ while read -r name script every; do
     [ -s "tests/golden/$name/events.csv" ] && ok || bad "golden $name is incomplete"
   "$KX" run "$script" --out "$TMP/runs/$name" --quiet >/dev/null 2>"$TMP/err" </dev/null; rc=$?
   [ "$rc" = 0 ] || [ "$rc" = 3 ] && ok || bad "$name: kneexo run exited $rc: $(head -c 300 "$TMP/err")"
-  run="$TMP/runs/$name/$(ls "$TMP/runs/$name" 2>/dev/null | head -1)"
+  run="$TMP/runs/$name/$(runs_in "$TMP/runs/$name" 2>/dev/null | head -1)"
   "$KX" compare "$run" "tests/golden/$name" > "$TMP/$name.cmp" 2>&1 </dev/null; rc=$?
   if [ "$rc" = 0 ]; then ok; else
     bad "$name differs from its golden (exit $rc); re-bless only if the change is intended:"

@@ -28,7 +28,7 @@ mkdir -p "$TMP/elsewhere"
 cp sessions/examples/paper.yaml "$TMP/elsewhere/"
 (cd "$TMP/elsewhere" && "$P/bin/kneexo" validate paper.yaml) >"$TMP/out" 2>"$TMP/err" && ok || bad "installed validate: $(head -c 300 "$TMP/err")"
 (cd "$TMP/elsewhere" && "$P/bin/kneexo" run paper.yaml --out runs --quiet) >"$TMP/out" 2>"$TMP/err" && ok || bad "installed run: $(head -c 300 "$TMP/err")"
-RUN="$TMP/elsewhere/runs/$(ls "$TMP/elsewhere/runs" 2>/dev/null | head -1)"
+RUN="$TMP/elsewhere/runs/$(runs_in "$TMP/elsewhere/runs" 2>/dev/null | head -1)"
 expect_rc 0 "$KX" compare "$RUN" tests/golden/paper
 mv "$P/share/kneexo/kneexo-model.yaml" "$TMP/model.yaml"
 (cd "$TMP/elsewhere" && "$P/bin/kneexo" model) >"$TMP/out" 2>"$TMP/err"; rc=$?

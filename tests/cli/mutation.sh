@@ -30,7 +30,7 @@ gf_of() {
 variant() {
   KNEEXO_ASSETS="$TMP/$1" "$KX" run "$SCRIPT" --out "$TMP/runs-$1" --quiet >/dev/null \
     2>"$TMP/err" </dev/null && ok || bad "$1: run failed: $(head -c 300 "$TMP/err")"
-  "$KX" compare "$TMP/runs-$1/$(ls "$TMP/runs-$1" | head -1)" "$G" \
+  "$KX" compare "$TMP/runs-$1/$(runs_in "$TMP/runs-$1" | head -1)" "$G" \
     > "$TMP/$1.cmp" 2>&1
   echo $? > "$TMP/$1.rc"
   awk '/^MISMATCH /{print $2}' "$TMP/$1.cmp" > "$TMP/$1.fail"

@@ -12,10 +12,10 @@
 EX=sessions/examples
 
 expect_rc 0 "$KX" run "$EX/short_demo.yaml" --out "$TMP/runs" --quiet
-RUN="$TMP/runs/$(ls "$TMP/runs" | head -1)"
+RUN="$TMP/runs/$(runs_in "$TMP/runs" | head -1)"
 [ -s "$RUN/samples.csv" ] && ok || bad "no run directory"
 expect_rc 0 "$KX" run "$EX/short_demo.yaml" --out "$TMP/runs2" --quiet
-RUN2="$TMP/runs2/$(ls "$TMP/runs2" | head -1)"
+RUN2="$TMP/runs2/$(runs_in "$TMP/runs2" | head -1)"
 keep() { (cd "$1" && ls -A | sort && cat run.json samples.csv events.csv) | cksum; }
 SUM=$(keep "$RUN"); SUM2=$(keep "$RUN2")
 

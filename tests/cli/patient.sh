@@ -22,7 +22,7 @@ done
 
 expect_rc 3 "$KX" run "$EX/spastic_patient.yaml" --out "$OUT" --quiet
 expect_err "spastic_patient.yaml:28:5: warning: phase 'faster'"
-RUN="$OUT/$(ls "$OUT")"
+RUN="$OUT/$(runs_in "$OUT")"
 grep -q ',safety_stop,"faster","force limit' "$RUN/events.csv" && ok || bad "no force stop in the faster phase"
 head -1 "$RUN/samples.csv" > "$TMP/hdr"
 for c in hip_deg hip_vel_deg_s hip_acc_deg_s2 patient_torque_Nm passive_torque_Nm \

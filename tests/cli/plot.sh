@@ -49,7 +49,7 @@ grep -qi 'e41a1c\|rgb(228,  26,  28)' "$SD/plots/knee.svg" && ok || bad "knee.sv
 # A live run's control changes: dotted orange lines at their times.
 printf 'at 5 cycle 2.0\n' > "$TMP/ctl"
 expect_rc 0 "$KX" live "$EX/short_demo.yaml" --headless --control "$TMP/ctl" --out "$TMP/live"
-LV="$TMP/live/$(ls "$TMP/live")"
+LV="$TMP/live/$(runs_in "$TMP/live")"
 expect_rc 0 "$KX" plot "$LV" --format svg --quiet
 grep -q "stroke='rgb(230, 119,   0)' stroke-dasharray" "$LV/plots/knee.svg" && ok || bad "knee.svg does not mark the control change"
 # one min/max bucket a pixel column by default: at most ~2 points a column

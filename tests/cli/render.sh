@@ -8,7 +8,7 @@ EX=sessions/examples
 command -v ffprobe >/dev/null 2>&1 || { echo "FAIL: ffprobe missing (Debian package ffmpeg)"; exit 1; }
 
 expect_rc 0 "$KX" run "$EX/short_demo.yaml" --out "$TMP/runs" --quiet
-RUN="$TMP/runs/$(ls "$TMP/runs" | head -1)"
+RUN="$TMP/runs/$(runs_in "$TMP/runs" | head -1)"
 [ -s "$RUN/samples.csv" ] && ok || bad "no run directory"
 
 # probe FILE KEY: one stream field (nb_read_frames counts decoded frames)
@@ -52,7 +52,7 @@ expect_rc 0 "$KX" snapshot "$RUN" --t 12.5 --size 200x100 --camera front
 
 # A stopped run renders too (the HUD shows HELD and the cause).
 expect_rc 3 "$KX" run "$EX/safety_demo.yaml" --out "$TMP/sruns" --quiet
-SRUN="$TMP/sruns/$(ls "$TMP/sruns" | head -1)"
+SRUN="$TMP/sruns/$(runs_in "$TMP/sruns" | head -1)"
 expect_rc 0 "$KX" render "$SRUN" --from 3.5 --size 160x120 --out "$TMP/stop.mp4" --quiet
 expect_rc 0 "$KX" snapshot "$SRUN" --t 4.5 --size 320x180 --out "$TMP/stop.png"
 

@@ -23,7 +23,7 @@ offline() {
 for s in paper short_demo safety_demo first_session progression; do
   rc=0; "$KX" run "$EX/$s.yaml" --out "$OUT/$s" --quiet >/dev/null 2>"$TMP/err" || rc=$?
   { [ "$rc" = 0 ] || { [ "$s" = safety_demo ] && [ "$rc" = 3 ]; }; } && ok || bad "run $s exited $rc"
-  RUN="$OUT/$s/$(ls "$OUT/$s")"
+  RUN="$OUT/$s/$(runs_in "$OUT/$s")"
   expect_rc 0 "$KX" report "$RUN" --out "$TMP/$s.html"
   expect_out "$TMP/$s.html"
   grep -q "report: .* MB" "$TMP/err" && ok || bad "report $s printed no sizes"
@@ -44,7 +44,7 @@ expect_rc 0 "$KX" report "$RUN_short_demo" --quiet
 # A comparison: two runs of the same script (differences all zero, same
 # script) and the paper's case (another script: noted), checked in the browser.
 "$KX" run "$EX/short_demo.yaml" --out "$OUT/again" --quiet >/dev/null 2>&1
-AGAIN="$OUT/again/$(ls "$OUT/again")"
+AGAIN="$OUT/again/$(runs_in "$OUT/again")"
 expect_rc 0 "$KX" report "$RUN_short_demo" "$AGAIN" "$RUN_paper" --out "$TMP/cmp.html"
 offline "$TMP/cmp.html"
 grep -q 'class="differs">The script (SHA-256) differs: run 1 and run 3' "$TMP/cmp.html" && ok || bad "comparison does not note the other script"

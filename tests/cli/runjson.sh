@@ -14,7 +14,7 @@ NAME=$(awk 'BEGIN { for (i = 0; i < 20; i++) printf "\303\251" }')
 printf 'session: utf\nphases:\n  - {name: %s, cycles: 1, cycle_s: 1.6, knee_deg: [0, 40], ramp_s: 1}\n  - {name: brisk, duration_s: 2, speed_kmh: 3.5, knee_deg: [0, 45], ramp_s: 1}\n' \
   "$NAME" > "$D/s.yaml"
 expect_rc 0 "$KX" run "$D/s.yaml" --out "$D/runs"
-R="$D/runs/$(ls "$D/runs" | head -1)"
+R="$D/runs/$(runs_in "$D/runs" | head -1)"
 [ -s "$R/run.json" ] && ok || bad "no run.json"
 utf8 "$R/run.json" && ok || bad "run.json is not valid UTF-8 (a path with byte 0xE9)"
 grep -q 'caf\\\\xE9' "$R/run.json" && ok || bad "run.json does not escape the 0xE9 byte as \\xE9: $(grep -m1 run_dir "$R/run.json")"

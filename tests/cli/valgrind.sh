@@ -50,7 +50,7 @@ vg_check() {
 }
 
 vg_check run 0 "$KX" run sessions/examples/paper.yaml --out "$TMP/runs" --quiet
-d="$TMP/runs/$(ls "$TMP/runs" 2>/dev/null | head -1)"
+d="$TMP/runs/$(runs_in "$TMP/runs" 2>/dev/null | head -1)"
 grep -q '"status":	"complete"' "$d/run.json" 2>/dev/null && ok || bad "valgrind run not complete"
 rows=$(($(wc -l < "$d/samples.csv" 2>/dev/null || echo 1) - 1))
 [ "$rows" = 561 ] && ok || bad "valgrind run has $rows samples, want 561"
