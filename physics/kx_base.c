@@ -1,3 +1,47 @@
 #include "kx_base.h"
 
+#include <math.h>
+#include <stddef.h>
+
 const char *const kx_camera_name[KX_NCAM] = { "side", "front", "three-quarter" };
+
+double kx_wrap_angle(double a)
+{
+    const double pi = 3.14159265358979323846;
+    if (!isfinite(a)) return a;
+    a = fmod(a, 2.0 * pi);
+    if (a <= -pi) a += 2.0 * pi;
+    else if (a > pi) a -= 2.0 * pi;
+    return a;
+}
+
+int kx_solve_dense(int n, int stride, double *A, double *b, double *x, double tiny)
+{
+#define AT(i, j) A[(size_t)(i) * (size_t)stride + (size_t)(j)]
+    for (int k = 0; k < n; k++) {
+        int piv = k;
+        double best = fabs(AT(k, k));
+        for (int i = k + 1; i < n; i++)
+            if (fabs(AT(i, k)) > best) { best = fabs(AT(i, k)); piv = i; }
+        if (!(best > tiny)) return -1;
+        if (piv != k) {
+            for (int j = k; j < n; j++) {
+                double t = AT(k, j); AT(k, j) = AT(piv, j); AT(piv, j) = t;
+            }
+            double t = b[k]; b[k] = b[piv]; b[piv] = t;
+        }
+        for (int i = k + 1; i < n; i++) {
+            double f = AT(i, k) / AT(k, k);
+            if (f == 0.0) continue;
+            for (int j = k + 1; j < n; j++) AT(i, j) -= f * AT(k, j);
+            b[i] -= f * b[k];
+        }
+    }
+    for (int i = n - 1; i >= 0; i--) {
+        double s = b[i];
+        for (int j = i + 1; j < n; j++) s -= AT(i, j) * x[j];
+        x[i] = s / AT(i, i);
+    }
+    return 0;
+#undef AT
+}

@@ -7,6 +7,10 @@
 #ifndef KX_BASE_H
 #define KX_BASE_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 enum {
     KX_EXIT_OK = 0,
     KX_EXIT_INTERNAL = 1,     /* internal failure or a failed comparison */
@@ -19,5 +23,19 @@ enum {
 ** (--camera); declared once here for sessions/ and render/. */
 enum kx_camera { KX_CAM_SIDE, KX_CAM_FRONT, KX_CAM_THREE_QUARTER, KX_NCAM };
 extern const char *const kx_camera_name[KX_NCAM];   /* "side", "front", "three-quarter" */
+
+/* An angle wrapped into (-pi, pi], rad (a non-finite angle unchanged). */
+double kx_wrap_angle(double a);
+
+/*
+** Solves A x = b (n x n, row i of A at A + i * stride) by Gaussian
+** elimination with partial pivoting; A and b are overwritten.  Returns 0,
+** or -1 when a pivot is not above tiny (singular).
+*/
+int kx_solve_dense(int n, int stride, double *A, double *b, double *x, double tiny);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -3,6 +3,7 @@
 ** Newton-Raphson, velocities and accelerations from the Jacobian.
 */
 #include "kx_kin.h"
+#include "kx_base.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -12,14 +13,6 @@
 #define NR_MAX_ITER 50
 #define NR_TOL 1e-13          /* m, residual of eq. (8) */
 
-double kx_wrap_angle(double a)
-{
-    if (!isfinite(a)) return a;
-    a = fmod(a, 2.0 * PI);
-    if (a <= -PI) a += 2.0 * PI;
-    else if (a > PI) a -= 2.0 * PI;
-    return a;
-}
 
 /* The six loop equations of eq. (8) at q. */
 static void loop_residual(const kx_model *m, const double *q, double r[6])
@@ -94,35 +87,10 @@ static void loop_hterms(const kx_model *m, const double *q, const double *qd,
          + g->AB * sin(p3 - g->beta) * w3 * w3;
 }
 
-/* Solves A x = b (n x n, row-major, n <= 7) by Gaussian elimination with
-** partial pivoting; A and b are overwritten.  Returns -1 if singular. */
+/* A x = b for the 7 x 7 systems (kx_solve_dense, kx_base.h). */
 static int solve7(int n, double A[7][7], double b[7], double x[7])
 {
-    for (int k = 0; k < n; k++) {
-        int piv = k;
-        double best = fabs(A[k][k]);
-        for (int i = k + 1; i < n; i++)
-            if (fabs(A[i][k]) > best) { best = fabs(A[i][k]); piv = i; }
-        if (!(best > 1e-14)) return -1;
-        if (piv != k) {
-            for (int j = 0; j < n; j++) {
-                double t = A[k][j]; A[k][j] = A[piv][j]; A[piv][j] = t;
-            }
-            double t = b[k]; b[k] = b[piv]; b[piv] = t;
-        }
-        for (int i = k + 1; i < n; i++) {
-            double f = A[i][k] / A[k][k];
-            if (f == 0.0) continue;
-            for (int j = k; j < n; j++) A[i][j] -= f * A[k][j];
-            b[i] -= f * b[k];
-        }
-    }
-    for (int i = n - 1; i >= 0; i--) {
-        double s = b[i];
-        for (int j = i + 1; j < n; j++) s -= A[i][j] * x[j];
-        x[i] = s / A[i][i];
-    }
-    return 0;
+    return kx_solve_dense(n, 7, &A[0][0], b, x, 1e-14);
 }
 
 /* The 7 x 7 system matrix: loop Jacobian plus the driving row (unit row on

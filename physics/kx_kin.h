@@ -12,6 +12,7 @@
 #define KX_KIN_H
 
 #include <stddef.h>
+#include "kx_base.h"
 #include "kx_model.h"
 
 enum { KX_Q_PHI1, KX_Q_S1, KX_Q_PHI3, KX_Q_PHI4, KX_Q_PHI5, KX_Q_PHI6,
@@ -86,6 +87,6 @@ void kx_kin_frame(const kx_model *m, const kx_pose *p, int body,
 double kx_kin_residual(const kx_model *m, const double q[KX_NQ]);
 
 /* Wraps an angle to (-pi, pi]. */
-double kx_wrap_angle(double a);
+/* kx_wrap_angle: kx_base.h */
 
 #endif

@@ -8,6 +8,7 @@
 ** coordinates, so the solution is the vector of Lagrange multipliers.
 */
 #include "kx_ref.h"
+#include "kx_base.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -109,35 +110,10 @@ int kx_ref_solve(const kx_model *m, const kx_pose *p, kx_ref_out *out,
         dTV += mass * (bk[i].ac[0] * bk[i].vc[0] + bk[i].ac[1] * bk[i].vc[1])
              + Izz * bk[i].w * bk[i].dw + mass * g * bk[i].vc[1];
     }
-    /* Gaussian elimination with partial pivoting. */
-    for (int k = 0; k < NX; k++) {
-        int piv = k;
-        double best = fabs(A[k][k]);
-        for (int i = k + 1; i < NX; i++)
-            if (fabs(A[i][k]) > best) { best = fabs(A[i][k]); piv = i; }
-        if (!(best > 1e-12)) {
-            snprintf(err, errsz, "reference dynamics: singular configuration "
-                     "(knee %.3f deg)", p->knee * 180.0 / 3.14159265358979323846);
-            return -1;
-        }
-        if (piv != k) {
-            for (int j = k; j < NX; j++) {
-                double t = A[k][j]; A[k][j] = A[piv][j]; A[piv][j] = t;
-            }
-            double t = b[k]; b[k] = b[piv]; b[piv] = t;
-        }
-        double inv = 1.0 / A[k][k];
-        for (int i = k + 1; i < NX; i++) {
-            double f = A[i][k] * inv;
-            if (f == 0.0) continue;
-            for (int j = k + 1; j < NX; j++) A[i][j] -= f * A[k][j];
-            b[i] -= f * b[k];
-        }
-    }
-    for (int i = NX - 1; i >= 0; i--) {
-        double s = b[i];
-        for (int j = i + 1; j < NX; j++) s -= A[i][j] * x[j];
-        x[i] = s / A[i][i];
+    if (kx_solve_dense(NX, NX, &A[0][0], b, x, 1e-12) != 0) {
+        snprintf(err, errsz, "reference dynamics: singular configuration "
+                 "(knee %.3f deg)", p->knee * 180.0 / 3.14159265358979323846);
+        return -1;
     }
     for (int j = 0; j < KX_NJOINT; j++) {
         out->joint[j][0] = x[2 * j];

@@ -13,6 +13,7 @@
 ** joint carries S1 (A = O + (S1 + L2) x1).
 */
 #include "kx_sim.h"
+#include "kx_base.h"
 
 #include <cmath>
 #include <cstdarg>
@@ -102,13 +103,6 @@ void set_err(char *err, size_t errsz, const char *fmt, ...)
     va_end(ap);
 }
 
-double wrap(double a)
-{
-    a = std::fmod(a + kPi, 2.0 * kPi);
-    if (a <= 0.0)
-        a += 2.0 * kPi;
-    return a - kPi;
-}
 
 /* Points of the linkage in the element frames (z = 0). */
 btVector3 elem_point(const kx_geometry *g, double alpha, int e, int pt)
@@ -234,7 +228,7 @@ double joint_value(int e, const double q[KX_NQ], bool rate)
     double v = q[qi[e]];
     if (e == 4) v -= q[KX_Q_PHI3];
     if (e == 6) v -= q[KX_Q_PHI5];
-    if (!rate && e != 2) v = wrap(v);
+    if (!rate && e != 2) v = kx_wrap_angle(v);
     return v;
 }
 
@@ -534,10 +528,10 @@ void read_positions(const kx_sim *s, kx_sim_out *o)
             continue;
         }
         elem_angle(s, qe[i], &phi, &w);
-        o->q[i] = wrap(phi);
+        o->q[i] = kx_wrap_angle(phi);
     }
     o->s1 = o->q[KX_Q_S1];
-    o->knee = wrap(-0.5 * kPi - o->q[KX_Q_PHI7]);
+    o->knee = kx_wrap_angle(-0.5 * kPi - o->q[KX_Q_PHI7]);
 }
 
 void read_rates(const kx_sim *s, double qd[KX_NQ])
