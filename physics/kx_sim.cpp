@@ -746,7 +746,7 @@ void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half)
 {
     const Element &e7 = s->el[7];
     const btMultiBody *mb = s->mb[e7.mb];
-    *theta = wrap(-0.5 * kPi - mb->getJointPos(e7.link));
+    *theta = kx_wrap_angle(-0.5 * kPi - mb->getJointPos(e7.link));
     *theta_vel_half = -mb->getJointVel(e7.link);
 }
 
