@@ -58,12 +58,20 @@ target_include_directories(kxsessions PUBLIC ${CMAKE_SOURCE_DIR}/sessions)
 target_link_libraries(kxsessions PUBLIC kxphysics PkgConfig::YAML)
 target_compile_definitions(kxsessions PRIVATE _POSIX_C_SOURCE=200809L)
 
+# studies: --set overrides on a script's document, study files, the study
+# database (issue 14).
+file(GLOB KX_STUDIES_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/studies/*.c)
+add_library(kxstudies STATIC ${KX_STUDIES_SRC})
+target_include_directories(kxstudies PUBLIC ${CMAKE_SOURCE_DIR}/studies)
+target_link_libraries(kxstudies PUBLIC kxsessions PkgConfig::YAML)
+target_compile_definitions(kxstudies PRIVATE _POSIX_C_SOURCE=200809L)
+
 # app: everything but main() as a library, so tests and bench can use it.
 file(GLOB KX_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 list(REMOVE_ITEM KX_APP_SRC ${CMAKE_SOURCE_DIR}/app/main.c)
 add_library(kxapp STATIC ${KX_APP_SRC})
 target_include_directories(kxapp PUBLIC ${CMAKE_SOURCE_DIR}/app)
-target_link_libraries(kxapp PUBLIC kxsessions kxphysics PkgConfig::ASSIMP PkgConfig::CJSON)
+target_link_libraries(kxapp PUBLIC kxstudies kxsessions kxphysics PkgConfig::ASSIMP PkgConfig::CJSON)
 target_compile_definitions(kxapp PUBLIC
   KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"
   KX_VERSION="${PROJECT_VERSION}")

@@ -9,6 +9,7 @@
 #include "kx_runner.h"
 #include "kx_script_check.h"
 #include "kx_session.h"
+#include "kx_session_set.h"
 #include "kx_setup.h"
 #include "kx_model_file.h"
 #include "kx_render.h"
@@ -25,15 +26,42 @@
 #define DEG (3.14159265358979323846 / 180.0)
 
 
+/* --set KEY=VALUE (or --set=KEY=VALUE): 1 taken, 0 not this flag, -1 error. */
+static int set_flag(int argc, char **argv, int *i, kx_override *ov, int *nov,
+                    char *err, size_t errsz)
+{
+    const char *a = argv[*i], *v;
+    if (!strcmp(a, "--set")) {
+        if (*i + 1 >= argc) { snprintf(err, errsz, "--set: missing KEY=VALUE"); return -1; }
+        v = argv[++*i];
+    } else if (!strncmp(a, "--set=", 6)) {
+        v = a + 6;
+    } else {
+        return 0;
+    }
+    if (*nov >= KX_OVERRIDE_MAX) {
+        snprintf(err, errsz, "--set: more than %d overrides", KX_OVERRIDE_MAX);
+        return -1;
+    }
+    if (kx_override_parse(v, &ov[*nov], err, errsz) != 0) return -1;
+    (*nov)++;
+    return 1;
+}
+
 int kx_cmd_run(int argc, char **argv)
 {
     const char *script = NULL, *out = "runs";
     int quiet = 0, video = 0;
     double rate = 0;
     char err[1024];
+    static kx_override ov[KX_OVERRIDE_MAX];
+    int nov = 0;
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int sr = set_flag(argc, argv, &i, ov, &nov, err, sizeof err);
+        if (sr < 0) return kx_cmd_fail("run", KX_EXIT_USAGE, err);
+        if (sr > 0) continue;
         if (!strcmp(a, "--out")) {
             if (!v || !*v) return kx_cmd_fail("run", KX_EXIT_USAGE, "--out: missing folder");
             out = v;
@@ -55,8 +83,10 @@ int kx_cmd_run(int argc, char **argv)
             return kx_cmd_fail("run", KX_EXIT_USAGE, "more than one session script given");
         }
     }
+    if (!script && nov > 0)
+        return kx_cmd_fail("run", KX_EXIT_USAGE, "--set needs a session script");
     kx_session s;
-    if (kx_session_load(script, &s, err, sizeof err) != 0) {
+    if (kx_session_load_set(script, ov, nov, &s, err, sizeof err) != 0) {
         kx_session_free(&s);
         return kx_cmd_fail("run", KX_EXIT_USAGE, err);
     }
@@ -91,15 +121,28 @@ int kx_cmd_run(int argc, char **argv)
 
 int kx_cmd_validate(int argc, char **argv)
 {
-    if (argc != 1) return kx_cmd_fail("validate", KX_EXIT_USAGE, "usage: kneexo validate SESSION.yaml");
-    kx_session s;
+    static kx_override ov[KX_OVERRIDE_MAX];
+    int nov = 0;
+    const char *script = NULL;
     char err[1024];
-    if (kx_session_load(argv[0], &s, err, sizeof err) != 0) {
+    for (int i = 0; i < argc; i++) {
+        int sr = set_flag(argc, argv, &i, ov, &nov, err, sizeof err);
+        if (sr < 0) return kx_cmd_fail("validate", KX_EXIT_USAGE, err);
+        if (sr > 0) continue;
+        if (script || (argv[i][0] == '-' && argv[i][1]))
+            return kx_cmd_fail("validate", KX_EXIT_USAGE,
+                               "usage: kneexo validate SESSION.yaml [--set KEY=VALUE ...]");
+        script = argv[i];
+    }
+    if (!script) return kx_cmd_fail("validate", KX_EXIT_USAGE,
+                                    "usage: kneexo validate SESSION.yaml [--set KEY=VALUE ...]");
+    kx_session s;
+    if (kx_session_load_set(script, ov, nov, &s, err, sizeof err) != 0) {
         kx_session_free(&s);
         return kx_cmd_fail("validate", KX_EXIT_USAGE, err);
     }
-    printf("%s: valid: session '%s', %d phase%s, %.1f s, patient %.2f m %.1f kg%s\n",
-           argv[0], s.script.name, s.script.nphases, s.script.nphases == 1 ? "" : "s",
+    printf("%s%s: valid: session '%s', %d phase%s, %.1f s, patient %.2f m %.1f kg%s\n",
+           script, nov ? " (with --set)" : "", s.script.name, s.script.nphases, s.script.nphases == 1 ? "" : "s",
            s.script.total_s, s.script.patient.height, s.script.patient.mass,
            s.script.patient.limb_load ? ", limb load" : "");
     for (int i = 0; i < s.script.nphases; i++) {

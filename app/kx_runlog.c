@@ -137,9 +137,22 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
     cJSON *scr = cJSON_AddObjectToObject(root, "script");
     cJSON_AddStringToObject(scr, "path", sc->path);
     char hex[65];
-    kx_sha256_hex(sc->text ? sc->text : "", sc->text ? sc->text_len : 0, hex);
-    cJSON_AddStringToObject(scr, "sha256", hex);
-    cJSON_AddStringToObject(scr, "text", sc->text ? sc->text : "");
+    if (s->nsets > 0 && s->file_text) {
+        /* The file as it is, the overrides, and the script that ran. */
+        kx_sha256_hex(s->file_text, s->file_len, hex);
+        cJSON_AddStringToObject(scr, "sha256", hex);
+        cJSON_AddStringToObject(scr, "text", s->file_text);
+        cJSON *ov = cJSON_AddArrayToObject(scr, "overrides");
+        for (int i = 0; i < s->nsets; i++)
+            cJSON_AddItemToArray(ov, cJSON_CreateString(s->sets[i]));
+        kx_sha256_hex(sc->text ? sc->text : "", sc->text ? sc->text_len : 0, hex);
+        cJSON_AddStringToObject(scr, "effective_sha256", hex);
+        cJSON_AddStringToObject(scr, "effective_text", sc->text ? sc->text : "");
+    } else {
+        kx_sha256_hex(sc->text ? sc->text : "", sc->text ? sc->text_len : 0, hex);
+        cJSON_AddStringToObject(scr, "sha256", hex);
+        cJSON_AddStringToObject(scr, "text", sc->text ? sc->text : "");
+    }
     cJSON *phs = cJSON_AddArrayToObject(scr, "phases");
     for (int i = 0; i < sc->nphases; i++) {
         const kx_phase *p = &sc->phases[i];

@@ -48,6 +48,18 @@ int kx_session_begin(const char *path, const char *text, size_t len, const char 
     return 0;
 }
 
+int kx_session_begin_text(const char *path, const char *text, size_t len,
+                          kx_session *s, char *err, size_t errsz)
+{
+    memset(s, 0, sizeof *s);
+    char p[4096];
+    snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_asset_dir());
+    if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
+    if (kx_script_load_text(text, len, path, &s->spec, &s->script, err, errsz) != 0) return -1;
+    s->have_script = 1;
+    return 0;
+}
+
 int kx_session_load(const char *path, kx_session *s, char *err, size_t errsz)
 {
     if (kx_session_begin(path, NULL, 0, NULL, s, err, errsz) != 0) return -1;
@@ -59,5 +71,8 @@ void kx_session_free(kx_session *s)
     if (s->motion) kx_motion_free(s->motion);
     if (s->have_model) kx_model_free(&s->model);
     if (s->have_script) kx_script_free(&s->script);
+    free(s->file_text);
+    for (int i = 0; i < s->nsets; i++) free(s->sets[i]);
+    free(s->sets);
     memset(s, 0, sizeof *s);
 }

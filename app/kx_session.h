@@ -19,6 +19,13 @@ typedef struct kx_session {
     kx_model model;
     kx_motion *motion;
     int have_script, have_model;
+    /* With --set overrides (kx_session_set.h): the file's own bytes and the
+    ** overrides as given ("KEY=VALUE"); script.text is then the effective
+    ** script.  NULL / 0 without overrides.  Owned, freed by kx_session_free. */
+    char *file_text;
+    size_t file_len;
+    char **sets;
+    int nsets;
 } kx_session;
 
 /*
@@ -30,6 +37,11 @@ typedef struct kx_session {
 */
 int kx_session_begin(const char *path, const char *text, size_t len, const char *name,
                      kx_session *s, char *err, size_t errsz);
+
+/* kx_session_begin from text standing for the file `path` (messages name
+** it, gait files resolve relative to its folder). */
+int kx_session_begin_text(const char *path, const char *text, size_t len,
+                          kx_session *s, char *err, size_t errsz);
 
 /* kx_session_begin (path NULL: the paper's case) then kx_session_prepare.
 ** Returns 0, or -1 with the message (all failures here are bad input:

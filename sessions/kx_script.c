@@ -629,6 +629,20 @@ int kx_script_load(const char *path, const kx_model_spec *spec,
     return rc;
 }
 
+int kx_script_load_text(const char *buf, size_t len, const char *path,
+                        const kx_model_spec *spec, kx_script *out, char *err, size_t errsz)
+{
+    char dir[1024];
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        dir[0] = '\0';
+    else if (slash == path)
+        snprintf(dir, sizeof dir, "/");
+    else
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    return load(buf, len, path, dir, spec, out, err, errsz);
+}
+
 int kx_script_paper(const kx_model_spec *spec, kx_script *out, char *err, size_t errsz)
 {
     return load(paper_yaml, sizeof paper_yaml - 1, "sessions/examples/paper.yaml (built in)",

@@ -74,6 +74,12 @@ int kx_script_load(const char *path, const kx_model_spec *spec,
 
 /* Same from a buffer (name used in messages; gait paths resolve relative to
 ** the current directory). */
+/* Same from text that stands for the file `path` (messages name it, gait
+** paths resolve relative to its folder): a script after --set overrides. */
+int kx_script_load_text(const char *buf, size_t len, const char *path,
+                        const kx_model_spec *spec, kx_script *out,
+                        char *err, size_t errsz);
+
 int kx_script_load_buffer(const char *buf, size_t len, const char *name,
                           const kx_model_spec *spec, kx_script *out,
                           char *err, size_t errsz);

@@ -1,0 +1,20 @@
+/*
+** kx_session_set — a session loaded from a script file with --set
+** overrides (studies/kx_override.h): the overrides applied to the document,
+** the effective script parsed and checked as if it were the file, every
+** message naming the file's location or the --set that wrote the value.
+*/
+#ifndef KX_SESSION_SET_H
+#define KX_SESSION_SET_H
+
+#include <stddef.h>
+#include "kx_override.h"
+#include "kx_session.h"
+
+/* Like kx_session_load(path) with n overrides (n = 0: exactly
+** kx_session_load).  0, or -1 with the message (bad input); kx_session_free
+** in either case. */
+int kx_session_load_set(const char *path, const kx_override *ov, int n, kx_session *s,
+                        char *err, size_t errsz);
+
+#endif
