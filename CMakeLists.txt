@@ -31,6 +31,7 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
 # Rendering (issue 5): OSMesa exports the GL entry points itself (compile with
 # GL_GLEXT_PROTOTYPES, never also link libGL); FFmpeg for H.264/MP4; libpng
 # for stills; FreeType for the HUD's text.
@@ -63,7 +64,8 @@ target_compile_definitions(kxsessions PRIVATE _POSIX_C_SOURCE=200809L)
 file(GLOB KX_STUDIES_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/studies/*.c)
 add_library(kxstudies STATIC ${KX_STUDIES_SRC})
 target_include_directories(kxstudies PUBLIC ${CMAKE_SOURCE_DIR}/studies)
-target_link_libraries(kxstudies PUBLIC kxsessions PkgConfig::YAML)
+target_link_libraries(kxstudies PUBLIC kxsessions PkgConfig::YAML PkgConfig::CJSON
+  PkgConfig::SQLITE m)
 target_compile_definitions(kxstudies PRIVATE _POSIX_C_SOURCE=200809L)
 
 # app: everything but main() as a library, so tests and bench can use it.

@@ -41,6 +41,7 @@ int kx_cmd_inverse(int argc, char **argv);
 int kx_cmd_simulate(int argc, char **argv);
 int kx_cmd_run(int argc, char **argv);
 int kx_cmd_validate(int argc, char **argv);
+int kx_cmd_study(int argc, char **argv);
 int kx_cmd_summary(int argc, char **argv);
 int kx_cmd_render(int argc, char **argv);     /* app/cmd_render.c */
 int kx_cmd_snapshot(int argc, char **argv);

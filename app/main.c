@@ -19,6 +19,7 @@ static const kx_command commands[] = {
     { "simulate", kx_cmd_simulate },
     { "run", kx_cmd_run },
     { "validate", kx_cmd_validate },
+    { "study", kx_cmd_study },
     { "summary", kx_cmd_summary },
     { "render", kx_cmd_render },
     { "snapshot", kx_cmd_snapshot },
@@ -51,9 +52,14 @@ static void usage(FILE *f)
 "              [--height-m H] [--mass-kg M] [--limb-load] [--dt S] [--rate HZ]\n"
 "              steady gait on the Bullet model beside the reference (CSV)\n"
 "  run         [SESSION.yaml] [--out DIR] [--quiet] [--rate HZ] [--video]\n"
+"              [--set KEY=VALUE ...]\n"
 "              simulate a session script (default: the paper's case) into a new\n"
-"              run directory under DIR (default runs/)\n"
-"  validate    SESSION.yaml      check a script without running it\n"
+"              run directory under DIR (default runs/); --set overrides a key\n"
+"              (patient.mass_kg=90, phases[1].speed_kmh=2.5)\n"
+"  validate    SESSION.yaml [--set KEY=VALUE ...]   check a script without running it\n"
+"  study       STUDY.yaml [--out DIR] [-j N] | --slurm [--partition P] [--time T]\n"
+"              [--max-parallel N]   run every variant of a study (studies/README.md)\n"
+"  study       summary|collect|status STUDY_DIR   a study's results and progress\n"
 "  summary     RUN_DIR           the summary table of a run\n"
 "  compare     RUN_DIR GOLDEN_DIR [--tol COLUMN=ABS,REL ...]\n"
 "              compare a run with a golden log (exit 1 on a mismatch)\n"

@@ -17,6 +17,8 @@ PKGS="
   libx11-dev xvfb xauth
   clang libclang-rt-14-dev
   valgrind
+  libsqlite3-dev sqlite3
+  slurmctld slurmd slurm-client munge
 "
 if [ "${1:-}" = "--check" ]; then
   # exit 0 when every package is installed, 1 otherwise (no root needed)

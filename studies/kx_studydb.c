@@ -1,0 +1,816 @@
+/*
+** kx_studydb — the study folder and study.sqlite (see kx_studydb.h).
+*/
+#include "kx_studydb.h"
+#include "kx_sha256.h"
+
+#include <cjson/cJSON.h>
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <sqlite3.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+const kx_studydb_col kx_studydb_summary_cols[] = {
+    { "t_start_s", 1 }, { "t_end_s", 1 }, { "simulated_s", 1 },
+    { "peak_force_N", 1 }, { "rms_force_N", 1 }, { "max_force_N", 1 }, { "margin_N", 1 },
+    { "work_positive_J", 1 }, { "work_negative_J", 1 }, { "peak_power_W", 1 },
+    { "peak_b_force_N", 1 }, { "max_knee_tracking_error_deg", 1 },
+    { "max_loop_violation_mm", 1 },
+    { "actuator_force_vs_ref_pct", 1 }, { "b_fx_vs_ref_pct", 1 }, { "b_fy_vs_ref_pct", 1 },
+    { "i_x_vs_ref_pct", 1 }, { "i_y_vs_ref_pct", 1 },
+    { "validation_samples", 1 }, { "steps", 1 }, { "mlcp_fallbacks", 1 },
+    { "stop_cause", 0 }, { "stop_t_s", 1 },
+    { NULL, 0 }
+};
+
+/* Summary figures per phase (phases table), from run.json summary.phases[i]. */
+static const char *const phase_fig[] = {
+    "t_start_s", "t_end_s", "peak_force_N", "rms_force_N", "work_positive_J",
+    "work_negative_J", "peak_power_W", "peak_b_force_N", "max_knee_tracking_error_deg",
+    "max_loop_violation_mm", "validation_samples", NULL
+};
+static const char *const val_names[] = { "actuator_force", "b_fx", "b_fy", "i_x", "i_y", NULL };
+
+struct kx_studydb {
+    sqlite3 *db;
+    int lockfd;
+    char dir[2048];
+    size_t nvariants;
+};
+
+static int sqlfail(sqlite3 *db, const char *what, char *err, size_t errsz)
+{
+    snprintf(err, errsz, "study.sqlite: %s: %s", what, db ? sqlite3_errmsg(db) : "?");
+    return -1;
+}
+
+static int exec(kx_studydb *d, const char *sql, char *err, size_t errsz)
+{
+    char *m = NULL;
+    if (sqlite3_exec(d->db, sql, NULL, NULL, &m) != SQLITE_OK) {
+        snprintf(err, errsz, "study.sqlite: %s", m ? m : "error");
+        sqlite3_free(m);
+        return -1;
+    }
+    return 0;
+}
+
+void kx_studydb_variant_dir(const char *dir, size_t v, char *buf, size_t bufsz)
+{
+    snprintf(buf, bufsz, "%s/v%06zu", dir, v);
+}
+
+/* "a.b[1]" as a quoted SQL identifier. */
+static void ident(const char *s, char *buf, size_t bufsz)
+{
+    size_t p = 0;
+    if (bufsz < 3) { if (bufsz) buf[0] = 0; return; }
+    buf[p++] = '"';
+    for (; *s && p + 3 < bufsz; s++) {
+        if (*s == '"') buf[p++] = '"';
+        buf[p++] = *s;
+    }
+    buf[p++] = '"';
+    buf[p] = 0;
+}
+
+static void utc_now(char *buf, size_t n)
+{
+    time_t t = time(NULL);
+    struct tm tm;
+    gmtime_r(&t, &tm);
+    strftime(buf, n, "%Y-%m-%dT%H:%M:%SZ", &tm);
+}
+
+static int take_lock(kx_studydb *d, char *err, size_t errsz, int *io)
+{
+    char p[2200];
+    snprintf(p, sizeof p, "%s/study.lock", d->dir);
+    d->lockfd = open(p, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (d->lockfd < 0) {
+        *io = 1;
+        snprintf(err, errsz, "%s: %s", p, strerror(errno));
+        return -1;
+    }
+    if (flock(d->lockfd, LOCK_EX | LOCK_NB) != 0) {
+        char pid[32] = "";
+        ssize_t n = pread(d->lockfd, pid, sizeof pid - 1, 0);
+        if (n > 0) pid[n] = 0;
+        *io = 0;
+        snprintf(err, errsz, "%s: another study process (pid %s) is using this folder",
+                 d->dir, pid[0] ? pid : "?");
+        return -1;
+    }
+    char pid[32];
+    int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+    if (ftruncate(d->lockfd, 0) != 0 || pwrite(d->lockfd, pid, (size_t)n, 0) != n) {
+        /* the pid is only a hint for the message */
+    }
+    return 0;
+}
+
+static const char schema[] =
+    "PRAGMA journal_mode=WAL;"
+    "PRAGMA synchronous=NORMAL;"
+    "CREATE TABLE IF NOT EXISTS schema_version(version INTEGER NOT NULL);"
+    "CREATE TABLE IF NOT EXISTS study(key TEXT PRIMARY KEY, value TEXT);"
+    "CREATE TABLE IF NOT EXISTS factors(factor INTEGER NOT NULL, key TEXT NOT NULL,"
+    " levels INTEGER NOT NULL, PRIMARY KEY(factor, key));"
+    "CREATE TABLE IF NOT EXISTS runs(variant_id INTEGER PRIMARY KEY REFERENCES variants,"
+    " status TEXT NOT NULL, reason TEXT, exit_code INTEGER, run_dir TEXT, wall_time_s REAL,"
+    " software TEXT, script_sha256 TEXT, effective_sha256 TEXT, collected_utc TEXT);"
+    "CREATE INDEX IF NOT EXISTS runs_status ON runs(status);";
+
+static int create_tables(kx_studydb *d, const kx_study *st, char *err, size_t errsz)
+{
+    if (exec(d, schema, err, errsz)) return -1;
+    /* summary and phases: one column per figure */
+    char sql[8192];
+    size_t p = (size_t)snprintf(sql, sizeof sql,
+        "CREATE TABLE IF NOT EXISTS summary(variant_id INTEGER PRIMARY KEY REFERENCES variants");
+    for (int i = 0; kx_studydb_summary_cols[i].name; i++)
+        p += (size_t)snprintf(sql + p, sizeof sql - p, ", %s %s", kx_studydb_summary_cols[i].name,
+                              kx_studydb_summary_cols[i].numeric ? "REAL" : "TEXT");
+    p += (size_t)snprintf(sql + p, sizeof sql - p, ");"
+        "CREATE INDEX IF NOT EXISTS summary_peak ON summary(peak_force_N);"
+        "CREATE INDEX IF NOT EXISTS summary_margin ON summary(margin_N);"
+        "CREATE TABLE IF NOT EXISTS phases(variant_id INTEGER NOT NULL REFERENCES variants,"
+        " phase INTEGER NOT NULL, name TEXT, duration_s REAL, cycle_s REAL, knee_lo_deg REAL,"
+        " knee_hi_deg REAL, ramp_s REAL, rest_s REAL");
+    for (int i = 0; phase_fig[i]; i++)
+        p += (size_t)snprintf(sql + p, sizeof sql - p, ", %s REAL", phase_fig[i]);
+    snprintf(sql + p, sizeof sql - p, ", PRIMARY KEY(variant_id, phase));"
+             "CREATE INDEX IF NOT EXISTS phases_peak ON phases(peak_force_N);");
+    if (exec(d, sql, err, errsz)) return -1;
+    if (!st) return 0;
+    /* variants: one column per factor key */
+    p = (size_t)snprintf(sql, sizeof sql,
+        "CREATE TABLE IF NOT EXISTS variants(variant_id INTEGER PRIMARY KEY, dir TEXT NOT NULL");
+    char id[600];
+    for (int i = 0; i < st->nf; i++)
+        for (int k = 0; k < st->f[i].nkeys; k++) {
+            ident(st->f[i].key[k], id, sizeof id);
+            p += (size_t)snprintf(sql + p, sizeof sql - p, ", %s", id);
+        }
+    p += (size_t)snprintf(sql + p, sizeof sql - p, ");");
+    for (int i = 0; i < st->nf; i++)
+        for (int k = 0; k < st->f[i].nkeys; k++) {
+            ident(st->f[i].key[k], id, sizeof id);
+            char iname[700];
+            char raw[320];
+            snprintf(raw, sizeof raw, "variants_f%d_%d", i, k);
+            ident(raw, iname, sizeof iname);
+            p += (size_t)snprintf(sql + p, sizeof sql - p,
+                                  "CREATE INDEX IF NOT EXISTS %s ON variants(%s);", iname, id);
+        }
+    return exec(d, sql, err, errsz);
+}
+
+/* The variants' identity: base, combine, every key and level. */
+static void definition_sha(const kx_study *st, char hex[65])
+{
+    size_t cap = 4096, n = 0;
+    char *b = malloc(cap);
+    if (!b) { hex[0] = 0; return; }
+#define ADD(s) do { size_t l_ = strlen(s) + 1; while (n + l_ > cap) { char *nb_ = realloc(b, cap *= 2); \
+    if (!nb_) { free(b); hex[0] = 0; return; } b = nb_; } memcpy(b + n, s, l_); n += l_; } while (0)
+    ADD(st->base);
+    ADD(st->rows ? "rows" : "grid");
+    for (int i = 0; i < st->nf; i++) {
+        for (int k = 0; k < st->f[i].nkeys; k++) ADD(st->f[i].key[k]);
+        for (size_t j = 0; j < st->f[i].nlev * (size_t)st->f[i].nkeys; j++) ADD(st->f[i].text[j]);
+    }
+#undef ADD
+    kx_sha256_hex(b, n, hex);
+    free(b);
+}
+
+static int meta_set(kx_studydb *d, const char *k, const char *v, char *err, size_t errsz)
+{
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(d->db, "INSERT OR REPLACE INTO study(key, value) VALUES(?, ?)", -1,
+                           &s, NULL) != SQLITE_OK)
+        return sqlfail(d->db, "study", err, errsz);
+    sqlite3_bind_text(s, 1, k, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(s, 2, v, -1, SQLITE_TRANSIENT);
+    int rc = sqlite3_step(s) == SQLITE_DONE ? 0 : sqlfail(d->db, "study", err, errsz);
+    sqlite3_finalize(s);
+    return rc;
+}
+
+void kx_studydb_meta(kx_studydb *d, const char *key, char *buf, size_t bufsz)
+{
+    sqlite3_stmt *s;
+    buf[0] = 0;
+    if (sqlite3_prepare_v2(d->db, "SELECT value FROM study WHERE key = ?", -1, &s, NULL) !=
+        SQLITE_OK)
+        return;
+    sqlite3_bind_text(s, 1, key, -1, SQLITE_TRANSIENT);
+    if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0))
+        snprintf(buf, bufsz, "%s", (const char *)sqlite3_column_text(s, 0));
+    sqlite3_finalize(s);
+}
+
+/* A number if the text is one (plain YAML number), else text. */
+static void bind_value(sqlite3_stmt *s, int i, const char *t)
+{
+    char *end;
+    double v = strtod(t, &end);
+    if (*t && !*end && isfinite(v) && strcspn(t, "xXnN") == strlen(t))
+        sqlite3_bind_double(s, i, v);
+    else
+        sqlite3_bind_text(s, i, t, -1, SQLITE_TRANSIENT);
+}
+
+static int fill_variants(kx_studydb *d, const kx_study *st, char *err, size_t errsz)
+{
+    char sql[8192], id[600];
+    size_t p = (size_t)snprintf(sql, sizeof sql, "INSERT OR REPLACE INTO variants(variant_id, dir");
+    int ncol = 0;
+    for (int i = 0; i < st->nf; i++)
+        for (int k = 0; k < st->f[i].nkeys; k++, ncol++) {
+            ident(st->f[i].key[k], id, sizeof id);
+            p += (size_t)snprintf(sql + p, sizeof sql - p, ", %s", id);
+        }
+    p += (size_t)snprintf(sql + p, sizeof sql - p, ") VALUES(?, ?");
+    for (int i = 0; i < ncol; i++) p += (size_t)snprintf(sql + p, sizeof sql - p, ", ?");
+    snprintf(sql + p, sizeof sql - p, ")");
+    if (exec(d, "BEGIN", err, errsz)) return -1;
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(d->db, sql, -1, &s, NULL) != SQLITE_OK) {
+        sqlfail(d->db, "variants", err, errsz);
+        exec(d, "ROLLBACK", err + errsz / 2, errsz / 2);
+        return -1;
+    }
+    static kx_override ov[2 * KX_STUDY_MAX_FACTORS];
+    for (size_t v = 1; v <= st->nvariants; v++) {
+        int n = kx_study_variant(st, v, ov);
+        char vd[64];
+        snprintf(vd, sizeof vd, "v%06zu", v);
+        sqlite3_bind_int64(s, 1, (sqlite3_int64)v);
+        sqlite3_bind_text(s, 2, vd, -1, SQLITE_TRANSIENT);
+        for (int i = 0; i < n; i++) bind_value(s, 3 + i, ov[i].value);
+        if (sqlite3_step(s) != SQLITE_DONE) {
+            sqlfail(d->db, "variants", err, errsz);
+            sqlite3_finalize(s);
+            exec(d, "ROLLBACK", err + errsz / 2, errsz / 2);
+            return -1;
+        }
+        sqlite3_reset(s);
+    }
+    sqlite3_finalize(s);
+    sqlite3_stmt *f;
+    if (sqlite3_prepare_v2(d->db, "INSERT OR REPLACE INTO factors(factor, key, levels) VALUES(?, ?, ?)",
+                           -1, &f, NULL) != SQLITE_OK)
+        return sqlfail(d->db, "factors", err, errsz);
+    for (int i = 0; i < st->nf; i++)
+        for (int k = 0; k < st->f[i].nkeys; k++) {
+            sqlite3_bind_int(f, 1, i);
+            sqlite3_bind_text(f, 2, st->f[i].key[k], -1, SQLITE_TRANSIENT);
+            sqlite3_bind_int64(f, 3, (sqlite3_int64)st->f[i].nlev);
+            sqlite3_step(f);
+            sqlite3_reset(f);
+        }
+    sqlite3_finalize(f);
+    return exec(d, "COMMIT", err, errsz);
+}
+
+static int open_db(kx_studydb *d, int readonly, char *err, size_t errsz, int *io)
+{
+    char p[2200];
+    snprintf(p, sizeof p, "%s/study.sqlite", d->dir);
+    int fl = readonly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    if (sqlite3_open_v2(p, &d->db, fl, NULL) != SQLITE_OK) {
+        *io = 1;
+        snprintf(err, errsz, "%s: %s", p, d->db ? sqlite3_errmsg(d->db) : "cannot open");
+        return -1;
+    }
+    sqlite3_busy_timeout(d->db, 10000);
+    return 0;
+}
+
+static size_t count_variants(kx_studydb *d)
+{
+    sqlite3_stmt *s;
+    size_t n = 0;
+    if (sqlite3_prepare_v2(d->db, "SELECT COUNT(*) FROM variants", -1, &s, NULL) == SQLITE_OK) {
+        if (sqlite3_step(s) == SQLITE_ROW) n = (size_t)sqlite3_column_int64(s, 0);
+        sqlite3_finalize(s);
+    }
+    return n;
+}
+
+int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **out, int *io,
+                    char *err, size_t errsz)
+{
+    *out = NULL;
+    *io = 0;
+    kx_studydb *d = calloc(1, sizeof *d);
+    if (!d) { snprintf(err, errsz, "out of memory"); return -1; }
+    d->lockfd = -1;
+    snprintf(d->dir, sizeof d->dir, "%s", dir);
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
+        *io = 1;
+        snprintf(err, errsz, "%s: cannot create the study folder: %s", dir, strerror(errno));
+        free(d);
+        return -1;
+    }
+    if (take_lock(d, err, errsz, io) || open_db(d, 0, err, errsz, io) ||
+        create_tables(d, st, err, errsz)) {
+        if (!*io && strstr(err, "study.sqlite")) *io = 1;
+        kx_studydb_close(d);
+        return -1;
+    }
+    char hex[65], have[128], name[200];
+    definition_sha(st, hex);
+    kx_studydb_meta(d, "definition_sha256", have, sizeof have);
+    if (have[0] && strcmp(have, hex)) {
+        kx_studydb_meta(d, "name", name, sizeof name);
+        snprintf(err, errsz, "%s holds study '%s' with other variants: give this study "
+                 "its own --out folder", dir, name);
+        kx_studydb_close(d);
+        return -1;
+    }
+    if (!have[0]) {
+        char now[32], sha[65], nv[32], outs[KX_STUDY_MAX_OUTPUTS * 64 + 1] = "";
+        utc_now(now, sizeof now);
+        kx_sha256_hex(st->text ? st->text : "", st->text_len, sha);
+        snprintf(nv, sizeof nv, "%zu", st->nvariants);
+        for (int i = 0; i < st->nout; i++) {
+            if (i) strcat(outs, " ");
+            strcat(outs, st->out[i]);
+        }
+        if (exec(d, "BEGIN", err, errsz) ||
+            meta_set(d, "name", st->name, err, errsz) ||
+            meta_set(d, "study_file", st->path, err, errsz) ||
+            meta_set(d, "study_sha256", sha, err, errsz) ||
+            meta_set(d, "study_text", st->text ? st->text : "", err, errsz) ||
+            meta_set(d, "base", st->base, err, errsz) ||
+            meta_set(d, "combine", st->rows ? "rows" : "grid", err, errsz) ||
+            meta_set(d, "variants", nv, err, errsz) ||
+            meta_set(d, "outputs", outs, err, errsz) ||
+            meta_set(d, "created_utc", now, err, errsz) ||
+            exec(d, "DELETE FROM schema_version", err, errsz) ||
+            exec(d, "INSERT INTO schema_version VALUES(1)", err, errsz) ||
+            exec(d, "COMMIT", err, errsz) || fill_variants(d, st, err, errsz) ||
+            meta_set(d, "definition_sha256", hex, err, errsz)) {
+            *io = 1;
+            kx_studydb_close(d);
+            return -1;
+        }
+    }
+    d->nvariants = count_variants(d);
+    *out = d;
+    return 0;
+}
+
+int kx_studydb_open_dir(const char *dir, int lock, kx_studydb **out, int *io,
+                        char *err, size_t errsz)
+{
+    *out = NULL;
+    *io = 0;
+    char p[2200];
+    struct stat sb;
+    snprintf(p, sizeof p, "%s/study.sqlite", dir);
+    if (stat(p, &sb) != 0) {
+        snprintf(err, errsz, "%s: no study here (%s: %s)", dir, p, strerror(errno));
+        return -1;
+    }
+    kx_studydb *d = calloc(1, sizeof *d);
+    if (!d) { snprintf(err, errsz, "out of memory"); return -1; }
+    d->lockfd = -1;
+    snprintf(d->dir, sizeof d->dir, "%s", dir);
+    if ((lock && take_lock(d, err, errsz, io)) || open_db(d, 0, err, errsz, io) ||
+        (lock && create_tables(d, NULL, err, errsz))) {
+        kx_studydb_close(d);
+        return -1;
+    }
+    char have[128];
+    kx_studydb_meta(d, "definition_sha256", have, sizeof have);
+    if (!have[0]) {
+        snprintf(err, errsz, "%s: study.sqlite holds no complete study definition", dir);
+        kx_studydb_close(d);
+        return -1;
+    }
+    d->nvariants = count_variants(d);
+    *out = d;
+    return 0;
+}
+
+size_t kx_studydb_nvariants(const kx_studydb *d) { return d->nvariants; }
+
+void kx_studydb_close(kx_studydb *d)
+{
+    if (!d) return;
+    if (d->db) sqlite3_close(d->db);
+    if (d->lockfd >= 0) close(d->lockfd);   /* releases the lock */
+    free(d);
+}
+
+/* ---- a variant's folder ---- */
+
+static char *read_small(const char *path, size_t max)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    size_t cap = 8192, n = 0;
+    char *b = malloc(cap);
+    size_t r;
+    while (b && (r = fread(b + n, 1, cap - n - 1, f)) > 0) {
+        n += r;
+        if (n + 1 >= cap) {
+            if (cap >= max) break;
+            char *nb = realloc(b, cap *= 2);
+            if (!nb) { free(b); b = NULL; }
+            else b = nb;
+        }
+    }
+    fclose(f);
+    if (b) b[n] = 0;
+    return b;
+}
+
+/* The newest run directory (name order: kx_log names them by time) holding
+** a run.json, into buf; 0 if found. */
+static int newest_run(const char *vdir, char *buf, size_t bufsz)
+{
+    DIR *dd = opendir(vdir);
+    if (!dd) return -1;
+    struct dirent *e;
+    char best[512] = "";
+    while ((e = readdir(dd))) {
+        if (e->d_name[0] == '.') continue;
+        char p[4096];
+        struct stat sb;
+        if (snprintf(p, sizeof p, "%s/%s/run.json", vdir, e->d_name) >= (int)sizeof p) continue;
+        if (stat(p, &sb) == 0 && S_ISREG(sb.st_mode) && strcmp(e->d_name, best) > 0)
+            snprintf(best, sizeof best, "%s", e->d_name);
+    }
+    closedir(dd);
+    if (!best[0]) return -1;
+    return snprintf(buf, bufsz, "%s/%s", vdir, best) < (int)bufsz ? 0 : -1;
+}
+
+static const char *jstr(const cJSON *o, const char *k)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, k);
+    return cJSON_IsString(v) ? v->valuestring : NULL;
+}
+
+static double jnum(const cJSON *o, const char *k)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, k);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+static cJSON *load_runjson(const char *rundir)
+{
+    char p[4200];
+    if (snprintf(p, sizeof p, "%s/run.json", rundir) >= (int)sizeof p) return NULL;
+    char *t = read_small(p, 64u << 20);
+    if (!t) return NULL;
+    cJSON *j = cJSON_Parse(t);
+    free(t);
+    return j;
+}
+
+static int exit_code_of(const char *vdir)
+{
+    char p[4200];
+    if (snprintf(p, sizeof p, "%s/exit_code", vdir) >= (int)sizeof p) return -1;
+    char *t = read_small(p, 64);
+    if (!t) return -1;
+    int c = -1;
+    if (sscanf(t, "%d", &c) != 1) c = -1;
+    free(t);
+    return c;
+}
+
+int kx_studydb_state(const char *dir, size_t v)
+{
+    char vdir[2200], rd[4200];
+    kx_studydb_variant_dir(dir, v, vdir, sizeof vdir);
+    int code = exit_code_of(vdir);
+    if (code < 0) return KX_VARIANT_PENDING;   /* not finished (or never started) */
+    if (newest_run(vdir, rd, sizeof rd) == 0) {
+        cJSON *j = load_runjson(rd);
+        const char *st = j ? jstr(j, "status") : NULL;
+        int fin = st && (!strcmp(st, "complete") || !strcmp(st, "stopped"));
+        cJSON_Delete(j);
+        if (fin) return KX_VARIANT_FINAL;
+    }
+    return code == 130 || code == 143 ? KX_VARIANT_PENDING : KX_VARIANT_FAILED;
+}
+
+/* The last non-empty line of child.log (the reason of a refusal or failure). */
+static void last_line(const char *vdir, char *buf, size_t bufsz)
+{
+    char p[4200];
+    buf[0] = 0;
+    if (snprintf(p, sizeof p, "%s/child.log", vdir) >= (int)sizeof p) return;
+    char *t = read_small(p, 1u << 20);
+    if (!t) return;
+    size_t n = strlen(t);
+    while (n && (t[n - 1] == '\n' || t[n - 1] == '\r' || t[n - 1] == ' ')) t[--n] = 0;
+    char *l = strrchr(t, '\n');
+    l = l ? l + 1 : t;
+    char *cr = strrchr(l, '\r');   /* a progress line: the text after the last \r */
+    if (cr) l = cr + 1;
+    snprintf(buf, bufsz, "%s", l);
+    free(t);
+}
+
+static void bind_num(sqlite3_stmt *s, int i, double v)
+{
+    if (isfinite(v)) sqlite3_bind_double(s, i, v);
+    else sqlite3_bind_null(s, i);
+}
+
+/* A summary object's value for one of the summary columns. */
+static double fig(const cJSON *u, const char *col)
+{
+    for (int k = 0; val_names[k]; k++) {
+        char nm[64];
+        snprintf(nm, sizeof nm, "%s_vs_ref_pct", val_names[k]);
+        if (!strcmp(col, nm))
+            return jnum(cJSON_GetObjectItemCaseSensitive(u, "bullet_vs_reference_error_pct"),
+                        val_names[k]);
+    }
+    return jnum(u, col);
+}
+
+static int write_rows(kx_studydb *d, size_t v, const char *status, const char *reason,
+                      int code, const char *rundir, const cJSON *j, char *err, size_t errsz)
+{
+    sqlite3_stmt *s = NULL;
+    char now[32];
+    utc_now(now, sizeof now);
+    if (exec(d, "BEGIN IMMEDIATE", err, errsz)) return -1;
+    char del[160];
+    snprintf(del, sizeof del, "DELETE FROM phases WHERE variant_id = %zu;"
+             "DELETE FROM summary WHERE variant_id = %zu;", v, v);
+    if (exec(d, del, err, errsz)) goto fail;
+    if (sqlite3_prepare_v2(d->db, "INSERT OR REPLACE INTO runs(variant_id, status, reason, "
+                           "exit_code, run_dir, wall_time_s, software, script_sha256, "
+                           "effective_sha256, collected_utc) VALUES(?,?,?,?,?,?,?,?,?,?)",
+                           -1, &s, NULL) != SQLITE_OK)
+        goto sqlerr;
+    const cJSON *scr = j ? cJSON_GetObjectItemCaseSensitive(j, "script") : NULL;
+    sqlite3_bind_int64(s, 1, (sqlite3_int64)v);
+    sqlite3_bind_text(s, 2, status, -1, SQLITE_TRANSIENT);
+    if (reason && reason[0]) sqlite3_bind_text(s, 3, reason, -1, SQLITE_TRANSIENT);
+    if (code >= 0) sqlite3_bind_int(s, 4, code);
+    if (rundir) sqlite3_bind_text(s, 5, rundir, -1, SQLITE_TRANSIENT);
+    if (j) {
+        bind_num(s, 6, jnum(j, "wall_time_s"));
+        if (jstr(j, "software")) sqlite3_bind_text(s, 7, jstr(j, "software"), -1, SQLITE_TRANSIENT);
+        const char *fsha = jstr(scr, "sha256"), *esha = jstr(scr, "effective_sha256");
+        if (fsha) sqlite3_bind_text(s, 8, fsha, -1, SQLITE_TRANSIENT);
+        if (esha || fsha) sqlite3_bind_text(s, 9, esha ? esha : fsha, -1, SQLITE_TRANSIENT);
+    }
+    sqlite3_bind_text(s, 10, now, -1, SQLITE_TRANSIENT);
+    if (sqlite3_step(s) != SQLITE_DONE) goto sqlerr;
+    sqlite3_finalize(s);
+    s = NULL;
+    const cJSON *sum = j ? cJSON_GetObjectItemCaseSensitive(j, "summary") : NULL;
+    if (cJSON_IsObject(sum)) {
+        const cJSON *tot = cJSON_GetObjectItemCaseSensitive(sum, "total");
+        const cJSON *lim = cJSON_GetObjectItemCaseSensitive(j, "device_limits");
+        const cJSON *stop = cJSON_GetObjectItemCaseSensitive(j, "safety_stop");
+        char sql[4096];
+        size_t p = (size_t)snprintf(sql, sizeof sql, "INSERT INTO summary(variant_id");
+        int nc = 0;
+        for (int i = 0; kx_studydb_summary_cols[i].name; i++, nc++)
+            p += (size_t)snprintf(sql + p, sizeof sql - p, ", %s", kx_studydb_summary_cols[i].name);
+        p += (size_t)snprintf(sql + p, sizeof sql - p, ") VALUES(?");
+        for (int i = 0; i < nc; i++) p += (size_t)snprintf(sql + p, sizeof sql - p, ", ?");
+        snprintf(sql + p, sizeof sql - p, ")");
+        if (sqlite3_prepare_v2(d->db, sql, -1, &s, NULL) != SQLITE_OK) goto sqlerr;
+        sqlite3_bind_int64(s, 1, (sqlite3_int64)v);
+        for (int i = 0; kx_studydb_summary_cols[i].name; i++) {
+            const char *c = kx_studydb_summary_cols[i].name;
+            double x;
+            if (!strcmp(c, "simulated_s") || !strcmp(c, "steps") || !strcmp(c, "mlcp_fallbacks"))
+                x = jnum(j, c);
+            else if (!strcmp(c, "max_force_N")) x = jnum(lim, "max_force_N");
+            else if (!strcmp(c, "margin_N")) x = jnum(lim, "max_force_N") - jnum(tot, "peak_force_N");
+            else if (!strcmp(c, "stop_t_s")) x = jnum(stop, "t_s");
+            else if (!strcmp(c, "stop_cause")) {
+                if (jstr(stop, "cause")) sqlite3_bind_text(s, 2 + i, jstr(stop, "cause"), -1,
+                                                           SQLITE_TRANSIENT);
+                continue;
+            } else x = fig(tot, c);
+            bind_num(s, 2 + i, x);
+        }
+        if (sqlite3_step(s) != SQLITE_DONE) goto sqlerr;
+        sqlite3_finalize(s);
+        s = NULL;
+        /* phases: the script's phase and its summary */
+        p = (size_t)snprintf(sql, sizeof sql, "INSERT INTO phases(variant_id, phase, name, "
+                             "duration_s, cycle_s, knee_lo_deg, knee_hi_deg, ramp_s, rest_s");
+        nc = 0;
+        for (int i = 0; phase_fig[i]; i++, nc++)
+            p += (size_t)snprintf(sql + p, sizeof sql - p, ", %s", phase_fig[i]);
+        p += (size_t)snprintf(sql + p, sizeof sql - p, ") VALUES(?,?,?,?,?,?,?,?,?");
+        for (int i = 0; i < nc; i++) p += (size_t)snprintf(sql + p, sizeof sql - p, ", ?");
+        snprintf(sql + p, sizeof sql - p, ")");
+        if (sqlite3_prepare_v2(d->db, sql, -1, &s, NULL) != SQLITE_OK) goto sqlerr;
+        const cJSON *sp = cJSON_GetObjectItemCaseSensitive(scr, "phases");
+        const cJSON *up = cJSON_GetObjectItemCaseSensitive(sum, "phases");
+        int np = cJSON_GetArraySize(up);
+        for (int k = 0; k < np; k++) {
+            const cJSON *a = cJSON_GetArrayItem(sp, k), *u = cJSON_GetArrayItem(up, k);
+            sqlite3_bind_int64(s, 1, (sqlite3_int64)v);
+            sqlite3_bind_int(s, 2, k);
+            const char *nm = jstr(u, "name");
+            if (nm) sqlite3_bind_text(s, 3, nm, -1, SQLITE_TRANSIENT);
+            bind_num(s, 4, jnum(a, "duration_s"));
+            bind_num(s, 5, jnum(a, "cycle_s"));
+            const cJSON *kd = cJSON_GetObjectItemCaseSensitive(a, "knee_deg");
+            bind_num(s, 6, cJSON_IsArray(kd) && cJSON_IsNumber(cJSON_GetArrayItem(kd, 0))
+                               ? cJSON_GetArrayItem(kd, 0)->valuedouble : NAN);
+            bind_num(s, 7, cJSON_IsArray(kd) && cJSON_IsNumber(cJSON_GetArrayItem(kd, 1))
+                               ? cJSON_GetArrayItem(kd, 1)->valuedouble : NAN);
+            bind_num(s, 8, jnum(a, "ramp_s"));
+            bind_num(s, 9, jnum(a, "rest_s"));
+            for (int i = 0; phase_fig[i]; i++) bind_num(s, 10 + i, jnum(u, phase_fig[i]));
+            if (sqlite3_step(s) != SQLITE_DONE) goto sqlerr;
+            sqlite3_reset(s);
+            sqlite3_clear_bindings(s);
+        }
+        sqlite3_finalize(s);
+        s = NULL;
+    }
+    if (exec(d, "COMMIT", err, errsz)) goto fail;
+    return 0;
+sqlerr:
+    sqlfail(d->db, "writing a run", err, errsz);
+fail:
+    if (s) sqlite3_finalize(s);
+    sqlite3_exec(d->db, "ROLLBACK", NULL, NULL, NULL);
+    return -1;
+}
+
+int kx_studydb_collect(kx_studydb *d, size_t v, int *state, char *status, char *err,
+                       size_t errsz)
+{
+    char vdir[2200], rd[4200], reason[1024] = "";
+    kx_studydb_variant_dir(d->dir, v, vdir, sizeof vdir);
+    int code = exit_code_of(vdir);
+    *state = kx_studydb_state(d->dir, v);
+    cJSON *j = NULL;
+    const char *st;
+    int have_run = newest_run(vdir, rd, sizeof rd) == 0;
+    if (have_run) j = load_runjson(rd);
+    if (j && jstr(j, "status")) {
+        st = jstr(j, "status");
+        if (!strcmp(st, "incomplete") && code >= 0) st = code == 130 || code == 143
+                                                         ? "interrupted" : "failed";
+        if (jstr(j, "failure")) snprintf(reason, sizeof reason, "%s", jstr(j, "failure"));
+        const cJSON *ss = cJSON_GetObjectItemCaseSensitive(j, "safety_stop");
+        if (jstr(ss, "cause")) snprintf(reason, sizeof reason, "%s", jstr(ss, "cause"));
+    } else if (code >= 0) {
+        st = code == 2 ? "refused" : code == 130 || code == 143 ? "interrupted" : "failed";
+        last_line(vdir, reason, sizeof reason);
+        if (code > 128 && code != 130 && code != 143 && !reason[0])
+            snprintf(reason, sizeof reason, "killed by signal %d", code - 128);
+    } else {
+        cJSON_Delete(j);
+        if (status) snprintf(status, 32, "pending");
+        return 0;                       /* nothing to record yet */
+    }
+    if (status) snprintf(status, 32, "%s", st);
+    /* run_dir relative to the study folder */
+    const char *rel = have_run ? rd + strlen(d->dir) + 1 : NULL;
+    int rc = write_rows(d, v, st, reason, code, rel, j, err, errsz);
+    cJSON_Delete(j);
+    return rc;
+}
+
+int kx_studydb_final(kx_studydb *d, unsigned char *final, char *err, size_t errsz)
+{
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(d->db, "SELECT variant_id FROM runs WHERE status IN "
+                           "('complete', 'stopped')", -1, &s, NULL) != SQLITE_OK)
+        return sqlfail(d->db, "runs", err, errsz);
+    while (sqlite3_step(s) == SQLITE_ROW) {
+        sqlite3_int64 v = sqlite3_column_int64(s, 0);
+        if (v >= 1 && (size_t)v <= d->nvariants) final[v] = 1;
+    }
+    sqlite3_finalize(s);
+    return 0;
+}
+
+int kx_studydb_counts(kx_studydb *d, size_t *complete, size_t *stopped, size_t *failed,
+                      char *err, size_t errsz)
+{
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(d->db, "SELECT SUM(status = 'complete'), SUM(status = 'stopped'), "
+                           "SUM(status NOT IN ('complete', 'stopped')) FROM runs", -1, &s,
+                           NULL) != SQLITE_OK)
+        return sqlfail(d->db, "runs", err, errsz);
+    if (sqlite3_step(s) == SQLITE_ROW) {
+        if (complete) *complete = (size_t)sqlite3_column_int64(s, 0);
+        if (stopped) *stopped = (size_t)sqlite3_column_int64(s, 1);
+        if (failed) *failed = (size_t)sqlite3_column_int64(s, 2);
+    }
+    sqlite3_finalize(s);
+    return 0;
+}
+
+/* The stop cause without its numbers: "actuator force over the limit". */
+static void cause_kind(const char *c, char *buf, size_t bufsz)
+{
+    size_t n = strcspn(c, ":(0123456789");
+    while (n && c[n - 1] == ' ') n--;
+    snprintf(buf, bufsz, "%.*s", (int)n, c);
+}
+
+int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
+{
+    char name[200], outs[KX_STUDY_MAX_OUTPUTS * 64 + 1];
+    kx_studydb_meta(d, "name", name, sizeof name);
+    kx_studydb_meta(d, "outputs", outs, sizeof outs);
+    size_t c = 0, st = 0, f = 0;
+    if (kx_studydb_counts(d, &c, &st, &f, err, errsz)) return -1;
+    printf("study '%s': %zu variants, %zu complete, %zu stopped, %zu failed or refused, "
+           "%zu not run\n", name, d->nvariants, c, st, f, d->nvariants - c - st - f);
+    sqlite3_stmt *fs;
+    if (sqlite3_prepare_v2(d->db, "SELECT key FROM factors ORDER BY factor, rowid", -1, &fs,
+                           NULL) != SQLITE_OK)
+        return sqlfail(d->db, "factors", err, errsz);
+    while (sqlite3_step(fs) == SQLITE_ROW) {
+        char key[KX_OVERRIDE_PATH_MAX], id[600], sql[2048];
+        snprintf(key, sizeof key, "%s", (const char *)sqlite3_column_text(fs, 0));
+        ident(key, id, sizeof id);
+        snprintf(sql, sizeof sql,
+                 "SELECT v.%s, COUNT(r.variant_id), MAX(s.peak_force_N), MIN(s.margin_N), "
+                 "SUM(r.status = 'stopped'), SUM(r.status NOT IN ('complete', 'stopped')), "
+                 "GROUP_CONCAT(DISTINCT s.stop_cause) "
+                 "FROM variants v LEFT JOIN runs r ON r.variant_id = v.variant_id "
+                 "LEFT JOIN summary s ON s.variant_id = v.variant_id "
+                 "GROUP BY v.%s ORDER BY v.%s", id, id, id);
+        sqlite3_stmt *q;
+        if (sqlite3_prepare_v2(d->db, sql, -1, &q, NULL) != SQLITE_OK) {
+            sqlite3_finalize(fs);
+            return sqlfail(d->db, "summary", err, errsz);
+        }
+        printf("\n%-16s %5s %14s %12s %8s %7s  %s\n", key, "runs", "worst_peak_N",
+               "worst_margin_N", "stopped", "failed", "stop causes");
+        while (sqlite3_step(q) == SQLITE_ROW) {
+            const char *lv = (const char *)sqlite3_column_text(q, 0);
+            char pk[32] = "-", mg[32] = "-", causes[512] = "";
+            if (sqlite3_column_type(q, 2) != SQLITE_NULL)
+                snprintf(pk, sizeof pk, "%.1f", sqlite3_column_double(q, 2));
+            if (sqlite3_column_type(q, 3) != SQLITE_NULL)
+                snprintf(mg, sizeof mg, "%.1f", sqlite3_column_double(q, 3));
+            const char *cs = (const char *)sqlite3_column_text(q, 6);
+            if (cs) {   /* distinct kinds of cause */
+                char *dup = strdup(cs), *save = NULL, *tok;
+                size_t p = 0;
+                for (tok = dup ? strtok_r(dup, ",", &save) : NULL; tok;
+                     tok = strtok_r(NULL, ",", &save)) {
+                    char k[200];
+                    cause_kind(tok, k, sizeof k);
+                    if (!strstr(causes, k) && p + strlen(k) + 3 < sizeof causes)
+                        p += (size_t)snprintf(causes + p, sizeof causes - p, "%s%s",
+                                              p ? "; " : "", k);
+                }
+                free(dup);
+            }
+            printf("%-16s %5lld %14s %12s %8lld %7lld  %s\n", lv ? lv : "(none)",
+                   (long long)sqlite3_column_int64(q, 1), pk, mg,
+                   (long long)sqlite3_column_int64(q, 4), (long long)sqlite3_column_int64(q, 5),
+                   causes);
+        }
+        sqlite3_finalize(q);
+    }
+    sqlite3_finalize(fs);
+    /* the outputs: worst of each over the study */
+    if (outs[0]) {
+        printf("\n%-30s %14s %14s %14s\n", "output", "min", "mean", "max");
+        char *save = NULL, *dup = strdup(outs);
+        for (char *o = dup ? strtok_r(dup, " ", &save) : NULL; o; o = strtok_r(NULL, " ", &save)) {
+            if (!kx_study_output_known(o)) continue;
+            char sql[512];
+            snprintf(sql, sizeof sql, "SELECT MIN(%s), AVG(%s), MAX(%s) FROM summary", o, o, o);
+            sqlite3_stmt *q;
+            if (sqlite3_prepare_v2(d->db, sql, -1, &q, NULL) == SQLITE_OK) {
+                if (sqlite3_step(q) == SQLITE_ROW && sqlite3_column_type(q, 0) != SQLITE_NULL)
+                    printf("%-30s %14.3f %14.3f %14.3f\n", o, sqlite3_column_double(q, 0),
+                           sqlite3_column_double(q, 1), sqlite3_column_double(q, 2));
+                sqlite3_finalize(q);
+            }
+        }
+        free(dup);
+    }
+    return 0;
+}

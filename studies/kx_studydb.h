@@ -1,0 +1,79 @@
+/*
+** kx_studydb — a study's folder and its database, study.sqlite (schema in
+** studies/README.md): one folder per variant (DIR/v000001, ...) holding the
+** output of a plain `kneexo run` (child.log, exit_code, the run directory),
+** and the tables variants, runs, phases, summary filled from those folders.
+**
+** One process writes the database at a time: kx_studydb_open takes an
+** exclusive lock on DIR/study.lock (refused when another study process
+** holds it), the database is in WAL mode and every collected variant is one
+** transaction, so an interrupted study leaves a consistent database.  A
+** folder holds one study: opening it for a study whose variants differ from
+** those recorded is refused.
+*/
+#ifndef KX_STUDYDB_H
+#define KX_STUDYDB_H
+
+#include <stddef.h>
+#include "kx_study.h"
+
+#define KX_STUDYDB_SCHEMA_VERSION 1
+
+/* A summary column: its name (unit in the name) and whether it is a number. */
+typedef struct kx_studydb_col { const char *name; int numeric; } kx_studydb_col;
+extern const kx_studydb_col kx_studydb_summary_cols[];   /* NULL-terminated */
+
+/* What a variant's folder says. */
+enum kx_variant_state {
+    KX_VARIANT_PENDING,        /* nothing yet (or an unfinished run) */
+    KX_VARIANT_FINAL,          /* a run.json with status complete or stopped */
+    KX_VARIANT_FAILED          /* ran and failed, or refused: run again on resume */
+};
+
+typedef struct kx_studydb kx_studydb;
+
+/* Opens (creating) DIR/study.sqlite for study st: lock, schema, the study's
+** identity checked or recorded, the variants table filled.  0, or -1 with
+** the message; *io set to 1 when the failure is I/O (exit 4), 0 when it is
+** bad input (another study in DIR, locked: exit 2). */
+int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **db, int *io,
+                    char *err, size_t errsz);
+
+/* Opens an existing study folder's database (collect, summary, status):
+** with the lock if `lock` (a writer), read-only otherwise. */
+int kx_studydb_open_dir(const char *dir, int lock, kx_studydb **db, int *io,
+                        char *err, size_t errsz);
+
+/* Number of variants recorded. */
+size_t kx_studydb_nvariants(const kx_studydb *db);
+
+/* The folder of variant v: DIR/v000001. */
+void kx_studydb_variant_dir(const char *dir, size_t v, char *buf, size_t bufsz);
+
+/* The state of variant v from its folder (no database access). */
+int kx_studydb_state(const char *dir, size_t v);
+
+/* Reads variant v's folder and writes its runs/phases/summary rows (one
+** transaction, replacing earlier rows).  *state gets the folder's state,
+** status (if not NULL, 32 bytes) the runs.status written.  0, or -1. */
+int kx_studydb_collect(kx_studydb *db, size_t v, int *state, char *status,
+                       char *err, size_t errsz);
+
+/* Fills the given array (nvariants + 1 entries, index = variant id) with 1
+** for the variants whose runs row is final (complete/stopped). */
+int kx_studydb_final(kx_studydb *db, unsigned char *final, char *err, size_t errsz);
+
+/* A study table value (name, base, ...) into buf; "" when absent. */
+void kx_studydb_meta(kx_studydb *db, const char *key, char *buf, size_t bufsz);
+
+/* Prints the per-factor-level summary (worst peak force, worst margin,
+** stops and why) to stdout. */
+int kx_studydb_print_summary(kx_studydb *db, char *err, size_t errsz);
+
+/* Counts of runs rows per status into the given variables (any may be NULL). */
+int kx_studydb_counts(kx_studydb *db, size_t *complete, size_t *stopped, size_t *failed,
+                      char *err, size_t errsz);
+
+void kx_studydb_close(kx_studydb *db);
+
+#endif
