@@ -1,0 +1,114 @@
+#!/bin/sh
+# --set overrides and kneexo study end to end: a small study with -j 2 into
+# study.sqlite, a second start that runs nothing, a refused variant recorded
+# while the others run, an interrupted study resumed, studies refused before
+# any run (a factor value out of bounds, too many variants), two studies
+# never sharing a folder.
+. "$(dirname "$0")/lib.sh"
+S=tests/studies
+B=$S/tiny_base.yaml
+q() { sqlite3 "$1/study.sqlite" "$2"; }
+# wait_for SECONDS CMD...: polls CMD until it succeeds or the deadline passes
+wait_for() {
+  t=$(( $(date +%s) + $1 )); shift
+  while ! "$@" >/dev/null 2>&1; do [ "$(date +%s)" -lt "$t" ] || return 1; sleep 0.1; done
+}
+
+# --- --set ---
+expect_rc 0 "$KX" validate $B --set patient.mass_kg=90 --set 'phases[0].knee_deg=[0, 45]'
+expect_out "patient 1.70 m 90.0 kg"
+expect_rc 2 "$KX" validate $B --set 'phases[1].speed_kmh=9.5'
+expect_err "\-\-set phases\[1\].speed_kmh=9.5: phases\[1\].speed_kmh: expected a number in \[0.5, 9\]"
+expect_rc 2 "$KX" validate $B --set patient.mas_kg=90
+expect_err "\-\-set patient.mas_kg=90: patient: unknown key 'mas_kg'"
+expect_rc 2 "$KX" validate $B --set 'phases[2].cycle_s=2'
+expect_err "phases has 2 items"
+expect_rc 2 "$KX" validate $B --set patient.mass_kg
+expect_err "expected KEY=VALUE"
+# an error elsewhere in the file keeps the file's location
+printf 'session: x\nphases:\n  - {duration_s: 3, cycle_s: 2.5, knee_deg: [0, 40], ramp_s: 9}\n' > "$TMP/bad.yaml"
+expect_rc 2 "$KX" validate "$TMP/bad.yaml" --set patient.mass_kg=80
+expect_err "$TMP/bad.yaml:3:"
+# speed_kmh replaces cycle_s; run.json records the overrides and both SHA-256s
+expect_rc 0 "$KX" run $B --set 'phases[0].speed_kmh=1.2' --set device.max_force_N=1800 --out "$TMP/r" --quiet
+J=$(ls -d "$TMP"/r/*)/run.json
+grep -q '"phases\[0\].speed_kmh=1.2"' "$J" && ok || bad "run.json lacks the override"
+grep -q '"max_force_N":	1800' "$J" && ok || bad "device.max_force_N=1800 not in effect"
+fsha=$(sha256sum $B | cut -c1-64)
+grep -q "\"sha256\":	\"$fsha\"" "$J" && ok || bad "script.sha256 is not the file's"
+grep -q '"effective_sha256":	"[0-9a-f]\{64\}"' "$J" && ok || bad "no effective_sha256"
+grep -q '"cycle_s":	2.68' "$J" && ok || bad "speed_kmh 1.2 did not replace cycle_s 2.5"
+
+# --- a small study, -j 2 ---
+O="$TMP/small"
+expect_rc 0 "$KX" study $S/small.yaml --out "$O" -j 2
+expect_err "6 variants"
+[ "$(q "$O" 'select count(*) from variants')" = 6 ] && ok || bad "variants rows"
+[ "$(q "$O" "select count(*) from runs where status = 'complete'")" = 6 ] && ok || bad "runs not all complete"
+[ "$(q "$O" 'select count(*) from phases')" = 12 ] && ok || bad "phases rows (2 per variant)"
+[ "$(q "$O" 'select version from schema_version')" = 1 ] && ok || bad "schema_version"
+# the factor values reached the runs: phase b's stride time follows its speed
+[ "$(q "$O" "select count(*) from variants v join phases p using(variant_id) where p.phase = 1 and abs(p.cycle_s - (0.52 + 0.72 / (v.\"phases[1].speed_kmh\" / 3.6))) < 1e-9")" = 6 ] \
+  && ok || bad "phase cycle_s does not follow the speed factor"
+# the taller patient needs more force at the same speed (the model scales)
+q "$O" "select s.peak_force_N from summary s join variants v using(variant_id) where v.\"phases[1].speed_kmh\" = 2 order by v.\"patient.height_m\"" > "$TMP/pk"
+sort -n "$TMP/pk" | cmp -s - "$TMP/pk" && ok || bad "peak force not increasing with height: $(cat "$TMP/pk")"
+# each variant's effective SHA-256 is that of its run.json
+v3=$(q "$O" "select effective_sha256 from runs where variant_id = 3")
+grep -q "\"effective_sha256\":	\"$v3\"" "$O/$(q "$O" 'select run_dir from runs where variant_id = 3')/run.json" \
+  && ok || bad "runs.effective_sha256 differs from run.json"
+expect_rc 0 "$KX" study summary "$O"
+expect_out "patient.height_m"; expect_out "worst_peak_N"
+# again: nothing to run
+before=$(ls "$O/v000001")
+expect_rc 0 "$KX" study $S/small.yaml --out "$O" -j 2
+expect_err "6 variants already complete, 0 to run"
+[ "$(ls "$O/v000001")" = "$before" ] && ok || bad "a complete variant ran again"
+
+# --- a refused variant is recorded, the others run ---
+O="$TMP/fail"
+expect_rc 1 "$KX" study $S/one_refused.yaml --out "$O" -j 2
+[ "$(q "$O" "select status from runs where variant_id = 2")" = refused ] && ok || bad "variant 2 not refused"
+q "$O" "select reason from runs where variant_id = 2" | grep -q "ramp_s" && ok || bad "no reason recorded"
+[ "$(q "$O" "select count(*) from runs where status = 'complete'")" = 2 ] && ok || bad "others did not run"
+[ -z "$(ls -d "$O"/v000002/*/ 2>/dev/null)" ] && ok || bad "a refused variant left a run directory"
+
+# --- refused before any run ---
+printf 'study: x\nbase: tiny_base.yaml\nfactors:\n  - key: patient.height_m\n    values: [1.7, 2.9]\n' > $S/.bad_value.yaml
+expect_rc 2 "$KX" study $S/.bad_value.yaml --out "$TMP/bv"
+expect_err "patient.height_m"; expect_err "level 2"
+[ ! -e "$TMP/bv" ] && ok || bad "a refused study created its folder"
+rm -f $S/.bad_value.yaml
+printf 'study: x\nbase: tiny_base.yaml\nfactors:\n  - key: patient.height_m\n    range: {from: 1.5, to: 1.9, steps: 1001}\n  - key: patient.mass_kg\n    range: {from: 50, to: 90, steps: 1000}\n' > "$TMP/big.yaml"
+expect_rc 2 "$KX" study "$TMP/big.yaml" --out "$TMP/big"
+expect_err "1001000 variants, more than the 1000000"
+
+# --- two studies never share a folder ---
+expect_rc 2 "$KX" study $S/one_refused.yaml --out "$TMP/small"
+expect_err "holds study 'small' with other variants"
+if command -v flock >/dev/null; then
+  expect_rc 2 flock "$TMP/small/study.lock" "$KX" study $S/small.yaml --out "$TMP/small"
+  expect_err "another study process"
+fi
+
+# --- interrupted, then resumed ---
+O="$TMP/intr"
+"$KX" study $S/resume.yaml --out "$O" -j 2 > "$TMP/intr.out" 2>&1 &
+pid=$!
+# interrupt once a variant is done and two more are running
+wait_for 120 grep -qx 0 "$O/v000001/exit_code" && ok || bad "first variant never finished"
+wait_for 60 test -d "$O/v000003" && ok || bad "third variant never started"
+kill -INT $pid
+wait $pid; rc=$?
+[ "$rc" = 130 ] && ok || bad "interrupted study exit $rc, want 130: $(tail -3 "$TMP/intr.out")"
+grep -q "interrupted" "$TMP/intr.out" && ok || bad "no interrupted message"
+# every child reaped: each started variant has its exit status
+for d in "$O"/v*; do [ -f "$d/exit_code" ] && ok || bad "$d: child not reaped"; done
+ndone=$(q "$O" "select count(*) from runs where status = 'complete'")
+[ "$ndone" -ge 1 ] && [ "$ndone" -lt 6 ] && ok || bad "after the interrupt $ndone complete"
+keep=$(ls "$O/v000001")
+expect_rc 0 "$KX" study $S/resume.yaml --out "$O" -j 2
+expect_err "$ndone variant.* already complete, $((6 - ndone)) to run"
+[ "$(q "$O" "select count(*) from runs where status = 'complete'")" = 6 ] && ok || bad "resume did not complete"
+[ "$(ls "$O/v000001")" = "$keep" ] && ok || bad "resume ran a complete variant again"
+done_tests
