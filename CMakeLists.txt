@@ -130,6 +130,11 @@ foreach(sh ${KX_CLI_TESTS})
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()
 
+# The Slurm test exits 77 (skipped) when not root or without Slurm.
+if(TEST cli_slurm)
+  set_tests_properties(cli_slurm PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # The CI stages as tests (scripts/test.sh turns them on): each uses both
 # cores, so ctest runs it alone.  sanitize.sh builds build-asan without these
 # options, so the suite it runs does not contain itself.
