@@ -317,6 +317,14 @@ int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **out, int *
     if (!d) { snprintf(err, errsz, "out of memory"); return -1; }
     d->lockfd = -1;
     snprintf(d->dir, sizeof d->dir, "%s", dir);
+    /* the folder and its parents */
+    char part[2048];
+    for (size_t i = 1; dir[i] && i < sizeof part - 1; i++)
+        if (dir[i] == '/') {
+            memcpy(part, dir, i);
+            part[i] = 0;
+            if (mkdir(part, 0777) != 0 && errno != EEXIST) break;
+        }
     if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
         *io = 1;
         snprintf(err, errsz, "%s: cannot create the study folder: %s", dir, strerror(errno));
