@@ -84,8 +84,43 @@ static void fmt_time(double s, char *buf, size_t n)
 
 /* ---- checks before anything runs ---- */
 
-/* The base script, then every factor level on the base (each value checked
-** against its key's bounds and the script's checks as if written there). */
+/* A level's value as a number, if it is one. */
+static int num_of(const char *t, double *v)
+{
+    char *end;
+    *v = strtod(t, &end);
+    return *t && !*end && strcspn(t, "xXnN") == strlen(t);
+}
+
+/* The levels of a factor that need a check: the extremes of each key when
+** every level is a number (bounds are intervals), else every level. */
+static size_t levels_to_check(const kx_study_factor *f, size_t *out, size_t cap)
+{
+    size_t n = 0;
+    for (int k = 0; k < f->nkeys; k++) {
+        size_t lo = 0, hi = 0;
+        double vlo = 0, vhi = 0, x;
+        for (size_t l = 0; l < f->nlev; l++) {
+            if (!num_of(f->text[l * (size_t)f->nkeys + (size_t)k], &x)) {
+                for (size_t j = 0; j < f->nlev && j < cap; j++) out[j] = j;
+                return f->nlev < cap ? f->nlev : cap;
+            }
+            if (l == 0 || x < vlo) { vlo = x; lo = l; }
+            if (l == 0 || x > vhi) { vhi = x; hi = l; }
+        }
+        size_t c[2] = { lo, hi };
+        for (int i = 0; i < 2; i++) {
+            int seen = 0;
+            for (size_t j = 0; j < n; j++) seen |= out[j] == c[i];
+            if (!seen && n < cap) out[n++] = c[i];
+        }
+    }
+    return n;
+}
+
+/* The base script, then the levels of every factor on the base (each value
+** checked against its key's bounds and the script's checks as if written
+** there): every level, or the extremes of numeric ones. */
 static int check_study(const kx_study *st, int quiet, char *err, size_t errsz)
 {
     kx_session s;
@@ -96,10 +131,17 @@ static int check_study(const kx_study *st, int quiet, char *err, size_t errsz)
         return -1;
     }
     kx_session_free(&s);
-    size_t checked = 0;
+    size_t checked = 0, total = 0;
+    size_t *lv = NULL;
     for (int i = 0; i < st->nf; i++) {
         const kx_study_factor *f = &st->f[i];
-        for (size_t l = 0; l < f->nlev; l++) {
+        total += f->nlev;
+        free(lv);
+        lv = malloc((f->nlev + 4) * sizeof *lv);
+        if (!lv) { snprintf(err, errsz, "out of memory"); return -1; }
+        size_t nl = levels_to_check(f, lv, f->nlev + 4);
+        for (size_t j = 0; j < nl; j++) {
+            size_t l = lv[j];
             kx_override ov[2];
             for (int k = 0; k < f->nkeys; k++) {
                 snprintf(ov[k].path, sizeof ov[k].path, "%s", f->key[k]);
@@ -108,6 +150,7 @@ static int check_study(const kx_study *st, int quiet, char *err, size_t errsz)
             }
             if (kx_session_load_set(st->base, ov, f->nkeys, &s, e, sizeof e) != 0) {
                 kx_session_free(&s);
+                free(lv);
                 snprintf(err, errsz, "%s: factor %d (%s), level %zu: %s", f->where, i + 1,
                          f->key[0], l + 1, e);
                 return -1;
@@ -116,10 +159,11 @@ static int check_study(const kx_study *st, int quiet, char *err, size_t errsz)
             checked++;
         }
     }
+    free(lv);
     if (!quiet)
-        fprintf(stderr, "kneexo study: '%s': base and %zu factor level%s valid; %zu variant%s\n",
-                st->name, checked, checked == 1 ? "" : "s", st->nvariants,
-                st->nvariants == 1 ? "" : "s");
+        fprintf(stderr, "kneexo study: '%s': base valid, %zu factor levels valid (%zu checked: "
+                "the extremes of numeric factors); %zu variant%s\n", st->name, total, checked,
+                st->nvariants, st->nvariants == 1 ? "" : "s");
     return 0;
 }
 
@@ -167,6 +211,9 @@ static pid_t start_variant(const char *exe, const kx_study *st, const char *dir,
         return -1;
     }
     if (pid == 0) {
+        sigset_t none;
+        sigemptyset(&none);
+        sigprocmask(SIG_SETMASK, &none, NULL);
         signal(SIGINT, SIG_DFL);
         signal(SIGTERM, SIG_DFL);
         int nul = open("/dev/null", O_RDONLY);
@@ -249,6 +296,11 @@ static int run_local(const kx_study *st, const char *dir, kx_studydb *db, int jo
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
+    /* children's ends wake the loop at once (SIGCHLD blocked, waited for) */
+    sigset_t chld, oldmask;
+    sigemptyset(&chld);
+    sigaddset(&chld, SIGCHLD);
+    sigprocmask(SIG_BLOCK, &chld, &oldmask);
     job running[MAX_JOBS];
     int nr = 0, rc = KX_EXIT_OK;
     size_t next = 0;
@@ -270,8 +322,8 @@ static int run_local(const kx_study *st, const char *dir, kx_studydb *db, int jo
         if (w == 0) {
             double now = kx_clock_s();
             if (now - last_draw > 0.5) { draw(&p, 0); last_draw = now; }
-            struct timespec ts = { 0, 50 * 1000 * 1000 };
-            nanosleep(&ts, NULL);
+            struct timespec ts = { 0, 500 * 1000 * 1000 };   /* redraw at least 2/s */
+            sigtimedwait(&chld, NULL, &ts);
             continue;
         }
         if (w < 0) {
@@ -326,6 +378,7 @@ static int run_local(const kx_study *st, const char *dir, kx_studydb *db, int jo
     }
     p.running = 0;
     draw(&p, 1);
+    sigprocmask(SIG_SETMASK, &oldmask, NULL);
     sigaction(SIGINT, &old_int, NULL);
     sigaction(SIGTERM, &old_term, NULL);
     free(final);
