@@ -756,16 +756,17 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
                            NULL) != SQLITE_OK)
         return sqlfail(d->db, "factors", err, errsz);
     while (sqlite3_step(fs) == SQLITE_ROW) {
-        char key[KX_OVERRIDE_PATH_MAX], id[600], sql[2048];
+        char key[KX_OVERRIDE_PATH_MAX], id[600], sql[4096];
         snprintf(key, sizeof key, "%s", (const char *)sqlite3_column_text(fs, 0));
         ident(key, id, sizeof id);
-        snprintf(sql, sizeof sql,
+        int sl = snprintf(sql, sizeof sql,
                  "SELECT v.%s, COUNT(r.variant_id), MAX(s.peak_force_N), MIN(s.margin_N), "
                  "SUM(r.status = 'stopped'), SUM(r.status NOT IN ('complete', 'stopped')), "
                  "GROUP_CONCAT(DISTINCT s.stop_cause) "
                  "FROM variants v LEFT JOIN runs r ON r.variant_id = v.variant_id "
                  "LEFT JOIN summary s ON s.variant_id = v.variant_id "
                  "GROUP BY v.%s ORDER BY v.%s", id, id, id);
+        if (sl < 0 || sl >= (int)sizeof sql) continue;
         sqlite3_stmt *q;
         if (sqlite3_prepare_v2(d->db, sql, -1, &q, NULL) != SQLITE_OK) {
             sqlite3_finalize(fs);

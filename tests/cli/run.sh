@@ -56,7 +56,12 @@ expect_rc 0 "$KX" validate "$EX/first_session.yaml"; expect_out "valid"
 K="$TMP/killed"
 "$KX" run "$EX/first_session.yaml" --out "$K" --quiet >/dev/null 2>&1 &
 pid=$!
-sleep 1.5
+# kill it once it has logged some rows (polled with a deadline: under load
+# a fixed sleep may come before the run directory exists)
+t_end=$(( $(date +%s) + 120 ))
+until [ "$(cat "$K"/*/samples.csv 2>/dev/null | wc -l)" -gt 20 ] || [ "$(date +%s)" -ge $t_end ]; do
+  sleep 0.1
+done
 kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 KD="$K/$(ls "$K")"
 [ -f "$KD/run.json" ] && ok || bad "killed run has no run.json"
