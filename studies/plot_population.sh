@@ -20,8 +20,8 @@ set title 'First session, 50 patients (MONICA BMI 27.9 ± 4.0): peak actuator fo
 set xlabel 'patient height (m)'
 set ylabel 'peak |actuator force| (N)'
 set grid
-set key top left
-set yrange [0:$LIMIT * 1.08]
+set key top left horizontal
+set yrange [0:$LIMIT * 1.22]
 plot '$T/true.dat' using 1:2 with points pt 7 ps 1.1 lc rgb '#c0392b' title 'limb load', \
      '$T/false.dat' using 1:2 with points pt 5 ps 1.0 lc rgb '#2471a3' title 'no limb load', \
      $LIMIT with lines lw 2 dt 2 lc rgb '#555555' title 'device limit'
