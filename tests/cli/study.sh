@@ -74,11 +74,10 @@ q "$O" "select reason from runs where variant_id = 2" | grep -q "ramp_s" && ok |
 [ -z "$(ls -d "$O"/v000002/*/ 2>/dev/null)" ] && ok || bad "a refused variant left a run directory"
 
 # --- refused before any run ---
-printf 'study: x\nbase: tiny_base.yaml\nfactors:\n  - key: patient.height_m\n    values: [1.7, 2.9]\n' > $S/.bad_value.yaml
-expect_rc 2 "$KX" study $S/.bad_value.yaml --out "$TMP/bv"
+printf 'study: x\nbase: %s/tiny_base.yaml\nfactors:\n  - key: patient.height_m\n    values: [1.7, 2.9]\n' "$(pwd)/$S" > "$TMP/bad_value.yaml"
+expect_rc 2 "$KX" study "$TMP/bad_value.yaml" --out "$TMP/bv"
 expect_err "patient.height_m"; expect_err "level 2"
 [ ! -e "$TMP/bv" ] && ok || bad "a refused study created its folder"
-rm -f $S/.bad_value.yaml
 printf 'study: x\nbase: tiny_base.yaml\nfactors:\n  - key: patient.height_m\n    range: {from: 1.5, to: 1.9, steps: 1001}\n  - key: patient.mass_kg\n    range: {from: 50, to: 90, steps: 1000}\n' > "$TMP/big.yaml"
 expect_rc 2 "$KX" study "$TMP/big.yaml" --out "$TMP/big"
 expect_err "1001000 variants, more than the 1000000"
