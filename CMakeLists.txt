@@ -26,6 +26,11 @@ if(KX_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libkneexo (a shared library of physics + io + sessions) is made of the
+# same objects as the static layers, so they are position independent.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
@@ -45,46 +50,112 @@ pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(X11 REQUIRED IMPORTED_TARGET x11)
 find_package(Threads REQUIRED)
 
-# physics: the model, kinematics, reference dynamics, gait law, Bullet shim.
+# The layers (README, "Layout"): each folder one static library, depending
+# only on the layers below it:
+#   physics <- io <- sessions <- {render, report} <- app
+# physics: the model, mesh mass properties, kinematics, reference dynamics,
+# gait law, the Bullet shim, kx_base.h.  No files, YAML or GL.
 file(GLOB KX_PHYSICS_SRC CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/physics/*.c ${CMAKE_SOURCE_DIR}/physics/*.cpp)
 add_library(kxphysics STATIC ${KX_PHYSICS_SRC})
 target_include_directories(kxphysics PUBLIC ${CMAKE_SOURCE_DIR}/physics)
 target_link_libraries(kxphysics PUBLIC PkgConfig::BULLET m)
 
-# sessions: YAML reading, scripts, motion law, runner, logs.
+# io: YAML reading, the model file, mesh import (assimp), gait CSV, PNG,
+# SHA-256, atomic file replacement, checked numbers from text, the clock,
+# the assets.
+file(GLOB KX_IO_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/io/*.c)
+add_library(kxio STATIC ${KX_IO_SRC})
+target_include_directories(kxio PUBLIC ${CMAKE_SOURCE_DIR}/io)
+target_link_libraries(kxio PUBLIC kxphysics
+  PRIVATE PkgConfig::YAML PkgConfig::ASSIMP PkgConfig::PNG)
+target_compile_definitions(kxio PUBLIC
+  KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"
+  KX_VERSION="${PROJECT_VERSION}")
+
+# sessions: scripts, checks, motion law, runner, session, live control, the
+# run directory written (kx_log, kx_runlog) and read (kx_runread).
 file(GLOB KX_SESSIONS_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sessions/*.c)
 add_library(kxsessions STATIC ${KX_SESSIONS_SRC})
 target_include_directories(kxsessions PUBLIC ${CMAKE_SOURCE_DIR}/sessions)
-target_link_libraries(kxsessions PUBLIC kxphysics PkgConfig::YAML)
-target_compile_definitions(kxsessions PRIVATE _POSIX_C_SOURCE=200809L)
+target_link_libraries(kxsessions PUBLIC kxio PRIVATE PkgConfig::CJSON)
+
+# render: renderer (OSMesa), HUD (FreeType), video (FFmpeg through dlopen,
+# its own thread), replay of a run directory.  FFmpeg only for its headers:
+# kx_video.c loads the libraries with dlopen (linking libavcodec pulls
+# libhwy, whose start-up code stops valgrind).
+file(GLOB KX_RENDER_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/*.c)
+add_library(kxrender STATIC ${KX_RENDER_SRC})
+target_include_directories(kxrender PUBLIC ${CMAKE_SOURCE_DIR}/render)
+target_link_libraries(kxrender PUBLIC kxsessions
+  PRIVATE PkgConfig::OSMESA PkgConfig::FREETYPE Threads::Threads ${CMAKE_DL_LIBS})
+target_include_directories(kxrender PRIVATE ${AVFORMAT_INCLUDE_DIRS}
+  ${AVCODEC_INCLUDE_DIRS} ${AVUTIL_INCLUDE_DIRS})
+
+# report: compare and goldens, plots (gnuplot), the HTML report (issue 15):
+# its page script and style sheet are compiled in as C strings by
+# report/embed.cmake; its dense overlays are PNGs (libpng).
+file(GLOB KX_REPORT_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/report/*.c)
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/kx_report_assets.c
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/kx_report_assets.c
+          -DJS=${CMAKE_SOURCE_DIR}/report/kx_report.js
+          -DCSS=${CMAKE_SOURCE_DIR}/report/kx_report.css
+          -P ${CMAKE_SOURCE_DIR}/report/embed.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/report/kx_report.js ${CMAKE_SOURCE_DIR}/report/kx_report.css
+          ${CMAKE_SOURCE_DIR}/report/embed.cmake
+  VERBATIM)
+add_library(kxreport STATIC ${KX_REPORT_SRC} ${CMAKE_BINARY_DIR}/kx_report_assets.c)
+target_include_directories(kxreport PUBLIC ${CMAKE_SOURCE_DIR}/report)
+target_link_libraries(kxreport PUBLIC kxsessions PRIVATE PkgConfig::CJSON PkgConfig::PNG)
 
 # studies: --set overrides on a script's document, study files, the study
-# database (issue 14).
+# database (issue 14).  Beside render and report, on sessions only.
 file(GLOB KX_STUDIES_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/studies/*.c)
 add_library(kxstudies STATIC ${KX_STUDIES_SRC})
 target_include_directories(kxstudies PUBLIC ${CMAKE_SOURCE_DIR}/studies)
-target_link_libraries(kxstudies PUBLIC kxsessions PkgConfig::YAML PkgConfig::CJSON
-  PkgConfig::SQLITE m)
+target_link_libraries(kxstudies PUBLIC kxsessions
+  PRIVATE PkgConfig::YAML PkgConfig::CJSON PkgConfig::SQLITE m)
 target_compile_definitions(kxstudies PRIVATE _POSIX_C_SOURCE=200809L)
 
-# app: everything but main() as a library, so tests and bench can use it.
+# app: the command table, argument handling, one file per command, the live
+# window (Xlib) -- everything but main() as a library for tests and bench.
 file(GLOB KX_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 list(REMOVE_ITEM KX_APP_SRC ${CMAKE_SOURCE_DIR}/app/main.c)
 add_library(kxapp STATIC ${KX_APP_SRC})
 target_include_directories(kxapp PUBLIC ${CMAKE_SOURCE_DIR}/app)
-target_link_libraries(kxapp PUBLIC kxstudies kxsessions kxphysics PkgConfig::ASSIMP PkgConfig::CJSON)
-target_compile_definitions(kxapp PUBLIC
-  KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"
-  KX_VERSION="${PROJECT_VERSION}")
-# kxapp's renderer, video encoder (its own thread), PNG and HUD (issue 5).
-# FFmpeg only for its headers: app/kx_video.c loads the libraries with dlopen
-# (linking libavcodec pulls libhwy, whose start-up code stops valgrind).
-target_link_libraries(kxapp PUBLIC PkgConfig::OSMESA PkgConfig::PNG
-  PkgConfig::FREETYPE Threads::Threads ${CMAKE_DL_LIBS})
-target_include_directories(kxapp PRIVATE ${AVFORMAT_INCLUDE_DIRS}
-  ${AVCODEC_INCLUDE_DIRS} ${AVUTIL_INCLUDE_DIRS})
-target_link_libraries(kxapp PUBLIC PkgConfig::X11)
+target_link_libraries(kxapp PUBLIC kxrender kxreport kxstudies kxsessions
+  PRIVATE PkgConfig::X11 PkgConfig::OSMESA PkgConfig::FREETYPE Threads::Threads)
+
+# libkneexo: physics + io + sessions as one shared library for other
+# programs (installed with its public headers and kneexo.pc; Bullet,
+# assimp, libyaml, libpng and cJSON are private to it: no header of it
+# includes theirs).
+add_library(libkneexo SHARED $<TARGET_OBJECTS:kxphysics> $<TARGET_OBJECTS:kxio>
+  $<TARGET_OBJECTS:kxsessions>)
+set_target_properties(libkneexo PROPERTIES OUTPUT_NAME kneexo LINKER_LANGUAGE CXX
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(libkneexo PRIVATE PkgConfig::BULLET PkgConfig::YAML
+  PkgConfig::ASSIMP PkgConfig::PNG PkgConfig::CJSON m)
+
+# The layer a program needs: every kx_*.h it includes names its folder's
+# library (a test links only the layers it uses; kx_test.h is the tests').
+function(kx_layers_of src out)
+  file(STRINGS ${src} incs REGEX "^#include \"kx_[A-Za-z0-9_]+\\.h\"")
+  set(libs)
+  foreach(line ${incs})
+    string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" h "${line}")
+    foreach(layer physics io sessions render report studies app)
+      if(EXISTS ${CMAKE_SOURCE_DIR}/${layer}/${h})
+        list(APPEND libs kx${layer})
+      endif()
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES libs)
+  if(NOT libs)
+    set(libs kxapp)
+  endif()
+  set(${out} ${libs} PARENT_SCOPE)
+endfunction()
 
 # libFuzzer targets (scripts/fuzz.sh configures a clang build with this on).
 if(KX_FUZZ)
@@ -94,6 +165,23 @@ endif()
 add_executable(kneexo app/main.c)
 target_link_libraries(kneexo PRIVATE kxapp)
 set_target_properties(kneexo PROPERTIES LINKER_LANGUAGE CXX)
+
+# Installation: the command, the data folder (found at run time by
+# io/kx_assets.c: $KNEEXO_DATA, then ../share/kneexo beside the executable
+# or the library, then the source tree), the library, headers, kneexo.pc.
+install(TARGETS kneexo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/kneexo
+        PATTERN meshgen EXCLUDE)
+install(TARGETS libkneexo LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+file(GLOB KX_PUBLIC_HEADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/physics/*.h
+     ${CMAKE_SOURCE_DIR}/io/*.h ${CMAKE_SOURCE_DIR}/sessions/*.h)
+install(FILES ${KX_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kneexo)
+# kneexo.pc is relocatable: its prefix is found from where it lies
+# (${pcfiledir}), so `cmake --install --prefix DIR` works anywhere.
+string(REGEX REPLACE "[^/]+" ".." KX_PC_UP "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+configure_file(${CMAKE_SOURCE_DIR}/scripts/kneexo.pc.in ${CMAKE_BINARY_DIR}/kneexo.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/kneexo.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
 
 # Mesh generator (regenerates assets/meshes/*.obj).
 if(EXISTS ${CMAKE_SOURCE_DIR}/assets/meshgen/kx_meshgen.c)
@@ -117,7 +205,8 @@ foreach(src ${KX_TEST_SRC})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-  target_link_libraries(${name} PRIVATE kxapp)
+  kx_layers_of(${src} layers)
+  target_link_libraries(${name} PRIVATE ${layers})
   set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()

@@ -15,7 +15,7 @@
 int kx_cmd_plot(int argc, char **argv)
 {
     const char *dir = NULL, *out = NULL;
-    kx_plot_opts o = { 1200, 800, KX_PLOT_PNG | KX_PLOT_SVG, 20000, NULL };
+    kx_plot_opts o = { 1200, 800, KX_PLOT_PNG | KX_PLOT_SVG, 0, NULL };
     int quiet = 0;
     char err[4096];
     for (int i = 0; i < argc; i++) {
@@ -48,8 +48,7 @@ int kx_cmd_plot(int argc, char **argv)
         } else if (!strcmp(a, "--quiet")) {
             quiet = 1;
         } else if (a[0] == '-' && a[1]) {
-            snprintf(err, sizeof err, "unknown option '%s'", a);
-            return kx_cmd_fail("plot", KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option("plot", a);
         } else if (!dir) {
             dir = a;
         } else {

@@ -699,8 +699,7 @@ int kx_cmd_study(int argc, char **argv)
         } else if (!strcmp(a, "--slurm")) {
             slurm = 1;
         } else if (a[0] == '-' && a[1]) {
-            snprintf(err, sizeof err, "unknown option '%s'\n%s", a, usage);
-            return kx_cmd_fail("study", KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option("study", a);
         } else if (!path) {
             path = a;
         } else {

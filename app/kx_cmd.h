@@ -6,15 +6,9 @@
 #define KX_CMD_H
 
 #include <stdio.h>
+#include "kx_base.h"   /* KX_EXIT_* */
 #include "kx_model.h"
 
-enum {
-    KX_EXIT_OK = 0,
-    KX_EXIT_INTERNAL = 1,     /* internal failure or a failed comparison */
-    KX_EXIT_USAGE = 2,        /* bad input or usage */
-    KX_EXIT_SAFETY = 3,       /* a safety stop */
-    KX_EXIT_IO = 4            /* an I/O failure */
-};
 
 typedef struct kx_command {
     const char *name;
@@ -30,6 +24,11 @@ int kx_cmd_patient_flag(int argc, char **argv, int *i, kx_patient *p,
 
 /* Prints "kneexo CMD: MSG" to stderr and returns code. */
 int kx_cmd_fail(const char *cmd, int code, const char *msg);
+
+/* An unknown option: "kneexo CMD: unknown option 'ARG' (did you mean
+** '--FLAG'?)", the nearest of the command's flags (kx_usage); returns
+** KX_EXIT_USAGE. */
+int kx_cmd_unknown_option(const char *cmd, const char *arg);
 
 /* Flushes stdout; on a write error reports it and returns KX_EXIT_IO. */
 int kx_cmd_finish_stdout(const char *cmd);
@@ -48,6 +47,8 @@ int kx_cmd_snapshot(int argc, char **argv);
 int kx_cmd_plot(int argc, char **argv);
 int kx_cmd_compare(int argc, char **argv);
 int kx_cmd_live(int argc, char **argv);
+int kx_cmd_keys(int argc, char **argv);       /* app/cmd_keys.c */
+int kx_cmd_report(int argc, char **argv);    /* app/cmd_report.c */
 
 /* Runs a prepared session into a new run directory under out_dir; returns
 ** the exit code.  The run directory's path goes to run_dir if non-NULL. */

@@ -10,7 +10,7 @@ KX=$(realpath "${1:-build/kneexo}")
 W=$(mktemp -d "${TMPDIR:-/tmp}/kxbench.XXXXXX")
 trap 'rm -rf "$W"' EXIT
 now() { date +%s.%N; }
-B=bench/session_60s.yaml
+B=bench/study_session_60s.yaml
 
 t0=$(now)
 "$KX" study bench/study_40.yaml --out "$W/study" -j 2 --quiet

@@ -1,7 +1,7 @@
-# A 60 s session for the study throughput benchmark (bench/bench_study.sh).
+# The 60-second limb-load session of issue 11's start-up benchmark
+# (build/bench_startup): a whole process, start-up and log included, at the
+# default settings.
 session: bench 60 s
-patient: {height_m: 1.70, mass_kg: 72}
+patient: {height_m: 1.70, mass_kg: 72, limb_load: true}
 phases:
-  - {name: walk, duration_s: 60, speed_kmh: 1.5, knee_deg: [0, 50], ramp_s: 3}
-output:
-  log_rate_hz: 100
+  - {name: training, duration_s: 60, speed_kmh: 1.5, knee_deg: [0, 55], ramp_s: 5}

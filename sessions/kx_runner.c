@@ -3,9 +3,11 @@
 ** monitor, samples and events to a sink.
 */
 #include "kx_runner.h"
-#include "kx_bullet.h"
+#include "kx_sim.h"
 #include "kx_kin.h"
+#include "kx_patient.h"
 #include "kx_ref.h"
+#include "kx_thigh.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -16,6 +18,9 @@
 
 const char *const kx_val_name[KX_NVAL] = {
     "actuator_force", "b_fx", "b_fy", "i_x", "i_y"
+};
+const char *const kx_part_name[KX_NPART] = {
+    "gravity_inertia_N", "passive_N", "spastic_N", "voluntary_N", "resistance_N"
 };
 const char *const kx_run_status_name[] = { "running", "complete", "stopped", "failed" };
 
@@ -39,6 +44,8 @@ struct kx_runner {
     int state;
     double t_stop, t_hold_end;
     char cause[520];
+    int operator_stop;      /* 1: stopped on request (live "stop") */
+    char op_command[200];   /* the request's text */
     int ev_emitted;
     kx_run_summary total;
     kx_run_summary *phase;
@@ -46,7 +53,38 @@ struct kx_runner {
     int last_phase;
     double next_progress_t;
     int fallbacks;
+    /* patient torques (issue 12): off in the paper's case */
+    int pat_on;
+    kx_patient_run pat;
+    kx_patient_torque pat_m, pat_c;   /* this step's, on Bullet's knee / the command */
+    double hip;                       /* rad, fixed thigh */
+    kx_thigh thigh;                   /* the thigh's motion (a copy: a stop changes it) */
+    double psi[3];                    /* the thigh at this step: rad, rad/s, rad/s^2 */
+    /* The command evaluated for t_{n+1} in the last step, reused as the
+    ** sample of t_n in this one while the motion's revision is unchanged
+    ** (one motion-law evaluation per step instead of two). */
+    kx_motion_sample next_ms;
+    double next_t;
+    unsigned long next_rev;
+    int next_have;
 };
+
+/* Before the Bullet step at t: the thigh's frame and the patient's torques,
+** applied to Bullet. */
+static void patient_before_step(kx_runner *r, double t)
+{
+    kx_motion_sample c;
+    double th, vh, ankle;
+    kx_motion_eval(r->mo, t, &c);
+    kx_thigh_eval(&r->thigh, &c, r->psi, &ankle);
+    if (r->thigh.curve) kx_sim_set_frame(r->sim, r->psi[0], r->psi[1], r->psi[2]);
+    if (!r->pat_on) return;
+    kx_patient_run_frame(&r->pat, r->psi, ankle);
+    kx_sim_knee_now(r->sim, &th, &vh);
+    kx_patient_run_step(&r->pat, t, c.theta, c.theta_d, c.theta_dd, th, vh, &r->pat_m,
+                        &r->pat_c);
+    kx_sim_set_knee_torque(r->sim, r->pat_m.total);
+}
 
 static void summary_init(kx_run_summary *u)
 {
@@ -72,6 +110,21 @@ static void summary_step(kx_run_summary *u, double t, double dt, double F,
     if (bmag > u->peak_b) u->peak_b = bmag;
     if (track > u->max_track_err) u->max_track_err = track;
     if (loop > u->max_loop_err) u->max_loop_err = loop;
+}
+
+static void summary_patient(kx_run_summary *u, double dt, double tau, double P)
+{
+    if (fabs(tau) > u->peak_patient_torque) u->peak_patient_torque = fabs(tau);
+    if (P > 0) u->patient_work_pos += P * dt; else u->patient_work_neg += P * dt;
+}
+
+/* The peak |reference force| and its parts at that instant. */
+static void summary_parts(kx_run_summary *u, double t, double F, const double part[KX_NPART])
+{
+    if (!isfinite(F) || fabs(F) <= fabs(u->peak_ref_force)) return;
+    u->peak_ref_force = F;
+    u->peak_ref_t = t;
+    memcpy(u->peak_ref_part, part, sizeof u->peak_ref_part);
 }
 
 static void summary_val(kx_run_summary *u, const double sim[KX_NVAL],
@@ -167,6 +220,33 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
         return -1;
     }
     kx_sim_set_force_limit(r->sim, s->limits.force_max);
+    r->hip = s->ptq.hip;
+    r->thigh = s->ptq.thigh;
+    r->psi[0] = r->hip;
+    if (r->thigh.curve && !r->thigh.hip) {
+        snprintf(err, errsz, "thigh motion curve: the hip curve is not loaded "
+                 "(kx_script_load_thigh)");
+        kx_runner_destroy(r);
+        return -1;
+    }
+    if (r->hip != 0.0) kx_sim_set_hip(r->sim, r->hip);
+    if (kx_patient_active(&s->ptq.spec)) {
+        kx_patient_spec ps = s->ptq.spec;
+        ps.limb_mass = m->limb.mass;
+        ps.limb_com[0] = m->limb.com[0];
+        ps.limb_com[1] = m->limb.com[1];
+        ps.limb_izz = m->limb.inertia[2][2];
+        ps.gravity = m->gravity;
+        ps.hip = r->hip;
+        ps.knee_H[0] = m->geom.H[0];
+        ps.knee_H[1] = m->geom.H[1];
+        if (kx_patient_run_init(&r->pat, &ps, dt) != 0) {
+            snprintf(err, errsz, "out of memory");
+            kx_runner_destroy(r);
+            return -1;
+        }
+        r->pat_on = 1;
+    }
     memcpy(r->ref_q, p0.q, sizeof r->ref_q);
     r->ref_have = 1;
     *out = r;
@@ -191,11 +271,20 @@ static int emit_events_until(kx_runner *r, double t, char *err, size_t errsz)
     return 0;
 }
 
+/* Starts a controlled stop.  Returns 0, or -1 with err; *io (may be NULL)
+** is set to 1 only when the failure was the sink's (the log's I/O), not the
+** motion's refusal to plan the stop. */
 static int begin_stop(kx_runner *r, double t_event, double t_stop,
                       const char *kind, const char *cause, int phase,
-                      char *err, size_t errsz)
+                      int *io, char *err, size_t errsz)
 {
     char msg[300];
+    if (r->thigh.curve) {
+        /* the thigh stops with the knee, from its own state at t_stop */
+        kx_motion_sample at;
+        kx_motion_eval(r->mo, t_stop, &at);
+        kx_thigh_stop(&r->thigh, &at, t_stop, KX_RUN_STOP_S);
+    }
     if (kx_motion_stop(r->mo, t_stop, KX_RUN_STOP_S, msg, sizeof msg) != 0) {
         snprintf(err, errsz, "controlled stop: %s", msg);
         return -1;
@@ -205,8 +294,10 @@ static int begin_stop(kx_runner *r, double t_event, double t_stop,
     r->t_hold_end = t_stop + KX_RUN_STOP_S + KX_RUN_HOLD_S;
     snprintf(r->cause, sizeof r->cause, "%s", cause);
     if (r->sink.event &&
-        r->sink.event(r->sink.ud, t_event, kind, phase, cause, err, errsz) != 0)
+        r->sink.event(r->sink.ud, t_event, kind, phase, cause, err, errsz) != 0) {
+        if (io) *io = 1;
         return -1;
+    }
     return 0;
 }
 
@@ -216,10 +307,17 @@ int kx_runner_request_stop(kx_runner *r, const char *cause, char *err, size_t er
         snprintf(err, errsz, "already stopping");
         return -1;
     }
+    /* Honoured at once: in the pre-roll (before t = 0) the stop starts at
+    ** the session's start, from rest. */
     double t = (double)r->k * r->dt;
-    int rc = begin_stop(r, t, t + r->dt, "control", cause,
-                        r->last_phase < 0 ? 0 : r->last_phase, err, errsz);
-    if (rc == 0) r->cause[0] = 0;   /* a requested stop is not a safety stop */
+    double t_event = t < 0 ? 0 : t, t_stop = t < 0 ? 0 : t + r->dt;
+    int rc = begin_stop(r, t_event, t_stop, "control", cause,
+                        r->last_phase < 0 ? 0 : r->last_phase, NULL, err, errsz);
+    if (rc == 0) {
+        r->cause[0] = 0;            /* a requested stop is not a safety stop */
+        r->operator_stop = 1;
+        snprintf(r->op_command, sizeof r->op_command, "%s", cause);
+    }
     return rc;
 }
 
@@ -246,10 +344,17 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
 
         /* The command at t_{n+1}. */
         kx_pose pc;
-        kx_motion_sample mc;
+        kx_motion_sample mc, ms;
         double q1[KX_NQ];
+        int have_ms = r->next_have && r->next_t == t;
+        if (have_ms) ms = r->next_ms;
+        unsigned long ms_rev = r->next_rev;
         memcpy(q1, r->cmd_q, sizeof q1);
+        r->next_rev = kx_motion_revision(r->mo);
         kx_motion_eval(r->mo, t1, &mc);
+        r->next_ms = mc;
+        r->next_t = t1;
+        r->next_have = 1;
         double s1_next = r->s1_n;
         int reach = kx_kin_solve_knee(r->m, mc.theta, q1, &pc, msg, sizeof msg);
         if (reach == 0) {
@@ -258,7 +363,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         } else if (r->state == ST_RUNNING && t >= 0) {
             char cause[500];
             snprintf(cause, sizeof cause, "command out of reach: %s", msg);
-            if (begin_stop(r, t, t1, "safety_stop", cause, mc.phase, err, errsz) != 0) {
+            if (begin_stop(r, t, t1, "safety_stop", cause, mc.phase, io_failure,
+                           err, errsz) != 0) {
                 r->status = KX_RUN_FAILED;
                 return r->status;
             }
@@ -268,6 +374,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             return r->status;
         }
         kx_sim_out so;
+        if (r->pat_on || r->thigh.curve) patient_before_step(r, t);
         if (kx_sim_step(r->sim, r->s1_n, (s1_next - r->s1_n) / dt, &so, msg,
                         sizeof msg) != 0) {
             snprintf(err, errsz, "t = %.4f s: Bullet: %s", t, msg);
@@ -277,10 +384,11 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         double s1_cmd_n = r->s1_n;
         r->s1_n = s1_next;
         r->k++;
+        if (r->pat_on) kx_patient_run_measured(&r->pat, t, so.knee_vel);
         if (t < -1e-12) continue;   /* pre-roll: not logged */
 
-        kx_motion_sample ms;
-        kx_motion_eval(r->mo, t, &ms);
+        if (!have_ms || ms_rev != kx_motion_revision(r->mo))
+            kx_motion_eval(r->mo, t, &ms);
         int ph = ms.phase;
         if (ph < 0) ph = 0;
         if (ph >= r->nphase) ph = r->nphase - 1;
@@ -313,8 +421,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                 snprintf(cause, sizeof cause, "knee velocity: %.1f deg/s over %.1f deg/s",
                          so.knee_vel / DEG, L->knee_vel_max / DEG);
             if (cause[0] &&
-                begin_stop(r, t, t1, "safety_stop", cause, ph, err, errsz) != 0) {
-                if (io_failure) *io_failure = 1;
+                begin_stop(r, t, t1, "safety_stop", cause, ph, io_failure, err, errsz) != 0) {
+                /* an I/O failure only if the log failed (begin_stop says) */
                 r->status = KX_RUN_FAILED;
                 return r->status;
             }
@@ -325,12 +433,17 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         }
 
         double power = so.actuator_force * so.s1_vel;
-        double bmag = hypot(so.reaction[KX_SIM_J_B][0], so.reaction[KX_SIM_J_B][1]);
+        double bmag = hypot(so.reaction[KX_J_B][0], so.reaction[KX_J_B][1]);
         double track = fabs(so.knee - ms.theta);
         summary_step(&r->total, t, dt, so.actuator_force, power, bmag, track, so.loop_err_max);
         summary_step(&r->phase[ph], t, dt, so.actuator_force, power, bmag, track,
                      so.loop_err_max);
         r->last_phase = ph;
+        if (r->pat_on) {
+            double pp = r->pat_m.total * so.knee_vel;
+            summary_patient(&r->total, dt, r->pat_m.total, pp);
+            summary_patient(&r->phase[ph], dt, r->pat_m.total, pp);
+        }
 
         /* k was incremented: this sample is step k-1, logged on multiples */
         if (((r->k - 1) % r->steps_per_sample) == 0) {
@@ -341,6 +454,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             smp.knee_cmd = ms.theta;
             smp.knee_cmd_vel = ms.theta_d;
             smp.knee_cmd_acc = ms.theta_dd;
+            smp.gait_u = ms.u;
             smp.knee = so.knee;
             smp.knee_vel = so.knee_vel;
             smp.s1_cmd = s1_cmd_n;
@@ -348,21 +462,48 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             smp.s1_vel = so.s1_vel;
             smp.force = so.actuator_force;
             smp.power = power;
-            smp.b[0] = so.reaction[KX_SIM_J_B][0];
-            smp.b[1] = so.reaction[KX_SIM_J_B][1];
+            smp.b[0] = so.reaction[KX_J_B][0];
+            smp.b[1] = so.reaction[KX_J_B][1];
             smp.i[0] = so.pt[KX_PT_I][0];
             smp.i[1] = so.pt[KX_PT_I][1];
             smp.loop_err = so.loop_err_max;
-            for (int j = 0; j < KX_SIM_NJOINT && j < 9; j++) {
+            for (int j = 0; j < KX_NJOINT; j++) {
                 smp.react[j][0] = so.reaction[j][0];
                 smp.react[j][1] = so.reaction[j][1];
             }
             smp.state = state;
+            smp.hip = r->psi[0];
+            smp.hip_vel = r->psi[1];
+            smp.hip_acc = r->psi[2];
+            smp.patient_torque = r->pat_m.total;
+            smp.passive_torque = r->pat_m.passive;
+            smp.spastic_torque = r->pat_m.spastic;
+            smp.voluntary_torque = r->pat_m.voluntary;
+            smp.resistance_torque = r->pat_m.resistance;
             kx_pose pr;
             kx_ref_out ro;
-            if (kx_ref_at_knee(r->m, ms.theta, ms.theta_d, ms.theta_dd,
-                               r->ref_have ? r->ref_q : NULL, &pr, &ro, msg,
-                               sizeof msg) == 0) {
+            kx_ref_load ld = { r->pat_on ? r->pat_c.total : 0.0, r->psi[0], r->psi[1],
+                               r->psi[2] };
+            if (kx_ref_at_knee_load(r->m, ms.theta, ms.theta_d, ms.theta_dd,
+                                    r->ref_have ? r->ref_q : NULL, &ld, &pr, &ro, msg,
+                                    sizeof msg) == 0) {
+                /* the force is linear in the knee torque: dF/dtau = -1/(dS1/dtheta) */
+                double part[KX_NPART] = { ro.actuator_force, 0, 0, 0, 0 };
+                kx_pose pu = pr;
+                if (r->pat_on && kx_kin_rates_knee(r->m, &pu, 1.0, 0.0, msg, sizeof msg) == 0 &&
+                    pu.qd[KX_Q_S1] != 0.0) {
+                    double c = -1.0 / pu.qd[KX_Q_S1];
+                    part[KX_PART_PASSIVE] = c * r->pat_c.passive;
+                    part[KX_PART_SPASTIC] = c * r->pat_c.spastic;
+                    part[KX_PART_VOLUNTARY] = c * r->pat_c.voluntary;
+                    part[KX_PART_RESISTANCE] = c * r->pat_c.resistance;
+                    part[KX_PART_GRAVITY_INERTIA] = ro.actuator_force - c * r->pat_c.total;
+                }
+                smp.ref_patient_torque = ld.knee_torque;
+                if (state == ST_RUNNING) {
+                    summary_parts(&r->total, t, ro.actuator_force, part);
+                    summary_parts(&r->phase[ph], t, ro.actuator_force, part);
+                }
                 memcpy(r->ref_q, pr.q, sizeof r->ref_q);
                 r->ref_have = 1;
                 smp.ref_force = ro.actuator_force;
@@ -398,9 +539,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             r->next_progress_t = t + 0.25;
         }
     }
-    /* Finished.  A stop the operator asked for (no safety cause) ends a
-    ** complete run. */
-    if (r->status == KX_RUN_STOPPED && !r->cause[0]) r->status = KX_RUN_COMPLETE;
+    /* Finished.  A stop the operator asked for is a stop too (status
+    ** stopped), told from a safety stop by its cause, "operator". */
     double t_fin = (double)(r->k - 1) * dt;
     r->fallbacks = kx_sim_fallbacks(r->sim);
     if (r->status == KX_RUN_COMPLETE && emit_events_until(r, t_fin + 1.0, err, errsz) != 0) {
@@ -412,8 +552,10 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
     for (int i = 0; i < r->nphase; i++) summary_finish(&r->phase[i]);
     if (r->sink.event) {
         char detail[560];
+        const char *why = r->cause[0] ? r->cause
+                        : r->status == KX_RUN_STOPPED && r->operator_stop ? "operator" : "";
         snprintf(detail, sizeof detail, "%s%s%s", kx_run_status_name[r->status],
-                 r->cause[0] ? ": " : "", r->cause);
+                 why[0] ? ": " : "", why);
         if (r->sink.event(r->sink.ud, t_fin, "end",
                           r->last_phase < 0 ? 0 : r->last_phase, detail, err, errsz) != 0) {
             if (io_failure) *io_failure = 1;
@@ -432,6 +574,12 @@ const char *kx_runner_stop_cause(const kx_runner *r, double *t_stop)
     if (t_stop) *t_stop = r->cause[0] ? r->t_stop : NAN;
     return r->cause;
 }
+int kx_runner_operator_stop(const kx_runner *r, double *t_stop, const char **command)
+{
+    if (t_stop) *t_stop = r->operator_stop ? r->t_stop : NAN;
+    if (command) *command = r->operator_stop ? r->op_command : "";
+    return r->operator_stop;
+}
 const kx_run_summary *kx_runner_total(const kx_runner *r) { return &r->total; }
 const kx_run_summary *kx_runner_phase(const kx_runner *r, int i)
 {
@@ -444,6 +592,7 @@ void kx_runner_destroy(kx_runner *r)
 {
     if (!r) return;
     if (r->sim) kx_sim_destroy(r->sim);
+    if (r->pat_on) kx_patient_run_free(&r->pat);
     free(r->phase);
     free(r);
 }

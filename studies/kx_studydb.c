@@ -2,6 +2,7 @@
 ** kx_studydb — the study folder and study.sqlite (see kx_studydb.h).
 */
 #include "kx_studydb.h"
+#include "kx_latest.h"
 #include "kx_sha256.h"
 
 #include <cjson/cJSON.h>
@@ -447,7 +448,8 @@ static char *read_small(const char *path, size_t max)
 }
 
 /* The newest run directory (name order: kx_log names them by time) holding
-** a run.json, into buf; 0 if found. */
+** a run.json, into buf; 0 if found.  The latest link is skipped: the run
+** directory itself is recorded. */
 static int newest_run(const char *vdir, char *buf, size_t bufsz)
 {
     DIR *dd = opendir(vdir);
@@ -455,7 +457,7 @@ static int newest_run(const char *vdir, char *buf, size_t bufsz)
     struct dirent *e;
     char best[512] = "";
     while ((e = readdir(dd))) {
-        if (e->d_name[0] == '.') continue;
+        if (e->d_name[0] == '.' || kx_latest_is_link(e->d_name)) continue;
         char p[4096];
         struct stat sb;
         if (snprintf(p, sizeof p, "%s/%s/run.json", vdir, e->d_name) >= (int)sizeof p) continue;

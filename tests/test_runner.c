@@ -20,6 +20,7 @@ typedef struct cap {
     double max_state_force;     /* |F| after the stop */
     double knee_at_stop, knee_min_after;
     int stopped_seen;
+    double last_hip_vel, hip_vel_max;  /* issue 12: the thigh at the end, while running */
 } cap;
 
 static int on_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
@@ -29,6 +30,8 @@ static int on_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
     if (c->n > 0 && !(s->t > c->t_prev)) c->monotone = 0;
     c->t_prev = s->t;
     c->n++;
+    c->last_hip_vel = s->hip_vel;
+    if (fabs(s->hip_vel) > c->hip_vel_max) c->hip_vel_max = fabs(s->hip_vel);
     if (s->state == 2) {
         if (!c->stopped_seen) { c->stopped_seen = 1; c->knee_at_stop = s->knee; c->knee_min_after = s->knee; }
         if (s->knee < c->knee_min_after) c->knee_min_after = s->knee;
@@ -108,6 +111,42 @@ static void paper_case(int limb)
     kx_session_free(&s);
 }
 
+/* Issue 12: the paper's cycle with the limb load and patient torques;
+** Bullet (passive and spastic on its own knee) against the reference (all on
+** the command), the same limits as the paper's rows. */
+static void patient_case(const char *label, const char *patient_extra, const char *thigh,
+                         const char *knee)
+{
+    char yaml[1024];
+    snprintf(yaml, sizeof yaml,
+             "session: patient\nsteady: true\n"
+             "patient: {height_m: 1.70, mass_kg: 72, limb_load: true%s%s}\n%s"
+             "phases:\n  - {name: cycle, cycles: 1, cycle_s: 2.8%s}\n",
+             patient_extra[0] ? ", " : "", patient_extra, thigh, knee);
+    kx_session s;
+    cap c;
+    kx_runner *r = NULL;
+    int st = run_buffer(yaml, &s, &c, &r);
+    CHECK(st == KX_RUN_COMPLETE);
+    if (r) {
+        const kx_run_summary *u = kx_runner_total(r);
+        printf("patient %-12s:", label);
+        for (int j = 0; j < KX_NVAL; j++) {
+            printf(" %s %.2e %%", kx_val_name[j], u->val_err_pct[j]);
+            CHECK(u->val_err_pct[j] <= 0.1);
+        }
+        printf("; loop %.2e mm; tracking %.2e deg; peak patient torque %.2f N m; "
+               "peak force %.1f N\n", u->max_loop_err * 1e3, u->max_track_err / DEG,
+               u->peak_patient_torque, u->peak_force);
+        CHECK(u->max_loop_err <= 1e-6);
+        CHECK(u->max_track_err <= 0.05 * DEG);
+        if (patient_extra[0]) CHECK(u->peak_patient_torque > 0.5);  /* really there */
+        CHECK(u->val_n == 561);
+    }
+    kx_runner_destroy(r);
+    kx_session_free(&s);
+}
+
 static void safety_stop(void)
 {
     /* A force limit that a heavy patient's slow high-range walk passes. */
@@ -139,10 +178,81 @@ static void safety_stop(void)
     kx_session_free(&s);
 }
 
+/* Issue 12: the spastic patient's catch trips the force limit in the faster
+** phase and stops inside the range; without the reflex it completes. */
+static void spastic_stop(void)
+{
+    for (int gain = 10; gain >= 0; gain -= 10) {
+        char yaml[1024];
+        snprintf(yaml, sizeof yaml,
+                 "session: spastic\n"
+                 "patient: {height_m: 1.70, mass_kg: 72, limb_load: true,\n"
+                 "  spasticity: {gain_Nm_s_rad: %d, threshold_deg_s: 60, delay_s: 0.04}}\n"
+                 "device: {max_force_N: 1500}\n"
+                 "phases:\n"
+                 "  - {name: slow, duration_s: 12, cycle_s: 4.0, knee_deg: [0, 50], ramp_s: 2}\n"
+                 "  - {name: faster, duration_s: 12, cycle_s: 2.4, knee_deg: [0, 60], ramp_s: 3}\n",
+                 gain);
+        kx_session s;
+        cap c;
+        kx_runner *r = NULL;
+        int st = run_buffer(yaml, &s, &c, &r);
+        if (gain) {
+            double ts;
+            CHECK(st == KX_RUN_STOPPED);
+            CHECK(r && strstr(kx_runner_stop_cause(r, &ts), "force limit") != NULL);
+            CHECK(ts > 12.0);                                  /* in the faster phase */
+            CHECK(r && kx_runner_phase(r, 0)->peak_force < 1500.0 * 0.5);
+            CHECK(r && kx_runner_phase(r, 1)->peak_patient_torque > 5.0);
+            /* stopped inside the phase's range */
+            CHECK(c.stopped_seen && c.knee_min_after >= 0.0);
+            printf("spastic catch: force stop at %.3f s, peak reflex %.2f N m\n", ts,
+                   kx_runner_phase(r, 1)->peak_patient_torque);
+        } else {
+            CHECK(st == KX_RUN_COMPLETE);
+        }
+        kx_runner_destroy(r);
+        kx_session_free(&s);
+    }
+}
+
+/* Issue 12: a stop with the thigh moving stops the thigh as well. */
+static void thigh_stop(void)
+{
+    const char *yaml =
+        "session: thigh stop\n"
+        "patient: {height_m: 1.70, mass_kg: 72, limb_load: true}\n"
+        "thigh: {motion: curve}\n"
+        "device: {max_force_N: 700}\n"
+        "phases:\n  - {name: walk, duration_s: 20, cycle_s: 1.2, knee_deg: [0, 70], ramp_s: 2}\n";
+    kx_session s;
+    cap c;
+    kx_runner *r = NULL;
+    int st = run_buffer(yaml, &s, &c, &r);
+    CHECK(st == KX_RUN_STOPPED);
+    CHECK(c.hip_vel_max > 0.5);                 /* the thigh was swinging */
+    CHECK(fabs(c.last_hip_vel) < 1e-9);         /* and is at rest at the end */
+    printf("thigh stop: hip velocity up to %.2f rad/s, %.2e at the end\n", c.hip_vel_max,
+           c.last_hip_vel);
+    kx_runner_destroy(r);
+    kx_session_free(&s);
+}
+
 int main(void)
 {
     paper_case(0);
     paper_case(1);
+    patient_case("passive", "passive: {model: riener1999}", "", "");
+    patient_case("spasticity", "spasticity: {gain_Nm_s_rad: 5, threshold_deg_s: 30}", "", "");
+    patient_case("effort 0.5", "effort: 0.5", "", "");
+    patient_case("thigh curve", "", "thigh: {motion: curve}\n", "");
+    patient_case("seated", "passive: {model: riener1999}", "thigh: {hip_deg: 90}\n",
+                 ", knee_deg: [25, 90]");
+    patient_case("all", "passive: {model: riener1999}, spasticity: {gain_Nm_s_rad: 5, "
+                 "threshold_deg_s: 30}, effort: 0.5, resistance_Nm: 3",
+                 "thigh: {motion: curve}\n", "");
     safety_stop();
+    spastic_stop();
+    thigh_stop();
     return TEST_DONE();
 }

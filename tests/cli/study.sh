@@ -31,7 +31,7 @@ expect_rc 2 "$KX" validate "$TMP/bad.yaml" --set patient.mass_kg=80
 expect_err "$TMP/bad.yaml:3:"
 # speed_kmh replaces cycle_s; run.json records the overrides and both SHA-256s
 expect_rc 0 "$KX" run $B --set 'phases[0].speed_kmh=1.2' --set device.max_force_N=1800 --out "$TMP/r" --quiet
-J=$(ls -d "$TMP"/r/*)/run.json
+J="$TMP/r/$(runs_in "$TMP/r")/run.json"
 grep -q '"phases\[0\].speed_kmh=1.2"' "$J" && ok || bad "run.json lacks the override"
 grep -q '"max_force_N":	1800' "$J" && ok || bad "device.max_force_N=1800 not in effect"
 fsha=$(sha256sum $B | cut -c1-64)
@@ -53,6 +53,9 @@ expect_err "6 variants"
 # the taller patient needs more force at the same speed (the model scales)
 q "$O" "select s.peak_force_N from summary s join variants v using(variant_id) where v.\"phases[1].speed_kmh\" = 2 order by v.\"patient.height_m\"" > "$TMP/pk"
 sort -n "$TMP/pk" | cmp -s - "$TMP/pk" && ok || bad "peak force not increasing with height: $(cat "$TMP/pk")"
+# runs.run_dir names the run directory itself, not the variant's latest link
+[ "$(q "$O" "select count(*) from runs where run_dir like '%/latest'")" = 0 ] && ok \
+  || bad "run_dir recorded through the latest link: $(q "$O" 'select run_dir from runs limit 1')"
 # each variant's effective SHA-256 is that of its run.json
 v3=$(q "$O" "select effective_sha256 from runs where variant_id = 3")
 grep -q "\"effective_sha256\":	\"$v3\"" "$O/$(q "$O" 'select run_dir from runs where variant_id = 3')/run.json" \

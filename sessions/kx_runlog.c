@@ -1,0 +1,458 @@
+#include "kx_clock.h"
+#include "kx_fmt.h"
+#include "kx_runlog.h"
+#include "kx_sha256.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+const char kx_runlog_header[] =
+    "t_s,phase,knee_cmd_deg,knee_cmd_vel_deg_s,knee_cmd_acc_deg_s2,knee_deg,"
+    "knee_vel_deg_s,s1_cmd_mm,s1_mm,actuator_force_N,actuator_power_W,b_fx_N,"
+    "b_fy_N,i_x_mm,i_y_mm,loop_err_mm,ref_actuator_force_N,ref_b_fx_N,ref_b_fy_N,"
+    "ref_i_x_mm,ref_i_y_mm,state,hip_deg,hip_vel_deg_s,hip_acc_deg_s2,patient_torque_Nm,"
+    "passive_torque_Nm,spastic_torque_Nm,voluntary_torque_Nm,resistance_torque_Nm,"
+    "ref_patient_torque_Nm,gait_pct";
+
+
+double kx_runlog_gait_pct(double u)
+{
+    if (!isfinite(u)) return NAN;
+    double f = u - floor(u);
+    double pct = 100.0 * f;
+    /* printed with 3 decimals: 99.9996 would read 100.000, which is the
+    ** next cycle's 0 % */
+    if (pct >= 99.9995) pct = 0.0;
+    return pct;
+}
+
+/* The row's text: the same as
+**   snprintf(buf, bufsz, "%.4f,%d,%.6f,%.5f,%.4f,%.6f,%.5f,%.6f,%.6f,%.5f,%.5f,"
+**            "%.5f,%.5f,%.5f,%.5f,%.3e,%.5f,%.5f,%.5f,%.5f,%.5f,%d,"
+**            "%.6f,%.5f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f", ...)
+** with the fixed-point numbers written by kx_fmt_fixed (printf's digits,
+** several times faster; bench/bench_startup measures it). */
+void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz)
+{
+    const double v[18] = {
+        s->knee_cmd / DEG, s->knee_cmd_vel / DEG, s->knee_cmd_acc / DEG,
+        s->knee / DEG, s->knee_vel / DEG, s->s1_cmd * 1e3, s->s1 * 1e3, s->force,
+        s->power, s->b[0], s->b[1], s->i[0] * 1e3, s->i[1] * 1e3,
+        /* loop_err (%.3e) goes between */
+        s->ref_force, s->ref_b[0], s->ref_b[1], s->ref_i[0] * 1e3, s->ref_i[1] * 1e3
+    };
+    static const signed char dec[18] = { 6, 5, 4, 6, 5, 6, 6, 5, 5, 5, 5, 5, 5,
+                                         5, 5, 5, 5, 5 };
+    char tmp[40 * KX_FMT_FIXED_MAX];
+    char *p = kx_fmt_fixed(tmp, s->t, 4);
+    p += sprintf(p, ",%d", s->phase);
+    for (int i = 0; i < 18; i++) {
+        *p++ = ',';
+        p = kx_fmt_fixed(p, v[i], dec[i]);
+        if (i == 12) p += sprintf(p, ",%.3e", s->loop_err * 1e3);
+    }
+    p += sprintf(p, ",%d", s->state);
+    /* issue 12: thigh and patient */
+    const double w[9] = { s->hip / DEG, s->hip_vel / DEG, s->hip_acc / DEG,
+                          s->patient_torque, s->passive_torque, s->spastic_torque,
+                          s->voluntary_torque, s->resistance_torque, s->ref_patient_torque };
+    static const signed char dw[9] = { 6, 5, 4, 5, 5, 5, 5, 5, 5 };
+    for (int i = 0; i < 9; i++) {
+        *p++ = ',';
+        p = kx_fmt_fixed(p, w[i], dw[i]);
+    }
+    *p++ = ',';
+    p = kx_fmt_fixed(p, kx_runlog_gait_pct(s->gait_u), 3);
+    size_t n = (size_t)(p - tmp);
+    if (bufsz == 0) return;
+    if (n >= bufsz) n = bufsz - 1;
+    memcpy(buf, tmp, n);
+    buf[n] = 0;
+}
+
+static int sink_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
+{
+    kx_runlog_ctx *c = ud;
+    char row[1024];
+    kx_runlog_row(s, row, sizeof row);
+    return kx_log_sample(c->log, row, err, errsz);
+}
+
+static int sink_event(void *ud, double t, const char *kind, int phase,
+                      const char *detail, char *err, size_t errsz)
+{
+    kx_runlog_ctx *c = ud;
+    const char *pn = (phase >= 0 && phase < c->script->nphases)
+                   ? c->script->phases[phase].name : "";
+    return kx_log_event(c->log, t, kind, pn, detail, err, errsz);
+}
+
+static void sink_progress(void *ud, double t, double t_end, int phase)
+{
+    kx_runlog_ctx *c = ud;
+    if (!c->tty) return;
+    double frac = (t_end > 0 && isfinite(t_end)) ? t / t_end : 0;
+    if (frac > 1) frac = 1;
+    if (frac < 0) frac = 0;
+    double el = kx_clock_s() - c->wall0;
+    double eta = frac > 1e-6 ? el * (1 - frac) / frac : 0;
+    char bar[31];
+    int nb = (int)(frac * 30);
+    for (int i = 0; i < 30; i++) bar[i] = i < nb ? '#' : '.';
+    bar[30] = 0;
+    const char *pn = (phase >= 0 && phase < c->script->nphases)
+                   ? c->script->phases[phase].name : "";
+    fprintf(stderr, "\r[%s] %3.0f%%  %-20.20s  %8.2f / %.2f s  ETA %5.1f s ", bar,
+            frac * 100, pn, t, t_end, eta);
+    if (frac >= 1) fputc('\n', stderr);
+    fflush(stderr);
+}
+
+void kx_runlog_sink(kx_runlog_ctx *ctx, kx_run_sink *sink)
+{
+    sink->sample = sink_sample;
+    sink->event = sink_event;
+    sink->progress = sink_progress;
+    sink->ud = ctx;
+    ctx->wall0 = kx_clock_s();
+}
+
+/* s as valid UTF-8 for JSON: each byte that is not part of a well-formed
+** UTF-8 sequence becomes the text "\\xHH" (so a path with Latin-1 bytes is
+** readable and run.json stays valid UTF-8).  Returns a malloc'd string. */
+static char *utf8_escape(const char *s)
+{
+    size_t n = strlen(s);
+    char *o = malloc(4 * n + 1), *q = o;
+    if (!o) return NULL;
+    for (size_t i = 0; i < n;) {
+        const unsigned char *u = (const unsigned char *)s + i;
+        size_t len = u[0] < 0x80 ? 1 : (u[0] & 0xE0) == 0xC0 ? 2 : (u[0] & 0xF0) == 0xE0 ? 3
+                   : (u[0] & 0xF8) == 0xF0 ? 4 : 0;
+        int okseq = len > 0 && i + len <= n;
+        for (size_t k = 1; okseq && k < len; k++)
+            if ((u[k] & 0xC0) != 0x80) okseq = 0;
+        if (okseq && len > 1) {   /* no overlong forms, surrogates, > U+10FFFF */
+            unsigned cp = len == 2 ? (u[0] & 0x1Fu) << 6 | (u[1] & 0x3Fu)
+                        : len == 3 ? (u[0] & 0x0Fu) << 12 | (u[1] & 0x3Fu) << 6 | (u[2] & 0x3Fu)
+                        : (u[0] & 0x07u) << 18 | (u[1] & 0x3Fu) << 12 | (u[2] & 0x3Fu) << 6 |
+                          (u[3] & 0x3Fu);
+            if ((len == 2 && cp < 0x80) || (len == 3 && cp < 0x800) || (len == 4 && cp < 0x10000) ||
+                cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))
+                okseq = 0;
+        }
+        if (okseq) {
+            memcpy(q, u, len);
+            q += len;
+            i += len;
+        } else {
+            q += sprintf(q, "\\x%02X", u[0]);
+            i++;
+        }
+    }
+    *q = 0;
+    return o;
+}
+
+/* cJSON_AddStringToObject with the text made valid UTF-8. */
+static void add_str(cJSON *o, const char *key, const char *text)
+{
+    char *t = utf8_escape(text ? text : "");
+    cJSON_AddStringToObject(o, key, t ? t : "");
+    free(t);
+}
+
+static cJSON *summary_json(const kx_run_summary *u)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "t_start_s", isfinite(u->t0) ? u->t0 : 0);
+    cJSON_AddNumberToObject(o, "t_end_s", u->t1);
+    cJSON_AddNumberToObject(o, "peak_force_N", u->peak_force);
+    cJSON_AddNumberToObject(o, "rms_force_N", u->rms_force);
+    cJSON_AddNumberToObject(o, "work_positive_J", u->work_pos);
+    cJSON_AddNumberToObject(o, "work_negative_J", u->work_neg);
+    cJSON_AddNumberToObject(o, "peak_power_W", u->peak_power);
+    cJSON_AddNumberToObject(o, "peak_b_force_N", u->peak_b);
+    cJSON_AddNumberToObject(o, "max_knee_tracking_error_deg", u->max_track_err / DEG);
+    cJSON_AddNumberToObject(o, "max_loop_violation_mm", u->max_loop_err * 1e3);
+    cJSON *v = cJSON_AddObjectToObject(o, "bullet_vs_reference_error_pct");
+    for (int j = 0; j < KX_NVAL; j++) {
+        if (isfinite(u->val_err_pct[j]))
+            cJSON_AddNumberToObject(v, kx_val_name[j], u->val_err_pct[j]);
+        else
+            cJSON_AddNullToObject(v, kx_val_name[j]);
+    }
+    cJSON_AddNumberToObject(o, "validation_samples", (double)u->val_n);
+    /* issue 12: the patient's share (zero without patient torques) */
+    cJSON_AddNumberToObject(o, "peak_patient_torque_Nm", u->peak_patient_torque);
+    cJSON_AddNumberToObject(o, "patient_work_positive_J", u->patient_work_pos);
+    cJSON_AddNumberToObject(o, "patient_work_negative_J", u->patient_work_neg);
+    cJSON *pk = cJSON_AddObjectToObject(o, "peak_reference_force");
+    cJSON_AddNumberToObject(pk, "force_N", u->peak_ref_force);
+    cJSON_AddNumberToObject(pk, "t_s", u->peak_ref_t);
+    for (int j = 0; j < KX_NPART; j++)
+        cJSON_AddNumberToObject(pk, kx_part_name[j], u->peak_ref_part[j]);
+    return o;
+}
+
+static cJSON *pair(double a, double b)
+{
+    cJSON *arr = cJSON_CreateArray();
+    cJSON_AddItemToArray(arr, cJSON_CreateNumber(a));
+    cJSON_AddItemToArray(arr, cJSON_CreateNumber(b));
+    return arr;
+}
+
+char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status,
+                     const char *run_dir, double wall_s, const char *failure)
+{
+    const kx_script *sc = &s->script;
+    const kx_model *m = &s->model;
+    cJSON *root = cJSON_CreateObject();
+    cJSON_AddStringToObject(root, "status", status);
+    add_str(root, "session", sc->name);
+    cJSON_AddStringToObject(root, "software", "kneexo " KX_VERSION);
+    add_str(root, "run_dir", run_dir);
+    time_t now = time(NULL);
+    char stamp[32];
+    struct tm tm;
+    gmtime_r(&now, &tm);
+    strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    cJSON_AddStringToObject(root, "written_utc", stamp);
+    /* the start: the run directory's name begins with it (kx_log) */
+    const char *base = strrchr(run_dir, '/');
+    base = base ? base + 1 : run_dir;
+    int Y, Mo, D, h, mi, se;
+    char z;
+    if (sscanf(base, "%4d%2d%2dT%2d%2d%2d%c", &Y, &Mo, &D, &h, &mi, &se, &z) == 7 && z == 'Z') {
+        char st[40];
+        snprintf(st, sizeof st, "%04d-%02d-%02dT%02d:%02d:%02dZ", Y, Mo, D, h, mi, se);
+        add_str(root, "started_utc", st);
+    }
+    if (failure) add_str(root, "failure", failure);
+    if (r) {
+        double ts;
+        const char *cause = kx_runner_stop_cause(r, &ts);
+        if (cause && cause[0]) {
+            cJSON *st = cJSON_AddObjectToObject(root, "safety_stop");
+            add_str(st, "cause", cause);
+            cJSON_AddNumberToObject(st, "t_s", ts);
+        }
+        const char *command;
+        if (kx_runner_operator_stop(r, &ts, &command)) {
+            cJSON *st = cJSON_AddObjectToObject(root, "stop");
+            cJSON_AddStringToObject(st, "cause", "operator");
+            cJSON_AddNumberToObject(st, "t_s", ts);
+            cJSON_AddStringToObject(st, "command", command);
+        }
+    }
+    cJSON *scr = cJSON_AddObjectToObject(root, "script");
+    add_str(scr, "path", sc->path);
+    char hex[65];
+    if (s->nsets > 0 && s->file_text) {
+        /* The file as it is, the overrides, and the script that ran. */
+        kx_sha256_hex(s->file_text, s->file_len, hex);
+        cJSON_AddStringToObject(scr, "sha256", hex);
+        cJSON_AddStringToObject(scr, "text", s->file_text);
+        cJSON *ov = cJSON_AddArrayToObject(scr, "overrides");
+        for (int i = 0; i < s->nsets; i++)
+            cJSON_AddItemToArray(ov, cJSON_CreateString(s->sets[i]));
+        kx_sha256_hex(sc->text ? sc->text : "", sc->text ? sc->text_len : 0, hex);
+        cJSON_AddStringToObject(scr, "effective_sha256", hex);
+        cJSON_AddStringToObject(scr, "effective_text", sc->text ? sc->text : "");
+    } else {
+        kx_sha256_hex(sc->text ? sc->text : "", sc->text ? sc->text_len : 0, hex);
+        cJSON_AddStringToObject(scr, "sha256", hex);
+        cJSON_AddStringToObject(scr, "text", sc->text ? sc->text : "");
+    }
+    cJSON *phs = cJSON_AddArrayToObject(scr, "phases");
+    for (int i = 0; i < sc->nphases; i++) {
+        const kx_phase *p = &sc->phases[i];
+        cJSON *o = cJSON_CreateObject();
+        add_str(o, "name", p->name);
+        cJSON_AddNumberToObject(o, "duration_s", p->duration);
+        cJSON_AddNumberToObject(o, "cycle_s", p->cycle_s);
+        /* the speed as given (null when the phase gave cycle_s) */
+        if (p->speed_kind == KX_SPEED_KMH) cJSON_AddNumberToObject(o, "speed_kmh", p->speed_kmh);
+        else cJSON_AddNullToObject(o, "speed_kmh");
+        cJSON_AddItemToObject(o, "knee_deg", pair(p->knee_lo / DEG, p->knee_hi / DEG));
+        cJSON_AddNumberToObject(o, "ramp_s", p->ramp_s);
+        cJSON_AddNumberToObject(o, "rest_s", p->rest_s);
+        cJSON_AddItemToArray(phs, o);
+    }
+    cJSON_AddNumberToObject(scr, "total_s", sc->total_s);
+    cJSON_AddBoolToObject(scr, "steady", sc->steady);
+    cJSON *mo = cJSON_AddObjectToObject(root, "model");
+    cJSON *pat = cJSON_AddObjectToObject(mo, "patient");
+    cJSON_AddNumberToObject(pat, "height_m", m->patient.height);
+    cJSON_AddNumberToObject(pat, "mass_kg", m->patient.mass);
+    cJSON_AddBoolToObject(pat, "limb_load", m->patient.limb_load);
+    if (sc->patient_id[0]) cJSON_AddStringToObject(pat, "id", sc->patient_id);
+    cJSON_AddNumberToObject(pat, "femur_shift_mm", m->delta_femur * 1e3);
+    cJSON *geo = cJSON_AddObjectToObject(mo, "geometry_mm");
+    const kx_geometry *g = &m->geom;
+    cJSON_AddItemToObject(geo, "O", pair(g->O[0] * 1e3, g->O[1] * 1e3));
+    cJSON_AddItemToObject(geo, "B", pair(g->B[0] * 1e3, g->B[1] * 1e3));
+    cJSON_AddItemToObject(geo, "E", pair(g->E[0] * 1e3, g->E[1] * 1e3));
+    cJSON_AddItemToObject(geo, "H", pair(g->H[0] * 1e3, g->H[1] * 1e3));
+    cJSON_AddNumberToObject(geo, "L2", g->L2 * 1e3);
+    cJSON_AddNumberToObject(geo, "AB", g->AB * 1e3);
+    cJSON_AddNumberToObject(geo, "BC", g->BC * 1e3);
+    cJSON_AddNumberToObject(geo, "CD", g->CD * 1e3);
+    cJSON_AddNumberToObject(geo, "ED", g->ED * 1e3);
+    cJSON_AddNumberToObject(geo, "EF", g->EF * 1e3);
+    cJSON_AddNumberToObject(geo, "DF", g->DF * 1e3);
+    cJSON_AddNumberToObject(geo, "GF", g->GF * 1e3);
+    cJSON_AddNumberToObject(geo, "GH", g->GH * 1e3);
+    cJSON_AddNumberToObject(geo, "HI", g->HI * 1e3);
+    cJSON_AddNumberToObject(geo, "beta_deg", g->beta / DEG);
+    cJSON_AddNumberToObject(geo, "delta_deg", g->delta / DEG);
+    cJSON_AddNumberToObject(geo, "alpha_deg", m->alpha / DEG);
+    cJSON *mass = cJSON_AddArrayToObject(mo, "element_mass_kg");
+    for (int i = 0; i < KX_NBODY; i++)
+        cJSON_AddItemToArray(mass, cJSON_CreateNumber(m->body[i].mass));
+    cJSON *lim = cJSON_AddObjectToObject(root, "device_limits");
+    cJSON_AddNumberToObject(lim, "max_force_N", sc->limits.force_max);
+    cJSON_AddItemToObject(lim, "stroke_mm", pair(sc->limits.stroke_min * 1e3,
+                                                 sc->limits.stroke_max * 1e3));
+    cJSON_AddItemToObject(lim, "knee_range_deg", pair(sc->limits.knee_min / DEG,
+                                                      sc->limits.knee_max / DEG));
+    cJSON_AddNumberToObject(lim, "max_knee_velocity_deg_s", sc->limits.knee_vel_max / DEG);
+    cJSON *sol = cJSON_AddObjectToObject(root, "solver");
+    static const char *const sn[] = { "dantzig", "lemke", "pgs" };
+    static const char *const ln[] = { "chains", "single" };
+    cJSON_AddNumberToObject(sol, "dt_s", m->solver.dt);
+    cJSON_AddStringToObject(sol, "solver", sn[m->solver.solver % 3]);
+    cJSON_AddStringToObject(sol, "layout", ln[m->solver.layout % 2]);
+    cJSON_AddNumberToObject(sol, "iterations", m->solver.iterations);
+    cJSON_AddNumberToObject(sol, "cfm", m->solver.cfm);
+    cJSON_AddNumberToObject(sol, "erp", m->solver.erp);
+    cJSON_AddNumberToObject(sol, "preroll_steps", m->solver.preroll_steps);
+    cJSON_AddNumberToObject(root, "log_rate_hz", sc->output.log_rate_hz);
+    cJSON_AddNumberToObject(root, "wall_time_s", wall_s);
+    if (r) {
+        cJSON_AddNumberToObject(root, "simulated_s", kx_runner_total(r)->t1);
+        cJSON_AddNumberToObject(root, "steps", (double)kx_runner_steps(r));
+        int fb = kx_runner_fallbacks(r);
+        cJSON_AddNumberToObject(root, "mlcp_fallbacks", fb);
+        cJSON *w = cJSON_AddArrayToObject(root, "warnings");
+        if (fb > 0) {
+            char msg[160];
+            snprintf(msg, sizeof msg, "the MLCP solver fell back to PGS %d times: "
+                     "forces in those steps are not trustworthy", fb);
+            cJSON_AddItemToArray(w, cJSON_CreateString(msg));
+        }
+        cJSON *sum = cJSON_AddObjectToObject(root, "summary");
+        cJSON_AddItemToObject(sum, "total", summary_json(kx_runner_total(r)));
+        cJSON *ps = cJSON_AddArrayToObject(sum, "phases");
+        for (int i = 0; i < sc->nphases; i++) {
+            const kx_run_summary *u = kx_runner_phase(r, i);
+            cJSON *o = summary_json(u);
+            add_str(o, "name", sc->phases[i].name);
+            cJSON_AddItemToArray(ps, o);
+        }
+    }
+    char *text = cJSON_Print(root);
+    cJSON_Delete(root);
+    return text;
+}
+
+static double num(const cJSON *o, const char *k)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, k);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+/* name in a column of w characters: cut at a character boundary (UTF-8),
+** padded with spaces to w characters. */
+static void put_name(FILE *f, const char *name, int w)
+{
+    int chars = 0;
+    const char *p = name;
+    while (*p && chars < w) {
+        const char *q = p + 1;
+        while (((unsigned char)*q & 0xC0) == 0x80) q++;
+        fwrite(p, 1, (size_t)(q - p), f);
+        p = q;
+        chars++;
+    }
+    for (; chars < w; chars++) fputc(' ', f);
+}
+
+static void row(FILE *f, const char *name, const cJSON *u)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(u, "bullet_vs_reference_error_pct");
+    double worst = 0;
+    int have = 0;
+    for (int j = 0; j < KX_NVAL; j++) {
+        double e = num(v, kx_val_name[j]);
+        if (isfinite(e)) { have = 1; if (e > worst) worst = e; }
+    }
+    put_name(f, name, 18);
+    fprintf(f, " %8.2f %9.1f %8.1f %8.2f %8.2f %8.1f %8.1f %8.3f %9.2e ",
+            num(u, "t_end_s") - num(u, "t_start_s"), num(u, "peak_force_N"),
+            num(u, "rms_force_N"), num(u, "work_positive_J"), num(u, "work_negative_J"),
+            num(u, "peak_power_W"), num(u, "peak_b_force_N"),
+            num(u, "max_knee_tracking_error_deg"), num(u, "max_loop_violation_mm"));
+    if (have) fprintf(f, "%9.2e\n", worst); else fprintf(f, "%9s\n", "-");
+}
+
+int kx_runlog_print_summary(FILE *f, const char *json_text, char *err, size_t errsz)
+{
+    cJSON *root = cJSON_Parse(json_text);
+    if (!root || !cJSON_IsObject(root)) {
+        cJSON_Delete(root);
+        snprintf(err, errsz, "run.json is not valid JSON");
+        return -1;
+    }
+    const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "status");
+    const cJSON *se = cJSON_GetObjectItemCaseSensitive(root, "session");
+    fprintf(f, "session %s: %s", cJSON_IsString(se) ? se->valuestring : "?",
+            cJSON_IsString(st) ? st->valuestring : "?");
+    const cJSON *ss = cJSON_GetObjectItemCaseSensitive(root, "safety_stop");
+    if (cJSON_IsObject(ss)) {
+        const cJSON *c = cJSON_GetObjectItemCaseSensitive(ss, "cause");
+        fprintf(f, " at %.3f s (%s)", num(ss, "t_s"), cJSON_IsString(c) ? c->valuestring : "");
+    }
+    const cJSON *os = cJSON_GetObjectItemCaseSensitive(root, "stop");
+    if (cJSON_IsObject(os)) {
+        const cJSON *c = cJSON_GetObjectItemCaseSensitive(os, "cause");
+        fprintf(f, " at %.3f s (%s)", num(os, "t_s"), cJSON_IsString(c) ? c->valuestring : "");
+    }
+    const cJSON *fl = cJSON_GetObjectItemCaseSensitive(root, "failure");
+    if (cJSON_IsString(fl)) fprintf(f, " (%s)", fl->valuestring);
+    fprintf(f, "; %.2f s simulated in %.2f s wall\n", num(root, "simulated_s"),
+            num(root, "wall_time_s"));
+    const cJSON *sum = cJSON_GetObjectItemCaseSensitive(root, "summary");
+    if (cJSON_IsObject(sum)) {
+        fprintf(f, "%-18s %8s %9s %8s %8s %8s %8s %8s %8s %9s %9s\n", "phase", "dur_s",
+                "peakF_N", "rmsF_N", "W+_J", "W-_J", "peakP_W", "peakB_N", "track°",
+                "loop_mm", "vs_ref_%");
+        const cJSON *ps = cJSON_GetObjectItemCaseSensitive(sum, "phases");
+        const cJSON *p;
+        cJSON_ArrayForEach(p, ps) {
+            const cJSON *n = cJSON_GetObjectItemCaseSensitive(p, "name");
+            row(f, cJSON_IsString(n) ? n->valuestring : "?", p);
+        }
+        row(f, "TOTAL", cJSON_GetObjectItemCaseSensitive(sum, "total"));
+        fprintf(f, "(each phase's row includes its ramp at its start, the transition from the "
+                "previous phase's speed and range or from rest: a peak there may be the "
+                "previous phase's)\n");
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(
+            cJSON_GetObjectItemCaseSensitive(sum, "total"), "bullet_vs_reference_error_pct");
+        fprintf(f, "Bullet vs reference (max |sim - ref| / ref range):");
+        for (int j = 0; j < KX_NVAL; j++) fprintf(f, " %s %.2e %%", kx_val_name[j], num(v, kx_val_name[j]));
+        fprintf(f, "\n");
+        const cJSON *w = cJSON_GetObjectItemCaseSensitive(root, "warnings");
+        const cJSON *x;
+        cJSON_ArrayForEach(x, w)
+            if (cJSON_IsString(x)) fprintf(f, "warning: %s\n", x->valuestring);
+    }
+    cJSON_Delete(root);
+    return 0;
+}
