@@ -36,6 +36,7 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
 # Rendering (issue 5): OSMesa exports the GL entry points itself (compile with
 # GL_GLEXT_PROTOTYPES, never also link libGL); FFmpeg for H.264/MP4; libpng
 # for stills; FreeType for the HUD's text.
@@ -107,13 +108,22 @@ add_library(kxreport STATIC ${KX_REPORT_SRC} ${CMAKE_BINARY_DIR}/kx_report_asset
 target_include_directories(kxreport PUBLIC ${CMAKE_SOURCE_DIR}/report)
 target_link_libraries(kxreport PUBLIC kxsessions PRIVATE PkgConfig::CJSON PkgConfig::PNG)
 
+# studies: --set overrides on a script's document, study files, the study
+# database (issue 14).  Beside render and report, on sessions only.
+file(GLOB KX_STUDIES_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/studies/*.c)
+add_library(kxstudies STATIC ${KX_STUDIES_SRC})
+target_include_directories(kxstudies PUBLIC ${CMAKE_SOURCE_DIR}/studies)
+target_link_libraries(kxstudies PUBLIC kxsessions
+  PRIVATE PkgConfig::YAML PkgConfig::CJSON PkgConfig::SQLITE m)
+target_compile_definitions(kxstudies PRIVATE _POSIX_C_SOURCE=200809L)
+
 # app: the command table, argument handling, one file per command, the live
 # window (Xlib) -- everything but main() as a library for tests and bench.
 file(GLOB KX_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 list(REMOVE_ITEM KX_APP_SRC ${CMAKE_SOURCE_DIR}/app/main.c)
 add_library(kxapp STATIC ${KX_APP_SRC})
 target_include_directories(kxapp PUBLIC ${CMAKE_SOURCE_DIR}/app)
-target_link_libraries(kxapp PUBLIC kxrender kxreport kxsessions
+target_link_libraries(kxapp PUBLIC kxrender kxreport kxstudies kxsessions
   PRIVATE PkgConfig::X11 PkgConfig::OSMESA PkgConfig::FREETYPE Threads::Threads)
 
 # libkneexo: physics + io + sessions as one shared library for other
@@ -134,7 +144,7 @@ function(kx_layers_of src out)
   set(libs)
   foreach(line ${incs})
     string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" h "${line}")
-    foreach(layer physics io sessions render report app)
+    foreach(layer physics io sessions render report studies app)
       if(EXISTS ${CMAKE_SOURCE_DIR}/${layer}/${h})
         list(APPEND libs kx${layer})
       endif()
@@ -208,6 +218,11 @@ foreach(sh ${KX_CLI_TESTS})
   add_test(NAME cli_${name} COMMAND sh ${sh} $<TARGET_FILE:kneexo>
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endforeach()
+
+# The Slurm test exits 77 (skipped) when not root or without Slurm.
+if(TEST cli_slurm)
+  set_tests_properties(cli_slurm PROPERTIES SKIP_RETURN_CODE 77)
+endif()
 
 # The CI stages as tests (scripts/test.sh turns them on): each uses both
 # cores, so ctest runs it alone.  sanitize.sh builds build-asan without these

@@ -11,6 +11,7 @@
 #include "kx_runner.h"
 #include "kx_script_check.h"
 #include "kx_session.h"
+#include "kx_session_set.h"
 #include "kx_assets.h"
 #include "kx_model_file.h"
 #include "kx_render.h"
@@ -64,15 +65,42 @@ static int forecast(const kx_session *s, FILE *table, char *err, size_t errsz)
 
 static void print_warnings(const kx_script *sc);
 
+/* --set KEY=VALUE (or --set=KEY=VALUE): 1 taken, 0 not this flag, -1 error. */
+static int set_flag(int argc, char **argv, int *i, kx_override *ov, int *nov,
+                    char *err, size_t errsz)
+{
+    const char *a = argv[*i], *v;
+    if (!strcmp(a, "--set")) {
+        if (*i + 1 >= argc) { snprintf(err, errsz, "--set: missing KEY=VALUE"); return -1; }
+        v = argv[++*i];
+    } else if (!strncmp(a, "--set=", 6)) {
+        v = a + 6;
+    } else {
+        return 0;
+    }
+    if (*nov >= KX_OVERRIDE_MAX) {
+        snprintf(err, errsz, "--set: more than %d overrides", KX_OVERRIDE_MAX);
+        return -1;
+    }
+    if (kx_override_parse(v, &ov[*nov], err, errsz) != 0) return -1;
+    (*nov)++;
+    return 1;
+}
+
 int kx_cmd_run(int argc, char **argv)
 {
     const char *script = NULL, *out = "runs";
     int quiet = 0, video = 0;
     double rate = 0;
     char err[1024];
+    static kx_override ov[KX_OVERRIDE_MAX];
+    int nov = 0;
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        int sr = set_flag(argc, argv, &i, ov, &nov, err, sizeof err);
+        if (sr < 0) return kx_cmd_fail("run", KX_EXIT_USAGE, err);
+        if (sr > 0) continue;
         if (!strcmp(a, "--out")) {
             if (!v || !*v) return kx_cmd_fail("run", KX_EXIT_USAGE, "--out: missing folder");
             out = v;
@@ -93,8 +121,10 @@ int kx_cmd_run(int argc, char **argv)
             return kx_cmd_fail("run", KX_EXIT_USAGE, "more than one session script given");
         }
     }
+    if (!script && nov > 0)
+        return kx_cmd_fail("run", KX_EXIT_USAGE, "--set needs a session script");
     kx_session s;
-    if (kx_session_load(script, &s, err, sizeof err) != 0) {
+    if (kx_session_load_set(script, ov, nov, &s, err, sizeof err) != 0) {
         kx_session_free(&s);
         return kx_cmd_fail("run", KX_EXIT_USAGE, err);
     }
@@ -156,27 +186,47 @@ static void print_warnings(const kx_script *sc)
 
 int kx_cmd_validate(int argc, char **argv)
 {
-    if (argc < 1)
-        return kx_cmd_fail("validate", KX_EXIT_USAGE,
-                           "usage: kneexo validate SESSION.yaml [SESSION.yaml ...]");
-    int bad = 0;
+    static const char use[] =
+        "usage: kneexo validate SESSION.yaml [SESSION.yaml ...] [--set KEY=VALUE ...]";
+    static kx_override ov[KX_OVERRIDE_MAX];
+    int nov = 0, nscripts = 0;
     static char err[KX_SCRIPT_MAX_ERRORS * 1100];
-    for (int k = 0; k < argc; k++) {
+    /* the scripts, in order; --set applies to each of them */
+    const char **scripts = calloc((size_t)(argc > 0 ? argc : 1), sizeof *scripts);
+    if (!scripts) return kx_cmd_fail("validate", KX_EXIT_INTERNAL, "out of memory");
+    for (int i = 0; i < argc; i++) {
+        int sr = set_flag(argc, argv, &i, ov, &nov, err, sizeof err);
+        if (sr < 0) { free(scripts); return kx_cmd_fail("validate", KX_EXIT_USAGE, err); }
+        if (sr > 0) continue;
+        if (argv[i][0] == '-' && argv[i][1]) {
+            free(scripts);
+            return kx_cmd_unknown_option("validate", argv[i]);
+        }
+        scripts[nscripts++] = argv[i];
+    }
+    if (nscripts == 0) { free(scripts); return kx_cmd_fail("validate", KX_EXIT_USAGE, use); }
+    int bad = 0;
+    for (int k = 0; k < nscripts; k++) {
         kx_session s;
         int nerr = 0;
-        if (kx_session_validate(argv[k], KX_SCRIPT_MAX_ERRORS, &s, &nerr, err, sizeof err) != 0) {
+        /* without --set every refusal of the file (up to 20); with --set the
+        ** first, located in the file or in the --set that wrote the value */
+        int lr = nov == 0
+            ? kx_session_validate(scripts[k], KX_SCRIPT_MAX_ERRORS, &s, &nerr, err, sizeof err)
+            : kx_session_load_set(scripts[k], ov, nov, &s, err, sizeof err);
+        if (lr != 0) {
             print_lines("validate", err);
             if (nerr > KX_SCRIPT_MAX_ERRORS)
-                fprintf(stderr, "kneexo validate: %s: and %d more errors\n", argv[k],
+                fprintf(stderr, "kneexo validate: %s: and %d more errors\n", scripts[k],
                         nerr - KX_SCRIPT_MAX_ERRORS);
             kx_session_free(&s);
             bad = 1;
             continue;
         }
-        printf("%s: valid: session '%s', %d phase%s, %.1f s, patient %.2f m %.1f kg%s\n",
-               argv[k], s.script.name, s.script.nphases, s.script.nphases == 1 ? "" : "s",
-               s.script.total_s, s.script.patient.height, s.script.patient.mass,
-               s.script.patient.limb_load ? ", limb load" : "");
+        printf("%s%s: valid: session '%s', %d phase%s, %.1f s, patient %.2f m %.1f kg%s\n",
+               scripts[k], nov ? " (with --set)" : "", s.script.name, s.script.nphases,
+               s.script.nphases == 1 ? "" : "s", s.script.total_s, s.script.patient.height,
+               s.script.patient.mass, s.script.patient.limb_load ? ", limb load" : "");
         print_warnings(&s.script);
         for (int i = 0; i < s.script.nphases; i++) {
             const kx_phase *p = &s.script.phases[i];
@@ -192,6 +242,7 @@ int kx_cmd_validate(int argc, char **argv)
         }
         kx_session_free(&s);
     }
+    free(scripts);
     int f = kx_cmd_finish_stdout("validate");
     return bad ? KX_EXIT_USAGE : f;
 }

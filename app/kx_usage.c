@@ -16,13 +16,26 @@ static const kx_usage table[] = {
     { "simulate", "[--cycle-s T] [--cycles N] [--knee-range-deg LO HI]\n"
       "       " PATIENT " [--dt S] [--rate HZ]",
       "steady gait on the Bullet model beside the reference (CSV on stdout)", "" },
-    { "run", "[SESSION.yaml] [--out DIR] [--quiet] [--rate HZ] [--video]",
+    { "run", "[SESSION.yaml] [--out DIR] [--quiet] [--rate HZ] [--video]\n"
+      "       [--set KEY=VALUE ...]",
       "simulate a session script (default: the paper's case) into a new run\n"
       "directory under DIR (default runs/)",
       "The run directory's path is the last line on stdout (with --quiet, the only\n"
-      "one: R=$(kneexo run --quiet)); DIR/latest is a symlink to the newest run.\n" },
-    { "validate", "SESSION.yaml ...",
-      "check scripts without running them (every error of each, up to 20)", "" },
+      "one: R=$(kneexo run --quiet)); DIR/latest is a symlink to the newest run.\n"
+      "--set overrides a script key by its path, checked as if written in the\n"
+      "script (patient.mass_kg=90, phases[1].speed_kmh=2.5; studies/README.md).\n" },
+    { "validate", "SESSION.yaml ... [--set KEY=VALUE ...]",
+      "check scripts without running them (every error of each, up to 20)",
+      "With --set (applied to each script) the first error, naming the --set\n"
+      "that wrote the value.\n" },
+    { "study", "STUDY.yaml [--out DIR] [-j N] [--quiet]\n"
+      "       kneexo study STUDY.yaml --slurm [--out DIR] [--partition P] [--time T]\n"
+      "       [--max-parallel N]\n"
+      "       kneexo study summary|collect|status STUDY_DIR",
+      "run every variant of a study as plain runs, N at a time (or as a Slurm job\n"
+      "array), into DIR/study.sqlite; a study's results and progress",
+      "Resumable: the same command again runs only the variants that did not\n"
+      "complete.  The study file and the database: studies/README.md.\n" },
     { "summary", "RUN_DIR", "the summary table of a run", "" },
     { "compare", "RUN_DIR GOLDEN_DIR [--tol NAME=ABS[,REL] ...]\n"
       "       kneexo compare --write-golden RUN_DIR GOLDEN_DIR [--every N]",

@@ -20,6 +20,7 @@ static const kx_command commands[] = {
     { "simulate", kx_cmd_simulate },
     { "run", kx_cmd_run },
     { "validate", kx_cmd_validate },
+    { "study", kx_cmd_study },
     { "summary", kx_cmd_summary },
     { "render", kx_cmd_render },
     { "snapshot", kx_cmd_snapshot },

@@ -18,6 +18,8 @@ PKGS="
   clang libclang-rt-14-dev
   valgrind
   chromium chromium-driver python3-selenium
+  libsqlite3-dev sqlite3
+  slurmctld slurmd slurm-client munge
 "
 if [ "${1:-}" = "--check" ]; then
   # exit 0 when every package is installed, 1 otherwise (no root needed)

@@ -93,6 +93,12 @@ int kx_script_load(const char *path, const kx_model_spec *spec,
 int kx_script_load_all(const char *path, const kx_model_spec *spec, int max_errors,
                        int *nerrors, kx_script *out, char *err, size_t errsz);
 
+/* Same from text that stands for the file `path` (messages name it, gait
+** paths resolve relative to its folder): a script after --set overrides. */
+int kx_script_load_text(const char *buf, size_t len, const char *path,
+                        const kx_model_spec *spec, kx_script *out,
+                        char *err, size_t errsz);
+
 /* Same from a buffer (name used in messages; gait paths resolve relative to
 ** the current directory). */
 int kx_script_load_buffer(const char *buf, size_t len, const char *name,
