@@ -52,9 +52,13 @@ target_include_directories(kxphysics PUBLIC ${CMAKE_SOURCE_DIR}/physics)
 target_link_libraries(kxphysics PUBLIC PkgConfig::BULLET m)
 
 # sessions: YAML reading, scripts, motion law, runner, logs.
-file(GLOB KX_SESSIONS_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sessions/*.c)
+# (io/kx_path: checked path building, non-blocking open of regular files;
+# built into kxsessions until io/ is its own library.)
+file(GLOB KX_SESSIONS_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sessions/*.c
+     ${CMAKE_SOURCE_DIR}/io/kx_path.c)
 add_library(kxsessions STATIC ${KX_SESSIONS_SRC})
-target_include_directories(kxsessions PUBLIC ${CMAKE_SOURCE_DIR}/sessions)
+target_include_directories(kxsessions PUBLIC ${CMAKE_SOURCE_DIR}/sessions
+                           ${CMAKE_SOURCE_DIR}/io)
 target_link_libraries(kxsessions PUBLIC kxphysics PkgConfig::YAML)
 target_compile_definitions(kxsessions PRIVATE _POSIX_C_SOURCE=200809L)
 

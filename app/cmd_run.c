@@ -5,6 +5,7 @@
 #include "kx_cmd.h"
 #include "kx_kin.h"
 #include "kx_log.h"
+#include "kx_path.h"
 #include "kx_runlog.h"
 #include "kx_runner.h"
 #include "kx_script_check.h"
@@ -117,32 +118,15 @@ int kx_cmd_validate(int argc, char **argv)
 int kx_cmd_summary(int argc, char **argv)
 {
     if (argc != 1) return kx_cmd_fail("summary", KX_EXIT_USAGE, "usage: kneexo summary RUN_DIR");
-    char path[1024], err[1400];
-    snprintf(path, sizeof path, "%s/run.json", argv[0]);
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, sizeof err, "%s: %s", path, strerror(errno));
+    char path[KX_PATH_MAX], err[KX_PATH_MAX + 512];
+    if (kx_path_fmt(path, sizeof path, err, sizeof err, "%s/run.json", argv[0]) != 0)
         return kx_cmd_fail("summary", KX_EXIT_USAGE, err);
-    }
-    size_t cap = 1 << 16, len = 0;
-    char *buf = malloc(cap);
-    size_t n;
-    while (buf && (n = fread(buf + len, 1, cap - len - 1, f)) > 0) {
-        len += n;
-        if (len + 1 >= cap) {
-            if (cap > (64u << 20)) break;
-            char *nb = realloc(buf, cap *= 2);
-            if (!nb) { free(buf); buf = NULL; }
-            else buf = nb;
-        }
-    }
-    fclose(f);
-    if (!buf) return kx_cmd_fail("summary", KX_EXIT_INTERNAL, "out of memory");
-    buf[len] = 0;
+    char *buf = kx_read_regular(path, "a run.json", 64u << 20, NULL, err, sizeof err);
+    if (!buf) return kx_cmd_fail("summary", KX_EXIT_USAGE, err);
     int rc = kx_runlog_print_summary(stdout, buf, err, sizeof err);
     free(buf);
     if (rc != 0) {
-        char m[2600];
+        char m[2 * KX_PATH_MAX + 1024];
         snprintf(m, sizeof m, "%s: %s", path, err);
         return kx_cmd_fail("summary", KX_EXIT_USAGE, m);
     }

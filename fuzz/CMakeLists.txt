@@ -20,7 +20,7 @@ target_link_libraries(kxfz_physics PUBLIC PkgConfig::BULLET m)
 target_compile_options(kxfz_physics PRIVATE ${KX_FZ_LIB_FLAGS})
 
 add_library(kxfz_sessions STATIC ${KX_SESSIONS_SRC})
-target_include_directories(kxfz_sessions PUBLIC ${CMAKE_SOURCE_DIR}/sessions)
+target_include_directories(kxfz_sessions PUBLIC ${CMAKE_SOURCE_DIR}/sessions ${CMAKE_SOURCE_DIR}/io)
 target_link_libraries(kxfz_sessions PUBLIC kxfz_physics PkgConfig::YAML)
 target_compile_definitions(kxfz_sessions PRIVATE _POSIX_C_SOURCE=200809L)
 target_compile_options(kxfz_sessions PRIVATE ${KX_FZ_LIB_FLAGS})

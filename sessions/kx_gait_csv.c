@@ -3,6 +3,7 @@
 */
 #define _POSIX_C_SOURCE 200809L
 #include "kx_gait_csv.h"
+#include "kx_path.h"
 
 #include <errno.h>
 #include <math.h>
@@ -11,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 static int fail(char *err, size_t errsz, const char *fmt, ...)
 {
@@ -240,13 +242,16 @@ int kx_gait_csv_load_kind(const char *path, const char *column, int kind,
         return fail(err, errsz, "gait CSV: no file name given");
     if (!column || !*column)
         column = KX_GAIT_CSV_DEFAULT_COLUMN;
-    if (stat(path, &st) != 0)
-        return fail(err, errsz, "%s: cannot open: %s", path, strerror(errno));
-    if (S_ISDIR(st.st_mode))
-        return fail(err, errsz, "%s: is a directory, not a CSV file", path);
-    reader r = { fopen(path, "rb"), path, 0 };
-    if (!r.f)
-        return fail(err, errsz, "%s: cannot open: %s", path, strerror(errno));
+    char why[512];
+    int fd = kx_open_regular(path, "a gait CSV file", &st, why, sizeof why);
+    if (fd < 0)
+        return fail(err, errsz, "%s", why);
+    reader r = { fdopen(fd, "rb"), path, 0 };
+    if (!r.f) {
+        int e = errno;
+        close(fd);
+        return fail(err, errsz, "%s: cannot open: %s", path, strerror(e));
+    }
     samples *sm = malloc(sizeof *sm);
     if (!sm) {
         fclose(r.f);

@@ -11,6 +11,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "kx_script.h"
+#include "kx_path.h"
 #include "kx_yaml.h"
 #include "kx_gait_csv.h"
 
@@ -575,22 +576,9 @@ int kx_script_load(const char *path, const kx_model_spec *spec,
     int fd, rc;
 
     memset(out, 0, sizeof *out);
-    fd = open(path, O_RDONLY);
-    if (fd < 0) {
-        snprintf(err, errsz, "%s: cannot open the session script: %s", path, strerror(errno));
+    fd = kx_open_regular(path, "a session script (YAML file)", &st, err, errsz);
+    if (fd < 0)
         return -1;
-    }
-    if (fstat(fd, &st) != 0) {
-        snprintf(err, errsz, "%s: cannot read the session script: %s", path, strerror(errno));
-        close(fd);
-        return -1;
-    }
-    if (!S_ISREG(st.st_mode)) {
-        snprintf(err, errsz, "%s: %s, expected a session script (YAML file)", path,
-                 S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file");
-        close(fd);
-        return -1;
-    }
     if ((unsigned long long)st.st_size > KX_YAML_MAX_BYTES) {
         snprintf(err, errsz, "%s: file too large (%lld bytes, at most %u)", path,
                  (long long)st.st_size, KX_YAML_MAX_BYTES);

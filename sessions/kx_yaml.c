@@ -12,6 +12,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "kx_yaml.h"
+#include "kx_path.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -652,17 +653,14 @@ int kx_yaml_load_file(const char *path, kx_yaml_doc *doc, char *err, size_t errs
         memset(doc, 0, sizeof *doc);
     if (!path || !path[0])
         return fail(err, errsz, "<input>", 0, 0, NULL, "no file name given");
-    fd = open(path, O_RDONLY);
-    if (fd < 0)
-        return fail(err, errsz, path, 0, 0, NULL, "cannot open: %s", strerror(errno));
-    if (fstat(fd, &st) != 0) {
-        int e = errno;
-        close(fd);
-        return fail(err, errsz, path, 0, 0, NULL, "cannot stat: %s", strerror(e));
-    }
-    if (S_ISDIR(st.st_mode)) {
-        close(fd);
-        return fail(err, errsz, path, 0, 0, NULL, "is a directory, not a file");
+    {
+        char why[512];
+        fd = kx_open_regular(path, "a YAML file", &st, why, sizeof why);
+        if (fd < 0) {
+            size_t n = strlen(path);
+            const char *w = strncmp(why, path, n) == 0 && why[n] == ':' ? why + n + 2 : why;
+            return fail(err, errsz, path, 0, 0, NULL, "%s", w);
+        }
     }
     if (S_ISREG(st.st_mode) && (uintmax_t)st.st_size > KX_YAML_MAX_BYTES) {
         close(fd);

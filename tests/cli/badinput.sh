@@ -138,6 +138,15 @@ printf 'session: g\ngait: adir.csv\nphases:\n  - {cycles: 1, cycle_s: 2}\n' > "$
 refuse_script "$TMP/gait_dir.yaml" "gait_dir.yaml:2:7: gait: .*is a directory"
 printf 'session: g\ngait: nosuch.csv\nphases:\n  - {cycles: 1, cycle_s: 2}\n' > "$TMP/gait_none.yaml"
 refuse_script "$TMP/gait_none.yaml" "gait_none.yaml:2:7: gait: .*nosuch.csv"
+# a FIFO (no writer) as the script, the gait CSV and a run's run.json: refused
+# at once, never a blocked open (issue 10, item 7)
+mkfifo "$TMP/fifo.yaml" "$TMP/fifo.csv"
+refuse_script "$TMP/fifo.yaml" "$TMP/fifo.yaml: is a FIFO"
+printf 'session: g\ngait: fifo.csv\nphases:\n  - {cycles: 1, cycle_s: 2}\n' > "$TMP/gait_fifo.yaml"
+refuse_script "$TMP/gait_fifo.yaml" "gait_fifo.yaml:2:7: gait: .*fifo.csv.* regular file"
+mkdir -p "$TMP/fiforun"; mkfifo "$TMP/fiforun/run.json"
+check_rc "$KX" summary "$TMP/fiforun"; expect_err "run.json: is a FIFO"
+rm -f "$TMP/fifo.yaml" "$TMP/fifo.csv" "$TMP/fiforun/run.json"
 
 # ---- must refuse: broken assets (KNEEXO_ASSETS at a temporary copy) ----
 # refuse_assets NAME TEXT: `kneexo model` and `kneexo run` exit 2 naming TEXT
