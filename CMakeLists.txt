@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(KX_WERROR "Treat warnings as errors" OFF)
-option(KX_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(KX_SANITIZE "Build with AddressSanitizer and UBSan (with float-cast-overflow)" OFF)
 option(KX_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 option(KX_CI_SANITIZE "Register the whole suite under ASan+UBSan (scripts/sanitize.sh) as a ctest" OFF)
 option(KX_CI_FUZZ "Register bounded fuzzing (scripts/fuzz.sh, KX_FUZZ_SECONDS per target) as a ctest" OFF)
@@ -22,8 +22,10 @@ if(KX_WERROR)
   add_compile_options(-Werror)
 endif()
 if(KX_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow: a double out of an integer's range cast to it
+  # (gcc's -fsanitize=undefined leaves it out).
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 find_package(PkgConfig REQUIRED)

@@ -185,8 +185,16 @@ int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
         replay_free(&r);
         return KX_EXIT_USAGE;
     }
-    long n = (long)ceil((to - from) * o->fps - 1e-6);
-    if (n < 1) n = 1;
+    /* The frame count is the request's, bounded before any cast. */
+    double nf = ceil((to - from) * o->fps - 1e-6);
+    if (!(nf <= KX_RENDER_MAX_FRAMES)) {
+        snprintf(err, errsz, "interval %.3f..%.3f s at %d fps: %.0f frames, at most %d "
+                 "(choose a shorter interval with --from/--to)", from, to, o->fps, nf,
+                 KX_RENDER_MAX_FRAMES);
+        replay_free(&r);
+        return KX_EXIT_USAGE;
+    }
+    long n = nf < 1 ? 1 : (long)nf;
     char path[1024];
     if (o->out) snprintf(path, sizeof path, "%s", o->out);
     else snprintf(path, sizeof path, "%s/video.mp4", dir);

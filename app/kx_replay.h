@@ -9,6 +9,10 @@
 #ifndef KX_REPLAY_H
 #define KX_REPLAY_H
 
+/* A video is at most this many frames (9.3 h at 30 fps): a render of a
+** longer interval is refused before anything is drawn. */
+#define KX_RENDER_MAX_FRAMES 1000000
+
 #include <stddef.h>
 
 typedef struct kx_render_stats {

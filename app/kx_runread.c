@@ -1,4 +1,5 @@
 #include "kx_runread.h"
+#include "kx_script.h"
 
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -31,6 +32,35 @@ static char *slurp(const char *path, size_t *len, char *err, size_t errsz)
     buf[n] = 0;
     if (len) *len = n;
     return buf;
+}
+
+/* Every number read back from a run directory is range-checked here: a
+** hand-edited log must not reach a cast or a loop count unbounded. */
+#define T_MIN (-60.0)
+#define T_MAX (KX_SCRIPT_MAX_SESSION_S + 3600.0)
+#define VAL_MAX 1e12
+
+/* 0 if column `name` may hold v; else the bounds into why. */
+static int check_value(const char *name, double v, char *why, size_t whysz)
+{
+    if (!strcmp(name, "t_s")) {
+        if (isfinite(v) && v >= T_MIN && v <= T_MAX) return 0;
+        snprintf(why, whysz, "expected a time in [%g, %g] s", T_MIN, T_MAX);
+        return -1;
+    }
+    if (!strcmp(name, "phase")) {
+        if (isfinite(v) && v == floor(v) && v >= 0 && v < KX_SCRIPT_MAX_PHASES) return 0;
+        snprintf(why, whysz, "expected a phase index in [0, %d]", KX_SCRIPT_MAX_PHASES - 1);
+        return -1;
+    }
+    if (!strcmp(name, "state")) {
+        if (v == 0 || v == 1 || v == 2) return 0;
+        snprintf(why, whysz, "expected 0 (running), 1 (stopping) or 2 (held)");
+        return -1;
+    }
+    if (isnan(v) || fabs(v) <= VAL_MAX) return 0;   /* "nan": a value not computed */
+    snprintf(why, whysz, "expected nan or a number of magnitude at most %g", VAL_MAX);
+    return -1;
 }
 
 /* Splits a CSV line in place on commas outside quotes; returns the count. */
@@ -122,6 +152,13 @@ static int load_samples(kx_run_data *d, char *err, size_t errsz)
                 free(buf);
                 return -1;
             }
+            char why[128];
+            if (check_value(d->col_name[j], v, why, sizeof why) != 0) {
+                snprintf(err, errsz, "%s:%ld: column %s: %.30s: %s", path, lineno,
+                         d->col_name[j], f[j], why);
+                free(buf);
+                return -1;
+            }
             d->col[j][row] = v;
         }
         if (row > 0 && !(d->col[0][row] > d->col[0][row - 1])) {
@@ -164,7 +201,14 @@ static int load_events(kx_run_data *d, char *err, size_t errsz)
             return -1;
         }
         kx_run_event *e = &d->events[d->nevents++];
-        e->t = strtod(f[0], NULL);
+        char *end, why[128];
+        e->t = strtod(f[0], &end);
+        if (end == f[0] || *end || check_value("t_s", e->t, why, sizeof why) != 0) {
+            snprintf(err, errsz, "%s:%ld: t_s: '%.30s': %s", path, lineno, f[0],
+                     end == f[0] || *end ? "not a number" : why);
+            free(buf);
+            return -1;
+        }
         snprintf(e->kind, sizeof e->kind, "%s", f[1]);
         snprintf(e->phase, sizeof e->phase, "%s", f[2]);
         snprintf(e->detail, sizeof e->detail, "%s", f[3]);
@@ -173,55 +217,90 @@ static int load_events(kx_run_data *d, char *err, size_t errsz)
     return 0;
 }
 
-static double jnum(const cJSON *o, const char *k, double dflt)
+/* A number of run.json in [lo, hi] (or absent: dflt); -1 with the key. */
+static int jnum(const char *path, const cJSON *o, const char *where, const char *k,
+                double lo, double hi, double *out, char *err, size_t errsz)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, k);
-    return cJSON_IsNumber(v) ? v->valuedouble : dflt;
+    if (!v) return 0;
+    if (cJSON_IsNumber(v) && isfinite(v->valuedouble) && v->valuedouble >= lo &&
+        v->valuedouble <= hi) {
+        *out = v->valuedouble;
+        return 0;
+    }
+    if (cJSON_IsNumber(v))
+        snprintf(err, errsz, "%s: %s%s: %g is out of [%g, %g]", path, where, k,
+                 v->valuedouble, lo, hi);
+    else
+        snprintf(err, errsz, "%s: %s%s: not a number", path, where, k);
+    return -1;
 }
 
-static void load_json(kx_run_data *d)
+static int load_json(kx_run_data *d, char *err, size_t errsz)
 {
     char path[1100], e[256];
     snprintf(path, sizeof path, "%s/run.json", d->dir);
-    d->json_text = slurp(path, NULL, e, sizeof e);
     d->max_force = 2500;
     d->knee_min = -5;
     d->knee_max = 90;
     d->height = 1.70;
     d->mass = 72;
-    if (!d->json_text) return;
+    d->json_text = slurp(path, NULL, e, sizeof e);
+    if (!d->json_text) return 0;
     cJSON *root = cJSON_Parse(d->json_text);
-    if (!root) return;
+    if (!root) return 0;
+    int rc = -1;
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, "status");
     if (cJSON_IsString(v)) snprintf(d->status, sizeof d->status, "%s", v->valuestring);
     v = cJSON_GetObjectItemCaseSensitive(root, "session");
     if (cJSON_IsString(v)) snprintf(d->session, sizeof d->session, "%s", v->valuestring);
     const cJSON *lim = cJSON_GetObjectItemCaseSensitive(root, "device_limits");
-    d->max_force = jnum(lim, "max_force_N", d->max_force);
+    if (jnum(path, lim, "device_limits.", "max_force_N", 1e-3, 1e6, &d->max_force,
+             err, errsz) != 0)
+        goto out;
     const cJSON *kr = cJSON_GetObjectItemCaseSensitive(lim, "knee_range_deg");
-    if (cJSON_GetArraySize(kr) == 2) {
-        d->knee_min = cJSON_GetArrayItem(kr, 0)->valuedouble;
-        d->knee_max = cJSON_GetArrayItem(kr, 1)->valuedouble;
+    if (kr) {
+        const cJSON *a = cJSON_GetArrayItem(kr, 0), *b = cJSON_GetArrayItem(kr, 1);
+        if (!cJSON_IsArray(kr) || cJSON_GetArraySize(kr) != 2 || !cJSON_IsNumber(a) ||
+            !cJSON_IsNumber(b) || !(a->valuedouble >= -180 && a->valuedouble < b->valuedouble &&
+                                    b->valuedouble <= 180)) {
+            snprintf(err, errsz, "%s: device_limits.knee_range_deg: expected [LO, HI] with "
+                     "-180 <= LO < HI <= 180", path);
+            goto out;
+        }
+        d->knee_min = a->valuedouble;
+        d->knee_max = b->valuedouble;
     }
     const cJSON *pat = cJSON_GetObjectItemCaseSensitive(
         cJSON_GetObjectItemCaseSensitive(root, "model"), "patient");
-    d->height = jnum(pat, "height_m", d->height);
-    d->mass = jnum(pat, "mass_kg", d->mass);
+    if (jnum(path, pat, "model.patient.", "height_m", 0.1, 5, &d->height, err, errsz) != 0 ||
+        jnum(path, pat, "model.patient.", "mass_kg", 1, 1000, &d->mass, err, errsz) != 0)
+        goto out;
     d->limb_load = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(pat, "limb_load"));
     const cJSON *ph = cJSON_GetObjectItemCaseSensitive(
         cJSON_GetObjectItemCaseSensitive(root, "script"), "phases");
     int n = cJSON_GetArraySize(ph);
+    if (n > KX_SCRIPT_MAX_PHASES) {
+        snprintf(err, errsz, "%s: script.phases: %d phases, at most %d", path, n,
+                 KX_SCRIPT_MAX_PHASES);
+        goto out;
+    }
     if (n > 0) {
         d->phase_name = calloc((size_t)n, sizeof *d->phase_name);
-        if (d->phase_name) {
-            d->nphases = n;
-            for (int i = 0; i < n; i++) {
-                const cJSON *nm = cJSON_GetObjectItemCaseSensitive(cJSON_GetArrayItem(ph, i), "name");
-                snprintf(d->phase_name[i], 160, "%s", cJSON_IsString(nm) ? nm->valuestring : "");
-            }
+        if (!d->phase_name) { snprintf(err, errsz, "%s: out of memory", path); goto out; }
+        d->nphases = n;
+        int i = 0;
+        const cJSON *p;
+        cJSON_ArrayForEach(p, ph) {     /* in order: GetArrayItem(i) would be quadratic */
+            if (i >= n) break;
+            const cJSON *nm = cJSON_GetObjectItemCaseSensitive(p, "name");
+            snprintf(d->phase_name[i++], 160, "%s", cJSON_IsString(nm) ? nm->valuestring : "");
         }
     }
+    rc = 0;
+out:
     cJSON_Delete(root);
+    return rc;
 }
 
 int kx_runread_load(const char *dir, kx_run_data *d, char *err, size_t errsz)
@@ -238,7 +317,10 @@ int kx_runread_load(const char *dir, kx_run_data *d, char *err, size_t errsz)
         kx_runread_free(d);
         return -1;
     }
-    load_json(d);
+    if (load_json(d, err, errsz) != 0) {
+        kx_runread_free(d);
+        return -1;
+    }
     return 0;
 }
 

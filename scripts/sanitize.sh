@@ -1,6 +1,8 @@
 #!/bin/sh
 # Runs kneexo's whole ctest suite on an AddressSanitizer + UBSan build
-# (-DKX_SANITIZE=ON: -fsanitize=address,undefined, warnings as errors) in
+# (-DKX_SANITIZE=ON: -fsanitize=address,undefined,float-cast-overflow --
+# gcc's "undefined" leaves out casts of out-of-range doubles to integers --
+# warnings as errors) in
 # build-asan: every unit test and every tests/cli/*.sh against the
 # sanitized kneexo.  Any memory error, leak or undefined behaviour stops the
 # process that has it (halt_on_error), so its test fails.
