@@ -103,6 +103,8 @@ int kx_cmd_compare(int argc, char **argv)
         kx_runread_free(&run);
         return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
     }
+    if (run.note[0]) fprintf(stderr, "kneexo compare: note: %s\n", run.note);
+    if (gold.note[0]) fprintf(stderr, "kneexo compare: note: %s\n", gold.note);
     kx_cmp_report rep;
     int code;
     if (kx_compare_runs(&run, &gold, &opts, &rep, err, sizeof err) != 0) {

@@ -59,6 +59,7 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
     int rc;
     if (replay_dir) {
         if (kx_runread_load(replay_dir, &L->replay, err, errsz) != 0) return KX_EXIT_USAGE;
+        if (L->replay.note[0]) fprintf(stderr, "kneexo live: note: %s\n", L->replay.note);
         L->have_replay = 1;
         /* the script's text is in run.json */
         char *t = L->replay.json_text ? script_from_json(L->replay.json_text) : NULL;
@@ -92,6 +93,8 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
     char *text = kx_runlog_json(s, NULL, "incomplete", L->dir, 0, NULL);
     if (!text || kx_log_write_json(L->log, text, err, errsz) != 0) {
         free(text);
+        kx_log_discard(L->log);     /* no folder for a run that could not start */
+        L->log = NULL;
         return KX_EXIT_IO;
     }
     free(text);

@@ -63,6 +63,7 @@ int kx_cmd_plot(int argc, char **argv)
     kx_run_data d;
     if (kx_runread_load(dir, &d, err, sizeof err) != 0)
         return kx_cmd_fail("plot", KX_EXIT_USAGE, err);
+    if (d.note[0]) fprintf(stderr, "kneexo plot: note: %s\n", d.note);
     char outbuf[1100];
     if (!out) {
         snprintf(outbuf, sizeof outbuf, "%s/plots", dir);

@@ -62,6 +62,7 @@ static int replay_load(const char *dir, replay *r, char *err, size_t errsz)
 {
     memset(r, 0, sizeof *r);
     if (kx_runread_load(dir, &r->d, err, errsz) != 0) return KX_EXIT_USAGE;
+    if (r->d.note[0]) fprintf(stderr, "kneexo: note: %s\n", r->d.note);
     static const char *const need[] = { "t_s", "knee_deg" };
     for (int i = 0; i < 2; i++)
         if (kx_runread_col(&r->d, need[i]) < 0) {

@@ -54,8 +54,10 @@ int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
     ctx.log = log;
     if (run_dir) snprintf(run_dir, run_dir_sz, "%s", dir);
     double w0 = kx_clock_s();
+    /* run.json (incomplete) exists before the first sample; a run that
+    ** cannot write it leaves no folder. */
     if (write_json(log, s, NULL, "incomplete", 0, NULL, NULL, err, sizeof err) != 0) {
-        kx_log_close(log, err + 512, 512);
+        kx_log_discard(log);
         kx_runner_destroy(r);
         return kx_cmd_fail(cmd, KX_EXIT_IO, err);
     }

@@ -1,3 +1,4 @@
+#define _GNU_SOURCE     /* memrchr */
 #include "kx_runread.h"
 #include "kx_script.h"
 
@@ -92,6 +93,22 @@ static int split(char *line, char **f, int max)
     return n;
 }
 
+/* A run killed or out of disk space may end in a torn row (no line end):
+** the row is dropped, with a note for the reader's caller.  nl is the
+** number of line ends in buf. */
+static void drop_torn(kx_run_data *d, const char *path, char *buf, size_t *len, long nl)
+{
+    if (*len == 0 || buf[*len - 1] == '\n') return;
+    char *last = memrchr(buf, '\n', *len);
+    size_t keep = last ? (size_t)(last - buf) + 1 : 0;
+    if (keep == 0) return;      /* no whole line at all: the header's problem */
+    size_t n = strlen(d->note);
+    snprintf(d->note + n, sizeof d->note - n, "%s%s:%ld: the last row is torn "
+             "(%zu bytes, no line end): dropped", n ? "; " : "", path, nl + 1, *len - keep);
+    buf[keep] = 0;
+    *len = keep;
+}
+
 static int load_samples(kx_run_data *d, char *err, size_t errsz)
 {
     char path[1100];
@@ -106,6 +123,7 @@ static int load_samples(kx_run_data *d, char *err, size_t errsz)
     }
     long lines = 0;
     for (size_t i = 0; i < len; i++) if (buf[i] == '\n') lines++;
+    drop_torn(d, path, buf, &len, lines);
     char *save = NULL, *line = strtok_r(buf, "\n", &save);
     if (!line) {
         snprintf(err, errsz, "%s: empty", path);
@@ -182,6 +200,7 @@ static int load_events(kx_run_data *d, char *err, size_t errsz)
     if (!buf) return -1;
     long lines = 1;
     for (size_t i = 0; i < len; i++) if (buf[i] == '\n') lines++;
+    drop_torn(d, path, buf, &len, lines - 1);
     d->events = calloc((size_t)lines, sizeof *d->events);
     if (!d->events) { free(buf); snprintf(err, errsz, "out of memory"); return -1; }
     char *save = NULL, *line = strtok_r(buf, "\n", &save);

@@ -35,10 +35,13 @@ typedef struct kx_run_data {
     int limb_load;
     int nphases;
     char (*phase_name)[160];              /* nphases names */
+    char note[2 * 4096 + 256];            /* what was forgiven (a torn last row), or "" */
 } kx_run_data;
 
 /* Loads RUN_DIR/samples.csv, events.csv and run.json.  Returns 0, or -1
-** with the reason ("RUN_DIR/samples.csv:12: ..."). */
+** with the reason ("RUN_DIR/samples.csv:12: ...").  A file that ends in a
+** torn row (a run killed or out of space while writing) loses that row,
+** and out->note says so: the caller shows it. */
 int kx_runread_load(const char *dir, kx_run_data *out, char *err, size_t errsz);
 void kx_runread_free(kx_run_data *d);
 

@@ -1,4 +1,6 @@
+#define _GNU_SOURCE     /* memrchr */
 #include "kx_log.h"
+#include "kx_path.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -13,15 +15,18 @@
 
 typedef struct outbuf {
     int fd;
-    char path[1100];
+    char path[KX_PATH_MAX];
     char *buf;
     size_t len;
+    off_t disk;         /* bytes of whole rows in the file */
+    int made;           /* the file was created by this log */
 } outbuf;
 
 struct kx_log {
-    char dir[1024];
+    char dir[KX_PATH_MAX];
     outbuf samples, events;
     int io_failed;
+    int json_written;   /* run.json exists */
 };
 
 static int fail(kx_log *l, const char *what, const char *path, char *err,
@@ -32,39 +37,56 @@ static int fail(kx_log *l, const char *what, const char *path, char *err,
     return -1;
 }
 
-static int write_all(int fd, const char *p, size_t n)
+/* Writes n bytes; *done gets how many reached the file. */
+static int write_all(int fd, const char *p, size_t n, size_t *done)
 {
-    while (n > 0) {
-        ssize_t w = write(fd, p, n);
+    size_t k = 0;
+    int rc = 0;
+    while (k < n) {
+        ssize_t w = write(fd, p + k, n - k);
         if (w < 0) {
             if (errno == EINTR) continue;
-            return -1;
+            rc = -1;
+            break;
         }
-        if (w == 0) { errno = EIO; return -1; }
-        p += w;
-        n -= (size_t)w;
+        if (w == 0) { errno = EIO; rc = -1; break; }
+        k += (size_t)w;
     }
-    return 0;
+    if (done) *done = k;
+    return rc;
 }
 
+/* Writes the buffered rows in one block.  A failure part-way (a full disk)
+** cuts the file back to its last whole row: rows reach the file whole or
+** not at all. */
 static int ob_flush(kx_log *l, outbuf *b, char *err, size_t errsz)
 {
     if (b->len == 0) return 0;
-    if (write_all(b->fd, b->buf, b->len) != 0)
+    size_t done = 0;
+    if (write_all(b->fd, b->buf, b->len, &done) != 0) {
+        int e = errno;
+        const char *nl = done ? memrchr(b->buf, '\n', done) : NULL;
+        off_t keep = b->disk + (nl ? (off_t)(nl - b->buf) + 1 : 0);
+        if (ftruncate(b->fd, keep) == 0 && lseek(b->fd, keep, SEEK_SET) == keep)
+            b->disk = keep;
+        errno = e;
+        b->len = 0;
         return fail(l, "writing", b->path, err, errsz);
+    }
+    b->disk += (off_t)b->len;
     b->len = 0;
     return 0;
 }
 
+/* Appends one row (and its newline) to the buffer, whole. */
 static int ob_append(kx_log *l, outbuf *b, const char *s, size_t n, char *err,
                      size_t errsz)
 {
-    if (b->len + n + 1 > BUFCAP && ob_flush(l, b, err, errsz) != 0) return -1;
     if (n + 1 > BUFCAP) {
-        if (write_all(b->fd, s, n) != 0 || write_all(b->fd, "\n", 1) != 0)
-            return fail(l, "writing", b->path, err, errsz);
-        return 0;
+        snprintf(err, errsz, "%s: a row of %zu bytes (at most %d)", b->path, n, BUFCAP - 1);
+        return -1;
     }
+    if (b->len + n + 1 > BUFCAP && ob_flush(l, b, err, errsz) != 0) return -1;
     memcpy(b->buf + b->len, s, n);
     b->len += n;
     b->buf[b->len++] = '\n';
@@ -74,12 +96,15 @@ static int ob_append(kx_log *l, outbuf *b, const char *s, size_t n, char *err,
 static int ob_open(kx_log *l, outbuf *b, const char *name, const char *header,
                    char *err, size_t errsz)
 {
-    snprintf(b->path, sizeof b->path, "%s/%s", l->dir, name);
+    if (kx_path_fmt(b->path, sizeof b->path, err, errsz, "%s/%s", l->dir, name) != 0)
+        return -1;
     b->fd = open(b->path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (b->fd < 0) return fail(l, "creating", b->path, err, errsz);
+    b->made = 1;
     b->buf = malloc(BUFCAP);
     if (!b->buf) { snprintf(err, errsz, "out of memory"); return -1; }
     b->len = 0;
+    b->disk = 0;
     if (ob_append(l, b, header, strlen(header), err, errsz) != 0) return -1;
     return ob_flush(l, b, err, errsz);
 }
@@ -145,8 +170,11 @@ int kx_log_open(const char *out_dir, const char *session, const char *sample_hea
     strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &tm);
     int made = 0;
     for (int attempt = 0; attempt < 100 && !made; attempt++) {
-        snprintf(l->dir, sizeof l->dir, "%s/%s-%s-%06x", out_dir, stamp, name,
-                 random_suffix());
+        if (kx_path_fmt(l->dir, sizeof l->dir, err, errsz, "%s/%s-%s-%06x", out_dir,
+                        stamp, name, random_suffix()) != 0) {
+            free(l);
+            return -1;
+        }
         if (mkdir(l->dir, 0755) == 0) made = 1;
         else if (errno != EEXIST) {
             fail(l, "creating the run directory", l->dir, err, errsz);
@@ -161,11 +189,13 @@ int kx_log_open(const char *out_dir, const char *session, const char *sample_hea
     }
     if (ob_open(l, &l->samples, "samples.csv", sample_header, err, errsz) != 0 ||
         ob_open(l, &l->events, "events.csv", "t_s,kind,phase,detail", err, errsz) != 0) {
-        char e2[64];
-        kx_log_close(l, e2, sizeof e2);
+        kx_log_discard(l);      /* a run that cannot open its files leaves no folder */
         return -1;
     }
-    snprintf(dir, dirsz, "%s", l->dir);
+    if (kx_path_fmt(dir, dirsz, err, errsz, "%s", l->dir) != 0) {
+        kx_log_discard(l);
+        return -1;
+    }
     *out = l;
     return 0;
 }
@@ -212,29 +242,58 @@ int kx_log_flush(kx_log *l, char *err, size_t errsz)
 
 int kx_log_write_json(kx_log *l, const char *text, char *err, size_t errsz)
 {
-    char tmp[1100], fin[1100];
-    snprintf(tmp, sizeof tmp, "%s/run.json.tmp", l->dir);
-    snprintf(fin, sizeof fin, "%s/run.json", l->dir);
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    /* TODO(house): kx_file (mkstemp temporaries) */
+    char tmp[KX_PATH_MAX], fin[KX_PATH_MAX];
+    if (kx_path_fmt(tmp, sizeof tmp, err, errsz, "%s/run.json.tmp", l->dir) != 0 ||
+        kx_path_fmt(fin, sizeof fin, err, errsz, "%s/run.json", l->dir) != 0)
+        return -1;
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
     if (fd < 0) return fail(l, "creating", tmp, err, errsz);
-    if (write_all(fd, text, strlen(text)) != 0 || write_all(fd, "\n", 1) != 0 ||
-        fsync(fd) != 0) {
+    /* The first run.json is renamed into place before its fsync: a process
+    ** killed at any moment leaves run.json, never only run.json.tmp.  Later
+    ** ones replace a run.json that exists: fsync first, then rename. */
+    int first = !l->json_written;
+    if (write_all(fd, text, strlen(text), NULL) != 0 || write_all(fd, "\n", 1, NULL) != 0 ||
+        (!first && fsync(fd) != 0)) {
         fail(l, "writing", tmp, err, errsz);
         close(fd);
         unlink(tmp);
         return -1;
     }
-    if (close(fd) != 0) {
-        fail(l, "writing", tmp, err, errsz);
-        unlink(tmp);
-        return -1;
-    }
     if (rename(tmp, fin) != 0) {
         fail(l, "renaming to", fin, err, errsz);
+        close(fd);
         unlink(tmp);
         return -1;
     }
+    l->json_written = 1;
+    if ((first && fsync(fd) != 0) || close(fd) != 0) {
+        if (first) close(fd);
+        return fail(l, "writing", fin, err, errsz);
+    }
+    if (first) {        /* the directory's entries too */
+        int dfd = open(l->dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+        if (dfd >= 0) { fsync(dfd); close(dfd); }
+    }
     return 0;
+}
+
+void kx_log_discard(kx_log *l)
+{
+    if (!l) return;
+    outbuf *bs[2] = { &l->samples, &l->events };
+    for (int i = 0; i < 2; i++) {
+        if (bs[i]->fd >= 0) close(bs[i]->fd);
+        bs[i]->fd = -1;
+        if (bs[i]->made) unlink(bs[i]->path);
+        free(bs[i]->buf);
+        bs[i]->buf = NULL;
+    }
+    char p[KX_PATH_MAX], e[64];
+    if (kx_path_fmt(p, sizeof p, e, sizeof e, "%s/run.json.tmp", l->dir) == 0) unlink(p);
+    if (kx_path_fmt(p, sizeof p, e, sizeof e, "%s/run.json", l->dir) == 0) unlink(p);
+    rmdir(l->dir);
+    free(l);
 }
 
 int kx_log_close(kx_log *l, char *err, size_t errsz)

@@ -11,8 +11,10 @@
 ** The directory is created with mkdir, which fails if it exists: a clash
 ** (two runs in the same second with the same suffix) retries with a new
 ** random suffix, so runs never overwrite each other.  Rows are buffered and
-** written with write(2) in whole rows only, so a run killed at any moment
-** leaves a CSV whose every line is complete.  Memory does not grow with the
+** written with write(2) in blocks of whole rows (256 KiB), so a run killed
+** at any moment leaves a CSV whose every line is complete; a write that
+** fails part-way (a full disk) truncates the file back to its last whole
+** row.  A log that cannot create its files removes its directory.  Memory does not grow with the
 ** run's length.  Every failure (a full disk, an unwritable folder) returns
 ** -1 with the path and the system's reason; kx_log_io_failed tells it apart.
 */
@@ -41,6 +43,10 @@ int kx_log_flush(kx_log *l, char *err, size_t errsz);
 
 /* Replaces run.json with text, atomically (run.json.tmp, fsync, rename). */
 int kx_log_write_json(kx_log *l, const char *text, char *err, size_t errsz);
+
+/* Closes and removes the run directory and everything this log made in it
+** (for a run that failed before its first sample).  Frees l. */
+void kx_log_discard(kx_log *l);
 
 /* Flushes, closes; returns -1 if anything failed on the way. */
 int kx_log_close(kx_log *l, char *err, size_t errsz);
