@@ -7,6 +7,7 @@
 #include "kx_args.h"
 #include "kx_cmd.h"
 #include "kx_plot.h"
+#include "kx_signal.h"
 #include "kx_runread.h"
 
 #include <stdio.h>
@@ -15,7 +16,7 @@
 int kx_cmd_plot(int argc, char **argv)
 {
     const char *dir = NULL, *out = NULL;
-    kx_plot_opts o = { 1200, 800, KX_PLOT_PNG | KX_PLOT_SVG, 20000, NULL };
+    kx_plot_opts o = { 1200, 800, KX_PLOT_PNG | KX_PLOT_SVG, 20000, NULL, NULL };
     int quiet = 0;
     char err[4096];
     for (int i = 0; i < argc; i++) {
@@ -71,12 +72,16 @@ int kx_cmd_plot(int argc, char **argv)
     }
     kx_plot_result r;
     int why = 0;
+    kx_signal_install();
+    o.interrupt = &kx_signal_caught;
     int rc = kx_plot_write(&d, out, &o, &r, &why, err, sizeof err);
     long nrows = d.nrows;
     kx_runread_free(&d);
     if (rc != 0)
         return kx_cmd_fail("plot", why == KX_PLOT_FAIL_DATA ? KX_EXIT_USAGE
-                                 : why == KX_PLOT_FAIL_IO ? KX_EXIT_IO : KX_EXIT_INTERNAL,
+                                 : why == KX_PLOT_FAIL_IO ? KX_EXIT_IO
+                                 : why == KX_PLOT_FAIL_SIGNAL ? kx_signal_exit_code()
+                                 : KX_EXIT_INTERNAL,
                            err);
     for (int i = 0; i < r.nfiles; i++) printf("%s\n", r.files[i]);
     if (!quiet)

@@ -5,6 +5,7 @@
 #include "kx_cmd.h"
 #include "kx_render.h"
 #include "kx_replay.h"
+#include "kx_signal.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -116,6 +117,8 @@ int kx_cmd_render(int argc, char **argv)
     kx_render_stats st;
     o.stats = &st;
     char path[1024];
+    kx_signal_install();
+    o.interrupt = &kx_signal_caught;
     int code = kx_render_run_dir(dir, &o, path, sizeof path, err, sizeof err);
     if (code != KX_EXIT_OK) return kx_cmd_fail(cmd, code, err);
     if (!quiet)

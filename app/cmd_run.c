@@ -10,6 +10,7 @@
 #include "kx_runner.h"
 #include "kx_script_check.h"
 #include "kx_session.h"
+#include "kx_signal.h"
 #include "kx_setup.h"
 #include "kx_model_file.h"
 #include "kx_render.h"
@@ -64,6 +65,7 @@ int kx_cmd_run(int argc, char **argv)
     if (rate <= 0) rate = s.script.output.log_rate_hz;
     s.script.output.log_rate_hz = rate;   /* run.json records the rate used */
     char dir[1024] = "";
+    kx_signal_install();
     int rc = kx_cmd_run_session("run", &s, out, quiet, rate, dir, sizeof dir);
     /* The video of the run (--video, or output: video: true), rendered from
     ** its log like `kneexo render` would; a stopped run is rendered too. */
@@ -77,6 +79,7 @@ int kx_cmd_run(int argc, char **argv)
         o.camera = kx_camera_parse(s.script.output.camera);
         if (o.camera < 0) o.camera = 0;
         o.progress = !quiet && isatty(2);
+        o.interrupt = &kx_signal_caught;
         char path[1200];
         int vr = kx_render_run_dir(dir, &o, path, sizeof path, err, sizeof err);
         if (vr != KX_EXIT_OK) {

@@ -8,10 +8,12 @@
 #define _POSIX_C_SOURCE 200809L
 #include "kx_clock.h"
 #include "kx_plot.h"
+#include "kx_path.h"
 
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -531,7 +533,10 @@ static void set_layout(layout *L, int w, int h, int label_rows, int bucket_lines
     if (L->bot[1] < 0.02) L->bot[1] = 0.02;
 }
 
-static int run_gnuplot(const char *prog, const char *script, char *err, size_t errsz)
+/* Runs gnuplot on script and reaps it.  Returns 0, -1 with its message, or
+** -2 if *interrupt became nonzero (gnuplot killed and reaped). */
+static int run_gnuplot(const char *prog, const char *script, const volatile int *interrupt,
+                       char *err, size_t errsz)
 {
     int pfd[2];
     if (pipe(pfd) != 0) {
@@ -561,7 +566,10 @@ static int run_gnuplot(const char *prog, const char *script, char *err, size_t e
     for (;;) {
         char tmp[1024];
         ssize_t k = read(pfd[0], tmp, sizeof tmp);
-        if (k < 0 && errno == EINTR) continue;
+        if (k < 0 && errno == EINTR) {
+            if (interrupt && *interrupt) break;
+            continue;
+        }
         if (k <= 0) break;
         size_t take = (size_t)k < sizeof buf - 1 - len ? (size_t)k : sizeof buf - 1 - len;
         memcpy(buf + len, tmp, take);
@@ -569,12 +577,18 @@ static int run_gnuplot(const char *prog, const char *script, char *err, size_t e
     }
     close(pfd[0]);
     buf[len] = 0;
+    if (interrupt && *interrupt) kill(pid, SIGTERM);   /* a signal: no orphan left writing */
     int status;
     while (waitpid(pid, &status, 0) < 0)
         if (errno != EINTR) {
             snprintf(err, errsz, "%s: waitpid: %s", prog, strerror(errno));
             return -1;
         }
+    if (interrupt && *interrupt) {
+        snprintf(err, errsz, "interrupted (signal %d): %s stopped, nothing written", *interrupt,
+                 prog);
+        return -2;
+    }
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return 0;
     /* gnuplot's message, on one line */
     for (size_t i = 0; i < len; i++) if (buf[i] == '\n' || buf[i] == '\r') buf[i] = ' ';
@@ -658,6 +672,19 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
     L.win = win;
     L.dt = n > 1 ? (d->col[0][n - 1] - d->col[0][0]) / (double)(n - 1) : 0;
 
+    /* Each figure is written by gnuplot to a temporary of its own (made
+    ** here, O_EXCL), renamed to its name once gnuplot succeeded: never a
+    ** half-written PNG under the real name.  TODO(house): kx_file. */
+    char (*tmpf)[KX_PATH_MAX] = calloc(16, sizeof *tmpf);
+    int ntmp = 0;
+    if (!tmpf) {
+        fclose(f);
+        unlink(script);
+        snprintf(err, errsz, "out of memory");
+        return -1;
+    }
+#define PLOT_CLEANUP() do { for (int q = 0; q < ntmp; q++) unlink(tmpf[q]); free(tmpf); \
+                            unlink(script); } while (0)
     fputs("# kneexo plot: generated, removed after use\nset encoding utf8\n", f);
     trace_data td[NTRACE];
     for (int t = 0; t < NTRACE; t++) {
@@ -682,11 +709,29 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
         for (int g = 0; g < NFIG; g++) {
             if (res->nfiles >= (int)(sizeof res->files / sizeof res->files[0])) break;
             char *path = res->files[res->nfiles++];
-            snprintf(path, sizeof res->files[0], "%s/%s.%s", out_dir, figs[g].name,
-                     bit == KX_PLOT_PNG ? "png" : "svg");
-            if (write_figure(f, d, g, path, &L, &m, td, t0, t1) != 0) {
+            const char *ext = bit == KX_PLOT_PNG ? "png" : "svg";
+            if (kx_path_fmt(path, sizeof res->files[0], err, errsz, "%s/%s.%s", out_dir,
+                            figs[g].name, ext) != 0 ||
+                kx_path_fmt(tmpf[ntmp], sizeof tmpf[0], err, errsz, "%s/.%s.%s.XXXXXX",
+                            out_dir, figs[g].name, ext) != 0) {
                 fclose(f);
-                unlink(script);
+                PLOT_CLEANUP();
+                *why = KX_PLOT_FAIL_DATA;
+                return -1;
+            }
+            int tfd = mkstemp(tmpf[ntmp]);
+            if (tfd < 0) {
+                snprintf(err, errsz, "%s: cannot write a temporary file there: %s", out_dir,
+                         strerror(errno));
+                fclose(f);
+                PLOT_CLEANUP();
+                return -1;
+            }
+            close(tfd);
+            ntmp++;
+            if (write_figure(f, d, g, tmpf[ntmp - 1], &L, &m, td, t0, t1) != 0) {
+                fclose(f);
+                PLOT_CLEANUP();
                 *why = KX_PLOT_FAIL_IO;
                 snprintf(err, errsz, "out of memory writing the gnuplot script");
                 return -1;
@@ -698,23 +743,40 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
     res->data_s = kx_clock_s() - w0;
     if (werr || cerr != 0) {
         snprintf(err, errsz, "%s: writing failed: %s", script, strerror(errno));
-        unlink(script);
+        PLOT_CLEANUP();
         return -1;
     }
 
     *why = KX_PLOT_FAIL_GNUPLOT;
     double g0 = kx_clock_s();
-    int rc = run_gnuplot(o.gnuplot, script, err, errsz);
+    int rc;
+    if (o.interrupt && *o.interrupt) {
+        rc = -2;
+        snprintf(err, errsz, "interrupted (signal %d): nothing written", *o.interrupt);
+    } else {
+        rc = run_gnuplot(o.gnuplot, script, o.interrupt, err, errsz);
+    }
     res->gnuplot_s = kx_clock_s() - g0;
-    unlink(script);
-    if (rc != 0) return -1;
+    if (rc == -2) *why = KX_PLOT_FAIL_SIGNAL;
+    if (rc != 0) { PLOT_CLEANUP(); return -1; }
     for (int i = 0; i < res->nfiles; i++) {
         struct stat st;
-        if (stat(res->files[i], &st) != 0 || st.st_size == 0) {
+        if (stat(tmpf[i], &st) != 0 || st.st_size == 0) {
             snprintf(err, errsz, "%s did not write %s", o.gnuplot, res->files[i]);
+            PLOT_CLEANUP();
             return -1;
         }
     }
+    for (int i = 0; i < res->nfiles; i++)
+        if (rename(tmpf[i], res->files[i]) != 0) {
+            *why = KX_PLOT_FAIL_IO;
+            snprintf(err, errsz, "%s: %s", res->files[i], strerror(errno));
+            PLOT_CLEANUP();
+            return -1;
+        }
+    free(tmpf);
+    unlink(script);
+#undef PLOT_CLEANUP
     *why = 0;
     return 0;
 }

@@ -24,7 +24,8 @@ enum { KX_PLOT_PNG = 1, KX_PLOT_SVG = 2 };
 enum {
     KX_PLOT_FAIL_DATA = 1,     /* the run lacks a column or samples (exit 2) */
     KX_PLOT_FAIL_IO = 2,       /* the output folder or a temporary file (exit 4) */
-    KX_PLOT_FAIL_GNUPLOT = 3   /* gnuplot missing, failing or writing nothing (exit 1) */
+    KX_PLOT_FAIL_GNUPLOT = 3,  /* gnuplot missing, failing or writing nothing (exit 1) */
+    KX_PLOT_FAIL_SIGNAL = 4    /* interrupted (opts.interrupt): exit 128 + the signal */
 };
 
 typedef struct kx_plot_opts {
@@ -32,6 +33,9 @@ typedef struct kx_plot_opts {
     int formats;               /* KX_PLOT_PNG | KX_PLOT_SVG; 0: both */
     long max_points;           /* per trace in the data file; 0: 20000 */
     const char *gnuplot;       /* program, looked up in PATH; NULL: "gnuplot" */
+    const volatile int *interrupt;  /* nonzero (a signal's number): gnuplot is
+                               ** killed and reaped, temporaries removed,
+                               ** nothing written (why KX_PLOT_FAIL_SIGNAL) */
 } kx_plot_opts;
 
 typedef struct kx_plot_result {

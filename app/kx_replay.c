@@ -218,6 +218,12 @@ int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
     code = KX_EXIT_OK;
     int shown = -1;
     for (long k = 0; k < n; k++) {
+        if (o->interrupt && *o->interrupt) {   /* a signal: no video, no temporary */
+            snprintf(err, errsz, "interrupted (signal %d) after %ld of %ld frames: no video "
+                     "written", *o->interrupt, k, n);
+            code = 128 + *o->interrupt;
+            break;
+        }
         double t = from + (double)k / o->fps;
         kx_hud_info h;
         replay_at(&r, t, &h);

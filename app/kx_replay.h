@@ -35,6 +35,8 @@ typedef struct kx_render_opts {
     int progress;            /* 1: a progress line on stderr (the caller checks for a TTY) */
     const char *preset;      /* x264 preset; NULL: veryfast */
     kx_render_stats *stats;  /* filled if non-NULL */
+    const volatile int *interrupt;  /* nonzero (a signal's number): stop at the next
+                             ** frame, no video, return 128 + it; NULL: none */
 } kx_render_opts;
 
 /* 30 fps, 1280x720, side camera, the whole run, leg and HUD on, no progress. */

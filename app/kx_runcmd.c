@@ -10,6 +10,7 @@
 #include "kx_runlog.h"
 #include "kx_runner.h"
 #include "kx_session.h"
+#include "kx_signal.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -52,6 +53,7 @@ int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
         return kx_cmd_fail(cmd, KX_EXIT_IO, err);
     }
     ctx.log = log;
+    kx_runner_set_interrupt(r, &kx_signal_caught);   /* SIGINT/SIGTERM: stop at the next step */
     if (run_dir) snprintf(run_dir, run_dir_sz, "%s", dir);
     double w0 = kx_clock_s();
     /* run.json (incomplete) exists before the first sample; a run that
@@ -65,8 +67,7 @@ int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
     int io = 0;
     int st = kx_runner_advance(r, INFINITY, &io, err, sizeof err);
     double wall = kx_clock_s() - w0;
-    const char *status = st == KX_RUN_COMPLETE ? "complete"
-                       : st == KX_RUN_STOPPED ? "stopped" : "failed";
+    const char *status = kx_run_status_name[st];
     char e2[1024];
     int code = KX_EXIT_OK;
     if (st == KX_RUN_FAILED) {
@@ -89,6 +90,13 @@ int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
         printf("run directory: %s\n", dir);
     }
     free(text);
+    if (st == KX_RUN_INTERRUPTED) {
+        if (ctx.tty) fputc('\n', stderr);
+        fprintf(stderr, "kneexo %s: interrupted (%s) at %.3f s; run.json has the partial "
+                "summary\n", cmd, kx_signal_caught == SIGINT ? "SIGINT" : "SIGTERM",
+                kx_runner_total(r)->t1);
+        code = kx_signal_exit_code();
+    }
     if (st == KX_RUN_STOPPED) {
         double ts;
         const char *cause = kx_runner_stop_cause(r, &ts);

@@ -270,8 +270,11 @@ int kx_runlog_print_summary(FILE *f, const char *json_text, char *err, size_t er
     }
     const cJSON *fl = cJSON_GetObjectItemCaseSensitive(root, "failure");
     if (cJSON_IsString(fl)) fprintf(f, " (%s)", fl->valuestring);
-    fprintf(f, "; %.2f s simulated in %.2f s wall\n", num(root, "simulated_s"),
-            num(root, "wall_time_s"));
+    if (isfinite(num(root, "simulated_s")))
+        fprintf(f, "; %.2f s simulated in %.2f s wall\n", num(root, "simulated_s"),
+                num(root, "wall_time_s"));
+    else
+        fprintf(f, "; no summary: the run did not finish (killed or still running)\n");
     const cJSON *sum = cJSON_GetObjectItemCaseSensitive(root, "summary");
     if (cJSON_IsObject(sum)) {
         fprintf(f, "%-18s %8s %9s %8s %8s %8s %8s %8s %8s %9s %9s\n", "phase", "dur_s",

@@ -17,7 +17,8 @@
 const char *const kx_val_name[KX_NVAL] = {
     "actuator_force", "b_fx", "b_fy", "i_x", "i_y"
 };
-const char *const kx_run_status_name[] = { "running", "complete", "stopped", "failed" };
+const char *const kx_run_status_name[] = { "running", "complete", "stopped", "failed",
+                                           "interrupted" };
 
 enum { ST_RUNNING, ST_STOPPING, ST_HELD };
 
@@ -46,6 +47,7 @@ struct kx_runner {
     int last_phase;
     double next_progress_t;
     int fallbacks;
+    const volatile int *interrupt;
 };
 
 static void summary_init(kx_run_summary *u)
@@ -243,6 +245,10 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             break;
         }
         if (t > t_until + 1e-9) return KX_RUN_RUNNING;
+        if (r->interrupt && *r->interrupt) {
+            r->status = KX_RUN_INTERRUPTED;
+            break;
+        }
 
         /* The command at t_{n+1}. */
         kx_pose pc;
@@ -425,6 +431,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
     return r->status;
 }
 
+void kx_runner_set_interrupt(kx_runner *r, const volatile int *flag) { r->interrupt = flag; }
 double kx_runner_time(const kx_runner *r) { return (double)r->k * r->dt; }
 int kx_runner_status(const kx_runner *r) { return r->status; }
 const char *kx_runner_stop_cause(const kx_runner *r, double *t_stop)

@@ -71,8 +71,10 @@ typedef struct kx_run_summary {
     double last_t, last_p;
 } kx_run_summary;
 
-enum kx_run_status { KX_RUN_RUNNING, KX_RUN_COMPLETE, KX_RUN_STOPPED, KX_RUN_FAILED };
-extern const char *const kx_run_status_name[];   /* "running", "complete", "stopped", "failed" */
+enum kx_run_status { KX_RUN_RUNNING, KX_RUN_COMPLETE, KX_RUN_STOPPED, KX_RUN_FAILED,
+                     KX_RUN_INTERRUPTED };
+/* "running", "complete", "stopped", "failed", "interrupted" */
+extern const char *const kx_run_status_name[];
 
 /* Where samples and events go. */
 typedef struct kx_run_sink {
@@ -103,6 +105,11 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
 */
 int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                       char *err, size_t errsz);
+
+/* A flag (a signal handler's) read before every step: once it is nonzero
+** the run ends at that step with KX_RUN_INTERRUPTED, its summaries so far
+** and an "end" event.  NULL: none. */
+void kx_runner_set_interrupt(kx_runner *r, const volatile int *flag);
 
 /* Simulated time reached, s. */
 double kx_runner_time(const kx_runner *r);

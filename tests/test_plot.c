@@ -111,7 +111,7 @@ static void check_run(const char *run_dir, const char *out, int stopped, int lim
     int rc = kx_runread_load(run_dir, &d, err, sizeof err);
     CHECK(rc == 0);
     if (rc != 0) { fprintf(stderr, "%s\n", err); return; }
-    kx_plot_opts o = { 1000, 640, 0, 0, NULL };
+    kx_plot_opts o = { 1000, 640, 0, 0, NULL, NULL };
     kx_plot_result r;
     int why = -1;
     rc = kx_plot_write(&d, out, &o, &r, &why, err, sizeof err);
@@ -196,7 +196,7 @@ int main(void)
     kx_plot_result r;
     int why;
     /* decimation: at most max_points a trace */
-    kx_plot_opts o = { 600, 400, KX_PLOT_PNG, 500, NULL };
+    kx_plot_opts o = { 600, 400, KX_PLOT_PNG, 500, NULL, NULL };
     snprintf(out, sizeof out, "%s/small", tmp);
     CHECK(kx_plot_write(&d, out, &o, &r, &why, err, sizeof err) == 0);
     CHECK(r.nfiles == 5);
