@@ -67,7 +67,7 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
             snprintf(err, errsz, "%s/run.json: no script text to replay", replay_dir);
             return KX_EXIT_USAGE;
         }
-        char name[1100];
+        char name[KX_PATH_MAX + 16];
         snprintf(name, sizeof name, "%s/run.json (script)", replay_dir);
         rc = kx_session_begin(NULL, t, strlen(t), name, s, err, errsz);
         free(t);
@@ -85,6 +85,7 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
     if (kx_runner_create(&s->model, &s->script, &s->curve, s->motion,
                          s->script.output.log_rate_hz, &L->sink, &L->r, err, errsz) != 0)
         return KX_EXIT_USAGE;
+    if (kx_log_check_out(out, err, errsz) != 0) return KX_EXIT_USAGE;
     if (kx_log_open(out, s->script.name, kx_runlog_header, &L->log, L->dir, sizeof L->dir,
                     err, errsz) != 0)
         return KX_EXIT_IO;

@@ -6,6 +6,7 @@
 */
 #include "kx_args.h"
 #include "kx_cmd.h"
+#include "kx_path.h"
 #include "kx_plot.h"
 #include "kx_signal.h"
 #include "kx_runread.h"
@@ -18,7 +19,7 @@ int kx_cmd_plot(int argc, char **argv)
     const char *dir = NULL, *out = NULL;
     kx_plot_opts o = { 1200, 800, KX_PLOT_PNG | KX_PLOT_SVG, 20000, NULL, NULL };
     int quiet = 0;
-    char err[4096];
+    char err[KX_MSG_MAX];
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -65,9 +66,12 @@ int kx_cmd_plot(int argc, char **argv)
     if (kx_runread_load(dir, &d, err, sizeof err) != 0)
         return kx_cmd_fail("plot", KX_EXIT_USAGE, err);
     if (d.note[0]) fprintf(stderr, "kneexo plot: note: %s\n", d.note);
-    char outbuf[1100];
+    char outbuf[KX_PATH_MAX];
     if (!out) {
-        snprintf(outbuf, sizeof outbuf, "%s/plots", dir);
+        if (kx_path_fmt(outbuf, sizeof outbuf, err, sizeof err, "%s/plots", dir) != 0) {
+            kx_runread_free(&d);
+            return kx_cmd_fail("plot", KX_EXIT_USAGE, err);
+        }
         out = outbuf;
     }
     kx_plot_result r;

@@ -3,6 +3,7 @@
 */
 #include "kx_args.h"
 #include "kx_cmd.h"
+#include "kx_path.h"
 #include "kx_render.h"
 #include "kx_replay.h"
 #include "kx_signal.h"
@@ -58,7 +59,7 @@ static int common_flag(int argc, char **argv, int *i, kx_render_opts *o,
 int kx_cmd_render(int argc, char **argv)
 {
     const char *cmd = "render";
-    char err[1024];
+    char err[KX_MSG_MAX];
     kx_render_opts o;
     kx_render_opts_default(&o);
     const char *dir = NULL;
@@ -116,7 +117,7 @@ int kx_cmd_render(int argc, char **argv)
     o.progress = !quiet && isatty(2);
     kx_render_stats st;
     o.stats = &st;
-    char path[1024];
+    char path[KX_PATH_MAX];
     kx_signal_install();
     o.interrupt = &kx_signal_caught;
     int code = kx_render_run_dir(dir, &o, path, sizeof path, err, sizeof err);
@@ -132,7 +133,7 @@ int kx_cmd_render(int argc, char **argv)
 int kx_cmd_snapshot(int argc, char **argv)
 {
     const char *cmd = "snapshot";
-    char err[1024];
+    char err[KX_MSG_MAX];
     kx_render_opts o;
     kx_render_opts_default(&o);
     const char *dir = NULL;
@@ -158,7 +159,7 @@ int kx_cmd_snapshot(int argc, char **argv)
     }
     if (!dir) return kx_cmd_fail(cmd, KX_EXIT_USAGE, "no run directory\n" SNAPSHOT_USAGE);
     if (isnan(t)) return kx_cmd_fail(cmd, KX_EXIT_USAGE, "--t SECONDS is required\n" SNAPSHOT_USAGE);
-    char path[1024];
+    char path[KX_PATH_MAX];
     int code = kx_snapshot_run_dir(dir, t, &o, path, sizeof path, err, sizeof err);
     if (code != KX_EXIT_OK) return kx_cmd_fail(cmd, code, err);
     printf("%s\n", path);

@@ -32,7 +32,7 @@ int kx_cmd_run(int argc, char **argv)
     const char *script = NULL, *out = "runs";
     int quiet = 0, video = 0;
     double rate = 0;
-    char err[1024];
+    char err[KX_MSG_MAX];
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -64,7 +64,7 @@ int kx_cmd_run(int argc, char **argv)
     }
     if (rate <= 0) rate = s.script.output.log_rate_hz;
     s.script.output.log_rate_hz = rate;   /* run.json records the rate used */
-    char dir[1024] = "";
+    char dir[KX_PATH_MAX] = "";
     kx_signal_install();
     int rc = kx_cmd_run_session("run", &s, out, quiet, rate, dir, sizeof dir);
     /* The video of the run (--video, or output: video: true), rendered from
@@ -80,7 +80,7 @@ int kx_cmd_run(int argc, char **argv)
         if (o.camera < 0) o.camera = 0;
         o.progress = !quiet && isatty(2);
         o.interrupt = &kx_signal_caught;
-        char path[1200];
+        char path[KX_PATH_MAX];
         int vr = kx_render_run_dir(dir, &o, path, sizeof path, err, sizeof err);
         if (vr != KX_EXIT_OK) {
             kx_session_free(&s);
@@ -97,7 +97,7 @@ int kx_cmd_validate(int argc, char **argv)
 {
     if (argc != 1) return kx_cmd_fail("validate", KX_EXIT_USAGE, "usage: kneexo validate SESSION.yaml");
     kx_session s;
-    char err[1024];
+    char err[KX_MSG_MAX];
     if (kx_session_load(argv[0], &s, err, sizeof err) != 0) {
         kx_session_free(&s);
         return kx_cmd_fail("validate", KX_EXIT_USAGE, err);
@@ -163,7 +163,7 @@ int kx_cmd_simulate(int argc, char **argv)
     double T = 2.8, lo = 0, hi = 0, dt = 0, rate = 200;
     long cycles = 1;
     int scaled = 0;
-    char err[1024];
+    char err[KX_MSG_MAX];
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;

@@ -19,7 +19,7 @@ typedef struct kx_live {
     kx_log *log;
     kx_runlog_ctx ctx;
     kx_run_sink sink;
-    char dir[1024];
+    char dir[KX_PATH_MAX];
     double wall0;
     double ramp_s;                 /* ramp of every change, s */
     double cycle, lo, hi;          /* the current targets (s, rad) */

@@ -59,6 +59,7 @@
 #define _POSIX_C_SOURCE 200809L      /* clock_gettime, nanosleep, strdup, strtok_r */
 #include "kx_clock.h"
 #include "kx_live_window.h"
+#include "kx_path.h"
 
 #include "kx_cmd.h"
 #include "kx_control.h"
@@ -595,9 +596,12 @@ static void video_toggle(win *W)
         media_event(W, "video", detail);
         return;
     }
-    char path[1200];
+    char path[KX_PATH_MAX];
     snprintf(W->video_name, sizeof W->video_name, "video-%03d.mp4", ++W->nvideos);
-    snprintf(path, sizeof path, "%s/%s", L->dir, W->video_name);
+    if (kx_path_fmt(path, sizeof path, err, sizeof err, "%s/%s", L->dir, W->video_name) != 0) {
+        fprintf(stderr, "kneexo live: %s\n", err);
+        return;
+    }
     if (kx_video_open(path, W->w, W->h, (int)FPS_MAX, NULL, &W->video, &io, err, sizeof err) != 0) {
         W->video = NULL;
         note(W, 1, "video: ", err);
@@ -666,7 +670,7 @@ static void do_act(win *W, int act, int has_at, double at)
         if (apply(W, &c, has_at, at) == 0) note(W, 0, "", "stopping");
         break;
     case ACT_SHOT: {
-        char path[1200], err[1300];
+        char path[KX_PATH_MAX], err[KX_MSG_MAX];
         if (has_at) {
             /* an injected key: the frame of its time */
             if (draw(W, 0, err, sizeof err) != 0) {
@@ -675,8 +679,9 @@ static void do_act(win *W, int act, int has_at, double at)
                 break;
             }
         }
-        snprintf(path, sizeof path, "%s/screenshot-%03d.png", L->dir, ++W->nshots);
-        if (kx_png_write(path, W->F.px, W->w, W->h, err, sizeof err) != 0) {
+        if (kx_path_fmt(path, sizeof path, err, sizeof err, "%s/screenshot-%03d.png", L->dir,
+                        ++W->nshots) != 0 ||
+            kx_png_write(path, W->F.px, W->w, W->h, err, sizeof err) != 0) {
             note(W, 1, "", err);
             fprintf(stderr, "kneexo live: %s\n", err);
             break;

@@ -117,11 +117,8 @@ const char *const *kx_plot_figures(int *n)
 /* mkdir -p */
 static int make_dirs(const char *dir, char *err, size_t errsz)
 {
-    char p[1100];
-    if (snprintf(p, sizeof p, "%s", dir) >= (int)sizeof p) {
-        snprintf(err, errsz, "%s: path too long", dir);
-        return -1;
-    }
+    char p[KX_PATH_MAX];
+    if (kx_path_fmt(p, sizeof p, err, errsz, "%s", dir) != 0) return -1;
     size_t n = strlen(p);
     for (size_t i = 1; i <= n; i++) {
         if (p[i] != '/' && p[i] != 0) continue;
@@ -634,10 +631,18 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
     double t0 = d->col[0][0], t1 = d->col[0][d->nrows - 1];
     if (!(t1 > t0)) { t0 -= 0.5; t1 += 0.5; }
 
+    /* the longest name inside out_dir: "/.validation.png.XXXXXX" */
+    char probe[KX_PATH_MAX];
+    if (kx_path_fmt(probe, sizeof probe, err, errsz, "%s/.kx_plot-validation.svg.XXXXXX",
+                    out_dir) != 0)
+        return -1;      /* bad input: the folder's name is too long */
     *why = KX_PLOT_FAIL_IO;
     if (make_dirs(out_dir, err, errsz) != 0) return -1;
-    char script[1200];
-    snprintf(script, sizeof script, "%s/.kx_plot-XXXXXX", out_dir);
+    char script[KX_PATH_MAX];
+    if (kx_path_fmt(script, sizeof script, err, errsz, "%s/.kx_plot-XXXXXX", out_dir) != 0) {
+        *why = KX_PLOT_FAIL_DATA;
+        return -1;
+    }
     int fd = mkstemp(script);
     if (fd < 0) {
         snprintf(err, errsz, "%s: cannot write a temporary file there: %s", out_dir,

@@ -17,6 +17,7 @@
 
 #include <stddef.h>
 #include "kx_runread.h"
+#include "kx_path.h"
 
 enum { KX_PLOT_PNG = 1, KX_PLOT_SVG = 2 };
 
@@ -40,7 +41,7 @@ typedef struct kx_plot_opts {
 
 typedef struct kx_plot_result {
     int nfiles;
-    char files[16][1100];      /* the figures written, in order */
+    char files[16][KX_PATH_MAX];  /* the figures written, in order */
     long points_per_trace;     /* the most points any trace got */
     double data_s, gnuplot_s;  /* wall time writing the data, running gnuplot */
 } kx_plot_result;

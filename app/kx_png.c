@@ -4,6 +4,7 @@
 ** error path can free them.
 */
 #include "kx_png.h"
+#include "kx_path.h"
 
 #include <errno.h>
 #include <png.h>
@@ -34,7 +35,7 @@ static void on_warning(png_structp png, png_const_charp msg)
 int kx_png_write(const char *path, const unsigned char *rgba, int w, int h,
                  char *err, size_t errsz)
 {
-    char tmp[1100];
+    char tmp[KX_PATH_MAX];
     if (w <= 0 || h <= 0 || !rgba) {
         snprintf(err, errsz, "%s: no image to write (%dx%d)", path, w, h);
         return -1;

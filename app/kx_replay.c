@@ -10,6 +10,7 @@
 
 #include "kx_cmd.h"
 #include "kx_kin.h"
+#include "kx_path.h"
 #include "kx_png.h"
 #include "kx_render.h"
 #include "kx_runread.h"
@@ -196,10 +197,13 @@ int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
         return KX_EXIT_USAGE;
     }
     long n = nf < 1 ? 1 : (long)nf;
-    char path[1024];
-    if (o->out) snprintf(path, sizeof path, "%s", o->out);
-    else snprintf(path, sizeof path, "%s/video.mp4", dir);
-    if (out_path) snprintf(out_path, out_sz, "%s", path);
+    char path[KX_PATH_MAX];
+    if ((o->out ? kx_path_fmt(path, sizeof path, err, errsz, "%s", o->out)
+                : kx_path_fmt(path, sizeof path, err, errsz, "%s/video.mp4", dir)) != 0 ||
+        (out_path && kx_path_fmt(out_path, out_sz, err, errsz, "%s", path) != 0)) {
+        replay_free(&r);
+        return KX_EXIT_USAGE;
+    }
 
     kx_render *rd = NULL;
     kx_video *v = NULL;
@@ -273,18 +277,27 @@ int kx_snapshot_run_dir(const char *dir, double t, const kx_render_opts *o,
         replay_free(&r);
         return KX_EXIT_USAGE;
     }
-    char path[1024];
+    char path[KX_PATH_MAX];
     if (o->out) {
-        snprintf(path, sizeof path, "%s", o->out);
+        if (kx_path_fmt(path, sizeof path, err, errsz, "%s", o->out) != 0) {
+            replay_free(&r);
+            return KX_EXIT_USAGE;
+        }
     } else {
         char ts[64];
         snprintf(ts, sizeof ts, "%.3f", t);
         char *e = ts + strlen(ts) - 1;
         while (*e == '0') *e-- = 0;
         if (*e == '.') *e = 0;
-        snprintf(path, sizeof path, "%s/snapshot_%s.png", dir, ts);
+        if (kx_path_fmt(path, sizeof path, err, errsz, "%s/snapshot_%s.png", dir, ts) != 0) {
+            replay_free(&r);
+            return KX_EXIT_USAGE;
+        }
     }
-    if (out_path) snprintf(out_path, out_sz, "%s", path);
+    if (out_path && kx_path_fmt(out_path, out_sz, err, errsz, "%s", path) != 0) {
+        replay_free(&r);
+        return KX_EXIT_USAGE;
+    }
     kx_render *rd = NULL;
     if (kx_render_create(o->width, o->height, &r.m, &rd, err, errsz) != 0) {
         replay_free(&r);

@@ -7,6 +7,7 @@
 #include "kx_clock.h"
 #include "kx_cmd.h"
 #include "kx_log.h"
+#include "kx_path.h"
 #include "kx_runlog.h"
 #include "kx_runner.h"
 #include "kx_session.h"
@@ -36,13 +37,15 @@ static int write_json(kx_log *log, const kx_session *s, const kx_runner *r,
 int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
                        int quiet, double rate, char *run_dir, size_t run_dir_sz)
 {
-    char err[1024], dir[1024];
+    char err[KX_MSG_MAX], dir[KX_PATH_MAX];
     kx_log *log = NULL;
     /* Everything that can refuse the input comes before the run directory
     ** exists, so a refused run leaves nothing behind. */
     kx_runlog_ctx ctx = { NULL, &s->script, !quiet && isatty(2), 0, NULL };
     kx_run_sink sink;
     kx_runlog_sink(&ctx, &sink);
+    if (kx_log_check_out(out_dir, err, sizeof err) != 0)
+        return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
     kx_runner *r;
     if (kx_runner_create(&s->model, &s->script, &s->curve, s->motion, rate, &sink, &r,
                          err, sizeof err) != 0)
@@ -68,7 +71,7 @@ int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
     int st = kx_runner_advance(r, INFINITY, &io, err, sizeof err);
     double wall = kx_clock_s() - w0;
     const char *status = kx_run_status_name[st];
-    char e2[1024];
+    char e2[KX_MSG_MAX];
     int code = KX_EXIT_OK;
     if (st == KX_RUN_FAILED) {
         if (ctx.tty) fputc('\n', stderr);

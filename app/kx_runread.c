@@ -12,27 +12,8 @@
 
 static char *slurp(const char *path, size_t *len, char *err, size_t errsz)
 {
-    struct stat st;
-    if (stat(path, &st) != 0) {
-        snprintf(err, errsz, "%s: %s", path, strerror(errno));
-        return NULL;
-    }
-    if (!S_ISREG(st.st_mode)) {
-        snprintf(err, errsz, "%s: not a regular file", path);
-        return NULL;
-    }
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, errsz, "%s: %s", path, strerror(errno));
-        return NULL;
-    }
-    char *buf = malloc((size_t)st.st_size + 1);
-    if (!buf) { fclose(f); snprintf(err, errsz, "%s: out of memory", path); return NULL; }
-    size_t n = fread(buf, 1, (size_t)st.st_size, f);
-    fclose(f);
-    buf[n] = 0;
-    if (len) *len = n;
-    return buf;
+    return kx_read_regular(path, "a file of a run directory", (size_t)1 << 32, len, err,
+                           errsz);
 }
 
 /* Every number read back from a run directory is range-checked here: a
@@ -111,8 +92,8 @@ static void drop_torn(kx_run_data *d, const char *path, char *buf, size_t *len, 
 
 static int load_samples(kx_run_data *d, char *err, size_t errsz)
 {
-    char path[1100];
-    snprintf(path, sizeof path, "%s/samples.csv", d->dir);
+    char path[KX_PATH_MAX];
+    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/samples.csv", d->dir) != 0) return -1;
     size_t len;
     char *buf = slurp(path, &len, err, errsz);
     if (!buf) return -1;
@@ -193,8 +174,8 @@ static int load_samples(kx_run_data *d, char *err, size_t errsz)
 
 static int load_events(kx_run_data *d, char *err, size_t errsz)
 {
-    char path[1100];
-    snprintf(path, sizeof path, "%s/events.csv", d->dir);
+    char path[KX_PATH_MAX];
+    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/events.csv", d->dir) != 0) return -1;
     size_t len;
     char *buf = slurp(path, &len, err, errsz);
     if (!buf) return -1;
@@ -257,8 +238,8 @@ static int jnum(const char *path, const cJSON *o, const char *where, const char 
 
 static int load_json(kx_run_data *d, char *err, size_t errsz)
 {
-    char path[1100], e[256];
-    snprintf(path, sizeof path, "%s/run.json", d->dir);
+    char path[KX_PATH_MAX], e[256];
+    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/run.json", d->dir) != 0) return -1;
     d->max_force = 2500;
     d->knee_min = -5;
     d->knee_max = 90;
@@ -325,7 +306,7 @@ out:
 int kx_runread_load(const char *dir, kx_run_data *d, char *err, size_t errsz)
 {
     memset(d, 0, sizeof *d);
-    snprintf(d->dir, sizeof d->dir, "%s", dir);
+    if (kx_path_fmt(d->dir, sizeof d->dir, err, errsz, "%s", dir) != 0) return -1;
     struct stat st;
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
         snprintf(err, errsz, "%s: not a run directory (%s)", dir,

@@ -7,6 +7,7 @@
 #define KX_RUNREAD_H
 
 #include <stddef.h>
+#include "kx_path.h"
 
 #define KX_RUNREAD_MAX_COLS 64
 
@@ -18,7 +19,7 @@ typedef struct kx_run_event {
 } kx_run_event;
 
 typedef struct kx_run_data {
-    char dir[1024];
+    char dir[KX_PATH_MAX];
     int ncols;
     char *col_name[KX_RUNREAD_MAX_COLS];
     long nrows;

@@ -37,8 +37,9 @@ int kx_session_begin(const char *path, const char *text, size_t len, const char 
                      kx_session *s, char *err, size_t errsz)
 {
     memset(s, 0, sizeof *s);
-    char p[4096];
-    snprintf(p, sizeof p, "%s/kneexo-model.yaml", kx_asset_dir());
+    char p[KX_PATH_MAX];
+    if (kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_asset_dir()) != 0)
+        return -1;
     if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
     int rc = path ? kx_script_load(path, &s->spec, &s->script, err, errsz)
            : text ? kx_script_load_buffer(text, len, name, &s->spec, &s->script, err, errsz)

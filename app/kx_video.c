@@ -16,6 +16,7 @@
 */
 #define _POSIX_C_SOURCE 200809L
 #include "kx_video.h"
+#include "kx_path.h"
 
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -119,7 +120,7 @@ static int av_ready(const char *path, char *err, size_t errsz)
 
 struct kx_video {
     int w, h, fps;
-    char path[1024], tmp[1100];
+    char path[KX_PATH_MAX], tmp[KX_PATH_MAX];
     AVFormatContext *oc;
     AVCodecContext *cc;
     AVStream *st;
@@ -132,7 +133,7 @@ struct kx_video {
     AVFrame **slot;
     int head, count;
     int closing, failed, fail_io;
-    char fail_msg[1400];
+    char fail_msg[KX_PATH_MAX + 512];
     pthread_mutex_t mu;
     pthread_cond_t not_empty, not_full;
     pthread_t thread;
@@ -296,12 +297,13 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     v->w = w;
     v->h = h;
     v->fps = fps;
-    if (snprintf(v->path, sizeof v->path, "%s", path) >= (int)sizeof v->path) {
-        snprintf(err, errsz, "%.100s...: path too long", path);
+    /* TODO(house): kx_file (mkstemp temporaries) */
+    if (kx_path_fmt(v->path, sizeof v->path, err, errsz, "%s", path) != 0 ||
+        kx_path_fmt(v->tmp, sizeof v->tmp, err, errsz, "%s.part%ld", path,
+                    (long)getpid()) != 0) {
         release(v);
         return -1;
     }
-    snprintf(v->tmp, sizeof v->tmp, "%s.part%ld", path, (long)getpid());
     const char *preset = opts && opts->preset ? opts->preset : "veryfast";
     int crf = opts && opts->crf > 0 ? opts->crf : 23;
     v->nslot = opts && opts->queue > 0 ? opts->queue : 4;

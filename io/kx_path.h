@@ -15,6 +15,8 @@
 #include <sys/stat.h>
 
 #define KX_PATH_MAX 4096
+/* A message that names up to two paths in full. */
+#define KX_MSG_MAX (2 * KX_PATH_MAX + 1024)
 
 /* printf into buf (bufsz bytes).  Returns 0, or -1 with "path too long
 ** (N bytes, at most M): <the start and the end of the path>" in err. */

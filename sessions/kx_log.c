@@ -200,6 +200,19 @@ int kx_log_open(const char *out_dir, const char *session, const char *sample_hea
     return 0;
 }
 
+int kx_log_check_out(const char *out_dir, char *err, size_t errsz)
+{
+    /* OUT/<stamp>-<session slug>-<hex>/run.json.tmp: the name is at most 64 */
+    char probe[KX_PATH_MAX], e[64];
+    if (kx_path_fmt(probe, sizeof probe, e, sizeof e, "%s/%064d/run.json.tmp", out_dir, 0) == 0)
+        return 0;
+    size_t n = strlen(out_dir);
+    snprintf(err, errsz, "output folder: path too long (%zu bytes; a run directory in it "
+             "needs at most %d): %.80s...%s", n, KX_PATH_MAX - 1 - 78, out_dir,
+             out_dir + (n > 60 ? n - 60 : 0));
+    return -1;
+}
+
 int kx_log_sample(kx_log *l, const char *row, char *err, size_t errsz)
 {
     return ob_append(l, &l->samples, row, strlen(row), err, errsz);

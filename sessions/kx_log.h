@@ -31,6 +31,10 @@ typedef struct kx_log kx_log;
 int kx_log_open(const char *out_dir, const char *session, const char *sample_header,
                 kx_log **out, char *dir, size_t dirsz, char *err, size_t errsz);
 
+/* 0 if a run directory and its files fit under out_dir (KX_PATH_MAX);
+** else -1 with "path too long ..." naming it (bad input: exit 2). */
+int kx_log_check_out(const char *out_dir, char *err, size_t errsz);
+
 /* Appends one row (text without the newline) to samples.csv. */
 int kx_log_sample(kx_log *l, const char *row, char *err, size_t errsz);
 

@@ -569,7 +569,7 @@ int kx_script_load(const char *path, const kx_model_spec *spec,
                    kx_script *out, char *err, size_t errsz)
 {
     struct stat st;
-    char dir[1024], *buf;
+    char dir[KX_PATH_MAX], *buf;
     const char *slash;
     size_t len = 0;
     ssize_t r;

@@ -10,6 +10,7 @@
 #define KX_SCRIPT_H
 
 #include <stddef.h>
+#include "kx_path.h"
 #include "kx_model.h"
 
 #define KX_SCRIPT_MAX_PHASES 10000
@@ -46,11 +47,11 @@ typedef struct kx_script_output {
 } kx_script_output;
 
 typedef struct kx_script {
-    char path[1024];                 /* as given */
+    char path[KX_PATH_MAX];          /* as given */
     char name[KX_SCRIPT_NAME_MAX + 1];
     kx_patient patient;
     kx_limits limits;                /* effective device limits (tightened, never loosened) */
-    char gait[1024];                 /* built-in name or CSV path (resolved relative to the script) */
+    char gait[KX_PATH_MAX];          /* built-in name or CSV path (resolved relative to the script) */
     int gait_is_file;
     char where_gait[KX_SCRIPT_WHERE_MAX]; /* location of `gait:` ("" if not given) */
     int steady;                      /* 1: start and end on the periodic cycle */
