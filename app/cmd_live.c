@@ -69,7 +69,8 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
         }
         char name[KX_PATH_MAX + 16];
         snprintf(name, sizeof name, "%s/run.json (script)", replay_dir);
-        rc = kx_session_begin(NULL, t, strlen(t), name, s, err, errsz);
+        /* the gait CSV resolved where the run resolved it (checked below) */
+        rc = kx_session_begin_replay(L->replay.json_text, t, name, s, err, errsz);
         free(t);
     } else if (script) {
         rc = kx_session_begin(script, NULL, 0, NULL, s, err, errsz);
@@ -79,6 +80,12 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
     }
     if (rc != 0) return KX_EXIT_USAGE;
     if (kx_session_prepare(s, err, errsz) != 0) return KX_EXIT_USAGE;
+    if (replay_dir) {
+        char where[KX_PATH_MAX + 16];
+        snprintf(where, sizeof where, "%s/run.json", replay_dir);
+        if (kx_session_check_gait(s, L->replay.json_text, where, err, errsz) != 0)
+            return KX_EXIT_USAGE;
+    }
     L->ctx.script = &s->script;
     L->ctx.tty = 0;
     kx_runlog_sink(&L->ctx, &L->sink);

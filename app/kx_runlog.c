@@ -153,6 +153,17 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
         cJSON_AddItemToArray(phs, o);
     }
     cJSON_AddNumberToObject(scr, "total_s", sc->total_s);
+    /* the gait curve: a built-in name, or the CSV file (absolute), the
+    ** folder its path resolved against and its SHA-256: a replay uses the
+    ** same file or refuses */
+    cJSON *gt = cJSON_AddObjectToObject(root, "gait");
+    if (sc->gait_is_file) {
+        cJSON_AddStringToObject(gt, "file", s->gait_file);
+        cJSON_AddStringToObject(gt, "base_dir", sc->gait_base);
+        cJSON_AddStringToObject(gt, "sha256", s->gait_sha256);
+    } else {
+        cJSON_AddStringToObject(gt, "builtin", sc->gait);
+    }
     cJSON_AddBoolToObject(scr, "steady", sc->steady);
     cJSON *mo = cJSON_AddObjectToObject(root, "model");
     cJSON *pat = cJSON_AddObjectToObject(mo, "patient");

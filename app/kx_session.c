@@ -1,4 +1,8 @@
+#define _XOPEN_SOURCE 700     /* realpath */
 #include "kx_session.h"
+#include "kx_sha256.h"
+
+#include <cjson/cJSON.h>
 #include "kx_model_file.h"
 #include "kx_script_check.h"
 #include "kx_setup.h"
@@ -16,6 +20,21 @@ int kx_session_prepare(kx_session *s, char *err, size_t errsz)
         else
             snprintf(err, errsz, "%s: gait: %s", s->script.path, msg);
         return -1;
+    }
+    s->gait_file[0] = s->gait_sha256[0] = 0;
+    if (s->script.gait_is_file) {
+        /* the curve's identity for run.json: absolute path and SHA-256 */
+        size_t n;
+        char *bytes = kx_read_regular(s->script.gait, "a gait CSV file", 1u << 26, &n,
+                                      msg, sizeof msg);
+        if (!bytes) {
+            snprintf(err, errsz, "%s: gait: %s", s->script.where_gait, msg);
+            return -1;
+        }
+        kx_sha256_hex(bytes, n, s->gait_sha256);
+        free(bytes);
+        if (!realpath(s->script.gait, s->gait_file))
+            snprintf(s->gait_file, sizeof s->gait_file, "%s", s->script.gait);
     }
     if (kx_setup_model_from_spec(NULL, &s->spec, &s->script.patient, &s->model,
                                  err, errsz) != 0)
@@ -53,6 +72,76 @@ int kx_session_load(const char *path, kx_session *s, char *err, size_t errsz)
 {
     if (kx_session_begin(path, NULL, 0, NULL, s, err, errsz) != 0) return -1;
     return kx_session_prepare(s, err, errsz);
+}
+
+/* run.json's gait object, or NULL */
+static const cJSON *json_gait(const cJSON *root)
+{
+    const cJSON *g = cJSON_GetObjectItemCaseSensitive(root, "gait");
+    return cJSON_IsObject(g) ? g : NULL;
+}
+
+static const char *jstr(const cJSON *o, const char *k)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, k);
+    return cJSON_IsString(v) ? v->valuestring : NULL;
+}
+
+int kx_session_begin_replay(const char *json_text, const char *text, const char *name,
+                            kx_session *s, char *err, size_t errsz)
+{
+    memset(s, 0, sizeof *s);
+    char base[KX_PATH_MAX] = "";
+    cJSON *root = cJSON_Parse(json_text);
+    const cJSON *g = json_gait(root);
+    const char *b = g ? jstr(g, "base_dir") : NULL;
+    if (b) {
+        if (kx_path_fmt(base, sizeof base, err, errsz, "%s", b) != 0) {
+            cJSON_Delete(root);
+            return -1;
+        }
+    } else {
+        /* a run.json from before the gait record: the script's folder */
+        const char *sp = jstr(cJSON_GetObjectItemCaseSensitive(root, "script"), "path");
+        const char *slash = sp ? strrchr(sp, '/') : NULL;
+        if (slash && (size_t)(slash - sp) < sizeof base)
+            snprintf(base, sizeof base, "%.*s", (int)(slash - sp), sp);
+    }
+    cJSON_Delete(root);
+    char p[KX_PATH_MAX];
+    if (kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_asset_dir()) != 0)
+        return -1;
+    if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
+    if (kx_script_load_text(text, strlen(text), name, base, &s->spec, &s->script, err,
+                            errsz) != 0)
+        return -1;
+    s->have_script = 1;
+    return 0;
+}
+
+int kx_session_check_gait(const kx_session *s, const char *json_text, const char *where,
+                          char *err, size_t errsz)
+{
+    if (!s->script.gait_is_file) return 0;
+    cJSON *root = cJSON_Parse(json_text);
+    const cJSON *g = json_gait(root);
+    const char *file = g ? jstr(g, "file") : NULL, *sha = g ? jstr(g, "sha256") : NULL;
+    int rc = 0;
+    if (!file || !sha) {
+        snprintf(err, errsz, "%s: the run recorded no gait curve file and SHA-256: cannot "
+                 "tell whether %s is the run's curve", where, s->gait_file);
+        rc = -1;
+    } else if (strcmp(file, s->gait_file) != 0) {
+        snprintf(err, errsz, "%s: the gait curve resolves to %s, the run used %s", where,
+                 s->gait_file, file);
+        rc = -1;
+    } else if (strcmp(sha, s->gait_sha256) != 0) {
+        snprintf(err, errsz, "%s: the gait curve %s changed since the run (SHA-256 %.12s..., "
+                 "the run's %.12s...)", where, file, s->gait_sha256, sha);
+        rc = -1;
+    }
+    cJSON_Delete(root);
+    return rc;
 }
 
 void kx_session_free(kx_session *s)

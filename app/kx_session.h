@@ -11,6 +11,7 @@
 #include "kx_model.h"
 #include "kx_motion.h"
 #include "kx_script.h"
+#include "kx_path.h"
 
 typedef struct kx_session {
     kx_model_spec spec;
@@ -19,6 +20,10 @@ typedef struct kx_session {
     kx_model model;
     kx_motion *motion;
     int have_script, have_model;
+    /* a gait CSV (script.gait_is_file): its absolute path and SHA-256, for
+    ** run.json; "" for a built-in curve */
+    char gait_file[KX_PATH_MAX];
+    char gait_sha256[65];
 } kx_session;
 
 /*
@@ -38,6 +43,18 @@ int kx_session_load(const char *path, kx_session *s, char *err, size_t errsz);
 
 /* Same from a script already parsed into s->script (with s->spec filled). */
 int kx_session_prepare(kx_session *s, char *err, size_t errsz);
+
+/* kx_session_begin for a replay: the script text of a run's run.json
+** (json_text), its gait CSV path resolved against the folder the run
+** recorded.  Then kx_session_prepare and kx_session_check_gait. */
+int kx_session_begin_replay(const char *json_text, const char *text, const char *name,
+                            kx_session *s, char *err, size_t errsz);
+
+/* After kx_session_prepare of a replay: the gait curve must be the run's
+** (run.json's gait.file and gait.sha256); a changed or missing file is
+** refused (-1, bad input). */
+int kx_session_check_gait(const kx_session *s, const char *json_text, const char *where,
+                          char *err, size_t errsz);
 
 void kx_session_free(kx_session *s);
 

@@ -115,6 +115,37 @@ static int parse_number(const char *s, double *out)
     return 0;
 }
 
+/* A file's text in a message: at most 24 bytes, anything but printable
+** ASCII as \xHH, "..." if cut. */
+static const char *excerpt(const char *s, char *out, size_t outsz)
+{
+    size_t k = 0;
+    int i = 0;
+    for (; s[i] && i < 24 && k + 5 < outsz; i++) {
+        unsigned char c = (unsigned char)s[i];
+        if (c >= 0x20 && c < 0x7f && c != '\\') out[k++] = (char)c;
+        else k += (size_t)snprintf(out + k, outsz - k, "\\x%02x", c);
+    }
+    if (s[i] && k + 4 < outsz) { memcpy(out + k, "...", 3); k += 3; }
+    out[k] = 0;
+    return out;
+}
+
+/* A header field that looks like a column name (a CSV header of a gait
+** file), as opposed to a line of some other file. */
+static int name_like(const char *s)
+{
+    size_t n = strlen(s);
+    if (n == 0 || n > 40) return 0;
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+              c == '_' || c == '-' || c == '.' || c == ' ' || c == '%' || c == '(' || c == ')'))
+            return 0;
+    }
+    return 1;
+}
+
 /* The rows, kept with their line numbers for messages. */
 typedef struct samples {
     int n;
@@ -154,6 +185,13 @@ static int read_samples(reader *r, const char *column, samples *sm,
             ival = i;
     }
     if (ipct < 0 || ival < 0) {
+        /* Never a line of an arbitrary file in a message: its fields are
+        ** listed only when they look like a header's column names. */
+        int header_like = 1;
+        for (int i = 0; i < ncol; i++) if (!name_like(field[i])) header_like = 0;
+        if (!header_like)
+            return fail(err, errsz, "%s:%d: not a gait CSV: the first line is not a header "
+                        "with columns 'cycle_pct' and '%s'", r->path, header_line, column);
         char list[512];
         size_t len = 0;
         list[0] = '\0';
@@ -184,12 +222,13 @@ static int read_samples(reader *r, const char *column, samples *sm,
             return fail(err, errsz, "%s:%d: more than %d samples", r->path, r->line,
                         KX_GAIT_MAX_KNOTS);
         double p, v;
+        char ex[128];
         if (parse_number(field[ipct], &p) < 0)
             return fail(err, errsz, "%s:%d: column 'cycle_pct': '%s' is not a finite number",
-                        r->path, r->line, field[ipct]);
+                        r->path, r->line, excerpt(field[ipct], ex, sizeof ex));
         if (parse_number(field[ival], &v) < 0)
             return fail(err, errsz, "%s:%d: column '%s': '%s' is not a finite number",
-                        r->path, r->line, column, field[ival]);
+                        r->path, r->line, column, excerpt(field[ival], ex, sizeof ex));
         if (p < 0.0 || p > 100.0)
             return fail(err, errsz, "%s:%d: column 'cycle_pct': %g outside [0, 100]",
                         r->path, r->line, p);

@@ -9,6 +9,7 @@
 ** phases, whose knee ranges must lie inside them.
 */
 #define _POSIX_C_SOURCE 200809L
+#define _XOPEN_SOURCE 700     /* realpath */
 
 #include "kx_script.h"
 #include "kx_path.h"
@@ -249,6 +250,10 @@ static int parse_gait(const kx_yaml_node *root, const char *dir, kx_script *s,
                                  dir);
     }
     s->gait_is_file = 1;
+    /* the folder it resolved against, absolute: run.json records it, so a
+    ** replay from anywhere resolves the same path */
+    if (!realpath(dir[0] ? dir : ".", s->gait_base))
+        s->gait_base[0] = '\0';
     if (stat(s->gait, &st) != 0)
         return kx_yaml_error(v, err, errsz, "gait file '%s' (resolved to '%s'): %s",
                              given, s->gait, strerror(errno));
@@ -558,11 +563,41 @@ static int load(const char *buf, size_t len, const char *path, const char *dir,
     return rc;
 }
 
+/* The folder of path ("" for a bare name, "/" at the root), or -1 if it
+** does not fit. */
+static int folder_of(const char *path, char *dir, size_t dirsz)
+{
+    const char *slash = strrchr(path, '/');
+    int n;
+    if (!slash)
+        n = snprintf(dir, dirsz, "%s", "");
+    else if (slash == path)
+        n = snprintf(dir, dirsz, "/");
+    else
+        n = snprintf(dir, dirsz, "%.*s", (int)(slash - path), path);
+    return n < 0 || (size_t)n >= dirsz ? -1 : 0;
+}
+
+int kx_script_load_text(const char *buf, size_t len, const char *name, const char *base_dir,
+                        const kx_model_spec *spec, kx_script *out, char *err, size_t errsz)
+{
+    return load(buf, len, name ? name : "<buffer>", base_dir ? base_dir : "", spec, out,
+                err, errsz);
+}
+
 int kx_script_load_buffer(const char *buf, size_t len, const char *name,
                           const kx_model_spec *spec, kx_script *out,
                           char *err, size_t errsz)
 {
-    return load(buf, len, name ? name : "<buffer>", "", spec, out, err, errsz);
+    char dir[KX_PATH_MAX];
+    if (!name) name = "<buffer>";
+    if (folder_of(name, dir, sizeof dir) != 0) {
+        memset(out, 0, sizeof *out);
+        snprintf(err, errsz, "%.64s...: script path too long (at most %d bytes)", name,
+                 KX_PATH_MAX - 1);
+        return -1;
+    }
+    return load(buf, len, name, dir, spec, out, err, errsz);
 }
 
 int kx_script_load(const char *path, const kx_model_spec *spec,
@@ -605,13 +640,13 @@ int kx_script_load(const char *path, const kx_model_spec *spec,
     }
     close(fd);
 
-    slash = strrchr(path, '/');
-    if (!slash)
-        dir[0] = '\0';
-    else if (slash == path)
-        snprintf(dir, sizeof dir, "/");
-    else
-        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    (void)slash;
+    if (folder_of(path, dir, sizeof dir) != 0) {
+        free(buf);
+        snprintf(err, errsz, "%.64s...: script path too long (at most %d bytes)", path,
+                 KX_PATH_MAX - 1);
+        return -1;
+    }
     rc = load(buf, len, path, dir, spec, out, err, errsz);
     free(buf);
     return rc;

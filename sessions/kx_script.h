@@ -53,6 +53,7 @@ typedef struct kx_script {
     kx_limits limits;                /* effective device limits (tightened, never loosened) */
     char gait[KX_PATH_MAX];          /* built-in name or CSV path (resolved relative to the script) */
     int gait_is_file;
+    char gait_base[KX_PATH_MAX];     /* absolute folder a gait CSV path resolved against ("" if none) */
     char where_gait[KX_SCRIPT_WHERE_MAX]; /* location of `gait:` ("" if not given) */
     int steady;                      /* 1: start and end on the periodic cycle */
     kx_script_output output;
@@ -73,11 +74,17 @@ typedef struct kx_script {
 int kx_script_load(const char *path, const kx_model_spec *spec,
                    kx_script *out, char *err, size_t errsz);
 
-/* Same from a buffer (name used in messages; gait paths resolve relative to
-** the current directory). */
+/* Same from a buffer: name is used in messages, and a gait CSV path
+** resolves relative to name's folder (as for a file; a name without '/':
+** the current folder). */
 int kx_script_load_buffer(const char *buf, size_t len, const char *name,
                           const kx_model_spec *spec, kx_script *out,
                           char *err, size_t errsz);
+
+/* Same with the folder gait paths resolve against given (base_dir; "" or
+** NULL: the current folder): a replay resolves against the recorded one. */
+int kx_script_load_text(const char *buf, size_t len, const char *name, const char *base_dir,
+                        const kx_model_spec *spec, kx_script *out, char *err, size_t errsz);
 
 /* The paper's case (one steady 2.8 s cycle, 1.70 m, 72 kg, no limb load,
 ** the normative range), equal to sessions/examples/paper.yaml. */

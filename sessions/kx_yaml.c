@@ -759,7 +759,13 @@ int kx_yaml_doc_mapping(const kx_yaml_doc *doc, const kx_yaml_node **out,
                     doc ? (doc->end_col ? doc->end_col : 1) : 0, NULL,
                     "empty document (expected a mapping)");
     if (doc->root->kind != KX_YAML_MAPPING) {
-        describe(doc->root, what, sizeof what);
+        /* A file that is not a mapping may be any file at all (a
+        ** password file given by mistake): its text is never quoted. */
+        if (doc->root->kind == KX_YAML_SCALAR && !(doc->root->plain && doc->root->len == 0))
+            snprintf(what, sizeof what, "plain text (%zu bytes), not a YAML mapping",
+                     doc->root->len);
+        else
+            describe(doc->root, what, sizeof what);
         return node_fail(doc->root, NULL, err, errsz,
                          "expected a mapping at the top level, got %s", what);
     }
