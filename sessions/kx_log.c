@@ -2,6 +2,8 @@
 #include "kx_log.h"
 #include "kx_path.h"
 
+#include "kx_file.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -255,36 +257,37 @@ int kx_log_flush(kx_log *l, char *err, size_t errsz)
 
 int kx_log_write_json(kx_log *l, const char *text, char *err, size_t errsz)
 {
-    /* TODO(house): kx_file (mkstemp temporaries) */
-    char tmp[KX_PATH_MAX], fin[KX_PATH_MAX];
-    if (kx_path_fmt(tmp, sizeof tmp, err, errsz, "%s/run.json.tmp", l->dir) != 0 ||
-        kx_path_fmt(fin, sizeof fin, err, errsz, "%s/run.json", l->dir) != 0)
-        return -1;
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
-    if (fd < 0) return fail(l, "creating", tmp, err, errsz);
-    /* The first run.json is renamed into place before its fsync: a process
-    ** killed at any moment leaves run.json, never only run.json.tmp.  Later
-    ** ones replace a run.json that exists: fsync first, then rename. */
+    /* Through kx_file (a mkstemp temporary beside it, renamed).  The first
+    ** run.json is renamed into place before its fsync: a process killed at
+    ** any moment leaves run.json, never only a temporary.  Later ones
+    ** replace a run.json that exists: fsync first, then rename. */
+    char fin[KX_PATH_MAX];
+    if (kx_path_fmt(fin, sizeof fin, err, errsz, "%s/run.json", l->dir) != 0) return -1;
     int first = !l->json_written;
-    if (write_all(fd, text, strlen(text), NULL) != 0 || write_all(fd, "\n", 1, NULL) != 0 ||
-        (!first && fsync(fd) != 0)) {
-        fail(l, "writing", tmp, err, errsz);
-        close(fd);
-        unlink(tmp);
+    kx_file_replace r;
+    if (kx_file_replace_begin(&r, fin, err, errsz) != 0) {
+        l->io_failed = 1;
         return -1;
     }
-    if (rename(tmp, fin) != 0) {
-        fail(l, "renaming to", fin, err, errsz);
-        close(fd);
-        unlink(tmp);
+    if (kx_file_replace_write(&r, text, strlen(text), err, errsz) != 0 ||
+        kx_file_replace_write(&r, "\n", 1, err, errsz) != 0) {
+        kx_file_replace_abort(&r);
+        l->io_failed = 1;
+        return -1;
+    }
+    if (kx_file_replace_commit(&r, !first, err, errsz) != 0) {
+        l->io_failed = 1;
         return -1;
     }
     l->json_written = 1;
-    if ((first && fsync(fd) != 0) || close(fd) != 0) {
-        if (first) close(fd);
-        return fail(l, "writing", fin, err, errsz);
-    }
-    if (first) {        /* the directory's entries too */
+    if (first) {        /* now the data, and the directory's entries */
+        int fd = open(fin, O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+        if (fd < 0 || fsync(fd) != 0) {
+            fail(l, "syncing", fin, err, errsz);
+            if (fd >= 0) close(fd);
+            return -1;
+        }
+        close(fd);
         int dfd = open(l->dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
         if (dfd >= 0) { fsync(dfd); close(dfd); }
     }
@@ -303,7 +306,6 @@ void kx_log_discard(kx_log *l)
         bs[i]->buf = NULL;
     }
     char p[KX_PATH_MAX], e[64];
-    if (kx_path_fmt(p, sizeof p, e, sizeof e, "%s/run.json.tmp", l->dir) == 0) unlink(p);
     if (kx_path_fmt(p, sizeof p, e, sizeof e, "%s/run.json", l->dir) == 0) unlink(p);
     rmdir(l->dir);
     free(l);

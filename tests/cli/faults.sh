@@ -3,7 +3,7 @@
 # tests/cli/fault_preload.c under LD_PRELOAD: a full disk in the middle of a
 # row (rows reach samples.csv whole or not at all), a file that cannot be
 # created (no folder left behind), kill -9 during the first fsync (run.json,
-# never only run.json.tmp); and readers of a run that ends in a torn row
+# never only its temporary); and readers of a run that ends in a torn row
 # (the row dropped with a note).
 . "$(dirname "$0")/lib.sh"
 EX=sessions/examples
@@ -40,7 +40,7 @@ for cap in 3000 300011; do
 done
 
 # ---- a file that cannot be created: no run directory ----
-for f in events.csv samples.csv run.json.tmp; do
+for f in events.csv samples.csv; do
   O="$TMP/noopen_$f"
   expect_rc 4 faulty KX_FAULT_OPEN="$f" "$KX" run "$EX/short_demo.yaml" --out "$O" --quiet
   expect_err "$f"
@@ -54,7 +54,7 @@ rc=$?
 [ "$rc" = 137 ] && ok || bad "the fsync fault did not kill the run (exit $rc)"
 KD="$K/$(ls "$K")"
 [ -f "$KD/run.json" ] && ok || bad "killed in the first fsync: no run.json ($(ls "$KD"))"
-[ -e "$KD/run.json.tmp" ] && bad "killed in the first fsync: run.json.tmp left" || ok
+ls -A "$KD" | grep -q '^\.run\.json\.' && bad "killed in the first fsync: a temporary left ($(ls -A "$KD"))" || ok
 grep -q '"status":	"incomplete"' "$KD/run.json" && ok || bad "killed run not incomplete"
 [ "$(wc -l < "$KD/samples.csv")" = 1 ] && ok || bad "samples written before run.json existed"
 expect_rc 0 "$KX" summary "$KD"; expect_out "incomplete"

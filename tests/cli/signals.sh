@@ -31,7 +31,7 @@ for sig in INT TERM; do
   grep -q '"summary":' "$D/run.json" && ok || bad "SIG$sig: no partial summary in run.json"
   tail -1 "$D/events.csv" | grep -q ',end,.*"interrupted"' && ok || bad "SIG$sig: no end event"
   awk -F, 'NR==1{n=NF} NF!=n{bad=1} END{exit bad}' "$D/samples.csv" && ok || bad "SIG$sig: a partial row"
-  [ -e "$D/run.json.tmp" ] && bad "SIG$sig: run.json.tmp left" || ok
+  ls -A "$D" | grep -q '^\.run\.json\.' && bad "SIG$sig: a run.json temporary left" || ok
   expect_rc 0 "$KX" summary "$D"
   expect_out "interrupted; [0-9.]* s simulated"; expect_out TOTAL; expect_out "warm-up"
   grep -q nan "$TMP/out" && bad "SIG$sig: the summary prints nan" || ok
@@ -43,7 +43,7 @@ done
 expect_rc 0 "$KX" run "$EX/first_session.yaml" --out "$TMP/runs" --quiet
 RUN="$TMP/runs/$(ls "$TMP/runs")"
 mkdir -p "$TMP/vid"
-part() { ls "$TMP/vid" | grep -q part; }
+part() { [ -n "$(ls -A "$TMP/vid")" ]; }   # its temporary (a hidden name beside the target)
 "$KX" render "$RUN" --fps 120 --size 64x48 --out "$TMP/vid/v.mp4" --quiet >/dev/null 2>"$TMP/err" & pid=$!
 wait_for part || bad "render never opened its temporary"
 kill -TERM "$pid"; wait "$pid"; rc=$?

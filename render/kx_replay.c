@@ -8,7 +8,7 @@
 #include "kx_clock.h"
 #include "kx_replay.h"
 
-#include "kx_cmd.h"
+#include "kx_base.h"
 #include "kx_kin.h"
 #include "kx_path.h"
 #include "kx_png.h"
@@ -204,6 +204,7 @@ int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
         replay_free(&r);
         return KX_EXIT_USAGE;
     }
+    if (kx_runread_output_check(path, err, errsz) != 0) { replay_free(&r); return KX_EXIT_USAGE; }
 
     kx_render *rd = NULL;
     kx_video *v = NULL;
@@ -298,6 +299,7 @@ int kx_snapshot_run_dir(const char *dir, double t, const kx_render_opts *o,
         replay_free(&r);
         return KX_EXIT_USAGE;
     }
+    if (kx_runread_output_check(path, err, errsz) != 0) { replay_free(&r); return KX_EXIT_USAGE; }
     kx_render *rd = NULL;
     if (kx_render_create(o->width, o->height, &r.m, &rd, err, errsz) != 0) {
         replay_free(&r);
