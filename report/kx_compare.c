@@ -243,10 +243,12 @@ static void walk(const cJSON *g, const cJSON *r, const char *path, const char *t
     } else if (cJSON_IsArray(g)) {
         int ng = cJSON_GetArraySize(g), nr = cJSON_GetArraySize(r);
         if (ng != nr) add_item(rep, path, "%d entries in the run, %d in the golden", nr, ng);
-        for (int i = 0; i < ng && i < nr; i++) {
+        /* side by side through the lists (GetArrayItem(i) would be quadratic) */
+        const cJSON *ge = g->child, *re = r->child;
+        for (int i = 0; ge && re; i++, ge = ge->next, re = re->next) {
             char p[96];
             snprintf(p, sizeof p, "%.80s[%d]", path, i);
-            walk(cJSON_GetArrayItem(g, i), cJSON_GetArrayItem(r, i), p, top, key, o, rep);
+            walk(ge, re, p, top, key, o, rep);
         }
     } else if (cJSON_IsObject(g)) {
         for (const cJSON *c = g->child; c; c = c->next) {
