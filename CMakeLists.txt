@@ -28,6 +28,11 @@ if(KX_SANITIZE)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
+# libkneexo (a shared library of physics + io + sessions) is made of the
+# same objects as the static layers, so they are position independent.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
@@ -88,11 +93,21 @@ target_link_libraries(kxrender PUBLIC kxsessions
 target_include_directories(kxrender PRIVATE ${AVFORMAT_INCLUDE_DIRS}
   ${AVCODEC_INCLUDE_DIRS} ${AVUTIL_INCLUDE_DIRS})
 
-# report: compare and goldens, plots (gnuplot).
+# report: compare and goldens, plots (gnuplot), the HTML report (issue 15):
+# its page script and style sheet are compiled in as C strings by
+# report/embed.cmake; its dense overlays are PNGs (libpng).
 file(GLOB KX_REPORT_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/report/*.c)
-add_library(kxreport STATIC ${KX_REPORT_SRC})
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/kx_report_assets.c
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_BINARY_DIR}/kx_report_assets.c
+          -DJS=${CMAKE_SOURCE_DIR}/report/kx_report.js
+          -DCSS=${CMAKE_SOURCE_DIR}/report/kx_report.css
+          -P ${CMAKE_SOURCE_DIR}/report/embed.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/report/kx_report.js ${CMAKE_SOURCE_DIR}/report/kx_report.css
+          ${CMAKE_SOURCE_DIR}/report/embed.cmake
+  VERBATIM)
+add_library(kxreport STATIC ${KX_REPORT_SRC} ${CMAKE_BINARY_DIR}/kx_report_assets.c)
 target_include_directories(kxreport PUBLIC ${CMAKE_SOURCE_DIR}/report)
-target_link_libraries(kxreport PUBLIC kxsessions PRIVATE PkgConfig::CJSON)
+target_link_libraries(kxreport PUBLIC kxsessions PRIVATE PkgConfig::CJSON PkgConfig::PNG)
 
 # app: the command table, argument handling, one file per command, the live
 # window (Xlib) -- everything but main() as a library for tests and bench.
@@ -102,6 +117,17 @@ add_library(kxapp STATIC ${KX_APP_SRC})
 target_include_directories(kxapp PUBLIC ${CMAKE_SOURCE_DIR}/app)
 target_link_libraries(kxapp PUBLIC kxrender kxreport kxsessions
   PRIVATE PkgConfig::X11 PkgConfig::OSMESA PkgConfig::FREETYPE Threads::Threads)
+
+# libkneexo: physics + io + sessions as one shared library for other
+# programs (installed with its public headers and kneexo.pc; Bullet,
+# assimp, libyaml, libpng and cJSON are private to it: no header of it
+# includes theirs).
+add_library(libkneexo SHARED $<TARGET_OBJECTS:kxphysics> $<TARGET_OBJECTS:kxio>
+  $<TARGET_OBJECTS:kxsessions>)
+set_target_properties(libkneexo PROPERTIES OUTPUT_NAME kneexo LINKER_LANGUAGE CXX
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(libkneexo PRIVATE PkgConfig::BULLET PkgConfig::YAML
+  PkgConfig::ASSIMP PkgConfig::PNG PkgConfig::CJSON m)
 
 # The layer a program needs: every kx_*.h it includes names its folder's
 # library (a test links only the layers it uses; kx_test.h is the tests').
@@ -131,6 +157,23 @@ endif()
 add_executable(kneexo app/main.c)
 target_link_libraries(kneexo PRIVATE kxapp)
 set_target_properties(kneexo PROPERTIES LINKER_LANGUAGE CXX)
+
+# Installation: the command, the data folder (found at run time by
+# io/kx_assets.c: $KNEEXO_DATA, then ../share/kneexo beside the executable
+# or the library, then the source tree), the library, headers, kneexo.pc.
+install(TARGETS kneexo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/kneexo
+        PATTERN meshgen EXCLUDE)
+install(TARGETS libkneexo LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+file(GLOB KX_PUBLIC_HEADERS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/physics/*.h
+     ${CMAKE_SOURCE_DIR}/io/*.h ${CMAKE_SOURCE_DIR}/sessions/*.h)
+install(FILES ${KX_PUBLIC_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kneexo)
+# kneexo.pc is relocatable: its prefix is found from where it lies
+# (${pcfiledir}), so `cmake --install --prefix DIR` works anywhere.
+string(REGEX REPLACE "[^/]+" ".." KX_PC_UP "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+configure_file(${CMAKE_SOURCE_DIR}/scripts/kneexo.pc.in ${CMAKE_BINARY_DIR}/kneexo.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/kneexo.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
 
 # Mesh generator (regenerates assets/meshes/*.obj).
 if(EXISTS ${CMAKE_SOURCE_DIR}/assets/meshgen/kx_meshgen.c)

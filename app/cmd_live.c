@@ -10,6 +10,7 @@
 #include "kx_control.h"
 #include "kx_live.h"
 #include "kx_live_window.h"
+#include "kx_path.h"
 #include "kx_runlog.h"
 #include "kx_runner.h"
 #include "kx_runread.h"
@@ -19,8 +20,17 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
-static int headless(kx_live *L, const char *control, FILE *f, char *msg, size_t msgsz)
+typedef struct file_check {
+    FILE *f;
+    const char *name;
+    kx_control_item *items;
+    int nitems;
+} file_check;
+
+static int headless(kx_live *L, const char *control, FILE *f, const file_check *fc,
+                    char *msg, size_t msgsz)
 {
     if (L->have_replay) {
         /* The control events of the run, as they were applied. */
@@ -44,21 +54,56 @@ static int headless(kx_live *L, const char *control, FILE *f, char *msg, size_t 
         return KX_EXIT_OK;
     }
     const char *src = strcmp(control, "-") ? control : "<stdin>";
-    char line[1024];
-    int lineno = 0, code = KX_EXIT_OK;
-    while (fgets(line, sizeof line, f)) {
+    int code = KX_EXIT_OK;
+    if (fc) {
+        /* A control file, checked in full before the session started. */
+        for (int i = 0; i < fc->nitems; i++) {
+            code = kx_live_apply(L, &fc->items[i].c, fc->items[i].lineno, src, msg, msgsz);
+            if (code) break;
+            if (msg[0]) { fprintf(stderr, "kneexo live: %s\n", msg); msg[0] = 0; }
+            if (L->stopped || L->ended) break;
+        }
+        return code;
+    }
+    /* A stream (standard input, a pipe): line by line, the same rules; a
+    ** refused line is reported, logged, and changes nothing. */
+    kx_control_line line;
+    kx_control_seq seq;
+    kx_control_seq_init(&seq, L->s.script.total_s);
+    int lineno = 0;
+    for (;;) {
+        int got = kx_control_read_line(f, &line);
+        if (got < 0) {
+            snprintf(msg, msgsz, "%s: reading failed: %s", src, strerror(errno));
+            code = KX_EXIT_IO;
+            break;
+        }
+        if (got == 0) break;
         lineno++;
         kx_control c;
-        char err[300];
-        int r = kx_control_parse(line, &c, err, sizeof err);
+        char err[400];
+        int r = kx_control_check(&line, &seq, &c, err, sizeof err);
         if (r == 0) continue;
         if (r < 0) {
+            if (line.binary) {
+                /* the input ends here; the session ends as at the input's end */
+                snprintf(msg, msgsz, "%s:%d: %s: control input refused from here", src,
+                         lineno, err);
+                code = KX_EXIT_USAGE;
+                break;
+            }
             fprintf(stderr, "kneexo live: %s:%d: %s (line ignored)\n", src, lineno, err);
-            char what[400], e2[400];
+            char what[500], e2[400], shown[80];
             snprintf(what, sizeof what, "refused: line %d: %s", lineno, err);
-            line[strcspn(line, "\r\n")] = 0;
+            /* the line as text: printable bytes of its start */
+            size_t k = 0;
+            for (; k + 1 < sizeof shown && line.text[k]; k++)
+                shown[k] = (unsigned char)line.text[k] >= 32 && line.text[k] != 127
+                         ? line.text[k] : '?';
+            shown[k] = 0;
+            shown[strcspn(shown, "\r")] = 0;
             double t = kx_runner_time(L->r);
-            if (kx_live_log_control(L, t, 0, line, what, e2, sizeof e2) != 0) {
+            if (kx_live_log_control(L, t < 0 ? 0 : t, 0, shown, what, e2, sizeof e2) != 0) {
                 snprintf(msg, msgsz, "%s", e2);
                 code = KX_EXIT_IO;
                 break;
@@ -71,7 +116,28 @@ static int headless(kx_live *L, const char *control, FILE *f, char *msg, size_t 
         if (msg[0]) { fprintf(stderr, "kneexo live: %s\n", msg); msg[0] = 0; }
         if (L->stopped || L->ended) break;
     }
-    if (f != stdin) fclose(f);
+    return code;
+}
+
+static int check_control_file(kx_live *L, void *ud, char *err, size_t errsz)
+{
+    file_check *fc = ud;
+    int io = 0;
+    if (kx_control_load(fc->f, fc->name, L->s.script.total_s, &fc->items, &fc->nitems, &io,
+                        err, errsz) != 0)
+        return io ? KX_EXIT_IO : KX_EXIT_USAGE;
+    return KX_EXIT_OK;
+}
+
+/* Prints a message of several lines, each as "kneexo live: LINE". */
+static int fail_lines(int code, const char *msg)
+{
+    const char *p = msg;
+    do {
+        size_t n = strcspn(p, "\n");
+        fprintf(stderr, "kneexo live: %.*s\n", (int)n, p);
+        p += n;
+    } while (*p && *++p);
     return code;
 }
 
@@ -109,8 +175,7 @@ int kx_cmd_live(int argc, char **argv)
                 return kx_cmd_fail("live", KX_EXIT_USAGE, err);
             i++;
         } else if (a[0] == '-' && a[1]) {
-            snprintf(err, sizeof err, "unknown option '%s'", a);
-            return kx_cmd_fail("live", KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option("live", a);
         } else if (!script) script = a;
         else return kx_cmd_fail("live", KX_EXIT_USAGE, "more than one session script given");
     }
@@ -122,37 +187,68 @@ int kx_cmd_live(int argc, char **argv)
     wo.quiet = quiet;
     if (!is_headless && kx_live_window_probe(&wo, err, sizeof err) != 0)
         return kx_cmd_fail("live", KX_EXIT_USAGE, err);
-    /* The control file is checked before anything runs. */
+    /* The control input: a regular file is read and checked in full before
+    ** anything runs; standard input, a pipe or a terminal is read line by
+    ** line as the session goes; anything else (a device) is refused. */
     FILE *cf = NULL;
+    file_check fc = { 0 };
+    int from_file = 0;
     if (is_headless && control && !replay) {
+        int is_stdin = !strcmp(control, "-");
         struct stat st;
-        if (strcmp(control, "-") && stat(control, &st) == 0 && S_ISDIR(st.st_mode)) {
+        if (!is_stdin && stat(control, &st) == 0 && S_ISDIR(st.st_mode)) {
             snprintf(err, sizeof err, "%s: is a directory, not a control file", control);
             return kx_cmd_fail("live", KX_EXIT_USAGE, err);
         }
-        cf = strcmp(control, "-") ? fopen(control, "r") : stdin;
+        cf = is_stdin ? stdin : fopen(control, "r");
         if (!cf) {
             snprintf(err, sizeof err, "%s: %s", control, strerror(errno));
             return kx_cmd_fail("live", KX_EXIT_USAGE, err);
         }
+        const char *name = is_stdin ? "standard input" : control;
+        if (fstat(fileno(cf), &st) != 0) {
+            snprintf(err, sizeof err, "%s: %s", name, strerror(errno));
+            if (!is_stdin) fclose(cf);
+            return kx_cmd_fail("live", KX_EXIT_IO, err);
+        }
+        struct stat nul;
+        int is_null = S_ISCHR(st.st_mode) && stat("/dev/null", &nul) == 0 &&
+                      st.st_rdev == nul.st_rdev;    /* empty input: no control */
+        int stream = S_ISFIFO(st.st_mode) || S_ISSOCK(st.st_mode) || isatty(fileno(cf)) ||
+                     is_null;
+        if (!S_ISREG(st.st_mode) && !stream) {
+            snprintf(err, sizeof err, "%s: not a regular file, a pipe or a terminal "
+                     "(a device?); refused", name);
+            if (!is_stdin) fclose(cf);
+            return kx_cmd_fail("live", KX_EXIT_USAGE, err);
+        }
+        from_file = !is_stdin && S_ISREG(st.st_mode);
+        fc.f = cf;
+        fc.name = control;
     }
     kx_live *L = calloc(1, sizeof *L);
     if (!L) {
         if (cf && cf != stdin) fclose(cf);
         return kx_cmd_fail("live", KX_EXIT_INTERNAL, "out of memory");
     }
-    int code = kx_live_open(L, script, replay, out, ramp, err, sizeof err);
+    static char big[8192 + KX_MSG_MAX];
+    int code = kx_live_open(L, script, replay, out, ramp,
+                            from_file ? check_control_file : NULL, &fc, big, sizeof big);
     if (L->have_replay && L->replay.note[0])
         fprintf(stderr, "kneexo live: note: %s\n", L->replay.note);
     if (code) {
         if (cf && cf != stdin) fclose(cf);
+        free(fc.items);
         kx_live_close(L);
         free(L);
-        return kx_cmd_fail("live", code, err);
+        return fail_lines(code, big);
     }
+    if (L->warning[0]) fprintf(stderr, "kneexo live: %s\n", L->warning);
     char msg[1200] = "";
-    if (is_headless) code = headless(L, control, cf, msg, sizeof msg);
+    if (is_headless) code = headless(L, control, cf, from_file ? &fc : NULL, msg, sizeof msg);
     else code = kx_live_window(L, &wo, msg, sizeof msg);
+    if (cf && cf != stdin) fclose(cf);
+    free(fc.items);
     if (code == KX_EXIT_OK) code = kx_live_finish(L, msg, sizeof msg);
     else {
         char m2[600];
@@ -162,6 +258,8 @@ int kx_cmd_live(int argc, char **argv)
         char e2[600];
         kx_runlog_print_summary(stdout, L->final_json, e2, sizeof e2);
         printf("run directory: %s\n", L->dir);
+    } else if (quiet) {
+        printf("%s\n", L->dir);    /* all --quiet prints: R=$(kneexo live ... --quiet) */
     }
     kx_live_close(L);
     free(L);

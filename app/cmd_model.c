@@ -3,11 +3,12 @@
 */
 #include "kx_args.h"
 #include "kx_cmd.h"
+#include "kx_script.h"
 #include "kx_gait.h"
 #include "kx_gait_csv.h"
 #include "kx_kin.h"
 #include "kx_ref.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -102,7 +103,7 @@ static cJSON *model_json(const kx_model *m)
 static int load(const char *cmd, const kx_patient *pt, kx_model *m)
 {
     char err[512];
-    if (kx_setup_model(NULL, pt, NULL, m, err, sizeof err) != 0)
+    if (kx_assets_load_model(NULL, pt, NULL, m, err, sizeof err) != 0)
         return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
     return 0;
 }
@@ -125,8 +126,7 @@ int kx_cmd_model(int argc, char **argv)
         if (r < 0) return kx_cmd_fail("model", KX_EXIT_USAGE, err);
         if (r > 0) continue;
         if (!strcmp(argv[i], "--json")) { json = 1; continue; }
-        snprintf(err, sizeof err, "unknown option '%s'", argv[i]);
-        return kx_cmd_fail("model", KX_EXIT_USAGE, err);
+        return kx_cmd_unknown_option("model", argv[i]);
     }
     kx_model m;
     int rc = load("model", &pt, &m);
@@ -169,8 +169,7 @@ int kx_cmd_kinematics(int argc, char **argv)
             have = 1;
             continue;
         }
-        snprintf(err, sizeof err, "unknown option '%s'", argv[i]);
-        return kx_cmd_fail("kinematics", KX_EXIT_USAGE, err);
+        return kx_cmd_unknown_option("kinematics", argv[i]);
     }
     if (!have) return kx_cmd_fail("kinematics", KX_EXIT_USAGE, "--knee-deg THETA is required");
     kx_model m;
@@ -231,7 +230,9 @@ int kx_cmd_inverse(int argc, char **argv)
         if (r < 0) return kx_cmd_fail("inverse", KX_EXIT_USAGE, err);
         if (r > 0) continue;
         if (!strcmp(a, "--cycle-s")) {
-            if (kx_arg_number(a, v, 0.3, 60.0, &T, err, sizeof err) != 0)
+            /* the bounds of a script's cycle_s (and of simulate's --cycle-s) */
+            if (kx_arg_number(a, v, -1e9, 1e9, &T, err, sizeof err) != 0 ||
+                kx_script_check_cycle(T, a, err, sizeof err) != 0)
                 return kx_cmd_fail("inverse", KX_EXIT_USAGE, err);
             i++;
         } else if (!strcmp(a, "--samples")) {
@@ -249,15 +250,14 @@ int kx_cmd_inverse(int argc, char **argv)
             scaled = 1;
             i += 2;
         } else {
-            snprintf(err, sizeof err, "unknown option '%s'", a);
-            return kx_cmd_fail("inverse", KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option("inverse", a);
         }
     }
     kx_model m;
     int rc = load("inverse", &pt, &m);
     if (rc) return rc;
     static kx_gait_curve curve;
-    if (kx_gait_builtin(kx_asset_dir(), gait, &curve, err, sizeof err) != 0) {
+    if (kx_gait_builtin(kx_assets_dir(), gait, &curve, err, sizeof err) != 0) {
         kx_model_free(&m);
         return kx_cmd_fail("inverse", KX_EXIT_USAGE, err);
     }
@@ -280,9 +280,11 @@ int kx_cmd_inverse(int argc, char **argv)
     kx_ref_out o;
     double guess[KX_NQ];
     const double *gp = NULL;
+    double vmax = 0;
     for (long k = 0; k < n; k++) {
         double t = T * (double)k / (double)(n - 1), th, thd, thdd;
         kx_gait_scaled_at_time(&curve, t, T, rlo, rhi, &th, &thd, &thdd);
+        if (fabs(thd) > vmax) vmax = fabs(thd);
         if (kx_ref_at_knee(&m, th, thd, thdd, gp, &p, &o, err, sizeof err) != 0) {
             kx_model_free(&m);
             fflush(stdout);
@@ -300,6 +302,10 @@ int kx_cmd_inverse(int argc, char **argv)
             printf(",%.6f,%.6f", o.joint[j][0], o.joint[j][1]);
         printf("\n");
     }
+    if (vmax > m.limits.knee_vel_max)
+        fprintf(stderr, "kneexo inverse: warning: the knee velocity reaches %.1f deg/s, above "
+                "the device's limit %.1f deg/s (a run of this gait would stop)\n", vmax / DEG,
+                m.limits.knee_vel_max / DEG);
     kx_model_free(&m);
     return kx_cmd_finish_stdout("inverse");
 }

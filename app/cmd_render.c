@@ -22,7 +22,7 @@
 
 /* The flags render and snapshot share.  Returns 1 if argv[*i] was one, 0
 ** if not, -1 on a bad value (message in err). */
-static int common_flag(int argc, char **argv, int *i, kx_render_opts *o,
+static int common_flag(int argc, char **argv, int *i, kx_replay_opts *o,
                        char *err, size_t errsz)
 {
     const char *a = argv[*i], *v = *i + 1 < argc ? argv[*i + 1] : NULL;
@@ -60,8 +60,8 @@ int kx_cmd_render(int argc, char **argv)
 {
     const char *cmd = "render";
     char err[KX_MSG_MAX];
-    kx_render_opts o;
-    kx_render_opts_default(&o);
+    kx_replay_opts o;
+    kx_replay_opts_default(&o);
     const char *dir = NULL;
     int quiet = 0;
     for (int i = 0; i < argc; i++) {
@@ -96,8 +96,7 @@ int kx_cmd_render(int argc, char **argv)
         } else if (!strcmp(a, "--quiet")) {
             quiet = 1;
         } else if (a[0] == '-' && a[1]) {
-            snprintf(err, sizeof err, "unknown option '%.60s'\n" RENDER_USAGE, a);
-            return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option(cmd, a);
         } else if (!dir) {
             dir = a;
         } else {
@@ -115,12 +114,12 @@ int kx_cmd_render(int argc, char **argv)
         }
     }
     o.progress = !quiet && isatty(2);
-    kx_render_stats st;
+    kx_replay_stats st;
     o.stats = &st;
     char path[KX_PATH_MAX];
     kx_signal_install();
     o.interrupt = &kx_signal_caught;
-    int code = kx_render_run_dir(dir, &o, path, sizeof path, err, sizeof err);
+    int code = kx_replay_video(dir, &o, path, sizeof path, err, sizeof err);
     if (code != KX_EXIT_OK) return kx_cmd_fail(cmd, code, err);
     if (!quiet)
         fprintf(stderr, "kneexo render: %ld frames, %.2f s at %d fps, %dx%d, in %.1f s "
@@ -134,8 +133,8 @@ int kx_cmd_snapshot(int argc, char **argv)
 {
     const char *cmd = "snapshot";
     char err[KX_MSG_MAX];
-    kx_render_opts o;
-    kx_render_opts_default(&o);
+    kx_replay_opts o;
+    kx_replay_opts_default(&o);
     const char *dir = NULL;
     double t = NAN;
     for (int i = 0; i < argc; i++) {
@@ -148,8 +147,7 @@ int kx_cmd_snapshot(int argc, char **argv)
                 return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
             i++;
         } else if (a[0] == '-' && a[1]) {
-            snprintf(err, sizeof err, "unknown option '%.60s'\n" SNAPSHOT_USAGE, a);
-            return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option(cmd, a);
         } else if (!dir) {
             dir = a;
         } else {
@@ -160,7 +158,7 @@ int kx_cmd_snapshot(int argc, char **argv)
     if (!dir) return kx_cmd_fail(cmd, KX_EXIT_USAGE, "no run directory\n" SNAPSHOT_USAGE);
     if (isnan(t)) return kx_cmd_fail(cmd, KX_EXIT_USAGE, "--t SECONDS is required\n" SNAPSHOT_USAGE);
     char path[KX_PATH_MAX];
-    int code = kx_snapshot_run_dir(dir, t, &o, path, sizeof path, err, sizeof err);
+    int code = kx_replay_snapshot(dir, t, &o, path, sizeof path, err, sizeof err);
     if (code != KX_EXIT_OK) return kx_cmd_fail(cmd, code, err);
     printf("%s\n", path);
     return kx_cmd_finish_stdout(cmd);

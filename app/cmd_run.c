@@ -2,6 +2,8 @@
 ** kneexo run | validate | summary | simulate
 */
 #include "kx_args.h"
+#include "kx_bounds.h"
+#include "kx_file.h"
 #include "kx_cmd.h"
 #include "kx_kin.h"
 #include "kx_log.h"
@@ -11,7 +13,7 @@
 #include "kx_script_check.h"
 #include "kx_session.h"
 #include "kx_signal.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 #include "kx_model_file.h"
 #include "kx_render.h"
 #include "kx_replay.h"
@@ -19,6 +21,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include "kx_predict.h"
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -26,6 +29,42 @@
 
 #define DEG (3.14159265358979323846 / 180.0)
 
+/* The per-phase effort forecast (kx_predict): the table on `table` (NULL:
+** none) and a warning on stderr, with the phase's FILE:LINE:COL, for every
+** phase that will reach the force limit.  Returns the number of warnings,
+** or -1 with err. */
+static int forecast(const kx_session *s, FILE *table, char *err, size_t errsz)
+{
+    int n = s->script.nphases, warned = 0;
+    kx_phase_forecast *f = calloc((size_t)(n > 0 ? n : 1), sizeof *f);
+    if (!f) { snprintf(err, errsz, "out of memory"); return -1; }
+    if (kx_predict_phases(&s->model, &s->script, &s->curve, f, err, errsz) != 0) {
+        free(f);
+        return -1;
+    }
+    if (table)
+        fprintf(table, "forecast (reference, one steady cycle per phase, %d samples):\n"
+                "%-20s %12s %14s %16s %12s\n", KX_PREDICT_SAMPLES, "phase", "peak_F_N",
+                "peak_vel_deg_s", "patient_part_N", "patient_Nm");
+    for (int i = 0; i < n; i++) {
+        const kx_phase *p = &s->script.phases[i];
+        if (table)
+            fprintf(table, "%-20.20s %12.1f %14.1f %16.1f %12.2f\n", p->name, f[i].peak_force,
+                    f[i].peak_knee_vel / DEG, f[i].patient_force, f[i].peak_patient_torque);
+        if (f[i].over_limit) {
+            fprintf(stderr, "%s: warning: phase '%s' is predicted to need %.0f N (steady "
+                    "cycle, at %.0f %% of it; patient torques %.0f N of it), reaching the "
+                    "%.0f N force limit: expect a safety stop\n", p->where, p->name,
+                    f[i].peak_force, 100.0 * f[i].peak_force_u, f[i].patient_force,
+                    s->script.limits.force_max);
+            warned++;
+        }
+    }
+    free(f);
+    return warned;
+}
+
+static void print_warnings(const kx_script *sc);
 
 int kx_cmd_run(int argc, char **argv)
 {
@@ -49,8 +88,7 @@ int kx_cmd_run(int argc, char **argv)
                 return kx_cmd_fail("run", KX_EXIT_USAGE, err);
             i++;
         } else if (a[0] == '-' && a[1]) {
-            snprintf(err, sizeof err, "unknown option '%s'", a);
-            return kx_cmd_fail("run", KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option("run", a);
         } else if (!script) {
             script = a;
         } else {
@@ -62,6 +100,12 @@ int kx_cmd_run(int argc, char **argv)
         kx_session_free(&s);
         return kx_cmd_fail("run", KX_EXIT_USAGE, err);
     }
+    /* the forecast's warnings, before the run starts */
+    if (forecast(&s, NULL, err, sizeof err) < 0) {
+        kx_session_free(&s);
+        return kx_cmd_fail("run", KX_EXIT_USAGE, err);
+    }
+    if (!quiet) print_warnings(&s.script);
     if (rate <= 0) rate = s.script.output.log_rate_hz;
     s.script.output.log_rate_hz = rate;   /* run.json records the rate used */
     char dir[KX_PATH_MAX] = "";
@@ -71,8 +115,8 @@ int kx_cmd_run(int argc, char **argv)
     ** its log like `kneexo render` would; a stopped run is rendered too. */
     if ((video || s.script.output.video) && dir[0] &&
         (rc == KX_EXIT_OK || rc == KX_EXIT_SAFETY)) {
-        kx_render_opts o;
-        kx_render_opts_default(&o);
+        kx_replay_opts o;
+        kx_replay_opts_default(&o);
         o.fps = s.script.output.fps;
         o.width = s.script.output.width;
         o.height = s.script.output.height;
@@ -81,7 +125,7 @@ int kx_cmd_run(int argc, char **argv)
         o.progress = !quiet && isatty(2);
         o.interrupt = &kx_signal_caught;
         char path[KX_PATH_MAX];
-        int vr = kx_render_run_dir(dir, &o, path, sizeof path, err, sizeof err);
+        int vr = kx_replay_video(dir, &o, path, sizeof path, err, sizeof err);
         if (vr != KX_EXIT_OK) {
             kx_session_free(&s);
             return kx_cmd_fail("run", vr, err);
@@ -93,29 +137,67 @@ int kx_cmd_run(int argc, char **argv)
     return rc;
 }
 
+/* Prints err's lines (newline-separated) as "kneexo CMD: LINE". */
+static void print_lines(const char *cmd, const char *err)
+{
+    const char *p = err;
+    while (*p) {
+        size_t n = strcspn(p, "\n");
+        fprintf(stderr, "kneexo %s: %.*s\n", cmd, (int)n, p);
+        p += n;
+        if (*p) p++;
+    }
+}
+
+/* Prints the script's warnings to stderr. */
+static void print_warnings(const kx_script *sc)
+{
+    int n = sc->nwarnings < KX_SCRIPT_MAX_WARNINGS ? sc->nwarnings : KX_SCRIPT_MAX_WARNINGS;
+    for (int i = 0; i < n; i++) fprintf(stderr, "%s\n", sc->warnings[i]);
+    if (sc->nwarnings > n)
+        fprintf(stderr, "%s: and %d more warnings\n", sc->path, sc->nwarnings - n);
+}
+
 int kx_cmd_validate(int argc, char **argv)
 {
-    if (argc != 1) return kx_cmd_fail("validate", KX_EXIT_USAGE, "usage: kneexo validate SESSION.yaml");
-    kx_session s;
-    char err[KX_MSG_MAX];
-    if (kx_session_load(argv[0], &s, err, sizeof err) != 0) {
+    if (argc < 1)
+        return kx_cmd_fail("validate", KX_EXIT_USAGE,
+                           "usage: kneexo validate SESSION.yaml [SESSION.yaml ...]");
+    int bad = 0;
+    static char err[KX_SCRIPT_MAX_ERRORS * 1100 + KX_MSG_MAX];
+    for (int k = 0; k < argc; k++) {
+        kx_session s;
+        int nerr = 0;
+        if (kx_session_validate(argv[k], KX_SCRIPT_MAX_ERRORS, &s, &nerr, err, sizeof err) != 0) {
+            print_lines("validate", err);
+            if (nerr > KX_SCRIPT_MAX_ERRORS)
+                fprintf(stderr, "kneexo validate: %s: and %d more errors\n", argv[k],
+                        nerr - KX_SCRIPT_MAX_ERRORS);
+            kx_session_free(&s);
+            bad = 1;
+            continue;
+        }
+        printf("%s: valid: session '%s', %d phase%s, %.1f s, patient %.2f m %.1f kg%s\n",
+               argv[k], s.script.name, s.script.nphases, s.script.nphases == 1 ? "" : "s",
+               s.script.total_s, s.script.patient.height, s.script.patient.mass,
+               s.script.patient.limb_load ? ", limb load" : "");
+        print_warnings(&s.script);
+        for (int i = 0; i < s.script.nphases; i++) {
+            const kx_phase *p = &s.script.phases[i];
+            double v = kx_script_phase_peak_velocity(p, &s.curve);
+            if (v > s.script.limits.knee_vel_max)
+                fprintf(stderr, "%s: warning: phase '%s' peaks at %.0f deg/s, over the "
+                        "%.0f deg/s limit: expect a safety stop\n", p->where, p->name,
+                        v / DEG, s.script.limits.knee_vel_max / DEG);
+        }
+        if (forecast(&s, stdout, err, sizeof err) < 0) {
+            print_lines("validate", err);
+            bad = 1;
+        }
         kx_session_free(&s);
-        return kx_cmd_fail("validate", KX_EXIT_USAGE, err);
     }
-    printf("%s: valid: session '%s', %d phase%s, %.1f s, patient %.2f m %.1f kg%s\n",
-           argv[0], s.script.name, s.script.nphases, s.script.nphases == 1 ? "" : "s",
-           s.script.total_s, s.script.patient.height, s.script.patient.mass,
-           s.script.patient.limb_load ? ", limb load" : "");
-    for (int i = 0; i < s.script.nphases; i++) {
-        const kx_phase *p = &s.script.phases[i];
-        double v = kx_script_phase_peak_velocity(p, &s.curve);
-        if (v > s.script.limits.knee_vel_max)
-            fprintf(stderr, "%s: warning: phase '%s' peaks at %.0f deg/s, over the "
-                    "%.0f deg/s limit: expect a safety stop\n", p->where, p->name,
-                    v / DEG, s.script.limits.knee_vel_max / DEG);
-    }
-    kx_session_free(&s);
-    return kx_cmd_finish_stdout("validate");
+    int f = kx_cmd_finish_stdout("validate");
+    return bad ? KX_EXIT_USAGE : f;
 }
 
 int kx_cmd_summary(int argc, char **argv)
@@ -148,8 +230,8 @@ static int sim_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
     kx_runlog_row(s, row, sizeof row);
     fputs(row, stdout);
     /* and every joint's reaction, Bullet then reference */
-    for (int j = 0; j < 9; j++) printf(",%.5f,%.5f", s->react[j][0], s->react[j][1]);
-    for (int j = 0; j < 9; j++) printf(",%.5f,%.5f", s->ref_react[j][0], s->ref_react[j][1]);
+    for (int j = 0; j < KX_NJOINT; j++) printf(",%.5f,%.5f", s->react[j][0], s->react[j][1]);
+    for (int j = 0; j < KX_NJOINT; j++) printf(",%.5f,%.5f", s->ref_react[j][0], s->ref_react[j][1]);
     fputc('\n', stdout);
     c->rows++;
     return 0;
@@ -171,7 +253,7 @@ int kx_cmd_simulate(int argc, char **argv)
         if (r < 0) return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
         if (r > 0) continue;
         if (!strcmp(a, "--cycle-s")) {
-            if (kx_arg_number(a, v, 0.8, 20, &T, err, sizeof err) != 0)
+            if (kx_arg_bound(a, v, KX_BOUND_CYCLE_S, &T, err, sizeof err) != 0)
                 return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
             i++;
         } else if (!strcmp(a, "--cycles")) {
@@ -193,8 +275,7 @@ int kx_cmd_simulate(int argc, char **argv)
             scaled = 1;
             i += 2;
         } else {
-            snprintf(err, sizeof err, "unknown option '%s'", a);
-            return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+            return kx_cmd_unknown_option("simulate", a);
         }
     }
     /* The steady gait as a session script, through the same parser. */
@@ -218,8 +299,9 @@ int kx_cmd_simulate(int argc, char **argv)
     printf("%s", kx_runlog_header);
     static const char jn[] = "oabcdefgh";
     for (int pass = 0; pass < 2; pass++)
-        for (int j = 0; j < 9; j++)
-            printf(",%s%c_fx_N,%s%c_fy_N", pass ? "ref_" : "", jn[j], pass ? "ref_" : "", jn[j]);
+        for (int j = 0; j < KX_NJOINT; j++)
+            printf(",%sjoint_%c_fx_N,%sjoint_%c_fy_N", pass ? "ref_" : "", jn[j],
+                   pass ? "ref_" : "", jn[j]);
     printf("\n");
     sim_ctx ctx = { 0 };
     kx_run_sink sink = { sim_sample, NULL, NULL, &ctx };
@@ -241,9 +323,9 @@ int kx_cmd_simulate(int argc, char **argv)
         fprintf(stderr, "; loop %.2e mm; knee tracking %.2e deg; fallbacks %d\n",
                 u->max_loop_err * 1e3, u->max_track_err / DEG, kx_runner_fallbacks(r));
         if (st == KX_RUN_STOPPED) {
-            double ts;
-            fprintf(stderr, "kneexo simulate: safety stop at %.3f s: %s\n", ts = 0,
-                    kx_runner_stop_cause(r, &ts));
+            double ts = 0;
+            const char *cause = kx_runner_stop_cause(r, &ts);   /* fills ts first */
+            fprintf(stderr, "kneexo simulate: safety stop at %.3f s: %s\n", ts, cause);
             code = KX_EXIT_SAFETY;
         }
     }

@@ -6,6 +6,7 @@
 */
 #include "kx_clock.h"
 #include "kx_cmd.h"
+#include "kx_latest.h"
 #include "kx_log.h"
 #include "kx_path.h"
 #include "kx_runlog.h"
@@ -66,6 +67,10 @@ int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
         kx_runner_destroy(r);
         return kx_cmd_fail(cmd, KX_EXIT_IO, err);
     }
+    /* latest: only a run directory that holds its run.json (a discarded one
+    ** is not pointed at) */
+    if (kx_latest_update(out_dir, dir, err, sizeof err) != 0)
+        fprintf(stderr, "kneexo %s: warning: %s\n", cmd, err);
     if (!quiet) fprintf(stderr, "kneexo %s: %s -> %s\n", cmd, s->script.name, dir);
     int io = 0;
     int st = kx_runner_advance(r, INFINITY, &io, err, sizeof err);
@@ -91,6 +96,8 @@ int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
     if (!quiet && st != KX_RUN_FAILED) {
         kx_runlog_print_summary(stdout, text, e2, sizeof e2);   /* from run.json itself */
         printf("run directory: %s\n", dir);
+    } else if (quiet) {
+        printf("%s\n", dir);       /* all --quiet prints: R=$(kneexo run --quiet) */
     }
     free(text);
     if (st == KX_RUN_INTERRUPTED) {

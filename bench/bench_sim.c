@@ -8,12 +8,12 @@
 */
 #include "kx_bench.h"
 #include "kx_clock.h"
-#include "kx_bullet.h"
+#include "kx_sim.h"
 #include "kx_kin.h"
 #include "kx_model_file.h"
 #include "kx_runner.h"
 #include "kx_session.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 
 #include <math.h>
 #include <stdio.h>

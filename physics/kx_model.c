@@ -2,6 +2,7 @@
 ** kx_model — building the immutable mechanism model for a patient.
 */
 #include "kx_model.h"
+#include "kx_bounds.h"
 #include "kx_kin.h"
 
 #include <math.h>
@@ -16,6 +17,12 @@ const char *const kx_point_name[KX_NPOINT] = {
 const char *const kx_body_name[KX_NBODY] = {
     "thigh_frame", "cylinder", "rod", "rocker3", "coupler", "rocker5",
     "link6", "tibia"
+};
+const char *const kx_joint_name[KX_NJOINT] = {
+    "O", "A", "B", "C", "D", "E", "F", "G", "H"
+};
+const int kx_joint_body[KX_NJOINT][2] = {
+    {0, 1}, {2, 3}, {0, 3}, {3, 4}, {4, 5}, {0, 5}, {5, 6}, {6, 7}, {0, 7}
 };
 
 static const char *const default_mesh[KX_NBODY] = {
@@ -115,16 +122,9 @@ int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
 {
     memset(out, 0, sizeof *out);
     const kx_patient *pt = patient ? patient : &spec->patient_default;
-    if (!(isfinite(pt->height) && pt->height >= 1.20 && pt->height <= 2.20)) {
-        snprintf(err, errsz, "patient height %g m is outside [1.20, 2.20] m",
-                 pt->height);
+    if (kx_bound_check(KX_BOUND_HEIGHT_M, pt->height, "patient height", err, errsz) ||
+        kx_bound_check(KX_BOUND_MASS_KG, pt->mass, "patient mass", err, errsz))
         return -1;
-    }
-    if (!(isfinite(pt->mass) && pt->mass >= 30.0 && pt->mass <= 200.0)) {
-        snprintf(err, errsz, "patient mass %g kg is outside [30, 200] kg",
-                 pt->mass);
-        return -1;
-    }
     const kx_geometry *g0 = &spec->geom;
     double lens[] = { g0->L2, g0->AB, g0->BC, g0->CD, g0->ED, g0->EF,
                       g0->DF, g0->GF, g0->GH, g0->HI };

@@ -15,12 +15,12 @@
 #define KX_RENDER_H
 
 #include <stddef.h>
+#include "kx_base.h"
 #include "kx_hud.h"
 #include "kx_kin.h"
 #include "kx_model.h"
 
-enum kx_camera { KX_CAM_SIDE, KX_CAM_FRONT, KX_CAM_THREE_QUARTER, KX_NCAM };
-extern const char *const kx_camera_name[KX_NCAM];   /* "side", "front", "three-quarter" */
+/* enum kx_camera and kx_camera_name: kx_base.h */
 
 /* Camera id by name, or -1. */
 int kx_camera_parse(const char *name);
@@ -38,6 +38,11 @@ void kx_render_destroy(kx_render *r);
 
 /* The translucent patient leg: on by default. */
 void kx_render_set_leg(kx_render *r, int on);
+
+/* The thigh's hip flexion (rad) for later frames: the mechanism and the leg
+** turn about the thigh frame's origin (the hip pivot), the floor and the
+** camera stay (issue 12; 0, the default, is the paper's vertical thigh). */
+void kx_render_set_hip(kx_render *r, double psi);
 
 /* Multisampling for later frames (0: off, the default; 4: smoother edges at
 ** several times the cost, for stills).  Returns the count in effect. */

@@ -1,6 +1,6 @@
 /*
 ** kx_replay — a run directory back into pictures.  Reads the log
-** (kx_runread), builds the model for the run's patient (kx_setup), and for
+** (kx_runread), builds the model for the run's patient (kx_assets), and for
 ** each frame time interpolates the log, solves the pose and draws it
 ** (kx_render); frames go to the encoder thread (kx_video) or to a PNG.
 */
@@ -14,7 +14,7 @@
 #include "kx_png.h"
 #include "kx_render.h"
 #include "kx_runread.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 #include "kx_video.h"
 
 #include <math.h>
@@ -25,7 +25,7 @@
 
 #define DEG (3.14159265358979323846 / 180.0)
 
-void kx_render_opts_default(kx_render_opts *o)
+void kx_replay_opts_default(kx_replay_opts *o)
 {
     memset(o, 0, sizeof *o);
     o->fps = 30;
@@ -44,6 +44,8 @@ typedef struct replay {
     kx_model m;
     int have_model;
     int c_phase, c_knee_cmd, c_knee, c_force, c_state;
+    int c_hip;                  /* hip_deg (issue 12), -1 in older runs */
+    double hip;                 /* rad, at the last replay_at */
     double t0, t1;                /* first and last sample, s */
     const char *cause;            /* the safety stop's cause, or NULL */
     double cause_t;
@@ -79,6 +81,7 @@ static int replay_load(const char *dir, replay *r, char *err, size_t errsz)
     r->c_force = kx_runread_col(&r->d, "actuator_force_N");
     r->c_phase = kx_runread_col(&r->d, "phase");
     r->c_state = kx_runread_col(&r->d, "state");
+    r->c_hip = kx_runread_col(&r->d, "hip_deg");
     r->t0 = r->d.col[0][0];
     r->t1 = r->d.col[0][r->d.nrows - 1];
     for (int i = 0; i < r->d.nevents; i++)
@@ -89,7 +92,7 @@ static int replay_load(const char *dir, replay *r, char *err, size_t errsz)
         }
     kx_patient p = { r->d.height, r->d.mass, r->d.limb_load };
     char e2[512];
-    if (kx_setup_model(NULL, &p, NULL, &r->m, e2, sizeof e2) != 0) {
+    if (kx_assets_load_model(NULL, &p, NULL, &r->m, e2, sizeof e2) != 0) {
         snprintf(err, errsz, "%s: the run's patient: %s", dir, e2);
         return KX_EXIT_USAGE;
     }
@@ -151,9 +154,11 @@ static void replay_at(replay *r, double t, kx_hud_info *h)
     int st = r->c_state >= 0 && isfinite(d->col[r->c_state][i]) ? (int)d->col[r->c_state][i] : 0;
     h->state = st == 1 ? KX_HUD_STOPPING : st == 2 ? KX_HUD_HELD : KX_HUD_OK;
     h->cause = st != 0 ? r->cause : NULL;
+    double hip = col_at(r, r->c_hip, i, j, a);
+    r->hip = isfinite(hip) ? hip * 3.14159265358979323846 / 180.0 : 0.0;
 }
 
-static int check_opts(const kx_render_opts *o, char *err, size_t errsz)
+static int check_opts(const kx_replay_opts *o, char *err, size_t errsz)
 {
     if (o->fps < 1 || o->fps > 120) {
         snprintf(err, errsz, "fps %d: expected 1..120", o->fps);
@@ -171,7 +176,7 @@ static int check_opts(const kx_render_opts *o, char *err, size_t errsz)
     return 0;
 }
 
-int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
+int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
                       size_t out_sz, char *err, size_t errsz)
 {
     if (check_opts(o, err, errsz) != 0) return KX_EXIT_USAGE;
@@ -189,10 +194,10 @@ int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
     }
     /* The frame count is the request's, bounded before any cast. */
     double nf = ceil((to - from) * o->fps - 1e-6);
-    if (!(nf <= KX_RENDER_MAX_FRAMES)) {
+    if (!(nf <= KX_REPLAY_MAX_FRAMES)) {
         snprintf(err, errsz, "interval %.3f..%.3f s at %d fps: %.0f frames, at most %d "
                  "(choose a shorter interval with --from/--to)", from, to, o->fps, nf,
-                 KX_RENDER_MAX_FRAMES);
+                 KX_REPLAY_MAX_FRAMES);
         replay_free(&r);
         return KX_EXIT_USAGE;
     }
@@ -232,6 +237,7 @@ int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
         double t = from + (double)k / o->fps;
         kx_hud_info h;
         replay_at(&r, t, &h);
+        kx_render_set_hip(rd, r.hip);
         if (kx_render_draw(rd, &r.pose, o->camera, o->hud ? &h : NULL, err, errsz) != 0) {
             code = KX_EXIT_INTERNAL;
             break;
@@ -264,10 +270,10 @@ int kx_render_run_dir(const char *dir, const kx_render_opts *o, char *out_path,
     return code;
 }
 
-int kx_snapshot_run_dir(const char *dir, double t, const kx_render_opts *o,
+int kx_replay_snapshot(const char *dir, double t, const kx_replay_opts *o,
                         char *out_path, size_t out_sz, char *err, size_t errsz)
 {
-    kx_render_opts oo = *o;
+    kx_replay_opts oo = *o;
     oo.fps = 30;
     if (check_opts(&oo, err, errsz) != 0) return KX_EXIT_USAGE;
     replay r;
@@ -313,6 +319,7 @@ int kx_snapshot_run_dir(const char *dir, double t, const kx_render_opts *o,
     long iend = kx_runread_row_at(&r.d, t);
     for (long i = 0; i < iend; i += 20) replay_at(&r, r.d.col[0][i], &h);
     replay_at(&r, t, &h);
+    kx_render_set_hip(rd, r.hip);
     code = KX_EXIT_OK;
     if (kx_render_draw(rd, &r.pose, o->camera, o->hud ? &h : NULL, err, errsz) != 0)
         code = KX_EXIT_INTERNAL;

@@ -8,10 +8,12 @@
 #include "kx_base.h"
 #include "kx_clock.h"
 #include "kx_control.h"
+#include "kx_latest.h"
 #include "kx_log.h"
 #include "kx_runlog.h"
 #include "kx_runner.h"
 #include "kx_runread.h"
+#include "kx_script.h"
 #include "kx_session.h"
 
 #include <cjson/cJSON.h>
@@ -68,7 +70,8 @@ void kx_live_observe(kx_live *L, const kx_live_observer *obs)
 }
 
 int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const char *out,
-                 double ramp_s, char *err, size_t errsz)
+                 double ramp_s, kx_live_check check, void *check_ud,
+                 char *err, size_t errsz)
 {
     memset(L, 0, sizeof *L);
     L->ramp_s = ramp_s;
@@ -110,6 +113,7 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
                          s->script.output.log_rate_hz, &L->fwd, &L->r, err, errsz) != 0)
         return KX_EXIT_USAGE;
     if (kx_log_check_out(out, err, errsz) != 0) return KX_EXIT_USAGE;
+    if (check && (rc = check(L, check_ud, err, errsz)) != 0) return rc;
     if (kx_log_open(out, s->script.name, kx_runlog_header, &L->log, L->dir, sizeof L->dir,
                     err, errsz) != 0)
         return KX_EXIT_IO;
@@ -123,6 +127,12 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
         return KX_EXIT_IO;
     }
     free(text);
+    /* latest: only a run directory that holds its run.json */
+    char w[KX_MSG_MAX];
+    if (kx_latest_update(out, L->dir, w, sizeof w) != 0)
+        snprintf(L->warning, sizeof L->warning, "warning: %s", w);
+    else
+        L->warning[0] = 0;
     /* The targets a relative command starts from: the script's first phase. */
     const kx_phase *ph = &s->script.phases[0];
     L->cycle = ph->cycle_s;
@@ -188,7 +198,12 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
     case KX_CTL_SPEED: {
         int ph = ms.phase >= 0 && ms.phase < s->script.nphases ? ms.phase : 0;
         cycle = s->script.phases[ph].cycle_s / c->a;
-        rc = kx_motion_change(s->motion, t, cycle, lo, hi, L->ramp_s, err, sizeof err);
+        char what[120];
+        snprintf(what, sizeof what, "the cycle time (%g s / %g)", s->script.phases[ph].cycle_s,
+                 c->a);
+        rc = kx_script_check_cycle(cycle, what, err, sizeof err);
+        if (rc == 0)
+            rc = kx_motion_change(s->motion, t, cycle, lo, hi, L->ramp_s, err, sizeof err);
         break;
     }
     case KX_CTL_CYCLE:
@@ -284,8 +299,13 @@ int kx_live_finish(kx_live *L, char *msg, size_t msgsz)
     }
     if (st == KX_RUN_STOPPED && code == KX_EXIT_OK) {
         double ts;
-        const char *cause = kx_runner_stop_cause(L->r, &ts);
-        snprintf(msg, msgsz, "safety stop at %.3f s: %s", ts, cause);
+        const char *command;
+        if (kx_runner_operator_stop(L->r, &ts, &command)) {
+            snprintf(msg, msgsz, "stopped at %.3f s by the operator (%.200s)", ts, command);
+        } else {
+            const char *cause = kx_runner_stop_cause(L->r, &ts);
+            snprintf(msg, msgsz, "safety stop at %.3f s: %s", ts, cause);
+        }
         code = KX_EXIT_SAFETY;
     }
     return code;

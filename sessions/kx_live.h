@@ -37,14 +37,21 @@ typedef struct kx_live {
     kx_run_data replay;
     int have_replay;
     char *final_json;              /* run.json's text after kx_live_finish, unless failed */
+    char warning[KX_MSG_MAX + 16]; /* "" or a warning for the caller to print */
 } kx_live;
 
 /* Opens the session (script, or the run to replay, or the default live
 ** session), the runner and the run directory.  L must stay where it is
 ** until kx_live_close (the runner's sink points into it).  Returns a
 ** KX_EXIT_* code. */
+typedef int (*kx_live_check)(kx_live *L, void *ud, char *err, size_t errsz);
+/* check (if not NULL) runs once the session is prepared and before the run
+** directory is made; a code other than KX_EXIT_OK refuses the session.
+** Once the run directory exists, out/latest points at it (kx_latest); a
+** failure there is a warning in L->warning, not a refusal. */
 int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const char *out,
-                 double ramp_s, char *err, size_t errsz);
+                 double ramp_s, kx_live_check check, void *check_ud,
+                 char *err, size_t errsz);
 
 /* Attaches an observer (NULL: detaches it); it is called for each sample
 ** the run logs from then on. */

@@ -51,9 +51,10 @@ struct kx_motion {
     kx_limits lim;
     int have_range, have_vel;
     int stopped;
-    double t_stop, tau_stop, th_s, V, A, c3, c4, th_end, jerk;
+    double t_stop, tau_stop, th_s, th_end, jerk;
     kx_motion_sample at_stop;
     double glx[GL_N], glw[GL_N];
+    unsigned long rev;      /* counts calls that may rewrite the schedule */
 };
 
 static int fail(char *err, size_t errsz, const char *fmt, ...)
@@ -409,6 +410,17 @@ int kx_motion_build(const kx_script *s, const kx_gait_curve *c,
         double r_in = 0.0, r_out = 0.0;
         if (need_in) r_in = fmin(p->ramp_s, down ? 0.5 * d : d);
         if (down) r_out = fmin(p->ramp_s, need_in ? 0.5 * d : d);
+        /* A ramp faster than the safety stop's own deceleration is a step
+        ** for the device (a default ramp_s shortened to a short phase). */
+        if ((need_in && r_in < KX_MOTION_STOP_MAX_S * (1 - 1e-12)) ||
+            (down && r_out < KX_MOTION_STOP_MAX_S * (1 - 1e-12))) {
+            kx_motion_free(m);
+            return phase_fail(p, i, err, errsz, need_in && down
+                ? "the walking time is too short: this phase ramps up and down, and each ramp "
+                  "needs at least 0.25 s (the safety stop's deceleration); walking time"
+                : "the walking time is too short for its ramp of at least 0.25 s (the safety "
+                  "stop's deceleration); walking time", d);
+        }
         m->ph_t[i] = t;
         m->ph_cycle[i] = p->cycle_s;
         TRY(add_event(m, t, KX_MOTION_EV_PHASE_START, i, err, errsz,
@@ -475,25 +487,45 @@ static int phase_find(const kx_motion *m, double t, int hint)
     return ans;
 }
 
+static void path_eval(const kx_motion *m, kx_motion_cursor *cur, double t,
+                      kx_motion_sample *o);
+
+/* Inside a controlled stop the gait's own clock decelerates: the command
+** follows the scheduled path theta_p at the warped time
+**     tau_w(t) = t_stop + tau (x - x^3 + x^4 / 2),   x = (t - t_stop) / tau,
+** whose rate w = 1 - 3x^2 + 2x^3 goes smoothly from 1 to 0 (w' = 0 at both
+** ends), so theta = theta_p(tau_w), theta' = theta_p' w, theta'' = theta_p'' w^2
+** + theta_p' w'.  The stop thus stays on the path the script set (inside its
+** knee range) and ends at theta_p(t_stop + tau/2). */
 static void stop_eval(const kx_motion *m, double t, kx_motion_sample *o)
 {
-    *o = m->at_stop;
-    o->t = t;
     double x = (t - m->t_stop) / m->tau_stop, tau = m->tau_stop;
     if (x >= 1.0) {
+        *o = m->at_stop;
+        o->t = t;
         o->theta = m->th_end;
         o->theta_d = 0.0;
         o->theta_dd = 0.0;
+        o->nu = 0.0;
+        o->cycle_s = 0.0;
         o->state = KX_MOTION_HELD;
         o->ramping = 0;
         o->resting = 1;
         return;
     }
     if (x < 0.0) x = 0.0;
-    double V = m->V, A = m->A, c3 = m->c3, c4 = m->c4;
-    o->theta = m->th_s + x * (V + x * (0.5 * A + x * (c3 + x * c4)));
-    o->theta_d = (V + x * (A + x * (3.0 * c3 + x * 4.0 * c4))) / tau;
-    o->theta_dd = (A + x * (6.0 * c3 + x * 12.0 * c4)) / (tau * tau);
+    double sw = tau * x * (1.0 - x * x * (1.0 - 0.5 * x));
+    double wv = 1.0 - x * x * (3.0 - 2.0 * x);
+    double wa = 6.0 * x * (x - 1.0) / tau;
+    kx_motion_sample p;
+    path_eval(m, NULL, m->t_stop + sw, &p);
+    *o = p;
+    o->t = t;
+    o->theta_d = p.theta_d * wv;
+    o->theta_dd = p.theta_dd * wv * wv + p.theta_d * wa;
+    o->nu = p.nu * wv;
+    o->cycle_s = o->nu > 0.0 ? 1.0 / o->nu : 0.0;
+    o->phase = m->at_stop.phase;
     o->state = KX_MOTION_STOPPING;
     o->ramping = 1;
     o->resting = 0;
@@ -503,6 +535,13 @@ void kx_motion_eval_cursor(const kx_motion *m, kx_motion_cursor *cur,
                            double t, kx_motion_sample *o)
 {
     if (m->stopped && t >= m->t_stop) { stop_eval(m, t, o); return; }
+    path_eval(m, cur, t, o);
+}
+
+/* The scheduled path (phases, transitions, controls) at t, no stop. */
+static void path_eval(const kx_motion *m, kx_motion_cursor *cur, double t,
+                      kx_motion_sample *o)
+{
     double v[KX_MOTION_NCHAN], d[KX_MOTION_NCHAN], dd[KX_MOTION_NCHAN];
     int k[KX_MOTION_NCHAN], ramping = 0;
     for (int i = 0; i < KX_MOTION_NCHAN; i++) {
@@ -537,6 +576,9 @@ void kx_motion_eval_cursor(const kx_motion *m, kx_motion_cursor *cur,
     o->lo = lo;
     o->hi = v[CH_HI];
     o->a = a;
+    o->a_d = a1;
+    o->a_dd = a2;
+    o->nu_d = nu1;
     o->ramping = ramping;
     o->state = ramping ? KX_MOTION_RAMPING
                        : (a < 0.5 ? KX_MOTION_RESTING : KX_MOTION_WALKING);
@@ -549,6 +591,7 @@ void kx_motion_eval(const kx_motion *m, double t, kx_motion_sample *out)
 }
 
 double kx_motion_end_time(const kx_motion *m) { return m->t_end; }
+unsigned long kx_motion_revision(const kx_motion *m) { return m->rev; }
 
 int kx_motion_nsegments(const kx_motion *m)
 {
@@ -719,6 +762,7 @@ static int heading_to_rest(const kx_motion *m)
 int kx_motion_change(kx_motion *m, double t, double cycle_s, double lo,
                      double hi, double ramp_s, char *err, size_t errsz)
 {
+    m->rev++;
     if (!isfinite(cycle_s) || cycle_s <= 0.0)
         return fail(err, errsz, "change at t = %.6g s: refused, cycle_s must be > 0 s (got %g)",
                     t, cycle_s);
@@ -814,16 +858,19 @@ bad:
 
 int kx_motion_pause(kx_motion *m, double t, double ramp_s, char *err, size_t errsz)
 {
+    m->rev++;
     return to_rest(m, t, ramp_s, 0, err, errsz);
 }
 
 int kx_motion_finish(kx_motion *m, double t, double ramp_s, char *err, size_t errsz)
 {
+    m->rev++;
     return to_rest(m, t, ramp_s, 1, err, errsz);
 }
 
 int kx_motion_resume(kx_motion *m, double t, double ramp_s, char *err, size_t errsz)
 {
+    m->rev++;
     kx_motion *n = control_begin(m, "resume", t, ramp_s, err, errsz);
     if (!n) return -1;
     int ph = n->nph_kept - 1, added;
@@ -848,6 +895,7 @@ bad:
 
 int kx_motion_stop(kx_motion *m, double t_stop, double tau, char *err, size_t errsz)
 {
+    m->rev++;
     if (m->stopped)
         return fail(err, errsz, "stop at t = %.6g s: refused, already stopped at %.6g s",
                     t_stop, m->t_stop);
@@ -861,8 +909,9 @@ int kx_motion_stop(kx_motion *m, double t_stop, double tau, char *err, size_t er
     kx_motion_sample o;
     kx_motion_eval(m, t_stop, &o);
     ph = o.phase;
-    double V = o.theta_d * tau, A = o.theta_dd * tau * tau;
-    double D = 0.5 * V + A / 12.0;
+    kx_motion_sample pe;
+    path_eval(m, NULL, t_stop + 0.5 * tau, &pe);   /* where the warped clock ends */
+    double D = pe.theta - o.theta;
     /* the event list may need to grow: do that before changing anything */
     while (m->nev > 0 && m->ev[m->nev - 1].t > t_stop + DONE_EPS) m->nev--;
     int nev0 = m->nev;
@@ -877,13 +926,21 @@ int kx_motion_stop(kx_motion *m, double t_stop, double tau, char *err, size_t er
     m->t_stop = t_stop;
     m->tau_stop = tau;
     m->th_s = o.theta;
-    m->V = V;
-    m->A = A;
-    m->c3 = -V - 2.0 * A / 3.0;
-    m->c4 = 0.5 * V + 0.25 * A;
-    m->th_end = o.theta + D;
-    m->jerk = fmax(fabs(6.0 * V + 4.0 * A), fabs(6.0 * V + 2.0 * A)) / (tau * tau * tau);
+    m->th_end = pe.theta;
     m->at_stop = o;
+    /* the largest |jerk| of the stop, from theta'' sampled densely */
+    m->jerk = 0.0;
+    {
+        const int NJ = 4000;
+        kx_motion_sample q0, q1;
+        stop_eval(m, t_stop, &q0);
+        for (int k = 1; k <= NJ; k++) {
+            stop_eval(m, t_stop + tau * k / NJ * (1 - 1e-12), &q1);
+            double j = fabs(q1.theta_dd - q0.theta_dd) / (tau / NJ);
+            if (j > m->jerk) m->jerk = j;
+            q0 = q1;
+        }
+    }
     m->t_end = t_stop + tau;
     m->t_last = t_stop;
     return 0;

@@ -13,7 +13,7 @@
 ** Safety monitor (every step from t = 0): the actuator force reaching its
 ** limit, the stroke leaving its limits, the knee leaving its range or
 ** exceeding its velocity limit make a controlled stop: the command
-** decelerates to rest within KX_RUN_STOP_S (quintic, bounded jerk) and
+** decelerates to rest within KX_RUN_STOP_S (the gait clock decelerates along the path, bounded jerk) and
 ** holds for KX_RUN_HOLD_S, a safety_stop event is logged with its time and
 ** cause, and the run ends with status "stopped".  When the cause is the
 ** force limit, the motor stays at its limit and the log shows the knee
@@ -50,8 +50,20 @@ typedef struct kx_run_sample {
     double loop_err;                          /* m */
     double ref_force, ref_power, ref_b[2], ref_i[2];
     int state;                                /* 0 running, 1 stopping, 2 held */
-    double react[9][2], ref_react[9][2];      /* N, joints O..H, kx_ref.h convention */
+    double gait_u;                            /* the motion law's gait phase u, cycles (not wrapped) */
+    double react[KX_NJOINT][2], ref_react[KX_NJOINT][2];      /* N, joints O..H, kx_ref.h convention */
+    /* issue 12: thigh and patient (knee torques N m, positive flexing; on
+    ** Bullet's knee, voluntary and resistance from the command) */
+    double hip, hip_vel, hip_acc;             /* rad, rad/s, rad/s^2 */
+    double patient_torque, passive_torque, spastic_torque, voluntary_torque,
+           resistance_torque;
+    double ref_patient_torque;                /* the reference's, on the command */
 } kx_run_sample;
+
+/* Parts of the reference's actuator force (the force is linear in the knee torque). */
+enum { KX_PART_GRAVITY_INERTIA, KX_PART_PASSIVE, KX_PART_SPASTIC, KX_PART_VOLUNTARY,
+       KX_PART_RESISTANCE, KX_NPART };
+extern const char *const kx_part_name[KX_NPART];  /* "gravity_inertia_N", ... */
 
 /* Running summary of an interval (a phase or the whole run). */
 typedef struct kx_run_summary {
@@ -66,6 +78,11 @@ typedef struct kx_run_summary {
     double max_loop_err;            /* m */
     double val_err_pct[KX_NVAL];    /* max |sim - ref| / (max ref - min ref), % */
     long val_n;                     /* samples in the validation (before a stop) */
+    double peak_patient_torque;     /* max |patient torque| on Bullet's knee, N m */
+    double patient_work_pos, patient_work_neg; /* J, the patient's work on the knee */
+    double peak_ref_force;          /* reference force of largest |F| (logged, running), N */
+    double peak_ref_t;              /* its time, s */
+    double peak_ref_part[KX_NPART]; /* its parts, N */
     /* accumulators */
     double sum_f2, val_maxdiff[KX_NVAL], val_min[KX_NVAL], val_max[KX_NVAL];
     double last_t, last_p;
@@ -121,8 +138,13 @@ const kx_run_summary *kx_runner_total(const kx_runner *r);
 const kx_run_summary *kx_runner_phase(const kx_runner *r, int i);
 int kx_runner_fallbacks(const kx_runner *r);
 long kx_runner_steps(const kx_runner *r);
-/* Requests a controlled stop now (live "stop"): returns -1 if already stopping. */
+/* Requests a controlled stop now (live "stop"; in the pre-roll it starts at
+** t = 0): logged as a `control` event with the text given, the run ends
+** "stopped" with the cause "operator".  Returns -1 if already stopping. */
 int kx_runner_request_stop(kx_runner *r, const char *cause, char *err, size_t errsz);
+/* 1 if the run was stopped on request (its time and the request's text);
+** kx_runner_stop_cause stays "" for such a stop. */
+int kx_runner_operator_stop(const kx_runner *r, double *t_stop, const char **command);
 void kx_runner_destroy(kx_runner *r);
 
 #endif

@@ -12,11 +12,15 @@
 #include <stddef.h>
 #include "kx_path.h"
 #include "kx_model.h"
+#include "kx_script_patient.h"
 
 #define KX_SCRIPT_MAX_PHASES 10000
 #define KX_SCRIPT_NAME_MAX 128            /* characters in a name */
+#define KX_SCRIPT_PATIENT_ID_MAX 32       /* patient.id: letters, digits, '-', '_' */
 #define KX_SCRIPT_MAX_SESSION_S 86400.0   /* a session is at most 24 h */
 #define KX_SCRIPT_WHERE_MAX 320           /* "FILE:LINE:COL" text */
+#define KX_SCRIPT_MAX_WARNINGS 8          /* warnings kept (more are counted) */
+#define KX_SCRIPT_WARNING_MAX 512         /* bytes of one warning */
 
 enum kx_len_kind { KX_LEN_CYCLES, KX_LEN_DURATION };
 enum kx_speed_kind { KX_SPEED_CYCLE_S, KX_SPEED_KMH };
@@ -50,6 +54,8 @@ typedef struct kx_script {
     char path[KX_PATH_MAX];          /* as given */
     char name[KX_SCRIPT_NAME_MAX + 1];
     kx_patient patient;
+    kx_script_patient ptq;           /* patient torques and thigh (kx_script_patient) */
+    char patient_id[KX_SCRIPT_PATIENT_ID_MAX + 1]; /* patient.id: a pseudonymous key, "" if none */
     kx_limits limits;                /* effective device limits (tightened, never loosened) */
     char gait[KX_PATH_MAX];          /* built-in name or CSV path (resolved relative to the script) */
     int gait_is_file;
@@ -60,6 +66,8 @@ typedef struct kx_script {
     int nphases;
     kx_phase *phases;                /* nphases, owned */
     double total_s;                  /* session length, s (phases' walking + rest) */
+    int nwarnings;                   /* warnings found (e.g. knee_deg in radians?) */
+    char warnings[KX_SCRIPT_MAX_WARNINGS][KX_SCRIPT_WARNING_MAX]; /* "FILE:LINE:COL: ..." */
     char *text;                      /* the script file's bytes, NUL-terminated, owned */
     size_t text_len;
 } kx_script;
@@ -73,6 +81,19 @@ typedef struct kx_script {
 */
 int kx_script_load(const char *path, const kx_model_spec *spec,
                    kx_script *out, char *err, size_t errsz);
+
+/*
+** kx_script_load collecting every refusal, up to max_errors: one per
+** top-level section and one per phase (a phase or section stops at its
+** first), newline-separated in err; the first line is exactly
+** kx_script_load's message.  *nerrors is the number found (it may exceed
+** max_errors, the lines kept are the first max_errors).  Refusals that
+** stop the reading (syntax, a file that cannot be read, no phases list)
+** are the only one.
+*/
+#define KX_SCRIPT_MAX_ERRORS 20
+int kx_script_load_all(const char *path, const kx_model_spec *spec, int max_errors,
+                       int *nerrors, kx_script *out, char *err, size_t errsz);
 
 /* Same from a buffer: name is used in messages, and a gait CSV path
 ** resolves relative to name's folder (as for a file; a name without '/':
@@ -90,6 +111,10 @@ int kx_script_load_text(const char *buf, size_t len, const char *name, const cha
 ** the normative range), equal to sessions/examples/paper.yaml. */
 int kx_script_paper(const kx_model_spec *spec, kx_script *out,
                     char *err, size_t errsz);
+
+/* A stride time in the bounds of a script's cycle_s (KX_BOUND_CYCLE_S, the
+** bounds table's row): 0, or -1 with kx_bound_check's words in err. */
+int kx_script_check_cycle(double cycle_s, const char *name, char *err, size_t errsz);
 
 void kx_script_free(kx_script *s);
 

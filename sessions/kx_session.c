@@ -5,7 +5,7 @@
 #include <cjson/cJSON.h>
 #include "kx_model_file.h"
 #include "kx_script_check.h"
-#include "kx_setup.h"
+#include "kx_assets.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,7 +14,7 @@
 int kx_session_prepare(kx_session *s, char *err, size_t errsz)
 {
     char msg[1024];
-    if (kx_script_load_gait(&s->script, kx_asset_dir(), &s->curve, msg, sizeof msg) != 0) {
+    if (kx_script_load_gait(&s->script, kx_assets_dir(), &s->curve, msg, sizeof msg) != 0) {
         if (s->script.where_gait[0])
             snprintf(err, errsz, "%s: gait: %s", s->script.where_gait, msg);
         else
@@ -36,7 +36,8 @@ int kx_session_prepare(kx_session *s, char *err, size_t errsz)
         if (!realpath(s->script.gait, s->gait_file))
             snprintf(s->gait_file, sizeof s->gait_file, "%s", s->script.gait);
     }
-    if (kx_setup_model_from_spec(NULL, &s->spec, &s->script.patient, &s->model,
+    if (kx_script_load_thigh(&s->script, kx_assets_dir(), err, errsz) != 0) return -1;
+    if (kx_assets_build_model(NULL, &s->spec, &s->script.patient, &s->model,
                                  err, errsz) != 0)
         return -1;
     s->have_model = 1;
@@ -57,7 +58,7 @@ int kx_session_begin(const char *path, const char *text, size_t len, const char 
 {
     memset(s, 0, sizeof *s);
     char p[KX_PATH_MAX];
-    if (kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_asset_dir()) != 0)
+    if (kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir()) != 0)
         return -1;
     if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
     int rc = path ? kx_script_load(path, &s->spec, &s->script, err, errsz)
@@ -65,6 +66,24 @@ int kx_session_begin(const char *path, const char *text, size_t len, const char 
                   : kx_script_paper(&s->spec, &s->script, err, errsz);
     if (rc != 0) return -1;
     s->have_script = 1;
+    return 0;
+}
+
+int kx_session_validate(const char *path, int max_errors, kx_session *s, int *nerrors,
+                        char *err, size_t errsz)
+{
+    memset(s, 0, sizeof *s);
+    *nerrors = 1;
+    char p[KX_PATH_MAX];
+    if (kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir()) != 0)
+        return -1;
+    if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
+    if (kx_script_load_all(path, &s->spec, max_errors, nerrors, &s->script, err, errsz) != 0)
+        return -1;
+    s->have_script = 1;
+    *nerrors = 1;
+    if (kx_session_prepare(s, err, errsz) != 0) return -1;
+    *nerrors = 0;
     return 0;
 }
 
@@ -109,7 +128,7 @@ int kx_session_begin_replay(const char *json_text, const char *text, const char 
     }
     cJSON_Delete(root);
     char p[KX_PATH_MAX];
-    if (kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_asset_dir()) != 0)
+    if (kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir()) != 0)
         return -1;
     if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
     if (kx_script_load_text(text, strlen(text), name, base, &s->spec, &s->script, err,

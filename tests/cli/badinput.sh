@@ -2,7 +2,7 @@
 # Bad input through the real command, in two lists.
 #
 # Must refuse: every case exits 2 (never a crash, 128+signal; never a hang,
-# each command runs under `timeout 20`), names the location (FILE:LINE:COL
+# each command runs under a hang guard, `timeout $KX_HANG_S`), names the location (FILE:LINE:COL
 # for YAML, the path for other files) and leaves no run directory behind.
 # Cases: the parser's corpus (tests/scripts/bad_*.yaml, every file of it,
 # with the exact location for the kinds listed below), generated scripts
@@ -22,11 +22,11 @@ BI=tests/badinput
 OUT="$TMP/runs"
 mkdir -p "$OUT"
 
-# check_rc CMD... : runs CMD under timeout 20 into $TMP/out, $TMP/err; sets
+# check_rc CMD... : runs CMD under a hang guard into $TMP/out, $TMP/err; sets
 # $rc and reports a hang or a crash as such.
 check_rc() {
-  timeout 20 "$@" >"$TMP/out" 2>"$TMP/err"; rc=$?
-  if [ "$rc" = 124 ]; then bad "hang (killed after 20 s): $*"
+  timeout "$KX_HANG_S" "$@" >"$TMP/out" 2>"$TMP/err"; rc=$?
+  if [ "$rc" = 124 ]; then bad "hang (killed after $KX_HANG_S s): $*"
   elif [ "$rc" -gt 128 ]; then bad "crash (signal $((rc-128))): $* :: $(head -c 300 "$TMP/err")"
   elif [ "$rc" != 2 ]; then bad "exit $rc (want 2): $* :: $(head -c 300 "$TMP/err")"
   else ok; fi
@@ -88,6 +88,15 @@ bad_tag.yaml 4:14
 bad_two_docs.yaml 5:1
 bad_gait_missing.yaml 2:7
 bad_gait_directory.yaml 2:7
+bad_ramp_tiny.yaml 6:13
+bad_ramp_1e-300.yaml 6:13
+bad_duration_denormal.yaml 4:17
+bad_cycles_tiny.yaml 4:13
+bad_session_empty.yaml 2:10
+bad_session_blank.yaml 2:10
+bad_phase_name_empty.yaml 4:11
+bad_decimal_comma.yaml 5:14
+bad_key_case.yaml 4:3
 EOF
 # ... and every other file of the corpus: exit 2 and some FILE:LINE:COL.
 for f in "$SC"/bad_*.yaml; do
@@ -118,12 +127,53 @@ refuse_script "$TMP/trunc.yaml" "trunc.yaml:5:1: syntax error"
 printf 'session: x\nphases:\n  - {cycles: 1, cycle_s: 2}\n\0\n' > "$TMP/nul.yaml"
 refuse_script "$TMP/nul.yaml" "nul.yaml:4:1: "
 
+# A phase too short for its default ramps (0.25 s each, the safety stop's
+# deceleration): refused at the phase, by validate and run alike.
+printf 'session: x\nphases:\n  - {cycles: 1, cycle_s: 2}\n  - {duration_s: 0.3, cycle_s: 1}\n' > "$TMP/shortramp.yaml"
+refuse_script "$TMP/shortramp.yaml" "shortramp.yaml:4:5: phase 2 'phase 2': the walking time is too short"
+printf 'session: x\nphases:\n  - {duration_s: 0.2, cycle_s: 1}\n' > "$TMP/shortramp1.yaml"
+refuse_script "$TMP/shortramp1.yaml" "shortramp1.yaml:3:5: phase 1 'phase 1': the walking time is too short"
+# ... and a ramp of exactly 0.25 s is accepted
+printf 'session: x\nphases:\n  - {duration_s: 1, cycle_s: 1, ramp_s: 0.25}\n' > "$TMP/ramp025.yaml"
+expect_rc 0 timeout 20 "$KX" validate "$TMP/ramp025.yaml"
+
+# validate: several files, every error of a script (one per section and
+# phase), the first line the same as run's one error.
+printf 'session: ""\npatient: {height_m: 3}\nphases:\n  - {cycles: 1, cyle_s: 2}\n  - cycles: 1\n    cycle_s: 2,5\n  - {cycles: 1, cycle_s: 2, ramp_s: 0.1}\n' > "$TMP/many.yaml"
+check_rc "$KX" validate "$TMP/many.yaml" sessions/examples/paper.yaml "$BI/accept_plain.yaml"
+n=$(grep -c "many.yaml:[0-9]*:[0-9]*: " "$TMP/err")
+[ "$n" = 5 ] && ok || bad "validate reported $n errors of many.yaml, want 5: $(head -c 600 "$TMP/err")"
+head -1 "$TMP/err" | grep -q "many.yaml:1:10: session: expected a string that is not empty" && ok || bad "first error is not the session's: $(head -1 "$TMP/err")"
+for t in "2:21: patient.height_m" "4:17: phases\[0\]: unknown key 'cyle_s': did you mean 'cycle_s'" \
+         "6:14: phases\[1\].cycle_s: .*decimal separator is a point (write 2.5)" "7:37: phases\[2\].ramp_s"; do
+  expect_err "many.yaml:$t"
+done
+expect_out "paper.yaml: valid"; expect_out "accept_plain.yaml: valid"
+"$KX" run "$TMP/many.yaml" --out "$OUT" --quiet 2>&1 | sed 's/^kneexo run: //' > "$TMP/err1"
+head -1 "$TMP/err" | sed 's/^kneexo validate: //' > "$TMP/first"
+cmp -s "$TMP/err1" "$TMP/first" && ok || bad "run's error differs from validate's first: $(cat "$TMP/err1")"
+no_run_dir many.yaml
+# the bound: 30 bad phases give 20 lines and a count of the rest
+{ printf 'session: x\nphases:\n'; i=0; while [ $i -lt 30 ]; do printf '  - {cycles: 1, cycle_s: 99}\n'; i=$((i+1)); done; } > "$TMP/bound.yaml"
+check_rc "$KX" validate "$TMP/bound.yaml"
+n=$(grep -c "bound.yaml:[0-9]*:[0-9]*: " "$TMP/err")
+[ "$n" = 20 ] && ok || bad "validate printed $n errors, want the bound of 20"
+expect_err "and 10 more errors"
+
+# Warnings: knee_deg that looks like radians (the script still validates).
+printf 'session: x\nphases:\n  - {cycles: 2, cycle_s: 2, knee_deg: [0, 1.2]}\n' > "$TMP/rad.yaml"
+expect_rc 0 timeout 20 "$KX" validate "$TMP/rad.yaml"
+expect_err "rad.yaml:3:39: phases\[0\].knee_deg: warning: .*were these radians (\[0.0, 68.8\] deg)?"
+printf 'session: x\nphases:\n  - {cycles: 2, cycle_s: 2, knee_deg: [0, 40]}\n' > "$TMP/deg.yaml"
+expect_rc 0 timeout 20 "$KX" validate "$TMP/deg.yaml"
+grep -q warning "$TMP/err" && bad "a degree range warned: $(cat "$TMP/err")" || ok
+
 # The bounds themselves are accepted: 10,000 phases, a 128-character name.
 phases 10000 "$TMP/p10000.yaml"
-expect_rc 0 timeout 20 "$KX" validate "$TMP/p10000.yaml"; expect_out "10000 phases"
+expect_rc 0 timeout "$KX_HANG_S" "$KX" validate "$TMP/p10000.yaml"; expect_out "10000 phases"
 n128=$(printf '%s' "$long" | cut -c2-)
 printf 'session: %s\nphases:\n  - {name: %s, cycles: 1, cycle_s: 2}\n' "$n128" "$n128" > "$TMP/name128.yaml"
-expect_rc 0 timeout 20 "$KX" validate "$TMP/name128.yaml"
+expect_rc 0 timeout "$KX_HANG_S" "$KX" validate "$TMP/name128.yaml"
 
 # ---- must refuse: missing files, directories, binary garbage ----
 refuse_script "$TMP/nosuch.yaml" "$TMP/nosuch.yaml"
@@ -202,11 +252,11 @@ for f in assimp_assert.off assimp_segv.off assimp_hang.ply; do
   A=$(copy_assets "$f")
   cp "$BI/$f" "$A/meshes/$f"
   sed "s/mesh: rod.obj,/mesh: $f,/" assets/kneexo-model.yaml > "$A/kneexo-model.yaml"
-  timeout 5 env KNEEXO_ASSETS="$A" "$KX" model >"$TMP/out" 2>"$TMP/err"; rc=$?
+  timeout "$KX_HANG_S" env KNEEXO_ASSETS="$A" "$KX" model >"$TMP/out" 2>"$TMP/err"; rc=$?
   if [ "$rc" = 2 ] && grep -q "$A/meshes/$f" "$TMP/err"; then ok
   elif [ "${KX_BADINPUT_STRICT:-1}" = 1 ]; then bad "assimp case $f: exit $rc"
   else
-    case $rc in 124) what="hangs (killed after 5 s)";; 13[0-9]|1[4-9][0-9]) what="crashes (signal $((rc-128)))";; *) what="exits $rc";; esac
+    case $rc in 124) what="hangs (killed after $KX_HANG_S s)";; 13[0-9]|1[4-9][0-9]) what="crashes (signal $((rc-128)))";; *) what="exits $rc";; esac
     echo "KNOWN BUG (reported): kneexo model $what on tests/badinput/$f (inside assimp)"
   fi
 done
@@ -226,9 +276,9 @@ for f in bom crlf bom_crlf accept_flow accept_comments accept_reordered; do
   cmp -s "$P/plain.yaml" "$P/$f.yaml" && bad "$f.yaml equals the plain script" || ok
 done
 run_one() { # NAME: validates and runs $P/NAME.yaml into $P/NAME.out
-  expect_rc 0 timeout 20 "$KX" validate "$P/$1.yaml"
+  expect_rc 0 timeout "$KX_HANG_S" "$KX" validate "$P/$1.yaml"
   expect_out "valid: session 'accept', 2 phases, 6.7 s, patient 1.76 m 80.0 kg"
-  expect_rc 0 timeout 60 "$KX" run "$P/$1.yaml" --out "$P/$1.out" --quiet
+  expect_rc 0 timeout "$KX_HANG_S" "$KX" run "$P/$1.yaml" --out "$P/$1.out" --quiet
   d=$(ls "$P/$1.out" 2>/dev/null | head -1)
   if [ -n "$d" ] && [ -s "$P/$1.out/$d/samples.csv" ]; then
     cp "$P/$1.out/$d/samples.csv" "$P/$1.samples.csv"
@@ -248,5 +298,5 @@ for f in bom crlf bom_crlf accept_flow accept_comments accept_reordered; do
   cmp "$P/plain.events.csv" "$P/$f.events.csv" >/dev/null 2>&1 && ok || bad "$f: events.csv differs from the plain script's"
 done
 # the parser's own accepted corpus validates as well
-for f in "$SC"/good_*.yaml; do expect_rc 0 timeout 20 "$KX" validate "$f"; done
+for f in "$SC"/good_*.yaml; do expect_rc 0 timeout "$KX_HANG_S" "$KX" validate "$f"; done
 done_tests

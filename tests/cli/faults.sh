@@ -27,7 +27,7 @@ F="$TMP/full"
 for cap in 3000 300011; do
   expect_rc 4 faulty KX_FAULT_FULL="samples.csv:$cap" "$KX" run "$EX/short_demo.yaml" --out "$F$cap" --quiet
   expect_err "No space left"
-  D="$F$cap/$(ls "$F$cap")"
+  D="$F$cap/$(runs_in "$F$cap")"
   whole_rows "$D/samples.csv"
   sz=$(wc -c < "$D/samples.csv")
   # the whole rows that fitted are kept (the header is 247 bytes, a row ~200)
@@ -52,7 +52,7 @@ K="$TMP/killed"
 faulty KX_FAULT_KILL_FSYNC=1 "$KX" run "$EX/short_demo.yaml" --out "$K" --quiet >/dev/null 2>&1
 rc=$?
 [ "$rc" = 137 ] && ok || bad "the fsync fault did not kill the run (exit $rc)"
-KD="$K/$(ls "$K")"
+KD="$K/$(runs_in "$K")"
 [ -f "$KD/run.json" ] && ok || bad "killed in the first fsync: no run.json ($(ls "$KD"))"
 ls -A "$KD" | grep -q '^\.run\.json\.' && bad "killed in the first fsync: a temporary left ($(ls -A "$KD"))" || ok
 grep -q '"status":	"incomplete"' "$KD/run.json" && ok || bad "killed run not incomplete"
@@ -61,7 +61,7 @@ expect_rc 0 "$KX" summary "$KD"; expect_out "incomplete"
 
 # ---- readers: a run that ends in a torn row drops it, with a note ----
 expect_rc 0 "$KX" run "$EX/short_demo.yaml" --out "$TMP/runs" --quiet
-RUN="$TMP/runs/$(ls "$TMP/runs")"
+RUN="$TMP/runs/$(runs_in "$TMP/runs")"
 T="$TMP/torn"; cp -r "$RUN" "$T"
 n=$(wc -l < "$T/samples.csv")
 sz=$(wc -c < "$T/samples.csv")

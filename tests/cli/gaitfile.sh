@@ -29,14 +29,14 @@ printf 'session: gaitfile\ngait: gait/ok.csv\nphases:\n  - {cycles: 1, cycle_s: 
 mkdir -p "$TMP/elsewhere/gait"
 cd "$TMP/elsewhere" || exit 1
 expect_rc 0 "$KXA" run "$S/s.yaml" --out "$TMP/runs" --quiet
-RUN="$TMP/runs/$(ls "$TMP/runs")"
+RUN="$TMP/runs/$(runs_in "$TMP/runs")"
 sha=$(sha256sum "$S/gait/ok.csv" | cut -c1-64)
 grep -qF "\"file\":	\"$(cd "$S/gait" && pwd -P)/ok.csv\"" "$RUN/run.json" && ok || bad "run.json lacks the gait file"
 grep -qF "\"sha256\":	\"$sha\"" "$RUN/run.json" && ok || bad "run.json lacks the gait file's SHA-256"
 # a replay from another folder holding a different gait/ok.csv uses the run's
 awk -F, 'NR > 1 && $1 == 50 { $2 = $2 + 7 } { print }' OFS=, "$S/gait/ok.csv" > gait/ok.csv
 expect_rc 0 "$KXA" live --headless --replay "$RUN" --out "$TMP/replay" --quiet
-RP="$TMP/replay/$(ls "$TMP/replay")"
+RP="$TMP/replay/$(runs_in "$TMP/replay")"
 cmp -s "$RP/samples.csv" "$RUN/samples.csv" && ok || bad "the replay's samples differ from the run's"
 grep -qF "\"sha256\":	\"$sha\"" "$RP/run.json" && ok || bad "the replay used another curve"
 # the run's curve changed: refused, nothing written

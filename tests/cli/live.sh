@@ -66,13 +66,18 @@ if cmp_cols "$(rundir "$OUT/plain")/samples.csv" "$EQUIV/samples.csv"; then
   bad "the comparison does not see a missing change"
 else ok; fi
 
-# (2) A stop halts the motion: logged, status complete, the knee at rest
-# for the last 0.4 s (it was moving before), the run over after the hold.
+# (2) A stop halts the motion: logged, status stopped with the cause
+# "operator" (exit 3, like a safety stop, told apart by the cause), the knee
+# at rest for the last 0.4 s (it was moving before), the run over after the hold.
 printf 'at 12 stop\n' > "$TMP/stop.txt"
-expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/stop.txt" --out "$OUT/stop" --quiet
+expect_rc 3 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/stop.txt" --out "$OUT/stop" --quiet
+expect_err "stopped at 12.000 s by the operator (at 12 stop)"
 STOP=$(rundir "$OUT/stop")
 grep -q ',control,.*at 12 stop' "$STOP/events.csv" && ok || bad "no control event for the stop"
-grep -q '"status":	"complete"' "$STOP/run.json" && ok || bad "stopped run not complete"
+grep -q '"status":	"stopped"' "$STOP/run.json" && ok || bad "stopped run's status is not stopped"
+grep -q '"cause":	"operator"' "$STOP/run.json" && ok || bad "stopped run's cause is not operator"
+grep -q '"safety_stop"' "$STOP/run.json" && bad "an operator stop recorded as a safety stop" || ok
+grep -q ',end,.*"stopped: operator"' "$STOP/events.csv" && ok || bad "end event does not say 'stopped: operator'"
 ! grep -q ',safety_stop,' "$STOP/events.csv" && ok || bad "a requested stop logged as a safety stop"
 awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
          { t[NR] = $c["t_s"]; v[NR] = $c["knee_vel_deg_s"]; n = NR }
@@ -86,27 +91,34 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
            if (moving < 10) { print "knee not moving before the stop"; exit 1 }
          }' "$STOP/samples.csv" > "$TMP/cmp" && ok || bad "stop: $(cat "$TMP/cmp")"
 
-# (3) Malformed and unknown commands: refused with FILE:LINE, logged, and
-# they change nothing (the run equals the one without them, byte for byte).
+# (3) Malformed and unknown commands.  A control FILE is checked in full
+# before the session starts, like a script: every bad line refused with
+# FILE:LINE, exit 2, no run directory.  From standard input the same lines
+# are refused one by one as they come, logged, and change nothing (the run
+# equals the one without them, byte for byte).
 printf 'at 10 cycle 2.4\nbogus 3\n  speed\nat 10 range 0 60\nrange 10\nat 10x cycle 2\nat 20 speed fast\n# a comment\n\nat 28 end 2\n' > "$TMP/bad.txt"
-expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/bad.txt" --out "$OUT/bad" --quiet
-BAD=$(rundir "$OUT/bad")
+expect_rc 2 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/bad.txt" --out "$OUT/bad" --quiet
 for n in 2 3 5 6 7; do expect_err "bad.txt:$n:"; done
 for n in 1 4 8 9 10; do
   grep -q "bad.txt:$n:" "$TMP/err" && bad "good line $n reported" || ok
 done
+[ -e "$OUT/bad" ] && bad "a refused control file left a run directory" || ok
+"$KX" live "$TMP/base.yaml" --headless --control - --out "$OUT/bad" --quiet < "$TMP/bad.txt" 2>"$TMP/err"
+[ $? = 0 ] && ok || bad "bad lines from stdin: exit $?: $(head -c 300 "$TMP/err")"
+BAD=$(rundir "$OUT/bad")
+for n in 2 3 5 6 7; do expect_err "<stdin>:$n:"; done
 [ "$(grep -c ',control,.*refused' "$BAD/events.csv")" = 5 ] && ok || bad "malformed lines not logged as refused"
 cmp -s "$BAD/samples.csv" "$LIVE/samples.csv" && ok || bad "malformed lines changed the run"
 
 # (4) Changes beyond the device limits: refused, logged, never clamped.
-printf 'at 10 cycle 2.4\nat 10 range 0 60\nat 11 range 0 120\nat 12 cycle 0.3\nat 13 speed 9\nat 28 end 2\n' > "$TMP/lim.txt"
+printf 'at 10 cycle 2.4\nat 10 range 0 60\nat 11 range 0 120\nat 12 cycle 0.8\nat 13 speed 9\nat 28 end 2\n' > "$TMP/lim.txt"
 expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/lim.txt" --out "$OUT/lim" --quiet
 LIM=$(rundir "$OUT/lim")
 expect_err "lim.txt:3: at 11 range 0 120: refused"
-expect_err "lim.txt:4: at 12 cycle 0.3: refused"
-expect_err "lim.txt:5: at 13 speed 9: refused"
+expect_err "lim.txt:4: at 12 cycle 0.8: refused"
+expect_err "lim.txt:5: at 13 speed 9: refused: the cycle time (2.8 s / 9): expected a stride time in \[0.8, 20\] s"
 grep -q ',control,.*at 11 range 0 120 | refused' "$LIM/events.csv" && ok || bad "range refusal not logged"
-grep -q ',control,.*at 12 cycle 0.3 | refused.*velocity' "$LIM/events.csv" && ok || bad "velocity refusal not logged"
+grep -q ',control,.*at 12 cycle 0.8 | refused.*velocity' "$LIM/events.csv" && ok || bad "velocity refusal not logged"
 cmp -s "$LIM/samples.csv" "$LIVE/samples.csv" && ok || bad "a refused change altered the run (clamped?)"
 awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
          $c["knee_cmd_deg"] > m { m = $c["knee_cmd_deg"] } END { exit !(m < 60.001) }' \
@@ -116,9 +128,9 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
 expect_rc 0 "$KX" live --headless --replay "$LIVE" --out "$OUT/replay" --quiet
 cmp -s "$(rundir "$OUT/replay")/samples.csv" "$LIVE/samples.csv" && ok || bad "replay of the live run differs"
 printf 'at 6 speed 1.1\nat 8 range 0 55\nat 12 stop\n' > "$TMP/stop2.txt"
-expect_rc 0 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/stop2.txt" --out "$OUT/stop2" --quiet
+expect_rc 3 "$KX" live "$TMP/base.yaml" --headless --control "$TMP/stop2.txt" --out "$OUT/stop2" --quiet
 STOP2=$(rundir "$OUT/stop2")
-expect_rc 0 "$KX" live --headless --replay "$STOP2" --out "$OUT/replay2" --quiet
+expect_rc 3 "$KX" live --headless --replay "$STOP2" --out "$OUT/replay2" --quiet
 cmp -s "$(rundir "$OUT/replay2")/samples.csv" "$STOP2/samples.csv" && ok \
   || bad "replay of a stopped live run differs ($(wc -l < "$(rundir "$OUT/replay2")/samples.csv") rows, want $(wc -l < "$STOP2/samples.csv"))"
 expect_rc 2 "$KX" live --headless --replay "$TMP/nosuch" --out "$OUT/replay3" --quiet
@@ -146,5 +158,85 @@ tail -1 "$(rundir "$OUT/at2")/samples.csv" | grep -q '^20.0000,' && ok || bad "a
 # (8) A directory as the control file: exit 2 and no run directory.
 expect_rc 2 "$KX" live --headless --control "$TMP" --out "$OUT/ctldir" --quiet; expect_err "is a directory"
 [ -d "$OUT/ctldir" ] && bad "a refused control file left a run directory" || ok
+
+# (11) Live bounds are a script's: `cycle 30` (cycle_s: [0.8, 20] s) is
+# refused with its line, as the script key is.
+SD=sessions/examples/short_demo.yaml
+printf 'at 2 cycle 30\n' > "$TMP/c30.ctl"
+expect_rc 2 "$KX" live $SD --headless --control "$TMP/c30.ctl" --out "$OUT/c30" --quiet
+expect_err "c30.ctl:1: cycle: expected a stride time in \[0.8, 20\] s, got 30"
+printf 'session: x\nphases:\n  - {name: a, duration_s: 30, cycle_s: 30, knee_deg: [0, 50]}\n' > "$TMP/c30.yaml"
+expect_rc 2 "$KX" validate "$TMP/c30.yaml"; expect_err "0.8, 20"
+
+# (10) Control input is read as lines whatever their length, and checked:
+# a line over 511 bytes is refused whole (its tail never runs: `range 0 80`
+# after 1100 bytes), a NUL byte in a line is refused (not cut off: `at 2
+# stop\0junk`), binary input (/dev/zero, as a file, on stdin or through a
+# pipe) is refused without spinning, `at` times that go back are refused
+# with their line (not re-timed), and an `at` more than 600 s past the
+# script's end (short_demo: 20 s) is refused with its line.
+SD=sessions/examples/short_demo.yaml
+{ printf 'at 2 speed 1.1 '; head -c 1100 /dev/zero | tr '\0' x; printf ' range 0 80\n'; } > "$TMP/long.ctl"
+printf 'at 2 stop\000junk\n' > "$TMP/nul.ctl"
+printf 'at 3 speed 1.5\nat 2 speed 0.8\n' > "$TMP/order.ctl"
+printf 'at 2 speed 1.1\nat 86400 end\n' > "$TMP/far.ctl"
+expect_rc 2 "$KX" live $SD --headless --control "$TMP/long.ctl" --out "$OUT/c-long" --quiet
+expect_err "long.ctl:1: line too long (1126 bytes, at most 511); refused whole"
+expect_rc 2 "$KX" live $SD --headless --control "$TMP/nul.ctl" --out "$OUT/c-nul" --quiet
+expect_err "nul.ctl:1: binary input (a NUL byte"
+expect_rc 2 "$KX" live $SD --headless --control "$TMP/order.ctl" --out "$OUT/c-order" --quiet
+expect_err "order.ctl:2: at 2: before the previous command's time (at 3)"
+expect_rc 2 "$KX" live $SD --headless --control "$TMP/far.ctl" --out "$OUT/c-far" --quiet
+expect_err "far.ctl:2: at 86400: more than 600 s past the script's end (20 s)"
+grep -q "far.ctl:1:" "$TMP/err" && bad "a good line of far.ctl reported" || ok
+for d in c-long c-nul c-order c-far; do [ -e "$OUT/$d" ] && bad "$d: a refused control file left a run directory" || ok; done
+# ... within 600 s past the end an `at` extends the session
+printf 'at 2 speed 1.1\nat 25 end 1\n' > "$TMP/ext.ctl"
+expect_rc 0 "$KX" live $SD --headless --control "$TMP/ext.ctl" --out "$OUT/c-ext" --quiet
+[ "$(tail -1 "$(rundir "$OUT/c-ext")/samples.csv" | cut -d, -f1)" = 26.0000 ] && ok || bad "at 25 end 1 did not extend the session to 26 s"
+expect_rc 2 "$KX" live $SD --headless --control /dev/zero --out "$OUT/c-zero" --quiet
+expect_err "/dev/zero: not a regular file"
+# (/dev/null is an empty input, not a device refused: the script as written)
+expect_rc 0 "$KX" live $SD --headless --control /dev/null --out "$OUT/c-null" --quiet
+"$KX" live $SD --headless --control - --out "$OUT/c-zero" --quiet < /dev/zero 2>"$TMP/err"
+[ $? = 2 ] && ok || bad "/dev/zero on stdin: exit not 2"
+[ -e "$OUT/c-zero" ] && bad "/dev/zero: a run directory was made" || ok
+# through a pipe: refused at the first NUL, the session ends as at the end of input
+head -c 10000000 /dev/zero | "$KX" live $SD --headless --control - --out "$OUT/c-zpipe" --quiet 2>"$TMP/err"
+[ $? = 2 ] && ok || bad "/dev/zero through a pipe: exit not 2"
+expect_err "<stdin>:1: binary input"
+# stdin: the same rules, line by line; the refused lines change nothing
+cat "$TMP/long.ctl" "$TMP/order.ctl" | "$KX" live $SD --headless --control - --out "$OUT/c-stdin" --quiet 2>"$TMP/err"
+[ $? = 0 ] && ok || bad "refused lines on stdin: exit not 0"
+expect_err "<stdin>:1: line too long (1126 bytes"
+expect_err "<stdin>:3: at 2: before the previous command's time"
+CS=$(rundir "$OUT/c-stdin")
+grep -q 'range 0 80 |' "$CS/events.csv" && bad "the tail of a long line ran as a command" || ok
+grep -q 'at 3 speed 0.8' "$CS/events.csv" && bad "an out-of-order at was re-timed" || ok
+grep -q ',control,.*at 3 speed 1.5 | change' "$CS/events.csv" && ok || bad "at 3 speed 1.5 not applied"
+printf 'at 2 stop\000junk\n' | "$KX" live $SD --headless --control - --out "$OUT/c-nulpipe" --quiet 2>"$TMP/err"
+[ $? = 2 ] && ok || bad "a NUL byte on stdin: exit not 2"
+grep -q 'at 2 stop' "$(rundir "$OUT/c-nulpipe")/events.csv" && bad "at 2 stop\\0junk ran as at 2 stop" || ok
+
+# (9) A stop is honoured at once, also in the pre-roll and after a pause:
+# `stop`, `at 0 stop`, `pause` then `stop` end the run 0.75 s into it
+# (0.25 s to rest, 0.5 s held), status stopped, cause operator, exit 3.
+i=0
+for c in 'stop' 'at 0 stop' 'pause\nstop' 'speed 1.1\nstop'; do
+  i=$((i+1))
+  printf "$c\n" > "$TMP/early$i.ctl"
+  expect_rc 3 "$KX" live sessions/examples/short_demo.yaml --headless --control "$TMP/early$i.ctl" --out "$OUT/early$i" --quiet
+  expect_err "stopped at 0.000 s by the operator"
+  grep -q 'refused' "$TMP/err" && bad "early stop '$c' refused: $(head -c 300 "$TMP/err")" || ok
+  E=$(rundir "$OUT/early$i")
+  grep -q '"status":	"stopped"' "$E/run.json" && ok || bad "early stop '$c': status not stopped"
+  grep -q '"cause":	"operator"' "$E/run.json" && ok || bad "early stop '$c': cause not operator"
+  last=$(tail -1 "$E/samples.csv" | cut -d, -f1)
+  [ "$last" = 0.7500 ] && ok || bad "early stop '$c': the run went on to $last s"
+done
+# the same stop from standard input
+printf 'pause\nstop\n' | "$KX" live sessions/examples/short_demo.yaml --headless --control - --out "$OUT/early-stdin" --quiet 2>"$TMP/err"
+[ $? = 3 ] && ok || bad "stop from stdin: exit not 3: $(head -c 300 "$TMP/err")"
+[ "$(tail -1 "$(rundir "$OUT/early-stdin")/samples.csv" | cut -d, -f1)" = 0.7500 ] && ok || bad "stop from stdin not honoured at once"
 
 done_tests

@@ -12,10 +12,10 @@ mkdir -p "$LONG"
 len=$(printf '%s' "$LONG" | wc -c)
 [ "$len" -gt 1200 ] && ok || bad "the long path is only $len bytes"
 expect_rc 0 "$KX" run "$EX/short_demo.yaml" --out "$LONG/runs"
-n=$(ls "$LONG/runs" 2>/dev/null | wc -l)
+n=$(runs_in "$LONG/runs" 2>/dev/null | wc -l)
 [ "$n" = 1 ] && ok || bad "the run is not inside the long --out ($n entries)"
 [ "$(ls "$TMP/$seg/$seg/$seg/$seg/$seg" | wc -l)" = 1 ] && ok || bad "a sibling folder next to the long --out"
-RUN="$LONG/runs/$(ls "$LONG/runs")"
+RUN="$LONG/runs/$(runs_in "$LONG/runs")"
 grep -qF "run directory: $RUN" "$TMP/out" && ok || bad "stdout does not name the run directory in full"
 grep -qF "\"run_dir\":	\"$RUN\"" "$RUN/run.json" && ok || bad "run.json's run_dir is not the full path"
 expect_rc 0 "$KX" summary "$RUN"; expect_out ": complete; "; expect_out TOTAL

@@ -26,7 +26,7 @@ for sig in INT TERM; do
   want=130; [ "$sig" = TERM ] && want=143
   [ "$rc" = "$want" ] && ok || bad "SIG$sig: run exited $rc, want $want"
   expect_err "interrupted (SIG$sig)"
-  D="$O/$(ls "$O")"
+  D="$O/$(runs_in "$O")"
   grep -q '"status":	"interrupted"' "$D/run.json" && ok || bad "SIG$sig: run.json not interrupted"
   grep -q '"summary":' "$D/run.json" && ok || bad "SIG$sig: no partial summary in run.json"
   tail -1 "$D/events.csv" | grep -q ',end,.*"interrupted"' && ok || bad "SIG$sig: no end event"
@@ -41,7 +41,7 @@ done
 
 # ---- render: no video, no temporary ----
 expect_rc 0 "$KX" run "$EX/first_session.yaml" --out "$TMP/runs" --quiet
-RUN="$TMP/runs/$(ls "$TMP/runs")"
+RUN="$TMP/runs/$(runs_in "$TMP/runs")"
 mkdir -p "$TMP/vid"
 part() { [ -n "$(ls -A "$TMP/vid")" ]; }   # its temporary (a hidden name beside the target)
 "$KX" render "$RUN" --fps 120 --size 64x48 --out "$TMP/vid/v.mp4" --quiet >/dev/null 2>"$TMP/err" & pid=$!

@@ -1,6 +1,6 @@
 /*
-** kx_bullet — the Bullet 3.24 multibody simulation of the linkage (C API
-** over the project's only C++ file, kx_bullet.cpp).
+** kx_sim — the Bullet 3.24 multibody simulation of the linkage (C API
+** over the project's only C++ file, kx_sim.cpp).
 **
 ** World = thigh frame (fixed), z out of the plane, gravity -y with
 ** magnitude model->gravity.  Layouts (model->solver.layout):
@@ -54,8 +54,8 @@
 **
 ** Every entry point catches all C++ exceptions and reports them in err.
 */
-#ifndef KX_BULLET_H
-#define KX_BULLET_H
+#ifndef KX_SIM_H
+#define KX_SIM_H
 
 #include <stddef.h>
 #include "kx_model.h"
@@ -65,11 +65,7 @@
 extern "C" {
 #endif
 
-/* Joints of the reaction readout, in the order of kx_sim_out.reaction. */
-enum kx_sim_joint {
-    KX_SIM_J_O, KX_SIM_J_A, KX_SIM_J_B, KX_SIM_J_C, KX_SIM_J_D,
-    KX_SIM_J_E, KX_SIM_J_F, KX_SIM_J_G, KX_SIM_J_H, KX_SIM_NJOINT
-};
+/* Joints of the reaction readout: enum kx_joint (kx_model.h). */
 
 /* Loop closures, in the order of kx_sim_out.loop_err. */
 enum kx_sim_loop { KX_SIM_LOOP_A, KX_SIM_LOOP_D, KX_SIM_LOOP_G, KX_SIM_NLOOP };
@@ -88,7 +84,7 @@ typedef struct kx_sim_out {
                                        E,F on 5, G,H,I on the tibia 7 */
     double loop_err[KX_SIM_NLOOP];  /* closure gaps |A2-A3|, |D4-D5|, |G6-G7|, m */
     double loop_err_max;            /* m */
-    double reaction[KX_SIM_NJOINT][2]; /* N, thigh frame, convention above */
+    double reaction[KX_NJOINT][2]; /* N, thigh frame, convention above */
     int fallbacks;                  /* MLCP failures that fell back to PGS so far */
 } kx_sim_out;
 
@@ -115,6 +111,29 @@ int kx_sim_create(const kx_model *m, double t0, const kx_pose *start,
 */
 int kx_sim_step(kx_sim *s, double s1_target, double s1_vel_target,
                 kx_sim_out *out, char *err, size_t errsz);
+
+/*
+** Patient and thigh (issue 12).  kx_sim_set_knee_torque: a torque tau
+** (N m, flexing positive, i.e. a -z moment on element 7 from the thigh, its
+** reaction on the thigh) applied during the next step only.
+** kx_sim_set_hip: the thigh's hip flexion psi (rad) for the next steps:
+** gravity in the thigh frame becomes g (-sin psi, -cos psi) (0: the
+** paper's -y).  kx_sim_knee_now: the knee angle at t_n and its rate at
+** t_n - dt/2 (the state the next step starts from), rad and rad/s.
+*/
+void kx_sim_set_knee_torque(kx_sim *s, double tau);
+void kx_sim_set_hip(kx_sim *s, double psi);
+/*
+** A moving thigh: psi and its rates at t_n for the next step.  Besides the
+** rotated gravity, every element gets the frame's fictitious force at its
+** CoM, -m (psi'' z x r + psi' z x (psi' z x r) + 2 psi' z x v) (r, v its CoM
+** position and velocity in the thigh frame at t_n; v by the second-order
+** backward difference of the CoM positions), and the moment -Izz psi'',
+** as external forces on the fixed-base multibodies (a fixed base cannot be
+** moved consistently).  The reactions are corrected for them.
+*/
+void kx_sim_set_frame(kx_sim *s, double psi, double psi_d, double psi_dd);
+void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half);
 
 /* Sets the actuator force limit (N, > 0) from the next step on. */
 void kx_sim_set_force_limit(kx_sim *s, double f_max);

@@ -1,6 +1,6 @@
 /*
-** kx_bullet — the Bullet multibody simulation of the linkage; the project's
-** only C++ translation unit.  The contract is in kx_bullet.h.
+** kx_sim — the Bullet multibody simulation of the linkage; the project's
+** only C++ translation unit.  The contract is in kx_sim.h.
 **
 ** Bullet link frames: Bullet wants each link's frame at its centre of mass
 ** with a diagonal inertia, so link e's frame is the element frame e
@@ -12,7 +12,7 @@
 ** relative angle (4: phi4 - phi3 at C, 6: phi6 - phi5 at F); the prismatic
 ** joint carries S1 (A = O + (S1 + L2) x1).
 */
-#include "kx_bullet.h"
+#include "kx_sim.h"
 
 #include <cmath>
 #include <cstdarg>
@@ -37,7 +37,7 @@
 #pragma GCC diagnostic pop
 
 #ifndef BT_USE_DOUBLE_PRECISION
-#error "kx_bullet needs Bullet in double precision (pkg-config bullet-float64)"
+#error "kx_sim needs Bullet in double precision (pkg-config bullet-float64)"
 #endif
 
 namespace {
@@ -57,6 +57,22 @@ struct Element {
     double mass;       /* kg */
 };
 
+/*
+** The world without collision detection.  Every collider is added with
+** collision mask 0 (they exist only so the island manager hands the
+** multibody constraints to the solver), so the broadphase never pairs
+** anything and the narrowphase never runs: the results are the same with
+** and without it, bit for bit.  What it still cost per step was the AABB
+** update of every collider and the broadphase's tree maintenance, about 2 %
+** of a session (callgrind).  A collider that should collide would need the
+** base class's performDiscreteCollisionDetection back.
+*/
+class NoContactWorld : public btMultiBodyDynamicsWorld {
+public:
+    using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
+    void performDiscreteCollisionDetection() override {}
+};
+
 } /* namespace */
 
 struct kx_sim {
@@ -66,6 +82,10 @@ struct kx_sim {
     double t;           /* t_n = t0 + steps dt */
     long steps;
     double fmax;
+    double knee_torque;  /* N m, flexing, for the next step */
+    double gvec[2];      /* gravity in the thigh frame, m/s^2 */
+    double psi_d, psi_dd; /* the thigh's rates for the next step (0: an inertial frame) */
+    double fext[KX_NBODY][2]; /* fictitious forces of the step, N */
 
     btDefaultCollisionConfiguration *cconf;
     btCollisionDispatcher *disp;
@@ -85,6 +105,7 @@ struct kx_sim {
 
     double pc_prev[KX_NBODY][2]; /* CoM positions at t_{n-1} */
     double pc_cur[KX_NBODY][2];  /* CoM positions at t_n */
+    double pc_prev2[KX_NBODY][2]; /* CoM positions at t_{n-2} */
 };
 
 namespace {
@@ -331,6 +352,9 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
     s->t = t0;
     s->steps = 0;
     s->fmax = m->limits.force_max;
+    s->knee_torque = 0.0;
+    s->gvec[0] = 0.0;
+    s->gvec[1] = -m->gravity;
 
     /* mass properties */
     for (int e = 1; e < KX_NBODY; e++) {
@@ -382,7 +406,7 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
         s->mlcp_solver = new btMultiBodyMLCPConstraintSolver(s->mlcp);
         s->solver = s->mlcp_solver;
     }
-    s->world = new btMultiBodyDynamicsWorld(s->disp, s->bp, s->solver, s->cconf);
+    s->world = new NoContactWorld(s->disp, s->bp, s->solver, s->cconf);
     s->world->setGravity(btVector3(0, -m->gravity, 0));
     btContactSolverInfo &si = s->world->getSolverInfo();
     si.m_globalCfm = so->cfm;
@@ -498,6 +522,9 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
         mb->setJointPos(el.link, joint_value(e, start->q, false) - s->dt * mb->getJointVel(el.link));
     }
     com_positions(s, s->pc_prev);
+    for (int e = 1; e < KX_NBODY; e++)
+        for (int i = 0; i < 2; i++)
+            s->pc_prev2[e][i] = 2.0 * s->pc_prev[e][i] - s->pc_cur[e][i];
     for (int e = 1; e < KX_NBODY; e++) {
         const Element &el = s->el[e];
         s->mb[el.mb]->setJointPos(el.link, joint_value(e, start->q, false));
@@ -573,7 +600,34 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
     s->motor->setPositionTarget(s1_target, 1.0);
     s->motor->setVelocityTarget(s1_vel_target, 1.0);
     s->motor->setMaxAppliedImpulse(s->fmax * s->dt);
+    if (s->knee_torque != 0.0) {
+        /* theta = -pi/2 - phi7: a flexing torque is -tau on phi7's joint */
+        const Element &e7 = s->el[7];
+        s->mb[e7.mb]->addJointTorque(e7.link, -s->knee_torque);
+    }
+    int moving = s->psi_d != 0.0 || s->psi_dd != 0.0;
+    if (moving) {
+        double w = s->psi_d, dw = s->psi_dd, h2 = 0.5 / s->dt;
+        for (int e = 1; e < KX_NBODY; e++) {
+            const Element &el = s->el[e];
+            const double *r = s->pc_cur[e];
+            double v[2];
+            for (int i = 0; i < 2; i++)
+                v[i] = (3.0 * s->pc_cur[e][i] - 4.0 * s->pc_prev[e][i] + s->pc_prev2[e][i]) * h2;
+            double m = el.mass;
+            double fx = -m * (-dw * r[1] - w * w * r[0] - 2.0 * w * v[1]);
+            double fy = -m * (dw * r[0] - w * w * r[1] + 2.0 * w * v[0]);
+            s->fext[e][0] = fx;
+            s->fext[e][1] = fy;
+            s->mb[el.mb]->addLinkForce(el.link, btVector3(fx, fy, 0));
+            s->mb[el.mb]->addLinkTorque(el.link,
+                                        btVector3(0, 0, -s->m->body[e].inertia[2][2] * dw));
+        }
+    } else {
+        std::memset(s->fext, 0, sizeof s->fext);
+    }
     s->world->stepSimulation(s->dt, 0, s->dt);
+    s->knee_torque = 0.0;
     s->steps++;
     s->t = s->t0 + (double)s->steps * s->dt;
 
@@ -601,29 +655,30 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
         }
         /* w_e = m_e (a_e - g): the net force of the joints on element e */
         double w[KX_NBODY][2];
-        double gy = -s->m->gravity;
+        double gx = s->gvec[0], gy = s->gvec[1];
         for (int e = 1; e < KX_NBODY; e++) {
             double ax = (pc_next[e][0] - 2.0 * s->pc_cur[e][0] + s->pc_prev[e][0]) * inv_dt * inv_dt;
             double ay = (pc_next[e][1] - 2.0 * s->pc_cur[e][1] + s->pc_prev[e][1]) * inv_dt * inv_dt;
-            w[e][0] = s->el[e].mass * ax;
-            w[e][1] = s->el[e].mass * (ay - gy);
+            w[e][0] = s->el[e].mass * (ax - gx) - s->fext[e][0];
+            w[e][1] = s->el[e].mass * (ay - gy) - s->fext[e][1];
         }
         double (*r)[2] = o.reaction;
         for (int i = 0; i < 2; i++) {
             double FA = fc[KX_SIM_LOOP_A][i], FD = fc[KX_SIM_LOOP_D][i], FG = fc[KX_SIM_LOOP_G][i];
-            r[KX_SIM_J_A][i] = FA;
-            r[KX_SIM_J_D][i] = FD;
-            r[KX_SIM_J_G][i] = FG;
-            r[KX_SIM_J_H][i] = w[7][i] - FG;
-            r[KX_SIM_J_F][i] = w[6][i] + FG;
-            r[KX_SIM_J_E][i] = w[5][i] - FD + r[KX_SIM_J_F][i];
-            r[KX_SIM_J_C][i] = w[4][i] + FD;
-            r[KX_SIM_J_B][i] = w[3][i] - FA + r[KX_SIM_J_C][i];
-            r[KX_SIM_J_O][i] = w[1][i] + w[2][i] + FA;
+            r[KX_J_A][i] = FA;
+            r[KX_J_D][i] = FD;
+            r[KX_J_G][i] = FG;
+            r[KX_J_H][i] = w[7][i] - FG;
+            r[KX_J_F][i] = w[6][i] + FG;
+            r[KX_J_E][i] = w[5][i] - FD + r[KX_J_F][i];
+            r[KX_J_C][i] = w[4][i] + FD;
+            r[KX_J_B][i] = w[3][i] - FA + r[KX_J_C][i];
+            r[KX_J_O][i] = w[1][i] + w[2][i] + FA;
         }
         o.fallbacks = s->mlcp_solver ? s->mlcp_solver->getNumFallbacks() : 0;
         *out = o;
     }
+    std::memcpy(s->pc_prev2, s->pc_prev, sizeof s->pc_prev);
     std::memcpy(s->pc_prev, s->pc_cur, sizeof s->pc_cur);
     std::memcpy(s->pc_cur, pc_next, sizeof pc_next);
     return 0;
@@ -669,6 +724,36 @@ int kx_sim_step(kx_sim *s, double s1_target, double s1_vel_target,
         set_err(err, errsz, "kx_sim_step: unknown exception");
     }
     return -1;
+}
+
+void kx_sim_set_knee_torque(kx_sim *s, double tau)
+{
+    if (s && std::isfinite(tau)) s->knee_torque = tau;
+}
+
+void kx_sim_set_hip(kx_sim *s, double psi)
+{
+    if (!s || !std::isfinite(psi)) return;
+    double g = s->m->gravity;
+    s->gvec[0] = psi != 0.0 ? -g * std::sin(psi) : 0.0;
+    s->gvec[1] = psi != 0.0 ? -g * std::cos(psi) : -g;
+    s->world->setGravity(btVector3(s->gvec[0], s->gvec[1], 0));
+}
+
+void kx_sim_set_frame(kx_sim *s, double psi, double psi_d, double psi_dd)
+{
+    if (!s || !std::isfinite(psi_d) || !std::isfinite(psi_dd)) return;
+    kx_sim_set_hip(s, psi);
+    s->psi_d = psi_d;
+    s->psi_dd = psi_dd;
+}
+
+void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half)
+{
+    const Element &e7 = s->el[7];
+    const btMultiBody *mb = s->mb[e7.mb];
+    *theta = wrap(-0.5 * kPi - mb->getJointPos(e7.link));
+    *theta_vel_half = -mb->getJointVel(e7.link);
 }
 
 void kx_sim_set_force_limit(kx_sim *s, double f_max)
