@@ -10,6 +10,7 @@
 #include "kx_control.h"
 #include "kx_live.h"
 #include "kx_live_window.h"
+#include "kx_path.h"
 #include "kx_runlog.h"
 #include "kx_runner.h"
 #include "kx_runread.h"
@@ -230,9 +231,11 @@ int kx_cmd_live(int argc, char **argv)
         if (cf && cf != stdin) fclose(cf);
         return kx_cmd_fail("live", KX_EXIT_INTERNAL, "out of memory");
     }
-    static char big[8192];
+    static char big[8192 + KX_MSG_MAX];
     int code = kx_live_open(L, script, replay, out, ramp,
                             from_file ? check_control_file : NULL, &fc, big, sizeof big);
+    if (L->have_replay && L->replay.note[0])
+        fprintf(stderr, "kneexo live: note: %s\n", L->replay.note);
     if (code) {
         if (cf && cf != stdin) fclose(cf);
         free(fc.items);

@@ -6,7 +6,9 @@
 */
 #include "kx_args.h"
 #include "kx_cmd.h"
+#include "kx_path.h"
 #include "kx_plot.h"
+#include "kx_signal.h"
 #include "kx_runread.h"
 
 #include <stdio.h>
@@ -15,9 +17,9 @@
 int kx_cmd_plot(int argc, char **argv)
 {
     const char *dir = NULL, *out = NULL;
-    kx_plot_opts o = { 1200, 800, KX_PLOT_PNG | KX_PLOT_SVG, 0, NULL };
+    kx_plot_opts o = { 1200, 800, KX_PLOT_PNG | KX_PLOT_SVG, 0, NULL, NULL };
     int quiet = 0;
-    char err[4096];
+    char err[KX_MSG_MAX];
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -62,19 +64,27 @@ int kx_cmd_plot(int argc, char **argv)
     kx_run_data d;
     if (kx_runread_load(dir, &d, err, sizeof err) != 0)
         return kx_cmd_fail("plot", KX_EXIT_USAGE, err);
-    char outbuf[1100];
+    if (d.note[0]) fprintf(stderr, "kneexo plot: note: %s\n", d.note);
+    char outbuf[KX_PATH_MAX];
     if (!out) {
-        snprintf(outbuf, sizeof outbuf, "%s/plots", dir);
+        if (kx_path_fmt(outbuf, sizeof outbuf, err, sizeof err, "%s/plots", dir) != 0) {
+            kx_runread_free(&d);
+            return kx_cmd_fail("plot", KX_EXIT_USAGE, err);
+        }
         out = outbuf;
     }
     kx_plot_result r;
     int why = 0;
+    kx_signal_install();
+    o.interrupt = &kx_signal_caught;
     int rc = kx_plot_write(&d, out, &o, &r, &why, err, sizeof err);
     long nrows = d.nrows;
     kx_runread_free(&d);
     if (rc != 0)
         return kx_cmd_fail("plot", why == KX_PLOT_FAIL_DATA ? KX_EXIT_USAGE
-                                 : why == KX_PLOT_FAIL_IO ? KX_EXIT_IO : KX_EXIT_INTERNAL,
+                                 : why == KX_PLOT_FAIL_IO ? KX_EXIT_IO
+                                 : why == KX_PLOT_FAIL_SIGNAL ? kx_signal_exit_code()
+                                 : KX_EXIT_INTERNAL,
                            err);
     for (int i = 0; i < r.nfiles; i++) printf("%s\n", r.files[i]);
     if (!quiet)

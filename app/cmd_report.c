@@ -12,6 +12,7 @@
 ** does not exist yet.
 */
 #include "kx_cmd.h"
+#include "kx_path.h"
 #include "kx_report.h"
 
 #include <stdio.h>
@@ -23,11 +24,13 @@ static const char usage[] =
     "       kneexo report RUN_A RUN_B [...] [--out FILE.html] [--quiet]\n"
     "       kneexo report --patient ID --runs DIR [--out FILE.html] [--quiet]\n";
 
-static int is_file(const char *dir, const char *name)
+/* 1 if DIR/NAME is a regular file, 0 if not, -1 if the path does not fit
+** (message in err). */
+static int is_file(const char *dir, const char *name, char *err, size_t errsz)
 {
-    char p[1200];
+    char p[KX_PATH_MAX];
     struct stat st;
-    snprintf(p, sizeof p, "%s/%s", dir, name);
+    if (kx_path_fmt(p, sizeof p, err, errsz, "%s/%s", dir, name) != 0) return -1;
     return stat(p, &st) == 0 && S_ISREG(st.st_mode);
 }
 
@@ -55,7 +58,7 @@ int kx_cmd_report(int argc, char **argv)
     const char *pos[KX_REPORT_MAX_RUNS + 1];
     int npos = 0, quiet = 0;
     const char *out = NULL, *patient = NULL, *runs = NULL;
-    char err[2048];
+    char err[KX_MSG_MAX];
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(a, "--out") || !strcmp(a, "--patient") || !strcmp(a, "--runs")) {
@@ -87,25 +90,36 @@ int kx_cmd_report(int argc, char **argv)
     }
     kx_report_stats st;
     int why = 0, rc;
-    char def[1200];
+    char def[KX_PATH_MAX];
     if (patient || runs) {
         if (!patient || !runs || npos) {
             snprintf(err, sizeof err, "--patient ID and --runs DIR go together, without run folders\n%s", usage);
             return kx_cmd_fail("report", KX_EXIT_USAGE, err);
         }
         if (check_id(patient, err, sizeof err) != 0) return kx_cmd_fail("report", KX_EXIT_USAGE, err);
-        if (!out) { snprintf(def, sizeof def, "patient-%s.html", patient); out = def; }
+        if (!out) {
+            if (kx_path_fmt(def, sizeof def, err, sizeof err, "patient-%s.html", patient) != 0)
+                return kx_cmd_fail("report", KX_EXIT_USAGE, err);
+            out = def;
+        }
         rc = kx_report_patient(patient, runs, out, &st, &why, err, sizeof err);
     } else if (npos == 0) {
         snprintf(err, sizeof err, "expected RUN_DIR\n%s", usage);
         return kx_cmd_fail("report", KX_EXIT_USAGE, err);
     } else if (npos == 1) {
-        if (!is_file(pos[0], "samples.csv") && is_file(pos[0], "study.json")) {
+        int has_samples = is_file(pos[0], "samples.csv", err, sizeof err);
+        int has_study = has_samples < 0 ? -1 : is_file(pos[0], "study.json", err, sizeof err);
+        if (has_samples < 0 || has_study < 0) return kx_cmd_fail("report", KX_EXIT_USAGE, err);
+        if (!has_samples && has_study) {
             snprintf(err, sizeof err, "%s: a study folder; study reports need `kneexo study`, "
                      "which does not exist yet", pos[0]);
             return kx_cmd_fail("report", KX_EXIT_USAGE, err);
         }
-        if (!out) { snprintf(def, sizeof def, "%s/report.html", pos[0]); out = def; }
+        if (!out) {
+            if (kx_path_fmt(def, sizeof def, err, sizeof err, "%s/report.html", pos[0]) != 0)
+                return kx_cmd_fail("report", KX_EXIT_USAGE, err);
+            out = def;
+        }
         rc = kx_report_run(pos[0], out, &st, &why, err, sizeof err);
     } else {
         if (!out) out = "compare.html";

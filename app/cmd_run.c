@@ -7,11 +7,13 @@
 #include "kx_cmd.h"
 #include "kx_kin.h"
 #include "kx_log.h"
+#include "kx_path.h"
 #include "kx_runlog.h"
 #include "kx_runner.h"
 #include "kx_script_check.h"
 #include "kx_session.h"
 #include "kx_session_set.h"
+#include "kx_signal.h"
 #include "kx_assets.h"
 #include "kx_model_file.h"
 #include "kx_render.h"
@@ -92,7 +94,7 @@ int kx_cmd_run(int argc, char **argv)
     const char *script = NULL, *out = "runs";
     int quiet = 0, video = 0;
     double rate = 0;
-    char err[1024];
+    char err[KX_MSG_MAX];
     static kx_override ov[KX_OVERRIDE_MAX];
     int nov = 0;
     for (int i = 0; i < argc; i++) {
@@ -136,7 +138,8 @@ int kx_cmd_run(int argc, char **argv)
     if (!quiet) print_warnings(&s.script);
     if (rate <= 0) rate = s.script.output.log_rate_hz;
     s.script.output.log_rate_hz = rate;   /* run.json records the rate used */
-    char dir[1024] = "";
+    char dir[KX_PATH_MAX] = "";
+    kx_signal_install();
     int rc = kx_cmd_run_session("run", &s, out, quiet, rate, dir, sizeof dir);
     /* The video of the run (--video, or output: video: true), rendered from
     ** its log like `kneexo render` would; a stopped run is rendered too. */
@@ -150,7 +153,8 @@ int kx_cmd_run(int argc, char **argv)
         o.camera = kx_camera_parse(s.script.output.camera);
         if (o.camera < 0) o.camera = 0;
         o.progress = !quiet && isatty(2);
-        char path[1200];
+        o.interrupt = &kx_signal_caught;
+        char path[KX_PATH_MAX];
         int vr = kx_replay_video(dir, &o, path, sizeof path, err, sizeof err);
         if (vr != KX_EXIT_OK) {
             kx_session_free(&s);
@@ -190,7 +194,7 @@ int kx_cmd_validate(int argc, char **argv)
         "usage: kneexo validate SESSION.yaml [SESSION.yaml ...] [--set KEY=VALUE ...]";
     static kx_override ov[KX_OVERRIDE_MAX];
     int nov = 0, nscripts = 0;
-    static char err[KX_SCRIPT_MAX_ERRORS * 1100];
+    static char err[KX_SCRIPT_MAX_ERRORS * 1100 + KX_MSG_MAX];
     /* the scripts, in order; --set applies to each of them */
     const char **scripts = calloc((size_t)(argc > 0 ? argc : 1), sizeof *scripts);
     if (!scripts) return kx_cmd_fail("validate", KX_EXIT_INTERNAL, "out of memory");
@@ -250,15 +254,15 @@ int kx_cmd_validate(int argc, char **argv)
 int kx_cmd_summary(int argc, char **argv)
 {
     if (argc != 1) return kx_cmd_fail("summary", KX_EXIT_USAGE, "usage: kneexo summary RUN_DIR");
-    char path[1024], err[1400];
-    snprintf(path, sizeof path, "%s/run.json", argv[0]);
-    char *buf;
-    if (kx_file_read_all(path, (size_t)64 << 20, &buf, NULL, err, sizeof err) != 0)
+    char path[KX_PATH_MAX], err[KX_PATH_MAX + 512];
+    if (kx_path_fmt(path, sizeof path, err, sizeof err, "%s/run.json", argv[0]) != 0)
         return kx_cmd_fail("summary", KX_EXIT_USAGE, err);
+    char *buf = kx_read_regular(path, "a run.json", 64u << 20, NULL, err, sizeof err);
+    if (!buf) return kx_cmd_fail("summary", KX_EXIT_USAGE, err);
     int rc = kx_runlog_print_summary(stdout, buf, err, sizeof err);
     free(buf);
     if (rc != 0) {
-        char m[2600];
+        char m[2 * KX_PATH_MAX + 1024];
         snprintf(m, sizeof m, "%s: %s", path, err);
         return kx_cmd_fail("summary", KX_EXIT_USAGE, m);
     }
@@ -292,7 +296,7 @@ int kx_cmd_simulate(int argc, char **argv)
     double T = 2.8, lo = 0, hi = 0, dt = 0, rate = 200;
     long cycles = 1;
     int scaled = 0;
-    char err[1024];
+    char err[KX_MSG_MAX];
     for (int i = 0; i < argc; i++) {
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;

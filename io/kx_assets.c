@@ -1,5 +1,6 @@
 #define _GNU_SOURCE                /* dladdr */
 #include "kx_assets.h"
+#include "kx_path.h"
 #include "kx_mesh_cache.h"
 #include "kx_mesh_load.h"
 #include "kx_model_file.h"
@@ -67,8 +68,9 @@ int kx_assets_build_model(const char *asset_dir, const kx_model_spec *sp,
     memset(meshes, 0, sizeof meshes);
     int rc = 0;
     for (int i = 0; i < KX_NBODY && rc == 0; i++) {
-        snprintf(path, sizeof path, "%s/meshes/%s", asset_dir, spec.element[i].mesh);
-        rc = kx_mesh_load_cached(path, 1e-3, &meshes[i], NULL, err, errsz);
+        rc = kx_path_fmt(path, sizeof path, err, errsz, "%s/meshes/%s", asset_dir,
+                         spec.element[i].mesh);
+        if (rc == 0) rc = kx_mesh_load_cached(path, 1e-3, &meshes[i], NULL, err, errsz);
     }
     if (rc == 0) rc = kx_model_build(&spec, meshes, patient, out, err, errsz);
     for (int i = 0; i < KX_NBODY; i++) kx_mesh_free(&meshes[i]);
@@ -81,7 +83,8 @@ int kx_assets_load_model(const char *asset_dir, const kx_patient *patient,
     char path[4096];
     kx_model_spec spec;
     if (!asset_dir) asset_dir = kx_assets_dir();
-    snprintf(path, sizeof path, "%s/kneexo-model.yaml", asset_dir);
+    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/kneexo-model.yaml", asset_dir) != 0)
+        return -1;
     if (kx_model_file_load(path, &spec, err, errsz) != 0) return -1;
     if (kx_assets_build_model(asset_dir, &spec, patient, out, err, errsz) != 0)
         return -1;

@@ -10,6 +10,7 @@
 
 #include "kx_base.h"
 #include "kx_kin.h"
+#include "kx_path.h"
 #include "kx_png.h"
 #include "kx_render.h"
 #include "kx_runread.h"
@@ -64,6 +65,7 @@ static int replay_load(const char *dir, replay *r, char *err, size_t errsz)
 {
     memset(r, 0, sizeof *r);
     if (kx_runread_load(dir, &r->d, err, errsz) != 0) return KX_EXIT_USAGE;
+    if (r->d.note[0]) fprintf(stderr, "kneexo: note: %s\n", r->d.note);
     static const char *const need[] = { "t_s", "knee_deg" };
     for (int i = 0; i < 2; i++)
         if (kx_runread_col(&r->d, need[i]) < 0) {
@@ -190,12 +192,23 @@ int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
         replay_free(&r);
         return KX_EXIT_USAGE;
     }
-    long n = (long)ceil((to - from) * o->fps - 1e-6);
-    if (n < 1) n = 1;
-    char path[1024];
-    if (o->out) snprintf(path, sizeof path, "%s", o->out);
-    else snprintf(path, sizeof path, "%s/video.mp4", dir);
-    if (out_path) snprintf(out_path, out_sz, "%s", path);
+    /* The frame count is the request's, bounded before any cast. */
+    double nf = ceil((to - from) * o->fps - 1e-6);
+    if (!(nf <= KX_REPLAY_MAX_FRAMES)) {
+        snprintf(err, errsz, "interval %.3f..%.3f s at %d fps: %.0f frames, at most %d "
+                 "(choose a shorter interval with --from/--to)", from, to, o->fps, nf,
+                 KX_REPLAY_MAX_FRAMES);
+        replay_free(&r);
+        return KX_EXIT_USAGE;
+    }
+    long n = nf < 1 ? 1 : (long)nf;
+    char path[KX_PATH_MAX];
+    if ((o->out ? kx_path_fmt(path, sizeof path, err, errsz, "%s", o->out)
+                : kx_path_fmt(path, sizeof path, err, errsz, "%s/video.mp4", dir)) != 0 ||
+        (out_path && kx_path_fmt(out_path, out_sz, err, errsz, "%s", path) != 0)) {
+        replay_free(&r);
+        return KX_EXIT_USAGE;
+    }
     if (kx_runread_output_check(path, err, errsz) != 0) { replay_free(&r); return KX_EXIT_USAGE; }
 
     kx_render *rd = NULL;
@@ -215,6 +228,12 @@ int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
     code = KX_EXIT_OK;
     int shown = -1;
     for (long k = 0; k < n; k++) {
+        if (o->interrupt && *o->interrupt) {   /* a signal: no video, no temporary */
+            snprintf(err, errsz, "interrupted (signal %d) after %ld of %ld frames: no video "
+                     "written", *o->interrupt, k, n);
+            code = 128 + *o->interrupt;
+            break;
+        }
         double t = from + (double)k / o->fps;
         kx_hud_info h;
         replay_at(&r, t, &h);
@@ -265,18 +284,27 @@ int kx_replay_snapshot(const char *dir, double t, const kx_replay_opts *o,
         replay_free(&r);
         return KX_EXIT_USAGE;
     }
-    char path[1024];
+    char path[KX_PATH_MAX];
     if (o->out) {
-        snprintf(path, sizeof path, "%s", o->out);
+        if (kx_path_fmt(path, sizeof path, err, errsz, "%s", o->out) != 0) {
+            replay_free(&r);
+            return KX_EXIT_USAGE;
+        }
     } else {
         char ts[64];
         snprintf(ts, sizeof ts, "%.3f", t);
         char *e = ts + strlen(ts) - 1;
         while (*e == '0') *e-- = 0;
         if (*e == '.') *e = 0;
-        snprintf(path, sizeof path, "%s/snapshot_%s.png", dir, ts);
+        if (kx_path_fmt(path, sizeof path, err, errsz, "%s/snapshot_%s.png", dir, ts) != 0) {
+            replay_free(&r);
+            return KX_EXIT_USAGE;
+        }
     }
-    if (out_path) snprintf(out_path, out_sz, "%s", path);
+    if (out_path && kx_path_fmt(out_path, out_sz, err, errsz, "%s", path) != 0) {
+        replay_free(&r);
+        return KX_EXIT_USAGE;
+    }
     if (kx_runread_output_check(path, err, errsz) != 0) { replay_free(&r); return KX_EXIT_USAGE; }
     kx_render *rd = NULL;
     if (kx_render_create(o->width, o->height, &r.m, &rd, err, errsz) != 0) {

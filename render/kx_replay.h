@@ -9,6 +9,10 @@
 #ifndef KX_REPLAY_H
 #define KX_REPLAY_H
 
+/* A video is at most this many frames (9.3 h at 30 fps): a render of a
+** longer interval is refused before anything is drawn. */
+#define KX_REPLAY_MAX_FRAMES 1000000
+
 #include <stddef.h>
 
 typedef struct kx_replay_stats {
@@ -31,6 +35,8 @@ typedef struct kx_replay_opts {
     int progress;            /* 1: a progress line on stderr (the caller checks for a TTY) */
     const char *preset;      /* x264 preset; NULL: veryfast */
     kx_replay_stats *stats;  /* filled if non-NULL */
+    const volatile int *interrupt;  /* nonzero (a signal's number): stop at the next
+                             ** frame, no video, return 128 + it; NULL: none */
 } kx_replay_opts;
 
 /* 30 fps, 1280x720, side camera, the whole run, leg and HUD on, no progress. */

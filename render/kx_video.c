@@ -17,6 +17,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "kx_video.h"
 #include "kx_file.h"
+#include "kx_path.h"
 
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -120,7 +121,7 @@ static int av_ready(const char *path, char *err, size_t errsz)
 
 struct kx_video {
     int w, h, fps;
-    char path[1024];
+    char path[KX_PATH_MAX];
     kx_file_replace out;          /* the temporary beside path (kx_file.h) */
     char out_proc[64];            /* /proc/self/fd/N: FFmpeg opens it by this name */
     AVFormatContext *oc;
@@ -135,7 +136,7 @@ struct kx_video {
     AVFrame **slot;
     int head, count;
     int closing, failed, fail_io;
-    char fail_msg[1400];
+    char fail_msg[KX_PATH_MAX + 512];
     pthread_mutex_t mu;
     pthread_cond_t not_empty, not_full;
     pthread_t thread;
@@ -299,8 +300,7 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     v->w = w;
     v->h = h;
     v->fps = fps;
-    if (snprintf(v->path, sizeof v->path, "%s", path) >= (int)sizeof v->path) {
-        snprintf(err, errsz, "%.100s...: path too long", path);
+    if (kx_path_fmt(v->path, sizeof v->path, err, errsz, "%s", path) != 0) {
         release(v);
         return -1;
     }

@@ -21,6 +21,7 @@
 
 #include <stddef.h>
 #include "kx_runread.h"
+#include "kx_path.h"
 
 enum { KX_PLOT_PNG = 1, KX_PLOT_SVG = 2 };
 
@@ -32,7 +33,8 @@ enum { KX_PLOT_PNG = 1, KX_PLOT_SVG = 2 };
 enum {
     KX_PLOT_FAIL_DATA = 1,     /* the run lacks a column or samples (exit 2) */
     KX_PLOT_FAIL_IO = 2,       /* the output folder or a temporary file (exit 4) */
-    KX_PLOT_FAIL_GNUPLOT = 3   /* gnuplot missing, failing or writing nothing (exit 1) */
+    KX_PLOT_FAIL_GNUPLOT = 3,  /* gnuplot missing, failing or writing nothing (exit 1) */
+    KX_PLOT_FAIL_SIGNAL = 4    /* interrupted (opts.interrupt): exit 128 + the signal */
 };
 
 typedef struct kx_plot_opts {
@@ -42,11 +44,14 @@ typedef struct kx_plot_opts {
                                   bucket a pixel column (every sample when
                                   there are at most two a column) */
     const char *gnuplot;       /* program, looked up in PATH; NULL: "gnuplot" */
+    const volatile int *interrupt;  /* nonzero (a signal's number): gnuplot is
+                               ** killed and reaped, temporaries removed,
+                               ** nothing written (why KX_PLOT_FAIL_SIGNAL) */
 } kx_plot_opts;
 
 typedef struct kx_plot_result {
     int nfiles;
-    char files[16][1100];      /* the figures written, in order */
+    char files[16][KX_PATH_MAX];  /* the figures written, in order */
     long points_per_trace;     /* the most points any trace got */
     long bucket;               /* rows per min/max bucket (1: every sample) */
     long plot_px;              /* pixel columns of a panel */

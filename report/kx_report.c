@@ -2,6 +2,7 @@
 #include "kx_clock.h"
 #include "kx_cycles.h"
 #include "kx_html.h"
+#include "kx_path.h"
 #include "kx_report_assets.h"
 #include "kx_runread.h"
 
@@ -822,16 +823,14 @@ static void tfig_out(kx_sb *b, kx_sb *h, int idx, const char *title, const int *
 
 static int video_embed(kx_sb *h, const run *r, kx_report_stats *st, char *err, size_t errsz)
 {
-    char path[1200];
-    snprintf(path, sizeof path, "%s/video.mp4", r->d.dir);
+    char path[KX_PATH_MAX];
+    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/video.mp4", r->d.dir) != 0) return -1;
     struct stat sb;
     if (stat(path, &sb) != 0 || !S_ISREG(sb.st_mode)) return 0;
-    FILE *f = fopen(path, "rb");
-    if (!f) { snprintf(err, errsz, "%s: %s", path, strerror(errno)); return -1; }
-    unsigned char *buf = malloc((size_t)sb.st_size + 1);
-    if (!buf) { fclose(f); snprintf(err, errsz, "%s: out of memory", path); return -1; }
-    size_t n = fread(buf, 1, (size_t)sb.st_size, f);
-    fclose(f);
+    size_t n;
+    unsigned char *buf = (unsigned char *)kx_read_regular(path, "a video (MP4 file)",
+                                                          (size_t)1 << 31, &n, err, errsz);
+    if (!buf) return -1;
     kx_sb_puts(h, "<h2 id=\"video\">Video</h2>\n<video id=\"kx-video\" controls preload=\"metadata\" "
                   "src=\"data:video/mp4;base64,");
     kx_sb_base64(h, buf, n);
@@ -1206,27 +1205,13 @@ out:
 /* ------------------------------------------------------------------ */
 /* one patient's sessions                                              */
 
-typedef struct prun { char dir[1100]; char started[40]; cJSON *json; } prun;
+typedef struct prun { char dir[KX_PATH_MAX]; char started[40]; cJSON *json; } prun;
 
 static int prun_cmp(const void *a, const void *b)
 {
     const prun *x = a, *y = b;
     int c = strcmp(x->started, y->started);
     return c ? c : strcmp(x->dir, y->dir);
-}
-
-static char *slurp_small(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    if (fseek(f, 0, SEEK_END) != 0) { fclose(f); return NULL; }
-    long n = ftell(f);
-    if (n < 0 || n > (64L << 20)) { fclose(f); return NULL; }
-    rewind(f);
-    char *p = malloc((size_t)n + 1);
-    if (p) { p[fread(p, 1, (size_t)n, f)] = 0; }
-    fclose(f);
-    return p;
 }
 
 int kx_report_patient(const char *id, const char *runs_dir, const char *out_path,
@@ -1240,12 +1225,23 @@ int kx_report_patient(const char *id, const char *runs_dir, const char *out_path
     prun *P = NULL;
     int n = 0, cap = 0;
     struct dirent *de;
+    int failed = 0;             /* a path too long, a run.json that is no regular file */
     while ((de = readdir(dd)) != NULL) {
         if (de->d_name[0] == '.') continue;
-        char path[1200];
-        snprintf(path, sizeof path, "%s/%s/run.json", runs_dir, de->d_name);
-        char *text = slurp_small(path);
-        if (!text) continue;
+        char path[KX_PATH_MAX];
+        struct stat sb;
+        if (kx_path_fmt(path, sizeof path, err, errsz, "%s/%s/run.json", runs_dir,
+                        de->d_name) != 0) {
+            failed = 1;
+            break;
+        }
+        if (stat(path, &sb) != 0) continue;     /* not a run directory */
+        /* a FIFO or a device named run.json is refused, never read */
+        char *text = kx_read_regular(path, "a run.json", (size_t)64 << 20, NULL, err, errsz);
+        if (!text) {
+            failed = 1;
+            break;
+        }
         cJSON *j = cJSON_Parse(text);
         free(text);
         const cJSON *pid = jget(jget(jget(j, "model"), "patient"), "id");
@@ -1256,13 +1252,23 @@ int kx_report_patient(const char *id, const char *runs_dir, const char *out_path
             if (!q) { cJSON_Delete(j); break; }
             P = q;
         }
-        snprintf(P[n].dir, sizeof P[n].dir, "%s/%s", runs_dir, de->d_name);
+        if (kx_path_fmt(P[n].dir, sizeof P[n].dir, err, errsz, "%s/%s", runs_dir,
+                        de->d_name) != 0) {
+            cJSON_Delete(j);
+            failed = 1;
+            break;
+        }
         snprintf(P[n].started, sizeof P[n].started, "%s",
                  jstr(j, "started_utc", jstr(j, "written_utc", "")));
         P[n].json = j;
         n++;
     }
     closedir(dd);
+    if (failed) {
+        for (int i = 0; i < n; i++) cJSON_Delete(P[i].json);
+        free(P);
+        return -1;
+    }
     if (n == 0) {
         free(P);
         snprintf(err, errsz, "%s: no run of patient '%s' (run.json model.patient.id)", runs_dir, id);

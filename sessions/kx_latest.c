@@ -1,5 +1,6 @@
 #define _POSIX_C_SOURCE 200809L
 #include "kx_latest.h"
+#include "kx_path.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -22,15 +23,12 @@ int kx_latest_update(const char *out_dir, const char *run_dir, char *err, size_t
         snprintf(err, errsz, "%s: no run directory name", run_dir);
         return -1;
     }
-    char link[4096], tmp[4096];
-    int n = snprintf(link, sizeof link, "%s/%s", out_dir, KX_LATEST_NAME);
-    if (n < 0 || (size_t)n >= sizeof link) {
-        snprintf(err, errsz, "%.200s/%s: path too long", out_dir, KX_LATEST_NAME);
+    char link[KX_PATH_MAX], tmp[KX_PATH_MAX];
+    if (kx_path_fmt(link, sizeof link, err, errsz, "%s/%s", out_dir, KX_LATEST_NAME) != 0)
         return -1;
-    }
     struct stat st;
     if (lstat(link, &st) == 0 && !S_ISLNK(st.st_mode)) {
-        snprintf(err, errsz, "%.3000s exists and is not a symlink; left alone", link);
+        snprintf(err, errsz, "%s exists and is not a symlink; left alone", link);
         return -1;
     }
     /* a unique temporary name: symlink() never replaces an existing file,
@@ -39,26 +37,23 @@ int kx_latest_update(const char *out_dir, const char *run_dir, char *err, size_t
     unsigned seed = (unsigned)getpid() * 2654435761u ^ (unsigned)time(NULL);
     for (int tries = 0; tries < 100; tries++) {
         unsigned r = seed ^ (++counter * 40503u) ^ (unsigned)tries * 7919u;
-        n = snprintf(tmp, sizeof tmp, "%s/.%s.%ld.%08x", out_dir, KX_LATEST_NAME,
-                     (long)getpid(), r);
-        if (n < 0 || (size_t)n >= sizeof tmp) {
-            snprintf(err, errsz, "%.200s: path too long for the latest link", out_dir);
+        if (kx_path_fmt(tmp, sizeof tmp, err, errsz, "%s/.%s.%ld.%08x", out_dir,
+                        KX_LATEST_NAME, (long)getpid(), r) != 0)
             return -1;
-        }
         if (symlink(base, tmp) == 0) {
             if (rename(tmp, link) != 0) {
                 int e = errno;
                 unlink(tmp);
-                snprintf(err, errsz, "%.3000s: %s", link, strerror(e));
+                snprintf(err, errsz, "%s: %s", link, strerror(e));
                 return -1;
             }
             return 0;
         }
         if (errno != EEXIST) {
-            snprintf(err, errsz, "%.3000s: %s", tmp, strerror(errno));
+            snprintf(err, errsz, "%s: %s", tmp, strerror(errno));
             return -1;
         }
     }
-    snprintf(err, errsz, "%.200s: no free temporary name for the latest link", out_dir);
+    snprintf(err, errsz, "%s: no free temporary name for the latest link", out_dir);
     return -1;
 }

@@ -86,9 +86,10 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
             snprintf(err, errsz, "%s/run.json: no script text to replay", replay_dir);
             return KX_EXIT_USAGE;
         }
-        char name[1100];
+        char name[KX_PATH_MAX + 16];
         snprintf(name, sizeof name, "%s/run.json (script)", replay_dir);
-        rc = kx_session_begin(NULL, t, strlen(t), name, s, err, errsz);
+        /* the gait CSV resolved where the run resolved it (checked below) */
+        rc = kx_session_begin_replay(L->replay.json_text, t, name, s, err, errsz);
         free(t);
     } else if (script) {
         rc = kx_session_begin(script, NULL, 0, NULL, s, err, errsz);
@@ -98,6 +99,12 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
     }
     if (rc != 0) return KX_EXIT_USAGE;
     if (kx_session_prepare(s, err, errsz) != 0) return KX_EXIT_USAGE;
+    if (replay_dir) {
+        char where[KX_PATH_MAX + 16];
+        snprintf(where, sizeof where, "%s/run.json", replay_dir);
+        if (kx_session_check_gait(s, L->replay.json_text, where, err, errsz) != 0)
+            return KX_EXIT_USAGE;
+    }
     L->ctx.script = &s->script;
     L->ctx.tty = 0;
     kx_runlog_sink(&L->ctx, &L->sink);
@@ -105,23 +112,27 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
     if (kx_runner_create(&s->model, &s->script, &s->curve, s->motion,
                          s->script.output.log_rate_hz, &L->fwd, &L->r, err, errsz) != 0)
         return KX_EXIT_USAGE;
+    if (kx_log_check_out(out, err, errsz) != 0) return KX_EXIT_USAGE;
     if (check && (rc = check(L, check_ud, err, errsz)) != 0) return rc;
     if (kx_log_open(out, s->script.name, kx_runlog_header, &L->log, L->dir, sizeof L->dir,
                     err, errsz) != 0)
         return KX_EXIT_IO;
     L->ctx.log = L->log;
-    char w[1100];
-    if (kx_latest_update(out, L->dir, w, sizeof w) != 0)
-        snprintf(L->warning, sizeof L->warning, "warning: %s", w);
-    else
-        L->warning[0] = 0;
     L->wall0 = kx_clock_s();
     char *text = kx_runlog_json(s, NULL, "incomplete", L->dir, 0, NULL);
     if (!text || kx_log_write_json(L->log, text, err, errsz) != 0) {
         free(text);
+        kx_log_discard(L->log);     /* no folder for a run that could not start */
+        L->log = NULL;
         return KX_EXIT_IO;
     }
     free(text);
+    /* latest: only a run directory that holds its run.json */
+    char w[KX_MSG_MAX];
+    if (kx_latest_update(out, L->dir, w, sizeof w) != 0)
+        snprintf(L->warning, sizeof L->warning, "warning: %s", w);
+    else
+        L->warning[0] = 0;
     /* The targets a relative command starts from: the script's first phase. */
     const kx_phase *ph = &s->script.phases[0];
     L->cycle = ph->cycle_s;

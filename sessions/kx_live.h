@@ -28,7 +28,7 @@ typedef struct kx_live {
     kx_run_sink sink;              /* to the run log */
     kx_run_sink fwd;               /* the runner's: the observer, then sink */
     kx_live_observer obs;
-    char dir[1024];
+    char dir[KX_PATH_MAX];
     double wall0;
     double ramp_s;                 /* ramp of every change, s */
     double cycle, lo, hi;          /* the current targets (s, rad) */
@@ -37,7 +37,7 @@ typedef struct kx_live {
     kx_run_data replay;
     int have_replay;
     char *final_json;              /* run.json's text after kx_live_finish, unless failed */
-    char warning[1200];            /* "" or a warning for the caller to print */
+    char warning[KX_MSG_MAX + 16]; /* "" or a warning for the caller to print */
 } kx_live;
 
 /* Opens the session (script, or the run to replay, or the default live

@@ -286,6 +286,17 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
         cJSON_AddItemToArray(phs, o);
     }
     cJSON_AddNumberToObject(scr, "total_s", sc->total_s);
+    /* the gait curve: a built-in name, or the CSV file (absolute), the
+    ** folder its path resolved against and its SHA-256: a replay uses the
+    ** same file or refuses */
+    cJSON *gt = cJSON_AddObjectToObject(root, "gait");
+    if (sc->gait_is_file) {
+        cJSON_AddStringToObject(gt, "file", s->gait_file);
+        cJSON_AddStringToObject(gt, "base_dir", sc->gait_base);
+        cJSON_AddStringToObject(gt, "sha256", s->gait_sha256);
+    } else {
+        cJSON_AddStringToObject(gt, "builtin", sc->gait);
+    }
     cJSON_AddBoolToObject(scr, "steady", sc->steady);
     cJSON *mo = cJSON_AddObjectToObject(root, "model");
     cJSON *pat = cJSON_AddObjectToObject(mo, "patient");
@@ -426,8 +437,11 @@ int kx_runlog_print_summary(FILE *f, const char *json_text, char *err, size_t er
     }
     const cJSON *fl = cJSON_GetObjectItemCaseSensitive(root, "failure");
     if (cJSON_IsString(fl)) fprintf(f, " (%s)", fl->valuestring);
-    fprintf(f, "; %.2f s simulated in %.2f s wall\n", num(root, "simulated_s"),
-            num(root, "wall_time_s"));
+    if (isfinite(num(root, "simulated_s")))
+        fprintf(f, "; %.2f s simulated in %.2f s wall\n", num(root, "simulated_s"),
+                num(root, "wall_time_s"));
+    else
+        fprintf(f, "; no summary: the run did not finish (killed or still running)\n");
     const cJSON *sum = cJSON_GetObjectItemCaseSensitive(root, "summary");
     if (cJSON_IsObject(sum)) {
         fprintf(f, "%-18s %8s %9s %8s %8s %8s %8s %8s %8s %9s %9s\n", "phase", "dur_s",

@@ -22,7 +22,8 @@ const char *const kx_val_name[KX_NVAL] = {
 const char *const kx_part_name[KX_NPART] = {
     "gravity_inertia_N", "passive_N", "spastic_N", "voluntary_N", "resistance_N"
 };
-const char *const kx_run_status_name[] = { "running", "complete", "stopped", "failed" };
+const char *const kx_run_status_name[] = { "running", "complete", "stopped", "failed",
+                                           "interrupted" };
 
 enum { ST_RUNNING, ST_STOPPING, ST_HELD };
 
@@ -67,6 +68,7 @@ struct kx_runner {
     double next_t;
     unsigned long next_rev;
     int next_have;
+    const volatile int *interrupt;
 };
 
 /* Before the Bullet step at t: the thigh's frame and the patient's torques,
@@ -341,6 +343,10 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             break;
         }
         if (t > t_until + 1e-9) return KX_RUN_RUNNING;
+        if (r->interrupt && *r->interrupt) {
+            r->status = KX_RUN_INTERRUPTED;
+            break;
+        }
 
         /* The command at t_{n+1}. */
         kx_pose pc;
@@ -567,6 +573,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
     return r->status;
 }
 
+void kx_runner_set_interrupt(kx_runner *r, const volatile int *flag) { r->interrupt = flag; }
 double kx_runner_time(const kx_runner *r) { return (double)r->k * r->dt; }
 int kx_runner_status(const kx_runner *r) { return r->status; }
 const char *kx_runner_stop_cause(const kx_runner *r, double *t_stop)

@@ -10,6 +10,7 @@
 #define KX_SCRIPT_H
 
 #include <stddef.h>
+#include "kx_path.h"
 #include "kx_model.h"
 #include "kx_script_patient.h"
 
@@ -50,14 +51,15 @@ typedef struct kx_script_output {
 } kx_script_output;
 
 typedef struct kx_script {
-    char path[1024];                 /* as given */
+    char path[KX_PATH_MAX];          /* as given */
     char name[KX_SCRIPT_NAME_MAX + 1];
     kx_patient patient;
     kx_script_patient ptq;           /* patient torques and thigh (kx_script_patient) */
     char patient_id[KX_SCRIPT_PATIENT_ID_MAX + 1]; /* patient.id: a pseudonymous key, "" if none */
     kx_limits limits;                /* effective device limits (tightened, never loosened) */
-    char gait[1024];                 /* built-in name or CSV path (resolved relative to the script) */
+    char gait[KX_PATH_MAX];          /* built-in name or CSV path (resolved relative to the script) */
     int gait_is_file;
+    char gait_base[KX_PATH_MAX];     /* absolute folder a gait CSV path resolved against ("" if none) */
     char where_gait[KX_SCRIPT_WHERE_MAX]; /* location of `gait:` ("" if not given) */
     int steady;                      /* 1: start and end on the periodic cycle */
     kx_script_output output;
@@ -93,17 +95,17 @@ int kx_script_load(const char *path, const kx_model_spec *spec,
 int kx_script_load_all(const char *path, const kx_model_spec *spec, int max_errors,
                        int *nerrors, kx_script *out, char *err, size_t errsz);
 
-/* Same from text that stands for the file `path` (messages name it, gait
-** paths resolve relative to its folder): a script after --set overrides. */
-int kx_script_load_text(const char *buf, size_t len, const char *path,
-                        const kx_model_spec *spec, kx_script *out,
-                        char *err, size_t errsz);
-
-/* Same from a buffer (name used in messages; gait paths resolve relative to
-** the current directory). */
+/* Same from a buffer: name is used in messages, and a gait CSV path
+** resolves relative to name's folder (as for a file; a name without '/':
+** the current folder). */
 int kx_script_load_buffer(const char *buf, size_t len, const char *name,
                           const kx_model_spec *spec, kx_script *out,
                           char *err, size_t errsz);
+
+/* Same with the folder gait paths resolve against given (base_dir; "" or
+** NULL: the current folder): a replay resolves against the recorded one. */
+int kx_script_load_text(const char *buf, size_t len, const char *name, const char *base_dir,
+                        const kx_model_spec *spec, kx_script *out, char *err, size_t errsz);
 
 /* The paper's case (one steady 2.8 s cycle, 1.70 m, 72 kg, no limb load,
 ** the normative range), equal to sessions/examples/paper.yaml. */

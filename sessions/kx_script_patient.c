@@ -6,6 +6,7 @@
 #include "kx_script.h"
 #include "kx_yaml.h"
 #include "kx_gait_csv.h"
+#include "kx_path.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -221,7 +222,7 @@ int kx_script_patient_parse(const kx_yaml_node *root, const kx_model_spec *mspec
 int kx_script_load_thigh(kx_script *s, const char *asset_dir, char *err, size_t errsz)
 {
     kx_script_patient *p = &s->ptq;
-    char path[1200], msg[900];
+    char path[KX_PATH_MAX], msg[KX_MSG_MAX];
     const char *hipcol, *file;
     int ankle = 0;
     if (!p->thigh_curve) return 0;
@@ -229,7 +230,9 @@ int kx_script_load_thigh(kx_script *s, const char *asset_dir, char *err, size_t 
         file = s->gait;
         hipcol = "hip_deg";
     } else if (strcmp(s->gait, "cgm23") == 0) {
-        snprintf(path, sizeof path, "%s/gait/cgm23_spontaneous_sagittal.csv", asset_dir);
+        if (kx_path_fmt(path, sizeof path, err, errsz, "%s/gait/cgm23_spontaneous_sagittal.csv",
+                        asset_dir) != 0)
+            return -1;
         file = path;
         hipcol = "hip_mean_deg";
         ankle = 1;

@@ -85,7 +85,9 @@ expect_rc 0 "$KX" compare "$RUN" "$TMP/g"
 # non-finite values in a golden are refused (an inf made the tolerance
 # infinite: a run 10x off passed), in samples.csv, events.csv and run.json
 awk -F, -v OFS=, -v c="$F" 'NR==12{$c="inf"} {print}' "$G/samples.csv" > "$TMP/g/samples.csv"
-expect_rc 2 "$KX" compare "$RUN" "$TMP/g"; expect_err "g/samples.csv: row 12 .*column actuator_force_N: inf is not a finite number"
+# (an inf is out of the reader's range, sessions/kx_runread.c: refused there
+# with the line; a nan passes it, "not computed", and compare refuses it)
+expect_rc 2 "$KX" compare "$RUN" "$TMP/g"; expect_err "g/samples.csv:12: column actuator_force_N: inf: expected nan or a number"
 awk -F, -v OFS=, -v c="$F" 'NR==12{$c="nan"} {print}' "$G/samples.csv" > "$TMP/g/samples.csv"
 expect_rc 2 "$KX" compare "$RUN" "$TMP/g"; expect_err "column actuator_force_N: nan is not a finite number"
 cp "$G/samples.csv" "$TMP/g/samples.csv"
@@ -93,7 +95,7 @@ awk '/"peak_force_N"/ && !d {sub(/:[^,]*,/, ":\t1e999,"); d=1} {print}' "$G/run.
 expect_rc 2 "$KX" compare "$RUN" "$TMP/g"; expect_err "g/run.json: summary.total.peak_force_N is not a finite number"
 cp "$G/run.json" "$TMP/g/run.json"
 awk -F, -v OFS=, 'NR==2{$1="inf"} {print}' "$G/events.csv" > "$TMP/g/events.csv"
-expect_rc 2 "$KX" compare "$RUN" "$TMP/g"; expect_err "g/events.csv: event 1"
+expect_rc 2 "$KX" compare "$RUN" "$TMP/g"; expect_err "g/events.csv:2: t_s: 'inf': expected a time"
 cp "$G/events.csv" "$TMP/g/events.csv"
 expect_rc 0 "$KX" compare "$RUN" "$TMP/g"
 
