@@ -71,10 +71,11 @@ sed '1s/ref_b_fy_N/ref_b_fy_X/' "$RUN/samples.csv" > "$BAD/samples.csv"
 expect_rc 2 "$KX" plot "$BAD"; expect_err "ref_b_fy_N"
 expect_rc 4 "$KX" plot "$RUN" --out /dev/full/plots; expect_err "/dev/full"
 # values gnuplot cannot draw (a hand-edited knee of 1e308, an infinity): exit 2
-# naming the column, never gnuplot's own failure (exit 1)
+# naming the column, never gnuplot's own failure (exit 1); the run reader's
+# range (|v| <= 1e12, sessions/kx_runread.c) refuses these before plot's own
 KC=$(head -1 "$RUN/samples.csv" | tr ',' '\n' | grep -n '^knee_deg$' | cut -d: -f1)
 awk -F, -v OFS=, -v c="$KC" 'NR==40{$c="1e308"} {print}' "$RUN/samples.csv" > "$BAD/samples.csv"
-expect_rc 2 "$KX" plot "$BAD" --out "$TMP/pbad"; expect_err "samples.csv:40: column knee_deg: 1e+308 is outside the plottable range"
+expect_rc 2 "$KX" plot "$BAD" --out "$TMP/pbad"; expect_err "samples.csv:40: column knee_deg: 1e308: expected nan or a number of magnitude"
 awk -F, -v OFS=, -v c="$KC" 'NR==40{$c="-inf"} {print}' "$RUN/samples.csv" > "$BAD/samples.csv"
 expect_rc 2 "$KX" plot "$BAD" --out "$TMP/pbad"; expect_err "column knee_deg: -inf"
 # an --out with a newline: exit 2 with the flag (it reached gnuplot's script)
