@@ -80,16 +80,32 @@ target_include_directories(kxsessions PUBLIC ${CMAKE_SOURCE_DIR}/sessions)
 target_link_libraries(kxsessions PUBLIC kxio PRIVATE PkgConfig::CJSON)
 
 # render: renderer (OSMesa), HUD (FreeType), video (FFmpeg through dlopen,
-# its own thread), replay of a run directory.  FFmpeg only for its headers:
-# kx_video.c loads the libraries with dlopen (linking libavcodec pulls
-# libhwy, whose start-up code stops valgrind).
+# its own thread), replay of a run directory, the live window (Xlib).
+# FFmpeg only for its headers: kx_video.c loads the libraries with dlopen
+# (linking libavcodec pulls libhwy, whose start-up code stops valgrind).
+# kxrender is the static library the tests and benchmarks link; the kneexo
+# command never links it: it opens the module kneexo-render.so (below) with
+# dlopen for the commands that draw, so the others never load Mesa, LLVM,
+# FreeType or X11 (issue 11, item 5).
 file(GLOB KX_RENDER_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/render/*.c)
+list(REMOVE_ITEM KX_RENDER_SRC ${CMAKE_SOURCE_DIR}/render/kx_render_module.c)
 add_library(kxrender STATIC ${KX_RENDER_SRC})
 target_include_directories(kxrender PUBLIC ${CMAKE_SOURCE_DIR}/render)
 target_link_libraries(kxrender PUBLIC kxsessions
-  PRIVATE PkgConfig::OSMESA PkgConfig::FREETYPE Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE PkgConfig::OSMESA PkgConfig::FREETYPE PkgConfig::X11 Threads::Threads
+          ${CMAKE_DL_LIBS})
 target_include_directories(kxrender PRIVATE ${AVFORMAT_INCLUDE_DIRS}
   ${AVCODEC_INCLUDE_DIRS} ${AVUTIL_INCLUDE_DIRS})
+# The render module: kxrender (and the parts of the layers below it that it
+# uses, its own copies) behind one exported entry point
+# (render/kx_render_module.h; render/module.map hides every other symbol).
+# Built beside the kneexo binary, installed in <libdir>/kneexo/.
+add_library(kxrender_module MODULE ${CMAKE_SOURCE_DIR}/render/kx_render_module.c)
+set_target_properties(kxrender_module PROPERTIES OUTPUT_NAME kneexo-render PREFIX ""
+  LINKER_LANGUAGE CXX LINK_DEPENDS ${CMAKE_SOURCE_DIR}/render/module.map)
+target_link_libraries(kxrender_module PRIVATE kxrender)
+target_link_options(kxrender_module PRIVATE
+  -Wl,--version-script=${CMAKE_SOURCE_DIR}/render/module.map -Wl,--no-undefined)
 
 # report: compare and goldens, plots (gnuplot), the HTML report (issue 15):
 # its page script and style sheet are compiled in as C strings by
@@ -113,8 +129,14 @@ file(GLOB KX_APP_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/app/*.c)
 list(REMOVE_ITEM KX_APP_SRC ${CMAKE_SOURCE_DIR}/app/main.c)
 add_library(kxapp STATIC ${KX_APP_SRC})
 target_include_directories(kxapp PUBLIC ${CMAKE_SOURCE_DIR}/app)
-target_link_libraries(kxapp PUBLIC kxrender kxreport kxsessions
-  PRIVATE PkgConfig::X11 PkgConfig::OSMESA PkgConfig::FREETYPE Threads::Threads)
+# app sees render/'s headers for the module's interface and the options'
+# types only; it does not link kxrender (kx_render_load opens the module).
+target_include_directories(kxapp PRIVATE ${CMAKE_SOURCE_DIR}/render)
+target_link_libraries(kxapp PUBLIC kxreport kxsessions PRIVATE ${CMAKE_DL_LIBS})
+# Where the installed kneexo finds the module: from bin/ to <libdir>/kneexo.
+string(REGEX REPLACE "[^/]+" ".." KX_BIN_UP "${CMAKE_INSTALL_BINDIR}")
+target_compile_definitions(kxapp PRIVATE
+  KX_RENDER_MODULE_REL="${KX_BIN_UP}/${CMAKE_INSTALL_LIBDIR}/kneexo")
 
 # libkneexo: physics + io + sessions as one shared library for other
 # programs (installed with its public headers and kneexo.pc; Bullet,
@@ -154,12 +176,14 @@ endif()
 
 add_executable(kneexo app/main.c)
 target_link_libraries(kneexo PRIVATE kxapp)
+add_dependencies(kneexo kxrender_module)   # a build of kneexo can draw
 set_target_properties(kneexo PROPERTIES LINKER_LANGUAGE CXX)
 
-# Installation: the command, the data folder (found at run time by
+# Installation: the command, its render module, the data folder (found at run time by
 # io/kx_assets.c: $KNEEXO_DATA, then ../share/kneexo beside the executable
 # or the library, then the source tree), the library, headers, kneexo.pc.
 install(TARGETS kneexo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS kxrender_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/kneexo)
 install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/kneexo
         PATTERN meshgen EXCLUDE)
 install(TARGETS libkneexo LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -184,7 +208,8 @@ file(GLOB KX_BENCH_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.c)
 foreach(src ${KX_BENCH_SRC})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE kxapp)
+  kx_layers_of(${src} layers)     # bench_render: kxrender itself
+  target_link_libraries(${name} PRIVATE kxapp ${layers})
   set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
 endforeach()
 

@@ -1,6 +1,6 @@
 /*
 ** kneexo live — a session changed as it runs: headless from a control file
-** (or standard input), or in a window (kx_live_window); the session itself
+** (or standard input), or in a window (kx_live_window, in the render module); the session itself
 ** is sessions/kx_live.c.  Every control is logged as a `control` event whose detail starts with the command's
 ** canonical text ("at T COMMAND ARGS"), so a run can be replayed:
 ** `kneexo live --headless --replay RUN_DIR`.
@@ -9,7 +9,7 @@
 #include "kx_cmd.h"
 #include "kx_control.h"
 #include "kx_live.h"
-#include "kx_live_window.h"
+#include "kx_render_load.h"
 #include "kx_runlog.h"
 #include "kx_runner.h"
 #include "kx_runread.h"
@@ -166,7 +166,7 @@ int kx_cmd_live(int argc, char **argv)
                 return kx_cmd_fail("live", KX_EXIT_USAGE, err);
             i++;
         } else if (!strcmp(a, "--size")) {
-            if (kx_live_window_size(v, &wo.w, &wo.h, err, sizeof err) != 0)
+            if (kx_arg_window_size(v, &wo.w, &wo.h, err, sizeof err) != 0)
                 return kx_cmd_fail("live", KX_EXIT_USAGE, err);
             i++;
         } else if (!strcmp(a, "--realtime")) {
@@ -184,8 +184,13 @@ int kx_cmd_live(int argc, char **argv)
         return kx_cmd_fail("live", KX_EXIT_USAGE, "--replay takes the script from the run; give no SESSION.yaml");
     /* No display: refuse before a run directory is made. */
     wo.quiet = quiet;
-    if (!is_headless && kx_live_window_probe(&wo, err, sizeof err) != 0)
-        return kx_cmd_fail("live", KX_EXIT_USAGE, err);
+    const kx_render_api *api = NULL;       /* the window draws: the render module */
+    if (!is_headless) {
+        api = kx_render_load(err, sizeof err);
+        if (!api) return kx_cmd_fail("live", KX_EXIT_INTERNAL, err);
+        if (api->live_window_probe(&wo, err, sizeof err) != 0)
+            return kx_cmd_fail("live", KX_EXIT_USAGE, err);
+    }
     /* The control input: a regular file is read and checked in full before
     ** anything runs; standard input, a pipe or a terminal is read line by
     ** line as the session goes; anything else (a device) is refused. */
@@ -243,7 +248,7 @@ int kx_cmd_live(int argc, char **argv)
     if (L->warning[0]) fprintf(stderr, "kneexo live: %s\n", L->warning);
     char msg[1200] = "";
     if (is_headless) code = headless(L, control, cf, from_file ? &fc : NULL, msg, sizeof msg);
-    else code = kx_live_window(L, &wo, msg, sizeof msg);
+    else code = api->live_window(L, &wo, msg, sizeof msg);
     if (cf && cf != stdin) fclose(cf);
     free(fc.items);
     if (code == KX_EXIT_OK) code = kx_live_finish(L, msg, sizeof msg);

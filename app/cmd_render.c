@@ -1,10 +1,11 @@
 /*
-** kneexo render | snapshot — a run directory to an MP4 video or a PNG still.
+** kneexo render | snapshot — a run directory to an MP4 video or a PNG still,
+** drawn by the render module (kx_render_load), opened once the flags are
+** checked.
 */
 #include "kx_args.h"
 #include "kx_cmd.h"
-#include "kx_render.h"
-#include "kx_replay.h"
+#include "kx_render_load.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -114,8 +115,10 @@ int kx_cmd_render(int argc, char **argv)
     o.progress = !quiet && isatty(2);
     kx_replay_stats st;
     o.stats = &st;
+    const kx_render_api *api = kx_render_load(err, sizeof err);
+    if (!api) return kx_cmd_fail(cmd, KX_EXIT_INTERNAL, err);
     char path[1024];
-    int code = kx_replay_video(dir, &o, path, sizeof path, err, sizeof err);
+    int code = api->replay_video(dir, &o, path, sizeof path, err, sizeof err);
     if (code != KX_EXIT_OK) return kx_cmd_fail(cmd, code, err);
     if (!quiet)
         fprintf(stderr, "kneexo render: %ld frames, %.2f s at %d fps, %dx%d, in %.1f s "
@@ -153,8 +156,10 @@ int kx_cmd_snapshot(int argc, char **argv)
     }
     if (!dir) return kx_cmd_fail(cmd, KX_EXIT_USAGE, "no run directory\n" SNAPSHOT_USAGE);
     if (isnan(t)) return kx_cmd_fail(cmd, KX_EXIT_USAGE, "--t SECONDS is required\n" SNAPSHOT_USAGE);
+    const kx_render_api *api = kx_render_load(err, sizeof err);
+    if (!api) return kx_cmd_fail(cmd, KX_EXIT_INTERNAL, err);
     char path[1024];
-    int code = kx_replay_snapshot(dir, t, &o, path, sizeof path, err, sizeof err);
+    int code = api->replay_snapshot(dir, t, &o, path, sizeof path, err, sizeof err);
     if (code != KX_EXIT_OK) return kx_cmd_fail(cmd, code, err);
     printf("%s\n", path);
     return kx_cmd_finish_stdout(cmd);

@@ -13,8 +13,7 @@
 #include "kx_session.h"
 #include "kx_assets.h"
 #include "kx_model_file.h"
-#include "kx_render.h"
-#include "kx_replay.h"
+#include "kx_render_load.h"
 
 #include <errno.h>
 #include <math.h>
@@ -121,7 +120,9 @@ int kx_cmd_run(int argc, char **argv)
         if (o.camera < 0) o.camera = 0;
         o.progress = !quiet && isatty(2);
         char path[1200];
-        int vr = kx_replay_video(dir, &o, path, sizeof path, err, sizeof err);
+        const kx_render_api *api = kx_render_load(err, sizeof err);
+        int vr = api ? api->replay_video(dir, &o, path, sizeof path, err, sizeof err)
+                     : KX_EXIT_INTERNAL;
         if (vr != KX_EXIT_OK) {
             kx_session_free(&s);
             return kx_cmd_fail("run", vr, err);

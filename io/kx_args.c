@@ -120,3 +120,16 @@ int kx_arg_bound(const char *flag, const char *text, int id, double *out,
     *out = v;
     return 0;
 }
+
+int kx_arg_window_size(const char *arg, int *w_out, int *h_out, char *err, size_t errsz)
+{
+    int w, h;
+    if (kx_arg_size("--size", arg, 240, 4096, &w, &h, err, errsz) != 0) return -1;
+    if (w < 320 || w % 2 || h % 2) {
+        snprintf(err, errsz, "--size %s: width 320..4096 and height 240..4096, both even", arg);
+        return -1;
+    }
+    *w_out = w;
+    *h_out = h;
+    return 0;
+}

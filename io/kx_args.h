@@ -23,5 +23,8 @@ int kx_arg_range(const char *flag, const char *text_lo, const char *text_hi,
 /* "WxH", each in [lo, hi]. */
 int kx_arg_size(const char *flag, const char *text, int lo, int hi,
                 int *w, int *h, char *err, size_t errsz);
+/* A live window's size "WxH" (`--size`, $KX_LIVE_SIZE): width 320..4096,
+** height 240..4096, both even. */
+int kx_arg_window_size(const char *arg, int *w, int *h, char *err, size_t errsz);
 
 #endif

@@ -2,8 +2,16 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 const char *const kx_camera_name[KX_NCAM] = { "side", "front", "three-quarter" };
+
+int kx_camera_parse(const char *name)
+{
+    for (int i = 0; name && i < KX_NCAM; i++)
+        if (!strcmp(name, kx_camera_name[i])) return i;
+    return -1;
+}
 
 double kx_wrap_angle(double a)
 {

@@ -23,6 +23,8 @@ enum {
 ** (--camera); declared once here for sessions/ and render/. */
 enum kx_camera { KX_CAM_SIDE, KX_CAM_FRONT, KX_CAM_THREE_QUARTER, KX_NCAM };
 extern const char *const kx_camera_name[KX_NCAM];   /* "side", "front", "three-quarter" */
+/* Camera id by name, or -1. */
+int kx_camera_parse(const char *name);
 
 /* An angle wrapped into (-pi, pi], rad (a non-finite angle unchanged). */
 double kx_wrap_angle(double a);

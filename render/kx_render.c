@@ -34,13 +34,6 @@
 #define PI 3.14159265358979323846
 
 
-int kx_camera_parse(const char *name)
-{
-    for (int i = 0; name && i < KX_NCAM; i++)
-        if (!strcmp(name, kx_camera_name[i])) return i;
-    return -1;
-}
-
 static const unsigned char body_rgb[KX_NBODY][3] = {
     { 150, 158, 172 },   /* 0 thigh frame: anodised grey */
     {  62,  66,  76 },   /* 1 actuator cylinder: dark */

@@ -20,10 +20,7 @@
 #include "kx_kin.h"
 #include "kx_model.h"
 
-/* enum kx_camera and kx_camera_name: kx_base.h */
-
-/* Camera id by name, or -1. */
-int kx_camera_parse(const char *name);
+/* enum kx_camera, kx_camera_name and kx_camera_parse: kx_base.h */
 
 typedef struct kx_render kx_render;
 

@@ -24,19 +24,6 @@
 
 #define DEG (3.14159265358979323846 / 180.0)
 
-void kx_replay_opts_default(kx_replay_opts *o)
-{
-    memset(o, 0, sizeof *o);
-    o->fps = 30;
-    o->width = 1280;
-    o->height = 720;
-    o->camera = KX_CAM_SIDE;
-    o->from = NAN;
-    o->to = NAN;
-    o->leg = 1;
-    o->hud = 1;
-}
-
 /* A loaded run, ready to give frames. */
 typedef struct replay {
     kx_run_data d;

@@ -9,7 +9,10 @@
 #ifndef KX_REPLAY_H
 #define KX_REPLAY_H
 
+#include <math.h>
 #include <stddef.h>
+#include <string.h>
+#include "kx_base.h"
 
 typedef struct kx_replay_stats {
     long frames;             /* frames written */
@@ -33,8 +36,20 @@ typedef struct kx_replay_opts {
     kx_replay_stats *stats;  /* filled if non-NULL */
 } kx_replay_opts;
 
-/* 30 fps, 1280x720, side camera, the whole run, leg and HUD on, no progress. */
-void kx_replay_opts_default(kx_replay_opts *o);
+/* 30 fps, 1280x720, side camera, the whole run, leg and HUD on, no progress.
+** Inline: app/ fills the options before it loads the render module. */
+static inline void kx_replay_opts_default(kx_replay_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->fps = 30;
+    o->width = 1280;
+    o->height = 720;
+    o->camera = KX_CAM_SIDE;
+    o->from = NAN;
+    o->to = NAN;
+    o->leg = 1;
+    o->hud = 1;
+}
 
 /*
 ** Renders RUN_DIR (or o->from..o->to of it) to an H.264 MP4.  Returns an

@@ -1,6 +1,7 @@
 #!/bin/sh
 # Issue 11, item 4: `cmake --install` into a temporary prefix; the installed
-# kneexo runs from another folder and reads the installed data folder (shown
+# kneexo runs from another folder, draws a still through its installed
+# render module, and reads the installed data folder (shown
 # by taking the installed model file away: the refusal names it); a 20-line
 # C program is built through pkg-config against the installed libkneexo and
 # loads the model, solves the kinematics at 30 degrees and computes one
@@ -20,6 +21,7 @@ PC=$(find "$P" -name kneexo.pc | head -1)
 [ -n "$PC" ] && ok || bad "no kneexo.pc installed"
 LIBDIR=$(dirname "$(dirname "$PC")")
 [ -e "$LIBDIR/libkneexo.so" ] && ok || bad "no libkneexo.so in $LIBDIR"
+[ -e "$LIBDIR/kneexo/kneexo-render.so" ] && ok || bad "no render module in $LIBDIR/kneexo"
 # No header of the library includes Bullet's (Bullet stays private).
 grep -l 'include <\(btBullet\|Bullet\|LinearMath\|assimp\|yaml\.h\|png\.h\|cjson\)' "$P/include/kneexo/"*.h >"$TMP/leak" && bad "public headers include private libraries: $(cat "$TMP/leak")" || ok
 
@@ -30,6 +32,12 @@ cp sessions/examples/paper.yaml "$TMP/elsewhere/"
 (cd "$TMP/elsewhere" && "$P/bin/kneexo" run paper.yaml --out runs --quiet) >"$TMP/out" 2>"$TMP/err" && ok || bad "installed run: $(head -c 300 "$TMP/err")"
 RUN="$TMP/elsewhere/runs/$(runs_in "$TMP/elsewhere/runs" 2>/dev/null | head -1)"
 expect_rc 0 "$KX" compare "$RUN" tests/golden/paper
+# a still from the installed binary: it finds its render module in
+# $P/lib/kneexo (none beside it in bin/)
+[ ! -e "$P/bin/kneexo-render.so" ] && ok || bad "the module was installed in bin/"
+(cd "$TMP/elsewhere" && LD_DEBUG=libs "$P/bin/kneexo" snapshot "$RUN" --t 1.0 --size 160x120 --out still.png) >"$TMP/out" 2>"$TMP/err" && ok || bad "installed snapshot: $(grep -v '^ *[0-9]*:' "$TMP/err" | head -c 300)"
+[ -s "$TMP/elsewhere/still.png" ] && ok || bad "installed snapshot wrote no still"
+grep -q "$P/bin/\.\./${LIBDIR#"$P"/}/kneexo/kneexo-render\.so" "$TMP/err" && ok || bad "the installed kneexo did not load $LIBDIR/kneexo/kneexo-render.so"
 mv "$P/share/kneexo/kneexo-model.yaml" "$TMP/model.yaml"
 (cd "$TMP/elsewhere" && "$P/bin/kneexo" model) >"$TMP/out" 2>"$TMP/err"; rc=$?
 [ "$rc" = 2 ] && grep -q "$P/share/kneexo" "$TMP/err" && ok || bad "installed kneexo does not read $P/share/kneexo (exit $rc: $(head -c 300 "$TMP/err"))"

@@ -2,6 +2,7 @@
 ** kx_live_window — the live session's window (plain Xlib, no GL context:
 ** the frames are drawn by OSMesa through kx_render and shown with
 ** XPutImage), showing a live session (sessions/kx_live.h) as it runs.
+** Part of the render module (kx_render_module.h): only it links X11.
 */
 #ifndef KX_LIVE_WINDOW_H_
 #define KX_LIVE_WINDOW_H_
@@ -18,11 +19,8 @@ typedef struct kx_live_window_opts {
     int quiet;                         /* no frame statistics on stdout */
 } kx_live_window_opts;
 
-/*
-** Parses a window size "WxH" (both even, 320..4096 by 240..4096, `--size`)
-** into *w, *h.  Returns 0, or -1 with the reason.
-*/
-int kx_live_window_size(const char *arg, int *w, int *h, char *err, size_t errsz);
+/* The window's size "WxH" (`--size`, $KX_LIVE_SIZE): kx_arg_window_size
+** (io/kx_args.h), so app/ checks the flag without loading the module. */
 
 /*
 ** Checks the window's test settings from the environment (o->w, o->h set

@@ -53,7 +53,7 @@
 **       FILE: PNG, or a plain PPM (P3, one pixel a line) when FILE ends in
 **       ".ppm".  A line "kneexo live: screenshot T s: FILE (WxH, HUD panel
 **       X0 Y0 X1 Y1)" goes to stderr.
-**   KX_LIVE_SIZE="WxH"   the window's size when kx_live_window_size was not
+**   KX_LIVE_SIZE="WxH"   the window's size when `--size` was not
 **       called (`--size`).
 */
 #define _POSIX_C_SOURCE 200809L      /* clock_gettime, nanosleep, strdup, strtok_r */
@@ -61,7 +61,7 @@
 #include "kx_live_window.h"
 #include "kx_args.h"
 
-#include "kx_cmd.h"
+#include "kx_base.h"       /* KX_EXIT_* */
 #include "kx_control.h"
 #include "kx_hud.h"
 #include "kx_kin.h"
@@ -96,19 +96,6 @@
 #define SPEED_STEP 1.05
 #define RANGE_STEP_DEG 5.0
 
-int kx_live_window_size(const char *arg, int *w_out, int *h_out, char *err, size_t errsz)
-{
-    int w, h;
-    if (kx_arg_size("--size", arg, 240, 4096, &w, &h, err, errsz) != 0) return -1;
-    if (w < 320 || w % 2 || h % 2) {
-        snprintf(err, errsz, "--size %s: width 320..4096 and height 240..4096, both even", arg);
-        return -1;
-    }
-    *w_out = w;
-    *h_out = h;
-    return 0;
-}
-
 static void no_display_msg(char *err, size_t errsz)
 {
     const char *d = getenv("DISPLAY");
@@ -133,7 +120,7 @@ int kx_live_window_probe(kx_live_window_opts *o, char *err, size_t errsz)
     const char *e = getenv("KX_LIVE_SIZE");
     if (!o->w && e && *e) {
         char m[300];
-        if (kx_live_window_size(e, &o->w, &o->h, m, sizeof m) != 0) {
+        if (kx_arg_window_size(e, &o->w, &o->h, m, sizeof m) != 0) {
             snprintf(err, errsz, "$KX_LIVE_SIZE: %s", m);
             return -1;
         }
@@ -1183,7 +1170,7 @@ static int window(win *W, kx_live *L, const kx_live_window_opts *o, char *msg, s
     char err[1200];
     const char *env_size = getenv("KX_LIVE_SIZE");
     if (!o->w && env_size && *env_size) {
-        if (kx_live_window_size(env_size, &W->w, &W->h, err, sizeof err) != 0) {
+        if (kx_arg_window_size(env_size, &W->w, &W->h, err, sizeof err) != 0) {
             snprintf(msg, msgsz, "$KX_LIVE_SIZE: %s", err);
             return KX_EXIT_USAGE;
         }
