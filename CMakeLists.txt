@@ -105,7 +105,12 @@ set_target_properties(kxrender_module PROPERTIES OUTPUT_NAME kneexo-render PREFI
   LINKER_LANGUAGE CXX LINK_DEPENDS ${CMAKE_SOURCE_DIR}/render/module.map)
 target_link_libraries(kxrender_module PRIVATE kxrender)
 target_link_options(kxrender_module PRIVATE
-  -Wl,--version-script=${CMAKE_SOURCE_DIR}/render/module.map -Wl,--no-undefined)
+  -Wl,--version-script=${CMAKE_SOURCE_DIR}/render/module.map)
+# Every symbol resolved at link time (clang does not link the sanitizer
+# runtime into shared objects, so not there).
+if(NOT KX_SANITIZE OR CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  target_link_options(kxrender_module PRIVATE -Wl,--no-undefined)
+endif()
 
 # report: compare and goldens, plots (gnuplot), the HTML report (issue 15):
 # its page script and style sheet are compiled in as C strings by
