@@ -16,8 +16,7 @@
 #include "kx_signal.h"
 #include "kx_assets.h"
 #include "kx_model_file.h"
-#include "kx_render.h"
-#include "kx_replay.h"
+#include "kx_render_load.h"
 
 #include <errno.h>
 #include <math.h>
@@ -155,7 +154,9 @@ int kx_cmd_run(int argc, char **argv)
         o.progress = !quiet && isatty(2);
         o.interrupt = &kx_signal_caught;
         char path[KX_PATH_MAX];
-        int vr = kx_replay_video(dir, &o, path, sizeof path, err, sizeof err);
+        const kx_render_api *api = kx_render_load(err, sizeof err);
+        int vr = api ? api->replay_video(dir, &o, path, sizeof path, err, sizeof err)
+                     : KX_EXIT_INTERNAL;
         if (vr != KX_EXIT_OK) {
             kx_session_free(&s);
             return kx_cmd_fail("run", vr, err);

@@ -13,7 +13,10 @@
 ** longer interval is refused before anything is drawn. */
 #define KX_REPLAY_MAX_FRAMES 1000000
 
+#include <math.h>
 #include <stddef.h>
+#include <string.h>
+#include "kx_base.h"
 
 typedef struct kx_replay_stats {
     long frames;             /* frames written */
@@ -39,8 +42,20 @@ typedef struct kx_replay_opts {
                              ** frame, no video, return 128 + it; NULL: none */
 } kx_replay_opts;
 
-/* 30 fps, 1280x720, side camera, the whole run, leg and HUD on, no progress. */
-void kx_replay_opts_default(kx_replay_opts *o);
+/* 30 fps, 1280x720, side camera, the whole run, leg and HUD on, no progress.
+** Inline: app/ fills the options before it loads the render module. */
+static inline void kx_replay_opts_default(kx_replay_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->fps = 30;
+    o->width = 1280;
+    o->height = 720;
+    o->camera = KX_CAM_SIDE;
+    o->from = NAN;
+    o->to = NAN;
+    o->leg = 1;
+    o->hud = 1;
+}
 
 /*
 ** Renders RUN_DIR (or o->from..o->to of it) to an H.264 MP4.  Returns an
