@@ -43,6 +43,9 @@ struct kx_runner {
     int status;
     int state;
     double t_stop, t_hold_end;
+    /* a knee excursion at the force limit in progress (see kx_runner.h) */
+    int exc_on, exc_phase;
+    double exc_t0, exc_peak, exc_peak_t, exc_peak_knee, exc_peak_cmd;
     char cause[520];
     int operator_stop;      /* 1: stopped on request (live "stop") */
     char op_command[200];   /* the request's text */
@@ -253,6 +256,48 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
     return 0;
 }
 
+/* Logs the knee excursion in progress, ending at t. */
+static int excursion_end(kx_runner *r, double t, char *err, size_t errsz)
+{
+    char detail[300];
+    r->exc_on = 0;
+    snprintf(detail, sizeof detail, "measured knee %.2f deg from the command (knee %.2f deg, "
+             "command %.2f deg) at %.4f s with |F| at the %.1f N limit; from %.4f s to %.4f s "
+             "(threshold %.1f deg)", r->exc_peak / DEG, r->exc_peak_knee / DEG,
+             r->exc_peak_cmd / DEG, r->exc_peak_t, r->s->limits.force_max, r->exc_t0, t,
+             KX_RUN_EXCURSION_DEG);
+    if (r->sink.event &&
+        r->sink.event(r->sink.ud, t, "knee_excursion", r->exc_phase, detail, err, errsz) != 0)
+        return -1;
+    return 0;
+}
+
+/* The excursion monitor for the step at t (see kx_runner.h). */
+static int excursion_step(kx_runner *r, double t, int ph, int saturated, double knee,
+                          double cmd, char *err, size_t errsz)
+{
+    double e = fabs(knee - cmd), thr = KX_RUN_EXCURSION_DEG * DEG;
+    if (!r->exc_on) {
+        if (saturated && e > thr) {
+            r->exc_on = 1;
+            r->exc_phase = ph;
+            r->exc_t0 = t;
+            r->exc_peak = -1;
+        } else {
+            return 0;
+        }
+    } else if (!saturated || e < 0.5 * thr) {
+        return excursion_end(r, t, err, errsz);
+    }
+    if (e > r->exc_peak) {
+        r->exc_peak = e;
+        r->exc_peak_t = t;
+        r->exc_peak_knee = knee;
+        r->exc_peak_cmd = cmd;
+    }
+    return 0;
+}
+
 static int emit_events_until(kx_runner *r, double t, char *err, size_t errsz)
 {
     int n;
@@ -427,6 +472,13 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                 return r->status;
             }
         }
+        if (excursion_step(r, t, ph, so.saturated ||
+                           fabs(so.actuator_force) >= L->force_max * (1 - 1e-9),
+                           so.knee, ms.theta, err, errsz) != 0) {
+            if (io_failure) *io_failure = 1;
+            r->status = KX_RUN_FAILED;
+            return r->status;
+        }
         int state = r->state;
         if (state == ST_STOPPING && t >= r->t_stop + KX_RUN_STOP_S + dt) {
             r->state = state = ST_HELD;
@@ -544,6 +596,11 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
     double t_fin = (double)(r->k - 1) * dt;
     r->fallbacks = kx_sim_fallbacks(r->sim);
     if (r->status == KX_RUN_COMPLETE && emit_events_until(r, t_fin + 1.0, err, errsz) != 0) {
+        if (io_failure) *io_failure = 1;
+        r->status = KX_RUN_FAILED;
+        return r->status;
+    }
+    if (r->exc_on && excursion_end(r, t_fin, err, errsz) != 0) {
         if (io_failure) *io_failure = 1;
         r->status = KX_RUN_FAILED;
         return r->status;

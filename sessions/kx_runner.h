@@ -19,6 +19,13 @@
 ** force limit, the motor stays at its limit and the log shows the knee
 ** yielding.
 **
+** Knee excursion (every step from t = 0): while the motor is saturated (|F|
+** at the force limit) and the measured knee is more than
+** KX_RUN_EXCURSION_DEG from the command, the knee is not where the device
+** says; the interval is one knee_excursion event, logged when it ends (the
+** error back under half the threshold, the motor off its limit, or the run's
+** end) with its start, its peak error and the peak's time.
+**
 ** Memory is constant in session length: samples go to the sink as they are
 ** made, summaries are running sums.
 */
@@ -33,6 +40,7 @@
 
 #define KX_RUN_STOP_S 0.25        /* controlled stop: rest within, s */
 #define KX_RUN_HOLD_S 0.5         /* then hold, s, before the run ends */
+#define KX_RUN_EXCURSION_DEG 2.0  /* |knee - command| at the force limit, deg */
 
 /* Bullet-vs-reference channels of the validation. */
 enum { KX_VAL_FORCE, KX_VAL_BX, KX_VAL_BY, KX_VAL_IX, KX_VAL_IY, KX_NVAL };

@@ -17,6 +17,9 @@ typedef struct cap {
     double t_prev;
     int monotone;
     int events, safety, end;
+    int excursions;             /* knee_excursion events */
+    double exc_t, exc_deg;      /* the last one's time and size (from its detail) */
+    double max_sat_err;         /* max |knee - cmd| over samples with |F| at 1200 N */
     double max_state_force;     /* |F| after the stop */
     double knee_at_stop, knee_min_after;
     int stopped_seen;
@@ -31,6 +34,8 @@ static int on_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
     c->t_prev = s->t;
     c->n++;
     c->last_hip_vel = s->hip_vel;
+    if (fabs(fabs(s->force) - 1200.0) < 1e-6 && fabs(s->knee - s->knee_cmd) > c->max_sat_err)
+        c->max_sat_err = fabs(s->knee - s->knee_cmd);
     if (fabs(s->hip_vel) > c->hip_vel_max) c->hip_vel_max = fabs(s->hip_vel);
     if (s->state == 2) {
         if (!c->stopped_seen) { c->stopped_seen = 1; c->knee_at_stop = s->knee; c->knee_min_after = s->knee; }
@@ -46,6 +51,12 @@ static int on_event(void *ud, double t, const char *kind, int phase,
     (void)t; (void)phase; (void)detail; (void)err; (void)errsz;
     cap *c = ud;
     c->events++;
+    if (!strcmp(kind, "knee_excursion")) {
+        c->excursions++;
+        c->exc_t = t;
+        c->exc_deg = strtod(detail + strlen("measured knee "), NULL);
+        CHECK(strncmp(detail, "measured knee ", 14) == 0);
+    }
     if (!strcmp(kind, "safety_stop")) c->safety++;
     if (!strcmp(kind, "end")) c->end++;
     return 0;
@@ -104,6 +115,7 @@ static void paper_case(int limb)
         CHECK(c.n == 561);                        /* 0 .. 2.8 s at 200 Hz */
         CHECK(c.monotone);
         CHECK(c.safety == 0 && c.end == 1);
+        CHECK(c.excursions == 0);
         CHECK(u->val_n == 561);
         CHECK(u->peak_force > 1.0);
     }
@@ -171,6 +183,15 @@ static void safety_stop(void)
         CHECK(c.stopped_seen);
         CHECK(fabs(c.max_state_force - 1200.0) < 1e-6);
         CHECK(c.knee_min_after < c.knee_at_stop - 1.0 * DEG);
+        /* The knee's yield at the force limit is one knee_excursion event,
+        ** logged once (not per sample), its size the largest error seen at
+        ** the limit in the samples. */
+        CHECK(c.excursions == 1);
+        CHECK(c.max_sat_err > KX_RUN_EXCURSION_DEG * DEG);
+        CHECK_NEAR(c.exc_deg, c.max_sat_err / DEG, 0.2);
+        CHECK(c.exc_t > ts && c.exc_t <= kx_runner_total(r)->t1 + 1e-9);
+        printf("safety stop at %.4f s: knee excursion %.2f deg, logged at %.4f s\n", ts,
+               c.exc_deg, c.exc_t);
         /* The run ends KX_RUN_STOP_S + KX_RUN_HOLD_S after the stop. */
         CHECK_NEAR(kx_runner_total(r)->t1, ts + KX_RUN_STOP_S + KX_RUN_HOLD_S, 0.02);
     }
