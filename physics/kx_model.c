@@ -2,6 +2,7 @@
 ** kx_model — building the immutable mechanism model for a patient.
 */
 #include "kx_model.h"
+#include "kx_clear.h"
 #include "kx_bounds.h"
 #include "kx_kin.h"
 
@@ -216,5 +217,15 @@ int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
         return -1;
     }
     memcpy(out->ref_pose, p.q, sizeof out->ref_pose);
+
+    /* The linkage must not interfere with itself at the patient's size
+    ** (kx_clear.h) anywhere in the device's knee range. */
+    if (kx_clear_check(out, out->limits.knee_min, out->limits.knee_max,
+                       KX_MODEL_CLEAR_STEP, NULL, msg, sizeof msg) != 0) {
+        snprintf(err, errsz, "patient height %.3g m: %s; this height is not supported "
+                 "by the device's geometry (README: patient scaling)", pt->height, msg);
+        kx_model_free(out);
+        return -1;
+    }
     return 0;
 }

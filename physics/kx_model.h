@@ -123,11 +123,16 @@ typedef struct kx_model {
     double ref_pose[7];              /* assembly at knee 0: phi1,S1,phi3,phi4,phi5,phi6,phi7 */
 } kx_model;
 
+/* Knee-angle step of the clearance check at build time, rad (0.5 deg). */
+#define KX_MODEL_CLEAR_STEP (0.5 * 3.14159265358979323846 / 180.0)
+
 /*
 ** Builds the model for a patient from the spec and the element meshes
 ** (element frames, canonical geometry, metres).  Copies the meshes.
 ** Returns 0, or -1 with the reason in err (bad mesh, patient out of range,
-** geometry that does not assemble).  Free with kx_model_free.
+** geometry that does not assemble, a linkage that interferes with itself at
+** the patient's size: kx_clear_check over the knee limits).  Free with
+** kx_model_free.
 */
 int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
                    const kx_patient *patient, kx_model *out,

@@ -83,6 +83,7 @@ struct kx_render {
     gl_mesh legm[NLEG];
     long tri_body, tri_leg;
     double floor_y;
+    double tibia_end;             /* the drawn tibia's distal end, m along its x */
     double view[KX_NCAM][16], proj[16];
     double eye_dist[KX_NCAM];
 };
@@ -410,6 +411,31 @@ static int build_leg(kx_render *r)
     return rc;
 }
 
+/*
+** The tibia (element 7) drawn to the patient's size: its mesh is the 1.70 m
+** patient's (433 mm, ending just below the ankle of a 0.246 h shank), which
+** would go through the floor of a short patient.  Past the knee joint's eyes
+** (x > TIBIA_KEEP) the mesh is mapped linearly so that its distal end scales
+** with the shank (Winter 0.246 h, the model's shank_factor), x_end h / 1.70.
+** Drawing only: the physics keeps the model's element 7.
+*/
+#define TIBIA_KEEP 0.06
+static double tibia_to_patient(kx_mesh *t, double h)
+{
+    double xmax = -INFINITY;
+    for (int i = 0; i < t->nvert; i++)
+        if (t->vert[3 * i] > xmax) xmax = t->vert[3 * i];
+    if (!(xmax > TIBIA_KEEP)) return xmax;
+    double end = xmax * h / 1.70;
+    if (end < TIBIA_KEEP + 0.01) end = TIBIA_KEEP + 0.01;
+    double s = (end - TIBIA_KEEP) / (xmax - TIBIA_KEEP);
+    for (int i = 0; i < t->nvert; i++) {
+        double *x = &t->vert[3 * i];
+        if (*x > TIBIA_KEEP) *x = TIBIA_KEEP + (*x - TIBIA_KEEP) * s;
+    }
+    return end;
+}
+
 /* ---- cameras ---- */
 
 static void setup_cameras(kx_render *r)
@@ -557,7 +583,19 @@ int kx_render_create(int w, int h, const kx_model *m, kx_render **out,
     const char *env = getenv("KX_RENDER_MSAA");
     if (env) setup_fbo(r, atoi(env));
     for (int i = 0; i < KX_NBODY; i++) {
-        if (upload(&m->mesh[i], 35, &r->body[i]) != 0) {
+        kx_mesh tib = { 0, 0, NULL, NULL };
+        char msg[128];
+        if (i == 7) {
+            if (kx_mesh_copy(&tib, &m->mesh[i], msg, sizeof msg) != 0) {
+                snprintf(err, errsz, "render: %s", msg);
+                kx_render_destroy(r);
+                return -1;
+            }
+            r->tibia_end = tibia_to_patient(&tib, m->patient.height);
+        }
+        int up = upload(i == 7 ? &tib : &m->mesh[i], 35, &r->body[i]);
+        kx_mesh_free(&tib);
+        if (up != 0) {
             snprintf(err, errsz, "render: out of memory preparing mesh %s", kx_body_name[i]);
             kx_render_destroy(r);
             return -1;
@@ -623,6 +661,7 @@ long kx_render_triangles(const kx_render *r)
 }
 
 double kx_render_floor_y(const kx_render *r) { return r->floor_y; }
+double kx_render_tibia_end(const kx_render *r) { return r->tibia_end; }
 
 void kx_render_view_proj(const kx_render *r, int camera, double vp[16])
 {

@@ -77,5 +77,8 @@ long kx_render_triangles(const kx_render *r);
 
 /* The floor's height (y, m) in the thigh frame. */
 double kx_render_floor_y(const kx_render *r);
+/* The drawn tibia's distal end, m along element 7's x from H: the mesh's
+** end scaled with the patient's shank (h / 1.70; 433 mm at 1.70 m). */
+double kx_render_tibia_end(const kx_render *r);
 
 #endif

@@ -19,8 +19,15 @@ int kx_session_prepare(kx_session *s, char *err, size_t errsz)
     }
     if (kx_script_load_thigh(&s->script, kx_assets_dir(), err, errsz) != 0) return -1;
     if (kx_assets_build_model(NULL, &s->spec, &s->script.patient, &s->model,
-                                 err, errsz) != 0)
+                                 msg, sizeof msg) != 0) {
+        /* the script's patient (e.g. a size whose linkage interferes with
+        ** itself): said at the script's patient: mapping */
+        if (s->script.ptq.where[0])
+            snprintf(err, errsz, "%s: patient: %s", s->script.ptq.where, msg);
+        else
+            snprintf(err, errsz, "%s", msg);
         return -1;
+    }
     s->have_model = 1;
     if (kx_script_check(&s->script, &s->model, &s->curve, err, errsz) != 0) return -1;
     if (kx_motion_build(&s->script, &s->curve, &s->motion, msg, sizeof msg) != 0) {

@@ -108,8 +108,52 @@ static long hud_pixels(const kx_render *r, const kx_hud *hud)
     return n;
 }
 
+/* Issue 10, item 14: the tibia is drawn to the patient's size, above the
+** floor at full extension for the shortest and tallest supported patients
+** (the mesh's 433 mm tibia went through a 1.20 m patient's floor). */
+static double knee_y_of(const kx_model *m)
+{
+#undef H
+    double y = m->geom.H[1];
+#define H 360
+    return y;
+}
+
+static void tibia_sizes(void)
+{
+    static const double hs[] = { 1.34, 1.70, 2.20 };
+    for (size_t i = 0; i < sizeof hs / sizeof hs[0]; i++) {
+        kx_patient pt = { hs[i], 72, 0 };
+        kx_model m;
+        char err[1024];
+        if (kx_assets_load_model(NULL, &pt, NULL, &m, err, sizeof err) != 0) {
+            fprintf(stderr, "test_render: %.2f m: %s\n", hs[i], err);
+            CHECK(0);
+            continue;
+        }
+        kx_render *r;
+        if (kx_render_create(64, 48, &m, &r, err, sizeof err) != 0) {
+            fprintf(stderr, "test_render: %s\n", err);
+            CHECK(0);
+            kx_model_free(&m);
+            continue;
+        }
+        double end = kx_render_tibia_end(r), sole = 0.246 * hs[i] + 0.039 * hs[i];
+        CHECK_NEAR(end, 0.433 * hs[i] / 1.70, 1e-9);
+        /* at knee 0 the tibia hangs straight down from H: its end is above the floor */
+        double knee_y = knee_y_of(&m);
+        CHECK(knee_y - end > kx_render_floor_y(r));
+        CHECK(end < sole && end > 0.246 * hs[i]);   /* past the ankle, above the sole */
+        printf("tibia drawn %.1f mm for %.2f m (shank %.1f mm, sole %.1f mm)\n", end * 1e3,
+               hs[i], 0.246 * hs[i] * 1e3, sole * 1e3);
+        kx_render_destroy(r);
+        kx_model_free(&m);
+    }
+}
+
 int main(void)
 {
+    tibia_sizes();
     kx_model m;
     char err[1024];
     if (kx_assets_load_model(NULL, NULL, NULL, &m, err, sizeof err) != 0) {
