@@ -73,7 +73,7 @@ done
 sed 's/P-007/Q-1/' "$TMP/p40.yaml" > "$TMP/q.yaml"
 expect_rc 0 "$KX" run "$TMP/q.yaml" --out "$TMP/pat/q" --quiet
 mkdir -p "$TMP/patruns"
-for k in 40 50 45 q; do d=$(ls -d "$TMP/pat/$k"/*/); mv "$d" "$TMP/patruns/run-$k"; done
+for k in 40 50 45 q; do d="$TMP/pat/$k/$(runs_in "$TMP/pat/$k")"; mv "$d" "$TMP/patruns/run-$k"; done
 grep -q '"started_utc":	"20[0-9-]*T[0-9:]*Z"' "$TMP/patruns/run-40/run.json" && ok || bad "run.json has no started_utc"
 grep -q '"id":	"P-007"' "$TMP/patruns/run-40/run.json" && ok || bad "run.json has no patient.id"
 sed -i 's/"started_utc":	"[^"]*"/"started_utc":	"2026-03-03T09:00:00Z"/' "$TMP/patruns/run-40/run.json"
