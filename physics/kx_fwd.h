@@ -1,0 +1,81 @@
+/*
+** kx_fwd — the forward reference (issue 13): the mechanism has one degree
+** of freedom, the knee flexion theta, and obeys the reduced equation
+**
+**   M(theta) theta'' + 1/2 M'(theta) theta'^2 + V'(theta) = tau + F dS1/dtheta
+**
+** (Lagrange's equation for T = 1/2 M theta'^2, V), where from the element
+** kinematics (kx_kin, a pose solve with theta' = 1, theta'' = 0 gives the
+** partial derivatives as the rates):
+**   M(theta) = sum_i m_i |d r_ci/d theta|^2 + Izz_i (d phi_i/d theta)^2
+**   M'       = 2 sum_i m_i (d r_ci . d^2 r_ci) + 2 Izz_i (d phi_i)(d^2 phi_i)
+**   V(theta) = - sum_i m_i g . r_ci,  g = g (-sin psi, -cos psi)
+**   V'       = - sum_i m_i g . d r_ci
+** over the seven moving elements (element 7 with the limb load when it is
+** on), psi a FIXED hip flexion (the moving thigh's psi'' and psi'^2 terms
+** are not in this module).  tau is the knee torque (flexing positive, the
+** patient's), F the actuator force (N, + pushes A away from O), so F dS1/dtheta
+** is its generalized force.
+**
+** Tabulation: M, M', V, V', S1, dS1/dtheta on a uniform theta grid once per
+** model (a pose solve per evaluation is too slow), interpolated by cubic
+** Hermite segments of (M, M'), (V, V') and (S1, dS1): the M', V' and dS1 used
+** in the equation are the DERIVATIVES of the interpolants, so the
+** interpolated system conserves 1/2 M theta'^2 + V exactly when unforced,
+** and the interpolation error is O(h^4) (h = 0.1 deg: ~1e-9 relative).
+** Integration: classical RK4 at a caller-chosen step.  SI throughout.
+*/
+#ifndef KX_FWD_H
+#define KX_FWD_H
+
+#include <stddef.h>
+#include "kx_model.h"
+
+typedef struct kx_fwd_table {
+    double th0, h;               /* first grid knee angle, spacing, rad */
+    int n;                       /* grid points */
+    double psi;                  /* hip flexion the table is for, rad */
+    double *M, *dM;              /* kg m^2, kg m^2/rad */
+    double *V, *dV;              /* J, N m */
+    double *S, *dS;              /* m, m/rad */
+} kx_fwd_table;
+
+/* The coefficients at one knee angle (from the interpolants). */
+typedef struct kx_fwd_coef {
+    double M, dM, V, dV, S1, dS1;
+} kx_fwd_coef;
+
+/*
+** Tabulates over [th_lo, th_hi] (rad) with spacing about `step` (rad) for
+** the fixed hip flexion psi.  Returns 0, or -1 with the reason in err (a
+** pose out of reach, out of memory, a bad range).  Free with kx_fwd_free.
+*/
+int kx_fwd_build(const kx_model *m, double psi, double th_lo, double th_hi,
+                 double step, kx_fwd_table *t, char *err, size_t errsz);
+void kx_fwd_free(kx_fwd_table *t);
+
+/* The coefficients at theta; -1 when theta is outside the table. */
+int kx_fwd_eval(const kx_fwd_table *t, double theta, kx_fwd_coef *c);
+
+/* Mechanical energy 1/2 M theta'^2 + V (J); NAN outside the table. */
+double kx_fwd_energy(const kx_fwd_table *t, double theta, double theta_d);
+
+/* What drives the knee at (time, theta, theta'): the knee torque (N m,
+** flexing positive) and the actuator force (N). */
+typedef void (*kx_fwd_drive_fn)(void *ctx, double time, double theta,
+                                double theta_d, double *tau, double *force);
+
+/* theta'' (rad/s^2) from the equation for given tau and F; -1 outside. */
+int kx_fwd_accel(const kx_fwd_table *t, double theta, double theta_d, double tau,
+                 double force, double *theta_dd);
+
+/*
+** One RK4 step of length h from time: updates *theta, *theta_d.  drive may
+** be NULL (unforced).  Returns 0, or -1 with the reason in err when a
+** stage leaves the table.
+*/
+int kx_fwd_step(const kx_fwd_table *t, double time, double h, double *theta,
+                double *theta_d, kx_fwd_drive_fn drive, void *ctx,
+                char *err, size_t errsz);
+
+#endif
