@@ -84,6 +84,7 @@ struct kx_sim {
     long steps;
     double fmax;
     double knee_torque;  /* N m, flexing, for the next step */
+    int free_joint;      /* 1: the prismatic joint unactuated (control free) */
     double gvec[2];      /* gravity in the thigh frame, m/s^2 */
     double psi_d, psi_dd; /* the thigh's rates for the next step (0: an inertial frame) */
     double fext[KX_NBODY][2]; /* fictitious forces of the step, N */
@@ -347,6 +348,7 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
     s->steps = 0;
     s->fmax = m->limits.force_max;
     s->knee_torque = 0.0;
+    s->free_joint = 0;
     s->gvec[0] = 0.0;
     s->gvec[1] = -m->gravity;
 
@@ -593,7 +595,8 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
     }
     s->motor->setPositionTarget(s1_target, 1.0);
     s->motor->setVelocityTarget(s1_vel_target, 1.0);
-    s->motor->setMaxAppliedImpulse(s->fmax * s->dt);
+    /* free: a zero impulse bound leaves the motor row without effect */
+    s->motor->setMaxAppliedImpulse(s->free_joint ? 0.0 : s->fmax * s->dt);
     if (s->knee_torque != 0.0) {
         /* theta = -pi/2 - phi7: a flexing torque is -tau on phi7's joint */
         const Element &e7 = s->el[7];
@@ -641,7 +644,7 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
         o.s1_vel = o.qd[KX_Q_S1];
         o.knee_vel = -o.qd[KX_Q_PHI7];
         o.actuator_force = s->motor->getAppliedImpulse(0) * inv_dt;
-        o.saturated = std::fabs(o.actuator_force) >= s->fmax * (1.0 - 1e-9);
+        o.saturated = !s->free_joint && std::fabs(o.actuator_force) >= s->fmax * (1.0 - 1e-9);
         double fc[KX_SIM_NLOOP][2];
         for (int k = 0; k < KX_SIM_NLOOP; k++) {
             fc[k][0] = s->p2p[k]->getAppliedImpulse(0) * inv_dt;
@@ -748,6 +751,11 @@ void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half)
     const btMultiBody *mb = s->mb[e7.mb];
     *theta = kx_wrap_angle(-0.5 * kPi - mb->getJointPos(e7.link));
     *theta_vel_half = -mb->getJointVel(e7.link);
+}
+
+void kx_sim_set_free(kx_sim *s, int free_joint)
+{
+    if (s) s->free_joint = free_joint ? 1 : 0;
 }
 
 void kx_sim_set_force_limit(kx_sim *s, double f_max)

@@ -135,6 +135,15 @@ void kx_sim_set_hip(kx_sim *s, double psi);
 void kx_sim_set_frame(kx_sim *s, double psi, double psi_d, double psi_dd);
 void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half);
 
+/*
+** Control `free` (issue 13): with free_joint = 1 the prismatic joint is
+** unactuated from the next step on (the motor's impulse bound is 0, so its
+** force is 0 and the step's targets are ignored); Bullet integrates the
+** mechanism forward under gravity, the knee torque and the frame's forces.
+** 0 restores the position servo (give it targets from the measured state).
+*/
+void kx_sim_set_free(kx_sim *s, int free_joint);
+
 /* Sets the actuator force limit (N, > 0) from the next step on. */
 void kx_sim_set_force_limit(kx_sim *s, double f_max);
 

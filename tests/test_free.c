@@ -1,0 +1,89 @@
+/* Control `free` (issue 13): Bullet with the prismatic joint unactuated
+** against the forward reference (kx_fwd), the issue's free swing: released
+** at rest at 60 degrees flexion, limb load, the passive model (Riener &
+** Edrich 1999) with damping 2 N m s/rad, 10 s: knee within 0.05 degrees. */
+#include "kx_test.h"
+#include "kx_fwd.h"
+#include "kx_kin.h"
+#include "kx_patient.h"
+#include "kx_sim.h"
+#include "kx_assets.h"
+
+#include <string.h>
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+static char err[512];
+static kx_patient_spec pat;
+
+static void passive_drive(void *ctx, double time, double theta, double theta_d,
+                          double *tau, double *force)
+{
+    (void)ctx; (void)time;
+    *tau = kx_patient_passive(&pat, 1.0, theta, theta_d);
+    *force = 0.0;
+}
+
+int main(void)
+{
+    kx_model m;
+    kx_patient pl = { 1.70, 72.0, 1 };
+    if (kx_assets_load_model(NULL, &pl, NULL, &m, err, sizeof err) != 0) {
+        fprintf(stderr, "setup: %s\n", err);
+        return 1;
+    }
+    memset(&pat, 0, sizeof pat);
+    pat.passive_model = KX_PASSIVE_RIENER1999;
+    pat.damping = 2.0;
+    pat.v0[KX_PAT_SCALE] = 1.0;
+
+    kx_fwd_table t;
+    CHECK(kx_fwd_build(&m, 0.0, m.limits.knee_min - 10 * DEG, m.limits.knee_max,
+                       0.1 * DEG, &t, err, sizeof err) == 0);
+    kx_pose rest;
+    CHECK(kx_kin_solve_knee(&m, 60 * DEG, NULL, &rest, err, sizeof err) == 0);
+    /* Bullet's state holds the rates at t0 - dt/2: those of the released
+    ** motion, theta'(-dt/2) = theta'(0) - theta''(0) dt/2, from the forward
+    ** equation (rates 0 there would be a first-order start error). */
+    double a0, dt = m.solver.dt;
+    CHECK(kx_fwd_accel(&t, 60 * DEG, 0.0, kx_patient_passive(&pat, 1.0, 60 * DEG, 0.0),
+                       0.0, &a0) == 0);
+    kx_pose half = rest;
+    CHECK(kx_kin_rates_knee(&m, &half, -0.5 * a0 * dt, 0.0, err, sizeof err) == 0);
+    kx_sim *s = NULL;
+    CHECK(kx_sim_create(&m, 0.0, &rest, &half, &s, err, sizeof err) == 0);
+    if (!s) { fprintf(stderr, "%s\n", err); return 1; }
+    kx_sim_set_free(s, 1);
+
+    double th = 60 * DEG, w = 0, maxe = 0, maxf = 0;
+    double thmin = th, vprev = -1.5 * a0 * dt;   /* theta'(-3dt/2) */
+    int sub = 10, nsteps = (int)(10.0 / dt + 0.5);
+    for (int n = 0; n <= nsteps; n++) {
+        double tb, vhalf;
+        kx_sim_knee_now(s, &tb, &vhalf);
+        /* the rate at t_n extrapolated from the half steps (as the runner) */
+        double vnow = 1.5 * vhalf - 0.5 * vprev;
+        vprev = vhalf;
+        kx_sim_set_knee_torque(s, kx_patient_passive(&pat, 1.0, tb, vnow));
+        kx_sim_out o;
+        CHECK(kx_sim_step(s, 0.0, 0.0, &o, err, sizeof err) == 0);
+        double e = fabs(o.knee - th);
+        if (e > maxe) maxe = e;
+        if (fabs(o.actuator_force) > maxf) maxf = fabs(o.actuator_force);
+        if (th < thmin) thmin = th;
+        for (int k = 0; k < sub; k++)
+            CHECK(kx_fwd_step(&t, n * dt + k * dt / sub, dt / sub, &th, &w,
+                              passive_drive, NULL, err, sizeof err) == 0);
+    }
+    printf("free swing from 60 deg, 10 s: reference lowest %.3f deg, end %.3f deg; "
+           "Bullet within %.4f deg; actuator force max %.3g N\n",
+           thmin / DEG, th / DEG, maxe / DEG, maxf);
+    CHECK(maxe < 0.05 * DEG);
+    CHECK(maxf == 0.0);
+    CHECK(thmin < 0.0 && thmin > -5 * DEG);     /* the issue: swings to about -2.5 */
+    CHECK(fabs(th - 9 * DEG) < 1.5 * DEG);      /* and settles near 9 */
+    kx_sim_destroy(s);
+    kx_fwd_free(&t);
+    kx_model_free(&m);
+    return TEST_DONE();
+}
