@@ -14,9 +14,11 @@
 #define NB -1, 0.0, 0.0      /* no bounds of its own */
 
 /* Sections in the order they are documented. */
-static const char *const sections[] = { "", "patient", "device", "output", "phases" };
+static const char *const sections[] = { "", "patient", "device", "output", "initial",
+                                        "phases" };
 static const char *const section_title[] = { "Top level", "`patient`", "`device`",
-                                             "`output`", "`phases` (each item)" };
+                                             "`output`", "`initial` (control free)",
+                                             "`phases` (each item)" };
 #define NSECTIONS (sizeof sections / sizeof sections[0])
 
 static const kx_key table[] = {
@@ -39,6 +41,12 @@ static const kx_key table[] = {
       "kx_script.phases" },
     { "", "thigh", KX_KEY_MAPPING, "", NB, 0, 0, "fixed, vertical",
       "`{motion: fixed | curve, hip_deg}` (issue 12), see below", "kx_script.ptq.thigh" },
+    { "", "control", KX_KEY_STRING, "", NB, 0, 0, "`position`",
+      "`position` (the servo follows the command) or `free` (no actuator force: the knee "
+      "moves under gravity and the patient's torques; a stop brakes the drive to a position "
+      "hold), session level; see *Control* below", "kx_script.control" },
+    { "", "initial", KX_KEY_MAPPING, "", NB, 0, 0, "the command's start",
+      "the released state, `control: free` only", "kx_script.initial_knee, initial_knee_vel" },
     /* ---- patient ---- */
     { "patient", "height_m", KX_KEY_NUMBER, "m", KX_BOUND_HEIGHT_M, 0, 0, 0, 1.70,
       "1.70 (the model's `patient_default`)", NULL, "patient.height (m)" },
@@ -84,6 +92,11 @@ static const kx_key table[] = {
     { "output", "log_rate_hz", KX_KEY_NUMBER, "Hz", KX_BOUND_LOG_RATE_HZ, 0, 0, 0, 200,
       "200", "rows per second in `samples.csv`; must divide the physics rate "
       "(400 Hz at the default 2.5 ms step: 400, 200, 100, 80, 50, …)", "output.log_rate_hz" },
+    /* ---- initial ---- */
+    { "initial", "knee_deg", KX_KEY_NUMBER, "deg", -1, -180.0, 180.0, REQ, 0, "—",
+      "inside the device's `knee_range_deg`", "kx_script.initial_knee (rad)" },
+    { "initial", "knee_vel_deg_s", KX_KEY_NUMBER, "deg/s", -1, -3600.0, 3600.0, 0, 0.0, "0",
+      "at most the device's `max_knee_velocity_deg_s`", "kx_script.initial_knee_vel (rad/s)" },
     /* ---- phases ---- */
     { "phases", "name", KX_KEY_STRING, "", NB, 0, 0, "`phase N` (N from 1)",
       "not empty, at most 128 bytes", "phases[i].name" },

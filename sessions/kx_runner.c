@@ -7,6 +7,7 @@
 #include "kx_kin.h"
 #include "kx_patient.h"
 #include "kx_ref.h"
+#include "kx_fwd.h"
 #include "kx_thigh.h"
 
 #include <math.h>
@@ -69,7 +70,32 @@ struct kx_runner {
     unsigned long next_rev;
     int next_have;
     const volatile int *interrupt;
+    /* control free (issue 13): the forward reference beside Bullet */
+    int free_on;                      /* 1: the session is in control free */
+    int hold;                         /* 1: stopped in free: the drive holds its position */
+    double hold_s1;                   /* m, the held stroke */
+    kx_fwd_table fwd;
+    double fwd_th, fwd_w;             /* the forward reference's knee at t_n, rad, rad/s */
+    double fwd_extra;                 /* N m, voluntary + resistance (on the command) this step */
 };
+
+/* The forward reference's knee torque: the passive model on its own state
+** plus this step's voluntary and resistance torques (they act on the command). */
+static void fwd_drive(void *ctx, double time, double theta, double theta_d,
+                      double *tau, double *force)
+{
+    (void)time;
+    const kx_runner *r = ctx;
+    double scale = 1.0;
+    if (r->pat_on) {
+        double v[KX_PAT_NCHAN];
+        kx_patient_values(&r->pat.spec, time, v);
+        scale = v[KX_PAT_SCALE];
+    }
+    *tau = (r->pat_on ? kx_patient_passive(&r->pat.spec, scale, theta, theta_d) : 0.0) +
+           r->fwd_extra;
+    *force = 0.0;
+}
 
 /* Before the Bullet step at t: the thigh's frame and the patient's torques,
 ** applied to Bullet. */
@@ -165,6 +191,52 @@ static int command_pose(kx_runner *r, double t, double *q, kx_pose *p,
     return 0;
 }
 
+/*
+** Control free: the released state at t0 (the script's `initial:`, else the
+** command's), the forward table, and Bullet's start (positions at t0, rates
+** at t0 - dt/2 from the forward equation: theta' - theta'' dt/2).
+*/
+static int free_start(kx_runner *r, double t0, kx_pose *p0, kx_pose *ph, double *a0,
+                      char *err, size_t errsz)
+{
+    const kx_script *s = r->s;
+    const kx_model *m = r->m;
+    kx_motion_sample c;
+    kx_motion_eval(r->mo, t0, &c);
+    double th = s->initial_given ? s->initial_knee : c.theta;
+    double w = s->initial_given ? s->initial_knee_vel : c.theta_d;
+    /* the table spans the device's range and 5 degrees beyond (the monitor
+    ** stops there), or the model's knee range when the linkage cannot */
+    double lo = s->limits.knee_min - 5.0 * DEG, hi = s->limits.knee_max + 5.0 * DEG;
+    if (kx_fwd_build(m, s->ptq.hip, lo, hi, 0.1 * DEG, &r->fwd, err, errsz) != 0 &&
+        kx_fwd_build(m, s->ptq.hip, m->limits.knee_min, m->limits.knee_max, 0.1 * DEG,
+                     &r->fwd, err, errsz) != 0)
+        return -1;
+    double tau = 0.0;
+    if (kx_patient_active(&s->ptq.spec)) {
+        kx_patient_spec ps = s->ptq.spec;
+        double v[KX_PAT_NCHAN];
+        ps.hip = s->ptq.hip;
+        kx_patient_values(&ps, t0, v);
+        tau = kx_patient_passive(&ps, v[KX_PAT_SCALE], th, w);
+    }
+    if (kx_fwd_accel(&r->fwd, th, w, tau, 0.0, a0) != 0) {
+        snprintf(err, errsz, "the initial knee %.3f deg is outside the forward table",
+                 th / DEG);
+        return -1;
+    }
+    if (kx_kin_solve_knee(m, th, NULL, p0, err, errsz) != 0 ||
+        kx_kin_rates_knee(m, p0, w, *a0, err, errsz) != 0)
+        return -1;
+    *ph = *p0;
+    if (kx_kin_rates_knee(m, ph, w - 0.5 * *a0 * r->dt, *a0, err, errsz) != 0)
+        return -1;
+    memcpy(r->cmd_q, p0->q, sizeof r->cmd_q);
+    r->fwd_th = th;
+    r->fwd_w = w;
+    return 0;
+}
+
 int kx_runner_create(const kx_model *m, const kx_script *s,
                      const kx_gait_curve *c, kx_motion *mo, double rate_hz,
                      const kx_run_sink *sink, kx_runner **out,
@@ -192,7 +264,9 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
     r->last_phase = -1;
     r->status = KX_RUN_RUNNING;
     r->state = ST_RUNNING;
-    r->k = -(long)m->solver.preroll_steps;
+    r->free_on = s->control == KX_MODE_FREE;
+    /* control free starts released at t = 0: no pre-roll */
+    r->k = r->free_on ? 0 : -(long)m->solver.preroll_steps;
 
     /* Start pose at t_start and velocities at t_start - dt/2. */
     double t0 = (double)r->k * dt;
@@ -216,6 +290,12 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
         return -1;
     }
     r->s1_n = p0.q[KX_Q_S1];
+    double a0 = 0.0;
+    if (r->free_on && free_start(r, t0, &p0, &ph, &a0, msg, sizeof msg) != 0) {
+        snprintf(err, errsz, "control free: %s", msg);
+        kx_runner_destroy(r);
+        return -1;
+    }
     if (kx_sim_create(m, t0, &p0, &ph, &r->sim, msg, sizeof msg) != 0) {
         snprintf(err, errsz, "Bullet: %s", msg);
         kx_runner_destroy(r);
@@ -248,7 +328,14 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
             return -1;
         }
         r->pat_on = 1;
+        if (r->free_on) {
+            /* the measured rate at t_n is extrapolated from the half steps:
+            ** the released motion's rate at -3dt/2 */
+            r->pat.vhalf_prev = r->fwd_w - 1.5 * a0 * dt;
+            r->pat.have_prev = 1;
+        }
     }
+    if (r->free_on) kx_sim_set_free(r->sim, 1);
     memcpy(r->ref_q, p0.q, sizeof r->ref_q);
     r->ref_have = 1;
     *out = r;
@@ -381,7 +468,34 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         }
         kx_sim_out so;
         if (r->pat_on || r->thigh.curve) patient_before_step(r, t);
-        if (kx_sim_step(r->sim, r->s1_n, (s1_next - r->s1_n) / dt, &so, msg,
+        double tgt = r->s1_n, tgt_v = (s1_next - r->s1_n) / dt;
+        if (r->free_on && r->state != ST_RUNNING && !r->hold) {
+            /* a stop in free: the drive brakes (at its force limit) to a
+            ** position hold where the slide is */
+            double thb, vhb;
+            kx_pose pb;
+            kx_sim_knee_now(r->sim, &thb, &vhb);
+            r->hold_s1 = kx_kin_solve_knee(r->m, thb, r->ref_q, &pb, msg, sizeof msg) == 0
+                         ? pb.q[KX_Q_S1] : r->s1_n;
+            r->hold = 1;
+            kx_sim_set_free(r->sim, 0);
+        }
+        if (r->hold) { tgt = r->hold_s1; tgt_v = 0.0; }
+        double f_th = r->fwd_th, f_w = r->fwd_w, f_tau = 0.0, f_acc = 0.0;
+        if (r->free_on && !r->hold) {
+            r->fwd_extra = r->pat_on ? r->pat_m.voluntary + r->pat_m.resistance : 0.0;
+            double fz;
+            fwd_drive(r, t, f_th, f_w, &f_tau, &fz);
+            kx_fwd_accel(&r->fwd, f_th, f_w, f_tau, 0.0, &f_acc);
+            for (int j = 0; j < KX_RUN_FWD_SUB; j++)
+                if (kx_fwd_step(&r->fwd, t + j * dt / KX_RUN_FWD_SUB, dt / KX_RUN_FWD_SUB,
+                                &r->fwd_th, &r->fwd_w, fwd_drive, r, msg, sizeof msg) != 0) {
+                    snprintf(err, errsz, "t = %.4f s: %s", t, msg);
+                    r->status = KX_RUN_FAILED;
+                    return r->status;
+                }
+        }
+        if (kx_sim_step(r->sim, tgt, tgt_v, &so, msg,
                         sizeof msg) != 0) {
             snprintf(err, errsz, "t = %.4f s: Bullet: %s", t, msg);
             r->status = KX_RUN_FAILED;
@@ -395,6 +509,12 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
 
         if (!have_ms || ms_rev != kx_motion_revision(r->mo))
             kx_motion_eval(r->mo, t, &ms);
+        if (r->free_on) {
+            /* control free: the "command" columns carry the forward reference */
+            ms.theta = f_th;
+            ms.theta_d = f_w;
+            ms.theta_dd = f_acc;
+        }
         int ph = ms.phase;
         if (ph < 0) ph = 0;
         if (ph >= r->nphase) ph = r->nphase - 1;
@@ -490,6 +610,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             kx_ref_out ro;
             kx_ref_load ld = { r->pat_on ? r->pat_c.total : 0.0, r->psi[0], r->psi[1],
                                r->psi[2] };
+            if (r->free_on) ld.knee_torque = f_tau;   /* the forward state's torque */
             if (kx_ref_at_knee_load(r->m, ms.theta, ms.theta_d, ms.theta_dd,
                                     r->ref_have ? r->ref_q : NULL, &ld, &pr, &ro, msg,
                                     sizeof msg) == 0) {
@@ -506,7 +627,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                     part[KX_PART_GRAVITY_INERTIA] = ro.actuator_force - c * r->pat_c.total;
                 }
                 smp.ref_patient_torque = ld.knee_torque;
-                if (state == ST_RUNNING) {
+                if (r->free_on) smp.s1_cmd = pr.q[KX_Q_S1];
+                if (state == ST_RUNNING && !r->free_on) {
                     summary_parts(&r->total, t, ro.actuator_force, part);
                     summary_parts(&r->phase[ph], t, ro.actuator_force, part);
                 }
@@ -600,6 +722,7 @@ void kx_runner_destroy(kx_runner *r)
     if (!r) return;
     if (r->sim) kx_sim_destroy(r->sim);
     if (r->pat_on) kx_patient_run_free(&r->pat);
+    kx_fwd_free(&r->fwd);
     free(r->phase);
     free(r);
 }

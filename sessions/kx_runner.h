@@ -32,6 +32,7 @@
 #include "kx_script.h"
 
 #define KX_RUN_STOP_S 0.25        /* controlled stop: rest within, s */
+#define KX_RUN_FWD_SUB 10         /* control free: RK4 steps of the forward reference per physics step */
 #define KX_RUN_HOLD_S 0.5         /* then hold, s, before the run ends */
 
 /* Bullet-vs-reference channels of the validation. */

@@ -561,6 +561,47 @@ static int note(errs *e, const char *msg)
     return e->max == 1;   /* collecting: go on counting, keep the first max */
 }
 
+/* control: position | free, and initial: {knee_deg, knee_vel_deg_s} (issue 13). */
+static int parse_control(const kx_yaml_node *root, kx_script *s, char *err, size_t errsz)
+{
+    char c[32];
+    const kx_yaml_node *v = kx_yaml_map_find(root, "control");
+    if (kx_yaml_get_string(root, "control", sizeof c - 1, "position", c, sizeof c, err, errsz))
+        return -1;
+    if (!strcmp(c, "position"))
+        s->control = KX_MODE_POSITION;
+    else if (!strcmp(c, "free"))
+        s->control = KX_MODE_FREE;
+    else
+        return kx_yaml_error(v, err, errsz, "control '%s': expected position or free "
+                             "(impedance and transparent are not implemented yet)", c);
+    const kx_yaml_node *n = kx_yaml_map_find(root, "initial");
+    if (!n)
+        return 0;
+    if (s->control != KX_MODE_FREE)
+        return kx_yaml_error(n, err, errsz, "initial: needs control: free (in position "
+                             "control the command sets the start)");
+    double k, w;
+    if (kx_yaml_expect_mapping(n, "initial", err, errsz) ||
+        kx_yaml_map_check_keys(n, kx_keys_allowed("initial"), "initial", err, errsz) ||
+        kx_keys_get_number(n, "initial", "knee_deg", 0, 0, &k, err, errsz) ||
+        kx_keys_get_number(n, "initial", "knee_vel_deg_s", 0, 0, &w, err, errsz))
+        return -1;
+    if (k * DEG < s->limits.knee_min || k * DEG > s->limits.knee_max)
+        return kx_yaml_error(kx_yaml_map_find(n, "knee_deg"), err, errsz,
+                             "knee_deg %.15g is outside the device's knee range "
+                             "[%.15g, %.15g] deg", k, s->limits.knee_min / DEG,
+                             s->limits.knee_max / DEG);
+    if (fabs(w * DEG) > s->limits.knee_vel_max)
+        return kx_yaml_error(kx_yaml_map_find(n, "knee_vel_deg_s"), err, errsz,
+                             "knee_vel_deg_s %.15g exceeds the device's knee velocity "
+                             "limit of %.15g deg/s", w, s->limits.knee_vel_max / DEG);
+    s->initial_given = 1;
+    s->initial_knee = k * DEG;
+    s->initial_knee_vel = w * DEG;
+    return 0;
+}
+
 static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_spec *spec,
                       kx_script *s, errs *E)
 {
@@ -577,6 +618,7 @@ static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_
     STEP(parse_device(root, spec, &s->limits, m, sizeof m));
     STEP(parse_gait(root, dir, s, m, sizeof m));
     STEP(kx_yaml_get_bool(root, "steady", 1, 0, &s->steady, m, sizeof m));
+    STEP(parse_control(root, s, m, sizeof m));
     STEP(parse_output(root, spec, &s->output, m, sizeof m));
     if (kx_yaml_get_sequence(root, "phases", 1, KX_SCRIPT_MAX_PHASES, &seq, m, sizeof m)) {
         note(E, m);
@@ -599,6 +641,20 @@ static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_
     if (kx_script_patient_parse(root, spec, s, m, sizeof m)) {
         note(E, m);
         return -1;
+    }
+    if (s->control == KX_MODE_FREE) {
+        /* the forward reference (kx_fwd) has neither the reflex's delay nor
+        ** the moving thigh's terms yet */
+        int gain = s->ptq.spec.v0[KX_PAT_GAIN] != 0.0;
+        for (int i = 0; i < s->ptq.spec.nstep; i++)
+            if (s->ptq.spec.step[i].v[KX_PAT_GAIN] != 0.0) gain = 1;
+        if (gain || s->ptq.thigh.curve) {
+            kx_yaml_error(kx_yaml_map_find(root, "control"), m, sizeof m,
+                          "control: free does not support %s yet (its forward reference "
+                          "lacks it)", gain ? "spasticity" : "a moving thigh (thigh.motion: curve)");
+            note(E, m);
+            return -1;
+        }
     }
     return 0;
 }

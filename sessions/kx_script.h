@@ -50,6 +50,11 @@ typedef struct kx_script_output {
     double log_rate_hz;              /* samples.csv rate, Hz */
 } kx_script_output;
 
+/* Interaction control (issue 13): position (the servo follows the
+** command; the default, today's behaviour) or free (no actuator force: the
+** knee moves under gravity and the patient's torques). */
+enum kx_control_mode { KX_MODE_POSITION, KX_MODE_FREE };
+
 typedef struct kx_script {
     char path[KX_PATH_MAX];          /* as given */
     char name[KX_SCRIPT_NAME_MAX + 1];
@@ -62,6 +67,9 @@ typedef struct kx_script {
     char gait_base[KX_PATH_MAX];     /* absolute folder a gait CSV path resolved against ("" if none) */
     char where_gait[KX_SCRIPT_WHERE_MAX]; /* location of `gait:` ("" if not given) */
     int steady;                      /* 1: start and end on the periodic cycle */
+    int control;                     /* enum kx_control_mode (session level) */
+    int initial_given;               /* 1: `initial:` was given (control free only) */
+    double initial_knee, initial_knee_vel; /* rad, rad/s: the released state */
     kx_script_output output;
     int nphases;
     kx_phase *phases;                /* nphases, owned */
