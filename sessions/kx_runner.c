@@ -627,7 +627,12 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                     part[KX_PART_GRAVITY_INERTIA] = ro.actuator_force - c * r->pat_c.total;
                 }
                 smp.ref_patient_torque = ld.knee_torque;
-                if (r->free_on) smp.s1_cmd = pr.q[KX_Q_S1];
+                if (r->free_on) {
+                    /* no actuator in the forward reference: the inverse solve at its
+                    ** state gives 0 to ~1e-6 N (its consistency, test_fwd) */
+                    smp.s1_cmd = pr.q[KX_Q_S1];
+                    ro.actuator_force = ro.actuator_power = 0.0;
+                }
                 if (state == ST_RUNNING && !r->free_on) {
                     summary_parts(&r->total, t, ro.actuator_force, part);
                     summary_parts(&r->phase[ph], t, ro.actuator_force, part);

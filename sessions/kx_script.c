@@ -573,13 +573,13 @@ static int parse_control(const kx_yaml_node *root, kx_script *s, char *err, size
     else if (!strcmp(c, "free"))
         s->control = KX_MODE_FREE;
     else
-        return kx_yaml_error(v, err, errsz, "control '%s': expected position or free "
+        return kx_yaml_error(v, err, errsz, "'%s': expected position or free "
                              "(impedance and transparent are not implemented yet)", c);
     const kx_yaml_node *n = kx_yaml_map_find(root, "initial");
     if (!n)
         return 0;
     if (s->control != KX_MODE_FREE)
-        return kx_yaml_error(n, err, errsz, "initial: needs control: free (in position "
+        return kx_yaml_error(n, err, errsz, "needs control: free (in position "
                              "control the command sets the start)");
     double k, w;
     if (kx_yaml_expect_mapping(n, "initial", err, errsz) ||
@@ -589,12 +589,12 @@ static int parse_control(const kx_yaml_node *root, kx_script *s, char *err, size
         return -1;
     if (k * DEG < s->limits.knee_min || k * DEG > s->limits.knee_max)
         return kx_yaml_error(kx_yaml_map_find(n, "knee_deg"), err, errsz,
-                             "knee_deg %.15g is outside the device's knee range "
+                             "%.15g deg is outside the device's knee range "
                              "[%.15g, %.15g] deg", k, s->limits.knee_min / DEG,
                              s->limits.knee_max / DEG);
     if (fabs(w * DEG) > s->limits.knee_vel_max)
         return kx_yaml_error(kx_yaml_map_find(n, "knee_vel_deg_s"), err, errsz,
-                             "knee_vel_deg_s %.15g exceeds the device's knee velocity "
+                             "%.15g deg/s exceeds the device's knee velocity "
                              "limit of %.15g deg/s", w, s->limits.knee_vel_max / DEG);
     s->initial_given = 1;
     s->initial_knee = k * DEG;

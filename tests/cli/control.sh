@@ -1,0 +1,40 @@
+#!/bin/sh
+# Control free (issue 13) end to end: the free-swing example runs (exit 0)
+# with no actuator force and Bullet's knee within 0.05 deg of the forward
+# reference (the knee_cmd columns in control free), swinging to about
+# -2.5 deg and settling near 9 deg; released with a fast extension it trips
+# the knee range (exit 3) and the drive holds its position; bad control keys
+# are refused with their location (exit 2).
+. "$(dirname "$0")/lib.sh"
+EX=sessions/examples
+OUT="$TMP/runs"
+
+col() { awk -F, -v n="$1" 'NR==1{for(i=1;i<=NF;i++) if($i==n) print i}' "$2"; }
+
+expect_rc 0 "$KX" validate "$EX/free_swing.yaml"
+expect_rc 0 "$KX" run "$EX/free_swing.yaml" --out "$OUT" --quiet
+S="$OUT/latest/samples.csv"
+K=$(col knee_deg "$S"); C=$(col knee_cmd_deg "$S"); F=$(col actuator_force_N "$S")
+awk -F, -v k="$K" -v c="$C" 'NR>1{d=$k-$c; if(d<0)d=-d; if(d>m)m=d} END{exit !(NR>2000 && m<0.05)}' "$S" \
+  && ok || bad "Bullet's knee not within 0.05 deg of the forward reference"
+awk -F, -v f="$F" 'NR>1 && $f+0!=0{x=1} END{exit x}' "$S" && ok || bad "an actuator force in control free"
+awk -F, -v k="$K" 'NR==2{mn=$k} NR>1{if($k<mn)mn=$k; e=$k} END{exit !(mn<-2 && mn>-3 && e>8.5 && e<9.7)}' "$S" \
+  && ok || bad "the swing does not reach about -2.5 deg and settle near 9 deg"
+grep -q '"max_knee_tracking_error_deg":' "$OUT/latest/run.json" && ok || bad "run.json lacks the tracking"
+
+# released towards extension: the knee range trips, the drive brakes to a hold
+sed 's/knee_vel_deg_s: 0/knee_vel_deg_s: -250/' "$EX/free_swing.yaml" > "$TMP/fast.yaml"
+expect_rc 3 "$KX" run "$TMP/fast.yaml" --out "$TMP/runs2" --quiet
+S2="$TMP/runs2/latest/samples.csv"
+grep -q ',safety_stop,"released","knee range' "$TMP/runs2/latest/events.csv" && ok || bad "no knee-range stop"
+P=$(col s1_mm "$S2"); ST=$(col state "$S2")
+awk -F, -v p="$P" -v s="$ST" 'NR>1 && $s==2{if(!h){h=$p}; d=$p-h; if(d<0)d=-d; if(d>m)m=d; n++} END{exit !(n>10 && m<0.01)}' "$S2" \
+  && ok || bad "the stroke is not held after the stop"
+
+printf 'session: x\ncontrol: impedance\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/imp.yaml"
+expect_rc 2 "$KX" validate "$TMP/imp.yaml"; expect_err "imp.yaml:2:10: control: 'impedance': expected position or free"
+printf 'session: x\ninitial: {knee_deg: 30}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/ini.yaml"
+expect_rc 2 "$KX" validate "$TMP/ini.yaml"; expect_err "ini.yaml:2:10: initial: needs control: free"
+printf 'session: x\ncontrol: free\ninitial: {knee_deg: 120}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/far.yaml"
+expect_rc 2 "$KX" validate "$TMP/far.yaml"; expect_err "far.yaml:3:21: initial.knee_deg: 120 deg is outside the device's knee range"
+done_tests
