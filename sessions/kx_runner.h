@@ -39,6 +39,7 @@
 #include "kx_script.h"
 
 #define KX_RUN_STOP_S 0.25        /* controlled stop: rest within, s */
+#define KX_RUN_FWD_SUB 10         /* control free: RK4 steps of the forward reference per physics step */
 #define KX_RUN_HOLD_S 0.5         /* then hold, s, before the run ends */
 #define KX_RUN_EXCURSION_DEG 2.0  /* |knee - command| at the force limit, deg */
 
