@@ -8,8 +8,8 @@
 ** Default output: RUN_DIR/report.html for one run, compare.html in the
 ** current folder for a comparison, patient-ID.html for a patient.  Prints
 ** the file written; a line of sizes and timings on stderr unless --quiet.
-** A study folder (no samples.csv, a study.json) is refused: `kneexo study`
-** does not exist yet.
+** A study folder (no samples.csv; a study.sqlite or study.json) is refused:
+** the study report is not built yet (kneexo study summary answers for now).
 */
 #include "kx_cmd.h"
 #include "kx_path.h"
@@ -108,11 +108,12 @@ int kx_cmd_report(int argc, char **argv)
         return kx_cmd_fail("report", KX_EXIT_USAGE, err);
     } else if (npos == 1) {
         int has_samples = is_file(pos[0], "samples.csv", err, sizeof err);
-        int has_study = has_samples < 0 ? -1 : is_file(pos[0], "study.json", err, sizeof err);
+        int has_study = has_samples < 0 ? -1 : is_file(pos[0], "study.sqlite", err, sizeof err);
+        if (has_study == 0) has_study = is_file(pos[0], "study.json", err, sizeof err);
         if (has_samples < 0 || has_study < 0) return kx_cmd_fail("report", KX_EXIT_USAGE, err);
         if (!has_samples && has_study) {
-            snprintf(err, sizeof err, "%s: a study folder; study reports need `kneexo study`, "
-                     "which does not exist yet", pos[0]);
+            snprintf(err, sizeof err, "%s: a study folder; the study report is not built yet "
+                     "(use `kneexo study summary` or sqlite3 on study.sqlite)", pos[0]);
             return kx_cmd_fail("report", KX_EXIT_USAGE, err);
         }
         if (!out) {

@@ -14,7 +14,7 @@ TMP=$(mktemp -d "${TMPDIR:-/tmp}/kxbrep.XXXXXX")
 trap 'rm -rf "$TMP"' EXIT
 if [ $# -gt 0 ]; then RUN=$1; else
   "$KX" run bench/session_45min.yaml --out "$TMP/runs" --quiet
-  RUN="$TMP/runs/$(ls "$TMP/runs")"
+  RUN="$TMP/runs/$(ls "$TMP/runs" | grep -vx latest)"
 fi
 echo "run: $RUN ($(($(wc -l < "$RUN/samples.csv") - 1)) samples)"
 best=""
