@@ -11,6 +11,12 @@
 ** all.  0.01 s = the largest --dt. */
 #define MIN_PHASE_S 0.01
 
+/* Interaction control (issue 13): the largest knee stiffness and damping
+** the impedance law is stable with at the default 2.5 ms step (measured,
+** README "Interaction control"), with margin. */
+#define STIFFNESS_MAX 2000.0
+#define DAMPING_MAX 100.0
+
 static const kx_bound table[KX_BOUND_COUNT] = {
     { KX_BOUND_HEIGHT_M, "a height", "m", 1.20, 2.20, KX_BOUND_CLOSED, 0 },
     { KX_BOUND_MASS_KG, "a mass", "kg", 30.0, 200.0, KX_BOUND_CLOSED, 0 },
@@ -26,6 +32,10 @@ static const kx_bound table[KX_BOUND_COUNT] = {
     { KX_BOUND_LOG_RATE_HZ, "a rate", "Hz", 1.0, 1000.0, KX_BOUND_CLOSED, 0 },
     { KX_BOUND_FPS, "a frame rate", "1/s", 1.0, 120.0, KX_BOUND_CLOSED, 1 },
     { KX_BOUND_SIZE_PX, "a size", "px", 16.0, 4096.0, KX_BOUND_CLOSED, 1 },
+    { KX_BOUND_GUIDANCE, "a guidance", "", 0.0, 1.0, KX_BOUND_CLOSED, 0 },
+    /* STIFFNESS_MAX, DAMPING_MAX: see above */
+    { KX_BOUND_STIFFNESS, "a stiffness", "N m/rad", 0.0, STIFFNESS_MAX, KX_BOUND_CLOSED, 0 },
+    { KX_BOUND_DAMPING, "a damping", "N m s/rad", 0.0, DAMPING_MAX, KX_BOUND_CLOSED, 0 },
 };
 
 const kx_bound *kx_bound_get(int id)

@@ -35,6 +35,9 @@ enum kx_bound_id {
     KX_BOUND_LOG_RATE_HZ,    /* samples.csv rows per second */
     KX_BOUND_FPS,            /* video frames per second */
     KX_BOUND_SIZE_PX,        /* video width and height, px */
+    KX_BOUND_GUIDANCE,       /* interaction control's guidance, 0..1 (issue 13) */
+    KX_BOUND_STIFFNESS,      /* its knee stiffness, N m/rad (stable at the physics step) */
+    KX_BOUND_DAMPING,        /* its knee damping, N m s/rad */
     KX_BOUND_COUNT
 };
 

@@ -85,6 +85,7 @@ struct kx_sim {
     double fmax;
     double knee_torque;  /* N m, flexing, for the next step */
     int free_joint;      /* 1: the prismatic joint unactuated (control free) */
+    double force_cmd;    /* N, a commanded actuator force for the next step (free_joint) */
     double gvec[2];      /* gravity in the thigh frame, m/s^2 */
     double psi_d, psi_dd; /* the thigh's rates for the next step (0: an inertial frame) */
     double fext[KX_NBODY][2]; /* fictitious forces of the step, N */
@@ -597,6 +598,11 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
     s->motor->setVelocityTarget(s1_vel_target, 1.0);
     /* free: a zero impulse bound leaves the motor row without effect */
     s->motor->setMaxAppliedImpulse(s->free_joint ? 0.0 : s->fmax * s->dt);
+    if (s->free_joint && s->force_cmd != 0.0) {
+        /* a force-controlled drive: the force on the prismatic joint (+ S1) */
+        const Element &e2 = s->el[2];
+        s->mb[e2.mb]->addJointTorque(e2.link, s->force_cmd);
+    }
     if (s->knee_torque != 0.0) {
         /* theta = -pi/2 - phi7: a flexing torque is -tau on phi7's joint */
         const Element &e7 = s->el[7];
@@ -625,6 +631,8 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
     }
     s->world->stepSimulation(s->dt, 0, s->dt);
     s->knee_torque = 0.0;
+    double force_applied = s->force_cmd;
+    s->force_cmd = 0.0;
     s->steps++;
     s->t = s->t0 + (double)s->steps * s->dt;
 
@@ -643,8 +651,9 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
             o.qd[i] = 0.5 * (qd_before[i] + qd_after[i]);
         o.s1_vel = o.qd[KX_Q_S1];
         o.knee_vel = -o.qd[KX_Q_PHI7];
-        o.actuator_force = s->motor->getAppliedImpulse(0) * inv_dt;
-        o.saturated = !s->free_joint && std::fabs(o.actuator_force) >= s->fmax * (1.0 - 1e-9);
+        o.actuator_force = s->free_joint ? force_applied : s->motor->getAppliedImpulse(0) * inv_dt;
+        o.saturated = std::fabs(o.actuator_force) >= s->fmax * (1.0 - 1e-9) &&
+                      (!s->free_joint || o.actuator_force != 0.0);
         double fc[KX_SIM_NLOOP][2];
         for (int k = 0; k < KX_SIM_NLOOP; k++) {
             fc[k][0] = s->p2p[k]->getAppliedImpulse(0) * inv_dt;
@@ -756,6 +765,11 @@ void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half)
 void kx_sim_set_free(kx_sim *s, int free_joint)
 {
     if (s) s->free_joint = free_joint ? 1 : 0;
+}
+
+void kx_sim_set_actuator_force(kx_sim *s, double force)
+{
+    if (s && std::isfinite(force)) s->force_cmd = force;
 }
 
 void kx_sim_set_force_limit(kx_sim *s, double f_max)

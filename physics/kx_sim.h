@@ -144,6 +144,16 @@ void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half);
 */
 void kx_sim_set_free(kx_sim *s, int free_joint);
 
+/*
+** A force-controlled drive (control impedance / transparent, issue 13):
+** with the joint free (kx_sim_set_free(s, 1)), the force F (N, > 0 pushes A
+** away from O, i.e. along + S1) acts on the prismatic joint during the next
+** step only (between the cylinder and the rod, as the motor's).  The
+** sample's actuator_force is F; saturated when |F| reaches the force limit
+** (the caller limits F).  Ignored while the servo is on.
+*/
+void kx_sim_set_actuator_force(kx_sim *s, double force);
+
 /* Sets the actuator force limit (N, > 0) from the next step on. */
 void kx_sim_set_force_limit(kx_sim *s, double f_max);
 

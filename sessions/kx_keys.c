@@ -3,6 +3,7 @@
 */
 #include "kx_keys.h"
 #include "kx_bounds.h"
+#include "kx_script_control.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -15,9 +16,11 @@
 
 /* Sections in the order they are documented. */
 static const char *const sections[] = { "", "patient", "device", "output", "initial",
-                                        "phases" };
+                                        "impedance", "phases" };
 static const char *const section_title[] = { "Top level", "`patient`", "`device`",
-                                             "`output`", "`initial` (control free)",
+                                             "`output`", "`initial` (a released start)",
+                                             "`control: {impedance: ...}` (session level or "
+                                             "a phase's)",
                                              "`phases` (each item)" };
 #define NSECTIONS (sizeof sections / sizeof sections[0])
 
@@ -42,11 +45,14 @@ static const kx_key table[] = {
     { "", "thigh", KX_KEY_MAPPING, "", NB, 0, 0, "fixed, vertical",
       "`{motion: fixed | curve, hip_deg}` (issue 12), see below", "kx_script.ptq.thigh" },
     { "", "control", KX_KEY_STRING, "", NB, 0, 0, "`position`",
-      "`position` (the servo follows the command) or `free` (no actuator force: the knee "
-      "moves under gravity and the patient's torques; a stop brakes the drive to a position "
-      "hold), session level; see *Control* below", "kx_script.control" },
+      "`position` (the servo follows the command), `free` (no actuator force), "
+      "`transparent` (only the device's own dynamics compensated), `impedance` or "
+      "`{impedance: {...}}` (a guidance force about the command); a stop in the last three "
+      "brakes the drive to a position hold; the phases' default; see *Control* below",
+      "kx_script.ctl" },
     { "", "initial", KX_KEY_MAPPING, "", NB, 0, 0, "the command's start",
-      "the released state, `control: free` only", "kx_script.initial_knee, initial_knee_vel" },
+      "the released state, only when the first phase is not in `position` control",
+      "kx_script.initial_knee, initial_knee_vel" },
     /* ---- patient ---- */
     { "patient", "height_m", KX_KEY_NUMBER, "m", KX_BOUND_HEIGHT_M, 0, 0, 0, 1.70,
       "1.70 (the model's `patient_default`)", NULL, "patient.height (m)" },
@@ -97,6 +103,17 @@ static const kx_key table[] = {
       "inside the device's `knee_range_deg`", "kx_script.initial_knee (rad)" },
     { "initial", "knee_vel_deg_s", KX_KEY_NUMBER, "deg/s", -1, -3600.0, 3600.0, 0, 0.0, "0",
       "at most the device's `max_knee_velocity_deg_s`", "kx_script.initial_knee_vel (rad/s)" },
+    /* ---- impedance ---- */
+    { "impedance", "guidance", KX_KEY_NUMBER, "", KX_BOUND_GUIDANCE, 0, 0, 0, 1.0,
+      "1 (the previous impedance's)", "K = guidance × stiffness, D = guidance × damping; "
+      "ramped over a phase's ramp; live: `guidance G`", "kx_ctl.guidance" },
+    { "impedance", "stiffness_Nm_rad", KX_KEY_NUMBER, "N·m/rad", KX_BOUND_STIFFNESS, 0, 0, 0,
+      KX_CTL_STIFFNESS_DEFAULT, "300 (the previous impedance's)",
+      "the knee stiffness at guidance 1; the maximum is stable at the 2.5 ms step",
+      "kx_ctl.stiffness" },
+    { "impedance", "damping_Nm_s_rad", KX_KEY_NUMBER, "N·m·s/rad", KX_BOUND_DAMPING, 0, 0, 0,
+      KX_CTL_DAMPING_DEFAULT, "10 (the previous impedance's)", "the knee damping at guidance 1",
+      "kx_ctl.damping" },
     /* ---- phases ---- */
     { "phases", "name", KX_KEY_STRING, "", NB, 0, 0, "`phase N` (N from 1)",
       "not empty, at most 128 bytes", "phases[i].name" },
@@ -121,6 +138,9 @@ static const kx_key table[] = {
     { "phases", "patient", KX_KEY_MAPPING, "", NB, 0, 0, "—",
       "`{passive: {scale}, spasticity: {gain_Nm_s_rad}, effort, resistance_Nm}` from this "
       "phase on, ramped (issue 12)", "kx_script.ptq.steps" },
+    { "phases", "control", KX_KEY_STRING, "", NB, 0, 0, "the previous phase's",
+      "as the top level's, from this phase on; the gains ramp over the phase's ramp; into "
+      "`position` the command starts from the measured knee (issue 13)", "phases[i].ctl" },
 };
 #define NKEYS (sizeof table / sizeof table[0])
 

@@ -192,6 +192,15 @@ static cJSON *summary_json(const kx_run_summary *u)
     cJSON_AddNumberToObject(o, "peak_patient_torque_Nm", u->peak_patient_torque);
     cJSON_AddNumberToObject(o, "patient_work_positive_J", u->patient_work_pos);
     cJSON_AddNumberToObject(o, "patient_work_negative_J", u->patient_work_neg);
+    if (u->fwd_n > 0) {
+        /* issue 13: Bullet against the forward reference in a force mode */
+        cJSON *f = cJSON_AddObjectToObject(o, "bullet_vs_forward_reference");
+        cJSON_AddNumberToObject(f, "max_knee_diff_deg", u->fwd_knee_maxdiff / DEG);
+        cJSON_AddNumberToObject(f, "max_force_diff_N", u->fwd_force_maxdiff);
+        cJSON_AddNumberToObject(f, "force_min_N", u->fwd_force_min);
+        cJSON_AddNumberToObject(f, "force_max_N", u->fwd_force_max);
+        cJSON_AddNumberToObject(f, "steps", (double)u->fwd_n);
+    }
     cJSON *pk = cJSON_AddObjectToObject(o, "peak_reference_force");
     cJSON_AddNumberToObject(pk, "force_N", u->peak_ref_force);
     cJSON_AddNumberToObject(pk, "t_s", u->peak_ref_t);

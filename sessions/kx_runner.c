@@ -8,6 +8,7 @@
 #include "kx_patient.h"
 #include "kx_ref.h"
 #include "kx_fwd.h"
+#include "kx_imp.h"
 #include "kx_thigh.h"
 
 #include <math.h>
@@ -73,31 +74,113 @@ struct kx_runner {
     unsigned long next_rev;
     int next_have;
     const volatile int *interrupt;
-    /* control free (issue 13): the forward reference beside Bullet */
-    int free_on;                      /* 1: the session is in control free */
-    int hold;                         /* 1: stopped in free: the drive holds its position */
+    /* interaction control (issue 13): in a force mode (free, transparent,
+    ** impedance) the forward reference runs beside Bullet */
+    int ia;                           /* 1: some phase is not position-controlled */
+    int free_on;                      /* 1: this step is in a force mode */
+    int hold;                         /* 1: stopped in a force mode: the drive holds its position */
     double hold_s1;                   /* m, the held stroke */
-    kx_fwd_table fwd;
+    kx_fwd_table fwd;                 /* the mechanism with the limb (the forward reference) */
+    kx_fwd_table dev;                 /* the device alone (the law's compensation) */
     double fwd_th, fwd_w;             /* the forward reference's knee at t_n, rad, rad/s */
     double fwd_extra;                 /* N m, voluntary + resistance (on the command) this step */
+    kx_ctl_sched sched;
+    kx_ctl_now now;                   /* this step's gains */
+    kx_imp_gains gains;
+    kx_imp_ref cref[2];               /* the command at t_n and t_{n+1} */
+    double t_step;                    /* t_n of this step, s */
+    double vh_prev;                   /* Bullet's knee rate at t_n - 3dt/2 */
+    kx_patient_delay fdel;            /* the forward reference's knee rates (its reflex) */
+    double fwd_vd, fwd_vd1;           /* its delayed knee rate at t_n and t_{n+1}, rad/s */
+    double fwd_extra_prev, fwd_extra_d; /* fwd_extra of the step before, N m; its slope, N m/s */
+    int fwd_extra_have;
+    double fwd_f;                     /* its actuator force at t_n, N */
+    /* into position from a force mode: the command starts from the measured
+    ** state, an offset (e0, e0') fading to 0 over the phase's ramp */
+    int off_on;
+    double off_t0, off_tau, off_e, off_ed;
 };
+
+/* The offset at t: a quintic from (e, e', 0) at t0 to (0, 0, 0) at t0 + tau. */
+static void offset_at(const kx_runner *r, double t, double o[3])
+{
+    o[0] = o[1] = o[2] = 0.0;
+    if (!r->off_on) return;
+    double T = r->off_tau, x = (t - r->off_t0) / T;
+    if (x < 0 || x >= 1) return;
+    /* e(x) = e0 h0(x) + e0' T h1(x), h0 = 1 - 10x^3 + 15x^4 - 6x^5,
+    ** h1 = x - 6x^3 + 8x^4 - 3x^5 (zero value, slope, curvature at x = 1) */
+    double x2 = x * x, x3 = x2 * x, x4 = x3 * x, x5 = x4 * x;
+    double h0 = 1 - 10 * x3 + 15 * x4 - 6 * x5, d0 = -30 * x2 + 60 * x3 - 30 * x4;
+    double dd0 = -60 * x + 180 * x2 - 120 * x3;
+    double h1 = x - 6 * x3 + 8 * x4 - 3 * x5, d1 = 1 - 18 * x2 + 32 * x3 - 15 * x4;
+    double dd1 = -36 * x + 96 * x2 - 60 * x3;
+    double a = r->off_e, b = r->off_ed * T;
+    o[0] = a * h0 + b * h1;
+    o[1] = (a * d0 + b * d1) / T;
+    o[2] = (a * dd0 + b * dd1) / (T * T);
+}
+
+/* The command at t: the motion law's, plus the offset after a switch into
+** position control (none in a position-only session). */
+static void command_eval(const kx_runner *r, double t, kx_motion_sample *ms)
+{
+    kx_motion_eval(r->mo, t, ms);
+    if (r->off_on) {
+        double o[3];
+        offset_at(r, t, o);
+        ms->theta += o[0];
+        ms->theta_d += o[1];
+        ms->theta_dd += o[2];
+    }
+}
+
+/* The command inside this step at time (cubic Hermite between t_n and t_{n+1}). */
+static void command_inside(const kx_runner *r, double time, kx_imp_ref *c)
+{
+    double h = r->dt, x = (time - r->t_step) / h;
+    const kx_imp_ref *a = &r->cref[0], *b = &r->cref[1];
+    double x2 = x * x, x3 = x2 * x;
+    c->th = (2 * x3 - 3 * x2 + 1) * a->th + (x3 - 2 * x2 + x) * h * a->thd +
+            (-2 * x3 + 3 * x2) * b->th + (x3 - x2) * h * b->thd;
+    c->thd = ((6 * x2 - 6 * x) * a->th + (-6 * x2 + 6 * x) * b->th) / h +
+             (3 * x2 - 4 * x + 1) * a->thd + (3 * x2 - 2 * x) * b->thd;
+    c->thdd = a->thdd + x * (b->thdd - a->thdd);
+}
+
+/* The law's force at a state, limited (0 outside the tables). */
+static double law_force(const kx_runner *r, const kx_imp_ref *c, double th, double thd,
+                        int *sat)
+{
+    double f = 0.0;
+    if (sat) *sat = 0;
+    if (r->gains.K == 0.0 && r->gains.D == 0.0 && r->gains.comp == 0.0) return 0.0;
+    if (kx_imp_force(&r->dev, &r->gains, c, th, thd, &f) != 0) return 0.0;
+    return kx_imp_limit(f, r->s->limits.force_max, sat);
+}
 
 /* The forward reference's knee torque: the passive model on its own state
 ** plus this step's voluntary and resistance torques (they act on the command). */
 static void fwd_drive(void *ctx, double time, double theta, double theta_d,
                       double *tau, double *force)
 {
-    (void)time;
     const kx_runner *r = ctx;
-    double scale = 1.0;
-    if (r->pat_on) {
-        double v[KX_PAT_NCHAN];
-        kx_patient_values(&r->pat.spec, time, v);
-        scale = v[KX_PAT_SCALE];
-    }
-    *tau = (r->pat_on ? kx_patient_passive(&r->pat.spec, scale, theta, theta_d) : 0.0) +
-           r->fwd_extra;
-    *force = 0.0;
+    /* Bullet applies a torque evaluated at t_n over [t_n - dt/2, t_n + dt/2]
+    ** (its velocities live on the half steps): what Bullet holds per step
+    ** (the reflex's delayed rate, the command-side torques) is here a line
+    ** through t_n, not a step from t_n, or it would lag half a step */
+    double x = (time - r->t_step) / r->dt;
+    double v[KX_PAT_NCHAN] = { 1.0, 0.0, 0.0, 0.0 };
+    if (r->pat_on) kx_patient_values(&r->pat.spec, time, v);
+    *tau = (r->pat_on ? kx_patient_passive(&r->pat.spec, v[KX_PAT_SCALE], theta, theta_d) +
+                        kx_patient_spastic(&r->pat.spec, v[KX_PAT_GAIN],
+                                           r->pat.nd == 0 ? theta_d
+                                           : r->fwd_vd + x * (r->fwd_vd1 - r->fwd_vd))
+                      : 0.0) +
+           r->fwd_extra + (time - r->t_step) * r->fwd_extra_d;
+    kx_imp_ref c;
+    command_inside(r, time, &c);
+    *force = law_force(r, &c, theta, theta_d, NULL);
 }
 
 /* Before the Bullet step at t: the thigh's frame and the patient's torques,
@@ -106,7 +189,7 @@ static void patient_before_step(kx_runner *r, double t)
 {
     kx_motion_sample c;
     double th, vh, ankle;
-    kx_motion_eval(r->mo, t, &c);
+    command_eval(r, t, &c);
     kx_thigh_eval(&r->thigh, &c, r->psi, &ankle);
     if (r->thigh.curve) kx_sim_set_frame(r->sim, r->psi[0], r->psi[1], r->psi[2]);
     if (!r->pat_on) return;
@@ -141,6 +224,16 @@ static void summary_step(kx_run_summary *u, double t, double dt, double F,
     if (bmag > u->peak_b) u->peak_b = bmag;
     if (track > u->max_track_err) u->max_track_err = track;
     if (loop > u->max_loop_err) u->max_loop_err = loop;
+}
+
+static void summary_fwd(kx_run_summary *u, double dknee, double F, double Ff)
+{
+    if (u->fwd_n == 0) u->fwd_force_min = u->fwd_force_max = Ff;
+    u->fwd_n++;
+    if (fabs(dknee) > u->fwd_knee_maxdiff) u->fwd_knee_maxdiff = fabs(dknee);
+    if (fabs(F - Ff) > u->fwd_force_maxdiff) u->fwd_force_maxdiff = fabs(F - Ff);
+    if (Ff < u->fwd_force_min) u->fwd_force_min = Ff;
+    if (Ff > u->fwd_force_max) u->fwd_force_max = Ff;
 }
 
 static void summary_patient(kx_run_summary *u, double dt, double tau, double P)
@@ -194,10 +287,43 @@ static int command_pose(kx_runner *r, double t, double *q, kx_pose *p,
     return 0;
 }
 
+/* The forward tables (the mechanism with the limb, the device alone): they
+** span the device's range and 5 degrees beyond (the monitor stops there),
+** or the model's knee range when the linkage cannot. */
+static int tables_build(kx_runner *r, char *err, size_t errsz)
+{
+    const kx_script *s = r->s;
+    const kx_model *m = r->m;
+    double lo = s->limits.knee_min - 5.0 * DEG, hi = s->limits.knee_max + 5.0 * DEG;
+    if (kx_fwd_build(m, s->ptq.hip, lo, hi, 0.1 * DEG, &r->fwd, err, errsz) != 0) {
+        lo = m->limits.knee_min;
+        hi = m->limits.knee_max;
+        if (kx_fwd_build(m, s->ptq.hip, lo, hi, 0.1 * DEG, &r->fwd, err, errsz) != 0)
+            return -1;
+    }
+    return kx_imp_device_table(m, s->ptq.hip, lo, hi, 0.1 * DEG, &r->dev, err, errsz);
+}
+
+/* The patient's spec as the runner uses it (the limb from the model). */
+static void patient_spec(const kx_runner *r, kx_patient_spec *ps)
+{
+    const kx_model *m = r->m;
+    *ps = r->s->ptq.spec;
+    ps->limb_mass = m->limb.mass;
+    ps->limb_com[0] = m->limb.com[0];
+    ps->limb_com[1] = m->limb.com[1];
+    ps->limb_izz = m->limb.inertia[2][2];
+    ps->gravity = m->gravity;
+    ps->hip = r->s->ptq.hip;
+    ps->knee_H[0] = m->geom.H[0];
+    ps->knee_H[1] = m->geom.H[1];
+}
+
 /*
-** Control free: the released state at t0 (the script's `initial:`, else the
-** command's), the forward table, and Bullet's start (positions at t0, rates
-** at t0 - dt/2 from the forward equation: theta' - theta'' dt/2).
+** A released start (the first phase in a force mode): the state at t0 (the
+** script's `initial:`, else the command's), and Bullet's start (positions
+** at t0, rates at t0 - dt/2 from the forward equation under the patient's
+** torques and the law: theta' - theta'' dt/2).
 */
 static int free_start(kx_runner *r, double t0, kx_pose *p0, kx_pose *ph, double *a0,
                       char *err, size_t errsz)
@@ -208,22 +334,19 @@ static int free_start(kx_runner *r, double t0, kx_pose *p0, kx_pose *ph, double 
     kx_motion_eval(r->mo, t0, &c);
     double th = s->initial_given ? s->initial_knee : c.theta;
     double w = s->initial_given ? s->initial_knee_vel : c.theta_d;
-    /* the table spans the device's range and 5 degrees beyond (the monitor
-    ** stops there), or the model's knee range when the linkage cannot */
-    double lo = s->limits.knee_min - 5.0 * DEG, hi = s->limits.knee_max + 5.0 * DEG;
-    if (kx_fwd_build(m, s->ptq.hip, lo, hi, 0.1 * DEG, &r->fwd, err, errsz) != 0 &&
-        kx_fwd_build(m, s->ptq.hip, m->limits.knee_min, m->limits.knee_max, 0.1 * DEG,
-                     &r->fwd, err, errsz) != 0)
-        return -1;
     double tau = 0.0;
     if (kx_patient_active(&s->ptq.spec)) {
-        kx_patient_spec ps = s->ptq.spec;
-        double v[KX_PAT_NCHAN];
-        ps.hip = s->ptq.hip;
-        kx_patient_values(&ps, t0, v);
-        tau = kx_patient_passive(&ps, v[KX_PAT_SCALE], th, w);
+        kx_patient_spec ps;
+        kx_patient_torque tm;
+        patient_spec(r, &ps);
+        kx_patient_eval(&ps, t0, c.theta, c.theta_d, c.theta_dd, 0.0, th, w, 0.0, &tm, NULL);
+        tau = tm.total;
     }
-    if (kx_fwd_accel(&r->fwd, th, w, tau, 0.0, a0) != 0) {
+    kx_ctl_sched_eval(&r->sched, t0, &r->now);
+    r->gains.K = r->now.K; r->gains.D = r->now.D; r->gains.comp = r->now.comp;
+    kx_imp_ref cr = { c.theta, c.theta_d, c.theta_dd };
+    double f = law_force(r, &cr, th, w, NULL);
+    if (kx_fwd_accel(&r->fwd, th, w, tau, f, a0) != 0) {
         snprintf(err, errsz, "the initial knee %.3f deg is outside the forward table",
                  th / DEG);
         return -1;
@@ -237,6 +360,7 @@ static int free_start(kx_runner *r, double t0, kx_pose *p0, kx_pose *ph, double 
     memcpy(r->cmd_q, p0->q, sizeof r->cmd_q);
     r->fwd_th = th;
     r->fwd_w = w;
+    r->vh_prev = w - 1.5 * *a0 * r->dt;
     return 0;
 }
 
@@ -267,8 +391,16 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
     r->last_phase = -1;
     r->status = KX_RUN_RUNNING;
     r->state = ST_RUNNING;
-    r->free_on = s->control == KX_MODE_FREE;
-    /* control free starts released at t = 0: no pre-roll */
+    if (kx_ctl_sched_init(&r->sched, s) != 0) {
+        free(r->phase);
+        free(r);
+        snprintf(err, errsz, "out of memory");
+        return -1;
+    }
+    for (int i = 0; i < s->nphases; i++)
+        if (s->phases[i].ctl.mode != KX_MODE_POSITION) r->ia = 1;
+    r->free_on = s->nphases > 0 && s->phases[0].ctl.mode != KX_MODE_POSITION;
+    /* a force mode starts released at t = 0: no pre-roll */
     r->k = r->free_on ? 0 : -(long)m->solver.preroll_steps;
 
     /* Start pose at t_start and velocities at t_start - dt/2. */
@@ -294,8 +426,14 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
     }
     r->s1_n = p0.q[KX_Q_S1];
     double a0 = 0.0;
+    r->vh_prev = -ph.qd[KX_Q_PHI7];
+    if (r->ia && tables_build(r, msg, sizeof msg) != 0) {
+        snprintf(err, errsz, "control %s: %s", kx_ctl_mode_name(s->phases[0].ctl.mode), msg);
+        kx_runner_destroy(r);
+        return -1;
+    }
     if (r->free_on && free_start(r, t0, &p0, &ph, &a0, msg, sizeof msg) != 0) {
-        snprintf(err, errsz, "control free: %s", msg);
+        snprintf(err, errsz, "control %s: %s", kx_ctl_mode_name(s->phases[0].ctl.mode), msg);
         kx_runner_destroy(r);
         return -1;
     }
@@ -316,15 +454,8 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
     }
     if (r->hip != 0.0) kx_sim_set_hip(r->sim, r->hip);
     if (kx_patient_active(&s->ptq.spec)) {
-        kx_patient_spec ps = s->ptq.spec;
-        ps.limb_mass = m->limb.mass;
-        ps.limb_com[0] = m->limb.com[0];
-        ps.limb_com[1] = m->limb.com[1];
-        ps.limb_izz = m->limb.inertia[2][2];
-        ps.gravity = m->gravity;
-        ps.hip = r->hip;
-        ps.knee_H[0] = m->geom.H[0];
-        ps.knee_H[1] = m->geom.H[1];
+        kx_patient_spec ps;
+        patient_spec(r, &ps);
         if (kx_patient_run_init(&r->pat, &ps, dt) != 0) {
             snprintf(err, errsz, "out of memory");
             kx_runner_destroy(r);
@@ -337,6 +468,11 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
             r->pat.vhalf_prev = r->fwd_w - 1.5 * a0 * dt;
             r->pat.have_prev = 1;
         }
+    }
+    if (r->ia && kx_patient_delay_init(&r->fdel, r->pat_on ? r->pat.nd : 0) != 0) {
+        snprintf(err, errsz, "out of memory");
+        kx_runner_destroy(r);
+        return -1;
     }
     if (r->free_on) kx_sim_set_free(r->sim, 1);
     memcpy(r->ref_q, p0.q, sizeof r->ref_q);
@@ -455,6 +591,49 @@ int kx_runner_request_stop(kx_runner *r, const char *cause, char *err, size_t er
     return rc;
 }
 
+/*
+** Interaction control at t_n (from t = 0, while running): the gains of the
+** schedule; a switch into a force mode starts the forward reference from
+** Bullet's state and frees the joint; a switch into position starts the
+** command from the measured state (an offset fading over the phase's ramp,
+** at least the stop's time) and the servo from the measured stroke.
+*/
+static int interact_step(kx_runner *r, double t, char *err, size_t errsz)
+{
+    if (r->state != ST_RUNNING || t < -1e-12) return 0;
+    kx_ctl_sched_eval(&r->sched, t, &r->now);
+    r->gains.K = r->now.K;
+    r->gains.D = r->now.D;
+    r->gains.comp = r->now.comp;
+    if (r->now.force == r->free_on || r->hold) return 0;
+    double th, vh;
+    kx_sim_knee_now(r->sim, &th, &vh);
+    double w = 1.5 * vh - 0.5 * r->vh_prev;
+    if (r->now.force) {
+        r->fwd_th = th;
+        r->fwd_w = w;
+        r->free_on = 1;
+        r->off_on = 0;
+        kx_sim_set_free(r->sim, 1);
+        return 0;
+    }
+    kx_motion_sample c;
+    kx_pose p;
+    kx_motion_eval(r->mo, t, &c);
+    double tau = r->sched.tau[r->now.phase];
+    r->off_on = 1;
+    r->off_t0 = t;
+    r->off_tau = tau > KX_RUN_STOP_S ? tau : KX_RUN_STOP_S;
+    r->off_e = th - c.theta;
+    r->off_ed = w - c.theta_d;
+    r->free_on = 0;
+    kx_sim_set_free(r->sim, 0);
+    if (kx_kin_solve_knee(r->m, th, r->cmd_q, &p, err, errsz) != 0) return -1;
+    r->s1_n = p.q[KX_Q_S1];
+    memcpy(r->cmd_q, p.q, sizeof r->cmd_q);
+    return 0;
+}
+
 int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                       char *err, size_t errsz)
 {
@@ -480,6 +659,13 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             break;
         }
 
+        /* Interaction control: this step's mode and gains. */
+        if (r->ia && interact_step(r, t, msg, sizeof msg) != 0) {
+            snprintf(err, errsz, "t = %.4f s: %s", t, msg);
+            r->status = KX_RUN_FAILED;
+            return r->status;
+        }
+
         /* The command at t_{n+1}. */
         kx_pose pc;
         kx_motion_sample mc, ms;
@@ -489,7 +675,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         unsigned long ms_rev = r->next_rev;
         memcpy(q1, r->cmd_q, sizeof q1);
         r->next_rev = kx_motion_revision(r->mo);
-        kx_motion_eval(r->mo, t1, &mc);
+        command_eval(r, t1, &mc);
         r->next_ms = mc;
         r->next_t = t1;
         r->next_have = 1;
@@ -528,10 +714,28 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         if (r->hold) { tgt = r->hold_s1; tgt_v = 0.0; }
         double f_th = r->fwd_th, f_w = r->fwd_w, f_tau = 0.0, f_acc = 0.0;
         if (r->free_on && !r->hold) {
+            /* the law on Bullet's state at t_n (its rate extrapolated from the
+            ** half steps), then the forward reference over the step with the
+            ** same law on ITS state */
+            kx_motion_sample c0;
+            double thb, vhb;
+            int sat;
+            kx_sim_knee_now(r->sim, &thb, &vhb);
+            command_eval(r, t, &c0);
+            r->t_step = t;
+            r->cref[0].th = c0.theta; r->cref[0].thd = c0.theta_d; r->cref[0].thdd = c0.theta_dd;
+            r->cref[1].th = mc.theta; r->cref[1].thd = mc.theta_d; r->cref[1].thdd = mc.theta_dd;
+            kx_sim_set_actuator_force(r->sim, law_force(r, &r->cref[0], thb,
+                                                        1.5 * vhb - 0.5 * r->vh_prev, &sat));
             r->fwd_extra = r->pat_on ? r->pat_m.voluntary + r->pat_m.resistance : 0.0;
-            double fz;
-            fwd_drive(r, t, f_th, f_w, &f_tau, &fz);
-            kx_fwd_accel(&r->fwd, f_th, f_w, f_tau, 0.0, &f_acc);
+            r->fwd_extra_d = r->fwd_extra_have ? (r->fwd_extra - r->fwd_extra_prev) / dt : 0.0;
+            r->fwd_extra_prev = r->fwd_extra;
+            r->fwd_extra_have = 1;
+            kx_patient_delay_push(&r->fdel, f_w);
+            r->fwd_vd = kx_patient_delay_get(&r->fdel, r->fdel.n);
+            r->fwd_vd1 = r->fdel.n > 0 ? kx_patient_delay_get(&r->fdel, r->fdel.n - 1) : r->fwd_vd;
+            fwd_drive(r, t, f_th, f_w, &f_tau, &r->fwd_f);
+            kx_fwd_accel(&r->fwd, f_th, f_w, f_tau, r->fwd_f, &f_acc);
             for (int j = 0; j < KX_RUN_FWD_SUB; j++)
                 if (kx_fwd_step(&r->fwd, t + j * dt / KX_RUN_FWD_SUB, dt / KX_RUN_FWD_SUB,
                                 &r->fwd_th, &r->fwd_w, fwd_drive, r, msg, sizeof msg) != 0) {
@@ -539,6 +743,11 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                     r->status = KX_RUN_FAILED;
                     return r->status;
                 }
+        }
+        if (r->ia) {
+            double thb, vhb;
+            kx_sim_knee_now(r->sim, &thb, &vhb);
+            r->vh_prev = vhb;
         }
         if (kx_sim_step(r->sim, tgt, tgt_v, &so, msg,
                         sizeof msg) != 0) {
@@ -551,10 +760,18 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         r->k++;
         if (r->pat_on) kx_patient_run_measured(&r->pat, t, so.knee_vel);
         if (t < -1e-12) continue;   /* pre-roll: not logged */
+        /* the forward reference's reflex sees Bullet's rates until it runs */
+        if (r->ia && !(r->free_on && !r->hold)) kx_patient_delay_push(&r->fdel, so.knee_vel);
 
         if (!have_ms || ms_rev != kx_motion_revision(r->mo))
-            kx_motion_eval(r->mo, t, &ms);
-        if (r->free_on) {
+            command_eval(r, t, &ms);
+        /* control free (no gains): the knee_cmd columns carry the forward
+        ** reference; in transparent and impedance the command, with the
+        ** ref_ columns at the forward reference's state */
+        int as_free = r->free_on && r->gains.K == 0.0 && r->gains.D == 0.0 &&
+                      r->gains.comp == 0.0;
+        int fwd_ref = r->free_on && !as_free;
+        if (as_free) {
             /* control free: the "command" columns carry the forward reference */
             ms.theta = f_th;
             ms.theta_d = f_w;
@@ -617,6 +834,10 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         summary_step(&r->phase[ph], t, dt, so.actuator_force, power, bmag, track,
                      so.loop_err_max);
         r->last_phase = ph;
+        if (r->free_on && !r->hold && state == ST_RUNNING) {
+            summary_fwd(&r->total, so.knee - f_th, so.actuator_force, r->fwd_f);
+            summary_fwd(&r->phase[ph], so.knee - f_th, so.actuator_force, r->fwd_f);
+        }
         if (r->pat_on) {
             double pp = r->pat_m.total * so.knee_vel;
             summary_patient(&r->total, dt, r->pat_m.total, pp);
@@ -663,7 +884,9 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             kx_ref_load ld = { r->pat_on ? r->pat_c.total : 0.0, r->psi[0], r->psi[1],
                                r->psi[2] };
             if (r->free_on) ld.knee_torque = f_tau;   /* the forward state's torque */
-            if (kx_ref_at_knee_load(r->m, ms.theta, ms.theta_d, ms.theta_dd,
+            double rth = fwd_ref ? f_th : ms.theta, rthd = fwd_ref ? f_w : ms.theta_d;
+            double rthdd = fwd_ref ? f_acc : ms.theta_dd;
+            if (kx_ref_at_knee_load(r->m, rth, rthd, rthdd,
                                     r->ref_have ? r->ref_q : NULL, &ld, &pr, &ro, msg,
                                     sizeof msg) == 0) {
                 /* the force is linear in the knee torque: dF/dtau = -1/(dS1/dtheta) */
@@ -679,7 +902,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                     part[KX_PART_GRAVITY_INERTIA] = ro.actuator_force - c * r->pat_c.total;
                 }
                 smp.ref_patient_torque = ld.knee_torque;
-                if (r->free_on) {
+                if (as_free) {
                     /* no actuator in the forward reference: the inverse solve at its
                     ** state gives 0 to ~1e-6 N (its consistency, test_fwd) */
                     smp.s1_cmd = pr.q[KX_Q_S1];
@@ -785,6 +1008,9 @@ void kx_runner_destroy(kx_runner *r)
     if (r->sim) kx_sim_destroy(r->sim);
     if (r->pat_on) kx_patient_run_free(&r->pat);
     kx_fwd_free(&r->fwd);
+    kx_fwd_free(&r->dev);
+    kx_patient_delay_free(&r->fdel);
+    kx_ctl_sched_free(&r->sched);
     free(r->phase);
     free(r);
 }

@@ -92,6 +92,12 @@ typedef struct kx_run_summary {
     double peak_ref_force;          /* reference force of largest |F| (logged, running), N */
     double peak_ref_t;              /* its time, s */
     double peak_ref_part[KX_NPART]; /* its parts, N */
+    /* issue 13: Bullet against the forward reference while in a force mode
+    ** (free, transparent, impedance), every step before a stop */
+    long fwd_n;                     /* steps compared (0: never in a force mode) */
+    double fwd_knee_maxdiff;        /* max |knee - forward knee|, rad */
+    double fwd_force_maxdiff;       /* max |F - the law's F on the forward state|, N */
+    double fwd_force_min, fwd_force_max; /* the forward reference's force range, N */
     /* accumulators */
     double sum_f2, val_maxdiff[KX_NVAL], val_min[KX_NVAL], val_max[KX_NVAL];
     double last_t, last_p;

@@ -532,6 +532,12 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
         ph->rest_s = 0.0;
     }
 
+    /* interaction control from this phase on (issue 13) */
+    ph->ctl = i > 0 ? s->phases[i - 1].ctl : s->ctl;
+    if ((v = kx_yaml_map_find(item, "control")) &&
+        kx_ctl_parse(v, &ph->ctl, &ph->ctl, err, errsz))
+        return -1;
+
     *total += ph->duration + ph->rest_s;
     if (*total > KX_SCRIPT_MAX_SESSION_S)
         return kx_yaml_error(item, err, errsz,
@@ -561,26 +567,20 @@ static int note(errs *e, const char *msg)
     return e->max == 1;   /* collecting: go on counting, keep the first max */
 }
 
-/* control: position | free, and initial: {knee_deg, knee_vel_deg_s} (issue 13). */
+/* control: (kx_script_control.h) and initial: {knee_deg, knee_vel_deg_s}
+** (issue 13); initial: needs a first phase that is not position-controlled,
+** checked after the phases (check_control). */
 static int parse_control(const kx_yaml_node *root, kx_script *s, char *err, size_t errsz)
 {
-    char c[32];
     const kx_yaml_node *v = kx_yaml_map_find(root, "control");
-    if (kx_yaml_get_string(root, "control", sizeof c - 1, "position", c, sizeof c, err, errsz))
-        return -1;
-    if (!strcmp(c, "position"))
-        s->control = KX_MODE_POSITION;
-    else if (!strcmp(c, "free"))
-        s->control = KX_MODE_FREE;
-    else
-        return kx_yaml_error(v, err, errsz, "'%s': expected position or free "
-                             "(impedance and transparent are not implemented yet)", c);
+    kx_ctl def;
+    kx_ctl_default(&def);
+    s->ctl = def;
+    if (v && kx_ctl_parse(v, &def, &s->ctl, err, errsz)) return -1;
+    s->control = s->ctl.mode;
     const kx_yaml_node *n = kx_yaml_map_find(root, "initial");
     if (!n)
         return 0;
-    if (s->control != KX_MODE_FREE)
-        return kx_yaml_error(n, err, errsz, "needs control: free (in position "
-                             "control the command sets the start)");
     double k, w;
     if (kx_yaml_expect_mapping(n, "initial", err, errsz) ||
         kx_yaml_map_check_keys(n, kx_keys_allowed("initial"), "initial", err, errsz) ||
@@ -599,6 +599,29 @@ static int parse_control(const kx_yaml_node *root, kx_script *s, char *err, size
     s->initial_given = 1;
     s->initial_knee = k * DEG;
     s->initial_knee_vel = w * DEG;
+    return 0;
+}
+
+/* After the phases and the patient: initial: only with a released start,
+** and what the forward reference cannot take yet (a moving thigh). */
+static int check_control(const kx_yaml_node *root, kx_script *s, char *err, size_t errsz)
+{
+    const kx_yaml_node *n = kx_yaml_map_find(root, "initial");
+    if (n && s->nphases > 0 && s->phases[0].ctl.mode == KX_MODE_POSITION)
+        return kx_yaml_error(n, err, errsz, "needs a first phase that is not position-"
+                             "controlled (control: free, transparent or impedance; in "
+                             "position control the command sets the start)");
+    for (int i = 0; i < s->nphases; i++)
+        if (s->phases[i].ctl.mode != KX_MODE_POSITION && s->ptq.thigh.curve) {
+            const kx_yaml_node *c = kx_yaml_map_find(root, "control");
+            const kx_yaml_node *seq = kx_yaml_map_find(root, "phases");
+            const kx_yaml_node *it = seq ? kx_yaml_seq_item(seq, (size_t)i) : NULL;
+            const kx_yaml_node *pc = it ? kx_yaml_map_find(it, "control") : NULL;
+            return kx_yaml_error(pc ? pc : c ? c : root, err, errsz,
+                                 "control: %s does not support a moving thigh (thigh.motion: "
+                                 "curve) yet: the forward reference lacks its terms",
+                                 kx_ctl_mode_name(s->phases[i].ctl.mode));
+        }
     return 0;
 }
 
@@ -642,19 +665,9 @@ static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_
         note(E, m);
         return -1;
     }
-    if (s->control == KX_MODE_FREE) {
-        /* the forward reference (kx_fwd) has neither the reflex's delay nor
-        ** the moving thigh's terms yet */
-        int gain = s->ptq.spec.v0[KX_PAT_GAIN] != 0.0;
-        for (int i = 0; i < s->ptq.spec.nstep; i++)
-            if (s->ptq.spec.step[i].v[KX_PAT_GAIN] != 0.0) gain = 1;
-        if (gain || s->ptq.thigh.curve) {
-            kx_yaml_error(kx_yaml_map_find(root, "control"), m, sizeof m,
-                          "control: free does not support %s yet (its forward reference "
-                          "lacks it)", gain ? "spasticity" : "a moving thigh (thigh.motion: curve)");
-            note(E, m);
-            return -1;
-        }
+    if (check_control(root, s, m, sizeof m)) {
+        note(E, m);
+        return -1;
     }
     return 0;
 }

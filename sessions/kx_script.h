@@ -13,6 +13,7 @@
 #include "kx_path.h"
 #include "kx_model.h"
 #include "kx_script_patient.h"
+#include "kx_script_control.h"
 
 #define KX_SCRIPT_MAX_PHASES 10000
 #define KX_SCRIPT_NAME_MAX 128            /* characters in a name */
@@ -40,6 +41,7 @@ typedef struct kx_phase {
     double rest_s;                   /* s, standing still at the end (0: none) */
     char where[KX_SCRIPT_WHERE_MAX]; /* location of the phase's mapping, for messages */
     char where_knee[KX_SCRIPT_WHERE_MAX]; /* location of knee_deg (or the phase) */
+    kx_ctl ctl;                      /* interaction control from this phase on (issue 13) */
 } kx_phase;
 
 typedef struct kx_script_output {
@@ -49,11 +51,6 @@ typedef struct kx_script_output {
     char camera[32];                 /* side | front | three-quarter */
     double log_rate_hz;              /* samples.csv rate, Hz */
 } kx_script_output;
-
-/* Interaction control (issue 13): position (the servo follows the
-** command; the default, today's behaviour) or free (no actuator force: the
-** knee moves under gravity and the patient's torques). */
-enum kx_control_mode { KX_MODE_POSITION, KX_MODE_FREE };
 
 typedef struct kx_script {
     char path[KX_PATH_MAX];          /* as given */
@@ -68,7 +65,8 @@ typedef struct kx_script {
     char where_gait[KX_SCRIPT_WHERE_MAX]; /* location of `gait:` ("" if not given) */
     int steady;                      /* 1: start and end on the periodic cycle */
     int control;                     /* enum kx_control_mode (session level) */
-    int initial_given;               /* 1: `initial:` was given (control free only) */
+    kx_ctl ctl;                      /* the session level's control, gains included */
+    int initial_given;               /* 1: `initial:` was given (first phase not position) */
     double initial_knee, initial_knee_vel; /* rad, rad/s: the released state */
     kx_script_output output;
     int nphases;

@@ -31,10 +31,20 @@ P=$(col s1_mm "$S2"); ST=$(col state "$S2")
 awk -F, -v p="$P" -v s="$ST" 'NR>1 && $s==2{if(!h){h=$p}; d=$p-h; if(d<0)d=-d; if(d>m)m=d; n++} END{exit !(n>10 && m<0.01)}' "$S2" \
   && ok || bad "the stroke is not held after the stop"
 
-printf 'session: x\ncontrol: impedance\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/imp.yaml"
-expect_rc 2 "$KX" validate "$TMP/imp.yaml"; expect_err "imp.yaml:2:10: control: 'impedance': expected position or free"
+printf 'session: x\ncontrol: impedant\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/imp.yaml"
+expect_rc 2 "$KX" validate "$TMP/imp.yaml"; expect_err "imp.yaml:2:10: control: 'impedant': expected position, free, transparent, impedance"
 printf 'session: x\ninitial: {knee_deg: 30}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/ini.yaml"
-expect_rc 2 "$KX" validate "$TMP/ini.yaml"; expect_err "ini.yaml:2:10: initial: needs control: free"
+expect_rc 2 "$KX" validate "$TMP/ini.yaml"; expect_err "ini.yaml:2:10: initial: needs a first phase that is not position-controlled"
+printf 'session: x\ncontrol: {impedance: {guidance: 1.5}}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/g.yaml"
+expect_rc 2 "$KX" validate "$TMP/g.yaml"; expect_err "g.yaml:2:33: control.impedance.guidance: expected"
+printf 'session: x\ncontrol: {impedance: {stiffness_Nm_rad: 1e6}}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/k.yaml"
+expect_rc 2 "$KX" validate "$TMP/k.yaml"; expect_err "k.yaml:2:41: control.impedance.stiffness_Nm_rad: expected"
+printf 'session: x\ncontrol: {impedance: {stifness_Nm_rad: 100}}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/u.yaml"
+expect_rc 2 "$KX" validate "$TMP/u.yaml"; expect_err "u.yaml:2:23: control.impedance: unknown key 'stifness_Nm_rad'"
+printf 'session: x\nphases:\n  - {duration_s: 5, cycle_s: 2}\n  - {duration_s: 5, cycle_s: 2, control: floppy}\n' > "$TMP/p.yaml"
+expect_rc 2 "$KX" validate "$TMP/p.yaml"; expect_err "p.yaml:4:42: phases"; expect_err "control: 'floppy': expected position, free"
+printf 'session: x\nthigh: {motion: curve}\ncontrol: transparent\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/th.yaml"
+expect_rc 2 "$KX" validate "$TMP/th.yaml"; expect_err "th.yaml:3:10: control: control: transparent does not support a moving thigh"
 printf 'session: x\ncontrol: free\ninitial: {knee_deg: 120}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/far.yaml"
 expect_rc 2 "$KX" validate "$TMP/far.yaml"; expect_err "far.yaml:3:21: initial.knee_deg: 120 deg is outside the device's knee range"
 done_tests

@@ -18,7 +18,7 @@ done
 # the parser's allowed list is the table's: an unknown phase key lists the phase rows
 printf 'session: x\nphases:\n  - {cycles: 1, cycle_s: 2, bogus_key: 1}\n' > "$TMP/u.yaml"
 expect_rc 2 "$KX" validate "$TMP/u.yaml"
-expect_err "expected one of: name, cycles, duration_s, cycle_s, speed_kmh, knee_deg, ramp_s, rest_s, patient)"
+expect_err "expected one of: name, cycles, duration_s, cycle_s, speed_kmh, knee_deg, ramp_s, rest_s, patient, control)"
 expect_rc 0 "$KX" keys
 expect_out "^phases.cycle_s	s	"
 expect_rc 2 "$KX" keys --bogus
