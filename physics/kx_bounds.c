@@ -12,10 +12,14 @@
 #define MIN_PHASE_S 0.01
 
 /* Interaction control (issue 13): the largest knee stiffness and damping
-** the impedance law is stable with at the default 2.5 ms step (measured,
-** README "Interaction control"), with margin. */
-#define STIFFNESS_MAX 2000.0
-#define DAMPING_MAX 100.0
+** the explicit impedance law is stable with at the default 2.5 ms step,
+** with margin.  Measured on the paper's cycle at guidance 1 with the device
+** alone (no limb load: the smallest reduced inertia, the worst case):
+** stiffness alone goes unstable between 10500 and 11000 N m/rad, damping
+** alone between 6 and 7 N m s/rad, together 5000 with 3 is stable, 8000
+** with 2.5 and 5000 with 5 are not (README "Interaction control"). */
+#define STIFFNESS_MAX 3000.0
+#define DAMPING_MAX 2.0
 
 static const kx_bound table[KX_BOUND_COUNT] = {
     { KX_BOUND_HEIGHT_M, "a height", "m", 1.20, 2.20, KX_BOUND_CLOSED, 0 },

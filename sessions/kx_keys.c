@@ -112,7 +112,7 @@ static const kx_key table[] = {
       "the knee stiffness at guidance 1; the maximum is stable at the 2.5 ms step",
       "kx_ctl.stiffness" },
     { "impedance", "damping_Nm_s_rad", KX_KEY_NUMBER, "N·m·s/rad", KX_BOUND_DAMPING, 0, 0, 0,
-      KX_CTL_DAMPING_DEFAULT, "10 (the previous impedance's)", "the knee damping at guidance 1",
+      KX_CTL_DAMPING_DEFAULT, "1.5 (the previous impedance's)", "the knee damping at guidance 1; the maximum is stable at the 2.5 ms step",
       "kx_ctl.damping" },
     /* ---- phases ---- */
     { "phases", "name", KX_KEY_STRING, "", NB, 0, 0, "`phase N` (N from 1)",
