@@ -23,6 +23,8 @@
 **     Down, Left, '-'  slower: walking speed / 1.05
 **     ']'  '['         wider / narrower: upper bound of the range +-5 deg
 **     space            pause / resume
+**     'G'  'g'         guidance +-0.1 (a `guidance` command; a phase in
+**                      impedance or transparent control only, issue 13)
 **     's'              screenshot of the window's image, PNG in the run
 **                      directory (screenshot-NNN.png), logged as a
 **                      `screenshot` event
@@ -96,6 +98,7 @@
 #define LINGER_S 1.5            /* last frame after the run ends by itself */
 #define SPEED_STEP 1.05
 #define RANGE_STEP_DEG 5.0
+#define GUIDE_STEP 0.1          /* 'G' / 'g': interaction control's guidance step */
 
 static void no_display_msg(char *err, size_t errsz)
 {
@@ -331,7 +334,7 @@ static void line(frame *F, int x0, int y0, int x1, int y1, const unsigned char c
 /* ---- the window ---- */
 
 enum act { ACT_NONE, ACT_FASTER, ACT_SLOWER, ACT_WIDER, ACT_NARROWER, ACT_PAUSE,
-           ACT_SHOT, ACT_VIDEO, ACT_CAMERA, ACT_STOP, ACT_CLOSE };
+           ACT_SHOT, ACT_VIDEO, ACT_CAMERA, ACT_STOP, ACT_CLOSE, ACT_GUIDE_UP, ACT_GUIDE_DOWN };
 
 typedef struct win {
     kx_live *L;
@@ -397,7 +400,7 @@ static int key_by_name(const char *k)
         { "]", ACT_WIDER }, { "[", ACT_NARROWER }, { "space", ACT_PAUSE },
         { "s", ACT_SHOT }, { "v", ACT_VIDEO }, { "c", ACT_CAMERA },
         { "q", ACT_STOP }, { "esc", ACT_STOP }, { "escape", ACT_STOP },
-        { "close", ACT_CLOSE },
+        { "close", ACT_CLOSE }, { "G", ACT_GUIDE_UP }, { "g", ACT_GUIDE_DOWN },
     };
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
         if (!strcmp(k, names[i].name)) return names[i].act;
@@ -592,6 +595,21 @@ static void do_act(win *W, int act, int has_at, double at)
         c.kind = KX_CTL_SPEED; c.a = f; c.nargs = 1;
         if (apply(W, &c, has_at, at) == 0) {
             snprintf(buf, sizeof buf, "walking speed \xc3\x97%.3f (cycle %.2f s)", f, L->cycle);
+            note(W, 0, "", buf);
+        }
+        break;
+    }
+    case ACT_GUIDE_UP:
+    case ACT_GUIDE_DOWN: {
+        /* interaction control (issue 13): guidance +-0.1 in [0, 1] */
+        int mode;
+        double g = kx_runner_guidance(L->r, &mode);
+        g = round((g + (act == ACT_GUIDE_UP ? GUIDE_STEP : -GUIDE_STEP)) * 1e6) / 1e6;
+        if (g < 0) g = 0;
+        if (g > 1) g = 1;
+        c.kind = KX_CTL_GUIDANCE; c.a = g; c.nargs = 1;
+        if (apply(W, &c, has_at, at) == 0) {
+            snprintf(buf, sizeof buf, "guidance %.1f", g);
             note(W, 0, "", buf);
         }
         break;
@@ -979,6 +997,8 @@ static int key_act(Display *dpy, XKeyEvent *ev)
     case '+': case '=': return ACT_FASTER;
     case '-': case '_': return ACT_SLOWER;
     case ']': return ACT_WIDER;
+    case 'G': return ACT_GUIDE_UP;
+    case 'g': return ACT_GUIDE_DOWN;
     case '[': return ACT_NARROWER;
     case ' ': return ACT_PAUSE;
     case 's': case 'S': return ACT_SHOT;

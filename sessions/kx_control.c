@@ -1,6 +1,7 @@
 #include "kx_control.h"
 #include "kx_args.h"
 #include "kx_script.h"
+#include "kx_bounds.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -9,7 +10,7 @@
 #include <string.h>
 
 static const char *const names[] = { "speed", "cycle", "range", "pause", "resume",
-                                      "stop", "end" };
+                                      "stop", "end", "guidance" };
 
 int kx_control_parse(const char *line, kx_control *out, char *err, size_t errsz)
 {
@@ -51,19 +52,20 @@ int kx_control_parse(const char *line, kx_control *out, char *err, size_t errsz)
     }
     const char *cmd = tok[i];
     int kind = -1;
-    for (int k = 0; k < 7; k++) if (!strcmp(cmd, names[k])) kind = k;
+    for (int k = 0; k < 8; k++) if (!strcmp(cmd, names[k])) kind = k;
     if (kind < 0) {
         snprintf(err, errsz, "unknown command '%.40s' (expected speed, cycle, range, pause, "
-                 "resume, stop or end)", cmd);
+                 "resume, stop, end or guidance)", cmd);
         return -1;
     }
     out->kind = kind;
     int nargs = n - i - 1;
     char **arg = tok + i + 1;
-    static const int want_min[] = { 1, 1, 2, 0, 0, 0, 0 }, want_max[] = { 1, 1, 2, 0, 0, 0, 1 };
+    static const int want_min[] = { 1, 1, 2, 0, 0, 0, 0, 1 };
+    static const int want_max[] = { 1, 1, 2, 0, 0, 0, 1, 1 };
     if (nargs < want_min[kind] || nargs > want_max[kind]) {
         static const char *const usage[] = { "speed F", "cycle S", "range LO HI", "pause",
-                                             "resume", "stop", "end [RAMP_S]" };
+                                             "resume", "stop", "end [RAMP_S]", "guidance G" };
         snprintf(err, errsz, "%s: expected '%s'", cmd, usage[kind]);
         return -1;
     }
@@ -84,6 +86,10 @@ int kx_control_parse(const char *line, kx_control *out, char *err, size_t errsz)
             return -1;
         }
         return 1;
+    case KX_CTL_GUIDANCE:
+        /* the bounds of a script's guidance, checked in one place */
+        return kx_arg_number("guidance", arg[0], -1e9, 1e9, &out->a, err, errsz) ||
+               kx_bound_check(KX_BOUND_GUIDANCE, out->a, "guidance", err, errsz) ? -1 : 1;
     case KX_CTL_END:
         out->a = 2.0;
         if (nargs == 1 && kx_arg_number("end", arg[0], 0.01, 60, &out->a, err, errsz)) return -1;
@@ -112,7 +118,7 @@ void kx_control_format(const kx_control *c, char *buf, size_t bufsz)
     shortest(c->a, x, sizeof x);
     shortest(c->b, y, sizeof y);
     switch (c->kind) {
-    case KX_CTL_SPEED: case KX_CTL_CYCLE: case KX_CTL_END:
+    case KX_CTL_SPEED: case KX_CTL_CYCLE: case KX_CTL_END: case KX_CTL_GUIDANCE:
         snprintf(buf, bufsz, "%s%s %s", at, names[c->kind], x);
         break;
     case KX_CTL_RANGE:

@@ -12,6 +12,9 @@
 **   resume         ramp back up
 **   stop           controlled stop (rest within 0.25 s); ends the run
 **   end [RAMP_S]   ramp down to rest and end the run
+**   guidance G     interaction control's guidance, G in [0, 1] (a phase in
+**                  impedance or transparent control; ramped over 1 s, held
+**                  until the next phase starts; issue 13)
 **
 ** Blank lines and lines starting with '#' are ignored.  Parsing checks
 ** the syntax and the numbers (finite, in range); whether a change is within
@@ -25,14 +28,14 @@
 
 enum kx_control_kind {
     KX_CTL_SPEED, KX_CTL_CYCLE, KX_CTL_RANGE, KX_CTL_PAUSE, KX_CTL_RESUME,
-    KX_CTL_STOP, KX_CTL_END
+    KX_CTL_STOP, KX_CTL_END, KX_CTL_GUIDANCE
 };
 
 typedef struct kx_control {
     int has_at;         /* 1: at T given */
     double at;          /* s */
     int kind;           /* enum kx_control_kind */
-    double a, b;        /* arguments (speed factor; cycle s; range deg; end ramp s) */
+    double a, b;        /* arguments (speed factor; cycle s; range deg; end ramp s; guidance) */
     int nargs;
 } kx_control;
 

@@ -228,6 +228,9 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
         rc = kx_runner_request_stop(L->r, text, err, sizeof err);
         if (rc == 0) { L->stopped = 1; return KX_EXIT_OK; }   /* logged by the runner */
         break;
+    case KX_CTL_GUIDANCE:
+        rc = kx_runner_set_guidance(L->r, c->a, err, sizeof err);
+        break;
     }
     char e2[600];
     if (rc != 0) {
@@ -241,17 +244,25 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
         L->refused++;
         return KX_EXIT_OK;
     }
-    L->cycle = cycle;
-    L->lo = lo;
-    L->hi = hi;
-    L->changed = 1;
+    if (c->kind != KX_CTL_GUIDANCE) {   /* guidance leaves the motion to the script */
+        L->cycle = cycle;
+        L->lo = lo;
+        L->hi = hi;
+        L->changed = 1;
+    }
     if (c->kind == KX_CTL_END) L->ended = 1;
     /* What the motion recorded (its last control event). */
     int n;
     const kx_motion_event *ev = kx_motion_events(s->motion, &n);
     const char *what = "";
+    char gwhat[160];
     for (int i = n - 1; i >= 0; i--)
         if (ev[i].kind == KX_MOTION_EV_CONTROL) { what = ev[i].detail; break; }
+    if (c->kind == KX_CTL_GUIDANCE) {
+        snprintf(gwhat, sizeof gwhat, "guidance %g, ramped over %g s", c->a,
+                 KX_CTL_GUIDANCE_RAMP_S);
+        what = gwhat;
+    }
     if (kx_live_log_control(L, t, ms.phase, text, what, e2, sizeof e2) != 0) {
         snprintf(msg, msgsz, "%s", e2);
         return KX_EXIT_IO;

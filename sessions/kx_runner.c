@@ -1002,6 +1002,21 @@ const kx_run_summary *kx_runner_phase(const kx_runner *r, int i)
 int kx_runner_fallbacks(const kx_runner *r) { return r->sim ? kx_sim_fallbacks(r->sim) : r->fallbacks; }
 long kx_runner_steps(const kx_runner *r) { return r->sim ? kx_sim_steps(r->sim) : 0; }
 
+int kx_runner_set_guidance(kx_runner *r, double g, char *err, size_t errsz)
+{
+    double t = (double)r->k * r->dt;
+    return kx_ctl_sched_guidance(&r->sched, t < 0 ? 0 : t, g, err, errsz);
+}
+
+double kx_runner_guidance(const kx_runner *r, int *mode)
+{
+    kx_ctl_now now;
+    double t = (double)r->k * r->dt;
+    kx_ctl_sched_eval(&r->sched, t < 0 ? 0 : t, &now);
+    if (mode) *mode = now.mode;
+    return now.force ? now.guidance : 1.0;
+}
+
 void kx_runner_destroy(kx_runner *r)
 {
     if (!r) return;

@@ -160,6 +160,12 @@ int kx_runner_request_stop(kx_runner *r, const char *cause, char *err, size_t er
 /* 1 if the run was stopped on request (its time and the request's text);
 ** kx_runner_stop_cause stays "" for such a stop. */
 int kx_runner_operator_stop(const kx_runner *r, double *t_stop, const char **command);
+/* Interaction control (issue 13): live `guidance G` from the present
+** time (kx_ctl_sched_guidance); the guidance now and the present phase's
+** mode (enum kx_control_mode). */
+int kx_runner_set_guidance(kx_runner *r, double g, char *err, size_t errsz);
+double kx_runner_guidance(const kx_runner *r, int *mode);
+
 void kx_runner_destroy(kx_runner *r);
 
 #endif

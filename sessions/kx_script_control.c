@@ -159,6 +159,14 @@ void kx_ctl_sched_eval(const kx_ctl_sched *s, double t, kx_ctl_now *o)
     if (i > 0 && s->tau[i] > 0 && u < s->tau[i]) {
         kx_ctl_now a;
         gains_of(&s->ctl[i - 1], c, &a);
+        if (s->live && s->live_phase == i - 1) {
+            /* a live guidance in the phase before: the ramp starts from it */
+            const kx_ctl *p = &s->ctl[i - 1];
+            a.guidance = s->g_live;
+            a.K = s->g_live * p->stiffness;
+            a.D = s->g_live * p->damping;
+            a.comp = 1;
+        }
         double w = smooth(u / s->tau[i]);
         o->guidance = a.guidance + w * (o->guidance - a.guidance);
         o->K = a.K + w * (o->K - a.K);

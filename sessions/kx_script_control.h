@@ -67,7 +67,8 @@ typedef struct kx_ctl_sched {
     kx_ctl *ctl;             /* n, one per phase (owned copies) */
     double *t0, *tau;        /* phase start, ramp length, s (owned) */
     /* live guidance: from t_live on, ramped over KX_CTL_GUIDANCE_RAMP_S from
-    ** g_from to g_live, until the next phase starts */
+    ** g_from to g_live, until the next phase starts (whose ramp starts
+    ** from g_live) */
     int live;
     double t_live, g_from, g_live;
     int live_phase;

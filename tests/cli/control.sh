@@ -47,4 +47,32 @@ printf 'session: x\nthigh: {motion: curve}\ncontrol: transparent\nphases:\n  - {
 expect_rc 2 "$KX" validate "$TMP/th.yaml"; expect_err "th.yaml:3:10: control: control: transparent does not support a moving thigh"
 printf 'session: x\ncontrol: free\ninitial: {knee_deg: 120}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/far.yaml"
 expect_rc 2 "$KX" validate "$TMP/far.yaml"; expect_err "far.yaml:3:21: initial.knee_deg: 120 deg is outside the device's knee range"
+
+# impedance (issue 13): the guidance-fade example runs and stays on the forward
+# reference; its force falls with the guidance; live `guidance` is applied
+# (ramped, logged) in impedance and refused in position control
+expect_rc 0 "$KX" run "$EX/guidance_fade.yaml" --out "$OUT/gf" --quiet
+J="$OUT/gf/latest/run.json"
+python3 - "$J" <<'PY' && ok || bad "guidance_fade: not on the forward reference or the force does not fall"
+import json, sys
+d = json.load(open(sys.argv[1]))["summary"]
+f = d["total"]["bullet_vs_forward_reference"] if "total" in d else d["bullet_vs_forward_reference"]
+ph = [p["rms_force_N"] for p in d["phases"]]
+sys.exit(not (f["max_knee_diff_deg"] < 0.05 and ph[0] > ph[1] > ph[2] > ph[3]))
+PY
+printf 'at 20 guidance 0\n' > "$TMP/g.txt"
+expect_rc 0 "$KX" live "$EX/guidance_fade.yaml" --headless --control "$TMP/g.txt" --out "$OUT/gl" --quiet
+grep -q '^20.0000,control,"guidance 0.7","at 20 guidance 0 | guidance 0, ramped over 1 s"' "$OUT/gl/latest/events.csv" \
+  && ok || bad "live guidance not logged"
+python3 - "$J" "$OUT/gl/latest/run.json" <<'PY' && ok || bad "live guidance 0 did not lower the second phase's force"
+import json, sys
+a, b = (json.load(open(f))["summary"]["phases"][1]["rms_force_N"] for f in sys.argv[1:3])
+sys.exit(not (b < 0.85 * a))
+PY
+printf 'at 1 guidance 0.5\n' > "$TMP/gp.txt"
+expect_rc 0 "$KX" live "$EX/paper.yaml" --headless --control "$TMP/gp.txt" --out "$OUT/gp" --quiet
+expect_err "refused: guidance: the phase '1' is in position control"
+printf 'guidance 2\n' > "$TMP/gb.txt"
+expect_rc 2 "$KX" live "$EX/paper.yaml" --headless --control "$TMP/gb.txt" --out "$OUT/gb" --quiet
+expect_err "gb.txt:1: guidance: expected a guidance in"
 done_tests
