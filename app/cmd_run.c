@@ -51,7 +51,9 @@ static int forecast(const kx_session *s, FILE *table, char *err, size_t errsz)
         if (table)
             fprintf(table, "%-20.20s %12.1f %14.1f %16.1f %12.2f\n", p->name, f[i].peak_force,
                     f[i].peak_knee_vel / DEG, f[i].patient_force, f[i].peak_patient_torque);
-        if (f[i].over_limit) {
+        /* the forecast is the position servo's force; in a force mode (issue
+        ** 13) the patient's torques move the knee instead */
+        if (f[i].over_limit && p->ctl.mode == KX_MODE_POSITION) {
             fprintf(stderr, "%s: warning: phase '%s' is predicted to need %.0f N (steady "
                     "cycle, at %.0f %% of it; patient torques %.0f N of it), reaching the "
                     "%.0f N force limit: expect a safety stop\n", p->where, p->name,
