@@ -12,10 +12,20 @@
 **   V(theta) = - sum_i m_i g . r_ci,  g = g (-sin psi, -cos psi)
 **   V'       = - sum_i m_i g . d r_ci
 ** over the seven moving elements (element 7 with the limb load when it is
-** on), psi a FIXED hip flexion (the moving thigh's psi'' and psi'^2 terms
-** are not in this module).  tau is the knee torque (flexing positive, the
-** patient's), F the actuator force (N, + pushes A away from O), so F dS1/dtheta
-** is its generalized force.
+** on), psi a FIXED hip flexion.  tau is the knee torque (flexing positive,
+** the patient's), F the actuator force (N, + pushes A away from O), so
+** F dS1/dtheta is its generalized force.
+**
+** A moving thigh (the thigh frame turning about its origin, the hip, at
+** psi', psi''): the frame's fictitious forces on each element,
+** -m (psi'' z x r + psi' z x (psi' z x r) + 2 psi' z x v) and the moment
+** -Izz psi'' (as kx_sim applies them), give the generalized force
+** psi'^2 J(theta) - psi'' E(theta) (the Coriolis part vanishes: v is along
+** d r/d theta), and gravity turns with psi:
+**   V'(theta, psi) = g (sin psi Gx + cos psi Gy)
+**   Gx, Gy = sum_i m_i d r_ci/d theta,  J = sum_i m_i r_ci . d r_ci
+**   E = sum_i m_i (r_ci x d r_ci)_z + Izz_i d phi_i
+** (tabulated too, linearly interpolated: h = 0.1 deg, ~4e-7 relative).
 **
 ** Tabulation: M, M', V, V', S1, dS1/dtheta on a uniform theta grid once per
 ** model (a pose solve per evaluation is too slow), interpolated by cubic
@@ -35,15 +45,23 @@ typedef struct kx_fwd_table {
     double th0, h;               /* first grid knee angle, spacing, rad */
     int n;                       /* grid points */
     double psi;                  /* hip flexion the table is for, rad */
+    double g;                    /* gravity, m/s^2 */
     double *M, *dM;              /* kg m^2, kg m^2/rad */
     double *V, *dV;              /* J, N m */
     double *S, *dS;              /* m, m/rad */
+    double *Gx, *Gy, *J, *E;     /* kg m/rad, kg m/rad, kg m^2/rad, kg m^2/rad */
 } kx_fwd_table;
 
 /* The coefficients at one knee angle (from the interpolants). */
 typedef struct kx_fwd_coef {
     double M, dM, V, dV, S1, dS1;
+    double Gx, Gy, J, E;         /* the moving thigh's (see above) */
 } kx_fwd_coef;
+
+/* The generalized force of gravity and of the frame's motion at psi[3] =
+** {psi, psi', psi''} (rad, rad/s, rad/s^2): V'(theta, psi) - psi'^2 J +
+** psi'' E, N m (what the equation's left side carries). */
+double kx_fwd_frame_load(const kx_fwd_table *t, const kx_fwd_coef *c, const double psi[3]);
 
 /*
 ** Tabulates over [th_lo, th_hi] (rad) with spacing about `step` (rad) for
@@ -77,5 +95,17 @@ int kx_fwd_accel(const kx_fwd_table *t, double theta, double theta_d, double tau
 int kx_fwd_step(const kx_fwd_table *t, double time, double h, double *theta,
                 double *theta_d, kx_fwd_drive_fn drive, void *ctx,
                 char *err, size_t errsz);
+
+/* The thigh at time: psi[3] = {psi, psi', psi''}. */
+typedef void (*kx_fwd_frame_fn)(void *ctx, double time, double psi[3]);
+
+/* kx_fwd_step in a moving thigh frame (frame NULL: kx_fwd_step). */
+int kx_fwd_step_frame(const kx_fwd_table *t, double time, double h, double *theta,
+                      double *theta_d, kx_fwd_drive_fn drive, kx_fwd_frame_fn frame,
+                      void *ctx, char *err, size_t errsz);
+
+/* theta'' in a moving frame (psi NULL: kx_fwd_accel). */
+int kx_fwd_accel_frame(const kx_fwd_table *t, double theta, double theta_d, double tau,
+                       double force, const double *psi, double *theta_dd);
 
 #endif

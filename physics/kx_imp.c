@@ -16,13 +16,14 @@ int kx_imp_device_table(const kx_model *m, double psi, double th_lo, double th_h
 }
 
 int kx_imp_force(const kx_fwd_table *dev, const kx_imp_gains *g, const kx_imp_ref *r,
-                 double theta, double theta_d, double *force)
+                 double theta, double theta_d, const double *psi, double *force)
 {
     kx_fwd_coef c;
     if (kx_fwd_eval(dev, theta, &c) != 0 || c.dS1 == 0.0) return -1;
     double tau = g->K * (r->th - theta) + g->D * (r->thd - theta_d);
     if (g->comp != 0.0)
-        tau += g->comp * (c.M * r->thdd + 0.5 * c.dM * theta_d * theta_d + c.dV);
+        tau += g->comp * (c.M * r->thdd + 0.5 * c.dM * theta_d * theta_d +
+                          (psi ? kx_fwd_frame_load(dev, &c, psi) : c.dV));
     *force = tau / c.dS1;
     return 0;
 }

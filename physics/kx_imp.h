@@ -20,8 +20,10 @@
 ** kx_imp_device_table): the patient's shank and foot are the patient's to
 ** carry (their weight and inertia are what the guidance, or the voluntary
 ** effort, supplies).  The compensation uses the commanded acceleration (an
-** acceleration is not measured) and the measured velocity.  The moving
-** thigh's frame terms are not compensated.
+** acceleration is not measured) and the measured velocity.  With a moving
+** thigh (psi given) V_d' is the gravity at the thigh's present flexion and
+** the device's frame terms are compensated too: V_d' - psi'^2 J_d +
+** psi'' E_d (kx_fwd.h), from the thigh's measured motion.
 **
 ** The force is then limited to +-f_max (the drive's limit, max_force_N):
 ** the limited force is what the drive applies; reaching the limit is a
@@ -50,10 +52,11 @@ typedef struct kx_imp_ref {
 int kx_imp_device_table(const kx_model *m, double psi, double th_lo, double th_hi,
                         double step, kx_fwd_table *t, char *err, size_t errsz);
 
-/* The law's force (N, before the limit) at the state (theta, theta_d); -1
+/* The law's force (N, before the limit) at the state (theta, theta_d); psi
+** {psi, psi', psi''} of a moving thigh or NULL (the table's fixed hip); -1
 ** when theta is outside the table or S1' vanishes. */
 int kx_imp_force(const kx_fwd_table *dev, const kx_imp_gains *g, const kx_imp_ref *r,
-                 double theta, double theta_d, double *force);
+                 double theta, double theta_d, const double *psi, double *force);
 
 /* F limited to +-f_max; *saturated (may be NULL) is 1 when it was. */
 double kx_imp_limit(double force, double f_max, int *saturated);

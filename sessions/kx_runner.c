@@ -94,6 +94,9 @@ struct kx_runner {
     double fwd_vd, fwd_vd1;           /* its delayed knee rate at t_n and t_{n+1}, rad/s */
     double fwd_extra_prev, fwd_extra_d; /* fwd_extra of the step before, N m; its slope, N m/s */
     int fwd_extra_have;
+    /* the moving thigh's rates of change inside a step (see frame_inside) */
+    double psi_jerk, psi_dd_prev, ankle_n, ankle_d, ankle_prev;
+    int psi_have;
     double fwd_f;                     /* its actuator force at t_n, N */
     /* into position from a force mode: the command starts from the measured
     ** state, an offset (e0, e0') fading to 0 over the phase's ramp */
@@ -148,14 +151,26 @@ static void command_inside(const kx_runner *r, double time, kx_imp_ref *c)
     c->thdd = a->thdd + x * (b->thdd - a->thdd);
 }
 
-/* The law's force at a state, limited (0 outside the tables). */
+/* The moving thigh inside this step: a Taylor line through t_n (Bullet
+** holds the thigh of t_n over the step, centred on t_n). */
+static void frame_inside(void *ctx, double time, double psi[3])
+{
+    const kx_runner *r = ctx;
+    double x = time - r->t_step, j = r->psi_jerk;
+    psi[0] = r->psi[0] + x * (r->psi[1] + x * (0.5 * r->psi[2] + x * j / 6.0));
+    psi[1] = r->psi[1] + x * (r->psi[2] + 0.5 * x * j);
+    psi[2] = r->psi[2] + x * j;
+}
+
+/* The law's force at a state, limited (0 outside the tables); psi: a
+** moving thigh's, or NULL. */
 static double law_force(const kx_runner *r, const kx_imp_ref *c, double th, double thd,
-                        int *sat)
+                        const double *psi, int *sat)
 {
     double f = 0.0;
     if (sat) *sat = 0;
     if (r->gains.K == 0.0 && r->gains.D == 0.0 && r->gains.comp == 0.0) return 0.0;
-    if (kx_imp_force(&r->dev, &r->gains, c, th, thd, &f) != 0) return 0.0;
+    if (kx_imp_force(&r->dev, &r->gains, c, th, thd, psi, &f) != 0) return 0.0;
     return kx_imp_limit(f, r->s->limits.force_max, sat);
 }
 
@@ -171,16 +186,29 @@ static void fwd_drive(void *ctx, double time, double theta, double theta_d,
     ** through t_n, not a step from t_n, or it would lag half a step */
     double x = (time - r->t_step) / r->dt;
     double v[KX_PAT_NCHAN] = { 1.0, 0.0, 0.0, 0.0 };
-    if (r->pat_on) kx_patient_values(&r->pat.spec, time, v);
-    *tau = (r->pat_on ? kx_patient_passive(&r->pat.spec, v[KX_PAT_SCALE], theta, theta_d) +
-                        kx_patient_spastic(&r->pat.spec, v[KX_PAT_GAIN],
+    kx_patient_spec pm;
+    const kx_patient_spec *ps = &r->pat.spec;
+    if (r->pat_on && r->thigh.curve && ps->passive_model != KX_PASSIVE_NONE) {
+        /* the passive moment's hip and ankle move inside the step too */
+        double psi[3];
+        frame_inside(ctx, time, psi);
+        pm = *ps;
+        pm.hip = psi[0];
+        pm.ankle = r->ankle_n + (time - r->t_step) * r->ankle_d;
+        ps = &pm;
+    }
+    if (r->pat_on) kx_patient_values(ps, time, v);
+    *tau = (r->pat_on ? kx_patient_passive(ps, v[KX_PAT_SCALE], theta, theta_d) +
+                        kx_patient_spastic(ps, v[KX_PAT_GAIN],
                                            r->pat.nd == 0 ? theta_d
                                            : r->fwd_vd + x * (r->fwd_vd1 - r->fwd_vd))
                       : 0.0) +
            r->fwd_extra + (time - r->t_step) * r->fwd_extra_d;
     kx_imp_ref c;
+    double psi[3];
     command_inside(r, time, &c);
-    *force = law_force(r, &c, theta, theta_d, NULL);
+    if (r->thigh.curve) frame_inside(ctx, time, psi);
+    *force = law_force(r, &c, theta, theta_d, r->thigh.curve ? psi : NULL, NULL);
 }
 
 /* Before the Bullet step at t: the thigh's frame and the patient's torques,
@@ -191,7 +219,14 @@ static void patient_before_step(kx_runner *r, double t)
     double th, vh, ankle;
     command_eval(r, t, &c);
     kx_thigh_eval(&r->thigh, &c, r->psi, &ankle);
-    if (r->thigh.curve) kx_sim_set_frame(r->sim, r->psi[0], r->psi[1], r->psi[2]);
+    if (r->thigh.curve) {
+        kx_sim_set_frame(r->sim, r->psi[0], r->psi[1], r->psi[2]);
+        r->psi_jerk = r->psi_have ? (r->psi[2] - r->psi_dd_prev) / r->dt : 0.0;
+        r->ankle_d = r->psi_have ? (ankle - r->ankle_prev) / r->dt : 0.0;
+        r->psi_dd_prev = r->psi[2];
+        r->ankle_prev = r->ankle_n = ankle;
+        r->psi_have = 1;
+    }
     if (!r->pat_on) return;
     kx_patient_run_frame(&r->pat, r->psi, ankle);
     kx_sim_knee_now(r->sim, &th, &vh);
@@ -334,19 +369,24 @@ static int free_start(kx_runner *r, double t0, kx_pose *p0, kx_pose *ph, double 
     kx_motion_eval(r->mo, t0, &c);
     double th = s->initial_given ? s->initial_knee : c.theta;
     double w = s->initial_given ? s->initial_knee_vel : c.theta_d;
-    double tau = 0.0;
+    double tau = 0.0, psi0[3], ankle0 = 0.0;
+    kx_thigh_eval(&r->thigh, &c, psi0, &ankle0);
+    const double *pp = r->thigh.curve ? psi0 : NULL;
     if (kx_patient_active(&s->ptq.spec)) {
         kx_patient_spec ps;
         kx_patient_torque tm;
         patient_spec(r, &ps);
+        if (pp) {
+            ps.hip = psi0[0]; ps.hip_d = psi0[1]; ps.hip_dd = psi0[2]; ps.ankle = ankle0;
+        }
         kx_patient_eval(&ps, t0, c.theta, c.theta_d, c.theta_dd, 0.0, th, w, 0.0, &tm, NULL);
         tau = tm.total;
     }
     kx_ctl_sched_eval(&r->sched, t0, &r->now);
     r->gains.K = r->now.K; r->gains.D = r->now.D; r->gains.comp = r->now.comp;
     kx_imp_ref cr = { c.theta, c.theta_d, c.theta_dd };
-    double f = law_force(r, &cr, th, w, NULL);
-    if (kx_fwd_accel(&r->fwd, th, w, tau, f, a0) != 0) {
+    double f = law_force(r, &cr, th, w, pp, NULL);
+    if (kx_fwd_accel_frame(&r->fwd, th, w, tau, f, pp, a0) != 0) {
         snprintf(err, errsz, "the initial knee %.3f deg is outside the forward table",
                  th / DEG);
         return -1;
@@ -399,6 +439,7 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
     }
     for (int i = 0; i < s->nphases; i++)
         if (s->phases[i].ctl.mode != KX_MODE_POSITION) r->ia = 1;
+    r->thigh = s->ptq.thigh;   /* (free_start needs it) */
     r->free_on = s->nphases > 0 && s->phases[0].ctl.mode != KX_MODE_POSITION;
     /* a force mode starts released at t = 0: no pre-roll */
     r->k = r->free_on ? 0 : -(long)m->solver.preroll_steps;
@@ -726,7 +767,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             r->cref[0].th = c0.theta; r->cref[0].thd = c0.theta_d; r->cref[0].thdd = c0.theta_dd;
             r->cref[1].th = mc.theta; r->cref[1].thd = mc.theta_d; r->cref[1].thdd = mc.theta_dd;
             kx_sim_set_actuator_force(r->sim, law_force(r, &r->cref[0], thb,
-                                                        1.5 * vhb - 0.5 * r->vh_prev, &sat));
+                                                        1.5 * vhb - 0.5 * r->vh_prev,
+                                                        r->thigh.curve ? r->psi : NULL, &sat));
             r->fwd_extra = r->pat_on ? r->pat_m.voluntary + r->pat_m.resistance : 0.0;
             r->fwd_extra_d = r->fwd_extra_have ? (r->fwd_extra - r->fwd_extra_prev) / dt : 0.0;
             r->fwd_extra_prev = r->fwd_extra;
@@ -735,10 +777,13 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             r->fwd_vd = kx_patient_delay_get(&r->fdel, r->fdel.n);
             r->fwd_vd1 = r->fdel.n > 0 ? kx_patient_delay_get(&r->fdel, r->fdel.n - 1) : r->fwd_vd;
             fwd_drive(r, t, f_th, f_w, &f_tau, &r->fwd_f);
-            kx_fwd_accel(&r->fwd, f_th, f_w, f_tau, r->fwd_f, &f_acc);
+            kx_fwd_accel_frame(&r->fwd, f_th, f_w, f_tau, r->fwd_f,
+                               r->thigh.curve ? r->psi : NULL, &f_acc);
             for (int j = 0; j < KX_RUN_FWD_SUB; j++)
-                if (kx_fwd_step(&r->fwd, t + j * dt / KX_RUN_FWD_SUB, dt / KX_RUN_FWD_SUB,
-                                &r->fwd_th, &r->fwd_w, fwd_drive, r, msg, sizeof msg) != 0) {
+                if (kx_fwd_step_frame(&r->fwd, t + j * dt / KX_RUN_FWD_SUB, dt / KX_RUN_FWD_SUB,
+                                      &r->fwd_th, &r->fwd_w, fwd_drive,
+                                      r->thigh.curve ? frame_inside : NULL, r, msg,
+                                      sizeof msg) != 0) {
                     snprintf(err, errsz, "t = %.4f s: %s", t, msg);
                     r->status = KX_RUN_FAILED;
                     return r->status;

@@ -602,8 +602,7 @@ static int parse_control(const kx_yaml_node *root, kx_script *s, char *err, size
     return 0;
 }
 
-/* After the phases and the patient: initial: only with a released start,
-** and what the forward reference cannot take yet (a moving thigh). */
+/* After the phases and the patient: initial: only with a released start. */
 static int check_control(const kx_yaml_node *root, kx_script *s, char *err, size_t errsz)
 {
     const kx_yaml_node *n = kx_yaml_map_find(root, "initial");
@@ -611,17 +610,6 @@ static int check_control(const kx_yaml_node *root, kx_script *s, char *err, size
         return kx_yaml_error(n, err, errsz, "needs a first phase that is not position-"
                              "controlled (control: free, transparent or impedance; in "
                              "position control the command sets the start)");
-    for (int i = 0; i < s->nphases; i++)
-        if (s->phases[i].ctl.mode != KX_MODE_POSITION && s->ptq.thigh.curve) {
-            const kx_yaml_node *c = kx_yaml_map_find(root, "control");
-            const kx_yaml_node *seq = kx_yaml_map_find(root, "phases");
-            const kx_yaml_node *it = seq ? kx_yaml_seq_item(seq, (size_t)i) : NULL;
-            const kx_yaml_node *pc = it ? kx_yaml_map_find(it, "control") : NULL;
-            return kx_yaml_error(pc ? pc : c ? c : root, err, errsz,
-                                 "control: %s does not support a moving thigh (thigh.motion: "
-                                 "curve) yet: the forward reference lacks its terms",
-                                 kx_ctl_mode_name(s->phases[i].ctl.mode));
-        }
     return 0;
 }
 

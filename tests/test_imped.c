@@ -93,6 +93,37 @@ static void validation(void)
     kx_session_free(&s);
 }
 
+/* The moving thigh (CGM23's hip curve) with every patient torque: the
+** forward reference's frame terms (psi'^2 J, psi'' E, gravity turning). */
+static void thigh(const char *control)
+{
+    char y[1024];
+    snprintf(y, sizeof y,
+             "session: thigh\n"
+             "patient: {height_m: 1.70, mass_kg: 72, limb_load: true, effort: 0.3,\n"
+             "          passive: {model: riener1999},\n"
+             "          spasticity: {gain_Nm_s_rad: 10, threshold_deg_s: 60, delay_s: 0.04}}\n"
+             "thigh: {motion: curve}\ncontrol: %s\n"
+             "phases:\n  - {name: walk, duration_s: 20, cycle_s: 2.8, ramp_s: 3}\n", control);
+    kx_session s;
+    cap c;
+    kx_runner *r;
+    CHECK(run(y, &s, &c, &r) == KX_RUN_COMPLETE);
+    if (r) {
+        const kx_run_summary *u = kx_runner_total(r);
+        double range = u->fwd_force_max - u->fwd_force_min;
+        printf("moving thigh, %s, 20 s: knee within %.5f deg, force within %.3f N (%.4f %% "
+               "of its range %.1f N); tracking %.2f deg\n", control, u->fwd_knee_maxdiff / DEG,
+               u->fwd_force_maxdiff, range > 0 ? 100 * u->fwd_force_maxdiff / range : 0.0,
+               range, u->max_track_err / DEG);
+        CHECK(u->fwd_n > 8000);
+        CHECK(u->fwd_knee_maxdiff < 0.05 * DEG);
+        if (range > 0) CHECK(100 * u->fwd_force_maxdiff / range < 0.1);
+    }
+    kx_runner_destroy(r);
+    kx_session_free(&s);
+}
+
 static void transparent(int effort)
 {
     char y[1024];
@@ -143,12 +174,16 @@ static void law(void)
     kx_imp_gains g = { 0, 0, 1 };
     kx_imp_ref at = { 30 * DEG, 0, 0 };
     double f;
-    CHECK(kx_imp_force(&dev, &g, &at, 30 * DEG, 0, &f) == 0);
+    CHECK(kx_imp_force(&dev, &g, &at, 30 * DEG, 0, NULL, &f) == 0);
+    /* the frame's form at the table's hip and at rest: the same gravity */
+    double f0, psi0[3] = { 0, 0, 0 };
+    CHECK(kx_imp_force(&dev, &g, &at, 30 * DEG, 0, psi0, &f0) == 0);
+    CHECK(fabs(f0 - f) < 1e-6 * fabs(f) + 1e-9);
     CHECK(fabs(f - c.dV / c.dS1) < 1e-9);
     /* a 1 deg error at K = 100: 100 (pi/180) / S1' more */
     kx_imp_gains g2 = { 100, 0, 1 };
     double f2;
-    CHECK(kx_imp_force(&dev, &g2, &at, 29 * DEG, 0, &f2) == 0);
+    CHECK(kx_imp_force(&dev, &g2, &at, 29 * DEG, 0, NULL, &f2) == 0);
     kx_fwd_coef c2;
     kx_fwd_eval(&dev, 29 * DEG, &c2);
     CHECK(fabs(f2 - (100 * DEG + c2.dV) / c2.dS1) < 1e-9);
@@ -165,5 +200,7 @@ int main(void)
     validation();
     transparent(1);
     transparent(0);
+    thigh("{impedance: {guidance: 0.5}}");
+    thigh("free");
     return TEST_DONE();
 }

@@ -43,8 +43,6 @@ printf 'session: x\ncontrol: {impedance: {stifness_Nm_rad: 100}}\nphases:\n  - {
 expect_rc 2 "$KX" validate "$TMP/u.yaml"; expect_err "u.yaml:2:23: control.impedance: unknown key 'stifness_Nm_rad'"
 printf 'session: x\nphases:\n  - {duration_s: 5, cycle_s: 2}\n  - {duration_s: 5, cycle_s: 2, control: floppy}\n' > "$TMP/p.yaml"
 expect_rc 2 "$KX" validate "$TMP/p.yaml"; expect_err "p.yaml:4:42: phases"; expect_err "control: 'floppy': expected position, free"
-printf 'session: x\nthigh: {motion: curve}\ncontrol: transparent\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/th.yaml"
-expect_rc 2 "$KX" validate "$TMP/th.yaml"; expect_err "th.yaml:3:10: control: control: transparent does not support a moving thigh"
 printf 'session: x\ncontrol: free\ninitial: {knee_deg: 120}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/far.yaml"
 expect_rc 2 "$KX" validate "$TMP/far.yaml"; expect_err "far.yaml:3:21: initial.knee_deg: 120 deg is outside the device's knee range"
 
