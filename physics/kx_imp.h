@@ -40,6 +40,7 @@ typedef struct kx_imp_gains {
     double K;           /* N m/rad */
     double D;           /* N m s/rad */
     double comp;        /* 0..1, weight of the device compensation */
+    double ff;          /* 0..1, weight of the limb's feed-forward (below) */
 } kx_imp_gains;
 
 /* The command the law follows at one instant: rad, rad/s, rad/s^2. */
@@ -51,6 +52,17 @@ typedef struct kx_imp_ref {
 ** structure's (no limb load), over [th_lo, th_hi] rad at `step` rad. */
 int kx_imp_device_table(const kx_model *m, double psi, double th_lo, double th_hi,
                         double step, kx_fwd_table *t, char *err, size_t errsz);
+
+/*
+** The limb's feed-forward, for the ramp out of position control only: the
+** same model terms for the mechanism WITH the limb minus the device's
+** (full - dev tables), times ff, so that leaving the servo (which carried
+** the limb) the force does not step; ff fades from 1 to 0 over the ramp.
+** kx_imp_force_ff takes the full table (NULL: no feed-forward).
+*/
+int kx_imp_force_ff(const kx_fwd_table *dev, const kx_fwd_table *full,
+                    const kx_imp_gains *g, const kx_imp_ref *r, double theta,
+                    double theta_d, const double *psi, double *force);
 
 /* The law's force (N, before the limit) at the state (theta, theta_d); psi
 ** {psi, psi', psi''} of a moving thigh or NULL (the table's fixed hip); -1

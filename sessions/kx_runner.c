@@ -169,8 +169,9 @@ static double law_force(const kx_runner *r, const kx_imp_ref *c, double th, doub
 {
     double f = 0.0;
     if (sat) *sat = 0;
-    if (r->gains.K == 0.0 && r->gains.D == 0.0 && r->gains.comp == 0.0) return 0.0;
-    if (kx_imp_force(&r->dev, &r->gains, c, th, thd, psi, &f) != 0) return 0.0;
+    if (r->gains.K == 0.0 && r->gains.D == 0.0 && r->gains.comp == 0.0 && r->gains.ff == 0.0)
+        return 0.0;
+    if (kx_imp_force_ff(&r->dev, &r->fwd, &r->gains, c, th, thd, psi, &f) != 0) return 0.0;
     return kx_imp_limit(f, r->s->limits.force_max, sat);
 }
 
@@ -384,6 +385,7 @@ static int free_start(kx_runner *r, double t0, kx_pose *p0, kx_pose *ph, double 
     }
     kx_ctl_sched_eval(&r->sched, t0, &r->now);
     r->gains.K = r->now.K; r->gains.D = r->now.D; r->gains.comp = r->now.comp;
+    r->gains.ff = r->now.ff;
     kx_imp_ref cr = { c.theta, c.theta_d, c.theta_dd };
     double f = law_force(r, &cr, th, w, pp, NULL);
     if (kx_fwd_accel_frame(&r->fwd, th, w, tau, f, pp, a0) != 0) {
@@ -646,6 +648,7 @@ static int interact_step(kx_runner *r, double t, char *err, size_t errsz)
     r->gains.K = r->now.K;
     r->gains.D = r->now.D;
     r->gains.comp = r->now.comp;
+    r->gains.ff = r->now.ff;
     if (r->now.force == r->free_on || r->hold) return 0;
     double th, vh;
     kx_sim_knee_now(r->sim, &th, &vh);
@@ -667,6 +670,7 @@ static int interact_step(kx_runner *r, double t, char *err, size_t errsz)
     r->off_tau = tau > KX_RUN_STOP_S ? tau : KX_RUN_STOP_S;
     r->off_e = th - c.theta;
     r->off_ed = w - c.theta_d;
+    r->next_have = 0;            /* the cached command of t_n had no offset */
     r->free_on = 0;
     kx_sim_set_free(r->sim, 0);
     if (kx_kin_solve_knee(r->m, th, r->cmd_q, &p, err, errsz) != 0) return -1;
@@ -814,7 +818,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         ** reference; in transparent and impedance the command, with the
         ** ref_ columns at the forward reference's state */
         int as_free = r->free_on && r->gains.K == 0.0 && r->gains.D == 0.0 &&
-                      r->gains.comp == 0.0;
+                      r->gains.comp == 0.0 && r->gains.ff == 0.0;
         int fwd_ref = r->free_on && !as_free;
         if (as_free) {
             /* control free: the "command" columns carry the forward reference */

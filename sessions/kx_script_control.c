@@ -172,6 +172,7 @@ void kx_ctl_sched_eval(const kx_ctl_sched *s, double t, kx_ctl_now *o)
         o->K = a.K + w * (o->K - a.K);
         o->D = a.D + w * (o->D - a.D);
         o->comp = a.comp + w * (o->comp - a.comp);
+        if (s->ctl[i - 1].mode == KX_MODE_POSITION) o->ff = 1.0 - w;
     }
     if (s->live && s->live_phase == i && t >= s->t_live) {
         double w = smooth((t - s->t_live) / KX_CTL_GUIDANCE_RAMP_S);

@@ -60,6 +60,8 @@ typedef struct kx_ctl_now {
     int phase;               /* its index */
     double guidance;         /* 0..1 */
     double K, D, comp;       /* N m/rad, N m s/rad, 0..1 */
+    double ff;               /* 0..1: the limb's feed-forward (kx_imp.h), 1 -> 0 over
+                                the ramp out of position, else 0 */
 } kx_ctl_now;
 
 typedef struct kx_ctl_sched {

@@ -23,7 +23,11 @@
 
 #define DEG (3.14159265358979323846 / 180.0)
 
-typedef struct cap { double knee_min, knee_max, t_last, knee_last; long n; } cap;
+typedef struct cap {
+    double knee_min, knee_max, t_last, knee_last;
+    long n;
+    double f_prev, max_fstep, max_fstep_t, cmd_prev, max_cmdstep;  /* between samples */
+} cap;
 
 static int on_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
 {
@@ -31,6 +35,14 @@ static int on_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
     cap *c = ud;
     if (c->n == 0 || s->knee < c->knee_min) c->knee_min = s->knee;
     if (c->n == 0 || s->knee > c->knee_max) c->knee_max = s->knee;
+    if (c->n > 0 && fabs(s->force - c->f_prev) > c->max_fstep) {
+        c->max_fstep = fabs(s->force - c->f_prev);
+        c->max_fstep_t = s->t;
+    }
+    if (c->n > 0 && fabs(s->knee_cmd - c->cmd_prev) > c->max_cmdstep)
+        c->max_cmdstep = fabs(s->knee_cmd - c->cmd_prev);
+    c->f_prev = s->force;
+    c->cmd_prev = s->knee_cmd;
     c->knee_last = s->knee;
     c->t_last = s->t;
     c->n++;
@@ -124,6 +136,42 @@ static void thigh(const char *control)
     kx_session_free(&s);
 }
 
+/* Position -> impedance -> position: the law's gains ramp out of the servo
+** with the limb's feed-forward fading (no step of the limb's share), and
+** back into position the command starts from the measured knee (the servo
+** on it from the first step); the forward reference holds in the impedance
+** phase. */
+static void switching(void)
+{
+    const char *y =
+        "session: switch\n"
+        "patient: {height_m: 1.70, mass_kg: 72, limb_load: true, passive: {model: riener1999}}\n"
+        "phases:\n"
+        "  - {name: servo, duration_s: 8, cycle_s: 2.8, ramp_s: 2}\n"
+        "  - {name: imp, duration_s: 8, cycle_s: 2.8, ramp_s: 2,\n"
+        "     control: {impedance: {guidance: 0.2}}}\n"
+        "  - {name: servo again, duration_s: 8, cycle_s: 2.8, ramp_s: 2, control: position}\n";
+    kx_session s;
+    cap c;
+    kx_runner *r;
+    CHECK(run(y, &s, &c, &r) == KX_RUN_COMPLETE);
+    if (r) {
+        const kx_run_summary *u = kx_runner_total(r), *p1 = kx_runner_phase(r, 1);
+        const kx_run_summary *p2 = kx_runner_phase(r, 2);
+        printf("position -> impedance 0.2 -> position: largest force step between samples "
+               "%.1f N at %.3f s, command step %.3f deg; impedance phase off the command by "
+               "%.2f deg, Bullet within %.5f deg of the forward reference; back in position "
+               "%.3f deg\n", c.max_fstep, c.max_fstep_t, c.max_cmdstep / DEG,
+               p1->max_track_err / DEG, u->fwd_knee_maxdiff / DEG, p2->max_track_err / DEG);
+        CHECK(c.max_fstep < 150.0);
+        CHECK(p1->max_track_err > 5 * DEG);   /* the impedance let the knee go */
+        CHECK(u->fwd_knee_maxdiff < 0.05 * DEG);
+        CHECK(p2->max_track_err < 0.05 * DEG);  /* the servo follows its (offset) command */
+    }
+    kx_runner_destroy(r);
+    kx_session_free(&s);
+}
+
 static void transparent(int effort)
 {
     char y[1024];
@@ -171,7 +219,7 @@ static void law(void)
                               sizeof err) == 0);
     kx_fwd_coef c;
     CHECK(kx_fwd_eval(&dev, 30 * DEG, &c) == 0);
-    kx_imp_gains g = { 0, 0, 1 };
+    kx_imp_gains g = { 0, 0, 1, 0 };
     kx_imp_ref at = { 30 * DEG, 0, 0 };
     double f;
     CHECK(kx_imp_force(&dev, &g, &at, 30 * DEG, 0, NULL, &f) == 0);
@@ -181,7 +229,7 @@ static void law(void)
     CHECK(fabs(f0 - f) < 1e-6 * fabs(f) + 1e-9);
     CHECK(fabs(f - c.dV / c.dS1) < 1e-9);
     /* a 1 deg error at K = 100: 100 (pi/180) / S1' more */
-    kx_imp_gains g2 = { 100, 0, 1 };
+    kx_imp_gains g2 = { 100, 0, 1, 0 };
     double f2;
     CHECK(kx_imp_force(&dev, &g2, &at, 29 * DEG, 0, NULL, &f2) == 0);
     kx_fwd_coef c2;
@@ -200,6 +248,7 @@ int main(void)
     validation();
     transparent(1);
     transparent(0);
+    switching();
     thigh("{impedance: {guidance: 0.5}}");
     thigh("free");
     return TEST_DONE();
