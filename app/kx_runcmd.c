@@ -51,7 +51,7 @@ int kx_cmd_run_session(const char *cmd, kx_session *s, const char *out_dir,
     if (kx_runner_create(&s->model, &s->script, &s->curve, s->motion, rate, &sink, &r,
                          err, sizeof err) != 0)
         return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
-    if (kx_log_open(out_dir, s->script.name, kx_runlog_header, &log, dir, sizeof dir,
+    if (kx_log_open(out_dir, s->script.name, kx_runlog_header_for(&s->model), &log, dir, sizeof dir,
                     err, sizeof err) != 0) {
         kx_runner_destroy(r);
         return kx_cmd_fail(cmd, KX_EXIT_IO, err);

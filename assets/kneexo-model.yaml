@@ -83,3 +83,100 @@ elements:
 # Thigh frame mesh: vertices below this y stretch with the femur when the
 # patient's height differs from ref_height_m.
 thigh_split_y_mm: -322
+
+# Drives (issue 13), optional.  A session chooses one with `device.drive:
+# NAME`; the default `ideal` is built in (today's force source: no motor, no
+# rotor, no friction; the paper's case).  Units in the key names; efficiencies
+# are fractions; screw_efficiency_back <= 0 is a self-locking screw.
+# Sources: the motor class is maxon's EC-4pole 22 (values from a secondary
+# source, docs/drive notes: 90 W: 2.37 ohm, 28.1 mN m/A, 5.54 g cm^2; 120 W:
+# 1.27 ohm, 27.1 mN m/A, 8.91 g cm^2); thermal values of that motor could not
+# be read from a datasheet, so the two-node parameters are the published ones
+# of an open-source leg's (Dephy) actuator: 1.07 and 1.94 K/W, 16.3 and 512
+# J/K, winding limit 115 C.  Ball screw efficiency ~0.9 driving (lead-screw
+# handbooks; Acme ~0.3 and self-locking).  ASSUMED (no source): supply 48 V,
+# peak and continuous currents, the I^2 t time, gearhead ratios and
+# efficiencies, the back-driven ball-screw efficiency 0.8, the slide
+# friction, and the small drive's poorer housing path (no heat sink).
+# Sizing study and choice: README, *Drives*.
+drive:
+  # The sized drive: EC-4pole 22 120 W, planetary gearhead 5.4:1, ball screw
+  # 2 mm lead: 352 N/A, 3517 N at the 10 A peak (the device's 2500 N cap
+  # comes first), rotor 8.91 g cm^2 -> 256 kg at the slide.
+  ec22_ball:
+    torque_constant_mNm_A: 27.1
+    resistance_25C_ohm: 1.27
+    rotor_inertia_gcm2: 8.91
+    supply_V: 48
+    peak_current_A: 10
+    continuous_current_A: 4
+    peak_time_s: 4
+    gear_ratio: 5.4
+    gear_efficiency: 0.85
+    lead_mm: 2
+    screw_efficiency: 0.9
+    screw_efficiency_back: 0.8
+    viscous_friction_N_s_m: 100
+    coulomb_friction_N: 5
+    thermal: {winding_housing_K_W: 1.07, housing_ambient_K_W: 1.94, winding_capacity_J_K: 16.3,
+              housing_capacity_J_K: 512, ambient_C: 25, winding_max_C: 115}
+  # The small drive: EC-4pole 22 90 W directly on a 1.25 mm ball screw (no
+  # gearhead): 127 N/A, 1526 N at its 12 A peak; a small housing without a
+  # heat sink (housing-ambient 4 K/W, assumed): overheats in a 45-minute
+  # limb-load session.
+  ec22_small:
+    torque_constant_mNm_A: 28.1
+    resistance_25C_ohm: 2.37
+    rotor_inertia_gcm2: 5.54
+    supply_V: 48
+    peak_current_A: 12
+    continuous_current_A: 3.2
+    peak_time_s: 4
+    gear_ratio: 1
+    gear_efficiency: 1
+    lead_mm: 1.25
+    screw_efficiency: 0.9
+    screw_efficiency_back: 0.8
+    viscous_friction_N_s_m: 100
+    coulomb_friction_N: 5
+    thermal: {winding_housing_K_W: 1.07, housing_ambient_K_W: 4.0, winding_capacity_J_K: 16.3,
+              housing_capacity_J_K: 512, ambient_C: 25, winding_max_C: 115}
+  # ec22_small with both thermal capacities divided by 20: the same
+  # temperatures 20 times sooner (a 135 s session shows what 45 min does to
+  # ec22_small: the golden's variant).
+  ec22_small_fast:
+    torque_constant_mNm_A: 28.1
+    resistance_25C_ohm: 2.37
+    rotor_inertia_gcm2: 5.54
+    supply_V: 48
+    peak_current_A: 12
+    continuous_current_A: 3.2
+    peak_time_s: 4
+    gear_ratio: 1
+    gear_efficiency: 1
+    lead_mm: 1.25
+    screw_efficiency: 0.9
+    screw_efficiency_back: 0.8
+    viscous_friction_N_s_m: 100
+    coulomb_friction_N: 5
+    thermal: {winding_housing_K_W: 1.07, housing_ambient_K_W: 4.0, winding_capacity_J_K: 0.815,
+              housing_capacity_J_K: 25.6, ambient_C: 25, winding_max_C: 115}
+  # A self-locking lead screw (Acme, 0.3 driving, back-driven -0.2): `free`
+  # holds, for the tests.
+  ec22_acme:
+    torque_constant_mNm_A: 27.1
+    resistance_25C_ohm: 1.27
+    rotor_inertia_gcm2: 8.91
+    supply_V: 48
+    peak_current_A: 10
+    continuous_current_A: 4
+    peak_time_s: 4
+    gear_ratio: 1
+    gear_efficiency: 1
+    lead_mm: 2
+    screw_efficiency: 0.3
+    screw_efficiency_back: -0.2
+    viscous_friction_N_s_m: 100
+    coulomb_friction_N: 5
+    thermal: {winding_housing_K_W: 1.07, housing_ambient_K_W: 1.94, winding_capacity_J_K: 16.3,
+              housing_capacity_J_K: 512, ambient_C: 25, winding_max_C: 115}

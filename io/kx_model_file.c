@@ -26,7 +26,17 @@
 
 static const char *const top_keys[] = {
     "geometry", "anthropometry", "gravity_m_s2", "limits", "solver",
-    "patient_default", "elements", "thigh_split_y_mm", NULL
+    "patient_default", "elements", "thigh_split_y_mm", "drive", NULL
+};
+static const char *const drive_keys[] = {
+    "torque_constant_mNm_A", "resistance_25C_ohm", "rotor_inertia_gcm2", "supply_V",
+    "peak_current_A", "continuous_current_A", "peak_time_s", "gear_ratio",
+    "gear_efficiency", "lead_mm", "screw_efficiency", "screw_efficiency_back",
+    "viscous_friction_N_s_m", "coulomb_friction_N", "thermal", NULL
+};
+static const char *const thermal_keys[] = {
+    "winding_housing_K_W", "housing_ambient_K_W", "winding_capacity_J_K",
+    "housing_capacity_J_K", "ambient_C", "winding_max_C", NULL
 };
 static const char *const geometry_keys[] = {
     "O_mm", "B_mm", "E_mm", "H_mm", "L2_mm", "AB_mm", "BC_mm", "beta_deg",
@@ -269,6 +279,102 @@ static int read_elements(const kx_yaml_node *root, kx_element_spec el[KX_NBODY],
     return 0;
 }
 
+/* A drive name: 1-31 letters, digits, '_', '-' (a script names it). */
+static int drive_name_ok(const char *s)
+{
+    size_t i;
+    if (!s[0]) return 0;
+    for (i = 0; s[i]; i++) {
+        char c = s[i];
+        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+              c == '_' || c == '-'))
+            return 0;
+    }
+    return 1;
+}
+
+/* A number in (lo, hi] (open: (lo, hi)). */
+static int num(const kx_yaml_node *m, const char *key, double lo, double hi, int bounds,
+               double scale, double *out, char *err, size_t errsz)
+{
+    double v;
+    if (kx_yaml_get_number_b(m, key, lo, hi, bounds, 0, 0.0, &v, err, errsz)) return -1;
+    *out = v * scale;
+    return 0;
+}
+
+/* The optional `drive:` section: NAME: {motor, gearhead, screw, friction,
+** thermal}; drive[0] stays the built-in `ideal`. */
+static int read_drives(const kx_yaml_node *root, kx_model_spec *s, char *err, size_t errsz)
+{
+    const kx_yaml_node *m = kx_yaml_map_find(root, "drive");
+    size_t i;
+    kx_drive_ideal(&s->drive[0]);
+    s->ndrive = 1;
+    if (!m) return 0;
+    if (kx_yaml_expect_mapping(m, "drive", err, errsz)) return -1;
+    if (m->n > KX_MAX_DRIVES - 1)
+        return kx_yaml_error(m, err, errsz, "at most %d drives, got %zu", KX_MAX_DRIVES - 1,
+                             m->n);
+    for (i = 0; i < m->n; i++) {
+        const kx_yaml_node *k = kx_yaml_map_key(m, i), *d = kx_yaml_map_value(m, i), *th;
+        kx_drive_param *p = &s->drive[s->ndrive];
+        char name[64];
+        int j;
+        memset(p, 0, sizeof *p);
+        if (kx_yaml_string(k, "drive name", KX_DRIVE_NAME - 1, name, sizeof name, err, errsz))
+            return -1;
+        if (!drive_name_ok(name) || !strcmp(name, "ideal"))
+            return kx_yaml_error(k, err, errsz, "a drive name is 1-31 letters, digits, '_', "
+                                 "'-' and not 'ideal' (built in), got '%s'", name);
+        for (j = 0; j < s->ndrive; j++)
+            if (!strcmp(s->drive[j].name, name))
+                return kx_yaml_error(k, err, errsz, "drive '%s' given twice", name);
+        memcpy(p->name, name, strlen(name) + 1);   /* < KX_DRIVE_NAME: checked above */
+        if (kx_yaml_map_check_keys(d, drive_keys, NULL, err, errsz) ||
+            num(d, "torque_constant_mNm_A", 0.0, 10000.0, KX_YAML_OPEN, 1e-3, &p->kt, err, errsz) ||
+            num(d, "resistance_25C_ohm", 0.0, 1000.0, KX_YAML_OPEN, 1.0, &p->r25, err, errsz) ||
+            num(d, "rotor_inertia_gcm2", 0.0, 1e6, KX_YAML_OPEN, 1e-7, &p->rotor_j, err, errsz) ||
+            num(d, "supply_V", 0.0, 1000.0, KX_YAML_OPEN, 1.0, &p->v_supply, err, errsz) ||
+            num(d, "peak_current_A", 0.0, 1000.0, KX_YAML_OPEN, 1.0, &p->i_peak, err, errsz) ||
+            num(d, "continuous_current_A", 0.0, 1000.0, KX_YAML_OPEN, 1.0, &p->i_cont, err, errsz) ||
+            num(d, "peak_time_s", 0.0, 3600.0, KX_YAML_OPEN, 1.0, &p->t_peak, err, errsz) ||
+            kx_yaml_get_number(d, "gear_ratio", 1.0, 1000.0, 0, 0.0, &p->ratio, err, errsz) ||
+            num(d, "gear_efficiency", 0.0, 1.0, KX_YAML_LO_OPEN, 1.0, &p->eta_gear, err, errsz) ||
+            num(d, "lead_mm", 0.0, 100.0, KX_YAML_OPEN, 1e-3, &p->lead, err, errsz) ||
+            num(d, "screw_efficiency", 0.0, 1.0, KX_YAML_LO_OPEN, 1.0, &p->eta_screw, err, errsz) ||
+            kx_yaml_get_number(d, "screw_efficiency_back", -1.0, 1.0, 0, 0.0,
+                               &p->eta_screw_back, err, errsz) ||
+            kx_yaml_get_number(d, "viscous_friction_N_s_m", 0.0, 1e6, 0, 0.0, &p->visc,
+                               err, errsz) ||
+            kx_yaml_get_number(d, "coulomb_friction_N", 0.0, 1e5, 0, 0.0, &p->coulomb,
+                               err, errsz) ||
+            kx_yaml_get_mapping(d, "thermal", &th, err, errsz) ||
+            kx_yaml_map_check_keys(th, thermal_keys, NULL, err, errsz) ||
+            num(th, "winding_housing_K_W", 0.0, 1000.0, KX_YAML_OPEN, 1.0, &p->r_wh, err, errsz) ||
+            num(th, "housing_ambient_K_W", 0.0, 1000.0, KX_YAML_OPEN, 1.0, &p->r_ha, err, errsz) ||
+            num(th, "winding_capacity_J_K", 0.0, 1e6, KX_YAML_OPEN, 1.0, &p->c_w, err, errsz) ||
+            num(th, "housing_capacity_J_K", 0.0, 1e7, KX_YAML_OPEN, 1.0, &p->c_h, err, errsz) ||
+            kx_yaml_get_number(th, "ambient_C", -40.0, 60.0, 0, 0.0, &p->t_amb, err, errsz) ||
+            kx_yaml_get_number(th, "winding_max_C", 0.0, 300.0, 0, 0.0, &p->t_w_max, err, errsz))
+            return -1;
+        if (p->i_cont > p->i_peak)
+            return kx_yaml_error(kx_yaml_map_find(d, "continuous_current_A"), err, errsz,
+                                 "the continuous current %g A exceeds the peak %g A",
+                                 p->i_cont, p->i_peak);
+        if (p->t_w_max <= p->t_amb)
+            return kx_yaml_error(kx_yaml_map_find(th, "winding_max_C"), err, errsz,
+                                 "the winding limit %g C is not above the ambient %g C",
+                                 p->t_w_max, p->t_amb);
+        if (p->eta_screw_back > p->eta_screw)
+            return kx_yaml_error(kx_yaml_map_find(d, "screw_efficiency_back"), err, errsz,
+                                 "the back-driven efficiency %g exceeds the driving %g",
+                                 p->eta_screw_back, p->eta_screw);
+        s->ndrive++;
+    }
+    return 0;
+}
+
 int kx_model_file_load(const char *path, kx_model_spec *out, char *err, size_t errsz)
 {
     kx_yaml_doc doc;
@@ -289,6 +395,7 @@ int kx_model_file_load(const char *path, kx_model_spec *out, char *err, size_t e
         read_solver(root, &s.solver, err, errsz) ||
         read_patient(root, &s.patient_default, err, errsz) ||
         read_elements(root, s.element, err, errsz) ||
+        read_drives(root, &s, err, errsz) ||
         kx_yaml_get_number(root, "thigh_split_y_mm", -COORD_MM, COORD_MM, 0, 0.0, &v,
                            err, errsz))
         goto done;

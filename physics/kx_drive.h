@@ -55,6 +55,10 @@
 
 #include <stddef.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define KX_DRIVE_NAME 32
 #define KX_DRIVE_ALPHA_CU 0.00393     /* copper, 1/K */
 #define KX_DRIVE_V_COULOMB 1e-3       /* Coulomb friction regularization, m/s */
@@ -129,5 +133,9 @@ void kx_drive_step(const kx_drive_param *d, kx_drive_state *s, double thrust,
 /* The steady winding temperature at a constant current (C); +inf when the
 ** thermal runaway makes none exist. */
 double kx_drive_steady_winding(const kx_drive_param *d, double current);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -40,6 +40,12 @@ static void coefficients(const kx_model *m, const kx_pose *p, double psi,
         V -= b->mass * (gx * rc[0] + gy * rc[1]);
         dV -= b->mass * (gx * v[0] + gy * v[1]);
     }
+    /* the drive's rotor (issue 13): m_r (dS1/dtheta)^2 */
+    if (m->rotor_mass > 0.0) {
+        double d1 = p->qd[KX_Q_S1], d2 = p->qdd[KX_Q_S1];
+        M += m->rotor_mass * d1 * d1;
+        dM += 2.0 * m->rotor_mass * d1 * d2;
+    }
     out[0] = M; out[1] = dM; out[2] = V; out[3] = dV;
     out[4] = p->q[KX_Q_S1];
     out[5] = p->qd[KX_Q_S1];

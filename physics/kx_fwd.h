@@ -12,7 +12,8 @@
 **   V(theta) = - sum_i m_i g . r_ci,  g = g (-sin psi, -cos psi)
 **   V'       = - sum_i m_i g . d r_ci
 ** over the seven moving elements (element 7 with the limb load when it is
-** on), psi a FIXED hip flexion (the moving thigh's psi'' and psi'^2 terms
+** on) plus, with a drive (issue 13), the rotor's m_r (dS1/dtheta)^2 in M
+** and 2 m_r dS1 d2S1 in M' (model->rotor_mass), psi a FIXED hip flexion (the moving thigh's psi'' and psi'^2 terms
 ** are not in this module).  tau is the knee torque (flexing positive, the
 ** patient's), F the actuator force (N, + pushes A away from O), so F dS1/dtheta
 ** is its generalized force.

@@ -31,9 +31,24 @@ static const char *const default_mesh[KX_NBODY] = {
     "coupler.obj", "rocker5.obj", "link6.obj", "tibia.obj"
 };
 
+void kx_drive_ideal(kx_drive_param *d)
+{
+    memset(d, 0, sizeof *d);
+    snprintf(d->name, sizeof d->name, "ideal");
+    d->ideal = 1;
+}
+
+void kx_model_set_drive(kx_model *m, const kx_drive_param *d)
+{
+    m->drive = *d;
+    m->rotor_mass = kx_drive_rotor_mass(d);
+}
+
 void kx_model_spec_default(kx_model_spec *s)
 {
     memset(s, 0, sizeof *s);
+    kx_drive_ideal(&s->drive[0]);
+    s->ndrive = 1;
     kx_geometry *g = &s->geom;
     g->O[0] = 6.62e-3;   g->O[1] = -257.91e-3;
     g->B[0] = 0.0;       g->B[1] = 0.0;
@@ -137,6 +152,8 @@ int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
         }
     out->patient = *pt;
     out->limits = spec->limits;
+    kx_drive_ideal(&out->drive);
+    out->rotor_mass = 0.0;
     out->solver = spec->solver;
     out->gravity = spec->gravity;
     out->geom = *g0;

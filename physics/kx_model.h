@@ -22,6 +22,7 @@
 
 #include <stddef.h>
 #include "kx_mesh.h"
+#include "kx_drive.h"
 
 #define KX_NBODY 8          /* 0 thigh frame, 1..7 moving elements */
 
@@ -78,6 +79,8 @@ typedef struct kx_solver {
     int preroll_steps;               /* steps simulated before t0 */
 } kx_solver;
 
+#define KX_MAX_DRIVES 8               /* `ideal` and up to 7 named drives */
+
 typedef struct kx_element_spec {
     char mesh[64];                   /* mesh file name under assets/meshes */
     double density;                  /* kg/m^3 */
@@ -99,6 +102,10 @@ typedef struct kx_model_spec {
     kx_patient patient_default;      /* 1.70 m, 72 kg, no limb load */
     kx_element_spec element[KX_NBODY];
     double thigh_split_y;            /* thigh mesh: vertices below this y stretch, m */
+    /* issue 13: the named drives of the model file's optional `drive:`
+    ** section; drive[0] is always the built-in `ideal` (the force source) */
+    kx_drive_param drive[KX_MAX_DRIVES];
+    int ndrive;
 } kx_model_spec;
 
 /* Mass properties of a body in its element frame. */
@@ -121,6 +128,11 @@ typedef struct kx_model {
     kx_body limb;                    /* the limb load alone, element-7 frame (mass 0 if off) */
     kx_mesh mesh[KX_NBODY];          /* meshes after patient scaling, element frames, m */
     double ref_pose[7];              /* assembly at knee 0: phi1,S1,phi3,phi4,phi5,phi6,phi7 */
+    /* issue 13: the drive the session chose (kx_model_build sets `ideal`;
+    ** kx_model_set_drive changes it before a sim is created) and its rotor
+    ** inertia seen at the slide J (2 pi i / p)^2 (0 for ideal), kg */
+    kx_drive_param drive;
+    double rotor_mass;
 } kx_model;
 
 /* Knee-angle step of the clearance check at build time, rad (0.5 deg). */
@@ -138,6 +150,12 @@ int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
                    const kx_patient *patient, kx_model *out,
                    char *err, size_t errsz);
 void kx_model_free(kx_model *m);
+
+/* Chooses the model's drive (copied) and its rotor mass at the slide. */
+void kx_model_set_drive(kx_model *m, const kx_drive_param *d);
+
+/* Fills d with the built-in ideal drive (name "ideal"). */
+void kx_drive_ideal(kx_drive_param *d);
 
 /* Fills a spec with the paper's values (used by tests and as the documented
 ** defaults; the model file is the source of truth at run time). */

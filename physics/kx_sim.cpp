@@ -29,6 +29,7 @@
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyGearConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
@@ -88,6 +89,12 @@ struct kx_sim {
     double gvec[2];      /* gravity in the thigh frame, m/s^2 */
     double psi_d, psi_dd; /* the thigh's rates for the next step (0: an inertial frame) */
     double fext[KX_NBODY][2]; /* fictitious forces of the step, N */
+    double slide_force;  /* N along the slide for the next step (drive friction) */
+
+    /* issue 13: the drive's rotor (NULL for the ideal drive) */
+    btMultiBody *rotor;
+    btMultiBodyLinkCollider *rotor_col;
+    btMultiBodyGearConstraint *gear;
 
     btDefaultCollisionConfiguration *cconf;
     btCollisionDispatcher *disp;
@@ -261,6 +268,9 @@ void destroy(kx_sim *s)
         for (int i = 0; i < KX_SIM_NLOOP; i++)
             if (s->p2p[i]) s->world->removeMultiBodyConstraint(s->p2p[i]);
         if (s->motor) s->world->removeMultiBodyConstraint(s->motor);
+        if (s->gear) s->world->removeMultiBodyConstraint(s->gear);
+        if (s->rotor_col) s->world->removeCollisionObject(s->rotor_col);
+        if (s->rotor) s->world->removeMultiBody(s->rotor);
         for (int e = 1; e < KX_NBODY; e++)
             if (s->col[e]) s->world->removeCollisionObject(s->col[e]);
         for (int i = 0; i < s->nmb; i++)
@@ -268,6 +278,9 @@ void destroy(kx_sim *s)
     }
     for (int i = 0; i < KX_SIM_NLOOP; i++) delete s->p2p[i];
     delete s->motor;
+    delete s->gear;
+    delete s->rotor_col;
+    delete s->rotor;
     for (int e = 1; e < KX_NBODY; e++) delete s->col[e];
     for (int i = 0; i < s->nmb; i++) delete s->mb[i];
     delete s->world;
@@ -510,6 +523,43 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
         s->world->addMultiBodyConstraint(s->motor);
         s->motor->finalizeMultiDof();
     }
+    /* the drive's rotor (issue 13): a fixed-base body spinning about z
+       (CoM on its axis, so gravity does nothing to it) with the rotor's
+       inertia J, geared to the prismatic joint: v_S1 + ratio w = 0 with
+       ratio = -1/G, G = 2 pi i / p, so w = G v and the slide sees the mass
+       J G^2 along its axis only */
+    if (m->rotor_mass > 0.0) {
+        double J = m->drive.rotor_j, G = kx_drive_gain(&m->drive);
+        const Element &er = s->el[2];
+        s->rotor = new btMultiBody(1, 0.0, btVector3(0, 0, 0), true, false);
+        s->rotor->setBaseWorldTransform(btTransform::getIdentity());
+        s->rotor->setupRevolute(0, 1e-3, btVector3(J, J, J), -1, btQuaternion::getIdentity(),
+                                btVector3(0, 0, 1), btVector3(0, 0, 0), btVector3(0, 0, 0), true);
+        s->rotor->finalizeMultiDof();
+        s->rotor->setLinearDamping(0.0);
+        s->rotor->setAngularDamping(0.0);
+        s->rotor->setCanSleep(false);
+        s->rotor->setHasSelfCollision(false);
+        s->rotor->setMaxCoordinateVelocity(1e9);
+        s->rotor->setMaxAppliedImpulse(1e12);
+        s->rotor->setUseGyroTerm(false);
+        s->world->addMultiBody(s->rotor, btBroadphaseProxy::DefaultFilter, 0);
+        s->rotor->setJointVel(0, G * half->qd[KX_Q_S1]);
+        s->rotor_col = new btMultiBodyLinkCollider(s->rotor, 0);
+        s->rotor_col->setCollisionShape(s->shape);
+        s->rotor_col->setActivationState(DISABLE_DEACTIVATION);
+        s->world->addCollisionObject(s->rotor_col, btBroadphaseProxy::DefaultFilter, 0);
+        s->rotor->getLink(0).m_collider = s->rotor_col;
+        s->gear = new btMultiBodyGearConstraint(s->mb[er.mb], er.link, s->rotor, 0,
+                                                btVector3(0, 0, 0), btVector3(0, 0, 0),
+                                                btMatrix3x3::getIdentity(),
+                                                btMatrix3x3::getIdentity());
+        s->gear->setGearRatio(-1.0 / G);
+        s->gear->setMaxAppliedImpulse(kClosureImpulseMax);
+        s->world->addMultiBodyConstraint(s->gear);
+        s->gear->finalizeMultiDof();
+        refresh_transforms(s);
+    }
     /* CoM positions at t0 and t0 - dt (joints moved back by dt v(t0 - dt/2)) */
     com_positions(s, s->pc_cur);
     for (int e = 1; e < KX_NBODY; e++) {
@@ -588,6 +638,7 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
     kx_sim_out o;
     std::memset(&o, 0, sizeof o);
     o.t = s->t;
+    o.slide_force = s->slide_force;
     double qd_before[KX_NQ];
     if (out) {
         read_positions(s, &o);
@@ -597,6 +648,10 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
     s->motor->setVelocityTarget(s1_vel_target, 1.0);
     /* free: a zero impulse bound leaves the motor row without effect */
     s->motor->setMaxAppliedImpulse(s->free_joint ? 0.0 : s->fmax * s->dt);
+    if (s->slide_force != 0.0) {
+        const Element &er = s->el[2];
+        s->mb[er.mb]->addJointTorque(er.link, s->slide_force);
+    }
     if (s->knee_torque != 0.0) {
         /* theta = -pi/2 - phi7: a flexing torque is -tau on phi7's joint */
         const Element &e7 = s->el[7];
@@ -625,6 +680,7 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
     }
     s->world->stepSimulation(s->dt, 0, s->dt);
     s->knee_torque = 0.0;
+    s->slide_force = 0.0;
     s->steps++;
     s->t = s->t0 + (double)s->steps * s->dt;
 
@@ -645,6 +701,14 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
         o.knee_vel = -o.qd[KX_Q_PHI7];
         o.actuator_force = s->motor->getAppliedImpulse(0) * inv_dt;
         o.saturated = !s->free_joint && std::fabs(o.actuator_force) >= s->fmax * (1.0 - 1e-9);
+        o.s1_vel_half = qd_after[KX_Q_S1];
+        if (s->gear) {
+            /* the motor's row is the thrust; the net force on the linkage
+               adds the rotor's reaction (the gear row) and the friction */
+            o.motor_force = o.actuator_force;
+            o.rotor_force = -s->gear->getAppliedImpulse(0) * inv_dt;
+            o.actuator_force = o.motor_force - o.rotor_force + o.slide_force;
+        }
         double fc[KX_SIM_NLOOP][2];
         for (int k = 0; k < KX_SIM_NLOOP; k++) {
             fc[k][0] = s->p2p[k]->getAppliedImpulse(0) * inv_dt;
@@ -756,6 +820,17 @@ void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half)
 void kx_sim_set_free(kx_sim *s, int free_joint)
 {
     if (s) s->free_joint = free_joint ? 1 : 0;
+}
+
+void kx_sim_set_slide_force(kx_sim *s, double f)
+{
+    if (s && std::isfinite(f)) s->slide_force = f;
+}
+
+double kx_sim_slide_vel(const kx_sim *s)
+{
+    const Element &er = s->el[2];
+    return s->mb[er.mb]->getJointVel(er.link);
 }
 
 void kx_sim_set_force_limit(kx_sim *s, double f_max)

@@ -86,6 +86,11 @@ typedef struct kx_sim_out {
     double loop_err_max;            /* m */
     double reaction[KX_NJOINT][2]; /* N, thigh frame, convention above */
     int fallbacks;                  /* MLCP failures that fell back to PGS so far */
+    /* issue 13, a drive with a rotor (model->rotor_mass > 0; else 0): */
+    double motor_force;             /* N, the motor's row (the thrust) */
+    double rotor_force;             /* N, the rotor's inertial force m_r dv/dt on the slide */
+    double slide_force;             /* N, the external slide force of the step (-friction) */
+    double s1_vel_half;             /* m/s, the slide speed at t_n + dt/2 */
 } kx_sim_out;
 
 typedef struct kx_sim kx_sim;
@@ -143,6 +148,21 @@ void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half);
 ** 0 restores the position servo (give it targets from the measured state).
 */
 void kx_sim_set_free(kx_sim *s, int free_joint);
+
+/*
+** The drive (issue 13).  With model->rotor_mass > 0 the sim holds the
+** drive's rotor: a fixed-base body spinning about z with inertia J, geared
+** to the prismatic joint by a btMultiBodyGearConstraint (w = G dS1/dt), so
+** the slide sees J G^2 along its own axis only (no gravity, no transverse
+** inertia).  actuator_force is then the net force of the drive on the
+** linkage: motor row + gear row + the slide force; motor_force is the motor
+** row (the thrust), rotor_force the rotor's inertial force.
+** kx_sim_set_slide_force: a force along the slide (N, + as the actuator's)
+** for the next step only (the friction, -F_fric(v)).
+*/
+void kx_sim_set_slide_force(kx_sim *s, double f);
+/* The slide speed the next step starts from (t_n - dt/2), m/s. */
+double kx_sim_slide_vel(const kx_sim *s);
 
 /* Sets the actuator force limit (N, > 0) from the next step on. */
 void kx_sim_set_force_limit(kx_sim *s, double f_max);

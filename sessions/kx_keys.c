@@ -81,6 +81,11 @@ static const kx_key table[] = {
       "limits.knee_min, knee_max (rad)" },
     { "device", "max_knee_velocity_deg_s", KX_KEY_NUMBER, "deg/s", NB, KX_KEYF_MODEL, 0,
       "360 (the model's)", "(0, model's]", "limits.knee_vel_max (rad/s)" },
+    { "device", "drive", KX_KEY_STRING, "", NB, 0, 0, "`ideal`",
+      "a drive of the model file's `drive:` section by name (issue 13): `ideal` (the force "
+      "source, the paper's case), `ec22_ball` (the sized ball-screw drive), `ec22_small` "
+      "(the undersized one), `ec22_small_fast` (its thermal capacities / 20, for the golden); "
+      "see *Drives* below", "kx_script.drive (index in the model's drives)" },
     /* ---- output ---- */
     { "output", "video", KX_KEY_BOOL, "", NB, 0, 0, "false",
       "`true`: render `video.mp4` into the run directory", "output.video" },

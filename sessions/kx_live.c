@@ -114,7 +114,7 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
         return KX_EXIT_USAGE;
     if (kx_log_check_out(out, err, errsz) != 0) return KX_EXIT_USAGE;
     if (check && (rc = check(L, check_ud, err, errsz)) != 0) return rc;
-    if (kx_log_open(out, s->script.name, kx_runlog_header, &L->log, L->dir, sizeof L->dir,
+    if (kx_log_open(out, s->script.name, kx_runlog_header_for(&s->model), &L->log, L->dir, sizeof L->dir,
                     err, errsz) != 0)
         return KX_EXIT_IO;
     L->ctx.log = L->log;

@@ -2,6 +2,7 @@
 #include "kx_fmt.h"
 #include "kx_runlog.h"
 #include "kx_sha256.h"
+#include "kx_rundrive.h"
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -18,6 +19,21 @@ const char kx_runlog_header[] =
     "ref_i_x_mm,ref_i_y_mm,state,hip_deg,hip_vel_deg_s,hip_acc_deg_s2,patient_torque_Nm,"
     "passive_torque_Nm,spastic_torque_Nm,voluntary_torque_Nm,resistance_torque_Nm,"
     "ref_patient_torque_Nm,gait_pct";
+
+/* issue 13: the drive's columns, after gait_pct, only with a non-ideal drive */
+#define DRIVE_COLS ",motor_current_A,motor_voltage_V,electrical_power_W,winding_temp_C," \
+    "housing_temp_C,friction_force_N,motor_thrust_N"
+static char header_drive[sizeof kx_runlog_header + sizeof DRIVE_COLS];
+
+const char *kx_runlog_header_for(const kx_model *m)
+{
+    if (m->drive.ideal) return kx_runlog_header;
+    if (!header_drive[0]) {
+        memcpy(header_drive, kx_runlog_header, sizeof kx_runlog_header - 1);
+        memcpy(header_drive + sizeof kx_runlog_header - 1, DRIVE_COLS, sizeof DRIVE_COLS);
+    }
+    return header_drive;
+}
 
 
 double kx_runlog_gait_pct(double u)
@@ -48,7 +64,7 @@ void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz)
     };
     static const signed char dec[18] = { 6, 5, 4, 6, 5, 6, 6, 5, 5, 5, 5, 5, 5,
                                          5, 5, 5, 5, 5 };
-    char tmp[40 * KX_FMT_FIXED_MAX];
+    char tmp[48 * KX_FMT_FIXED_MAX];
     char *p = kx_fmt_fixed(tmp, s->t, 4);
     p += sprintf(p, ",%d", s->phase);
     for (int i = 0; i < 18; i++) {
@@ -68,6 +84,16 @@ void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz)
     }
     *p++ = ',';
     p = kx_fmt_fixed(p, kx_runlog_gait_pct(s->gait_u), 3);
+    if (s->drive_on) {
+        const double x[7] = { s->motor_current, s->motor_voltage, s->electrical_power,
+                              s->winding_temp, s->housing_temp, s->friction_force,
+                              s->motor_thrust };
+        static const signed char dx[7] = { 5, 4, 4, 4, 4, 4, 4 };
+        for (int i = 0; i < 7; i++) {
+            *p++ = ',';
+            p = kx_fmt_fixed(p, x[i], dx[i]);
+        }
+    }
     size_t n = (size_t)(p - tmp);
     if (bufsz == 0) return;
     if (n >= bufsz) n = bufsz - 1;
@@ -165,6 +191,44 @@ static void add_str(cJSON *o, const char *key, const char *text)
     char *t = utf8_escape(text ? text : "");
     cJSON_AddStringToObject(o, key, t ? t : "");
     free(t);
+}
+
+/* The drive's summary (issue 13; kx_rundrive.h for the balance). */
+static cJSON *drive_json(const kx_rundrive *d)
+{
+    const kx_rundrive_summary *u = &d->sum;
+    const kx_drive_param *p = &d->p;
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "name", p->name);
+    cJSON_AddNumberToObject(o, "rotor_mass_at_slide_kg", d->m->rotor_mass);
+    cJSON_AddNumberToObject(o, "integrated_s", u->t);
+    cJSON_AddNumberToObject(o, "electrical_energy_J", u->e_el);
+    cJSON_AddNumberToObject(o, "electrical_energy_Wh_per_h", u->t > 0 ? u->e_el / u->t : 0.0);
+    cJSON_AddNumberToObject(o, "regenerated_energy_J", u->e_regen);
+    cJSON_AddNumberToObject(o, "abs_electrical_energy_J", u->e_abs);
+    cJSON_AddNumberToObject(o, "copper_loss_J", u->e_cu);
+    cJSON_AddNumberToObject(o, "gear_screw_loss_J", u->e_gs);
+    cJSON_AddNumberToObject(o, "friction_loss_J", u->e_fric);
+    cJSON_AddNumberToObject(o, "linkage_work_J", u->w_link);
+    cJSON_AddNumberToObject(o, "rotor_kinetic_change_J", u->dke);
+    cJSON_AddNumberToObject(o, "balance_residual_J", u->residual);
+    cJSON_AddNumberToObject(o, "balance_residual_pct", u->e_abs > 0 ? 100.0 * fabs(u->residual) / u->e_abs : 0.0);
+    cJSON_AddNumberToObject(o, "peak_current_A", u->peak_current);
+    cJSON_AddNumberToObject(o, "rms_current_A", u->rms_current);
+    cJSON_AddNumberToObject(o, "continuous_current_A", p->i_cont);
+    cJSON_AddNumberToObject(o, "peak_current_rating_A", p->i_peak);
+    cJSON_AddNumberToObject(o, "rms_over_continuous", u->rms_current / p->i_cont);
+    cJSON_AddNumberToObject(o, "peak_i2t_fraction", u->peak_i2t_frac);
+    cJSON_AddNumberToObject(o, "peak_thrust_N", u->peak_thrust);
+    cJSON_AddNumberToObject(o, "rms_thrust_N", u->rms_thrust);
+    cJSON_AddNumberToObject(o, "peak_slide_speed_mm_s", u->peak_speed * 1e3);
+    cJSON_AddNumberToObject(o, "peak_voltage_V", u->peak_voltage);
+    cJSON_AddNumberToObject(o, "supply_V", p->v_supply);
+    cJSON_AddNumberToObject(o, "peak_winding_temp_C", u->peak_t_w);
+    cJSON_AddNumberToObject(o, "winding_max_C", p->t_w_max);
+    cJSON_AddNumberToObject(o, "winding_margin_K", p->t_w_max - u->peak_t_w);
+    cJSON_AddNumberToObject(o, "peak_housing_temp_C", u->peak_t_h);
+    return o;
 }
 
 static cJSON *summary_json(const kx_run_summary *u)
@@ -360,6 +424,8 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
         }
         cJSON *sum = cJSON_AddObjectToObject(root, "summary");
         cJSON_AddItemToObject(sum, "total", summary_json(kx_runner_total(r)));
+        const kx_rundrive *dr = kx_runner_drive(r);
+        if (dr) cJSON_AddItemToObject(sum, "drive", drive_json(dr));
         cJSON *ps = cJSON_AddArrayToObject(sum, "phases");
         for (int i = 0; i < sc->nphases; i++) {
             const kx_run_summary *u = kx_runner_phase(r, i);

@@ -14,6 +14,9 @@
 
 /* The header of samples.csv (units in the names). */
 extern const char kx_runlog_header[];
+/* The header for the model's drive: kx_runlog_header, plus the drive's
+** columns with a non-ideal drive (issue 13). */
+const char *kx_runlog_header_for(const kx_model *m);
 
 /* The gait phase in percent [0, 100) of u (cycles): 100 (u - floor(u)). */
 double kx_runlog_gait_pct(double u);

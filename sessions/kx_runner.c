@@ -9,6 +9,7 @@
 #include "kx_ref.h"
 #include "kx_fwd.h"
 #include "kx_thigh.h"
+#include "kx_rundrive.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -80,6 +81,7 @@ struct kx_runner {
     kx_fwd_table fwd;
     double fwd_th, fwd_w;             /* the forward reference's knee at t_n, rad, rad/s */
     double fwd_extra;                 /* N m, voluntary + resistance (on the command) this step */
+    kx_rundrive drv;                  /* issue 13: the drive (off for `ideal`) */
 };
 
 /* The forward reference's knee torque: the passive model on its own state
@@ -98,6 +100,12 @@ static void fwd_drive(void *ctx, double time, double theta, double theta_d,
     *tau = (r->pat_on ? kx_patient_passive(&r->pat.spec, scale, theta, theta_d) : 0.0) +
            r->fwd_extra;
     *force = 0.0;
+    if (r->drv.on) {
+        /* the drive's slide friction (its rotor is in the table's M) */
+        kx_fwd_coef c;
+        if (kx_fwd_eval(&r->fwd, theta, &c) == 0)
+            *force = -kx_drive_friction(&r->drv.p, c.dS1 * theta_d);
+    }
 }
 
 /* Before the Bullet step at t: the thigh's frame and the patient's torques,
@@ -268,6 +276,7 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
     r->status = KX_RUN_RUNNING;
     r->state = ST_RUNNING;
     r->free_on = s->control == KX_MODE_FREE;
+    kx_rundrive_init(&r->drv, m);
     /* control free starts released at t = 0: no pre-roll */
     r->k = r->free_on ? 0 : -(long)m->solver.preroll_steps;
 
@@ -339,6 +348,12 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
         }
     }
     if (r->free_on) kx_sim_set_free(r->sim, 1);
+    if (r->free_on && kx_drive_self_locking(&m->drive)) {
+        /* a self-locking screw cannot be back-driven: `free` holds */
+        r->hold = 1;
+        r->hold_s1 = p0.q[KX_Q_S1];
+        kx_sim_set_free(r->sim, 0);
+    }
     memcpy(r->ref_q, p0.q, sizeof r->ref_q);
     r->ref_have = 1;
     *out = r;
@@ -540,12 +555,14 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                     return r->status;
                 }
         }
+        if (r->drv.on) kx_rundrive_before(&r->drv, r->sim, L->force_max);
         if (kx_sim_step(r->sim, tgt, tgt_v, &so, msg,
                         sizeof msg) != 0) {
             snprintf(err, errsz, "t = %.4f s: Bullet: %s", t, msg);
             r->status = KX_RUN_FAILED;
             return r->status;
         }
+        if (r->drv.on) kx_rundrive_after(&r->drv, &so, t, dt, t >= -1e-12);
         double s1_cmd_n = r->s1_n;
         r->s1_n = s1_next;
         r->k++;
@@ -579,7 +596,22 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         if (r->state == ST_RUNNING) {
             char cause[300];
             cause[0] = 0;
-            if (so.saturated || fabs(so.actuator_force) >= L->force_max * (1 - 1e-9))
+            if (r->drv.on) {
+                /* the drive's causes first (its effective force limit, the
+                ** I^2 t rule, the winding), then the geometric ones */
+                if (so.saturated) kx_rundrive_limit_cause(&r->drv, cause, sizeof cause);
+                else kx_rundrive_check(&r->drv, cause, sizeof cause);
+                if (cause[0]) {
+                } else if (so.s1 < L->stroke_min || so.s1 > L->stroke_max)
+                    snprintf(cause, sizeof cause, "stroke end: S1 %.2f mm outside %.1f-%.1f mm",
+                             so.s1 * 1e3, L->stroke_min * 1e3, L->stroke_max * 1e3);
+                else if (so.knee < L->knee_min || so.knee > L->knee_max)
+                    snprintf(cause, sizeof cause, "knee range: %.2f deg outside %.1f..%.1f deg",
+                             so.knee / DEG, L->knee_min / DEG, L->knee_max / DEG);
+                else if (fabs(so.knee_vel) > L->knee_vel_max)
+                    snprintf(cause, sizeof cause, "knee velocity: %.1f deg/s over %.1f deg/s",
+                             so.knee_vel / DEG, L->knee_vel_max / DEG);
+            } else if (so.saturated || fabs(so.actuator_force) >= L->force_max * (1 - 1e-9))
                 snprintf(cause, sizeof cause, "force limit: |F| reached %.1f N",
                          L->force_max);
             else if (so.s1 < L->stroke_min || so.s1 > L->stroke_max)
@@ -658,6 +690,16 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             smp.spastic_torque = r->pat_m.spastic;
             smp.voluntary_torque = r->pat_m.voluntary;
             smp.resistance_torque = r->pat_m.resistance;
+            if (r->drv.on) {
+                smp.drive_on = 1;
+                smp.motor_current = r->drv.out.current;
+                smp.motor_voltage = r->drv.out.voltage;
+                smp.electrical_power = r->drv.out.p_el;
+                smp.winding_temp = r->drv.st.t_w;
+                smp.housing_temp = r->drv.st.t_h;
+                smp.friction_force = -so.slide_force;
+                smp.motor_thrust = so.motor_force;
+            }
             kx_pose pr;
             kx_ref_out ro;
             kx_ref_load ld = { r->pat_on ? r->pat_c.total : 0.0, r->psi[0], r->psi[1],
@@ -740,6 +782,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
     }
     summary_finish(&r->total);
     for (int i = 0; i < r->nphase; i++) summary_finish(&r->phase[i]);
+    if (r->drv.on) kx_rundrive_finish(&r->drv);
     if (r->sink.event) {
         char detail[560];
         const char *why = r->cause[0] ? r->cause
@@ -760,6 +803,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
 void kx_runner_set_interrupt(kx_runner *r, const volatile int *flag) { r->interrupt = flag; }
 double kx_runner_time(const kx_runner *r) { return (double)r->k * r->dt; }
 int kx_runner_status(const kx_runner *r) { return r->status; }
+const kx_rundrive *kx_runner_drive(const kx_runner *r) { return r->drv.on ? &r->drv : NULL; }
 const char *kx_runner_stop_cause(const kx_runner *r, double *t_stop)
 {
     if (t_stop) *t_stop = r->cause[0] ? r->t_stop : NAN;

@@ -67,6 +67,13 @@ typedef struct kx_run_sample {
     double patient_torque, passive_torque, spastic_torque, voluntary_torque,
            resistance_torque;
     double ref_patient_torque;                /* the reference's, on the command */
+    /* issue 13: the drive (drive_on 0 for `ideal`: no columns) */
+    int drive_on;
+    double motor_current, motor_voltage;      /* A, V */
+    double electrical_power;                  /* W */
+    double winding_temp, housing_temp;        /* C */
+    double friction_force;                    /* N, opposing the slide's motion */
+    double motor_thrust;                      /* N, the motor's share before friction and rotor */
 } kx_run_sample;
 
 /* Parts of the reference's actuator force (the force is linear in the knee torque). */
@@ -140,6 +147,9 @@ void kx_runner_set_interrupt(kx_runner *r, const volatile int *flag);
 /* Simulated time reached, s. */
 double kx_runner_time(const kx_runner *r);
 int kx_runner_status(const kx_runner *r);
+/* The drive's state and summary (NULL for the ideal drive). */
+struct kx_rundrive;
+const struct kx_rundrive *kx_runner_drive(const kx_runner *r);
 /* The cause of a safety stop ("" if none) and its time. */
 const char *kx_runner_stop_cause(const kx_runner *r, double *t_stop);
 /* Summaries: the whole run, and phase i (0 <= i < nphases). */

@@ -236,6 +236,30 @@ static int parse_device(const kx_yaml_node *root, const kx_model_spec *spec,
     return 0;
 }
 
+/* device.drive: a drive of the model file by name (issue 13). */
+static int parse_drive(const kx_yaml_node *root, const kx_model_spec *spec, int *drive,
+                       char *err, size_t errsz)
+{
+    const kx_yaml_node *n = kx_yaml_map_find(root, "device"), *v;
+    char name[64], list[KX_MAX_DRIVES * (KX_DRIVE_NAME + 2)];
+    size_t pos = 0;
+    *drive = 0;
+    if (!n || n->kind != KX_YAML_MAPPING || !(v = kx_yaml_map_find(n, "drive"))) return 0;
+    if (kx_yaml_string(v, "device.drive", KX_DRIVE_NAME - 1, name, sizeof name, err, errsz))
+        return -1;
+    list[0] = 0;
+    for (int i = 0; i < spec->ndrive; i++) {
+        if (!strcmp(spec->drive[i].name, name)) {
+            *drive = i;
+            return 0;
+        }
+        int k = snprintf(list + pos, sizeof list - pos, "%s%s", i ? ", " : "",
+                         spec->drive[i].name);
+        if (k > 0 && (size_t)k < sizeof list - pos) pos += (size_t)k;
+    }
+    return kx_yaml_error(v, err, errsz, "unknown drive '%s' (the model file's: %s)", name, list);
+}
+
 /* 1 if name is one of kx_gait_builtin_names() (a ", "-separated list). */
 static int is_builtin(const char *name)
 {
@@ -616,6 +640,7 @@ static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_
                             m, sizeof m));
     STEP(parse_patient(root, spec, &s->patient, s->patient_id, sizeof s->patient_id, m, sizeof m));
     STEP(parse_device(root, spec, &s->limits, m, sizeof m));
+    STEP(parse_drive(root, spec, &s->drive, m, sizeof m));
     STEP(parse_gait(root, dir, s, m, sizeof m));
     STEP(kx_yaml_get_bool(root, "steady", 1, 0, &s->steady, m, sizeof m));
     STEP(parse_control(root, s, m, sizeof m));

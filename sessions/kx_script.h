@@ -62,6 +62,7 @@ typedef struct kx_script {
     kx_script_patient ptq;           /* patient torques and thigh (kx_script_patient) */
     char patient_id[KX_SCRIPT_PATIENT_ID_MAX + 1]; /* patient.id: a pseudonymous key, "" if none */
     kx_limits limits;                /* effective device limits (tightened, never loosened) */
+    int drive;                       /* device.drive: index in the model spec's drive[] (0 ideal) */
     char gait[KX_PATH_MAX];          /* built-in name or CSV path (resolved relative to the script) */
     int gait_is_file;
     char gait_base[KX_PATH_MAX];     /* absolute folder a gait CSV path resolved against ("" if none) */

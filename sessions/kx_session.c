@@ -49,6 +49,7 @@ int kx_session_prepare(kx_session *s, char *err, size_t errsz)
         return -1;
     }
     s->have_model = 1;
+    kx_model_set_drive(&s->model, &s->spec.drive[s->script.drive]);
     if (kx_script_check(&s->script, &s->model, &s->curve, err, errsz) != 0) return -1;
     if (kx_motion_build(&s->script, &s->curve, &s->motion, msg, sizeof msg) != 0) {
         size_t n = strlen(s->script.path);

@@ -210,6 +210,16 @@ static void test_shipped(void)
         }
     }
     NEAR(s.thigh_split_y, -0.322);
+    /* drives: the built-in ideal first, then the file's */
+    CHECK(s.ndrive == 5);
+    CHECK(!strcmp(s.drive[0].name, "ideal") && s.drive[0].ideal);
+    CHECK(!strcmp(s.drive[1].name, "ec22_ball") && !s.drive[1].ideal);
+    NEAR(s.drive[1].kt, 0.0271);
+    NEAR(s.drive[1].rotor_j, 8.91e-7);
+    NEAR(s.drive[1].lead, 0.002);
+    NEAR(s.drive[1].ratio, 5.4);
+    NEAR(s.drive[1].c_w, 16.3);
+    CHECK(!strcmp(s.drive[4].name, "ec22_acme") && s.drive[4].eta_screw_back < 0);
 
     /* and the same as the documented defaults, field by field */
     kx_model_spec_default(&d);
@@ -317,7 +327,29 @@ static void test_variants(void)
     }
     REFUSE("\ngravity_m_s2: 9.81", "\ngravity_m_s2: 9.81\nunits: mm", 20,
            "unknown key 'units' (expected one of: geometry, anthropometry, gravity_m_s2, "
-           "limits, solver, patient_default, elements, thigh_split_y_mm)");
+           "limits, solver, patient_default, elements, thigh_split_y_mm, drive)");
+    /* the drive section (issue 13) */
+    {
+        const char *pre = "  ec22_ball:\n    torque_constant_mNm_A: ";
+        REFUSE("  ec22_ball:\n    torque_constant_mNm_A: 27.1",
+               "  ec22_ball:\n    torque_constant_mNm_A: -27.1", (int)strlen(pre),
+               "drive.ec22_ball.torque_constant_mNm_A: expected a number in (0, 10000), got -27.1");
+        REFUSE("    continuous_current_A: 4\n", "    continuous_current_A: 40\n", 26,
+               "drive.ec22_ball.continuous_current_A: the continuous current 40 A exceeds the "
+               "peak 10 A");
+        REFUSE("  ec22_ball:\n", "  ideal:\n", 2,
+               "drive.ideal: a drive name is 1-31 letters, digits, '_', '-' and not 'ideal' (built in), "
+               "got 'ideal'");
+        REFUSE("    lead_mm: 2\n", "    lead_mm: 2\n    lead_m: 0.002\n", 19,
+               "drive.ec22_ball: unknown key 'lead_m': did you mean 'lead_mm'? (expected one "
+               "of: torque_constant_mNm_A, resistance_25C_ohm, rotor_inertia_gcm2, supply_V, "
+               "peak_current_A, continuous_current_A, peak_time_s, gear_ratio, gear_efficiency, "
+               "lead_mm, screw_efficiency, screw_efficiency_back, viscous_friction_N_s_m, "
+               "coulomb_friction_N, thermal)");
+        REFUSE("winding_max_C: 115}", "winding_max_C: 20}", 15,
+               "drive.ec22_ball.thermal.winding_max_C: the winding limit 20 C is not above "
+               "the ambient 25 C");
+    }
 }
 
 /* Missing keys and whole sections: the location is the enclosing mapping. */
