@@ -97,7 +97,7 @@ thigh_split_y_mm: -322
 # handbooks; Acme ~0.3 and self-locking).  ASSUMED (no source): supply 48 V,
 # peak and continuous currents, the I^2 t time, gearhead ratios and
 # efficiencies, the back-driven ball-screw efficiency 0.8, the slide
-# friction, and the small drive's poorer housing path (no heat sink).
+# friction.
 # Sizing study and choice: README, *Drives*.
 drive:
   # The sized drive: EC-4pole 22 120 W, planetary gearhead 5.4:1, ball screw
@@ -110,7 +110,7 @@ drive:
     supply_V: 48
     peak_current_A: 10
     continuous_current_A: 4
-    peak_time_s: 4
+    peak_time_s: 1
     gear_ratio: 5.4
     gear_efficiency: 0.85
     lead_mm: 2
@@ -120,46 +120,49 @@ drive:
     coulomb_friction_N: 5
     thermal: {winding_housing_K_W: 1.07, housing_ambient_K_W: 1.94, winding_capacity_J_K: 16.3,
               housing_capacity_J_K: 512, ambient_C: 25, winding_max_C: 115}
-  # The small drive: EC-4pole 22 90 W directly on a 1.25 mm ball screw (no
-  # gearhead): 127 N/A, 1526 N at its 12 A peak; a small housing without a
-  # heat sink (housing-ambient 4 K/W, assumed): overheats in a 45-minute
-  # limb-load session.
+  # The small drive: EC-4pole 22 90 W directly on a 1.5 mm ball screw (no
+  # gearhead): 106 N/A, 1589 N at its 15 A peak, rotor 5.54 g cm^2 -> 97 kg
+  # at the slide; enough force for the limb-load sessions, but its winding
+  # passes 115 C about 24 minutes into the 45-minute session.
   ec22_small:
     torque_constant_mNm_A: 28.1
     resistance_25C_ohm: 2.37
     rotor_inertia_gcm2: 5.54
     supply_V: 48
-    peak_current_A: 12
-    continuous_current_A: 3.2
-    peak_time_s: 4
+    peak_current_A: 15
+    continuous_current_A: 3.6
+    peak_time_s: 1
     gear_ratio: 1
     gear_efficiency: 1
-    lead_mm: 1.25
+    lead_mm: 1.5
     screw_efficiency: 0.9
     screw_efficiency_back: 0.8
     viscous_friction_N_s_m: 100
     coulomb_friction_N: 5
-    thermal: {winding_housing_K_W: 1.07, housing_ambient_K_W: 4.0, winding_capacity_J_K: 16.3,
+    thermal: {winding_housing_K_W: 1.07, housing_ambient_K_W: 1.94, winding_capacity_J_K: 16.3,
               housing_capacity_J_K: 512, ambient_C: 25, winding_max_C: 115}
-  # ec22_small with both thermal capacities divided by 20: the same
-  # temperatures 20 times sooner (a 135 s session shows what 45 min does to
-  # ec22_small: the golden's variant).
+  # ec22_small with both thermal capacities divided by 20, for the golden
+  # (long_session_drive_fast.yaml, the 45-minute session 20 times shorter):
+  # it overheats in the training phase like ec22_small in 45 minutes, but
+  # sooner (about 20 s into training, i.e. 7 min scaled, against 14 min):
+  # the winding's time constant, 17 s / 20, is then shorter than a gait
+  # cycle and follows each cycle's current peaks instead of their mean.
   ec22_small_fast:
     torque_constant_mNm_A: 28.1
     resistance_25C_ohm: 2.37
     rotor_inertia_gcm2: 5.54
     supply_V: 48
-    peak_current_A: 12
-    continuous_current_A: 3.2
-    peak_time_s: 4
+    peak_current_A: 15
+    continuous_current_A: 3.6
+    peak_time_s: 1
     gear_ratio: 1
     gear_efficiency: 1
-    lead_mm: 1.25
+    lead_mm: 1.5
     screw_efficiency: 0.9
     screw_efficiency_back: 0.8
     viscous_friction_N_s_m: 100
     coulomb_friction_N: 5
-    thermal: {winding_housing_K_W: 1.07, housing_ambient_K_W: 4.0, winding_capacity_J_K: 0.815,
+    thermal: {winding_housing_K_W: 1.07, housing_ambient_K_W: 1.94, winding_capacity_J_K: 0.815,
               housing_capacity_J_K: 25.6, ambient_C: 25, winding_max_C: 115}
   # A self-locking lead screw (Acme, 0.3 driving, back-driven -0.2): `free`
   # holds, for the tests.
@@ -170,7 +173,7 @@ drive:
     supply_V: 48
     peak_current_A: 10
     continuous_current_A: 4
-    peak_time_s: 4
+    peak_time_s: 1
     gear_ratio: 1
     gear_efficiency: 1
     lead_mm: 2

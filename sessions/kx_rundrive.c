@@ -25,7 +25,7 @@ void kx_rundrive_before(kx_rundrive *d, kx_sim *sim, double force_max)
     double v = kx_sim_slide_vel(sim);
     d->fric = kx_drive_friction(&d->p, v);
     kx_sim_set_slide_force(sim, -d->fric);
-    double lim = kx_drive_thrust_limit(&d->p, &d->st, v, d->sign);
+    double lim = d->locked ? INFINITY : kx_drive_thrust_limit(&d->p, &d->st, v, d->sign);
     d->limit = force_max;
     d->limit_by = "max_force_N";
     if (lim < d->limit) {
@@ -44,7 +44,14 @@ void kx_rundrive_after(kx_rundrive *d, const kx_sim_out *so, double t, double dt
     double v = so->s1_vel;
     double thrust = so->motor_force;
     if (thrust != 0.0) d->sign = thrust > 0 ? 1.0 : -1.0;
-    kx_drive_step(&d->p, &d->st, thrust, v, dt, &d->out);
+    if (d->locked) {
+        /* the screw holds: no current; the thermal state cools */
+        kx_drive_step(&d->p, &d->st, 0.0, v, dt, &d->out);
+        d->out.thrust = thrust;
+        d->out.p_gs = -thrust * v;
+    } else {
+        kx_drive_step(&d->p, &d->st, thrust, v, dt, &d->out);
+    }
     d->v_half = so->s1_vel_half;
     if (!logged) return;
     kx_rundrive_summary *u = &d->sum;

@@ -25,6 +25,9 @@
 **          (the rotor's kinetic energy, from Bullet's state)
 **   residual = E_el - (W + E_cu + E_gs + E_fric + dKE), reported against
 **   sum |P_el| dt.
+** A self-locking screw in `free` (locked = 1): the screw holds the slide
+** by itself, the motor is off (current 0), the row's limit is max_force_N
+** and the power the linkage puts into the screw is its loss (P_gs = -F v).
 ** Safety: the I^2 t accumulator over its threshold ("over-current") and the
 ** winding over its limit ("winding over-temperature") are stop causes.
 */
@@ -67,6 +70,7 @@ typedef struct kx_rundrive {
     int have_v0;
     double v0_half;                   /* m/s, the slide speed at t = -dt/2 */
     double v_half;                    /* m/s, the latest half-step slide speed */
+    int locked;                       /* 1: a self-locking screw holds (free): no current */
     kx_rundrive_summary sum;
 } kx_rundrive;
 

@@ -352,6 +352,7 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
         /* a self-locking screw cannot be back-driven: `free` holds */
         r->hold = 1;
         r->hold_s1 = p0.q[KX_Q_S1];
+        r->drv.locked = 1;
         kx_sim_set_free(r->sim, 0);
     }
     memcpy(r->ref_q, p0.q, sizeof r->ref_q);
