@@ -121,7 +121,7 @@ drive:
     thermal: {winding_housing_K_W: 1.07, housing_ambient_K_W: 1.94, winding_capacity_J_K: 16.3,
               housing_capacity_J_K: 512, ambient_C: 25, winding_max_C: 115}
   # The small drive: EC-4pole 22 90 W directly on a 1.5 mm ball screw (no
-  # gearhead): 106 N/A, 1589 N at its 15 A peak, rotor 5.54 g cm^2 -> 97 kg
+  # gearhead): 106 N/A, 1589 N at its 15 A peak, rotor 5.54 g cm^2 -> 9.7 kg
   # at the slide; enough force for the limb-load sessions, but its winding
   # passes 115 C about 24 minutes into the 45-minute session.
   ec22_small:
