@@ -528,6 +528,20 @@ int kx_runlog_print_summary(FILE *f, const char *json_text, char *err, size_t er
         fprintf(f, "Bullet vs reference (max |sim - ref| / ref range):");
         for (int j = 0; j < KX_NVAL; j++) fprintf(f, " %s %.2e %%", kx_val_name[j], num(v, kx_val_name[j]));
         fprintf(f, "\n");
+        const cJSON *dr = cJSON_GetObjectItemCaseSensitive(sum, "drive");
+        if (cJSON_IsObject(dr)) {
+            const cJSON *dn = cJSON_GetObjectItemCaseSensitive(dr, "name");
+            fprintf(f, "drive %s: electrical %.1f J (%.2f Wh per hour), copper %.1f J, "
+                    "gearhead+screw %.1f J, friction %.1f J; current peak %.2f A / RMS %.2f A "
+                    "(continuous %.2f A); winding peak %.1f C (margin %.1f K); energy balance "
+                    "residual %.2e %% of sum |P_el| dt\n",
+                    cJSON_IsString(dn) ? dn->valuestring : "?", num(dr, "electrical_energy_J"),
+                    num(dr, "electrical_energy_Wh_per_h"), num(dr, "copper_loss_J"),
+                    num(dr, "gear_screw_loss_J"), num(dr, "friction_loss_J"),
+                    num(dr, "peak_current_A"), num(dr, "rms_current_A"),
+                    num(dr, "continuous_current_A"), num(dr, "peak_winding_temp_C"),
+                    num(dr, "winding_margin_K"), num(dr, "balance_residual_pct"));
+        }
         const cJSON *w = cJSON_GetObjectItemCaseSensitive(root, "warnings");
         const cJSON *x;
         cJSON_ArrayForEach(x, w)
