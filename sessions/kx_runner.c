@@ -10,6 +10,7 @@
 #include "kx_fwd.h"
 #include "kx_imp.h"
 #include "kx_thigh.h"
+#include "kx_rundrive.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -102,6 +103,7 @@ struct kx_runner {
     ** state, an offset (e0, e0') fading to 0 over the phase's ramp */
     int off_on;
     double off_t0, off_tau, off_e, off_ed;
+    kx_rundrive drv;                  /* issue 13: the drive (off for `ideal`) */
 };
 
 /* The offset at t: a quintic from (e, e', 0) at t0 to (0, 0, 0) at t0 + tau. */
@@ -210,6 +212,12 @@ static void fwd_drive(void *ctx, double time, double theta, double theta_d,
     command_inside(r, time, &c);
     if (r->thigh.curve) frame_inside(ctx, time, psi);
     *force = law_force(r, &c, theta, theta_d, r->thigh.curve ? psi : NULL, NULL);
+    if (r->drv.on) {
+        /* the drive's slide friction (its rotor is in the table's M) */
+        kx_fwd_coef cf;
+        if (kx_fwd_eval(&r->fwd, theta, &cf) == 0)
+            *force -= kx_drive_friction(&r->drv.p, cf.dS1 * theta_d);
+    }
 }
 
 /* Before the Bullet step at t: the thigh's frame and the patient's torques,
@@ -443,6 +451,7 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
         if (s->phases[i].ctl.mode != KX_MODE_POSITION) r->ia = 1;
     r->thigh = s->ptq.thigh;   /* (free_start needs it) */
     r->free_on = s->nphases > 0 && s->phases[0].ctl.mode != KX_MODE_POSITION;
+    kx_rundrive_init(&r->drv, m);
     /* a force mode starts released at t = 0: no pre-roll */
     r->k = r->free_on ? 0 : -(long)m->solver.preroll_steps;
 
@@ -518,6 +527,13 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
         return -1;
     }
     if (r->free_on) kx_sim_set_free(r->sim, 1);
+    if (r->free_on && kx_drive_self_locking(&m->drive)) {
+        /* a self-locking screw cannot be back-driven: `free` holds */
+        r->hold = 1;
+        r->hold_s1 = p0.q[KX_Q_S1];
+        r->drv.locked = 1;
+        kx_sim_set_free(r->sim, 0);
+    }
     memcpy(r->ref_q, p0.q, sizeof r->ref_q);
     r->ref_have = 1;
     *out = r;
@@ -798,12 +814,14 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             kx_sim_knee_now(r->sim, &thb, &vhb);
             r->vh_prev = vhb;
         }
+        if (r->drv.on) kx_rundrive_before(&r->drv, r->sim, L->force_max);
         if (kx_sim_step(r->sim, tgt, tgt_v, &so, msg,
                         sizeof msg) != 0) {
             snprintf(err, errsz, "t = %.4f s: Bullet: %s", t, msg);
             r->status = KX_RUN_FAILED;
             return r->status;
         }
+        if (r->drv.on) kx_rundrive_after(&r->drv, &so, t, dt, t >= -1e-12);
         double s1_cmd_n = r->s1_n;
         r->s1_n = s1_next;
         r->k++;
@@ -845,7 +863,22 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         if (r->state == ST_RUNNING) {
             char cause[300];
             cause[0] = 0;
-            if (so.saturated || fabs(so.actuator_force) >= L->force_max * (1 - 1e-9))
+            if (r->drv.on) {
+                /* the drive's causes first (its effective force limit, the
+                ** I^2 t rule, the winding), then the geometric ones */
+                if (so.saturated) kx_rundrive_limit_cause(&r->drv, cause, sizeof cause);
+                else kx_rundrive_check(&r->drv, cause, sizeof cause);
+                if (cause[0]) {
+                } else if (so.s1 < L->stroke_min || so.s1 > L->stroke_max)
+                    snprintf(cause, sizeof cause, "stroke end: S1 %.2f mm outside %.1f-%.1f mm",
+                             so.s1 * 1e3, L->stroke_min * 1e3, L->stroke_max * 1e3);
+                else if (so.knee < L->knee_min || so.knee > L->knee_max)
+                    snprintf(cause, sizeof cause, "knee range: %.2f deg outside %.1f..%.1f deg",
+                             so.knee / DEG, L->knee_min / DEG, L->knee_max / DEG);
+                else if (fabs(so.knee_vel) > L->knee_vel_max)
+                    snprintf(cause, sizeof cause, "knee velocity: %.1f deg/s over %.1f deg/s",
+                             so.knee_vel / DEG, L->knee_vel_max / DEG);
+            } else if (so.saturated || fabs(so.actuator_force) >= L->force_max * (1 - 1e-9))
                 snprintf(cause, sizeof cause, "force limit: |F| reached %.1f N",
                          L->force_max);
             else if (so.s1 < L->stroke_min || so.s1 > L->stroke_max)
@@ -928,6 +961,16 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             smp.spastic_torque = r->pat_m.spastic;
             smp.voluntary_torque = r->pat_m.voluntary;
             smp.resistance_torque = r->pat_m.resistance;
+            if (r->drv.on) {
+                smp.drive_on = 1;
+                smp.motor_current = r->drv.out.current;
+                smp.motor_voltage = r->drv.out.voltage;
+                smp.electrical_power = r->drv.out.p_el;
+                smp.winding_temp = r->drv.st.t_w;
+                smp.housing_temp = r->drv.st.t_h;
+                smp.friction_force = -so.slide_force;
+                smp.motor_thrust = so.motor_force;
+            }
             kx_pose pr;
             kx_ref_out ro;
             kx_ref_load ld = { r->pat_on ? r->pat_c.total : 0.0, r->psi[0], r->psi[1],
@@ -1012,6 +1055,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
     }
     summary_finish(&r->total);
     for (int i = 0; i < r->nphase; i++) summary_finish(&r->phase[i]);
+    if (r->drv.on) kx_rundrive_finish(&r->drv);
     if (r->sink.event) {
         char detail[560];
         const char *why = r->cause[0] ? r->cause
@@ -1032,6 +1076,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
 void kx_runner_set_interrupt(kx_runner *r, const volatile int *flag) { r->interrupt = flag; }
 double kx_runner_time(const kx_runner *r) { return (double)r->k * r->dt; }
 int kx_runner_status(const kx_runner *r) { return r->status; }
+const kx_rundrive *kx_runner_drive(const kx_runner *r) { return r->drv.on ? &r->drv : NULL; }
 const char *kx_runner_stop_cause(const kx_runner *r, double *t_stop)
 {
     if (t_stop) *t_stop = r->cause[0] ? r->t_stop : NAN;
