@@ -98,7 +98,8 @@ struct kx_runner {
     /* the moving thigh's rates of change inside a step (see frame_inside) */
     double psi_jerk, psi_dd_prev, ankle_n, ankle_d, ankle_prev;
     int psi_have;
-    double fwd_f;                     /* its actuator force at t_n, N */
+    double fwd_f;                     /* its actuator force at t_n (law + friction), N */
+    double fwd_law;                   /* the law's force on its state at t_n, N */
     /* into position from a force mode: the command starts from the measured
     ** state, an offset (e0, e0') fading to 0 over the phase's ramp */
     int off_on;
@@ -797,6 +798,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             r->fwd_vd = kx_patient_delay_get(&r->fdel, r->fdel.n);
             r->fwd_vd1 = r->fdel.n > 0 ? kx_patient_delay_get(&r->fdel, r->fdel.n - 1) : r->fwd_vd;
             fwd_drive(r, t, f_th, f_w, &f_tau, &r->fwd_f);
+            r->fwd_law = law_force(r, &r->cref[0], f_th, f_w, r->thigh.curve ? r->psi : NULL,
+                                   NULL);
             kx_fwd_accel_frame(&r->fwd, f_th, f_w, f_tau, r->fwd_f,
                                r->thigh.curve ? r->psi : NULL, &f_acc);
             for (int j = 0; j < KX_RUN_FWD_SUB; j++)
@@ -917,8 +920,11 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                      so.loop_err_max);
         r->last_phase = ph;
         if (r->free_on && !r->hold && state == ST_RUNNING) {
-            summary_fwd(&r->total, so.knee - f_th, so.actuator_force, r->fwd_f);
-            summary_fwd(&r->phase[ph], so.knee - f_th, so.actuator_force, r->fwd_f);
+            /* the law's force on both sides (with a drive's rotor: the motor's
+            ** thrust; the net force adds the rotor's inertia and the friction) */
+            double fb = r->m->rotor_mass > 0.0 ? so.motor_force : so.actuator_force;
+            summary_fwd(&r->total, so.knee - f_th, fb, r->fwd_law);
+            summary_fwd(&r->phase[ph], so.knee - f_th, fb, r->fwd_law);
         }
         if (r->pat_on) {
             double pp = r->pat_m.total * so.knee_vel;

@@ -103,7 +103,9 @@ typedef struct kx_run_summary {
     ** (free, transparent, impedance), every step before a stop */
     long fwd_n;                     /* steps compared (0: never in a force mode) */
     double fwd_knee_maxdiff;        /* max |knee - forward knee|, rad */
-    double fwd_force_maxdiff;       /* max |F - the law's F on the forward state|, N */
+    double fwd_force_maxdiff;       /* max |F - the law's F on the forward state|, N (F: the
+                                       law's on Bullet's state; with a drive's rotor the
+                                       motor's thrust, before rotor inertia and friction) */
     double fwd_force_min, fwd_force_max; /* the forward reference's force range, N */
     /* accumulators */
     double sum_f2, val_maxdiff[KX_NVAL], val_min[KX_NVAL], val_max[KX_NVAL];

@@ -71,14 +71,15 @@ static int run(const char *yaml, kx_session *s, cap *c, kx_runner **r)
     return st;
 }
 
-static void validation(void)
+static void validation(const char *drive)
 {
-    const char *y =
-        "session: impedance validation\nsteady: true\n"
+    char y[1024];
+    snprintf(y, sizeof y,
+        "session: impedance validation\nsteady: true\n%s"
         "patient: {height_m: 1.70, mass_kg: 72, limb_load: true,\n"
         "          spasticity: {gain_Nm_s_rad: 10, threshold_deg_s: 60, delay_s: 0.04}}\n"
         "control: {impedance: {guidance: 0.5, stiffness_Nm_rad: 300, damping_Nm_s_rad: 1.5}}\n"
-        "phases:\n  - {name: cycle, cycles: 1, cycle_s: 2.8, knee_deg: normative}\n";
+        "phases:\n  - {name: cycle, cycles: 1, cycle_s: 2.8, knee_deg: normative}\n", drive);
     kx_session s;
     cap c;
     kx_runner *r;
@@ -88,9 +89,10 @@ static void validation(void)
         double range = u->fwd_force_max - u->fwd_force_min;
         double pct = 100 * u->fwd_force_maxdiff / range;
         double pct_max = 100 * u->fwd_force_maxdiff / s.script.limits.force_max;
-        printf("impedance, guidance 0.5, spastic, paper cycle: knee within %.5f deg, force "
+        printf("impedance, guidance 0.5, spastic, paper cycle%s: knee within %.5f deg, force "
                "within %.3f N = %.4f %% of the cycle's range %.1f N (%.4f %% of max_force_N "
                "%.0f N); %ld steps; tracking of the command %.2f deg; peak %.1f N\n",
+               drive[0] ? " on the drive ec22_ball (rotor, friction)" : "",
                u->fwd_knee_maxdiff / DEG, u->fwd_force_maxdiff, pct, range, pct_max,
                s.script.limits.force_max, u->fwd_n, u->max_track_err / DEG, u->peak_force);
         CHECK(u->fwd_n >= 1120);
@@ -245,7 +247,10 @@ static void law(void)
 int main(void)
 {
     law();
-    validation();
+    validation("");
+    /* issue 13's drive: its rotor geared to the slide, the slide's friction;
+    ** the force compared is the motor's thrust (the law's) */
+    validation("device: {drive: ec22_ball}\n");
     transparent(1);
     transparent(0);
     switching();
