@@ -528,6 +528,18 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
         return -1;
     }
     if (r->free_on) kx_sim_set_free(r->sim, 1);
+    if (kx_drive_self_locking(&m->drive))
+        for (int i = 0; i < s->nphases; i++) {
+            int md = s->phases[i].ctl.mode;
+            if (md == KX_MODE_IMPEDANCE || md == KX_MODE_TRANSPARENT) {
+                /* the patient could not move the knee against the screw */
+                snprintf(err, errsz, "%s: control %s needs a back-drivable drive; the "
+                         "drive's screw is self-locking", s->phases[i].where,
+                         kx_ctl_mode_name(md));
+                kx_runner_destroy(r);
+                return -1;
+            }
+        }
     if (r->free_on && kx_drive_self_locking(&m->drive)) {
         /* a self-locking screw cannot be back-driven: `free` holds */
         r->hold = 1;
@@ -675,6 +687,15 @@ static int interact_step(kx_runner *r, double t, char *err, size_t errsz)
         r->fwd_w = w;
         r->free_on = 1;
         r->off_on = 0;
+        if (kx_drive_self_locking(&r->m->drive)) {
+            /* free on a self-locking screw: it holds (as at the start) */
+            kx_pose ph;
+            if (kx_kin_solve_knee(r->m, th, r->cmd_q, &ph, err, errsz) != 0) return -1;
+            r->hold = 1;
+            r->hold_s1 = ph.q[KX_Q_S1];
+            r->drv.locked = 1;
+            return 0;
+        }
         kx_sim_set_free(r->sim, 1);
         return 0;
     }

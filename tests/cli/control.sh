@@ -73,4 +73,8 @@ expect_err "refused: guidance: the phase '1' is in position control"
 printf 'guidance 2\n' > "$TMP/gb.txt"
 expect_rc 2 "$KX" live "$EX/paper.yaml" --headless --control "$TMP/gb.txt" --out "$OUT/gb" --quiet
 expect_err "gb.txt:1: guidance: expected a guidance in"
+# a self-locking screw cannot be back-driven: impedance and transparent are refused
+printf 'session: x\ndevice: {drive: ec22_acme}\ncontrol: transparent\nphases:\n  - {duration_s: 2, cycle_s: 2}\n' > "$TMP/acme.yaml"
+expect_rc 2 "$KX" run "$TMP/acme.yaml" --out "$OUT/acme" --quiet
+expect_err "acme.yaml:5:5: control transparent needs a back-drivable drive"
 done_tests
