@@ -54,7 +54,8 @@ find_package(Threads REQUIRED)
 
 # The layers (README, "Layout"): each folder one static library, depending
 # only on the layers below it:
-#   physics <- io <- sessions <- {render, report} <- app
+#   physics <- io <- sessions <- {render, report, studies} <- app
+# and one edge beside: report -> studies (the study page reads study.sqlite).
 # physics: the model, mesh mass properties, kinematics, reference dynamics,
 # gait law, the Bullet shim, kx_base.h.  No files, YAML or GL.
 file(GLOB KX_PHYSICS_SRC CONFIGURE_DEPENDS
@@ -129,7 +130,10 @@ add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/kx_report_assets.c
   VERBATIM)
 add_library(kxreport STATIC ${KX_REPORT_SRC} ${CMAKE_BINARY_DIR}/kx_report_assets.c)
 target_include_directories(kxreport PUBLIC ${CMAKE_SOURCE_DIR}/report)
-target_link_libraries(kxreport PUBLIC kxsessions PRIVATE PkgConfig::CJSON PkgConfig::PNG)
+# The study page (kx_report_study) reads a study folder through studies/'s
+# kx_studydb: the one edge between the layers of rank 3 (report -> studies;
+# studies never sees report).
+target_link_libraries(kxreport PUBLIC kxsessions kxstudies PRIVATE PkgConfig::CJSON PkgConfig::PNG)
 
 # studies: --set overrides on a script's document, study files, the study
 # database (issue 14).  Beside render and report, on sessions only.

@@ -4,16 +4,18 @@
 **   kneexo report RUN_DIR [--out FILE.html]          one run
 **   kneexo report RUN_A RUN_B [...] [--out FILE.html] a comparison
 **   kneexo report --patient ID --runs DIR [--out FILE.html]
+**   kneexo report STUDY_DIR [--out FILE.html]         a study (report/kx_report_study.h)
 **
 ** Default output: RUN_DIR/report.html for one run, compare.html in the
-** current folder for a comparison, patient-ID.html for a patient.  Prints
-** the file written; a line of sizes and timings on stderr unless --quiet.
-** A study folder (no samples.csv; a study.sqlite or study.json) is refused:
-** the study report is not built yet (kneexo study summary answers for now).
+** current folder for a comparison, patient-ID.html for a patient,
+** STUDY_DIR/report.html for a study (a folder holding study.sqlite and no
+** samples.csv).  Prints the file written; a line of sizes and timings on
+** stderr unless --quiet.
 */
 #include "kx_cmd.h"
 #include "kx_path.h"
 #include "kx_report.h"
+#include "kx_report_study.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -22,7 +24,8 @@
 static const char usage[] =
     "usage: kneexo report RUN_DIR [--out FILE.html] [--quiet]\n"
     "       kneexo report RUN_A RUN_B [...] [--out FILE.html] [--quiet]\n"
-    "       kneexo report --patient ID --runs DIR [--out FILE.html] [--quiet]\n";
+    "       kneexo report --patient ID --runs DIR [--out FILE.html] [--quiet]\n"
+    "       kneexo report STUDY_DIR [--out FILE.html] [--quiet]\n";
 
 /* 1 if DIR/NAME is a regular file, 0 if not, -1 if the path does not fit
 ** (message in err). */
@@ -109,19 +112,24 @@ int kx_cmd_report(int argc, char **argv)
     } else if (npos == 1) {
         int has_samples = is_file(pos[0], "samples.csv", err, sizeof err);
         int has_study = has_samples < 0 ? -1 : is_file(pos[0], "study.sqlite", err, sizeof err);
-        if (has_study == 0) has_study = is_file(pos[0], "study.json", err, sizeof err);
         if (has_samples < 0 || has_study < 0) return kx_cmd_fail("report", KX_EXIT_USAGE, err);
-        if (!has_samples && has_study) {
-            snprintf(err, sizeof err, "%s: a study folder; the study report is not built yet "
-                     "(use `kneexo study summary` or sqlite3 on study.sqlite)", pos[0]);
-            return kx_cmd_fail("report", KX_EXIT_USAGE, err);
-        }
         if (!out) {
             if (kx_path_fmt(def, sizeof def, err, sizeof err, "%s/report.html", pos[0]) != 0)
                 return kx_cmd_fail("report", KX_EXIT_USAGE, err);
             out = def;
         }
-        rc = kx_report_run(pos[0], out, &st, &why, err, sizeof err);
+        if (!has_samples && has_study) {
+            rc = kx_report_study(pos[0], out, &st, &why, err, sizeof err);
+            if (rc == 0) {
+                printf("%s\n", out);
+                if (!quiet)
+                    fprintf(stderr, "report: %.2f MB, a study of %d variants; read %.2f s, "
+                            "build %.2f s, write %.2f s\n", st.bytes / 1e6, st.runs, st.read_s,
+                            st.build_s, st.write_s);
+                return kx_cmd_finish_stdout("report");
+            }
+        } else
+            rc = kx_report_run(pos[0], out, &st, &why, err, sizeof err);
     } else {
         if (!out) out = "compare.html";
         rc = kx_report_compare(npos, pos, out, &st, &why, err, sizeof err);

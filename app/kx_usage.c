@@ -69,8 +69,9 @@ static const kx_usage table[] = {
       "the cause 'operator', exit 3.\n" },
     { "report", "RUN_DIR [--out FILE.html] [--quiet]\n"
       "       kneexo report RUN_A RUN_B [...] [--out FILE.html]\n"
-      "       kneexo report --patient ID --runs DIR [--out FILE.html]",
-      "one self-contained HTML page per run, per comparison, per patient", "" },
+      "       kneexo report --patient ID --runs DIR [--out FILE.html]\n"
+      "       kneexo report STUDY_DIR [--out FILE.html]",
+      "one self-contained HTML page per run, per comparison, per patient, per study", "" },
     { "keys", "[--markdown]",
       "the session-script keys (the README's table)", "" },
 };

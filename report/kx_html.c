@@ -1,5 +1,6 @@
 #include "kx_html.h"
 #include "kx_file.h"
+#include "kx_report_assets.h"
 
 #include <math.h>
 #include <png.h>
@@ -183,3 +184,63 @@ int kx_html_write_file(const char *path, const char *text, size_t len, char *err
 {
     return kx_file_write_atomic(path, text, len, 0, err, errsz);
 }
+
+/* ------------------------------------------------------------------ */
+/* labels and units from key names                                     */
+
+static const struct { const char *suffix, *unit; } units[] = {
+    { "_deg_s2", "deg/s²" }, { "_deg_s", "deg/s" }, { "_deg", "deg" }, { "_mm", "mm" },
+    { "_Nm", "N·m" }, { "_N", "N" }, { "_W", "W" }, { "_J", "J" }, { "_s", "s" },
+    { "_pct", "%" }, { "_Hz", "Hz" }, { "_kg", "kg" }, { "_m", "m" },
+};
+
+/* "peak_force_N" -> label "peak force", unit "N" */
+void kx_html_key_label(const char *key, char *label, size_t lsz, const char **unit)
+{
+    size_t n = strlen(key);
+    *unit = "";
+    for (size_t u = 0; u < sizeof units / sizeof units[0]; u++) {
+        size_t m = strlen(units[u].suffix);
+        if (n > m && !strcmp(key + n - m, units[u].suffix)) {
+            *unit = units[u].unit;
+            n -= m;
+            break;
+        }
+    }
+    if (n >= lsz) n = lsz - 1;
+    for (size_t i = 0; i < n; i++) label[i] = key[i] == '_' ? ' ' : key[i];
+    label[n] = 0;
+}
+
+void kx_sb_num6(kx_sb *b, double v)
+{
+    if (!isfinite(v)) { kx_sb_puts(b, "–"); return; }
+    if (v == 0) v = 0;
+    kx_sb_printf(b, "%.6g", v);
+}
+
+/* ------------------------------------------------------------------ */
+/* page frame                                                          */
+
+void kx_html_page_begin(kx_sb *b, const char *title)
+{
+    kx_sb_puts(b, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+                  "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+                  "<meta name=\"generator\" content=\"kneexo " KX_VERSION "\">\n<title>");
+    kx_sb_html(b, title);
+    kx_sb_puts(b, "</title>\n<script>performance.mark('kx-head');</script>\n<style>\n");
+    kx_sb_puts(b, kx_report_css);
+    kx_sb_puts(b, "</style></head>\n<body>\n");
+}
+
+void kx_html_page_end(kx_sb *b, kx_sb *data)
+{
+    kx_sb_puts(b, "<footer>Written by kneexo " KX_VERSION ". This page is self-contained: "
+                  "it loads nothing from the network.</footer>\n"
+                  "<script type=\"application/json\" id=\"kx-data\">");
+    kx_sb_put(b, data->p ? data->p : "{}", data->p ? data->len : 2);
+    kx_sb_puts(b, "</script>\n<script>\n");
+    kx_sb_puts(b, kx_report_js);
+    kx_sb_puts(b, "</script>\n</body></html>\n");
+}
+

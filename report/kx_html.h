@@ -43,4 +43,14 @@ int kx_png_encode(const unsigned char *rgba, int w, int h, unsigned char **out,
 int kx_html_write_file(const char *path, const char *text, size_t len,
                        char *err, size_t errsz);
 
+/* "peak_force_N" -> label "peak force", unit "N" (from the key's suffix). */
+void kx_html_key_label(const char *key, char *label, size_t lsz, const char **unit);
+/* A number with 6 significant digits (as the pages print summaries); "–"
+** when not finite. */
+void kx_sb_num6(kx_sb *b, double v);
+/* The page's start (doctype, title, the style sheet) and its end (the
+** footer, the data element holding data's JSON, the page script). */
+void kx_html_page_begin(kx_sb *b, const char *title);
+void kx_html_page_end(kx_sb *b, kx_sb *data);
+
 #endif

@@ -3,7 +3,6 @@
 #include "kx_cycles.h"
 #include "kx_html.h"
 #include "kx_path.h"
-#include "kx_report_assets.h"
 #include "kx_runread.h"
 
 #include <cjson/cJSON.h>
@@ -104,65 +103,6 @@ static const char *phase_name(const run *r, int i)
 }
 
 /* ------------------------------------------------------------------ */
-/* labels and units from key names                                     */
-
-static const struct { const char *suffix, *unit; } units[] = {
-    { "_deg_s2", "deg/s²" }, { "_deg_s", "deg/s" }, { "_deg", "deg" }, { "_mm", "mm" },
-    { "_Nm", "N·m" }, { "_N", "N" }, { "_W", "W" }, { "_J", "J" }, { "_s", "s" },
-    { "_pct", "%" }, { "_Hz", "Hz" }, { "_kg", "kg" }, { "_m", "m" },
-};
-
-/* "peak_force_N" -> label "peak force", unit "N" */
-static void key_label(const char *key, char *label, size_t lsz, const char **unit)
-{
-    size_t n = strlen(key);
-    *unit = "";
-    for (size_t u = 0; u < sizeof units / sizeof units[0]; u++) {
-        size_t m = strlen(units[u].suffix);
-        if (n > m && !strcmp(key + n - m, units[u].suffix)) {
-            *unit = units[u].unit;
-            n -= m;
-            break;
-        }
-    }
-    if (n >= lsz) n = lsz - 1;
-    for (size_t i = 0; i < n; i++) label[i] = key[i] == '_' ? ' ' : key[i];
-    label[n] = 0;
-}
-
-static void num6(kx_sb *b, double v)
-{
-    if (!isfinite(v)) { kx_sb_puts(b, "–"); return; }
-    if (v == 0) v = 0;
-    kx_sb_printf(b, "%.6g", v);
-}
-
-/* ------------------------------------------------------------------ */
-/* page frame                                                          */
-
-static void page_begin(kx_sb *b, const char *title)
-{
-    kx_sb_puts(b, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
-                  "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-                  "<meta name=\"generator\" content=\"kneexo " KX_VERSION "\">\n<title>");
-    kx_sb_html(b, title);
-    kx_sb_puts(b, "</title>\n<script>performance.mark('kx-head');</script>\n<style>\n");
-    kx_sb_puts(b, kx_report_css);
-    kx_sb_puts(b, "</style></head>\n<body>\n");
-}
-
-static void page_end(kx_sb *b, kx_sb *data)
-{
-    kx_sb_puts(b, "<footer>Written by kneexo " KX_VERSION ". This page is self-contained: "
-                  "it loads nothing from the network.</footer>\n"
-                  "<script type=\"application/json\" id=\"kx-data\">");
-    kx_sb_put(b, data->p ? data->p : "{}", data->p ? data->len : 2);
-    kx_sb_puts(b, "</script>\n<script>\n");
-    kx_sb_puts(b, kx_report_js);
-    kx_sb_puts(b, "</script>\n</body></html>\n");
-}
-
-/* ------------------------------------------------------------------ */
 /* the header: session, status, patient, device                        */
 
 static void kv_object(kx_sb *b, const char *title, const cJSON *o)
@@ -175,11 +115,11 @@ static void kv_object(kx_sb *b, const char *title, const cJSON *o)
     cJSON_ArrayForEach(it, o) {
         char label[96];
         const char *unit;
-        key_label(it->string, label, sizeof label, &unit);
+        kx_html_key_label(it->string, label, sizeof label, &unit);
         kx_sb_puts(b, "<tr><th>");
         kx_sb_html(b, label);
         kx_sb_puts(b, "</th><td>");
-        if (cJSON_IsNumber(it)) num6(b, it->valuedouble);
+        if (cJSON_IsNumber(it)) kx_sb_num6(b, it->valuedouble);
         else if (cJSON_IsString(it)) kx_sb_html(b, it->valuestring);
         else if (cJSON_IsBool(it)) kx_sb_puts(b, cJSON_IsTrue(it) ? "yes" : "no");
         else if (cJSON_IsArray(it) && cJSON_GetArraySize(it) <= 4) {
@@ -187,7 +127,7 @@ static void kv_object(kx_sb *b, const char *title, const cJSON *o)
             int k = 0;
             cJSON_ArrayForEach(e, it) {
                 if (k++) kx_sb_puts(b, " – ");
-                if (cJSON_IsNumber(e)) num6(b, e->valuedouble);
+                if (cJSON_IsNumber(e)) kx_sb_num6(b, e->valuedouble);
             }
         } else kx_sb_puts(b, "…");
         if (*unit) { kx_sb_puts(b, " "); kx_sb_puts(b, unit); }
@@ -202,7 +142,7 @@ static void status_banner(kx_sb *b, const run *r)
     const cJSON *stop = jget(r->json, "safety_stop");
     if (cJSON_IsObject(stop)) {
         kx_sb_puts(b, "<div class=\"stop\" id=\"kx-stop\">SAFETY STOP at <span data-key=\"safety_stop.t_s\">");
-        num6(b, cJSON_GetNumberValue(jget(stop, "t_s")));
+        kx_sb_num6(b, cJSON_GetNumberValue(jget(stop, "t_s")));
         kx_sb_puts(b, "</span> s: <span class=\"cause\">");
         kx_sb_html(b, jstr(stop, "cause", ""));
         kx_sb_puts(b, "</span></div>\n");
@@ -235,13 +175,13 @@ static void run_header(kx_sb *b, const run *r)
     kx_sb_puts(b, "</td></tr><tr><th>written (UTC)</th><td>");
     kx_sb_html(b, jstr(j, "written_utc", ""));
     kx_sb_puts(b, "</td></tr><tr><th>simulated</th><td>");
-    num6(b, cJSON_GetNumberValue(jget(j, "simulated_s")));
+    kx_sb_num6(b, cJSON_GetNumberValue(jget(j, "simulated_s")));
     kx_sb_puts(b, " s</td></tr><tr><th>log rate</th><td>");
-    num6(b, cJSON_GetNumberValue(jget(j, "log_rate_hz")));
+    kx_sb_num6(b, cJSON_GetNumberValue(jget(j, "log_rate_hz")));
     kx_sb_puts(b, " Hz</td></tr><tr><th>cycles</th><td>");
     kx_sb_printf(b, "%d (%d full)", r->cy.n, r->cy.nfull);
     kx_sb_puts(b, "</td></tr><tr><th>MLCP fallbacks</th><td>");
-    num6(b, cJSON_GetNumberValue(jget(j, "mlcp_fallbacks")));
+    kx_sb_num6(b, cJSON_GetNumberValue(jget(j, "mlcp_fallbacks")));
     kx_sb_puts(b, "</td></tr><tr><th>software</th><td>");
     kx_sb_html(b, jstr(j, "software", ""));
     kx_sb_puts(b, "</td></tr><tr><th>run directory</th><td class=\"mono\">");
@@ -275,7 +215,7 @@ static void summary_table(kx_sb *b, const run *r)
         if (!cJSON_IsNumber(it)) continue;
         char label[96];
         const char *unit;
-        key_label(it->string, label, sizeof label, &unit);
+        kx_html_key_label(it->string, label, sizeof label, &unit);
         kx_sb_puts(b, "<th>");
         kx_sb_html(b, label);
         if (*unit) { kx_sb_puts(b, "<br><span class=\"unit\">"); kx_sb_puts(b, unit); kx_sb_puts(b, "</span>"); }
@@ -293,7 +233,7 @@ static void summary_table(kx_sb *b, const run *r)
             const cJSON *v = jget(s, it->string);
             if (ph < 0) kx_sb_printf(b, "<td data-key=\"total.%s\">", it->string);
             else kx_sb_printf(b, "<td data-key=\"phases[%d].%s\">", ph, it->string);
-            if (cJSON_IsNumber(v)) num6(b, v->valuedouble); else kx_sb_puts(b, "–");
+            if (cJSON_IsNumber(v)) kx_sb_num6(b, v->valuedouble); else kx_sb_puts(b, "–");
             kx_sb_puts(b, "</td>");
         }
         kx_sb_puts(b, "</tr>\n");
@@ -327,7 +267,7 @@ static void validation_table(kx_sb *b, const run *r)
             else
                 kx_sb_printf(b, "<td data-key=\"phases[%d].bullet_vs_reference_error_pct.%s\">",
                              ph, it->string);
-            if (cJSON_IsNumber(x)) num6(b, x->valuedouble); else kx_sb_puts(b, "–");
+            if (cJSON_IsNumber(x)) kx_sb_num6(b, x->valuedouble); else kx_sb_puts(b, "–");
             kx_sb_puts(b, "</td>");
         }
         kx_sb_puts(b, "</tr>\n");
@@ -389,7 +329,7 @@ static int sig_add(sigset *ss, const run *r, const char *col, const char *label)
     sig *s = &ss->s[ss->n];
     snprintf(s->col, sizeof s->col, "%s", col);
     char lab[96];
-    key_label(col, lab, sizeof lab, &s->unit);
+    kx_html_key_label(col, lab, sizeof lab, &s->unit);
     snprintf(s->label, sizeof s->label, "%s", label ? label : lab);
     s->v = r->d.col[j];
     s->owned = 0;
@@ -876,7 +816,7 @@ int kx_report_run(const char *run_dir, const char *out_path, kx_report_stats *st
     int rc = -1;
     char title[300];
     snprintf(title, sizeof title, "kneexo report: %s", jstr(r.json, "session", "run"));
-    page_begin(&h, title);
+    kx_html_page_begin(&h, title);
     kx_sb_puts(&h, "<header><h1>");
     kx_sb_html(&h, title);
     kx_sb_puts(&h, "</h1></header>\n");
@@ -982,7 +922,7 @@ int kx_report_run(const char *run_dir, const char *out_path, kx_report_stats *st
     kx_sb_puts(&b, "]}");
     events_table(&h, &r);
     if (video_embed(&h, &r, st, err, errsz) != 0) { *why = KX_REPORT_FAIL_DATA; goto out; }
-    page_end(&h, &b);
+    kx_html_page_end(&h, &b);
     st->build_s = kx_clock_s() - t0;
     rc = finish(&h, out_path, st, why, err, errsz);
 out:
@@ -1038,7 +978,7 @@ int kx_report_compare(int n, const char *const *dirs, const char *out_path,
     kx_sb h, b;
     kx_sb_init(&h);
     kx_sb_init(&b);
-    page_begin(&h, "kneexo comparison");
+    kx_html_page_begin(&h, "kneexo comparison");
     kx_sb_puts(&h, "<header><h1>kneexo comparison of ");
     kx_sb_printf(&h, "%d runs</h1></header>\n", n);
     for (int i = 0; i < n; i++) status_banner(&h, &R[i]);
@@ -1091,7 +1031,7 @@ int kx_report_compare(int n, const char *const *dirs, const char *out_path,
                 unit = "%";
                 snprintf(key, sizeof key, "%s.%s", sub, it->string);
             } else {
-                key_label(it->string, label, sizeof label, &unit);
+                kx_html_key_label(it->string, label, sizeof label, &unit);
                 snprintf(key, sizeof key, "%s", it->string);
             }
             kx_sb_puts(&h, p < 0 ? "<tr class=\"total\"><th>total</th><th>" : "<tr><th>");
@@ -1108,7 +1048,7 @@ int kx_report_compare(int n, const char *const *dirs, const char *out_path,
                 if (i == 0) v0 = v[i];
                 if (p < 0) kx_sb_printf(&h, "<td data-key=\"run%d.total.%s\">", i + 1, key);
                 else kx_sb_printf(&h, "<td data-key=\"run%d.phases[%d].%s\">", i + 1, p, key);
-                num6(&h, v[i]);
+                kx_sb_num6(&h, v[i]);
                 kx_sb_puts(&h, "</td>");
             }
             for (int i = 1; i < n; i++) {
@@ -1117,7 +1057,7 @@ int kx_report_compare(int n, const char *const *dirs, const char *out_path,
                 kx_sb_printf(&h, "<td class=\"%s\">", cls);
                 if (isfinite(d) && d > 0) kx_sb_puts(&h, "+");
                 if (isfinite(d) && d == 0) kx_sb_puts(&h, "±");
-                num6(&h, d);
+                kx_sb_num6(&h, d);
                 kx_sb_puts(&h, "</td>");
             }
             kx_sb_puts(&h, "</tr>\n");
@@ -1192,7 +1132,7 @@ int kx_report_compare(int n, const char *const *dirs, const char *out_path,
     }
     kx_sb_puts(&b, "]}}");
     kx_sb_puts(&h, "</div>\n");
-    page_end(&h, &b);
+    kx_html_page_end(&h, &b);
     st->build_s = kx_clock_s() - t0;
     rc = finish(&h, out_path, st, why, err, errsz);
 out:
@@ -1282,7 +1222,7 @@ int kx_report_patient(const char *id, const char *runs_dir, const char *out_path
     kx_sb_init(&b);
     char title[200];
     snprintf(title, sizeof title, "kneexo sessions of patient %s", id);
-    page_begin(&h, title);
+    kx_html_page_begin(&h, title);
     kx_sb_puts(&h, "<header><h1>");
     kx_sb_html(&h, title);
     kx_sb_printf(&h, "</h1></header>\n<p>%d runs in the order they started.</p>\n", n);
@@ -1293,7 +1233,7 @@ int kx_report_patient(const char *id, const char *runs_dir, const char *out_path
     for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
         char label[96];
         const char *unit;
-        key_label(keys[k], label, sizeof label, &unit);
+        kx_html_key_label(keys[k], label, sizeof label, &unit);
         kx_sb_printf(&h, "<th>%s<br><span class=\"unit\">%s</span></th>", label, unit);
     }
     kx_sb_puts(&h, "<th>run directory</th></tr>\n");
@@ -1316,11 +1256,11 @@ int kx_report_patient(const char *id, const char *runs_dir, const char *out_path
         const cJSON *stop = jget(j, "safety_stop");
         if (cJSON_IsObject(stop)) { kx_sb_puts(&h, ": "); kx_sb_html(&h, jstr(stop, "cause", "")); }
         kx_sb_puts(&h, "</td><td>");
-        num6(&h, cJSON_GetNumberValue(jget(j, "simulated_s")));
+        kx_sb_num6(&h, cJSON_GetNumberValue(jget(j, "simulated_s")));
         kx_sb_puts(&h, "</td>");
         for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
             kx_sb_printf(&h, "<td data-key=\"run%d.total.%s\">", i + 1, keys[k]);
-            num6(&h, cJSON_GetNumberValue(jget(tot, keys[k])));
+            kx_sb_num6(&h, cJSON_GetNumberValue(jget(tot, keys[k])));
             kx_sb_puts(&h, "</td>");
         }
         kx_sb_puts(&h, "<td class=\"mono\">");
@@ -1331,7 +1271,7 @@ int kx_report_patient(const char *id, const char *runs_dir, const char *out_path
     for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
         char label[96];
         const char *unit;
-        key_label(keys[k], label, sizeof label, &unit);
+        kx_html_key_label(keys[k], label, sizeof label, &unit);
         kx_sb_puts(&b, k ? ",{\"label\":" : "{\"label\":");
         kx_sb_jstr(&b, label);
         kx_sb_puts(&b, ",\"unit\":");
@@ -1347,7 +1287,7 @@ int kx_report_patient(const char *id, const char *runs_dir, const char *out_path
     }
     kx_sb_puts(&b, "]}}");
     kx_sb_puts(&h, "</div>\n");
-    page_end(&h, &b);
+    kx_html_page_end(&h, &b);
     for (int i = 0; i < n; i++) cJSON_Delete(P[i].json);
     free(P);
     st->build_s = kx_clock_s() - t0;

@@ -48,7 +48,7 @@
     var g = c.g;
     g.font = '11px "DejaVu Sans", Arial, sans-serif';
     g.strokeStyle = '#e9ecef'; g.fillStyle = '#444'; g.lineWidth = 1;
-    nice(x0, x1, Math.max(2, c.pw / 90)).forEach(function (v) {
+    if (x1 > x0) nice(x0, x1, Math.max(2, c.pw / 90)).forEach(function (v) {
       var x = M.l + (v - x0) / (x1 - x0) * c.pw;
       g.beginPath(); g.moveTo(x + 0.5, M.t); g.lineTo(x + 0.5, M.t + c.ph); g.stroke();
       text(c, fmt(v), x, M.t + c.ph + 13, 'center');
@@ -407,7 +407,103 @@
     done(cv);
   }
 
-  var drawers = { ts: drawTs, cyc: drawCyc, trend: drawTrend, cmpcyc: drawCmp, hist: drawHist };
+  /* ---------------- a study: a figure against each factor ---------------- */
+  function figSel() {
+    var sel = document.getElementById('kx-fig');
+    return D.figs[sel ? +sel.value : 0];
+  }
+  function drawScatter(cv) {
+    var k = D.keys[+cv.getAttribute('data-i')], f = figSel(), c = setup(cv), n = D.id.length;
+    var x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity, i;
+    var cats = k.cats;
+    for (i = 0; i < n; i++) {
+      var x = k.x[i], y = f.y[i];
+      if (x === null || y === null) continue;
+      if (x < x0) x0 = x; if (x > x1) x1 = x;
+      if (y < y0) y0 = y; if (y > y1) y1 = y;
+    }
+    if (cats) { x0 = -0.5; x1 = cats.length - 0.5; }
+    if (!(x0 <= x1)) { x0 = 0; x1 = 1; }
+    if (!(y0 <= y1)) { y0 = 0; y1 = 1; }
+    var px = (x1 - x0) * 0.06 || Math.abs(x1) * 0.1 || 1, py = (y1 - y0) * 0.08 || Math.abs(y1) * 0.1 || 1;
+    if (!cats) { x0 -= px; x1 += px; }
+    y0 -= py; y1 += py;
+    axes(c, cats ? 0 : x0, cats ? 0 : x1, y0, y1, k.key, f.unit);
+    var g = c.g;
+    if (cats) {                             /* category labels under the axis */
+      g.fillStyle = '#444';
+      cats.forEach(function (s, j) {
+        text(c, s.length > 18 ? s.slice(0, 17) + '…' : s, M.l + (j + 0.5) / cats.length * c.pw,
+             M.t + c.ph + 13, 'center');
+      });
+    }
+    clip(c);
+    var r = n > 2000 ? 1.5 : n > 300 ? 2.2 : 3.2, pts = [];
+    /* the mean of the complete runs per value when values repeat (a grid), a grey line */
+    var by = {}, xs = [];
+    for (i = 0; i < n; i++) {
+      if (k.x[i] === null || f.y[i] === null || D.st[i] !== 'c') continue;
+      var key = String(k.x[i]);
+      if (!by[key]) { by[key] = { x: k.x[i], s: 0, m: 0 }; xs.push(by[key]); }
+      by[key].s += f.y[i]; by[key].m++;
+    }
+    function X(v) { return M.l + (v - x0) / (x1 - x0) * c.pw; }
+    function Y(v) { return M.t + (y1 - v) / (y1 - y0) * c.ph; }
+    if (xs.length > 1 && xs.length * 2 <= n && !cats) {
+      xs.sort(function (a, b) { return a.x - b.x; });
+      g.strokeStyle = '#adb5bd'; g.lineWidth = 1.5; g.beginPath();
+      xs.forEach(function (p, j) {
+        var xx = X(p.x), yy = Y(p.s / p.m);
+        if (j) g.lineTo(xx, yy); else g.moveTo(xx, yy);
+      });
+      g.stroke();
+    }
+    for (i = 0; i < n; i++) {
+      if (k.x[i] === null || f.y[i] === null) continue;
+      var sx = X(k.x[i]), sy = Y(f.y[i]);
+      g.fillStyle = D.st[i] === 's' ? '#c92a2a' : D.st[i] === 'c' ? '#1f5fa8' : '#868e96';
+      g.fillRect(sx - r, sy - r, 2 * r, 2 * r);
+      pts.push([sx, sy, i]);
+    }
+    g.restore();
+    cv.pts = pts;
+    cv.setAttribute('data-points', String(pts.length));
+    done(cv);
+  }
+  function initScatter() {
+    if (D.kind !== 'study') return;
+    var s = document.getElementById('kx-fig');
+    function names() {
+      var f = figSel();
+      document.querySelectorAll('.kx-figname').forEach(function (e) { e.textContent = f.label; });
+    }
+    if (s) s.onchange = function () { names(); drawKind('scatter'); };
+    names();
+    tip = document.createElement('div'); tip.id = 'kx-tip'; document.body.appendChild(tip);
+    document.querySelectorAll('canvas.kxfig[data-kind=scatter]').forEach(function (cv) {
+      cv.addEventListener('mousemove', function (ev) {
+        var b = cv.getBoundingClientRect(), mx = ev.clientX - b.left, my = ev.clientY - b.top;
+        var best = null, bd = 100;
+        (cv.pts || []).forEach(function (p) {
+          var d = (p[0] - mx) * (p[0] - mx) + (p[1] - my) * (p[1] - my);
+          if (d < bd) { bd = d; best = p[2]; }
+        });
+        if (best === null) { tip.style.display = 'none'; return; }
+        var f = figSel(), st = { c: 'complete', s: 'stopped', f: 'failed', p: 'not run' }[D.st[best]];
+        var lines = ['variant ' + D.id[best] + ' (' + st + ')', D.runs[best]];
+        D.keys.forEach(function (k) { lines.push(k.key + ' = ' + (k.cats ? k.cats[k.x[best]] : fmt(k.x[best]))); });
+        lines.push(f.name + ' = ' + fmt(f.y[best]));
+        tip.textContent = lines.join('\n');
+        tip.style.display = 'block';
+        tip.style.left = Math.min(ev.clientX + 14, window.innerWidth - tip.offsetWidth - 4) + 'px';
+        tip.style.top = (ev.clientY + 14) + 'px';
+      });
+      cv.addEventListener('mouseleave', function () { tip.style.display = 'none'; });
+    });
+  }
+
+  var drawers = { ts: drawTs, cyc: drawCyc, trend: drawTrend, cmpcyc: drawCmp, hist: drawHist,
+                  scatter: drawScatter };
   function drawKind(k) {
     document.querySelectorAll('canvas.kxfig[data-kind=' + k + ']').forEach(drawers[k]);
   }
@@ -422,6 +518,7 @@
 
   initTs();
   initCyc();
+  initScatter();
   var s = document.getElementById('kx-cmp-phase');
   if (s) s.onchange = function () { drawKind('cmpcyc'); };
   drawAll();

@@ -825,3 +825,180 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
     }
     return 0;
 }
+
+/* ------------------------------------------------------------------ */
+/* the whole study, read                                               */
+
+int kx_studydb_col_index(const char *name)
+{
+    for (int i = 0; kx_studydb_summary_cols[i].name; i++)
+        if (!strcmp(kx_studydb_summary_cols[i].name, name)) return i;
+    return -1;
+}
+
+void kx_studydb_table_free(kx_studydb_table *t)
+{
+    for (size_t r = 0; r < t->nrows; r++) {
+        kx_studydb_row *w = &t->row[r];
+        if (w->text)
+            for (int k = 0; k < t->nkeys; k++) free(w->text[k]);
+        free(w->text);
+        free(w->num);
+        free(w->fig);
+        free(w->reason);
+        free(w->run_dir);
+        free(w->stop_cause);
+    }
+    free(t->row);
+    free(t->key);
+    memset(t, 0, sizeof *t);
+}
+
+static char *col_dup(sqlite3_stmt *s, int i)
+{
+    const unsigned char *v = sqlite3_column_text(s, i);
+    return v && sqlite3_column_type(s, i) != SQLITE_NULL ? strdup((const char *)v) : NULL;
+}
+
+static double col_num(sqlite3_stmt *s, int i)
+{
+    int ty = sqlite3_column_type(s, i);
+    return ty == SQLITE_FLOAT || ty == SQLITE_INTEGER ? sqlite3_column_double(s, i) : NAN;
+}
+
+/* The row of variant id (rows are in id order, ids 1..n mostly dense). */
+static kx_studydb_row *row_of(kx_studydb_table *t, sqlite3_int64 id)
+{
+    size_t lo = 0, hi = t->nrows;
+    while (lo < hi) {
+        size_t m = lo + (hi - lo) / 2;
+        if (t->row[m].id < id) lo = m + 1; else hi = m;
+    }
+    return lo < t->nrows && t->row[lo].id == id ? &t->row[lo] : NULL;
+}
+
+int kx_studydb_read(kx_studydb *d, kx_studydb_table *t, char *err, size_t errsz)
+{
+    memset(t, 0, sizeof *t);
+    kx_studydb_meta(d, "name", t->name, sizeof t->name);
+    kx_studydb_meta(d, "base", t->base, sizeof t->base);
+    kx_studydb_meta(d, "combine", t->combine, sizeof t->combine);
+    kx_studydb_meta(d, "created_utc", t->created_utc, sizeof t->created_utc);
+    while (kx_studydb_summary_cols[t->nfigs].name) t->nfigs++;
+    sqlite3_stmt *s = NULL;
+    char sql[16384];
+    /* factors */
+    if (sqlite3_prepare_v2(d->db, "SELECT factor, key, levels FROM factors ORDER BY factor, rowid",
+                           -1, &s, NULL) != SQLITE_OK)
+        return sqlfail(d->db, "factors", err, errsz);
+    int cap = 0;
+    while (sqlite3_step(s) == SQLITE_ROW) {
+        if (t->nkeys == cap) {
+            cap = cap ? 2 * cap : 8;
+            kx_studydb_key *k = realloc(t->key, sizeof *k * (size_t)cap);
+            if (!k) goto oom;
+            t->key = k;
+        }
+        kx_studydb_key *k = &t->key[t->nkeys++];
+        k->factor = sqlite3_column_int(s, 0);
+        snprintf(k->key, sizeof k->key, "%s", sqlite3_column_text(s, 1)
+                                                  ? (const char *)sqlite3_column_text(s, 1) : "");
+        k->levels = (long)sqlite3_column_int64(s, 2);
+    }
+    sqlite3_finalize(s);
+    s = NULL;
+    /* variants with their runs row */
+    size_t p = (size_t)snprintf(sql, sizeof sql, "SELECT v.variant_id, v.dir, r.status, r.reason, "
+                                "r.exit_code, r.run_dir, r.wall_time_s");
+    for (int k = 0; k < t->nkeys; k++) {
+        char id[600];
+        ident(t->key[k].key, id, sizeof id);
+        p += (size_t)snprintf(sql + p, p < sizeof sql ? sizeof sql - p : 0, ", v.%s", id);
+    }
+    p += (size_t)snprintf(sql + p, p < sizeof sql ? sizeof sql - p : 0,
+                          " FROM variants v LEFT JOIN runs r ON r.variant_id = v.variant_id "
+                          "ORDER BY v.variant_id");
+    if (p >= sizeof sql) { snprintf(err, errsz, "study.sqlite: too many factor keys"); goto fail; }
+    if (sqlite3_prepare_v2(d->db, sql, -1, &s, NULL) != SQLITE_OK) goto sqlerr;
+    size_t rcap = 0;
+    while (sqlite3_step(s) == SQLITE_ROW) {
+        if (t->nrows == rcap) {
+            rcap = rcap ? 2 * rcap : 64;
+            kx_studydb_row *r = realloc(t->row, sizeof *r * rcap);
+            if (!r) goto oom;
+            t->row = r;
+        }
+        kx_studydb_row *w = &t->row[t->nrows++];
+        memset(w, 0, sizeof *w);
+        w->id = (long)sqlite3_column_int64(s, 0);
+        snprintf(w->dir, sizeof w->dir, "%s",
+                 sqlite3_column_text(s, 1) ? (const char *)sqlite3_column_text(s, 1) : "");
+        if (sqlite3_column_text(s, 2))
+            snprintf(w->status, sizeof w->status, "%s", (const char *)sqlite3_column_text(s, 2));
+        w->reason = col_dup(s, 3);
+        w->exit_code = sqlite3_column_type(s, 4) == SQLITE_NULL ? -1 : sqlite3_column_int(s, 4);
+        w->run_dir = col_dup(s, 5);
+        w->wall_time_s = col_num(s, 6);
+        w->peak_knee_deg = NAN;
+        w->text = calloc((size_t)t->nkeys + 1, sizeof *w->text);
+        w->num = calloc((size_t)t->nkeys + 1, sizeof *w->num);
+        w->fig = malloc(sizeof *w->fig * (size_t)t->nfigs);
+        if (!w->text || !w->num || !w->fig) goto oom;
+        for (int i = 0; i < t->nfigs; i++) w->fig[i] = NAN;
+        for (int k = 0; k < t->nkeys; k++) {
+            w->text[k] = col_dup(s, 7 + k);
+            if (!w->text[k] && sqlite3_column_type(s, 7 + k) != SQLITE_NULL) goto oom;
+            w->num[k] = col_num(s, 7 + k);
+        }
+    }
+    sqlite3_finalize(s);
+    s = NULL;
+    /* summary rows */
+    p = (size_t)snprintf(sql, sizeof sql, "SELECT variant_id");
+    for (int i = 0; i < t->nfigs; i++)
+        p += (size_t)snprintf(sql + p, sizeof sql - p, ", %s", kx_studydb_summary_cols[i].name);
+    snprintf(sql + p, sizeof sql - p, " FROM summary");
+    if (sqlite3_prepare_v2(d->db, sql, -1, &s, NULL) != SQLITE_OK) goto sqlerr;
+    while (sqlite3_step(s) == SQLITE_ROW) {
+        kx_studydb_row *w = row_of(t, sqlite3_column_int64(s, 0));
+        if (!w) continue;
+        w->has_summary = 1;
+        for (int i = 0; i < t->nfigs; i++) {
+            if (kx_studydb_summary_cols[i].numeric) {
+                w->fig[i] = col_num(s, 1 + i);
+            } else if (!strcmp(kx_studydb_summary_cols[i].name, "stop_cause")) {
+                w->stop_cause = col_dup(s, 1 + i);
+            }
+        }
+    }
+    sqlite3_finalize(s);
+    s = NULL;
+    /* the highest commanded knee angle of each variant's phases */
+    if (sqlite3_prepare_v2(d->db, "SELECT variant_id, MAX(knee_hi_deg) FROM phases "
+                           "GROUP BY variant_id", -1, &s, NULL) != SQLITE_OK)
+        goto sqlerr;
+    while (sqlite3_step(s) == SQLITE_ROW) {
+        kx_studydb_row *w = row_of(t, sqlite3_column_int64(s, 0));
+        if (w) w->peak_knee_deg = col_num(s, 1);
+    }
+    sqlite3_finalize(s);
+    s = NULL;
+    if (sqlite3_prepare_v2(d->db, "SELECT software FROM runs WHERE software IS NOT NULL "
+                           "GROUP BY software ORDER BY COUNT(*) DESC LIMIT 1", -1, &s, NULL) ==
+        SQLITE_OK) {
+        if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0))
+            snprintf(t->software, sizeof t->software, "%s", (const char *)sqlite3_column_text(s, 0));
+        sqlite3_finalize(s);
+        s = NULL;
+    }
+    return 0;
+oom:
+    snprintf(err, errsz, "out of memory reading the study");
+    goto fail;
+sqlerr:
+    sqlfail(d->db, "reading the study", err, errsz);
+fail:
+    if (s) sqlite3_finalize(s);
+    kx_studydb_table_free(t);
+    return -1;
+}

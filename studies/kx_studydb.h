@@ -74,6 +74,49 @@ int kx_studydb_print_summary(kx_studydb *db, char *err, size_t errsz);
 int kx_studydb_counts(kx_studydb *db, size_t *complete, size_t *stopped, size_t *failed,
                       char *err, size_t errsz);
 
+/* ------------------------------------------------------------------ */
+/* The whole study, read for its report (report/kx_report_study.c).    */
+
+/* A factor column of the variants table (a population factor sets two). */
+typedef struct kx_studydb_key {
+    char key[KX_OVERRIDE_PATH_MAX];   /* the --set key path, e.g. patient.height_m */
+    int factor;                /* factors.factor, 0-based */
+    long levels;               /* factors.levels: the factor's number of levels */
+} kx_studydb_key;
+
+/* One variant with its runs and summary rows (what the database holds). */
+typedef struct kx_studydb_row {
+    long id;                   /* variant_id, 1..n */
+    char dir[32];              /* variants.dir, v000001 */
+    char status[16];           /* runs.status; "" when not collected (pending) */
+    char *reason;              /* runs.reason, NULL when none */
+    char *run_dir;             /* runs.run_dir (relative to the study folder), or NULL */
+    int exit_code;             /* runs.exit_code, -1 when NULL */
+    double wall_time_s;        /* runs.wall_time_s, NaN when NULL */
+    char **text;               /* per key: the value as the database renders it */
+    double *num;               /* per key: the value, NaN when it is text or NULL */
+    int has_summary;           /* a summary row exists */
+    double *fig;               /* per kx_studydb_summary_cols entry: NaN when NULL or text */
+    char *stop_cause;          /* summary.stop_cause, NULL when none */
+    double peak_knee_deg;      /* MAX(phases.knee_hi_deg) of the variant, NaN when none */
+} kx_studydb_row;
+
+typedef struct kx_studydb_table {
+    char name[200], base[1024], combine[16], created_utc[40], software[64];
+    int nkeys;
+    kx_studydb_key *key;
+    size_t nrows;
+    kx_studydb_row *row;       /* in variant_id order */
+    int nfigs;                 /* entries of kx_studydb_summary_cols */
+} kx_studydb_table;
+
+/* Reads the factors, variants, runs, summary (and the phases' highest
+** knee_hi_deg) into t.  0, or -1 with the message (t left empty). */
+int kx_studydb_read(kx_studydb *db, kx_studydb_table *t, char *err, size_t errsz);
+void kx_studydb_table_free(kx_studydb_table *t);
+/* The index of a summary column in kx_studydb_summary_cols, or -1. */
+int kx_studydb_col_index(const char *name);
+
 void kx_studydb_close(kx_studydb *db);
 
 #endif

@@ -10,7 +10,17 @@ structurally (issue 15):
     blank: it has pixels other than its white background;
   - a 1280x800 screenshot is not blank (many distinct colours).
 
+A study's page (--study) is checked against its study.sqlite instead: every
+number with a data-key as the database has it (summary columns per variant,
+status counts, factor levels), the worst-case tables in the database's
+order, the stops listed, every link to a run's report leading to a file, and
+every figure of the page's menu drawn against every factor with one point
+per variant that has the figure.
+
 usage: check_report.py [--bench] [--patient] [--shot FILE.png] PAGE.html [RUN_DIR ...]
+       check_report.py --study [--bench] [--shot FILE.png] PAGE.html STUDY_DIR
+       check_report.py --batch FILE     one page a line (the arguments above),
+                                        all in one browser session
 One RUN_DIR: a run's page; several: a comparison (keys run1., run2., ...);
 --patient: a patient's page, RUN_DIRs in the page's order (it shows five
 totals a run, no phases, no status key).
@@ -75,117 +85,250 @@ def driver():
     return webdriver.Chrome(service=svc, options=opts), prof
 
 
-def main(argv):
+def study_checks(drv, page, sdir):
+    """A study's page against its study.sqlite (read-only)."""
+    import sqlite3
+    db = sqlite3.connect("file:%s?mode=ro" % os.path.join(os.path.abspath(sdir), "study.sqlite"),
+                         uri=True)
+    q = lambda sql, *a: db.execute(sql, a).fetchall()
+    cols = [r[1] for r in q("PRAGMA table_info(summary)")]
+    items = drv.execute_script(
+        "var o = []; document.querySelectorAll('[data-key]').forEach("
+        "function (e) { o.push([e.getAttribute('data-key'), e.textContent]); }); return o;")
+    checked = 0
+
+    def same(key, t, v):
+        nonlocal checked
+        checked += 1
+        if v is None:
+            if t != "\u2013":
+                fail("%s: %s shows %r, the database has NULL" % (page, key, t))
+            return
+        try:
+            got = float(t.replace("\u2212", "-"))
+        except ValueError:
+            fail("%s: %s shows %r, the database has %r" % (page, key, t, v))
+            return
+        if float("%.6g" % v) != got:
+            fail("%s: %s shows %s, the database has %r" % (page, key, t, v))
+    for key, t in items:
+        if key.startswith("v") and "." in key:
+            vid, c = key[1:].split(".", 1)
+            vid = int(vid)
+            if c in cols:
+                r = q("SELECT %s FROM summary WHERE variant_id = ?" % c, vid)
+            elif c == "peak_knee_deg":
+                r = q("SELECT MAX(knee_hi_deg) FROM phases WHERE variant_id = ?", vid)
+            elif c == "wall_time_s":
+                r = q("SELECT wall_time_s FROM runs WHERE variant_id = ?", vid)
+            else:
+                fail("%s: unknown data-key %s" % (page, key))
+                continue
+            same(key, t, r[0][0] if r else None)
+        elif key.startswith("count."):
+            st = key[6:]
+            if st == "not run":
+                n = q("SELECT COUNT(*) FROM variants WHERE variant_id NOT IN "
+                      "(SELECT variant_id FROM runs)")[0][0]
+            else:
+                n = q("SELECT COUNT(*) FROM runs WHERE status = ?", st)[0][0]
+            same(key, t, n)
+        elif key.startswith("factor["):
+            k = int(key[7:key.index("]")])
+            lv = q("SELECT levels FROM factors ORDER BY factor, rowid")
+            same(key, t, lv[k][0] if k < len(lv) else None)
+        elif key == "variants":
+            same(key, t, q("SELECT COUNT(*) FROM variants")[0][0])
+        else:
+            fail("%s: unknown data-key %s" % (page, key))
+    if checked < 10:
+        fail("%s: only %d numbers to compare with the database" % (page, checked))
+
+    def rows(tid):
+        return drv.execute_script(
+            "var t = document.getElementById(arguments[0]); if (!t) return null; var o = [];"
+            "t.querySelectorAll('tr[data-variant]').forEach(function (r) {"
+            " o.push(+r.getAttribute('data-variant')); }); return o;", tid)
+    for tid, sql in (("kx-worst-peak", "SELECT variant_id FROM summary WHERE peak_force_N IS NOT NULL "
+                      "ORDER BY peak_force_N DESC, variant_id LIMIT 10"),
+                     ("kx-worst-margin", "SELECT variant_id FROM summary WHERE margin_N IS NOT NULL "
+                      "ORDER BY margin_N ASC, variant_id LIMIT 10"),
+                     ("kx-stops", "SELECT variant_id FROM runs WHERE status <> 'complete' "
+                      "ORDER BY variant_id LIMIT 200")):
+        want = [r[0] for r in q(sql)]
+        got = rows(tid)
+        if got is None and not want and tid == "kx-stops":
+            continue
+        if got != want:
+            fail("%s: table %s lists variants %r, the database orders them %r" % (page, tid, got, want))
+    # the links to the runs' reports lead to files
+    for href in drv.execute_script(
+            "var o = []; document.querySelectorAll('table a[href]').forEach(function (a) {"
+            " o.push(a.href); }); return o;"):
+        if not href.startswith("file://") or not os.path.isfile(href[7:]):
+            fail("%s: a link to %s leads nowhere" % (page, href))
+    # every figure of the menu, drawn against every factor with one point a
+    # variant that has it
+    nkeys = q("SELECT COUNT(*) FROM factors")[0][0]
+    names = drv.execute_script("return JSON.parse(document.getElementById('kx-data')"
+                               ".textContent).figs.map(function (f) { return f.name; });")
+    for i, name in enumerate(names):
+        pts = drv.execute_script(
+            "var s = document.getElementById('kx-fig'); s.value = String(arguments[0]);"
+            "s.dispatchEvent(new Event('change')); var o = [];"
+            "document.querySelectorAll('canvas.kxfig[data-kind=scatter]').forEach(function (c) {"
+            " o.push(c.getAttribute('data-points')); }); return o;", i)
+        if name in cols:
+            want = q("SELECT COUNT(*) FROM summary WHERE %s IS NOT NULL" % name)[0][0]
+        elif name == "peak_knee_deg":
+            want = q("SELECT COUNT(DISTINCT variant_id) FROM phases WHERE knee_hi_deg IS NOT NULL")[0][0]
+        else:
+            want = q("SELECT COUNT(*) FROM runs WHERE %s IS NOT NULL" % name)[0][0]
+        if len(pts) != nkeys or any(p != str(want) for p in pts):
+            fail("%s: figure %s drew %r points on %d plots, the database has %d values on %d keys"
+                 % (page, name, pts, len(pts), want, nkeys))
+    drv.execute_script("var s = document.getElementById('kx-fig'); s.value = '0';"
+                       "s.dispatchEvent(new Event('change'));")
+    db.close()
+
+
+def run_checks(drv, page, runs, patient, study):
+    # summary numbers as run.json has them
+    docs = []
+    for d in runs:
+        with open(os.path.join(d, "run.json")) as f:
+            docs.append(json.load(f))
+    # a comparison shows the phases every run has (by index)
+    shared = min(len(j.get("summary", {}).get("phases", [])) for j in docs) if docs else 0
+    for r, d in enumerate(runs):
+        js = docs[r]
+        prefix = "" if len(runs) == 1 else "run%d." % (r + 1)
+        keys = summary_numbers(js)
+        if len(runs) > 1:
+            keys = [k for k in keys if not k[0].startswith("safety_stop") and
+                    not any(k[0].startswith("phases[%d]." % p) for p in
+                            range(shared, len(js["summary"].get("phases", []))))]
+        if not keys:
+            fail("%s: run.json has no summary" % d)
+        texts = drv.execute_script(
+            "var o = {}; document.querySelectorAll('[data-key]').forEach("
+            "function (e) { o[e.getAttribute('data-key')] = e.textContent; }); return o;")
+        if patient:
+            keys = [k for k in keys if prefix + k[0] in texts]
+            if len(keys) < 5:
+                fail("%s: run %d shows %d summary numbers, expected 5" % (page, r + 1, len(keys)))
+        for key, v in keys:
+            t = texts.get(prefix + key)
+            if t is None:
+                fail("%s: no element data-key=%s" % (page, prefix + key))
+                continue
+            try:
+                got = float(t.replace("\u2212", "-"))
+            except ValueError:
+                fail("%s: %s shows '%s', run.json has %r" % (page, prefix + key, t, v))
+                continue
+            if float("%.6g" % v) != got:
+                fail("%s: %s shows %s, run.json has %r" % (page, prefix + key, t, v))
+        st = texts.get(prefix + "status")
+        if not patient and st != js.get("status"):
+            fail("%s: status shows %r, run.json has %r" % (page, st, js.get("status")))
+
+
+def check_page(drv, argv):
+    """One page: argv as on the command line (without --batch)."""
     bench = "--bench" in argv
     patient = "--patient" in argv
-    argv = [a for a in argv if a not in ("--bench", "--patient")]
+    study = "--study" in argv
+    argv = [a for a in argv if a not in ("--bench", "--patient", "--study")]
     shot = None
     if "--shot" in argv:
         i = argv.index("--shot")
         shot = argv[i + 1]
         del argv[i:i + 2]
-    if not argv:
+    if not argv or (study and len(argv) != 2):
         print(__doc__, file=sys.stderr)
         return 2
+    nfail = len(FAILS)
     page, runs = os.path.abspath(argv[0]), argv[1:]
+    drv.get_log("browser")                    # what an earlier page left
+    drv.get("file://" + page)
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        if drv.execute_script("return document.body && document.body.getAttribute('data-kx-drawn')"):
+            break
+        time.sleep(0.05)
+    else:
+        fail("%s: the page did not finish drawing (body data-kx-drawn)" % page)
+    for e in drv.get_log("browser"):
+        if e.get("level") == "SEVERE":
+            fail("%s: console: %s" % (page, e.get("message")))
+    if study:
+        study_checks(drv, page, runs[0])
+    else:
+        run_checks(drv, page, runs, patient, study)
+    # every figure drawn and not blank
+    figs = drv.execute_script("""
+        var out = [];
+        document.querySelectorAll('canvas.kxfig').forEach(function (c) {
+          var g = c.getContext('2d'), w = c.width, h = c.height, n = 0;
+          if (w && h) {
+            var d = g.getImageData(0, 0, w, h).data;
+            for (var i = 0; i < d.length; i += 4)
+              if (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200) n++;
+          }
+          out.push([c.getAttribute('data-kind') + ' ' + c.getAttribute('data-i'),
+                    c.getAttribute('data-drawn'), n, w * h]);
+        });
+        return out;""")
+    if not figs:
+        fail("%s: no figure" % page)
+    for name, drawn, n, area in figs:
+        if drawn != "1":
+            fail("%s: figure %s not drawn" % (page, name))
+        elif n < area * 0.002:
+            fail("%s: figure %s is blank (%d dark pixels)" % (page, name, n))
+    # a screenshot that is not blank
+    drv.execute_script("window.scrollTo(0, 0)")
+    png = drv.get_screenshot_as_png()
+    if shot:
+        with open(shot, "wb") as f:
+            f.write(png)
+    w = int.from_bytes(png[16:20], "big")
+    h = int.from_bytes(png[20:24], "big")
+    if (w, h) != (1280, 800):
+        fail("%s: screenshot is %dx%d, not 1280x800" % (page, w, h))
+    if len(png) < 20000:
+        fail("%s: screenshot of %d bytes looks blank" % (page, len(png)))
+    if bench:
+        ms = drv.execute_script(
+            "var m = performance.getEntriesByName('kx-load'); return m.length ? m[0].duration : null;")
+        dom = drv.execute_script(
+            "var n = performance.getEntriesByType('navigation')[0];"
+            "return n ? n.domContentLoadedEventEnd : null;")
+        print("%s: %d figures; page load to figures drawn %.0f ms (DOMContentLoaded %.0f ms)"
+              % (page, len(figs), ms or float("nan"), dom or float("nan")))
+    print("%s: %d figures checked, %d failures" % (page, len(figs), len(FAILS) - nfail))
+    return 0
+
+
+def main(argv):
+    jobs = [argv]
+    if argv[:1] == ["--batch"] and len(argv) == 2:
+        import shlex
+        with open(argv[1]) as f:
+            jobs = [shlex.split(l) for l in f if l.strip() and not l.startswith("#")]
+    if not jobs or not jobs[0]:
+        print(__doc__, file=sys.stderr)
+        return 2
     drv, prof = driver()
     try:
         drv.set_page_load_timeout(120)
         drv.execute_cdp_cmd("Emulation.setDeviceMetricsOverride",
                             {"width": 1280, "height": 800, "deviceScaleFactor": 1,
                              "mobile": False})
-        drv.get("file://" + page)
-        deadline = time.time() + 60
-        while time.time() < deadline:
-            if drv.execute_script("return document.body && document.body.getAttribute('data-kx-drawn')"):
-                break
-            time.sleep(0.05)
-        else:
-            fail("%s: the page did not finish drawing (body data-kx-drawn)" % page)
-        for e in drv.get_log("browser"):
-            if e.get("level") == "SEVERE":
-                fail("%s: console: %s" % (page, e.get("message")))
-        # summary numbers as run.json has them
-        docs = []
-        for d in runs:
-            with open(os.path.join(d, "run.json")) as f:
-                docs.append(json.load(f))
-        # a comparison shows the phases every run has (by index)
-        shared = min(len(j.get("summary", {}).get("phases", [])) for j in docs) if docs else 0
-        for r, d in enumerate(runs):
-            js = docs[r]
-            prefix = "" if len(runs) == 1 else "run%d." % (r + 1)
-            keys = summary_numbers(js)
-            if len(runs) > 1:
-                keys = [k for k in keys if not k[0].startswith("safety_stop") and
-                        not any(k[0].startswith("phases[%d]." % p) for p in
-                                range(shared, len(js["summary"].get("phases", []))))]
-            if not keys:
-                fail("%s: run.json has no summary" % d)
-            texts = drv.execute_script(
-                "var o = {}; document.querySelectorAll('[data-key]').forEach("
-                "function (e) { o[e.getAttribute('data-key')] = e.textContent; }); return o;")
-            if patient:
-                keys = [k for k in keys if prefix + k[0] in texts]
-                if len(keys) < 5:
-                    fail("%s: run %d shows %d summary numbers, expected 5" % (page, r + 1, len(keys)))
-            for key, v in keys:
-                t = texts.get(prefix + key)
-                if t is None:
-                    fail("%s: no element data-key=%s" % (page, prefix + key))
-                    continue
-                try:
-                    got = float(t.replace("\u2212", "-"))
-                except ValueError:
-                    fail("%s: %s shows '%s', run.json has %r" % (page, prefix + key, t, v))
-                    continue
-                if float("%.6g" % v) != got:
-                    fail("%s: %s shows %s, run.json has %r" % (page, prefix + key, t, v))
-            st = texts.get(prefix + "status")
-            if not patient and st != js.get("status"):
-                fail("%s: status shows %r, run.json has %r" % (page, st, js.get("status")))
-        # every figure drawn and not blank
-        figs = drv.execute_script("""
-            var out = [];
-            document.querySelectorAll('canvas.kxfig').forEach(function (c) {
-              var g = c.getContext('2d'), w = c.width, h = c.height, n = 0;
-              if (w && h) {
-                var d = g.getImageData(0, 0, w, h).data;
-                for (var i = 0; i < d.length; i += 4)
-                  if (d[i] < 200 || d[i + 1] < 200 || d[i + 2] < 200) n++;
-              }
-              out.push([c.getAttribute('data-kind') + ' ' + c.getAttribute('data-i'),
-                        c.getAttribute('data-drawn'), n, w * h]);
-            });
-            return out;""")
-        if not figs:
-            fail("%s: no figure" % page)
-        for name, drawn, n, area in figs:
-            if drawn != "1":
-                fail("%s: figure %s not drawn" % (page, name))
-            elif n < area * 0.002:
-                fail("%s: figure %s is blank (%d dark pixels)" % (page, name, n))
-        # a screenshot that is not blank
-        drv.execute_script("window.scrollTo(0, 0)")
-        png = drv.get_screenshot_as_png()
-        if shot:
-            with open(shot, "wb") as f:
-                f.write(png)
-        w = int.from_bytes(png[16:20], "big")
-        h = int.from_bytes(png[20:24], "big")
-        if (w, h) != (1280, 800):
-            fail("%s: screenshot is %dx%d, not 1280x800" % (page, w, h))
-        if len(png) < 20000:
-            fail("%s: screenshot of %d bytes looks blank" % (page, len(png)))
-        if bench:
-            ms = drv.execute_script(
-                "var m = performance.getEntriesByName('kx-load'); return m.length ? m[0].duration : null;")
-            dom = drv.execute_script(
-                "var n = performance.getEntriesByType('navigation')[0];"
-                "return n ? n.domContentLoadedEventEnd : null;")
-            print("%s: %d figures; page load to figures drawn %.0f ms (DOMContentLoaded %.0f ms)"
-                  % (page, len(figs), ms or float("nan"), dom or float("nan")))
-        print("%s: %d figures checked, %d failures" % (page, len(figs), len(FAILS)))
+        for j in jobs:
+            if check_page(drv, j) == 2:
+                return 2
     finally:
         drv.quit()
         shutil.rmtree(prof, ignore_errors=True)
