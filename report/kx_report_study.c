@@ -189,12 +189,25 @@ static void header(kx_sb *h, const page *pg)
                     "<tr><th>factor keys</th><td>%d</td></tr></table></div>\n", t->nrows, t->nkeys);
 }
 
-/* The kind of a stop cause or failure: its text up to the first number,
-** colon or parenthesis ("force limit: |F| reached 2500.0 N" -> "force limit"). */
+/* The kind of a stop cause or failure: its text without the command's
+** prefix ("kneexo run: ", "--set K=V: ") up to the first number standing
+** alone or parenthesis ("force limit: |F| reached 60.0 N" -> "force limit:
+** |F| reached"). */
 static void reason_kind(const char *c, char *buf, size_t bufsz)
 {
-    size_t n = strcspn(c, ":(0123456789\n");
-    while (n && c[n - 1] == ' ') n--;
+    if (!strncmp(c, "kneexo ", 7)) {
+        const char *q = strstr(c, ": ");
+        if (q) c = q + 2;
+    }
+    if (!strncmp(c, "--set ", 6)) {
+        const char *q = strstr(c, ": ");
+        if (q) c = q + 2;
+    }
+    size_t n = 0;
+    for (; c[n] && c[n] != '(' && c[n] != '\n'; n++)
+        if (c[n] >= '0' && c[n] <= '9' && (n == 0 || c[n - 1] == ' ' || c[n - 1] == '-')) break;
+    while (n && (c[n - 1] == ' ' || c[n - 1] == ':' || c[n - 1] == '-')) n--;
+    if (n > 120) n = 120;
     snprintf(buf, bufsz, "%.*s", (int)n, c);
 }
 
@@ -213,7 +226,7 @@ static void status_section(kx_sb *h, const page *pg)
     }
     kx_sb_puts(h, "<div><h2 id=\"status\">Run status</h2>\n");
     kx_sb_puts(h, "<table class=\"grid\" id=\"kx-status\"><tr><th>status</th><th>variants</th>"
-                  "<th>reasons (kind: variants)</th></tr>\n");
+                  "<th>reasons (variants)</th></tr>\n");
     for (int k = 0; k < NST; k++) {
         kx_sb_printf(h, "<tr%s><td>%s</td><td data-key=\"count.%s\">%zu</td><td>",
                      k >= 1 && k <= 4 && cnt[k] ? " class=\"bad\"" : "", sts[k], sts[k], cnt[k]);
@@ -238,7 +251,7 @@ static void status_section(kx_sb *h, const page *pg)
         for (int j = 0; j < nk; j++) {
             if (j) kx_sb_puts(h, "; ");
             kx_sb_html(h, kinds[j]);
-            kx_sb_printf(h, ": %zu", kn[j]);
+            kx_sb_printf(h, " (%zu)", kn[j]);
         }
         if (more) kx_sb_printf(h, "; %zu of other kinds", more);
         kx_sb_puts(h, "</td></tr>\n");

@@ -1,6 +1,7 @@
 #!/bin/sh
-# kneexo report end to end (issue 15): every example session's page and a
-# comparison, written and then opened in headless Chromium
+# kneexo report end to end (issue 15): every example session's page, a
+# comparison, a patient's page and a study's page, written and then opened
+# in headless Chromium
 # (tests/browser/check_report.py: no console errors, run.json's summary
 # numbers in the page, every figure drawn, a screenshot that is not blank);
 # a page with an embedded video; what the page must not contain (anything
@@ -9,28 +10,53 @@
 EX=sessions/examples
 OUT="$TMP/runs"; mkdir -p "$OUT"
 PY=/usr/bin/python3
+BATCH="$TMP/batch"; : > "$BATCH"
 CHECK=tests/browser/check_report.py
 command -v chromium >/dev/null && command -v chromedriver >/dev/null &&
   "$PY" -c 'import selenium' 2>/dev/null && ok ||
   bad "headless browser checks need chromium, chromium-driver and python3-selenium (scripts/setup.sh)"
 
 # A page fetches nothing: no src/href to a URL, no external script or style.
+# check_later PAGE [ARGS...]: the page is checked in the browser at the end.
+check_later() { echo "$*" >> "$BATCH"; }
 offline() {
   if grep -Eq '(src|href)="(https?:)?//|<script[^>]* src=|<link[^>]*stylesheet|@import|url\(https?:' "$1"
   then bad "$1 refers to something outside itself"; else ok; fi
 }
 
-for s in paper short_demo safety_demo first_session progression; do
-  rc=0; "$KX" run "$EX/$s.yaml" --out "$OUT/$s" --quiet >/dev/null 2>"$TMP/err" || rc=$?
-  { [ "$rc" = 0 ] || { [ "$s" = safety_demo ] && [ "$rc" = 3 ]; }; } && ok || bad "run $s exited $rc"
+# Every example session (the folder enumerated, so a new example is
+# covered): run, page written, then all pages checked in one browser session
+# (check_report.py --batch, at the end with the other pages: one browser
+# start for them all).  A session longer than KX_REPORT_TEST_MAX_S
+# simulated seconds (default 1800: about a minute of wall time on the shared
+# machine) runs shortened, every phase cut to 60 s by --set (said below).
+MAXS=${KX_REPORT_TEST_MAX_S:-1800}
+n_ex=0
+for y in "$EX"/*.yaml; do
+  s=$(basename "$y" .yaml)
+  val=$("$KX" validate "$y" 2>"$TMP/err" | grep -m1 " valid: ")
+  len=$(printf '%s\n' "$val" | sed -n 's/.* phases\{0,1\}, \([0-9.]*\) s,.*/\1/p')
+  np=$(printf '%s\n' "$val" | sed -n 's/.*, \([0-9]*\) phases\{0,1\}, .*/\1/p')
+  [ -n "$len" ] && [ -n "$np" ] && ok || { bad "validate $s: $val $(cat "$TMP/err")"; continue; }
+  set --
+  if awk -v l="$len" -v m="$MAXS" 'BEGIN { exit !(l > m) }'; then
+    i=0; while [ "$i" -lt "$np" ]; do set -- "$@" --set "phases[$i].duration_s=60"; i=$((i+1)); done
+    echo "report.sh: $s simulates $len s (> $MAXS s): run shortened, every phase 60 s" >&2
+  fi
+  rc=0; "$KX" run "$y" "$@" --out "$OUT/$s" --quiet >/dev/null 2>"$TMP/err" || rc=$?
+  # 3: a session that ends in a safety stop (its page shows it)
+  { [ "$rc" = 0 ] || [ "$rc" = 3 ]; } && ok || { bad "run $s exited $rc: $(cat "$TMP/err")"; continue; }
   RUN="$OUT/$s/$(runs_in "$OUT/$s")"
   expect_rc 0 "$KX" report "$RUN" --out "$TMP/$s.html"
   expect_out "$TMP/$s.html"
   grep -q "report: .* MB" "$TMP/err" && ok || bad "report $s printed no sizes"
   offline "$TMP/$s.html"
-  "$PY" "$CHECK" "$TMP/$s.html" "$RUN" >"$TMP/chk" 2>&1 && ok || bad "browser check of $s: $(cat "$TMP/chk")"
+  check_later "$TMP/$s.html" "$RUN"
   eval "RUN_$s=\$RUN"
+  n_ex=$((n_ex+1))
 done
+[ "$n_ex" -ge 9 ] && ok || bad "only $n_ex example sessions reported"
+[ "$(grep -c . "$BATCH")" = "$(ls "$EX"/*.yaml | wc -l)" ] && ok || bad "an example session has no page"
 
 # The paper's steady cycle: one full cycle from 0 %; the safety stop in red at the top.
 grep -q '<td>1 (1 full)</td>' "$TMP/paper.html" && ok || bad "paper page does not count its one cycle"
@@ -52,15 +78,14 @@ grep -q '<li>Same software version in every run.</li>' "$TMP/cmp.html" && ok || 
 # run 2 - run 1 is zero for every figure (the same deterministic run)
 awk -F'<td' '/data-key="run2.total.peak_force_N"/ { print }' "$TMP/cmp.html" | grep -q 'class="zero">±0</td>' \
   && ok || bad "identical runs do not differ by ±0"
-"$PY" "$CHECK" "$TMP/cmp.html" "$RUN_short_demo" "$AGAIN" "$RUN_paper" >"$TMP/chk" 2>&1 && ok ||
-  bad "browser check of the comparison: $(cat "$TMP/chk")"
+check_later "$TMP/cmp.html" "$RUN_short_demo" "$AGAIN" "$RUN_paper"
 
 # A run with a video: embedded as a data: URL, and the browser can play it.
 expect_rc 0 "$KX" render "$RUN_safety_demo" --out "$RUN_safety_demo/video.mp4" --from 3 --to 4 --size 320x240 --fps 10
 expect_rc 0 "$KX" report "$RUN_safety_demo" --out "$TMP/video.html"
 grep -q '<video id="kx-video" controls preload="metadata" src="data:video/mp4;base64,AAAA' "$TMP/video.html" && ok ||
   bad "the run's video is not embedded"
-"$PY" "$CHECK" "$TMP/video.html" "$RUN_safety_demo" >"$TMP/chk" 2>&1 && ok || bad "browser check of the video page: $(cat "$TMP/chk")"
+check_later "$TMP/video.html" "$RUN_safety_demo"
 
 # One patient's sessions: the runs with patient.id P-007 in the order they
 # started (run.json started_utc, set here to three different days), not
@@ -84,8 +109,7 @@ grep -o 'patruns/run-[0-9q]*' "$TMP/patient.html" | tr '\n' ' ' > "$TMP/order"
 [ "$(cat "$TMP/order")" = "patruns/run-50 patruns/run-45 patruns/run-40 " ] && ok ||
   bad "patient runs out of order: $(cat "$TMP/order")"
 offline "$TMP/patient.html"
-"$PY" "$CHECK" --patient "$TMP/patient.html" "$TMP/patruns/run-50" "$TMP/patruns/run-45" "$TMP/patruns/run-40" \
-  >"$TMP/chk" 2>&1 && ok || bad "browser check of the patient page: $(cat "$TMP/chk")"
+check_later --patient "$TMP/patient.html" "$TMP/patruns/run-50" "$TMP/patruns/run-45" "$TMP/patruns/run-40"
 expect_rc 2 "$KX" report --patient NOBODY --runs "$TMP/patruns"; expect_err "no run of patient 'NOBODY'"
 expect_rc 2 "$KX" report --patient "Jane Doe" --runs "$TMP/patruns"; expect_err "only letters"
 sed 's/P-007/Jane Doe/' "$TMP/p40.yaml" > "$TMP/name.yaml"
@@ -94,16 +118,45 @@ printf 'session: x\npatient: {id: %s}\nphases:\n  - {name: w, duration_s: 5, cyc
   ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456 > "$TMP/long.yaml"
 expect_rc 2 "$KX" validate "$TMP/long.yaml"; expect_err "patient.id"
 
+# A study's page: a small study (6 variants as rows of 6 s sessions, -j 2:
+# three complete, two stopped by a 60 N limit, one refused), checked in the
+# browser against study.sqlite; the highest peak force's run has a report,
+# and the page links to it.
+ST="$TMP/st"
+expect_rc 1 "$KX" study tests/studies/report.yaml --out "$ST" -j 2 --quiet
+v5=$(sqlite3 "$ST/study.sqlite" "select run_dir from runs where variant_id = 5")
+expect_rc 0 "$KX" report "$ST/$v5" --quiet
+expect_rc 0 "$KX" report "$ST"
+expect_out "$ST/report.html"
+expect_err "a study of 6 variants"
+offline "$ST/report.html"
+grep -q '<td data-key="count.refused">1</td><td>phases\[0\].ramp_s: the ramp (1)</td>' "$ST/report.html" && ok ||
+  bad "study page: the refused variant and its reason"
+grep -q '<td data-key="count.stopped">2</td><td>force limit: |F| reached (2)</td>' "$ST/report.html" && ok ||
+  bad "study page: the stops and their cause"
+grep -q "<a href=\"$v5/report.html\">" "$ST/report.html" && ok || bad "study page: no link to variant 5's report"
+grep -q '<tr data-variant="5"[^>]*><td>1</td>' "$ST/report.html" && ok || bad "study page: variant 5 is not the worst peak"
+expect_rc 0 "$KX" report "$ST" --out "$TMP/study.html" --quiet    # links from elsewhere
+grep -q "<a href=\"st/$v5/report.html\">" "$TMP/study.html" && ok || bad "study page elsewhere: its links"
+check_later --study "$ST/report.html" "$ST"
+check_later --study "$TMP/study.html" "$ST"
+
 # Refusals.
 expect_rc 2 "$KX" report; expect_err "expected RUN_DIR"
 expect_rc 2 "$KX" report "$TMP/nosuch"; expect_err "nosuch"
 expect_rc 2 "$KX" report "$RUN_paper" --out "$TMP/x.txt"; expect_err "must end in .html"
-mkdir -p "$TMP/study"; echo '{}' > "$TMP/study/study.json"
-expect_rc 2 "$KX" report "$TMP/study"; expect_err "kneexo study summary"
 mkdir -p "$TMP/study2"; : > "$TMP/study2/study.sqlite"
-expect_rc 2 "$KX" report "$TMP/study2"; expect_err "study report is not built yet"
+expect_rc 2 "$KX" report "$TMP/study2"; expect_err "study.sqlite holds no complete study definition"
 expect_rc 4 "$KX" report "$RUN_paper" --out "$TMP/nodir/r.html"; expect_err "nodir"
 mkdir -p "$TMP/old"; cp "$RUN_paper/events.csv" "$RUN_paper/run.json" "$TMP/old/"
 cut -d, -f1-22 "$RUN_paper/samples.csv" > "$TMP/old/samples.csv"
 expect_rc 2 "$KX" report "$TMP/old"; expect_err "no gait_pct column"
+# The browser checks of every page above, in one browser session: each page
+# reported with no failure.
+"$PY" "$CHECK" --batch "$BATCH" >"$TMP/chk" 2>&1 && ok || bad "browser checks: $(cat "$TMP/chk")"
+while read -r line; do
+  pg=$(printf '%s\n' "$line" | tr ' ' '\n' | grep -m1 '\.html$')
+  grep -q "^$pg: [0-9]* figures checked, 0 failures" "$TMP/chk" && ok || bad "browser check of $pg: $(grep "$pg" "$TMP/chk")"
+done < "$BATCH"
+[ "$(grep -c . "$BATCH")" -ge "$((n_ex + 5))" ] && ok || bad "pages to check: $(cat "$BATCH")"
 done_tests
