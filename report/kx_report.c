@@ -780,6 +780,86 @@ static int video_embed(kx_sb *h, const run *r, kx_report_stats *st, char *err, s
     return 0;
 }
 
+/* The stills `kneexo snapshot` left in the run directory (snapshot_T.png,
+** T in seconds), in time order, at most KX_REPORT_MAX_STILLS of them, each
+** as a PNG data: URL.  A file of that name that is no PNG is named on the
+** page, not shown. */
+typedef struct still { double t; char name[256]; } still;
+
+static int still_cmp(const void *a, const void *b)
+{
+    const still *x = a, *y = b;
+    return x->t < y->t ? -1 : x->t > y->t ? 1 : strcmp(x->name, y->name);
+}
+
+static int stills_embed(kx_sb *h, const run *r, char *err, size_t errsz)
+{
+    DIR *dd = opendir(r->d.dir);
+    if (!dd) return 0;
+    still S[KX_REPORT_MAX_STILLS];
+    int n = 0, more = 0;
+    struct dirent *de;
+    while ((de = readdir(dd)) != NULL) {
+        const char *nm = de->d_name;
+        size_t l = strlen(nm);
+        if (l < 14 || l >= 200 || strncmp(nm, "snapshot_", 9) ||
+            strcmp(nm + l - 4, ".png"))
+            continue;
+        char num[256], *end;
+        snprintf(num, sizeof num, "%.*s", (int)(l - 13), nm + 9);   /* "3" of snapshot_3.png */
+        double t = strtod(num, &end);
+        if (end == num || *end || !isfinite(t)) continue;
+        if (n == KX_REPORT_MAX_STILLS) {   /* keep the earliest */
+            int last = 0;
+            for (int i = 1; i < n; i++) if (still_cmp(&S[i], &S[last]) > 0) last = i;
+            still c = { t, "" };
+            snprintf(c.name, sizeof c.name, "%s", nm);
+            if (still_cmp(&c, &S[last]) < 0) S[last] = c;
+            more++;
+            continue;
+        }
+        S[n].t = t;
+        snprintf(S[n].name, sizeof S[n].name, "%s", nm);
+        n++;
+    }
+    closedir(dd);
+    if (!n) return 0;
+    qsort(S, (size_t)n, sizeof *S, still_cmp);
+    kx_sb_puts(h, "<h2 id=\"stills\">Stills</h2>\n<div class=\"figs\">\n");
+    for (int i = 0; i < n; i++) {
+        char path[KX_PATH_MAX];
+        struct stat sb;
+        if (kx_path_fmt(path, sizeof path, err, errsz, "%s/%s", r->d.dir, S[i].name) != 0) return -1;
+        if (stat(path, &sb) != 0 || !S_ISREG(sb.st_mode)) continue;
+        size_t len;
+        unsigned char *buf = (unsigned char *)kx_read_regular(path, "a still (PNG file)",
+                                                              (size_t)32 << 20, &len, err, errsz);
+        if (!buf) return -1;
+        static const unsigned char sig[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n' };
+        if (len < 8 || memcmp(buf, sig, 8)) {
+            kx_sb_puts(h, "<p class=\"warn\">");
+            kx_sb_html(h, S[i].name);
+            kx_sb_puts(h, " is not a PNG file: left out.</p>\n");
+        } else {
+            kx_sb_puts(h, "<figure class=\"still\"><img class=\"kx-still\" alt=\"");
+            kx_sb_html(h, S[i].name);
+            kx_sb_puts(h, "\" src=\"data:image/png;base64,");
+            kx_sb_base64(h, buf, len);
+            kx_sb_puts(h, "\"><figcaption>t = ");
+            kx_sb_num6(h, S[i].t);
+            kx_sb_puts(h, " s (");
+            kx_sb_html(h, S[i].name);
+            kx_sb_puts(h, ")</figcaption></figure>\n");
+        }
+        free(buf);
+    }
+    kx_sb_puts(h, "</div>\n");
+    if (more)
+        kx_sb_printf(h, "<p class=\"hint\">The first %d stills in time are shown; %d more are "
+                        "in the run directory.</p>\n", n, more);
+    return 0;
+}
+
 static int finish(kx_sb *h, const char *out, kx_report_stats *st, int *why, char *err,
                   size_t errsz)
 {
@@ -922,6 +1002,7 @@ int kx_report_run(const char *run_dir, const char *out_path, kx_report_stats *st
     kx_sb_puts(&b, "]}");
     events_table(&h, &r);
     if (video_embed(&h, &r, st, err, errsz) != 0) { *why = KX_REPORT_FAIL_DATA; goto out; }
+    if (stills_embed(&h, &r, err, errsz) != 0) { *why = KX_REPORT_FAIL_DATA; goto out; }
     kx_html_page_end(&h, &b);
     st->build_s = kx_clock_s() - t0;
     rc = finish(&h, out_path, st, why, err, errsz);

@@ -16,7 +16,8 @@
 **                 b0 = 2^k samples, at most KX_REPORT_MAX_BUCKETS buckets a
 **                 series, quantised to 16 bits; the page builds a min/max
 **                 pyramid from them and draws min/max per pixel column),
-**                 Bullet-vs-reference figures, events, video.
+**                 Bullet-vs-reference figures, events, video, the stills
+**                 `kneexo snapshot` left in the run directory.
 **   comparison    the runs' summaries side by side with signed differences
 **                 to the first run, their per-cycle means overlaid, notes
 **                 where model, script or software differ.
@@ -35,6 +36,7 @@
 
 #define KX_REPORT_MAX_BUCKETS 65536
 #define KX_REPORT_MAX_RUNS 8
+#define KX_REPORT_MAX_STILLS 8     /* snapshot_T.png stills embedded, the earliest */
 
 enum {
     KX_REPORT_FAIL_DATA = 1,   /* a run directory is missing or unreadable (exit 2) */

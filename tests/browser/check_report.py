@@ -7,7 +7,8 @@ structurally (issue 15):
   - every number of run.json's summary appears in the element with its
     data-key, as printed (6 significant digits), and the status as well;
   - every figure canvas (canvas.kxfig) was drawn (data-drawn) and is not
-    blank: it has pixels other than its white background;
+    blank: it has pixels other than its white background; every still
+    (img.kx-still) decoded;
   - a 1280x800 screenshot is not blank (many distinct colours).
 
 A study's page (--study) is checked against its study.sqlite instead: every
@@ -287,6 +288,15 @@ def check_page(drv, argv):
             fail("%s: figure %s not drawn" % (page, name))
         elif n < area * 0.002:
             fail("%s: figure %s is blank (%d dark pixels)" % (page, name, n))
+    # every still (a PNG data: URL) decoded to an image
+    stills = "return Array.prototype.map.call(document.querySelectorAll('img.kx-still'), " \
+             "function (i) { return [i.alt, i.complete, i.naturalWidth]; });"
+    deadline = time.time() + 30
+    while time.time() < deadline and not all(c for _, c, _ in drv.execute_script(stills)):
+        time.sleep(0.05)
+    for alt, comp, w in drv.execute_script(stills):
+        if not comp or not w:
+            fail("%s: still %s did not load" % (page, alt))
     # a screenshot that is not blank
     drv.execute_script("window.scrollTo(0, 0)")
     png = drv.get_screenshot_as_png()

@@ -86,6 +86,15 @@ expect_rc 0 "$KX" report "$RUN_safety_demo" --out "$TMP/video.html"
 grep -q '<video id="kx-video" controls preload="metadata" src="data:video/mp4;base64,AAAA' "$TMP/video.html" && ok ||
   bad "the run's video is not embedded"
 check_later "$TMP/video.html" "$RUN_safety_demo"
+# Stills: the snapshot_T.png a run directory holds, in time order.
+expect_rc 0 "$KX" snapshot "$RUN_short_demo" --t 12.5 --size 320x240
+expect_rc 0 "$KX" snapshot "$RUN_short_demo" --t 3 --size 320x240
+expect_rc 0 "$KX" report "$RUN_short_demo" --out "$TMP/stills.html" --quiet
+[ "$(grep -o 'figcaption>t = [0-9.]* s' "$TMP/stills.html" | tr '\n' ' ')" = "figcaption>t = 3 s figcaption>t = 12.5 s " ] &&
+  ok || bad "the stills are not embedded in time order"
+grep -q '<img class="kx-still" alt="snapshot_3.png" src="data:image/png;base64,iVBORw0KGgo' "$TMP/stills.html" && ok ||
+  bad "a still is not a PNG data: URL"
+check_later "$TMP/stills.html" "$RUN_short_demo"
 
 # One patient's sessions: the runs with patient.id P-007 in the order they
 # started (run.json started_utc, set here to three different days), not
@@ -158,5 +167,5 @@ while read -r line; do
   pg=$(printf '%s\n' "$line" | tr ' ' '\n' | grep -m1 '\.html$')
   grep -q "^$pg: [0-9]* figures checked, 0 failures" "$TMP/chk" && ok || bad "browser check of $pg: $(grep "$pg" "$TMP/chk")"
 done < "$BATCH"
-[ "$(grep -c . "$BATCH")" -ge "$((n_ex + 5))" ] && ok || bad "pages to check: $(cat "$BATCH")"
+[ "$(grep -c . "$BATCH")" -ge "$((n_ex + 6))" ] && ok || bad "pages to check: $(cat "$BATCH")"
 done_tests
