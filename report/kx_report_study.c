@@ -227,7 +227,13 @@ static void status_section(kx_sb *h, const page *pg)
     kx_sb_puts(h, "<div><h2 id=\"status\">Run status</h2>\n");
     kx_sb_puts(h, "<table class=\"grid\" id=\"kx-status\"><tr><th>status</th><th>variants</th>"
                   "<th>reasons (variants)</th></tr>\n");
+    char none[160] = "";
     for (int k = 0; k < NST; k++) {
+        if (k > 1 && !cnt[k]) {          /* a status no variant has: named below the table */
+            size_t l = strlen(none);
+            snprintf(none + l, sizeof none - l, "%s%s", l ? ", " : "", sts[k]);
+            continue;
+        }
         kx_sb_printf(h, "<tr%s><td>%s</td><td data-key=\"count.%s\">%zu</td><td>",
                      k >= 1 && k <= 4 && cnt[k] ? " class=\"bad\"" : "", sts[k], sts[k], cnt[k]);
         /* distinct kinds of reason with their counts (at most 20 kinds) */
@@ -257,7 +263,19 @@ static void status_section(kx_sb *h, const page *pg)
         kx_sb_puts(h, "</td></tr>\n");
     }
     if (other) kx_sb_printf(h, "<tr><td>other</td><td>%zu</td><td></td></tr>\n", other);
-    kx_sb_puts(h, "</table></div>\n");
+    kx_sb_puts(h, "</table>\n");
+    if (none[0]) {
+        char *last = strrchr(none, ',');
+        kx_sb_puts(h, "<p class=\"hint\">No variant ");
+        if (last) {
+            *last = 0;
+            kx_sb_printf(h, "%s or%s", none, last + 1);
+        } else {
+            kx_sb_puts(h, none);
+        }
+        kx_sb_puts(h, ".</p>\n");
+    }
+    kx_sb_puts(h, "</div>\n");
 }
 
 typedef struct level { const char *text; size_t n; } level;
