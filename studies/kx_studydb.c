@@ -886,11 +886,15 @@ int kx_studydb_read(kx_studydb *d, kx_studydb_table *t, char *err, size_t errsz)
     kx_studydb_meta(d, "created_utc", t->created_utc, sizeof t->created_utc);
     while (kx_studydb_summary_cols[t->nfigs].name) t->nfigs++;
     sqlite3_stmt *s = NULL;
-    char sql[16384];
+    /* the longest query: every factor key quoted (each at most twice its
+    ** KX_OVERRIDE_PATH_MAX bytes), 2 keys a factor */
+    enum { SQL_MAX = 2 * KX_STUDY_MAX_FACTORS * (2 * KX_OVERRIDE_PATH_MAX + 8) + 4096 };
+    char *sql = malloc(SQL_MAX);
+    if (!sql) { snprintf(err, errsz, "out of memory reading the study"); return -1; }
     /* factors */
     if (sqlite3_prepare_v2(d->db, "SELECT factor, key, levels FROM factors ORDER BY factor, rowid",
                            -1, &s, NULL) != SQLITE_OK)
-        return sqlfail(d->db, "factors", err, errsz);
+        goto sqlerr;
     int cap = 0;
     while (sqlite3_step(s) == SQLITE_ROW) {
         if (t->nkeys == cap) {
@@ -908,17 +912,18 @@ int kx_studydb_read(kx_studydb *d, kx_studydb_table *t, char *err, size_t errsz)
     sqlite3_finalize(s);
     s = NULL;
     /* variants with their runs row */
-    size_t p = (size_t)snprintf(sql, sizeof sql, "SELECT v.variant_id, v.dir, r.status, r.reason, "
+    size_t p = (size_t)snprintf(sql, SQL_MAX, "SELECT v.variant_id, v.dir, r.status, r.reason, "
                                 "r.exit_code, r.run_dir, r.wall_time_s");
     for (int k = 0; k < t->nkeys; k++) {
         char id[600];
         ident(t->key[k].key, id, sizeof id);
-        p += (size_t)snprintf(sql + p, p < sizeof sql ? sizeof sql - p : 0, ", v.%s", id);
+        if (p < SQL_MAX) p += (size_t)snprintf(sql + p, SQL_MAX - p, ", v.%s", id);
     }
-    p += (size_t)snprintf(sql + p, p < sizeof sql ? sizeof sql - p : 0,
-                          " FROM variants v LEFT JOIN runs r ON r.variant_id = v.variant_id "
-                          "ORDER BY v.variant_id");
-    if (p >= sizeof sql) { snprintf(err, errsz, "study.sqlite: too many factor keys"); goto fail; }
+    if (p < SQL_MAX)
+        p += (size_t)snprintf(sql + p, SQL_MAX - p,
+                              " FROM variants v LEFT JOIN runs r ON r.variant_id = v.variant_id "
+                              "ORDER BY v.variant_id");
+    if (p >= SQL_MAX) { snprintf(err, errsz, "study.sqlite: too many factor keys"); goto fail; }
     if (sqlite3_prepare_v2(d->db, sql, -1, &s, NULL) != SQLITE_OK) goto sqlerr;
     size_t rcap = 0;
     while (sqlite3_step(s) == SQLITE_ROW) {
@@ -954,10 +959,10 @@ int kx_studydb_read(kx_studydb *d, kx_studydb_table *t, char *err, size_t errsz)
     sqlite3_finalize(s);
     s = NULL;
     /* summary rows */
-    p = (size_t)snprintf(sql, sizeof sql, "SELECT variant_id");
+    p = (size_t)snprintf(sql, SQL_MAX, "SELECT variant_id");
     for (int i = 0; i < t->nfigs; i++)
-        p += (size_t)snprintf(sql + p, sizeof sql - p, ", %s", kx_studydb_summary_cols[i].name);
-    snprintf(sql + p, sizeof sql - p, " FROM summary");
+        p += (size_t)snprintf(sql + p, SQL_MAX - p, ", %s", kx_studydb_summary_cols[i].name);
+    snprintf(sql + p, SQL_MAX - p, " FROM summary");
     if (sqlite3_prepare_v2(d->db, sql, -1, &s, NULL) != SQLITE_OK) goto sqlerr;
     while (sqlite3_step(s) == SQLITE_ROW) {
         kx_studydb_row *w = row_of(t, sqlite3_column_int64(s, 0));
@@ -991,6 +996,7 @@ int kx_studydb_read(kx_studydb *d, kx_studydb_table *t, char *err, size_t errsz)
         sqlite3_finalize(s);
         s = NULL;
     }
+    free(sql);
     return 0;
 oom:
     snprintf(err, errsz, "out of memory reading the study");
@@ -999,6 +1005,7 @@ sqlerr:
     sqlfail(d->db, "reading the study", err, errsz);
 fail:
     if (s) sqlite3_finalize(s);
+    free(sql);
     kx_studydb_table_free(t);
     return -1;
 }
