@@ -26,8 +26,17 @@
     if (a !== 0 && (a >= 1e5 || a < 1e-3)) return v.toExponential(2);
     return String(+v.toPrecision(6));
   }
+  /* Every canvas's box, read in one pass before drawing (reading a box after
+  ** resizing another canvas would lay the whole page out again each time);
+  ** the style sheet fixes the boxes, so they hold until the window resizes. */
+  function measureAll() {
+    document.querySelectorAll('canvas.kxfig').forEach(function (cv) {
+      cv.kxW = cv.clientWidth; cv.kxH = cv.clientHeight;
+    });
+  }
   function setup(cv) {                      /* size the canvas to its box */
-    var w = Math.max(200, cv.clientWidth), h = Math.max(120, cv.clientHeight);
+    if (cv.kxW === undefined) measureAll();
+    var w = Math.max(200, cv.kxW), h = Math.max(120, cv.kxH);
     if (cv.width !== Math.round(w * DPR) || cv.height !== Math.round(h * DPR)) {
       cv.width = Math.round(w * DPR); cv.height = Math.round(h * DPR);
     }
@@ -514,7 +523,7 @@
     performance.measure('kx-load', 'kx-head', 'kx-drawn');
     document.body.setAttribute('data-kx-drawn', '1');
   }
-  function drawAll() { Object.keys(drawers).forEach(drawKind); }
+  function drawAll() { measureAll(); Object.keys(drawers).forEach(drawKind); }
 
   initTs();
   initCyc();
