@@ -1,6 +1,7 @@
 /*
 ** kx_report — one self-contained HTML page per run, per comparison of runs
-** and per patient's course of sessions (issue 15).
+** and per patient's course of sessions (issue 15); a study's page is
+** report/kx_report_study.h.
 **
 ** The page holds everything it shows: the text and tables as HTML, the
 ** figures' data as one JSON element, dense overlays as PNG data: URLs, the
