@@ -309,6 +309,25 @@ int kx_kin_solve_knee(const kx_model *m, double theta, const double *guess,
     return finish_pose(m, out, 1, err, errsz);
 }
 
+int kx_kin_close_knee(const kx_model *m, double theta, double q[KX_NQ],
+                      char *err, size_t errsz)
+{
+    if (!isfinite(theta)) {
+        snprintf(err, errsz, "knee angle is not a finite number");
+        return -1;
+    }
+    double w[KX_NQ];
+    memcpy(w, q, sizeof w);
+    char msg[160];
+    if (newton(m, KX_Q_PHI7, -0.5 * PI - theta, w, msg, sizeof msg) != 0) {
+        snprintf(err, errsz, "knee %.3f deg: the loops do not close: %s",
+                 theta * 180 / PI, msg);
+        return -1;
+    }
+    memcpy(q, w, sizeof w);
+    return 0;
+}
+
 int kx_kin_solve_stroke(const kx_model *m, double s1, const double *guess,
                         kx_pose *out, char *err, size_t errsz)
 {

@@ -59,7 +59,16 @@ int kx_kin_solve_knee(const kx_model *m, double theta, const double *guess,
 int kx_kin_assemble(const kx_model *m, double theta, double q[KX_NQ],
                     char *err, size_t errsz);
 
-/* Same for a given actuator stroke S1 (m). */
+/*
+** Newton-Raphson on eq. (8) at knee theta from q (in: the guess, out: the
+** closed loops), with no device-limit check: the continuation of a design
+** (kx_design) steps the lengths with it.  Returns 0, or -1 with the reason
+** (q unchanged).
+*/
+int kx_kin_close_knee(const kx_model *m, double theta, double q[KX_NQ],
+                      char *err, size_t errsz);
+
+/* kx_kin_solve_knee for a given actuator stroke S1 (m). */
 int kx_kin_solve_stroke(const kx_model *m, double s1, const double *guess,
                         kx_pose *out, char *err, size_t errsz);
 

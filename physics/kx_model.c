@@ -117,9 +117,10 @@ static void body_combine(kx_body *out, const kx_body *a, const kx_body *b)
 
 static int finite_pos(double v) { return isfinite(v) && v > 0; }
 
-int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
-                   const kx_patient *patient, kx_model *out,
-                   char *err, size_t errsz)
+/* The geometry part of a build: patient, limits, solver, the scaled
+** geometry and alpha (no meshes). */
+static int build_geometry(const kx_model_spec *spec, const kx_patient *patient,
+                          kx_model *out, char *err, size_t errsz)
 {
     memset(out, 0, sizeof *out);
     const kx_patient *pt = patient ? patient : &spec->patient_default;
@@ -160,6 +161,23 @@ int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
         return -1;
     }
     out->alpha = acos(c);
+    return 0;
+}
+
+int kx_model_geometry(const kx_model_spec *spec, const kx_patient *patient,
+                      kx_model *out, char *err, size_t errsz)
+{
+    return build_geometry(spec, patient, out, err, errsz);
+}
+
+static int build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
+                 const kx_patient *patient, const double *seed, int check_clear,
+                 kx_model *out, char *err, size_t errsz)
+{
+    if (build_geometry(spec, patient, out, err, errsz) != 0) return -1;
+    const kx_patient *pt = &out->patient;
+    const kx_geometry *g0 = &spec->geom;
+    double delta = out->delta_femur;
 
     /* Meshes and mass properties. */
     for (int i = 0; i < KX_NBODY; i++) {
@@ -207,16 +225,19 @@ int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
         body_combine(&out->body[7], &out->structure[7], &out->limb);
     }
 
-    /* The reference assembly at knee 0. */
+    /* The reference assembly at knee 0 (closed form on the paper's branch,
+    ** or from a seed that followed the branch, kx_design). */
     kx_pose p;
     char msg[256];
-    if (kx_kin_assemble(out, 0.0, out->ref_pose, msg, sizeof msg) != 0 ||
+    if (seed) memcpy(out->ref_pose, seed, sizeof out->ref_pose);
+    if ((!seed && kx_kin_assemble(out, 0.0, out->ref_pose, msg, sizeof msg) != 0) ||
         kx_kin_solve_knee(out, 0.0, out->ref_pose, &p, msg, sizeof msg) != 0) {
         snprintf(err, errsz, "model does not assemble at knee 0: %s", msg);
         kx_model_free(out);
         return -1;
     }
     memcpy(out->ref_pose, p.q, sizeof out->ref_pose);
+    if (!check_clear) return 0;
 
     /* The linkage must not interfere with itself at the patient's size
     ** (kx_clear.h) anywhere in the device's knee range. */
@@ -228,4 +249,18 @@ int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
         return -1;
     }
     return 0;
+}
+
+int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
+                   const kx_patient *patient, kx_model *out,
+                   char *err, size_t errsz)
+{
+    return build(spec, meshes, patient, NULL, 1, out, err, errsz);
+}
+
+int kx_model_build_seeded(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
+                          const kx_patient *patient, const double seed[7], kx_model *out,
+                          char *err, size_t errsz)
+{
+    return build(spec, meshes, patient, seed, 0, out, err, errsz);
 }

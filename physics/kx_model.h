@@ -139,6 +139,26 @@ int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
                    char *err, size_t errsz);
 void kx_model_free(kx_model *m);
 
+/*
+** kx_model_build with the reference assembly at knee 0 solved from `seed`
+** (q, kx_kin.h: a pose that followed the assembly branch, kx_design) instead
+** of the closed-form assembly, and WITHOUT the clearance check (the caller
+** checks, with its own words).  Same refusals otherwise.
+*/
+int kx_model_build_seeded(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
+                          const kx_patient *patient, const double seed[7], kx_model *out,
+                          char *err, size_t errsz);
+
+/*
+** The geometry part of kx_model_build only: patient, limits, solver, the
+** patient-scaled geometry and alpha; no meshes, no masses, no assembly
+** (enough for kx_kin on the positions).  Nothing to free.  Returns 0, or -1
+** with the reason (patient out of range, a length not positive, element 5
+** not a triangle).
+*/
+int kx_model_geometry(const kx_model_spec *spec, const kx_patient *patient,
+                      kx_model *out, char *err, size_t errsz);
+
 /* Fills a spec with the paper's values (used by tests and as the documented
 ** defaults; the model file is the source of truth at run time). */
 void kx_model_spec_default(kx_model_spec *spec);
