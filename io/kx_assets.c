@@ -1,5 +1,6 @@
 #define _GNU_SOURCE                /* dladdr */
 #include "kx_assets.h"
+#include "kx_design.h"
 #include "kx_path.h"
 #include "kx_mesh_cache.h"
 #include "kx_mesh_load.h"
@@ -57,9 +58,10 @@ const char *kx_assets_dir(void)
     return KX_ASSET_DIR;
 }
 
-int kx_assets_build_model(const char *asset_dir, const kx_model_spec *sp,
-                             const kx_patient *patient, kx_model *out,
-                             char *err, size_t errsz)
+int kx_assets_build_design(const char *asset_dir, const kx_model_spec *sp,
+                           const kx_design *design, const kx_patient *patient,
+                           const kx_limits *lim, kx_model *out, kx_design_report *rep,
+                           char *err, size_t errsz)
 {
     char path[4096];
     if (!asset_dir) asset_dir = kx_assets_dir();
@@ -72,9 +74,17 @@ int kx_assets_build_model(const char *asset_dir, const kx_model_spec *sp,
                          spec.element[i].mesh);
         if (rc == 0) rc = kx_mesh_load_cached(path, 1e-3, &meshes[i], NULL, err, errsz);
     }
-    if (rc == 0) rc = kx_model_build(&spec, meshes, patient, out, err, errsz);
+    if (rc == 0)
+        rc = kx_design_build(&spec, design, meshes, patient, lim, out, rep, err, errsz);
     for (int i = 0; i < KX_NBODY; i++) kx_mesh_free(&meshes[i]);
     return rc;
+}
+
+int kx_assets_build_model(const char *asset_dir, const kx_model_spec *sp,
+                             const kx_patient *patient, kx_model *out,
+                             char *err, size_t errsz)
+{
+    return kx_assets_build_design(asset_dir, sp, NULL, patient, NULL, out, NULL, err, errsz);
 }
 
 int kx_assets_load_model(const char *asset_dir, const kx_patient *patient,

@@ -8,6 +8,7 @@
 
 #include <stddef.h>
 #include "kx_model.h"
+#include "kx_design.h"
 
 /*
 ** The data folder (the assets: kneexo-model.yaml, meshes/, gait/), found
@@ -34,5 +35,12 @@ int kx_assets_load_model(const char *asset_dir, const kx_patient *patient,
 int kx_assets_build_model(const char *asset_dir, const kx_model_spec *spec,
                              const kx_patient *patient, kx_model *out,
                              char *err, size_t errsz);
+
+/* Same with a design (kx_design.h; NULL: the shipped one) judged against
+** the limits lim (NULL: spec's); rep (may be NULL) gets what was done. */
+int kx_assets_build_design(const char *asset_dir, const kx_model_spec *spec,
+                           const kx_design *design, const kx_patient *patient,
+                           const kx_limits *lim, kx_model *out, kx_design_report *rep,
+                           char *err, size_t errsz);
 
 #endif

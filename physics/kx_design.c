@@ -224,7 +224,9 @@ int kx_design_build(const kx_model_spec *spec, const kx_design *d,
     if (rc == 0) rc = kx_model_build_seeded(&s, mesh, pt, q, out, msg, sizeof msg);
     for (int i = 0; i < KX_NBODY; i++) kx_mesh_free(&mesh[i]);
     if (rc != 0) {
-        snprintf(err, errsz, "design (%s): %s", what, msg);
+        /* kx_model_build's assembly at knee 0 checks the stroke there */
+        snprintf(err, errsz, "design (%s): %s%s", what,
+                 strstr(msg, "stroke") ? "the actuator leaves its stroke: " : "", msg);
         return -1;
     }
 
@@ -240,7 +242,8 @@ int kx_design_build(const kx_model_spec *spec, const kx_design *d,
     kx_clear_result cr;
     if (kx_clear_check(out, lim->knee_min, lim->knee_max, KX_MODEL_CLEAR_STEP, &cr,
                        msg, sizeof msg) != 0) {
-        snprintf(err, errsz, "design (%s): the linkage interferes with itself: %s", what, msg);
+        snprintf(err, errsz, "design (%s): %s%s", what,
+                 strstr(msg, "interferes") ? "" : "the linkage interferes with itself: ", msg);
         kx_model_free(out);
         return -1;
     }

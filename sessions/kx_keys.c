@@ -14,9 +14,10 @@
 #define NB -1, 0.0, 0.0      /* no bounds of its own */
 
 /* Sections in the order they are documented. */
-static const char *const sections[] = { "", "patient", "device", "output", "initial",
-                                        "phases" };
+static const char *const sections[] = { "", "patient", "device", "design", "output",
+                                        "initial", "phases" };
 static const char *const section_title[] = { "Top level", "`patient`", "`device`",
+                                             "`design` (the device's geometry, issue 14)",
                                              "`output`", "`initial` (control free)",
                                              "`phases` (each item)" };
 #define NSECTIONS (sizeof sections / sizeof sections[0])
@@ -35,6 +36,9 @@ static const kx_key table[] = {
     { "", "steady", KX_KEY_BOOL, "", NB, 0, 0, "false",
       "`true`: start and end on the periodic cycle (the paper's case), see below",
       "kx_script.steady" },
+    { "", "design", KX_KEY_MAPPING, "", NB, 0, 0, "the shipped design",
+      "the actuator base O and the link lengths at the reference height, see *Design* below",
+      "kx_script.design" },
     { "", "output", KX_KEY_MAPPING, "", NB, 0, 0, "see below", "video and log settings",
       "kx_script.output" },
     { "", "phases", KX_KEY_LIST, "", NB, REQ, 0, "(required)", "1 to 10,000 phases",
@@ -81,6 +85,25 @@ static const kx_key table[] = {
       "limits.knee_min, knee_max (rad)" },
     { "device", "max_knee_velocity_deg_s", KX_KEY_NUMBER, "deg/s", NB, KX_KEYF_MODEL, 0,
       "360 (the model's)", "(0, model's]", "limits.knee_vel_max (rad/s)" },
+    /* ---- design (issue 14; physics/kx_design.h) ---- */
+    { "design", "O_x_mm", KX_KEY_NUMBER, "mm", -1, -40.0, 60.0, 0, 6.62, "6.62 (the model's)",
+      "the actuator's base O, x (anterior)", "design.v[KX_DES_O_X] (m)" },
+    { "design", "O_y_mm", KX_KEY_NUMBER, "mm", -1, -320.0, -200.0, 0, -257.91,
+      "−257.91 (the model's)", "the actuator's base O, y (superior)", "design.v[KX_DES_O_Y] (m)" },
+    { "design", "AB_mm", KX_KEY_NUMBER, "mm", -1, 20.0, 60.0, 0, 39.18, "39.18 (the model's)",
+      "rocker 3, the actuator's arm B-A", "design.v[KX_DES_AB] (m)" },
+    { "design", "BC_mm", KX_KEY_NUMBER, "mm", -1, 40.0, 90.0, 0, 63.8, "63.8 (the model's)",
+      "rocker 3, the coupler's arm B-C", "design.v[KX_DES_BC] (m)" },
+    { "design", "CD_mm", KX_KEY_NUMBER, "mm", -1, 350.0, 430.0, 0, 392.0, "392 (the model's)",
+      "the coupler at the reference height (the patient scaling adds its femur shift)",
+      "design.v[KX_DES_CD] (m)" },
+    { "design", "ED_mm", KX_KEY_NUMBER, "mm", -1, 25.0, 60.0, 0, 39.18, "39.18 (the model's)",
+      "rocker 5, arm E-D (DF stays 90 mm: E-D-F must stay a triangle)",
+      "design.v[KX_DES_ED] (m)" },
+    { "design", "EF_mm", KX_KEY_NUMBER, "mm", -1, 55.0, 80.0, 0, 60.0, "60 (the model's)",
+      "rocker 5, arm E-F", "design.v[KX_DES_EF] (m)" },
+    { "design", "GH_mm", KX_KEY_NUMBER, "mm", -1, 15.0, 45.0, 0, 30.0, "30 (the model's)",
+      "the tibia's arm H-G", "design.v[KX_DES_GH] (m)" },
     /* ---- output ---- */
     { "output", "video", KX_KEY_BOOL, "", NB, 0, 0, "false",
       "`true`: render `video.mp4` into the run directory", "output.video" },
@@ -275,6 +298,9 @@ char *kx_keys_markdown(void)
                          k->bound == KX_BOUND_RAMP_S ? "0 or " : "",
                          (bd->flags & KX_BOUND_LO_OPEN) ? "(" : "[", bd->lo, bd->hi,
                          (bd->flags & KX_BOUND_HI_OPEN) ? ")" : "]", k->accepted ? "; " : "");
+            else if (!strcmp(k->section, "design"))   /* the row's own bounds */
+                snprintf(acc, sizeof acc, "[%.15g, %.15g]%s", k->lo, k->hi,
+                         k->accepted ? "; " : "");
             put(&b, "| `%s` | %s | %s | %s | %s%s | `%s` |\n", k->name,
                 k->unit[0] ? k->unit : "—", type_name(k->type), k->def_text ? k->def_text : "—",
                 acc, k->accepted ? k->accepted : (bd ? "" : "—"), k->goes);

@@ -17,7 +17,8 @@
 ** then read it in the parser with kx_keys_get_number(map, "patient",
 ** "effort_pct", ...) (bounds and default come from the row), and re-run
 ** `kneexo keys --markdown` into sessions/README.md between its markers.
-** Sections: "" (top level), "patient", "device", "output", "phases" (each
+** Sections: "" (top level), "patient", "device", "design", "output", "initial",
+** "phases" (each
 ** item of the list); a new section is a new string (keep KX_KEYS_SECTIONS
 ** in kx_keys.c in order).
 */

@@ -324,6 +324,26 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
     cJSON_AddNumberToObject(geo, "beta_deg", g->beta / DEG);
     cJSON_AddNumberToObject(geo, "delta_deg", g->delta / DEG);
     cJSON_AddNumberToObject(geo, "alpha_deg", m->alpha / DEG);
+    if (sc->design.given) {
+        /* the design as given (mm) and what applying it did */
+        cJSON *de = cJSON_AddObjectToObject(root, "design");
+        for (int i = 0; i < KX_NDESIGN; i++)
+            if (sc->design.given & (1u << i))
+                cJSON_AddNumberToObject(de, kx_design_key[i], sc->design.v[i] * 1e3);
+        const kx_design_report *dr = &s->design_rep;
+        cJSON_AddBoolToObject(de, "applied", dr->applied);
+        if (dr->applied) {
+            cJSON_AddNumberToObject(de, "continuation_steps", dr->steps);
+            cJSON *rg = cJSON_AddArrayToObject(de, "regenerated_meshes");
+            for (int i = 0; i < KX_NBODY; i++)
+                if (dr->regenerated & (1u << i))
+                    cJSON_AddItemToArray(rg, cJSON_CreateString(kx_body_name[i]));
+            cJSON_AddItemToObject(de, "stroke_over_knee_range_mm",
+                                  pair(dr->stroke_min * 1e3, dr->stroke_max * 1e3));
+            cJSON_AddNumberToObject(de, "min_transmission_deg", dr->min_transmission / DEG);
+            cJSON_AddNumberToObject(de, "min_clearance_mm", dr->min_clearance * 1e3);
+        }
+    }
     cJSON *mass = cJSON_AddArrayToObject(mo, "element_mass_kg");
     for (int i = 0; i < KX_NBODY; i++)
         cJSON_AddItemToArray(mass, cJSON_CreateNumber(m->body[i].mass));
@@ -358,6 +378,12 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
                      "forces in those steps are not trustworthy", fb);
             cJSON_AddItemToArray(w, cJSON_CreateString(msg));
         }
+        /* the actuator's measured stroke over the run (not in `summary`, so
+        ** that the golden logs, cut from it, keep their keys) */
+        const kx_run_summary *tot = kx_runner_total(r);
+        if (tot->stroke_min <= tot->stroke_max)
+            cJSON_AddItemToObject(root, "stroke_used_mm",
+                                  pair(tot->stroke_min * 1e3, tot->stroke_max * 1e3));
         cJSON *sum = cJSON_AddObjectToObject(root, "summary");
         cJSON_AddItemToObject(sum, "total", summary_json(kx_runner_total(r)));
         cJSON *ps = cJSON_AddArrayToObject(sum, "phases");

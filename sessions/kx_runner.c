@@ -121,6 +121,8 @@ static void summary_init(kx_run_summary *u)
 {
     memset(u, 0, sizeof *u);
     u->t0 = NAN;
+    u->stroke_min = INFINITY;
+    u->stroke_max = -INFINITY;
     for (int j = 0; j < KX_NVAL; j++) {
         u->val_min[j] = INFINITY;
         u->val_max[j] = -INFINITY;
@@ -141,6 +143,12 @@ static void summary_step(kx_run_summary *u, double t, double dt, double F,
     if (bmag > u->peak_b) u->peak_b = bmag;
     if (track > u->max_track_err) u->max_track_err = track;
     if (loop > u->max_loop_err) u->max_loop_err = loop;
+}
+
+static void summary_stroke(kx_run_summary *u, double s1)
+{
+    if (s1 < u->stroke_min) u->stroke_min = s1;
+    if (s1 > u->stroke_max) u->stroke_max = s1;
 }
 
 static void summary_patient(kx_run_summary *u, double dt, double tau, double P)
@@ -616,6 +624,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         summary_step(&r->total, t, dt, so.actuator_force, power, bmag, track, so.loop_err_max);
         summary_step(&r->phase[ph], t, dt, so.actuator_force, power, bmag, track,
                      so.loop_err_max);
+        summary_stroke(&r->total, so.s1);
+        summary_stroke(&r->phase[ph], so.s1);
         r->last_phase = ph;
         if (r->pat_on) {
             double pp = r->pat_m.total * so.knee_vel;

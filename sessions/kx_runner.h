@@ -92,6 +92,7 @@ typedef struct kx_run_summary {
     double peak_ref_force;          /* reference force of largest |F| (logged, running), N */
     double peak_ref_t;              /* its time, s */
     double peak_ref_part[KX_NPART]; /* its parts, N */
+    double stroke_min, stroke_max;  /* measured S1 range, m (+-inf before a sample) */
     /* accumulators */
     double sum_f2, val_maxdiff[KX_NVAL], val_min[KX_NVAL], val_max[KX_NVAL];
     double last_t, last_p;

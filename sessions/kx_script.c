@@ -236,6 +236,31 @@ static int parse_device(const kx_yaml_node *root, const kx_model_spec *spec,
     return 0;
 }
 
+/* design: each key a number inside its row's bounds (kx_keys), in mm. */
+static int parse_design(const kx_yaml_node *root, const kx_model_spec *spec, kx_script *s,
+                        char *err, size_t errsz)
+{
+    const kx_yaml_node *n = kx_yaml_map_find(root, "design");
+    kx_design_of(&spec->geom, &s->design);
+    s->where_design[0] = 0;
+    if (!n)
+        return 0;
+    kx_yaml_where(n, s->where_design, sizeof s->where_design);
+    if (kx_yaml_expect_mapping(n, "design", err, errsz) ||
+        kx_yaml_map_check_keys(n, kx_keys_allowed("design"), "design", err, errsz))
+        return -1;
+    for (int i = 0; i < KX_NDESIGN; i++) {
+        if (!kx_yaml_map_find(n, kx_design_key[i]))
+            continue;
+        double mm;
+        if (kx_keys_get_number(n, "design", kx_design_key[i], 1, 0.0, &mm, err, errsz))
+            return -1;
+        s->design.v[i] = mm * 1e-3;
+        s->design.given |= 1u << i;
+    }
+    return 0;
+}
+
 /* 1 if name is one of kx_gait_builtin_names() (a ", "-separated list). */
 static int is_builtin(const char *name)
 {
@@ -616,6 +641,7 @@ static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_
                             m, sizeof m));
     STEP(parse_patient(root, spec, &s->patient, s->patient_id, sizeof s->patient_id, m, sizeof m));
     STEP(parse_device(root, spec, &s->limits, m, sizeof m));
+    STEP(parse_design(root, spec, s, m, sizeof m));
     STEP(parse_gait(root, dir, s, m, sizeof m));
     STEP(kx_yaml_get_bool(root, "steady", 1, 0, &s->steady, m, sizeof m));
     STEP(parse_control(root, s, m, sizeof m));

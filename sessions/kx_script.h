@@ -12,6 +12,7 @@
 #include <stddef.h>
 #include "kx_path.h"
 #include "kx_model.h"
+#include "kx_design.h"
 #include "kx_script_patient.h"
 
 #define KX_SCRIPT_MAX_PHASES 10000
@@ -62,6 +63,8 @@ typedef struct kx_script {
     kx_script_patient ptq;           /* patient torques and thigh (kx_script_patient) */
     char patient_id[KX_SCRIPT_PATIENT_ID_MAX + 1]; /* patient.id: a pseudonymous key, "" if none */
     kx_limits limits;                /* effective device limits (tightened, never loosened) */
+    kx_design design;                /* design: (the shipped values where not given) */
+    char where_design[KX_SCRIPT_WHERE_MAX]; /* location of `design:` ("" if not given) */
     char gait[KX_PATH_MAX];          /* built-in name or CSV path (resolved relative to the script) */
     int gait_is_file;
     char gait_base[KX_PATH_MAX];     /* absolute folder a gait CSV path resolved against ("" if none) */

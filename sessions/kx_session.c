@@ -38,11 +38,15 @@ int kx_session_prepare(kx_session *s, char *err, size_t errsz)
             snprintf(s->gait_file, sizeof s->gait_file, "%s", s->script.gait);
     }
     if (kx_script_load_thigh(&s->script, kx_assets_dir(), err, errsz) != 0) return -1;
-    if (kx_assets_build_model(NULL, &s->spec, &s->script.patient, &s->model,
-                                 msg, sizeof msg) != 0) {
-        /* the script's patient (e.g. a size whose linkage interferes with
-        ** itself): said at the script's patient: mapping */
-        if (s->script.ptq.where[0])
+    if (kx_assets_build_design(NULL, &s->spec, &s->script.design, &s->script.patient,
+                               &s->script.limits, &s->model, &s->design_rep,
+                               msg, sizeof msg) != 0) {
+        /* the script's design (kx_design: said at its design: mapping) or
+        ** patient (e.g. a size whose linkage interferes with itself: said at
+        ** the script's patient: mapping) */
+        if (s->script.where_design[0] && !strncmp(msg, "design", 6))
+            snprintf(err, errsz, "%s: %s", s->script.where_design, msg);
+        else if (s->script.ptq.where[0])
             snprintf(err, errsz, "%s: patient: %s", s->script.ptq.where, msg);
         else
             snprintf(err, errsz, "%s", msg);

@@ -18,6 +18,7 @@ typedef struct kx_session {
     kx_script script;
     kx_gait_curve curve;
     kx_model model;
+    kx_design_report design_rep;     /* what the script's design: did (kx_design) */
     kx_motion *motion;
     int have_script, have_model;
     /* With --set overrides (kx_session_set.h): the file's own bytes and the

@@ -19,6 +19,9 @@
 #include <time.h>
 #include <unistd.h>
 
+#define KX_STR_(x) #x
+#define KX_STR(x) KX_STR_(x)
+
 const kx_studydb_col kx_studydb_summary_cols[] = {
     { "t_start_s", 1 }, { "t_end_s", 1 }, { "simulated_s", 1 },
     { "peak_force_N", 1 }, { "rms_force_N", 1 }, { "max_force_N", 1 }, { "margin_N", 1 },
@@ -29,6 +32,7 @@ const kx_studydb_col kx_studydb_summary_cols[] = {
     { "i_x_vs_ref_pct", 1 }, { "i_y_vs_ref_pct", 1 },
     { "validation_samples", 1 }, { "steps", 1 }, { "mlcp_fallbacks", 1 },
     { "stop_cause", 0 }, { "stop_t_s", 1 },
+    { "stroke_min_mm", 1 }, { "stroke_max_mm", 1 }, { "stroke_span_mm", 1 },
     { NULL, 0 }
 };
 
@@ -151,6 +155,14 @@ static int create_tables(kx_studydb *d, const kx_study *st, char *err, size_t er
     snprintf(sql + p, sizeof sql - p, ", PRIMARY KEY(variant_id, phase));"
              "CREATE INDEX IF NOT EXISTS phases_peak ON phases(peak_force_N);");
     if (exec(d, sql, err, errsz)) return -1;
+    /* schema_version 1 had no stroke columns: added (an error is "duplicate
+    ** column", i.e. already there) */
+    static const char *const added[] = { "stroke_min_mm", "stroke_max_mm", "stroke_span_mm" };
+    for (size_t i = 0; i < sizeof added / sizeof added[0]; i++) {
+        char alt[128];
+        snprintf(alt, sizeof alt, "ALTER TABLE summary ADD COLUMN %s REAL", added[i]);
+        sqlite3_exec(d->db, alt, NULL, NULL, NULL);
+    }
     if (!st) return 0;
     /* variants: one column per factor key */
     p = (size_t)snprintf(sql, sizeof sql,
@@ -368,7 +380,7 @@ int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **out, int *
             meta_set(d, "outputs", outs, err, errsz) ||
             meta_set(d, "created_utc", now, err, errsz) ||
             exec(d, "DELETE FROM schema_version", err, errsz) ||
-            exec(d, "INSERT INTO schema_version VALUES(1)", err, errsz) ||
+            exec(d, "INSERT INTO schema_version VALUES(" KX_STR(KX_STUDYDB_SCHEMA_VERSION) ")", err, errsz) ||
             exec(d, "COMMIT", err, errsz) || fill_variants(d, st, err, errsz) ||
             meta_set(d, "definition_sha256", hex, err, errsz)) {
             *io = 1;
@@ -613,6 +625,14 @@ static int write_rows(kx_studydb *d, size_t v, const char *status, const char *r
             else if (!strcmp(c, "max_force_N")) x = jnum(lim, "max_force_N");
             else if (!strcmp(c, "margin_N")) x = jnum(lim, "max_force_N") - jnum(tot, "peak_force_N");
             else if (!strcmp(c, "stop_t_s")) x = jnum(stop, "t_s");
+            else if (!strncmp(c, "stroke_", 7)) {   /* run.json's stroke_used_mm */
+                const cJSON *su = cJSON_GetObjectItemCaseSensitive(j, "stroke_used_mm");
+                double lo = cJSON_IsNumber(cJSON_GetArrayItem(su, 0))
+                            ? cJSON_GetArrayItem(su, 0)->valuedouble : NAN;
+                double hi = cJSON_IsNumber(cJSON_GetArrayItem(su, 1))
+                            ? cJSON_GetArrayItem(su, 1)->valuedouble : NAN;
+                x = !strcmp(c, "stroke_min_mm") ? lo : !strcmp(c, "stroke_max_mm") ? hi : hi - lo;
+            }
             else if (!strcmp(c, "stop_cause")) {
                 if (jstr(stop, "cause")) sqlite3_bind_text(s, 2 + i, jstr(stop, "cause"), -1,
                                                            SQLITE_TRANSIENT);

@@ -17,7 +17,7 @@
 #include <stddef.h>
 #include "kx_study.h"
 
-#define KX_STUDYDB_SCHEMA_VERSION 1
+#define KX_STUDYDB_SCHEMA_VERSION 2   /* 2: summary.stroke_*_mm */
 
 /* A summary column: its name (unit in the name) and whether it is a number. */
 typedef struct kx_studydb_col { const char *name; int numeric; } kx_studydb_col;
