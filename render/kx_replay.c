@@ -15,6 +15,8 @@
 #include "kx_render.h"
 #include "kx_runread.h"
 #include "kx_assets.h"
+#include "kx_design.h"
+#include "kx_model_file.h"
 #include "kx_video.h"
 
 #include <math.h>
@@ -78,9 +80,26 @@ static int replay_load(const char *dir, replay *r, char *err, size_t errsz)
             break;
         }
     kx_patient p = { r->d.height, r->d.mass, r->d.limb_load };
-    char e2[512];
-    if (kx_assets_load_model(NULL, &p, NULL, &r->m, e2, sizeof e2) != 0) {
-        snprintf(err, errsz, "%s: the run's patient: %s", dir, e2);
+    char e2[512], mp[KX_PATH_MAX];
+    kx_model_spec spec;
+    if (kx_path_fmt(mp, sizeof mp, e2, sizeof e2, "%s/kneexo-model.yaml", kx_assets_dir()) != 0 ||
+        kx_model_file_load(mp, &spec, e2, sizeof e2) != 0) {
+        snprintf(err, errsz, "%s: %s", dir, e2);
+        return KX_EXIT_USAGE;
+    }
+    /* the run's design (run.json design:), judged over the run's knee range */
+    kx_design des;
+    kx_design_of(&spec.geom, &des);
+    for (int i = 0; i < KX_NDESIGN; i++)
+        if (r->d.design_given & (1u << i)) {
+            des.v[i] = r->d.design_mm[i] * 1e-3;
+            des.given |= 1u << i;
+        }
+    kx_limits lim = spec.limits;
+    lim.knee_min = r->d.knee_min * DEG;
+    lim.knee_max = r->d.knee_max * DEG;
+    if (kx_assets_build_design(NULL, &spec, &des, &p, &lim, &r->m, NULL, e2, sizeof e2) != 0) {
+        snprintf(err, errsz, "%s: the run's patient and design: %s", dir, e2);
         return KX_EXIT_USAGE;
     }
     r->have_model = 1;

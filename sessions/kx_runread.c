@@ -1,5 +1,7 @@
 #define _GNU_SOURCE     /* memrchr */
 #include "kx_runread.h"
+#include "kx_keys.h"
+#include "kx_design.h"
 #include "kx_script.h"
 
 #include <cjson/cJSON.h>
@@ -314,6 +316,18 @@ static int load_json(kx_run_data *d, char *err, size_t errsz)
         jnum(path, pat, "model.patient.", "mass_kg", 1, 1000, &d->mass, err, errsz) != 0)
         goto out;
     d->limb_load = cJSON_IsTrue(cJSON_GetObjectItemCaseSensitive(pat, "limb_load"));
+    /* the design (kx_design), inside its keys' bounds */
+    const cJSON *de = cJSON_GetObjectItemCaseSensitive(root, "design");
+    for (int i = 0; de && i < KX_NDESIGN; i++) {
+        double lo, hi;
+        int fl;
+        if (!cJSON_GetObjectItemCaseSensitive(de, kx_design_key[i])) continue;
+        kx_keys_bounds(kx_keys_find("design", kx_design_key[i]), &lo, &hi, &fl);
+        if (jnum(path, de, "design.", kx_design_key[i], lo, hi, &d->design_mm[i],
+                 err, errsz) != 0)
+            goto out;
+        d->design_given |= 1u << i;
+    }
     const cJSON *ph = cJSON_GetObjectItemCaseSensitive(
         cJSON_GetObjectItemCaseSensitive(root, "script"), "phases");
     int n = cJSON_GetArraySize(ph);

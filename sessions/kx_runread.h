@@ -8,6 +8,7 @@
 
 #include <stddef.h>
 #include "kx_path.h"
+#include "kx_design.h"
 
 #define KX_RUNREAD_MAX_COLS 64
 
@@ -34,6 +35,8 @@ typedef struct kx_run_data {
     double knee_min, knee_max;            /* deg */
     double height, mass;                  /* patient, m, kg */
     int limb_load;
+    unsigned design_given;                /* run.json design: bit i = kx_design_key[i] given */
+    double design_mm[KX_NDESIGN];         /* its values, mm */
     int nphases;
     char (*phase_name)[160];              /* nphases names */
     char note[2 * 4096 + 256];            /* what was forgiven (a torn last row), or "" */
