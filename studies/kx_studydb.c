@@ -781,21 +781,39 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
         char key[KX_OVERRIDE_PATH_MAX], id[600], sql[4096];
         snprintf(key, sizeof key, "%s", (const char *)sqlite3_column_text(fs, 0));
         ident(key, id, sizeof id);
+        /* the study's other outputs: their mean per level (e.g. the stroke
+        ** span of a design study beside its worst peak force) */
+        char extra[KX_STUDY_MAX_OUTPUTS * 80 + 1] = "", head[KX_STUDY_MAX_OUTPUTS * 80 + 1] = "";
+        int nextra = 0;
+        {
+            char *sv = NULL, *dp = strdup(outs);
+            size_t pe = 0, ph = 0;
+            for (char *o = dp ? strtok_r(dp, " ", &sv) : NULL; o; o = strtok_r(NULL, " ", &sv)) {
+                if (!kx_study_output_known(o) || !strcmp(o, "peak_force_N") ||
+                    !strcmp(o, "margin_N") || strlen(o) > 60)
+                    continue;
+                pe += (size_t)snprintf(extra + pe, sizeof extra - pe, ", AVG(s.%s)", o);
+                ph += (size_t)snprintf(head + ph, sizeof head - ph, " %*s", o[0] ? 14 : 0, o);
+                nextra++;
+            }
+            free(dp);
+        }
         int sl = snprintf(sql, sizeof sql,
                  "SELECT v.%s, COUNT(r.variant_id), MAX(s.peak_force_N), MIN(s.margin_N), "
                  "SUM(r.status = 'stopped'), SUM(r.status NOT IN ('complete', 'stopped')), "
-                 "GROUP_CONCAT(DISTINCT s.stop_cause) "
+                 "GROUP_CONCAT(DISTINCT s.stop_cause)%s "
                  "FROM variants v LEFT JOIN runs r ON r.variant_id = v.variant_id "
                  "LEFT JOIN summary s ON s.variant_id = v.variant_id "
-                 "GROUP BY v.%s ORDER BY v.%s", id, id, id);
+                 "GROUP BY v.%s ORDER BY v.%s", id, extra, id, id);
         if (sl < 0 || sl >= (int)sizeof sql) continue;
         sqlite3_stmt *q;
         if (sqlite3_prepare_v2(d->db, sql, -1, &q, NULL) != SQLITE_OK) {
             sqlite3_finalize(fs);
             return sqlfail(d->db, "summary", err, errsz);
         }
-        printf("\n%-16s %5s %14s %12s %8s %7s  %s\n", key, "runs", "worst_peak_N",
-               "worst_margin_N", "stopped", "failed", "stop causes");
+        printf("\n%-16s %5s %14s %12s %8s %7s%s%s  %s\n", key, "runs", "worst_peak_N",
+               "worst_margin_N", "stopped", "failed", nextra ? " mean:" : "", head,
+               "stop causes");
         while (sqlite3_step(q) == SQLITE_ROW) {
             const char *lv = (const char *)sqlite3_column_text(q, 0);
             char pk[32] = "-", mg[32] = "-", causes[512] = "";
@@ -817,10 +835,15 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
                 }
                 free(dup);
             }
-            printf("%-16s %5lld %14s %12s %8lld %7lld  %s\n", lv ? lv : "(none)",
+            printf("%-16s %5lld %14s %12s %8lld %7lld", lv ? lv : "(none)",
                    (long long)sqlite3_column_int64(q, 1), pk, mg,
-                   (long long)sqlite3_column_int64(q, 4), (long long)sqlite3_column_int64(q, 5),
-                   causes);
+                   (long long)sqlite3_column_int64(q, 4), (long long)sqlite3_column_int64(q, 5));
+            if (nextra) printf("      ");
+            for (int e = 0; e < nextra; e++) {
+                if (sqlite3_column_type(q, 7 + e) == SQLITE_NULL) printf(" %14s", "-");
+                else printf(" %14.3f", sqlite3_column_double(q, 7 + e));
+            }
+            printf("  %s\n", causes);
         }
         sqlite3_finalize(q);
     }
