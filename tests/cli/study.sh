@@ -46,7 +46,7 @@ expect_err "6 variants"
 [ "$(q "$O" 'select count(*) from variants')" = 6 ] && ok || bad "variants rows"
 [ "$(q "$O" "select count(*) from runs where status = 'complete'")" = 6 ] && ok || bad "runs not all complete"
 [ "$(q "$O" 'select count(*) from phases')" = 12 ] && ok || bad "phases rows (2 per variant)"
-[ "$(q "$O" 'select version from schema_version')" = 1 ] && ok || bad "schema_version"
+[ "$(q "$O" 'select version from schema_version')" = 2 ] && ok || bad "schema_version"
 # the factor values reached the runs: phase b's stride time follows its speed
 [ "$(q "$O" "select count(*) from variants v join phases p using(variant_id) where p.phase = 1 and abs(p.cycle_s - (0.52 + 0.72 / (v.\"phases[1].speed_kmh\" / 3.6))) < 1e-9")" = 6 ] \
   && ok || bad "phase cycle_s does not follow the speed factor"
