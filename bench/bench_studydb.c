@@ -3,7 +3,8 @@
 ** (a 100 x 100 grid) whose variant folders all hold a copy of one real
 ** run.json (synthetic rows: the same figures everywhere), collected into a
 ** fresh database; prints the collector's time per variant, the database's
-** size, and the time of `kneexo study summary` over it.
+** size, and the time of `kneexo study summary` over it (wall, the median of
+** 5, with the load average at the time: the machine may be shared).
 **
 ** usage: bench_studydb RUN.json [WORKDIR]   (WORKDIR default /tmp; removed after)
 ** Targets: database under 50 MB, summary under 1 s.
@@ -19,6 +20,30 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+static int cmp_d(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* The median of 5. */
+static double median5(double t[5])
+{
+    qsort(t, 5, sizeof t[0], cmp_d);
+    return t[2];
+}
+
+static double loadavg(void)
+{
+    double l = -1;
+    FILE *f = fopen("/proc/loadavg", "r");
+    if (f) {
+        if (fscanf(f, "%lf", &l) != 1) l = -1;
+        fclose(f);
+    }
+    return l;
+}
 
 static const char study_yaml[] =
     "study: synthetic\nbase: base.yaml\nfactors:\n"
@@ -85,15 +110,15 @@ int main(int argc, char **argv)
     char cmd[2400];
     const char *kx = getenv("KNEEXO") ? getenv("KNEEXO") : "build/kneexo";
     snprintf(cmd, sizeof cmd, "%s study summary %s > /dev/null", kx, dir);
-    double best = 1e9;
+    double ts[5], load0 = loadavg();
     for (int i = 0; i < 5; i++) {
         t0 = kx_clock_s();
         if (system(cmd) != 0) { fprintf(stderr, "%s failed\n", cmd); return 1; }
-        double t = kx_clock_s() - t0;
-        if (t < best) best = t;
+        ts[i] = kx_clock_s() - t0;
     }
+    double best = median5(ts);
     /* the same in-process (no program start-up) */
-    double best_in = 1e9;
+    double tin[5];
     for (int i = 0; i < 5; i++) {
         if (kx_studydb_open_dir(dir, 0, &db, &io, err, sizeof err) != 0) {
             fprintf(stderr, "%s\n", err);
@@ -110,24 +135,25 @@ int main(int argc, char **argv)
         fclose(nul);
         kx_studydb_close(db);
         if (rc != 0) { fprintf(stderr, "%s\n", err); return 1; }
-        if (t < best_in) best_in = t;
+        tin[i] = t;
     }
+    double best_in = median5(tin);
     snprintf(cmd, sizeof cmd, "%s version > /dev/null", kx);
-    double best_v = 1e9;
+    double tv[5];
     for (int i = 0; i < 5; i++) {
         t0 = kx_clock_s();
         if (system(cmd) != 0) return 1;
-        double t = kx_clock_s() - t0;
-        if (t < best_v) best_v = t;
+        tv[i] = kx_clock_s() - t0;
     }
+    double best_v = median5(tv);
     printf("variants: %zu\n", st.nvariants);
     printf("create + variants table: %.3f s\n", t_open);
     printf("collect: %.3f s total, %.2f ms per variant (run.json %zu bytes)\n", t_collect,
            t_collect / (double)st.nvariants * 1e3, jn);
     printf("study.sqlite: %.2f MB (target < 50 MB)\n", (double)sb.st_size / 1e6);
-    printf("kneexo study summary: %.3f s wall, best of 5 (target < 1 s); of which the "
-           "query and table %.3f s in-process; `kneexo version` alone %.3f s\n", best, best_in,
-           best_v);
+    printf("kneexo study summary: %.3f s wall, median of 5 (target < 1 s); the query and "
+           "table in-process %.3f s; `kneexo version` alone %.3f s (medians of 5); load "
+           "average %.2f before, %.2f after\n", best, best_in, best_v, load0, loadavg());
     if (getenv("KEEP")) { printf("kept %s\n", dir); return 0; }
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);

@@ -7,7 +7,7 @@
 # BUILD/fuzz-artifacts/ and its log is printed.
 #
 #   KX_FUZZ_SECONDS   seconds per target (default 60)
-#   KX_FUZZ_TARGETS   space-separated subset (default: all five)
+#   KX_FUZZ_TARGETS   space-separated subset (default: all six)
 #   KX_FUZZ_BUILD     build directory (default build-fuzz)
 #   KX_FUZZ_JOBS      targets run at once (default: the number of cores)
 #
@@ -18,7 +18,7 @@ set -eu
 cd "$(dirname "$0")/.."
 SECS=${KX_FUZZ_SECONDS:-60}
 BUILD=${KX_FUZZ_BUILD:-build-fuzz}
-TARGETS=${KX_FUZZ_TARGETS:-"fuzz_script fuzz_model_file fuzz_mesh_load fuzz_mesh_check fuzz_gait_csv"}
+TARGETS=${KX_FUZZ_TARGETS:-"fuzz_script fuzz_model_file fuzz_mesh_load fuzz_mesh_check fuzz_gait_csv fuzz_study"}
 JOBS=${KX_FUZZ_JOBS:-$(nproc)}
 case $SECS in ''|*[!0-9]*) echo "fuzz.sh: KX_FUZZ_SECONDS must be a whole number of seconds" >&2; exit 2;; esac
 for c in clang clang++; do

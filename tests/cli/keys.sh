@@ -12,7 +12,8 @@ else bad "sessions/README.md's key table differs from 'kneexo keys --markdown' (
 # every key of the table appears in its section's table rows
 for k in session height_m mass_kg limb_load max_force_N stroke_mm knee_range_deg \
          max_knee_velocity_deg_s video fps size camera log_rate_hz name cycles duration_s \
-         cycle_s speed_kmh knee_deg ramp_s rest_s; do
+         cycle_s speed_kmh knee_deg ramp_s rest_s design O_x_mm O_y_mm AB_mm BC_mm CD_mm ED_mm \
+         EF_mm GH_mm; do
   grep -q "^| \`$k\` |" "$TMP/keys.md" && ok || bad "key $k missing from the table"
 done
 # the parser's allowed list is the table's: an unknown phase key lists the phase rows
@@ -21,5 +22,8 @@ expect_rc 2 "$KX" validate "$TMP/u.yaml"
 expect_err "expected one of: name, cycles, duration_s, cycle_s, speed_kmh, knee_deg, ramp_s, rest_s, patient)"
 expect_rc 0 "$KX" keys
 expect_out "^phases.cycle_s	s	"
+# a design key's bounds are the table's, in the Markdown too
+grep -q '^| `AB_mm` | mm | number | 39.18 (the model.s) | \[20, 60\]' "$TMP/keys.md" && ok \
+  || bad "design.AB_mm's bounds are not in the key table's Markdown"
 expect_rc 2 "$KX" keys --bogus
 done_tests
