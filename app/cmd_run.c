@@ -232,6 +232,21 @@ int kx_cmd_validate(int argc, char **argv)
                scripts[k], nov ? " (with --set)" : "", s.script.name, s.script.nphases,
                s.script.nphases == 1 ? "" : "s", s.script.total_s, s.script.patient.height,
                s.script.patient.mass, s.script.patient.limb_load ? ", limb load" : "");
+        if (s.design_rep.applied) {
+            /* the design: what applying it found (kx_design) */
+            const kx_design_report *d = &s.design_rep;
+            printf("design:");
+            for (int i = 0; i < KX_NDESIGN; i++)
+                if (s.script.design.given & (1u << i))
+                    printf(" %s %.6g", kx_design_key[i], s.script.design.v[i] * 1e3);
+            printf("; re-solved from the shipped design in %d steps; meshes regenerated:",
+                   d->steps);
+            for (int i = 0; i < KX_NBODY; i++)
+                if (d->regenerated & (1u << i)) printf(" %s", kx_body_name[i]);
+            printf("; over the knee range: stroke %.2f-%.2f mm, least transmission angle "
+                   "%.1f deg, least clearance %.2f mm\n", d->stroke_min * 1e3,
+                   d->stroke_max * 1e3, d->min_transmission / DEG, d->min_clearance * 1e3);
+        }
         print_warnings(&s.script);
         for (int i = 0; i < s.script.nphases; i++) {
             const kx_phase *p = &s.script.phases[i];

@@ -53,6 +53,10 @@ lo0=$(jq_ "$TMP/r0/$(runs_in "$TMP/r0")/run.json" '$.stroke_used_mm[0]')
 lo1=$(jq_ "$TMP/oy/$(runs_in "$TMP/oy")/run.json" '$.stroke_used_mm[0]')
 [ "$(sqlite3 :memory: "select $lo1 > $lo0 + 8")" = 1 ] && ok || bad "O 10 mm lower: stroke min $lo1 mm not ~10 mm over $lo0 mm"
 
+# validate says what applying the design found
+expect_rc 0 "$KX" validate $P --set design.AB_mm=44.18
+expect_out "^design: AB_mm 44.18; re-solved from the shipped design in 21 steps; meshes regenerated: rocker3; over the knee range: stroke 43.40-63.27 mm"
+
 # --- refusals: exit 2, the reason, the place ---
 expect_rc 2 "$KX" run $P --set design.BC_mm=40 --set design.CD_mm=350 --out "$TMP/x" --quiet
 expect_err "\-\-set design.BC_mm=40: design (BC 40, CD 350 mm): the linkage does not assemble"
