@@ -63,13 +63,13 @@ t6=$(now)
 "$KX" study bench/study_40.yaml --out "$W/study1" -j 2 --quiet
 t7=$(now)
 sort -n "$W/ratios" | awk -v n="$ROUNDS" -v c0="$t4" -v c1="$t5" -v k0="$t6" -v k1="$t7" -v l="$(load)" '
-  { ratio[NR] = $1; wall[NR] = $2; cs += $3; cl += $4 }
+  { ratio[NR] = $1; ws += $2; cs += $3; cl += $4 }
   END {
     m = ratio[int((n + 1) / 2)]
     printf "study rate / side-by-side rate: median %.1f %% of %d rounds (min %.1f, max %.1f; target >= 95 %%)\n", m, n, ratio[1], ratio[n]
     printf "CPU per variant: study %.3f s, side-by-side runs %.3f s (%.1f %% more in the study)\n", cs / n, cl / n, 100 * (cs - cl) / cl
     col = c1 - c0
-    printf "collect of 40 variants: %.2f s = %.2f %% of the study wall time %.1f s (target <= 5 %%)\n", col, 100 * col / wall[1], wall[1]
+    printf "collect of 40 variants: %.2f s = %.2f %% of the study wall time (mean %.1f s; target <= 5 %%)\n", col, 100 * col / (ws / n), ws / n
     printf "check + resume scan of a finished study: %.2f s\n", k1 - k0
     printf "load average after: %s\n", l
   }'
