@@ -19,6 +19,9 @@
 #include <time.h>
 #include <unistd.h>
 
+#define KX_STR_(x) #x
+#define KX_STR(x) KX_STR_(x)
+
 const kx_studydb_col kx_studydb_summary_cols[] = {
     { "t_start_s", 1 }, { "t_end_s", 1 }, { "simulated_s", 1 },
     { "peak_force_N", 1 }, { "rms_force_N", 1 }, { "max_force_N", 1 }, { "margin_N", 1 },
@@ -29,6 +32,7 @@ const kx_studydb_col kx_studydb_summary_cols[] = {
     { "i_x_vs_ref_pct", 1 }, { "i_y_vs_ref_pct", 1 },
     { "validation_samples", 1 }, { "steps", 1 }, { "mlcp_fallbacks", 1 },
     { "stop_cause", 0 }, { "stop_t_s", 1 },
+    { "stroke_min_mm", 1 }, { "stroke_max_mm", 1 }, { "stroke_span_mm", 1 },
     { NULL, 0 }
 };
 
@@ -151,6 +155,14 @@ static int create_tables(kx_studydb *d, const kx_study *st, char *err, size_t er
     snprintf(sql + p, sizeof sql - p, ", PRIMARY KEY(variant_id, phase));"
              "CREATE INDEX IF NOT EXISTS phases_peak ON phases(peak_force_N);");
     if (exec(d, sql, err, errsz)) return -1;
+    /* schema_version 1 had no stroke columns: added (an error is "duplicate
+    ** column", i.e. already there) */
+    static const char *const added[] = { "stroke_min_mm", "stroke_max_mm", "stroke_span_mm" };
+    for (size_t i = 0; i < sizeof added / sizeof added[0]; i++) {
+        char alt[128];
+        snprintf(alt, sizeof alt, "ALTER TABLE summary ADD COLUMN %s REAL", added[i]);
+        sqlite3_exec(d->db, alt, NULL, NULL, NULL);
+    }
     if (!st) return 0;
     /* variants: one column per factor key */
     p = (size_t)snprintf(sql, sizeof sql,
@@ -368,7 +380,7 @@ int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **out, int *
             meta_set(d, "outputs", outs, err, errsz) ||
             meta_set(d, "created_utc", now, err, errsz) ||
             exec(d, "DELETE FROM schema_version", err, errsz) ||
-            exec(d, "INSERT INTO schema_version VALUES(1)", err, errsz) ||
+            exec(d, "INSERT INTO schema_version VALUES(" KX_STR(KX_STUDYDB_SCHEMA_VERSION) ")", err, errsz) ||
             exec(d, "COMMIT", err, errsz) || fill_variants(d, st, err, errsz) ||
             meta_set(d, "definition_sha256", hex, err, errsz)) {
             *io = 1;
@@ -613,6 +625,14 @@ static int write_rows(kx_studydb *d, size_t v, const char *status, const char *r
             else if (!strcmp(c, "max_force_N")) x = jnum(lim, "max_force_N");
             else if (!strcmp(c, "margin_N")) x = jnum(lim, "max_force_N") - jnum(tot, "peak_force_N");
             else if (!strcmp(c, "stop_t_s")) x = jnum(stop, "t_s");
+            else if (!strncmp(c, "stroke_", 7)) {   /* run.json's stroke_used_mm */
+                const cJSON *su = cJSON_GetObjectItemCaseSensitive(j, "stroke_used_mm");
+                double lo = cJSON_IsNumber(cJSON_GetArrayItem(su, 0))
+                            ? cJSON_GetArrayItem(su, 0)->valuedouble : NAN;
+                double hi = cJSON_IsNumber(cJSON_GetArrayItem(su, 1))
+                            ? cJSON_GetArrayItem(su, 1)->valuedouble : NAN;
+                x = !strcmp(c, "stroke_min_mm") ? lo : !strcmp(c, "stroke_max_mm") ? hi : hi - lo;
+            }
             else if (!strcmp(c, "stop_cause")) {
                 if (jstr(stop, "cause")) sqlite3_bind_text(s, 2 + i, jstr(stop, "cause"), -1,
                                                            SQLITE_TRANSIENT);
@@ -761,21 +781,39 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
         char key[KX_OVERRIDE_PATH_MAX], id[600], sql[4096];
         snprintf(key, sizeof key, "%s", (const char *)sqlite3_column_text(fs, 0));
         ident(key, id, sizeof id);
+        /* the study's other outputs: their mean per level (e.g. the stroke
+        ** span of a design study beside its worst peak force) */
+        char extra[KX_STUDY_MAX_OUTPUTS * 80 + 1] = "", head[KX_STUDY_MAX_OUTPUTS * 80 + 1] = "";
+        int nextra = 0;
+        {
+            char *sv = NULL, *dp = strdup(outs);
+            size_t pe = 0, ph = 0;
+            for (char *o = dp ? strtok_r(dp, " ", &sv) : NULL; o; o = strtok_r(NULL, " ", &sv)) {
+                if (!kx_study_output_known(o) || !strcmp(o, "peak_force_N") ||
+                    !strcmp(o, "margin_N") || strlen(o) > 60)
+                    continue;
+                pe += (size_t)snprintf(extra + pe, sizeof extra - pe, ", AVG(s.%s)", o);
+                ph += (size_t)snprintf(head + ph, sizeof head - ph, " %*s", o[0] ? 14 : 0, o);
+                nextra++;
+            }
+            free(dp);
+        }
         int sl = snprintf(sql, sizeof sql,
                  "SELECT v.%s, COUNT(r.variant_id), MAX(s.peak_force_N), MIN(s.margin_N), "
                  "SUM(r.status = 'stopped'), SUM(r.status NOT IN ('complete', 'stopped')), "
-                 "GROUP_CONCAT(DISTINCT s.stop_cause) "
+                 "GROUP_CONCAT(DISTINCT s.stop_cause)%s "
                  "FROM variants v LEFT JOIN runs r ON r.variant_id = v.variant_id "
                  "LEFT JOIN summary s ON s.variant_id = v.variant_id "
-                 "GROUP BY v.%s ORDER BY v.%s", id, id, id);
+                 "GROUP BY v.%s ORDER BY v.%s", id, extra, id, id);
         if (sl < 0 || sl >= (int)sizeof sql) continue;
         sqlite3_stmt *q;
         if (sqlite3_prepare_v2(d->db, sql, -1, &q, NULL) != SQLITE_OK) {
             sqlite3_finalize(fs);
             return sqlfail(d->db, "summary", err, errsz);
         }
-        printf("\n%-16s %5s %14s %12s %8s %7s  %s\n", key, "runs", "worst_peak_N",
-               "worst_margin_N", "stopped", "failed", "stop causes");
+        printf("\n%-16s %5s %14s %12s %8s %7s%s%s  %s\n", key, "runs", "worst_peak_N",
+               "worst_margin_N", "stopped", "failed", nextra ? " mean:" : "", head,
+               "stop causes");
         while (sqlite3_step(q) == SQLITE_ROW) {
             const char *lv = (const char *)sqlite3_column_text(q, 0);
             char pk[32] = "-", mg[32] = "-", causes[512] = "";
@@ -797,10 +835,15 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
                 }
                 free(dup);
             }
-            printf("%-16s %5lld %14s %12s %8lld %7lld  %s\n", lv ? lv : "(none)",
+            printf("%-16s %5lld %14s %12s %8lld %7lld", lv ? lv : "(none)",
                    (long long)sqlite3_column_int64(q, 1), pk, mg,
-                   (long long)sqlite3_column_int64(q, 4), (long long)sqlite3_column_int64(q, 5),
-                   causes);
+                   (long long)sqlite3_column_int64(q, 4), (long long)sqlite3_column_int64(q, 5));
+            if (nextra) printf("      ");
+            for (int e = 0; e < nextra; e++) {
+                if (sqlite3_column_type(q, 7 + e) == SQLITE_NULL) printf(" %14s", "-");
+                else printf(" %14.3f", sqlite3_column_double(q, 7 + e));
+            }
+            printf("  %s\n", causes);
         }
         sqlite3_finalize(q);
     }
