@@ -1,6 +1,7 @@
 /*
 ** kx_report — one self-contained HTML page per run, per comparison of runs
-** and per patient's course of sessions (issue 15).
+** and per patient's course of sessions (issue 15); a study's page is
+** report/kx_report_study.h.
 **
 ** The page holds everything it shows: the text and tables as HTML, the
 ** figures' data as one JSON element, dense overlays as PNG data: URLs, the
@@ -16,7 +17,8 @@
 **                 b0 = 2^k samples, at most KX_REPORT_MAX_BUCKETS buckets a
 **                 series, quantised to 16 bits; the page builds a min/max
 **                 pyramid from them and draws min/max per pixel column),
-**                 Bullet-vs-reference figures, events, video.
+**                 Bullet-vs-reference figures, events, video, the stills
+**                 `kneexo snapshot` left in the run directory.
 **   comparison    the runs' summaries side by side with signed differences
 **                 to the first run, their per-cycle means overlaid, notes
 **                 where model, script or software differ.
@@ -35,6 +37,7 @@
 
 #define KX_REPORT_MAX_BUCKETS 65536
 #define KX_REPORT_MAX_RUNS 8
+#define KX_REPORT_MAX_STILLS 8     /* snapshot_T.png stills embedded, the earliest */
 
 enum {
     KX_REPORT_FAIL_DATA = 1,   /* a run directory is missing or unreadable (exit 2) */

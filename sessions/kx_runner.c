@@ -249,6 +249,8 @@ static void summary_init(kx_run_summary *u)
 {
     memset(u, 0, sizeof *u);
     u->t0 = NAN;
+    u->stroke_min = INFINITY;
+    u->stroke_max = -INFINITY;
     for (int j = 0; j < KX_NVAL; j++) {
         u->val_min[j] = INFINITY;
         u->val_max[j] = -INFINITY;
@@ -279,6 +281,12 @@ static void summary_fwd(kx_run_summary *u, double dknee, double F, double Ff)
     if (fabs(F - Ff) > u->fwd_force_maxdiff) u->fwd_force_maxdiff = fabs(F - Ff);
     if (Ff < u->fwd_force_min) u->fwd_force_min = Ff;
     if (Ff > u->fwd_force_max) u->fwd_force_max = Ff;
+}
+
+static void summary_stroke(kx_run_summary *u, double s1)
+{
+    if (s1 < u->stroke_min) u->stroke_min = s1;
+    if (s1 > u->stroke_max) u->stroke_max = s1;
 }
 
 static void summary_patient(kx_run_summary *u, double dt, double tau, double P)
@@ -939,6 +947,8 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         summary_step(&r->total, t, dt, so.actuator_force, power, bmag, track, so.loop_err_max);
         summary_step(&r->phase[ph], t, dt, so.actuator_force, power, bmag, track,
                      so.loop_err_max);
+        summary_stroke(&r->total, so.s1);
+        summary_stroke(&r->phase[ph], so.s1);
         r->last_phase = ph;
         if (r->free_on && !r->hold && state == ST_RUNNING) {
             /* the law's force on both sides (with a drive's rotor: the motor's
