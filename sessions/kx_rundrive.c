@@ -25,7 +25,16 @@ void kx_rundrive_before(kx_rundrive *d, kx_sim *sim, double force_max)
     double v = kx_sim_slide_vel(sim);
     d->fric = kx_drive_friction(&d->p, v);
     kx_sim_set_slide_force(sim, -d->fric);
+    /* Bullet's motor row has one symmetric limit; the position servo's
+    ** thrust may reverse inside the step, and braking allows more force per
+    ** ampere than motoring: without the sign, the smaller of the two, so
+    ** the current never passes its peak */
     double lim = d->locked ? INFINITY : kx_drive_thrust_limit(&d->p, &d->st, v, d->sign);
+    if (!d->locked && !d->sign_known) {
+        double other = kx_drive_thrust_limit(&d->p, &d->st, v, -d->sign);
+        if (other < lim) lim = other;
+    }
+    d->sign_known = 0;
     d->limit = force_max;
     d->limit_by = "max_force_N";
     if (lim < d->limit) {

@@ -65,6 +65,9 @@ typedef struct kx_rundrive {
     kx_drive_out out;                 /* the last step's */
     double fric;                      /* N, friction of the last step (opposes v) */
     double sign;                      /* sign of the last thrust */
+    int sign_known;                   /* 1: the caller set `sign` for this step (a force
+                                         mode knows the thrust it asks); 0: the limit is
+                                         the smaller of the two directions' (position) */
     double limit;                     /* N, the last step's thrust limit */
     const char *limit_by;             /* "max_force_N", "current", "voltage" */
     int have_v0;

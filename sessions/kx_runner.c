@@ -816,9 +816,17 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             r->t_step = t;
             r->cref[0].th = c0.theta; r->cref[0].thd = c0.theta_d; r->cref[0].thdd = c0.theta_dd;
             r->cref[1].th = mc.theta; r->cref[1].thd = mc.theta_d; r->cref[1].thdd = mc.theta_dd;
-            kx_sim_set_actuator_force(r->sim, law_force(r, &r->cref[0], thb,
-                                                        1.5 * vhb - 0.5 * r->vh_prev,
-                                                        r->thigh.curve ? r->psi : NULL, &sat));
+            double f_law = law_force(r, &r->cref[0], thb, 1.5 * vhb - 0.5 * r->vh_prev,
+                                     r->thigh.curve ? r->psi : NULL, &sat);
+            kx_sim_set_actuator_force(r->sim, f_law);
+            /* the drive's effective limit (kx_rundrive_before, which the
+            ** simulation clamps the force to) is for a thrust of the sign
+            ** the law asks now, not the last step's: at a reversal the
+            ** current and voltage limits differ driving and back-driven */
+            if (r->drv.on && f_law != 0.0) {
+                r->drv.sign = f_law > 0.0 ? 1.0 : -1.0;
+                r->drv.sign_known = 1;
+            }
             r->fwd_extra = r->pat_on ? r->pat_m.voluntary + r->pat_m.resistance : 0.0;
             r->fwd_extra_d = r->fwd_extra_have ? (r->fwd_extra - r->fwd_extra_prev) / dt : 0.0;
             r->fwd_extra_prev = r->fwd_extra;

@@ -55,6 +55,16 @@ paste -d, "$SB" "$TMP/bali/latest/samples.csv" | awk -F, -v f="$F" -v t="$T" -v 
 expect_rc 3 "$KX" run tests/sessions/drive_overcurrent.yaml --out "$TMP/oc" --quiet
 grep -q ',safety_stop,"extension","over-current: drive ec22_small, I^2 t' "$TMP/oc/latest/events.csv" \
   && ok || bad "no over-current stop: $(cat "$TMP/oc/latest/events.csv")"
+# a force mode at the drive's limit: capped for the thrust's own sign; the
+# current stays within the peak, also in the brake after the stop (its thrust
+# reverses: the position servo's limit is the smaller direction's)
+expect_rc 3 "$KX" run tests/sessions/drive_impedance_cap.yaml --out "$TMP/cap" --quiet
+grep -q ',safety_stop,"fast","force limit: drive ec22_small thrust reached its current limit' \
+  "$TMP/cap/latest/events.csv" && ok || bad "no current-limit stop: $(cat "$TMP/cap/latest/events.csv")"
+imax=$(awk -F, 'NR==1{for(i=1;i<=NF;i++) if($i=="motor_current_A") c=i; next}
+  {v=$c<0?-$c:$c; if(v>m) m=v} END{printf "%.6f", m}' "$TMP/cap/latest/samples.csv")
+awk -v m="$imax" 'BEGIN{exit !(m > 14.0 && m <= 15.000001)}' && ok \
+  || bad "peak |motor_current_A| $imax A: want at the 15 A peak, never past it"
 # winding over-temperature: the compressed 45-minute session
 expect_rc 3 "$KX" run "$EX/long_session_drive_fast.yaml" --out "$TMP/ot" --quiet
 grep -q ',safety_stop,"training","winding over-temperature: drive ec22_small_fast' "$TMP/ot/latest/events.csv" \
