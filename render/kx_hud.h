@@ -10,9 +10,6 @@
 
 #include <stddef.h>
 
-/* The default font; $KNEEXO_FONT overrides it. */
-#define KX_HUD_FONT_DEFAULT "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
-
 /* Colour of the HUD's body text (what a test looks for in the panel). */
 #define KX_HUD_TEXT_R 240
 #define KX_HUD_TEXT_G 240
@@ -37,7 +34,7 @@ typedef struct kx_hud kx_hud;
 
 /*
 ** Prepares a HUD for frames of w x h pixels: loads the font (font_path NULL:
-** $KNEEXO_FONT or KX_HUD_FONT_DEFAULT) at a size that follows the frame's
+** $KNEEXO_FONT or kx_font.h's KX_FONT_DEFAULT) at a size that follows the frame's
 ** height and caches its glyphs.  Returns 0, or -1 with the reason in err
 ** (a missing font names the file and the package that provides it).
 */

@@ -64,6 +64,7 @@
 
 #include "kx_base.h"       /* KX_EXIT_* */
 #include "kx_control.h"
+#include "kx_font.h"
 #include "kx_hud.h"
 #include "kx_kin.h"
 #include "kx_live.h"
@@ -77,11 +78,9 @@
 #include <X11/Xutil.h>
 #include <X11/keysym.h>
 
-#include <ft2build.h>
-#include FT_FREETYPE_H
-
 #include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -183,126 +182,25 @@ static void tap_detach(kx_live *L, tap *T)
     T->ring = NULL;
 }
 
-/* ---- text (FreeType, DejaVu Sans: the HUD's font) ---- */
-
-static const unsigned font_extra[] = { 0xB0, 0xB1, 0xD7, 0x2013 };   /* degree, plus-minus, times, en dash */
-#define FONT_NEXTRA (sizeof font_extra / sizeof font_extra[0])
-#define FONT_NG (95 + FONT_NEXTRA)
-
-typedef struct glyph { int w, h, left, top, adv; unsigned char *bits; } glyph;
-typedef struct wfont { int px, ascent, line; glyph g[FONT_NG]; } wfont;
-
-static int font_load(wfont *f, int px, char *err, size_t errsz)
-{
-    const char *path = getenv("KNEEXO_FONT");
-    if (!path || !*path) path = KX_HUD_FONT_DEFAULT;
-    FT_Library lib;
-    FT_Face face;
-    if (FT_Init_FreeType(&lib) != 0) {
-        snprintf(err, errsz, "FreeType: cannot initialise");
-        return -1;
-    }
-    if (FT_New_Face(lib, path, 0, &face) != 0) {
-        FT_Done_FreeType(lib);
-        snprintf(err, errsz, "font %s: cannot load (package fonts-dejavu-core)", path);
-        return -1;
-    }
-    FT_Set_Pixel_Sizes(face, 0, (FT_UInt)px);
-    f->px = px;
-    f->ascent = (int)((face->size->metrics.ascender + 63) >> 6);
-    f->line = (int)((face->size->metrics.height + 63) >> 6);
-    for (int i = 0; i < (int)FONT_NG; i++) {
-        unsigned cp = i < 95 ? (unsigned)(32 + i) : font_extra[i - 95];
-        if (FT_Load_Char(face, cp, FT_LOAD_RENDER | FT_LOAD_TARGET_LIGHT) != 0) continue;
-        FT_GlyphSlot s = face->glyph;
-        glyph *g = &f->g[i];
-        g->w = (int)s->bitmap.width;
-        g->h = (int)s->bitmap.rows;
-        g->left = s->bitmap_left;
-        g->top = s->bitmap_top;
-        g->adv = (int)((s->advance.x + 32) >> 6);
-        if (g->w > 0 && g->h > 0) {
-            g->bits = malloc((size_t)g->w * (size_t)g->h);
-            if (!g->bits) { g->w = g->h = 0; continue; }
-            for (int y = 0; y < g->h; y++)
-                memcpy(g->bits + (size_t)y * (size_t)g->w,
-                       s->bitmap.buffer + (ptrdiff_t)y * s->bitmap.pitch, (size_t)g->w);
-        }
-    }
-    FT_Done_Face(face);
-    FT_Done_FreeType(lib);
-    return 0;
-}
-
-static void font_free(wfont *f)
-{
-    for (int i = 0; i < (int)FONT_NG; i++) free(f->g[i].bits);
-    memset(f, 0, sizeof *f);
-}
-
-/* Next code point of UTF-8 text as a glyph index ('?' for others). */
-static int next_glyph(const char **p)
-{
-    const unsigned char *s = (const unsigned char *)*p;
-    unsigned cp;
-    if (s[0] < 0x80) { cp = s[0]; *p += 1; }
-    else if ((s[0] & 0xE0) == 0xC0 && s[1]) { cp = ((s[0] & 0x1Fu) << 6) | (s[1] & 0x3Fu); *p += 2; }
-    else if ((s[0] & 0xF0) == 0xE0 && s[1] && s[2]) {
-        cp = ((s[0] & 0x0Fu) << 12) | ((s[1] & 0x3Fu) << 6) | (s[2] & 0x3Fu);
-        *p += 3;
-    } else { cp = '?'; *p += 1; }
-    if (cp >= 32 && cp < 127) return (int)cp - 32;
-    for (int i = 0; i < (int)FONT_NEXTRA; i++)
-        if (font_extra[i] == cp) return 95 + i;
-    return '?' - 32;
-}
-
-/* ---- drawing into the RGBA frame ---- */
+/* ---- drawing into the RGBA frame (text: kx_font, the HUD's font) ---- */
 
 typedef struct frame { unsigned char *px; int w, h; } frame;
-
-static void blend(unsigned char *p, const unsigned char c[3], unsigned a)
-{
-    for (int k = 0; k < 3; k++) p[k] = (unsigned char)((c[k] * a + p[k] * (255 - a) + 127) / 255);
-}
+typedef kx_font wfont;
 
 static void fill(frame *F, int x0, int y0, int x1, int y1, const unsigned char c[3], unsigned a)
 {
-    if (x0 < 0) x0 = 0;
-    if (y0 < 0) y0 = 0;
-    if (x1 > F->w) x1 = F->w;
-    if (y1 > F->h) y1 = F->h;
-    for (int y = y0; y < y1; y++) {
-        unsigned char *p = F->px + ((size_t)y * (size_t)F->w + (size_t)x0) * 4;
-        for (int x = x0; x < x1; x++, p += 4) blend(p, c, a);
-    }
+    kx_rgba_fill(F->px, F->w, F->h, x0, y0, x1, y1, c, a);
 }
 
 static int text_width(const wfont *f, const char *s)
 {
-    int w = 0;
-    while (*s) w += f->g[next_glyph(&s)].adv;
-    return w;
+    return kx_font_text_width(f, s);
 }
 
 /* Text with its baseline at y; returns the x after it. */
 static int text(frame *F, const wfont *f, int x, int y, const char *s, const unsigned char c[3])
 {
-    while (*s) {
-        const glyph *g = &f->g[next_glyph(&s)];
-        for (int r = 0; r < g->h; r++) {
-            int py = y - g->top + r;
-            if (py < 0 || py >= F->h) continue;
-            for (int q = 0; q < g->w; q++) {
-                int px = x + g->left + q;
-                if (px < 0 || px >= F->w) continue;
-                unsigned a = g->bits[(size_t)r * (size_t)g->w + (size_t)q];
-                if (a) blend(F->px + ((size_t)py * (size_t)F->w + (size_t)px) * 4, c, a);
-            }
-        }
-        x += g->adv;
-    }
-    return x;
+    return kx_font_draw(f, F->px, F->w, F->h, x, y, INT_MAX, s, c);
 }
 
 static void dot(frame *F, int x, int y, const unsigned char c[3])
@@ -792,7 +690,7 @@ static void plot(win *W, int x0, int y0, int x1, int y1, double t_now, double vm
         text(F, f, tx + f->px, ty, "\xe2\x80\x93 achieved", C_KNEE);
     }
     int gx0 = x0 + pad + text_width(f, "-0000") + pad, gx1 = x1 - pad;
-    int gy0 = ty + pad, gy1 = y1 - pad - f->line;
+    int gy0 = ty + pad, gy1 = y1 - pad - f->height;
     if (gx1 - gx0 < 20 || gy1 - gy0 < 20) return;
     /* grid: a value line each `step` with labels, a line each 2 s */
     char b[64];
@@ -810,7 +708,7 @@ static void plot(win *W, int x0, int y0, int x1, int y1, double t_now, double vm
         int lx = x - tw / 2;
         if (lx < gx0 - pad) lx = gx0 - pad;
         if (lx + tw > x1 - pad) lx = x1 - pad - tw;
-        text(F, f, lx, gy1 + f->line - f->px / 4, b, C_DIM);
+        text(F, f, lx, gy1 + f->height - f->px / 4, b, C_DIM);
     }
     text(F, f, x1 - pad - text_width(f, unit), ty, unit, C_DIM);
     /* the series, newest last */
@@ -874,25 +772,25 @@ static void compose(win *W, double fps)
     if (sw > kw) kw = sw;
     int pad = f->px / 2 + 2;
     int kx1 = W->w - m, kx0 = kx1 - kw - 2 * pad;
-    int ky0 = m, ky1 = m + 2 * pad + (nk + 4) * f->line;
+    int ky0 = m, ky1 = m + 2 * pad + (nk + 4) * f->height;
     fill(F, kx0, ky0, kx1, ky1, C_PANEL, 170);
     int y = ky0 + pad + f->ascent;
     int xv = kx0 + pad + text_width(f, "Down / - / Left") + f->px;
-    for (int i = 0; i < nk; i++, y += f->line) {
+    for (int i = 0; i < nk; i++, y += f->height) {
         text(F, f, kx0 + pad, y, keys[i][0], C_DIM);
         text(F, f, xv, y, keys[i][1], C_TEXT);
     }
     char b[200];
-    y += f->line / 2;
+    y += f->height / 2;
     kx_motion_sample ms;
     kx_motion_eval(L->s.motion, t, &ms);
     snprintf(b, sizeof b, "speed \xc3\x97%.3f   real time \xc3\x97%g", speed_factor(W), W->speed);
     text(F, f, kx0 + pad, y, b, C_TEXT);
-    y += f->line;
+    y += f->height;
     snprintf(b, sizeof b, "cycle %.2f s  range %.0f\xe2\x80\x93%.0f\xc2\xb0",
              ms.cycle_s, ms.lo / DEG, ms.hi / DEG);
     text(F, f, kx0 + pad, y, b, C_TEXT);
-    y += f->line;
+    y += f->height;
     const char *st = W->paused ? "paused" : L->stopped ? "stopping" : ms.ramping ? "ramping" : "";
     snprintf(b, sizeof b, "%.0f fps  %s", fps, st);
     text(F, f, kx0 + pad, y, b, C_DIM);
@@ -900,7 +798,7 @@ static void compose(win *W, double fps)
     if (W->note[0] && kx_clock_s() < W->note_until) {
         int tw = text_width(f, W->note);
         if (tw > W->w - 2 * m - 2 * pad) tw = W->w - 2 * m - 2 * pad;
-        int nx0 = (W->w - tw) / 2 - pad, ny1 = cy0 - m, ny0 = ny1 - f->line - 2 * pad;
+        int nx0 = (W->w - tw) / 2 - pad, ny1 = cy0 - m, ny0 = ny1 - f->height - 2 * pad;
         fill(F, nx0, ny0, nx0 + tw + 2 * pad, ny1, C_PANEL, 200);
         text(F, f, nx0 + pad, ny0 + pad + f->ascent, W->note, W->note_bad ? C_BAD : C_GOOD);
     }
@@ -1196,7 +1094,7 @@ static int window(win *W, kx_live *L, const kx_live_window_opts *o, char *msg, s
     if (tap_install(L, &W->tap, err, sizeof err) != 0 ||
         kx_render_create(W->w, W->h, &L->s.model, &W->rend, err, sizeof err) != 0 ||
         kx_hud_create(W->w, W->h, NULL, &probe, err, sizeof err) != 0 ||
-        font_load(&W->font, W->h / 48 > 10 ? W->h / 48 : 10, err, sizeof err) != 0) {
+        kx_font_load(&W->font, NULL, W->h / 48 > 10 ? W->h / 48 : 10, err, sizeof err) != 0) {
         snprintf(msg, msgsz, "live window: %s", err);
         code = KX_EXIT_INTERNAL;
         goto done;
@@ -1225,7 +1123,7 @@ done:
     tap_detach(L, &W->tap);
     close_window(W);
     kx_render_destroy(W->rend);
-    font_free(&W->font);
+    kx_font_free(&W->font);
     free(W->F.px);
     free(W->keys);
     free(W->shots);
