@@ -11,6 +11,7 @@
 #include "kx_cmd.h"
 #include "kx_usage.h"
 #include "kx_compare.h"
+#include "kx_golden.h"
 #include "kx_runread.h"
 
 #include <stdio.h>

@@ -1,5 +1,6 @@
 #define _GNU_SOURCE                /* mkostemp */
 #include "kx_file.h"
+#include "kx_path.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -176,56 +177,6 @@ int kx_file_write_atomic(const char *path, const void *data, size_t len, int syn
 int kx_file_read_all(const char *path, size_t max, char **out, size_t *len,
                      char *err, size_t errsz)
 {
-    *out = NULL;
-    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd < 0) { snprintf(err, errsz, "%s: %s", path, strerror(errno)); return -1; }
-    struct stat st;
-    if (fstat(fd, &st) != 0) {
-        snprintf(err, errsz, "%s: %s", path, strerror(errno));
-        close(fd);
-        return -1;
-    }
-    if (!S_ISREG(st.st_mode)) {
-        snprintf(err, errsz, "%s: not a regular file", path);
-        close(fd);
-        return -1;
-    }
-    if ((unsigned long long)st.st_size > (unsigned long long)max) {
-        snprintf(err, errsz, "%s: too large (%lld bytes, at most %zu)", path,
-                 (long long)st.st_size, max);
-        close(fd);
-        return -1;
-    }
-    size_t cap = (size_t)st.st_size + 1, n = 0;
-    char *buf = malloc(cap);
-    if (!buf) { snprintf(err, errsz, "%s: out of memory", path); close(fd); return -1; }
-    for (;;) {
-        if (n + 1 >= cap) {                  /* the file grew while we read it */
-            if (cap > max) {
-                snprintf(err, errsz, "%s: too large (over %zu bytes)", path, max);
-                free(buf);
-                close(fd);
-                return -1;
-            }
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) { snprintf(err, errsz, "%s: out of memory", path); free(buf); close(fd); return -1; }
-            buf = nb;
-            cap *= 2;
-        }
-        ssize_t r = read(fd, buf + n, cap - 1 - n);
-        if (r < 0) {
-            if (errno == EINTR) continue;
-            snprintf(err, errsz, "%s: read error: %s", path, strerror(errno));
-            free(buf);
-            close(fd);
-            return -1;
-        }
-        if (r == 0) break;
-        n += (size_t)r;
-    }
-    close(fd);
-    buf[n] = 0;
-    *out = buf;
-    if (len) *len = n;
-    return 0;
+    *out = kx_read_regular(path, NULL, max, len, err, errsz);
+    return *out ? 0 : -1;
 }

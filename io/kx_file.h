@@ -50,8 +50,9 @@ int kx_file_write_atomic(const char *path, const void *data, size_t len, int syn
                          char *err, size_t errsz);
 
 /*
-** Reads a whole regular file (opened with O_NONBLOCK, so a FIFO never
-** blocks: anything but a regular file is refused) of at most max bytes into
+** kx_read_regular (kx_path.h) in the status-and-out-parameter form: reads a
+** whole regular file (opened with O_NONBLOCK, so a FIFO never blocks:
+** anything but a regular file is refused) of at most max bytes into
 ** a new NUL-terminated buffer *out (caller frees), its length in *len (may be
 ** NULL).  Returns 0, or -1 with "PATH: reason" in err.
 */

@@ -182,33 +182,20 @@ int kx_mesh_load_cached(const char *path, double scale, kx_mesh *out, int *how,
     if (!how) how = &dummy;
     *how = KX_MESH_CACHE_OFF;
     memset(out, 0, sizeof *out);
-    /* The same refusals, in the same order, as kx_mesh_load. */
-    if (!(isfinite(scale) && scale > 0.0)) {
-        snprintf(err, errsz, "%s: scale %g is not a positive number", path, scale);
-        return -1;
-    }
-    struct stat st;
-    if (stat(path, &st) != 0) {
-        snprintf(err, errsz, "%s: cannot open (%s)", path, strerror(errno));
-        return -1;
-    }
-    if (S_ISDIR(st.st_mode)) {
-        snprintf(err, errsz, "%s: is a directory, not a mesh file", path);
-        return -1;
-    }
-    void *data = NULL;
+    if (kx_mesh_file_check(path, scale, err, errsz) != 0) return -1;
+    char *data = NULL;
     size_t len = 0;
-    if (kx_mesh_read_file(path, &data, &len, err, errsz) != 0) return -1;
+    if (kx_file_read_all(path, KX_MESH_FILE_MAX, &data, &len, err, errsz) != 0) return -1;
 
     char dir[3900], key[65], file[4096];
     int cache = kx_mesh_cache_dir(dir, sizeof dir) == 0 &&
                 mesh_key(path, data, len, scale, key) == 0 &&
                 (size_t)snprintf(file, sizeof file, "%s/mesh-%s.bin", dir, key) < sizeof file;
     if (cache) {
-        void *e = NULL;
+        char *e = NULL;
         size_t en = 0;
         char e_err[64];
-        if (kx_mesh_read_file(file, &e, &en, e_err, sizeof e_err) == 0) {
+        if (kx_file_read_all(file, KX_MESH_FILE_MAX, &e, &en, e_err, sizeof e_err) == 0) {
             int hit = entry_parse(e, en, key, out) == 0;
             free(e);
             if (hit) {

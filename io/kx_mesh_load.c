@@ -2,6 +2,7 @@
 ** kx_mesh_load — element meshes from files, through assimp's C API.
 */
 #include "kx_mesh_load.h"
+#include "kx_file.h"
 
 #include <assimp/cimport.h>
 #include <assimp/postprocess.h>
@@ -135,66 +136,6 @@ static int weld(kx_mesh *m, const char *path, char *err, size_t errsz)
     return 0;
 }
 
-int kx_mesh_read_file(const char *path, void **data, size_t *len,
-                      char *err, size_t errsz)
-{
-    *data = NULL;
-    *len = 0;
-    int fd = open(path, O_RDONLY | O_CLOEXEC);
-    struct stat st;
-    if (fd < 0 || fstat(fd, &st) != 0) {
-        snprintf(err, errsz, "%s: cannot open (%s)", path, strerror(errno));
-        if (fd >= 0) close(fd);
-        return -1;
-    }
-    if (!S_ISREG(st.st_mode) || st.st_size > KX_MESH_FILE_MAX) {
-        snprintf(err, errsz, "%s: %s", path, S_ISREG(st.st_mode)
-                 ? "too large for a mesh file" : "not a regular file");
-        close(fd);
-        return -1;
-    }
-    size_t cap = (size_t)st.st_size + 1, n = 0;
-    char *buf = malloc(cap);
-    if (!buf) {
-        snprintf(err, errsz, "%s: out of memory", path);
-        close(fd);
-        return -1;
-    }
-    for (;;) {
-        if (n == cap) {   /* the file grew since fstat */
-            if (cap > (size_t)KX_MESH_FILE_MAX) {
-                snprintf(err, errsz, "%s: too large for a mesh file", path);
-                free(buf);
-                close(fd);
-                return -1;
-            }
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) {
-                snprintf(err, errsz, "%s: out of memory", path);
-                free(buf);
-                close(fd);
-                return -1;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-        ssize_t r = read(fd, buf + n, cap - n);
-        if (r < 0 && errno == EINTR) continue;
-        if (r < 0) {
-            snprintf(err, errsz, "%s: reading: %s", path, strerror(errno));
-            free(buf);
-            close(fd);
-            return -1;
-        }
-        if (r == 0) break;
-        n += (size_t)r;
-    }
-    close(fd);
-    *data = buf;
-    *len = n;
-    return 0;
-}
-
 /* The extension check shared by both entry points: the hint for assimp
 ** (after the dot), or NULL with the message. */
 static const char *mesh_ext(const char *path, char *err, size_t errsz)
@@ -269,10 +210,8 @@ int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
     return 0;
 }
 
-int kx_mesh_load(const char *path, double scale, kx_mesh *out,
-                 char *err, size_t errsz)
+int kx_mesh_file_check(const char *path, double scale, char *err, size_t errsz)
 {
-    memset(out, 0, sizeof *out);
     if (!(isfinite(scale) && scale > 0.0)) {
         snprintf(err, errsz, "%s: scale %g is not a positive number", path, scale);
         return -1;
@@ -296,9 +235,17 @@ int kx_mesh_load(const char *path, double scale, kx_mesh *out,
                  (long long)st.st_size, KX_MESH_FILE_MAX);
         return -1;
     }
-    void *data = NULL;
+    return 0;
+}
+
+int kx_mesh_load(const char *path, double scale, kx_mesh *out,
+                 char *err, size_t errsz)
+{
+    memset(out, 0, sizeof *out);
+    if (kx_mesh_file_check(path, scale, err, errsz) != 0) return -1;
+    char *data = NULL;
     size_t len = 0;
-    if (kx_mesh_read_file(path, &data, &len, err, errsz) != 0) return -1;
+    if (kx_file_read_all(path, KX_MESH_FILE_MAX, &data, &len, err, errsz) != 0) return -1;
     int rc = kx_mesh_load_buffer(data, len, path, scale, out, err, errsz);
     free(data);
     return rc;

@@ -33,9 +33,11 @@ int kx_mesh_load(const char *path, double scale, kx_mesh *out,
 int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
                         double scale, kx_mesh *out, char *err, size_t errsz);
 
-/* Reads a whole regular file (at most KX_MESH_FILE_MAX bytes) into a
-** malloc'd buffer (free it).  Returns 0, or -1 with "PATH: why". */
-int kx_mesh_read_file(const char *path, void **data, size_t *len,
-                      char *err, size_t errsz);
+/* The refusals of a mesh file before it is read, in kx_mesh_load's order
+** (shared with kx_mesh_cache): a scale that is not positive, a missing
+** file, a directory, anything but a regular file, an extension other than
+** .obj/.stl, a file over KX_MESH_FILE_MAX bytes.  0, or -1 with "PATH: why".
+** The file itself is read with kx_file_read_all (kx_file.h). */
+int kx_mesh_file_check(const char *path, double scale, char *err, size_t errsz);
 
 #endif

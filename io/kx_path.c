@@ -53,9 +53,14 @@ int kx_open_regular(const char *path, const char *what, struct stat *st, char *e
         return -1;
     }
     if (!S_ISREG(st->st_mode)) {
-        snprintf(err, errsz, "%s: %s, expected %s (a regular file)", path,
-                 S_ISDIR(st->st_mode) ? "is a directory" : S_ISFIFO(st->st_mode)
-                 ? "is a FIFO" : "not a regular file", what);
+        const char *is = S_ISDIR(st->st_mode) ? "is a directory" : S_ISFIFO(st->st_mode)
+                         ? "is a FIFO" : "not a regular file";
+        if (what)
+            snprintf(err, errsz, "%s: %s, expected %s (a regular file)", path, is, what);
+        else if (S_ISDIR(st->st_mode) || S_ISFIFO(st->st_mode))
+            snprintf(err, errsz, "%s: %s, not a regular file", path, is);
+        else
+            snprintf(err, errsz, "%s: not a regular file", path);
         close(fd);
         return -1;
     }
@@ -89,7 +94,16 @@ char *kx_read_regular(const char *path, const char *what, size_t max, size_t *le
     }
     for (;;) {
         if (n + 1 >= cap) {     /* grew since fstat */
-            if (cap > max) break;
+            if (cap > max) {        /* max bytes read: the end, or too large */
+                char c;
+                ssize_t r1;
+                while ((r1 = read(fd, &c, 1)) < 0 && errno == EINTR) {}
+                if (r1 == 0) break;
+                snprintf(err, errsz, "%s: file too large (over %zu bytes)", path, max);
+                free(buf);
+                close(fd);
+                return NULL;
+            }
             size_t nc = cap * 2 > max + 1 ? max + 1 : cap * 2;
             char *nb = realloc(buf, nc);
             if (!nb) { free(buf); close(fd); snprintf(err, errsz, "%s: out of memory", path); return NULL; }

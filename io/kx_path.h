@@ -25,7 +25,7 @@ int kx_path_fmt(char *buf, size_t bufsz, char *err, size_t errsz, const char *fm
 
 /* Opens path read-only (O_CLOEXEC, not blocking on a FIFO) and refuses a
 ** directory or any other non-regular file.  what names the file's role in
-** the message ("the session script").  Returns the descriptor (blocking
+** the message ("the session script"; NULL: none).  Returns the descriptor (blocking
 ** again) with *st filled, or -1 with "PATH: reason" in err. */
 int kx_open_regular(const char *path, const char *what, struct stat *st, char *err,
                     size_t errsz);

@@ -646,73 +646,16 @@ int kx_yaml_load_buffer(const char *buf, size_t len, const char *name,
 
 int kx_yaml_load_file(const char *path, kx_yaml_doc *doc, char *err, size_t errsz)
 {
-    struct stat st;
     char *buf;
-    size_t len = 0, cap;
-    int fd, rc;
+    size_t len = 0;
+    int rc;
     if (doc)
         memset(doc, 0, sizeof *doc);
     if (!path || !path[0])
         return fail(err, errsz, "<input>", 0, 0, NULL, "no file name given");
-    {
-        char why[512];
-        fd = kx_open_regular(path, "a YAML file", &st, why, sizeof why);
-        if (fd < 0) {
-            size_t n = strlen(path);
-            const char *w = strncmp(why, path, n) == 0 && why[n] == ':' ? why + n + 2 : why;
-            return fail(err, errsz, path, 0, 0, NULL, "%s", w);
-        }
-    }
-    if (S_ISREG(st.st_mode) && (uintmax_t)st.st_size > KX_YAML_MAX_BYTES) {
-        close(fd);
-        return fail(err, errsz, path, 0, 0, NULL, "file too large (%jd bytes, limit %u)",
-                    (intmax_t)st.st_size, (unsigned)KX_YAML_MAX_BYTES);
-    }
-    cap = S_ISREG(st.st_mode) ? (size_t)st.st_size + 1 : 65536;
-    buf = malloc(cap);
-    if (!buf) {
-        close(fd);
-        return fail(err, errsz, path, 0, 0, NULL, "out of memory");
-    }
-    for (;;) {
-        ssize_t r;
-        if (len == cap) {
-            char *nb;
-            if (cap > KX_YAML_MAX_BYTES) {
-                free(buf);
-                close(fd);
-                return fail(err, errsz, path, 0, 0, NULL,
-                            "file too large (over %u bytes)", (unsigned)KX_YAML_MAX_BYTES);
-            }
-            cap = 2 * cap > (size_t)KX_YAML_MAX_BYTES + 1 ? (size_t)KX_YAML_MAX_BYTES + 1
-                                                          : 2 * cap;
-            nb = realloc(buf, cap);
-            if (!nb) {
-                free(buf);
-                close(fd);
-                return fail(err, errsz, path, 0, 0, NULL, "out of memory");
-            }
-            buf = nb;
-        }
-        r = read(fd, buf + len, cap - len);
-        if (r < 0) {
-            int e = errno;
-            if (e == EINTR)
-                continue;
-            free(buf);
-            close(fd);
-            return fail(err, errsz, path, 0, 0, NULL, "cannot read: %s", strerror(e));
-        }
-        if (r == 0)
-            break;
-        len += (size_t)r;
-    }
-    close(fd);
-    if (len > KX_YAML_MAX_BYTES) {
-        free(buf);
-        return fail(err, errsz, path, 0, 0, NULL, "file too large (over %u bytes)",
-                    (unsigned)KX_YAML_MAX_BYTES);
-    }
+    buf = kx_read_regular(path, "a YAML file", KX_YAML_MAX_BYTES, &len, err, errsz);
+    if (!buf)
+        return -1;
     rc = kx_yaml_load_buffer(buf, len, path, doc, err, errsz);
     free(buf);
     return rc;

@@ -1,6 +1,6 @@
 /*
-** kx_compare — compares a run directory with a golden log, and writes
-** golden logs.
+** kx_compare — compares a run directory with a golden log (written by
+** kx_golden).
 **
 ** A golden log (tests/golden/NAME/) is a run directory cut down:
 **   samples.csv  the run's header and every Nth row (plus the last), copied
@@ -110,25 +110,6 @@ void kx_compare_report_free(kx_compare_report *rep);
 void kx_compare_print(FILE *f, const kx_run_data *run, const kx_run_data *golden,
                       const kx_compare_report *rep);
 
-/*
-** Writes the golden log of the run in run_dir into golden_dir (created if
-** missing; its three files replaced): every `every`-th sample row and the
-** last.  Returns 0, or -1 with the reason.  golden_dir must pass
-** kx_golden_target_check first (checked here; nothing is written otherwise).
-*/
-/*
-** How a golden folder is recognised (issue 10, item 1: a golden is never
-** written into a run directory or any other folder):
-**   - a path that does not exist (a new golden folder), or
-**   - an existing directory holding nothing but samples.csv, events.csv,
-**     run.json (and ".NAME.XXXXXX" temporaries of an interrupted write),
-**     whose run.json, if present, is a golden's: a JSON object with a
-**     "golden" object carrying "every" (a run's run.json never has one).
-** Returns 0 when golden_dir may be written, else -1 with the reason.
-*/
-int kx_golden_target_check(const char *golden_dir, char *err, size_t errsz);
-
-int kx_golden_write(const char *run_dir, const char *golden_dir, int every,
-                    char *err, size_t errsz);
+/* Golden logs are written by kx_golden.h. */
 
 #endif

@@ -768,41 +768,15 @@ int kx_script_load_buffer(const char *buf, size_t len, const char *name,
 static int load_path(const char *path, const kx_model_spec *spec, int max_errors,
                      int *nerrors, kx_script *out, char *err, size_t errsz)
 {
-    struct stat st;
     char dir[KX_PATH_MAX], *buf;
     size_t len = 0;
-    ssize_t r;
-    int fd, rc;
+    int rc;
 
     memset(out, 0, sizeof *out);
-    fd = kx_open_regular(path, "a session script (YAML file)", &st, err, errsz);
-    if (fd < 0)
+    buf = kx_read_regular(path, "a session script (YAML file)", KX_YAML_MAX_BYTES, &len,
+                          err, errsz);
+    if (!buf)
         return -1;
-    if ((unsigned long long)st.st_size > KX_YAML_MAX_BYTES) {
-        snprintf(err, errsz, "%s: file too large (%lld bytes, at most %u)", path,
-                 (long long)st.st_size, KX_YAML_MAX_BYTES);
-        close(fd);
-        return -1;
-    }
-    buf = malloc((size_t)st.st_size + 1);
-    if (!buf) {
-        snprintf(err, errsz, "%s: out of memory", path);
-        close(fd);
-        return -1;
-    }
-    while (len < (size_t)st.st_size &&
-           (r = read(fd, buf + len, (size_t)st.st_size - len)) != 0) {
-        if (r < 0) {
-            if (errno == EINTR)
-                continue;
-            snprintf(err, errsz, "%s: read error: %s", path, strerror(errno));
-            free(buf);
-            close(fd);
-            return -1;
-        }
-        len += (size_t)r;
-    }
-    close(fd);
 
     if (folder_of(path, dir, sizeof dir) != 0) {
         free(buf);

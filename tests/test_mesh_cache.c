@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "kx_mesh.h"
+#include "kx_file.h"
 #include "kx_mesh_cache.h"
 #include "kx_mesh_load.h"
 #include "kx_test.h"
@@ -75,9 +76,9 @@ static void test_hit_miss_corrupt(void)
     const char *path = KX_ASSET_DIR "/meshes/rod.obj";
     kx_mesh ref, m;
     CHECK(kx_mesh_load(path, 1e-3, &ref, err, sizeof err) == 0);
-    void *data;
+    char *data;
     size_t len;
-    CHECK(kx_mesh_read_file(path, &data, &len, err, sizeof err) == 0);
+    CHECK(kx_file_read_all(path, KX_MESH_FILE_MAX, &data, &len, err, sizeof err) == 0);
     CHECK(kx_mesh_cache_dir(cdir, sizeof cdir) == 0);
     CHECK(strncmp(cdir, tmpdir, strlen(tmpdir)) == 0);
     CHECK(kx_mesh_cache_entry_path(path, data, len, 1e-3, entry, sizeof entry) == 0);
