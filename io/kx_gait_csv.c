@@ -3,6 +3,7 @@
 */
 #define _POSIX_C_SOURCE 200809L
 #include "kx_gait_csv.h"
+#include "kx_base.h"
 #include "kx_path.h"
 
 #include <errno.h>
@@ -14,16 +15,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-static int fail(char *err, size_t errsz, const char *fmt, ...)
-{
-    if (err && errsz) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return -1;
-}
+#define fail kx_fail       /* kx_base.h: the one formatter */
 
 typedef struct reader {
     FILE *f;

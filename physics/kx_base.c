@@ -1,6 +1,8 @@
 #include "kx_base.h"
 
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <stddef.h>
 #include <string.h>
 
@@ -10,6 +12,17 @@ int kx_camera_parse(const char *name)
 {
     for (int i = 0; name && i < KX_NCAM; i++)
         if (!strcmp(name, kx_camera_name[i])) return i;
+    return -1;
+}
+
+int kx_fail(char *err, size_t errsz, const char *fmt, ...)
+{
+    if (err && errsz) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err, errsz, fmt, ap);
+        va_end(ap);
+    }
     return -1;
 }
 

@@ -7,6 +7,8 @@
 #ifndef KX_BASE_H
 #define KX_BASE_H
 
+#include <stddef.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -25,6 +27,23 @@ enum kx_camera { KX_CAM_SIDE, KX_CAM_FRONT, KX_CAM_THREE_QUARTER, KX_NCAM };
 extern const char *const kx_camera_name[KX_NCAM];   /* "side", "front", "three-quarter" */
 /* Camera id by name, or -1. */
 int kx_camera_parse(const char *name);
+
+/* The one message formatter of fallible functions: printf into err (errsz
+** bytes; err NULL or errsz 0: nothing written); returns -1, so that
+** "return kx_fail(err, errsz, ...);" reports and fails in one statement. */
+int kx_fail(char *err, size_t errsz, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* The quintic smoothstep 10x^3 - 15x^4 + 6x^5 (0 at 0, 1 at 1, first and
+** second derivatives 0 at both ends); not clamped: x in [0, 1].  Inline:
+** the motion law evaluates it every step. */
+static inline double kx_smoothstep5(double x)
+{
+    return x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+}
 
 /* An angle wrapped into (-pi, pi], rad (a non-finite angle unchanged). */
 double kx_wrap_angle(double a);

@@ -3,6 +3,7 @@
 ** Fourier series (see kx_gait.h).
 */
 #include "kx_gait.h"
+#include "kx_base.h"
 
 #include <float.h>
 #include <math.h>
@@ -13,16 +14,7 @@
 #define KX_GAIT_PI 3.14159265358979323846
 #define DEG2RAD (KX_GAIT_PI / 180.0)
 
-static int fail(char *err, size_t errsz, const char *fmt, ...)
-{
-    if (err && errsz) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return -1;
-}
+#define fail kx_fail       /* kx_base.h: the one formatter */
 
 double kx_gait_seg_len(const kx_gait_curve *c, int seg)
 {

@@ -2,6 +2,7 @@
 ** kx_patient — the patient's knee torques (see kx_patient.h).
 */
 #include "kx_patient.h"
+#include "kx_base.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -30,12 +31,12 @@ double kx_patient_riener(double knee, double hip, double ankle)
          - 4.820 + exp(2.220 - 0.150 * k);
 }
 
-/* Quintic smoothstep, as in kx_motion. */
+/* The quintic smoothstep (kx_base), clamped to [0, 1]. */
 static double smooth(double x)
 {
     if (x <= 0) return 0;
     if (x >= 1) return 1;
-    return x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+    return kx_smoothstep5(x);
 }
 
 void kx_patient_values(const kx_patient_spec *p, double t, double v[KX_PAT_NCHAN])

@@ -2,6 +2,7 @@
 ** kx_motion — the session's C2 knee motion law (see kx_motion.h).
 */
 #include "kx_motion.h"
+#include "kx_base.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -57,20 +58,11 @@ struct kx_motion {
     unsigned long rev;      /* counts calls that may rewrite the schedule */
 };
 
-static int fail(char *err, size_t errsz, const char *fmt, ...)
-{
-    if (err && errsz) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return -1;
-}
+#define fail kx_fail       /* kx_base.h: the one formatter */
 
 /* ---- the quintic smoothstep ---- */
 
-static double sm(double x)   { return x * x * x * (10.0 + x * (-15.0 + 6.0 * x)); }
+static double sm(double x)   { return kx_smoothstep5(x); }
 static double sm1(double x)  { double q = x * (1.0 - x); return 30.0 * q * q; }
 static double sm2(double x)  { return x * (60.0 + x * (-180.0 + 120.0 * x)); }
 static double smi(double x)  { double x2 = x * x; return x2 * x2 * (2.5 + x * (-3.0 + x)); }
