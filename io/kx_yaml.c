@@ -1207,20 +1207,30 @@ int kx_yaml_vector(const kx_yaml_node *node, const char *name, size_t n,
     return 0;
 }
 
+/* A getter's key in map: 1 when it is absent and a default applies (map a
+** mapping), 0 with *v its value, -1 with the message (a required key
+** missing, map not a mapping). */
+static int lookup(const kx_yaml_node *map, const char *key, int have_default,
+                  const kx_yaml_node **v, char *err, size_t errsz)
+{
+    *v = NULL;
+    if (have_default && map && map->kind == KX_YAML_MAPPING && !kx_yaml_map_find(map, key))
+        return 1;
+    *v = need(map, key, err, errsz);
+    return *v ? 0 : -1;
+}
+
 int kx_yaml_get_number_b(const kx_yaml_node *map, const char *key, double lo, double hi,
                          int bounds, int have_default, double def, double *out,
                          char *err, size_t errsz)
 {
     const kx_yaml_node *v;
-    if (have_default && map && map->kind == KX_YAML_MAPPING &&
-        !kx_yaml_map_find(map, key)) {
+    int k = lookup(map, key, have_default, &v, err, errsz);
+    if (k > 0) {
         *out = def;
         return 0;
     }
-    v = need(map, key, err, errsz);
-    if (!v)
-        return -1;
-    return kx_yaml_number_b(v, NULL, lo, hi, bounds, out, err, errsz);
+    return k < 0 ? -1 : kx_yaml_number_b(v, NULL, lo, hi, bounds, out, err, errsz);
 }
 
 int kx_yaml_get_number(const kx_yaml_node *map, const char *key, double lo, double hi,
@@ -1235,30 +1245,24 @@ int kx_yaml_get_int(const kx_yaml_node *map, const char *key, long lo, long hi,
                     int have_default, long def, long *out, char *err, size_t errsz)
 {
     const kx_yaml_node *v;
-    if (have_default && map && map->kind == KX_YAML_MAPPING &&
-        !kx_yaml_map_find(map, key)) {
+    int k = lookup(map, key, have_default, &v, err, errsz);
+    if (k > 0) {
         *out = def;
         return 0;
     }
-    v = need(map, key, err, errsz);
-    if (!v)
-        return -1;
-    return kx_yaml_int(v, NULL, lo, hi, out, err, errsz);
+    return k < 0 ? -1 : kx_yaml_int(v, NULL, lo, hi, out, err, errsz);
 }
 
 int kx_yaml_get_bool(const kx_yaml_node *map, const char *key,
                      int have_default, int def, int *out, char *err, size_t errsz)
 {
     const kx_yaml_node *v;
-    if (have_default && map && map->kind == KX_YAML_MAPPING &&
-        !kx_yaml_map_find(map, key)) {
+    int k = lookup(map, key, have_default, &v, err, errsz);
+    if (k > 0) {
         *out = def ? 1 : 0;
         return 0;
     }
-    v = need(map, key, err, errsz);
-    if (!v)
-        return -1;
-    return kx_yaml_bool(v, NULL, out, err, errsz);
+    return k < 0 ? -1 : kx_yaml_bool(v, NULL, out, err, errsz);
 }
 
 int kx_yaml_get_string(const kx_yaml_node *map, const char *key, size_t maxlen,
@@ -1266,7 +1270,8 @@ int kx_yaml_get_string(const kx_yaml_node *map, const char *key, size_t maxlen,
                        char *err, size_t errsz)
 {
     const kx_yaml_node *v;
-    if (def && map && map->kind == KX_YAML_MAPPING && !kx_yaml_map_find(map, key)) {
+    int k = lookup(map, key, def != NULL, &v, err, errsz);
+    if (k > 0) {
         size_t n = strlen(def);
         if (!buf || n >= bufsz) {
             char pbuf[512];
@@ -1276,10 +1281,7 @@ int kx_yaml_get_string(const kx_yaml_node *map, const char *key, size_t maxlen,
         memcpy(buf, def, n + 1);
         return 0;
     }
-    v = need(map, key, err, errsz);
-    if (!v)
-        return -1;
-    return kx_yaml_string(v, NULL, maxlen, buf, bufsz, err, errsz);
+    return k < 0 ? -1 : kx_yaml_string(v, NULL, maxlen, buf, bufsz, err, errsz);
 }
 
 int kx_yaml_get_range(const kx_yaml_node *map, const char *key, double lo, double hi,

@@ -709,6 +709,30 @@ static int run_gnuplot(const char *prog, const char *script, const volatile int 
     return -1;
 }
 
+/* The next figure's file name (out_dir/NAME.EXT, into res->files) and its
+** temporary beside it (made by mkstemp, into tmpf[*ntmp], counted).  0; 1
+** when a path is too long; 2 when the temporary cannot be made. */
+static int figure_files(kx_plot_result *res, char (*tmpf)[KX_PATH_MAX], int *ntmp,
+                        const char *out_dir, const char *name, const char *ext,
+                        char *err, size_t errsz)
+{
+    char *path = res->files[res->nfiles++];
+    if (kx_path_fmt(path, sizeof res->files[0], err, errsz, "%s/%s.%s", out_dir, name,
+                    ext) != 0 ||
+        kx_path_fmt(tmpf[*ntmp], KX_PATH_MAX, err, errsz, "%s/.%s.%s.XXXXXX", out_dir,
+                    name, ext) != 0)
+        return 1;
+    int tfd = mkstemp(tmpf[*ntmp]);
+    if (tfd < 0) {
+        snprintf(err, errsz, "%s: cannot write a temporary file there: %s", out_dir,
+                 strerror(errno));
+        return 2;
+    }
+    close(tfd);
+    (*ntmp)++;
+    return 0;
+}
+
 int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts *opts,
                   kx_plot_result *res, int *why, char *err, size_t errsz)
 {
@@ -859,27 +883,14 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
                     "rgb '#FFFFFF' linewidth 1\n", o.width, o.height, font);
         for (int g = 0; g < NFIG; g++) {
             if (res->nfiles >= (int)(sizeof res->files / sizeof res->files[0])) break;
-            char *path = res->files[res->nfiles++];
-            const char *ext = bit == KX_PLOT_PNG ? "png" : "svg";
-            if (kx_path_fmt(path, sizeof res->files[0], err, errsz, "%s/%s.%s", out_dir,
-                            figs[g].name, ext) != 0 ||
-                kx_path_fmt(tmpf[ntmp], sizeof tmpf[0], err, errsz, "%s/.%s.%s.XXXXXX",
-                            out_dir, figs[g].name, ext) != 0) {
+            int rc = figure_files(res, tmpf, &ntmp, out_dir, figs[g].name,
+                                  bit == KX_PLOT_PNG ? "png" : "svg", err, errsz);
+            if (rc != 0) {
                 fclose(f);
                 PLOT_CLEANUP();
-                *why = KX_PLOT_FAIL_DATA;
+                if (rc == 1) *why = KX_PLOT_FAIL_DATA;
                 return -1;
             }
-            int tfd = mkstemp(tmpf[ntmp]);
-            if (tfd < 0) {
-                snprintf(err, errsz, "%s: cannot write a temporary file there: %s", out_dir,
-                         strerror(errno));
-                fclose(f);
-                PLOT_CLEANUP();
-                return -1;
-            }
-            close(tfd);
-            ntmp++;
             if (write_figure(f, d, g, tmpf[ntmp - 1], &L, &m, td, t0, t1) != 0) {
                 fclose(f);
                 PLOT_CLEANUP();
@@ -889,27 +900,14 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
             }
         }
         if (have_cycles && res->nfiles < (int)(sizeof res->files / sizeof res->files[0])) {
-            char *path = res->files[res->nfiles++];
-            const char *ext = bit == KX_PLOT_PNG ? "png" : "svg";
-            if (kx_path_fmt(path, sizeof res->files[0], err, errsz, "%s/cycles.%s", out_dir,
-                            ext) != 0 ||
-                kx_path_fmt(tmpf[ntmp], sizeof tmpf[0], err, errsz, "%s/.cycles.%s.XXXXXX",
-                            out_dir, ext) != 0) {
+            int rc = figure_files(res, tmpf, &ntmp, out_dir, "cycles",
+                                  bit == KX_PLOT_PNG ? "png" : "svg", err, errsz);
+            if (rc != 0) {
                 fclose(f);
                 PLOT_CLEANUP();
-                *why = KX_PLOT_FAIL_DATA;
+                if (rc == 1) *why = KX_PLOT_FAIL_DATA;
                 return -1;
             }
-            int tfd = mkstemp(tmpf[ntmp]);
-            if (tfd < 0) {
-                snprintf(err, errsz, "%s: cannot write a temporary file there: %s", out_dir,
-                         strerror(errno));
-                fclose(f);
-                PLOT_CLEANUP();
-                return -1;
-            }
-            close(tfd);
-            ntmp++;
             write_cycles_figure(f, d, tmpf[ntmp - 1], &L, nph, ncyc);
         }
     }
