@@ -1,4 +1,5 @@
 #include "kx_report.h"
+#include "kx_runs.h"
 #include "kx_clock.h"
 #include "kx_cycles.h"
 #include "kx_html.h"
@@ -1220,22 +1221,17 @@ int kx_report_patient(const char *id, const char *runs_dir, const char *out_path
     memset(st, 0, sizeof *st);
     *why = KX_REPORT_FAIL_DATA;
     double t0 = kx_clock_s();
-    DIR *dd = opendir(runs_dir);
-    if (!dd) { snprintf(err, errsz, "%s: %s", runs_dir, strerror(errno)); return -1; }
+    kx_run_list runs;           /* the latest link skipped: each run once */
+    if (kx_runs_list(runs_dir, &runs, err, errsz) != 0) return -1;
     prun *P = NULL;
     int n = 0, cap = 0;
-    struct dirent *de;
-    int failed = 0;             /* a path too long, a run.json that is no regular file */
-    while ((de = readdir(dd)) != NULL) {
-        if (de->d_name[0] == '.') continue;
+    int failed = 0;             /* a run.json that is no regular file */
+    for (int r = 0; r < runs.n; r++) {
         char path[KX_PATH_MAX];
-        struct stat sb;
-        if (kx_path_fmt(path, sizeof path, err, errsz, "%s/%s/run.json", runs_dir,
-                        de->d_name) != 0) {
+        if (kx_path_fmt(path, sizeof path, err, errsz, "%s/run.json", runs.dir[r]) != 0) {
             failed = 1;
             break;
         }
-        if (stat(path, &sb) != 0) continue;     /* not a run directory */
         /* a FIFO or a device named run.json is refused, never read */
         char *text = kx_read_regular(path, "a run.json", (size_t)64 << 20, NULL, err, errsz);
         if (!text) {
@@ -1252,18 +1248,13 @@ int kx_report_patient(const char *id, const char *runs_dir, const char *out_path
             if (!q) { cJSON_Delete(j); break; }
             P = q;
         }
-        if (kx_path_fmt(P[n].dir, sizeof P[n].dir, err, errsz, "%s/%s", runs_dir,
-                        de->d_name) != 0) {
-            cJSON_Delete(j);
-            failed = 1;
-            break;
-        }
+        snprintf(P[n].dir, sizeof P[n].dir, "%s", runs.dir[r]);
         snprintf(P[n].started, sizeof P[n].started, "%s",
                  jstr(j, "started_utc", jstr(j, "written_utc", "")));
         P[n].json = j;
         n++;
     }
-    closedir(dd);
+    kx_runs_free(&runs);
     if (failed) {
         for (int i = 0; i < n; i++) cJSON_Delete(P[i].json);
         free(P);

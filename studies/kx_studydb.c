@@ -2,6 +2,8 @@
 ** kx_studydb — the study folder and study.sqlite (see kx_studydb.h).
 */
 #include "kx_studydb.h"
+#include "kx_runs.h"
+#include "kx_path.h"
 #include "kx_latest.h"
 #include "kx_sha256.h"
 
@@ -452,21 +454,19 @@ static char *read_small(const char *path, size_t max)
 ** directory itself is recorded. */
 static int newest_run(const char *vdir, char *buf, size_t bufsz)
 {
-    DIR *dd = opendir(vdir);
-    if (!dd) return -1;
-    struct dirent *e;
-    char best[512] = "";
-    while ((e = readdir(dd))) {
-        if (e->d_name[0] == '.' || kx_latest_is_link(e->d_name)) continue;
-        char p[4096];
+    char err[256];
+    kx_run_list runs;
+    if (kx_runs_list(vdir, &runs, err, sizeof err) != 0) return -1;
+    int rc = -1;
+    for (int i = runs.n - 1; i >= 0 && rc != 0; i--) {
+        char p[KX_PATH_MAX];
         struct stat sb;
-        if (snprintf(p, sizeof p, "%s/%s/run.json", vdir, e->d_name) >= (int)sizeof p) continue;
-        if (stat(p, &sb) == 0 && S_ISREG(sb.st_mode) && strcmp(e->d_name, best) > 0)
-            snprintf(best, sizeof best, "%s", e->d_name);
+        if (kx_path_fmt(p, sizeof p, err, sizeof err, "%s/run.json", runs.dir[i]) == 0 &&
+            stat(p, &sb) == 0 && S_ISREG(sb.st_mode))
+            rc = snprintf(buf, bufsz, "%s", runs.dir[i]) < (int)bufsz ? 0 : -1;
     }
-    closedir(dd);
-    if (!best[0]) return -1;
-    return snprintf(buf, bufsz, "%s/%s", vdir, best) < (int)bufsz ? 0 : -1;
+    kx_runs_free(&runs);
+    return rc;
 }
 
 static const char *jstr(const cJSON *o, const char *k)
