@@ -34,7 +34,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     reader r = { data, size, 0 };
     uint8_t hdr[3];
     take(&r, hdr, 3);
-    kx_mesh m = { hdr[0], hdr[1], NULL, NULL };
+    kx_mesh m = { hdr[0], hdr[1], NULL, NULL, 0 };
     int raw_v = hdr[2] & 1, raw_i = hdr[2] & 2, override = hdr[2] & 4;
     m.vert = malloc(sizeof(double) * 3 * (m.nvert ? m.nvert : 1));
     m.tri = malloc(sizeof(int) * 3 * (m.ntri ? m.ntri : 1));

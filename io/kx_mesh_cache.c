@@ -130,6 +130,7 @@ static int entry_parse(const char *b, size_t n, const char key[65], kx_mesh *out
         if (m.tri[i] < 0 || m.tri[i] >= nv) { kx_mesh_free(&m); return -1; }
     for (int i = 0; i < 3 * nv; i++)
         if (!isfinite(m.vert[i])) { kx_mesh_free(&m); return -1; }
+    m.closed = 1;            /* stored only after kx_mesh_check passed */
     *out = m;
     return 0;
 }

@@ -200,6 +200,8 @@ int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
         if (kx_mesh_check(&m, why, sizeof why) != 0) {
             snprintf(err, errsz, "%s: %s", path, why);
             rc = -1;
+        } else {
+            m.closed = 1;
         }
     }
     if (rc != 0) {

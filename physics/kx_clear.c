@@ -65,11 +65,19 @@ static void to_thigh(const kx_frame_state *f, double x, double y, double out[2])
     out[1] = f->p[1] + s * x + c * y;
 }
 
-int kx_clear_outline(const kx_model *m, const kx_pose *p, int body, kx_capsule out[2])
+/* The extents of every element's mesh (pose-independent: computed once
+** per check, not once per pose). */
+typedef struct ext { double lo[KX_NBODY][2], hi[KX_NBODY][2]; } ext;
+
+static void all_extents(const kx_model *m, ext *x)
 {
-    if (body < 1 || body >= KX_NBODY || m->mesh[body].nvert <= 0) return 0;
-    double lo[2], hi[2];
-    extents(&m->mesh[body], lo, hi);
+    for (int b = 1; b < KX_NBODY; b++)
+        if (m->mesh[b].nvert > 0) extents(&m->mesh[b], x->lo[b], x->hi[b]);
+}
+
+static int outline(const kx_model *m, const kx_pose *p, int body, const double lo[2],
+                   const double hi[2], kx_capsule out[2])
+{
     if (body == 5) {
         /* the triangle E, D, F as its two arms from E; the plate's
         ** half-width is the extent on the side away from F */
@@ -95,6 +103,14 @@ int kx_clear_outline(const kx_model *m, const kx_pose *p, int body, kx_capsule o
     return 1;
 }
 
+int kx_clear_outline(const kx_model *m, const kx_pose *p, int body, kx_capsule out[2])
+{
+    if (body < 1 || body >= KX_NBODY || m->mesh[body].nvert <= 0) return 0;
+    double lo[2], hi[2];
+    extents(&m->mesh[body], lo, hi);
+    return outline(m, p, body, lo, hi, out);
+}
+
 int kx_clear_pair(int a, int b)
 {
     if (a == b || a <= 0 || b <= 0 || a >= KX_NBODY || b >= KX_NBODY) return 0;
@@ -106,11 +122,12 @@ int kx_clear_pair(int a, int b)
     return 1;
 }
 
-double kx_clear_pose(const kx_model *m, const kx_pose *p, int *ba, int *bb)
+static double pose_clear(const kx_model *m, const kx_pose *p, const ext *x, int *ba, int *bb)
 {
     kx_capsule c[KX_NBODY][2];
     int n[KX_NBODY] = { 0 };
-    for (int b = 1; b < KX_NBODY; b++) n[b] = kx_clear_outline(m, p, b, c[b]);
+    for (int b = 1; b < KX_NBODY; b++)
+        if (m->mesh[b].nvert > 0) n[b] = outline(m, p, b, x->lo[b], x->hi[b], c[b]);
     double best = INFINITY;
     for (int a = 1; a < KX_NBODY; a++)
         for (int b = a + 1; b < KX_NBODY; b++) {
@@ -128,6 +145,13 @@ double kx_clear_pose(const kx_model *m, const kx_pose *p, int *ba, int *bb)
     return best;
 }
 
+double kx_clear_pose(const kx_model *m, const kx_pose *p, int *ba, int *bb)
+{
+    ext x;
+    all_extents(m, &x);
+    return pose_clear(m, p, &x, ba, bb);
+}
+
 int kx_clear_check(const kx_model *m, double knee_lo, double knee_hi, double step,
                    kx_clear_result *res, char *err, size_t errsz)
 {
@@ -140,6 +164,8 @@ int kx_clear_check(const kx_model *m, double knee_lo, double knee_hi, double ste
     if (nstep < 1) nstep = 1;
     double q[KX_NQ];
     const double *guess = NULL;
+    ext x;
+    all_extents(m, &x);
     for (int i = 0; i <= nstep; i++) {
         double th = knee_lo + (knee_hi - knee_lo) * i / nstep;
         kx_pose p;
@@ -148,7 +174,7 @@ int kx_clear_check(const kx_model *m, double knee_lo, double knee_hi, double ste
         for (int k = 0; k < KX_NQ; k++) q[k] = p.q[k];
         guess = q;
         int a = 0, b = 0;
-        double d = kx_clear_pose(m, &p, &a, &b);
+        double d = pose_clear(m, &p, &x, &a, &b);
         r.poses++;
         if (d < r.clearance) {
             r.clearance = d;

@@ -34,6 +34,7 @@ int kx_mesh_copy(kx_mesh *dst, const kx_mesh *src, char *err, size_t errsz)
     dst->ntri = src->ntri;
     dst->vert = v;
     dst->tri = t;
+    dst->closed = src->closed;
     return 0;
 }
 
@@ -100,6 +101,52 @@ static void bbox_centre(const kx_mesh *m, double ref[3])
     }
 }
 
+/* Each undirected edge used exactly twice, once in each direction (closed
+** and consistently oriented); 0, or -1 with the message. */
+static int edge_test(const kx_mesh *m, char *err, size_t errsz)
+{
+    size_t ne = (size_t)m->ntri * 3;
+    kx_edge *e = malloc(ne * sizeof *e);
+    if (!e) {
+        snprintf(err, errsz, "mesh check: out of memory (%d triangles)", m->ntri);
+        return -1;
+    }
+    for (int i = 0; i < m->ntri; i++)
+        for (int k = 0; k < 3; k++) {
+            int p = m->tri[3 * i + k], q = m->tri[3 * i + (k + 1) % 3];
+            kx_edge *x = e + 3 * (size_t)i + k;
+            x->lo = p < q ? p : q;
+            x->hi = p < q ? q : p;
+            x->forward = p < q;
+            x->tri = i;
+        }
+    qsort(e, ne, sizeof *e, edge_cmp);
+    int rc = 0;
+    for (size_t i = 0; i < ne && rc == 0; ) {
+        size_t j = i;
+        while (j < ne && e[j].lo == e[i].lo && e[j].hi == e[i].hi) j++;
+        size_t uses = j - i;
+        if (uses == 1) {
+            snprintf(err, errsz, "mesh is not closed: edge %d-%d is used by 1 "
+                     "triangle (triangle %d)", e[i].lo, e[i].hi, e[i].tri);
+            rc = -1;
+        } else if (uses > 2) {
+            snprintf(err, errsz, "mesh is not a manifold: edge %d-%d is used by %zu "
+                     "triangles (%d, %d, %d%s)", e[i].lo, e[i].hi, uses, e[i].tri,
+                     e[i + 1].tri, e[i + 2].tri, uses > 3 ? ", ..." : "");
+            rc = -1;
+        } else if (e[i].forward == e[i + 1].forward) {
+            snprintf(err, errsz, "mesh is not consistently oriented: triangles %d "
+                     "and %d both run edge %d-%d the same way (a flipped triangle?)",
+                     e[i].tri, e[i + 1].tri, e[i].lo, e[i].hi);
+            rc = -1;
+        }
+        i = j;
+    }
+    free(e);
+    return rc;
+}
+
 int kx_mesh_check(const kx_mesh *m, char *err, size_t errsz)
 {
     if (m->nvert <= 0 || m->ntri <= 0 || !m->vert || !m->tri) {
@@ -155,46 +202,9 @@ int kx_mesh_check(const kx_mesh *m, char *err, size_t errsz)
     }
 
     /* Closed and consistently oriented: each undirected edge exactly twice,
-    ** once in each direction. */
-    size_t ne = (size_t)m->ntri * 3;
-    kx_edge *e = malloc(ne * sizeof *e);
-    if (!e) {
-        snprintf(err, errsz, "mesh check: out of memory (%d triangles)", m->ntri);
-        return -1;
-    }
-    for (int i = 0; i < m->ntri; i++)
-        for (int k = 0; k < 3; k++) {
-            int p = m->tri[3 * i + k], q = m->tri[3 * i + (k + 1) % 3];
-            kx_edge *x = e + 3 * (size_t)i + k;
-            x->lo = p < q ? p : q;
-            x->hi = p < q ? q : p;
-            x->forward = p < q;
-            x->tri = i;
-        }
-    qsort(e, ne, sizeof *e, edge_cmp);
-    int rc = 0;
-    for (size_t i = 0; i < ne && rc == 0; ) {
-        size_t j = i;
-        while (j < ne && e[j].lo == e[i].lo && e[j].hi == e[i].hi) j++;
-        size_t uses = j - i;
-        if (uses == 1) {
-            snprintf(err, errsz, "mesh is not closed: edge %d-%d is used by 1 "
-                     "triangle (triangle %d)", e[i].lo, e[i].hi, e[i].tri);
-            rc = -1;
-        } else if (uses > 2) {
-            snprintf(err, errsz, "mesh is not a manifold: edge %d-%d is used by %zu "
-                     "triangles (%d, %d, %d%s)", e[i].lo, e[i].hi, uses, e[i].tri,
-                     e[i + 1].tri, e[i + 2].tri, uses > 3 ? ", ..." : "");
-            rc = -1;
-        } else if (e[i].forward == e[i + 1].forward) {
-            snprintf(err, errsz, "mesh is not consistently oriented: triangles %d "
-                     "and %d both run edge %d-%d the same way (a flipped triangle?)",
-                     e[i].tri, e[i + 1].tri, e[i].lo, e[i].hi);
-            rc = -1;
-        }
-        i = j;
-    }
-    free(e);
+    ** once in each direction.  A property of the triangles alone, so tested
+    ** once per mesh (m->closed): the sort is most of the check's cost. */
+    int rc = m->closed ? 0 : edge_test(m, err, errsz);
     if (rc != 0) return rc;
 
     double ref[3];

@@ -13,6 +13,11 @@ typedef struct kx_mesh {
     int ntri;           /* number of triangles */
     double *vert;       /* vertex positions, m (nvert x 3) */
     int *tri;           /* vertex indices, counter-clockwise seen from outside (ntri x 3) */
+    int closed;         /* 1: these triangles passed kx_mesh_check's edge test (closed,
+                        ** consistently oriented; set by the loaders, kept by copy and
+                        ** stretch, which move vertices only; whoever edits tri sets
+                        ** it to 0); 0: not yet tested.  Zero-initialise a kx_mesh
+                        ** filled by hand */
 } kx_mesh;
 
 /* Mass properties of a solid body, in the frame of its mesh. */
@@ -37,7 +42,8 @@ void kx_mesh_free(kx_mesh *m);
 ** triangles with opposite orientation (closed, consistently oriented), no
 ** degenerate triangle (area below 1e-14 m^2), a volume of at least
 ** KX_MESH_MIN_VOLUME, finite coordinates.  Self-intersection is not
-** detected.  Returns 0, or -1 with the reason in err.
+** detected.  The edge test is skipped when m->closed says it passed for
+** these triangles already.  Returns 0, or -1 with the reason in err.
 */
 int kx_mesh_check(const kx_mesh *m, char *err, size_t errsz);
 

@@ -375,7 +375,7 @@ static int build_leg(kx_render *r)
     const kx_model *m = r->m;
     double h = m->patient.height, k = h / 1.70, gap = 0.013;
     double H[2] = { m->geom.H[0], m->geom.H[1] };
-    builder b = { { 0, 0, NULL, NULL }, 0, 0, 0 };
+    builder b = { { 0, 0, NULL, NULL, 0 }, 0, 0, 0 };
     int rc = 0;
     /* thigh: from the knee up past the hip */
     double ts[] = { 0, 0.10 * k, 0.24 * k, 0.245 * h - 0.04 * k, 0.245 * h + 0.03 * k };
@@ -576,7 +576,7 @@ int kx_render_create(int w, int h, const kx_model *m, kx_render **out,
     const char *env = getenv("KX_RENDER_MSAA");
     if (env) setup_fbo(r, atoi(env));
     for (int i = 0; i < KX_NBODY; i++) {
-        kx_mesh tib = { 0, 0, NULL, NULL };
+        kx_mesh tib = { 0, 0, NULL, NULL, 0 };
         char msg[128];
         if (i == 7) {
             if (kx_mesh_copy(&tib, &m->mesh[i], msg, sizeof msg) != 0) {

@@ -21,6 +21,7 @@ static void make_box(kx_mesh *m, const double lo[3], double a, double b, double 
         { 0, 1, 5 }, { 0, 5, 4 }, { 2, 6, 7 }, { 2, 7, 3 },   /* -y, +y */
         { 0, 4, 6 }, { 0, 6, 2 }, { 1, 3, 7 }, { 1, 7, 5 },   /* -x, +x */
     };
+    memset(m, 0, sizeof *m);
     m->nvert = 8;
     m->ntri = 12;
     m->vert = malloc(24 * sizeof *m->vert);
