@@ -69,11 +69,17 @@ target_link_libraries(kxphysics PUBLIC PkgConfig::BULLET m)
 file(GLOB KX_IO_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/io/*.c)
 add_library(kxio STATIC ${KX_IO_SRC})
 target_include_directories(kxio PUBLIC ${CMAKE_SOURCE_DIR}/io)
+# assimp is dlopen'd by the first mesh import (io/kx_mesh_load.c): only its
+# headers at build time, so a start served by the mesh cache never maps it.
+string(REGEX MATCH "^[0-9]+" KX_ASSIMP_MAJOR "${ASSIMP_VERSION}")
+target_include_directories(kxio PRIVATE ${ASSIMP_INCLUDE_DIRS})
 target_link_libraries(kxio PUBLIC kxphysics
-  PRIVATE PkgConfig::YAML PkgConfig::ASSIMP PkgConfig::PNG)
+  PRIVATE PkgConfig::YAML PkgConfig::PNG ${CMAKE_DL_LIBS})
 target_compile_definitions(kxio PUBLIC
   KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"
-  KX_VERSION="${PROJECT_VERSION}")
+  KX_VERSION="${PROJECT_VERSION}"
+  PRIVATE KX_ASSIMP_SONAME="libassimp.so.${KX_ASSIMP_MAJOR}"
+  KX_ASSIMP_VERSION="${ASSIMP_VERSION}")
 
 # sessions: scripts, checks, motion law, runner, session, live control, the
 # run directory written (kx_log, kx_runlog) and read (kx_runread).
@@ -164,7 +170,7 @@ add_library(libkneexo SHARED $<TARGET_OBJECTS:kxphysics> $<TARGET_OBJECTS:kxio>
 set_target_properties(libkneexo PROPERTIES OUTPUT_NAME kneexo LINKER_LANGUAGE CXX
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_link_libraries(libkneexo PRIVATE PkgConfig::BULLET PkgConfig::YAML
-  PkgConfig::ASSIMP PkgConfig::PNG PkgConfig::CJSON m)
+  PkgConfig::PNG PkgConfig::CJSON m ${CMAKE_DL_LIBS})
 
 # The layer a program needs: every kx_*.h it includes names its folder's
 # library (a test links only the layers it uses; kx_test.h is the tests').

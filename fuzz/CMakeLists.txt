@@ -21,10 +21,15 @@ target_compile_options(kxfz_physics PRIVATE ${KX_FZ_LIB_FLAGS})
 
 add_library(kxfz_io STATIC ${KX_IO_SRC})
 target_include_directories(kxfz_io PUBLIC ${CMAKE_SOURCE_DIR}/io)
-target_link_libraries(kxfz_io PUBLIC kxfz_physics PkgConfig::YAML PkgConfig::ASSIMP PkgConfig::PNG)
+# assimp linked here (not only dlopen'd as in kneexo): kx_fuzz_assimp.cpp
+# interposes its assertion handler; io's dlopen then finds it loaded.
+target_link_libraries(kxfz_io PUBLIC kxfz_physics PkgConfig::YAML PkgConfig::ASSIMP PkgConfig::PNG
+  ${CMAKE_DL_LIBS})
 target_compile_definitions(kxfz_io PUBLIC
   KX_ASSET_DIR="${CMAKE_SOURCE_DIR}/assets"
-  KX_VERSION="${PROJECT_VERSION}")
+  KX_VERSION="${PROJECT_VERSION}"
+  PRIVATE KX_ASSIMP_SONAME="libassimp.so.${KX_ASSIMP_MAJOR}"
+  KX_ASSIMP_VERSION="${ASSIMP_VERSION}")
 target_compile_options(kxfz_io PRIVATE ${KX_FZ_LIB_FLAGS})
 
 add_library(kxfz_sessions STATIC ${KX_SESSIONS_SRC})

@@ -2,7 +2,9 @@
 ** kx_mesh_cache — imported, checked element meshes cached by content hash.
 **
 ** Entry file: <dir>/mesh-<key>.bin, key = SHA-256 (hex) of
-** "<KX_MESH_CACHE_VERSION>; assimp M.m.r; format .<ext>; scale <%.17g>\n"
+** "<KX_MESH_CACHE_VERSION>; assimp <version built against>; format .<ext>;
+** scale <%.17g>\n" (the version pkg-config gave at build time: asking the
+** library would map it on every start, which the cache exists to avoid)
 ** followed by the file's bytes.
 ** Layout (native byte order; the cache is per machine):
 **     "KXMESHC1"           8 bytes magic
@@ -19,7 +21,6 @@
 #include "kx_mesh_load.h"
 #include "kx_sha256.h"
 
-#include <assimp/version.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -80,9 +81,8 @@ static int mesh_key(const char *path, const void *data, size_t len, double scale
     char pre[200];
     const char *dot = strrchr(path, '.'), *sl = strrchr(path, '/');
     if (!dot || (sl && dot < sl) || strlen(dot) > 16) dot = "";
-    int np = snprintf(pre, sizeof pre, "%s; assimp %u.%u.%u; format %s; scale %.17g\n",
-                      KX_MESH_CACHE_VERSION, aiGetVersionMajor(),
-                      aiGetVersionMinor(), aiGetVersionRevision(), dot, scale);
+    int np = snprintf(pre, sizeof pre, "%s; assimp %s; format %s; scale %.17g\n",
+                      KX_MESH_CACHE_VERSION, KX_ASSIMP_VERSION, dot, scale);
     size_t n = (size_t)np + len;
     char *b = malloc(n ? n : 1);
     if (!b) return -1;

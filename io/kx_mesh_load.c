@@ -1,9 +1,17 @@
 /*
 ** kx_mesh_load — element meshes from files, through assimp's C API.
+**
+** assimp is loaded at run time (dlopen of KX_ASSIMP_SONAME) by the first
+** import, not linked: a start whose meshes all come from the mesh cache
+** (kx_mesh_cache) never maps libassimp and its dependencies, whose
+** relocation alone cost about a quarter of `kneexo validate`'s
+** instructions (issue 11, item 5).
 */
+#define _GNU_SOURCE
 #include "kx_mesh_load.h"
 #include "kx_file.h"
 
+#include <dlfcn.h>
 #include <assimp/cimport.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -153,6 +161,38 @@ static const char *mesh_ext(const char *path, char *err, size_t errsz)
     return dot;
 }
 
+/* The three entry points of assimp's C API that the import uses. */
+static struct {
+    int tried, ok;
+    const struct aiScene *(*import)(const char *, unsigned int, unsigned int, const char *);
+    const char *(*error)(void);
+    void (*release)(const struct aiScene *);
+    char why[256];
+} ai;
+
+static int assimp_open(char *err, size_t errsz)
+{
+    if (!ai.tried) {
+        ai.tried = 1;
+        void *h = dlopen(KX_ASSIMP_SONAME, RTLD_NOW | RTLD_LOCAL);
+        if (!h) {
+            const char *e = dlerror();
+            snprintf(ai.why, sizeof ai.why, "cannot load assimp (%s; Debian package "
+                     "libassimp5): %s", KX_ASSIMP_SONAME, e ? e : "unknown error");
+        } else {
+            *(void **)&ai.import = dlsym(h, "aiImportFileFromMemory");
+            *(void **)&ai.error = dlsym(h, "aiGetErrorString");
+            *(void **)&ai.release = dlsym(h, "aiReleaseImport");
+            ai.ok = ai.import && ai.error && ai.release;
+            if (!ai.ok)
+                snprintf(ai.why, sizeof ai.why, "%s lacks assimp's C import API",
+                         KX_ASSIMP_SONAME);
+        }
+    }
+    if (!ai.ok) snprintf(err, errsz, "%s", ai.why);
+    return ai.ok ? 0 : -1;
+}
+
 int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
                         double scale, kx_mesh *out, char *err, size_t errsz)
 {
@@ -172,13 +212,18 @@ int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
                  KX_MESH_FILE_MAX);
         return -1;
     }
-    const struct aiScene *sc = aiImportFileFromMemory(data, (unsigned)len,
+    char why0[300];
+    if (assimp_open(why0, sizeof why0) != 0) {
+        snprintf(err, errsz, "%s: %s", path, why0);
+        return -1;
+    }
+    const struct aiScene *sc = ai.import(data, (unsigned)len,
                                                       aiProcess_Triangulate
                                                       | aiProcess_JoinIdenticalVertices
                                                       | aiProcess_PreTransformVertices,
                                                       dot + 1);
     if (!sc) {
-        const char *why = aiGetErrorString();
+        const char *why = ai.error();
         snprintf(err, errsz, "%s: not a mesh (assimp: %s)", path,
                  why && *why ? why : "unknown error");
         return -1;
@@ -187,13 +232,13 @@ int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
         snprintf(err, errsz, "%s: not a mesh (assimp: %s)", path,
                  sc->mNumMeshes == 0 ? "the file holds no meshes"
                                      : "the scene is incomplete");
-        aiReleaseImport(sc);
+        ai.release(sc);
         return -1;
     }
     kx_mesh m = { 0 };
     int rc = gather(sc, path, scale, &m.vert, &m.nvert, &m.tri, &m.ntri,
                     err, errsz);
-    aiReleaseImport(sc);
+    ai.release(sc);
     if (rc == 0) rc = weld(&m, path, err, errsz);
     if (rc == 0) {
         char why[384];
