@@ -1,6 +1,10 @@
 #include "kx_sha256.h"
 
 #include <stdint.h>
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#define KX_SHA_NI 1
+#endif
 #include <stdio.h>
 #include <string.h>
 
@@ -46,13 +50,83 @@ static void block(uint32_t h[8], const unsigned char *p)
     h[4] += e; h[5] += f; h[6] += g; h[7] += hh;
 }
 
-void kx_sha256_hex(const void *data, size_t len, char hex[65])
+#ifdef KX_SHA_NI
+/* The same compression with the x86 SHA extensions (Intel SHA-NI: four
+** rounds per two sha256rnds2, the message schedule by sha256msg1/2); about
+** ten times the portable speed where the CPU has them (checked at run
+** time).  The state is kept as ABEF / CDGH, the instructions' layout. */
+__attribute__((target("sha,sse4.1")))
+static void blocks_ni(uint32_t h[8], const unsigned char *p, size_t nblocks)
+{
+    const __m128i swap = _mm_set_epi64x(0x0c0d0e0f08090a0bLL, 0x0405060700010203LL);
+    __m128i t = _mm_loadu_si128((const __m128i *)(const void *)&h[0]);     /* DCBA */
+    __m128i s1 = _mm_loadu_si128((const __m128i *)(const void *)&h[4]);    /* HGFE */
+    t = _mm_shuffle_epi32(t, 0xB1);                                         /* CDAB */
+    s1 = _mm_shuffle_epi32(s1, 0x1B);                                       /* EFGH */
+    __m128i s0 = _mm_alignr_epi8(t, s1, 8);                                 /* ABEF */
+    s1 = _mm_blend_epi16(s1, t, 0xF0);                                      /* CDGH */
+    for (; nblocks > 0; nblocks--, p += 64) {
+        __m128i abef = s0, cdgh = s1, m[4];
+        for (int g = 0; g < 16; g++) {
+            __m128i w;
+            if (g < 4) {
+                w = _mm_shuffle_epi8(_mm_loadu_si128((const __m128i *)(const void *)(p + 16 * g)),
+                                     swap);
+            } else {            /* W[i..i+3] from W[i-16..i-1] */
+                w = _mm_add_epi32(_mm_sha256msg1_epu32(m[g & 3], m[(g + 1) & 3]),
+                                  _mm_alignr_epi8(m[(g + 3) & 3], m[(g + 2) & 3], 4));
+                w = _mm_sha256msg2_epu32(w, m[(g + 3) & 3]);
+            }
+            m[g & 3] = w;
+            __m128i wk = _mm_add_epi32(w, _mm_loadu_si128((const __m128i *)(const void *)&K[4 * g]));
+            s1 = _mm_sha256rnds2_epu32(s1, s0, wk);
+            s0 = _mm_sha256rnds2_epu32(s0, s1, _mm_shuffle_epi32(wk, 0x0E));
+        }
+        s0 = _mm_add_epi32(s0, abef);
+        s1 = _mm_add_epi32(s1, cdgh);
+    }
+    t = _mm_shuffle_epi32(s0, 0x1B);                                        /* FEBA */
+    s1 = _mm_shuffle_epi32(s1, 0xB1);                                       /* DCHG */
+    s0 = _mm_blend_epi16(t, s1, 0xF0);                                      /* DCBA */
+    s1 = _mm_alignr_epi8(s1, t, 8);                                         /* HGFE */
+    _mm_storeu_si128((__m128i *)(void *)&h[0], s0);
+    _mm_storeu_si128((__m128i *)(void *)&h[4], s1);
+}
+#endif
+
+int kx_sha256_accelerated(void)
+{
+#ifdef KX_SHA_NI
+    static int have = -1;
+    if (have < 0) {
+        __builtin_cpu_init();
+        have = __builtin_cpu_supports("sha") && __builtin_cpu_supports("sse4.1");
+    }
+    return have;
+#else
+    return 0;
+#endif
+}
+
+static void blocks(uint32_t h[8], const unsigned char *p, size_t nblocks, int accel)
+{
+#ifdef KX_SHA_NI
+    if (accel) { blocks_ni(h, p, nblocks); return; }
+#else
+    (void)accel;
+#endif
+    for (; nblocks > 0; nblocks--, p += 64) block(h, p);
+}
+
+static void sha256_hex(const void *data, size_t len, char hex[65], int accel)
 {
     uint32_t h[8] = { 0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
                       0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19 };
     const unsigned char *p = data;
     size_t n = len;
-    while (n >= 64) { block(h, p); p += 64; n -= 64; }
+    blocks(h, p, n / 64, accel);
+    p += n / 64 * 64;
+    n %= 64;
     unsigned char tail[128];
     memset(tail, 0, sizeof tail);
     memcpy(tail, p, n);
@@ -60,7 +134,16 @@ void kx_sha256_hex(const void *data, size_t len, char hex[65])
     size_t tl = (n + 9 <= 64) ? 64 : 128;
     uint64_t bits = (uint64_t)len * 8;
     for (int i = 0; i < 8; i++) tail[tl - 1 - i] = (unsigned char)(bits >> (8 * i));
-    block(h, tail);
-    if (tl == 128) block(h, tail + 64);
+    blocks(h, tail, tl / 64, accel);
     for (int i = 0; i < 8; i++) snprintf(hex + 8 * i, 9, "%08x", h[i]);
+}
+
+void kx_sha256_hex(const void *data, size_t len, char hex[65])
+{
+    sha256_hex(data, len, hex, kx_sha256_accelerated());
+}
+
+void kx_sha256_hex_portable(const void *data, size_t len, char hex[65])
+{
+    sha256_hex(data, len, hex, 0);
 }
