@@ -101,12 +101,11 @@ static void fwd_drive(void *ctx, double time, double theta, double theta_d,
 }
 
 /* Before the Bullet step at t: the thigh's frame and the patient's torques,
-** applied to Bullet. */
-static void patient_before_step(kx_runner *r, double t)
+** applied to Bullet; c is the motion law at t (evaluated once per step). */
+static void patient_before_step(kx_runner *r, double t, const kx_motion_sample *cp)
 {
-    kx_motion_sample c;
+    kx_motion_sample c = *cp;
     double th, vh, ankle;
-    kx_motion_eval(r->mo, t, &c);
     kx_thigh_eval(&r->thigh, &c, r->psi, &ankle);
     if (r->thigh.curve) kx_sim_set_frame(r->sim, r->psi[0], r->psi[1], r->psi[2]);
     if (!r->pat_on) return;
@@ -512,7 +511,14 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             return r->status;
         }
         kx_sim_out so;
-        if (r->pat_on || r->thigh.curve) patient_before_step(r, t);
+        if (r->pat_on || r->thigh.curve) {
+            if (!have_ms || ms_rev != kx_motion_revision(r->mo)) {
+                kx_motion_eval(r->mo, t, &ms);     /* reused below, once per step */
+                have_ms = 1;
+                ms_rev = kx_motion_revision(r->mo);
+            }
+            patient_before_step(r, t, &ms);
+        }
         double tgt = r->s1_n, tgt_v = (s1_next - r->s1_n) / dt;
         if (r->free_on && r->state != ST_RUNNING && !r->hold) {
             /* a stop in free: the drive brakes (at its force limit) to a
