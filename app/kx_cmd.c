@@ -28,6 +28,16 @@ int kx_cmd_patient_flag(int argc, char **argv, int *i, kx_patient *p,
     return 0;
 }
 
+int kx_cmd_exit_code(int status)
+{
+    switch (status) {
+    case KX_OK: return KX_EXIT_OK;
+    case KX_BAD_INPUT: return KX_EXIT_USAGE;
+    case KX_IO: return KX_EXIT_IO;
+    default: return KX_EXIT_INTERNAL;
+    }
+}
+
 int kx_cmd_fail(const char *cmd, int code, const char *msg)
 {
     fprintf(stderr, "kneexo %s: %s\n", cmd, msg);

@@ -22,6 +22,10 @@ const kx_command *kx_command_find(const char *name);
 int kx_cmd_patient_flag(int argc, char **argv, int *i, kx_patient *p,
                         char *err, size_t errsz);
 
+/* The exit code of an enum kx_status (kx_base.h): ok 0, bad input 2, I/O 4,
+** internal 1 (the one place the library's statuses become exit codes). */
+int kx_cmd_exit_code(int status);
+
 /* Prints "kneexo CMD: MSG" to stderr and returns code. */
 int kx_cmd_fail(const char *cmd, int code, const char *msg);
 

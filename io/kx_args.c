@@ -84,25 +84,45 @@ int kx_arg_range(const char *flag, const char *text_lo, const char *text_hi,
     return 0;
 }
 
+int kx_parse_wxh(const char *t, long *w, long *h)
+{
+    long v[2];
+    const char *p = t;
+    if (!p) return -1;
+    for (int k = 0; k < 2; k++) {
+        const char *d0 = p;
+        long x = 0;
+        while (*p >= '0' && *p <= '9' && p - d0 < 5)
+            x = 10 * x + (*p++ - '0');
+        if (p == d0 || (p - d0 > 1 && *d0 == '0'))
+            return -1;
+        if (k == 0 && *p++ != 'x')
+            return -1;
+        v[k] = x;
+    }
+    if (*p) return -1;
+    *w = v[0];
+    *h = v[1];
+    return 0;
+}
+
 int kx_arg_size(const char *flag, const char *text, int lo, int hi,
                 int *w, int *h, char *err, size_t errsz)
 {
-    long a, b;
-    char wbuf[32], hbuf[32];
-    const char *x = text ? strchr(text, 'x') : NULL;
-    if (!x || (size_t)(x - text) >= sizeof wbuf || strlen(x + 1) >= sizeof hbuf) {
+    long v[2];
+    if (kx_parse_wxh(text, &v[0], &v[1]) != 0) {
         snprintf(err, errsz, "%s: expected WIDTHxHEIGHT, got '%.40s'", flag,
                  text ? text : "");
         return -1;
     }
-    memcpy(wbuf, text, (size_t)(x - text));
-    wbuf[x - text] = 0;
-    strcpy(hbuf, x + 1);
-    if (kx_arg_int(flag, wbuf, lo, hi, &a, err, errsz) != 0 ||
-        kx_arg_int(flag, hbuf, lo, hi, &b, err, errsz) != 0)
-        return -1;
-    *w = (int)a;
-    *h = (int)b;
+    for (int k = 0; k < 2; k++)
+        if (v[k] < lo || v[k] > hi) {
+            snprintf(err, errsz, "%s: expected an integer in [%d, %d], got %ld",
+                     flag, lo, hi, v[k]);
+            return -1;
+        }
+    *w = (int)v[0];
+    *h = (int)v[1];
     return 0;
 }
 

@@ -20,7 +20,12 @@ int kx_arg_bound(const char *flag, const char *text, int id, double *out,
 int kx_arg_range(const char *flag, const char *text_lo, const char *text_hi,
                  double lo, double hi, double *a, double *b, char *err, size_t errsz);
 
-/* "WxH", each in [lo, hi]. */
+/* The one "WxH" syntax (flags, scripts, KX_LIVE_SIZE): two decimal
+** integers of 1 to 5 digits, no sign, no leading zero, joined by 'x'.
+** 0 with *w, *h; -1 when text is not of that form. */
+int kx_parse_wxh(const char *text, long *w, long *h);
+
+/* "WxH" (kx_parse_wxh), each in [lo, hi]. */
 int kx_arg_size(const char *flag, const char *text, int lo, int hi,
                 int *w, int *h, char *err, size_t errsz);
 /* A live window's size "WxH" (`--size`, $KX_LIVE_SIZE): width 320..4096,

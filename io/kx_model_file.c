@@ -9,6 +9,7 @@
 ** assembles and that the patient fits.
 */
 #include "kx_model_file.h"
+#include "kx_bounds.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -213,8 +214,10 @@ static int read_patient(const kx_yaml_node *root, kx_patient *p, char *err, size
     if (kx_yaml_get_mapping(root, "patient_default", &m, err, errsz) ||
         kx_yaml_map_check_keys(m, patient_keys, NULL, err, errsz))
         return -1;
-    if (kx_yaml_get_number(m, "height_m", 0.5, 2.5, 0, 0.0, &p->height, err, errsz) ||
-        kx_yaml_get_number(m, "mass_kg", 1.0, 500.0, 0, 0.0, &p->mass, err, errsz) ||
+    /* the patient bounds of physics/kx_bounds, the builder's and the scripts' */
+    const kx_bound *bh = kx_bound_get(KX_BOUND_HEIGHT_M), *bm = kx_bound_get(KX_BOUND_MASS_KG);
+    if (kx_yaml_get_number(m, "height_m", bh->lo, bh->hi, 0, 0.0, &p->height, err, errsz) ||
+        kx_yaml_get_number(m, "mass_kg", bm->lo, bm->hi, 0, 0.0, &p->mass, err, errsz) ||
         kx_yaml_get_bool(m, "limb_load", 0, 0, &p->limb_load, err, errsz))
         return -1;
     return 0;

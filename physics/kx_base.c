@@ -15,6 +15,12 @@ int kx_camera_parse(const char *name)
     return -1;
 }
 
+const char *kx_status_name(int status)
+{
+    static const char *const name[] = { "ok", "bad input", "I/O failure", "internal failure" };
+    return status >= 0 && status <= KX_INTERNAL ? name[status] : "unknown status";
+}
+
 int kx_fail(char *err, size_t errsz, const char *fmt, ...)
 {
     if (err && errsz) {

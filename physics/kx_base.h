@@ -21,6 +21,19 @@ enum {
     KX_EXIT_IO = 4            /* an I/O failure */
 };
 
+/* The one error vocabulary below app/ (issue 11, item 2): what a fallible
+** function's failure was, with its message in the caller's err buffer.
+** Only app/ maps it to an exit code (kx_cmd_exit_code).  A run's outcome
+** (complete, stopped, interrupted) is not a status: enum kx_run_status. */
+enum kx_status {
+    KX_OK = 0,
+    KX_BAD_INPUT = 1,         /* the input (a file, a flag, a value) is refused */
+    KX_IO = 2,                /* reading or writing failed */
+    KX_INTERNAL = 3           /* anything else: a solve, memory, a bug */
+};
+/* "ok", "bad input", "I/O failure", "internal failure". */
+const char *kx_status_name(int status);
+
 /* The render cameras, by name in scripts (output: camera:) and flags
 ** (--camera); declared once here for sessions/ and render/. */
 enum kx_camera { KX_CAM_SIDE, KX_CAM_FRONT, KX_CAM_THREE_QUARTER, KX_NCAM };

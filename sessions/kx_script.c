@@ -12,6 +12,7 @@
 #define _XOPEN_SOURCE 700     /* realpath */
 
 #include "kx_script.h"
+#include "kx_args.h"
 #include "kx_base.h"
 #include "kx_path.h"
 #include "kx_yaml.h"
@@ -314,23 +315,11 @@ static int parse_gait(const kx_yaml_node *root, const char *dir, kx_script *s,
     return 0;
 }
 
-/* "WxH": both even integers in [16, 4096], no signs, no leading zeros. */
+/* "WxH" (kx_parse_wxh): both even integers in [16, 4096]. */
 static int parse_size(const char *t, int *w, int *h)
 {
     long v[2];
-    const char *p = t;
-    for (int k = 0; k < 2; k++) {
-        const char *d0 = p;
-        long x = 0;
-        while (*p >= '0' && *p <= '9' && p - d0 < 5)
-            x = 10 * x + (*p++ - '0');
-        if (p == d0 || (p - d0 > 1 && *d0 == '0'))
-            return -1;
-        if (k == 0 && *p++ != 'x')
-            return -1;
-        v[k] = x;
-    }
-    if (*p)
+    if (kx_parse_wxh(t, &v[0], &v[1]) != 0)
         return -1;
     for (int k = 0; k < 2; k++)
         if (v[k] < 16 || v[k] > 4096 || v[k] % 2)
