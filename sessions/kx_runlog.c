@@ -358,6 +358,14 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
                      "forces in those steps are not trustworthy", fb);
             cJSON_AddItemToArray(w, cJSON_CreateString(msg));
         }
+        const kx_warning *rw = kx_runner_warning(r, KX_WARN_REF_SOLVE);
+        if (rw->count > 0) {
+            char msg[400];
+            snprintf(msg, sizeof msg, "the reference solve failed at %ld logged samples "
+                     "(first at t = %.4f s: %s): their ref_* columns are NaN", rw->count,
+                     rw->first_t, rw->first);
+            cJSON_AddItemToArray(w, cJSON_CreateString(msg));
+        }
         cJSON *sum = cJSON_AddObjectToObject(root, "summary");
         cJSON_AddItemToObject(sum, "total", summary_json(kx_runner_total(r)));
         cJSON *ps = cJSON_AddArrayToObject(sum, "phases");

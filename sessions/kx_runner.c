@@ -29,6 +29,7 @@ const char *const kx_run_status_name[] = { "running", "complete", "stopped", "fa
 enum { ST_RUNNING, ST_STOPPING, ST_HELD };
 
 struct kx_runner {
+    kx_warning warn[KX_NWARNING];
     const kx_model *m;
     const kx_script *s;
     const kx_gait_curve *c;
@@ -708,6 +709,11 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                     smp.ref_react[j][1] = ro.joint[j][1];
                 }
             } else {
+                kx_warning *w = &r->warn[KX_WARN_REF_SOLVE];
+                if (w->count++ == 0) {
+                    w->first_t = t;
+                    snprintf(w->first, sizeof w->first, "%.199s", msg);
+                }
                 smp.ref_force = smp.ref_power = smp.ref_b[0] = smp.ref_b[1] = NAN;
                 smp.ref_i[0] = smp.ref_i[1] = NAN;
                 for (int j = 0; j < KX_NJOINT; j++) smp.ref_react[j][0] = smp.ref_react[j][1] = NAN;
@@ -782,6 +788,11 @@ const kx_run_summary *kx_runner_phase(const kx_runner *r, int i)
 {
     return (i >= 0 && i < r->nphase) ? &r->phase[i] : NULL;
 }
+const kx_warning *kx_runner_warning(const kx_runner *r, int id)
+{
+    return id >= 0 && id < KX_NWARNING ? &r->warn[id] : NULL;
+}
+
 int kx_runner_fallbacks(const kx_runner *r) { return r->sim ? kx_sim_fallbacks(r->sim) : r->fallbacks; }
 long kx_runner_steps(const kx_runner *r) { return r->sim ? kx_sim_steps(r->sim) : 0; }
 

@@ -146,6 +146,24 @@ const char *kx_runner_stop_cause(const kx_runner *r, double *t_stop);
 const kx_run_summary *kx_runner_total(const kx_runner *r);
 const kx_run_summary *kx_runner_phase(const kx_runner *r, int i);
 int kx_runner_fallbacks(const kx_runner *r);
+
+/*
+** Counted warnings (MuJoCo's mj_warning pattern): conditions that do not
+** stop a run but make some of its numbers untrustworthy, counted in the
+** runner's state with the first occurrence kept; run.json lists each that
+** occurred under "warnings" (README: failures and warnings).
+*/
+enum kx_warning_id {
+    KX_WARN_REF_SOLVE,       /* the reference solve failed at a logged sample: its
+                             ** ref_* columns are NaN (the run goes on) */
+    KX_NWARNING
+};
+typedef struct kx_warning {
+    long count;
+    double first_t;          /* s */
+    char first[200];         /* the first occurrence's message */
+} kx_warning;
+const kx_warning *kx_runner_warning(const kx_runner *r, int id);
 long kx_runner_steps(const kx_runner *r);
 /* Requests a controlled stop now (live "stop"; in the pre-roll it starts at
 ** t = 0): logged as a `control` event with the text given, the run ends
