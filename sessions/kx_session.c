@@ -80,14 +80,8 @@ int kx_session_begin(const char *path, const char *text, size_t len, const char 
 int kx_session_begin_text(const char *path, const char *text, size_t len,
                           kx_session *s, char *err, size_t errsz)
 {
-    memset(s, 0, sizeof *s);
-    char p[KX_PATH_MAX];
-    if (kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir()) != 0)
-        return -1;
-    if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
-    if (kx_script_load_buffer(text, len, path, &s->spec, &s->script, err, errsz) != 0) return -1;
-    s->have_script = 1;
-    return 0;
+    /* the text (never the paper's script: NULL text is an empty one) */
+    return kx_session_begin(NULL, text ? text : "", text ? len : 0, path, s, err, errsz);
 }
 
 int kx_session_validate(const char *path, int max_errors, kx_session *s, int *nerrors,
