@@ -2,7 +2,9 @@
 ** kx_mesh_cache — imported, checked element meshes cached by content hash.
 **
 ** Entry file: <dir>/mesh-<key>.bin, key = SHA-256 (hex) of
-** "<KX_MESH_CACHE_VERSION>; assimp M.m.r; format .<ext>; scale <%.17g>\n"
+** "<KX_MESH_CACHE_VERSION>; assimp <version built against>; format .<ext>;
+** scale <%.17g>\n" (the version pkg-config gave at build time: asking the
+** library would map it on every start, which the cache exists to avoid)
 ** followed by the file's bytes.
 ** Layout (native byte order; the cache is per machine):
 **     "KXMESHC1"           8 bytes magic
@@ -19,7 +21,6 @@
 #include "kx_mesh_load.h"
 #include "kx_sha256.h"
 
-#include <assimp/version.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -80,9 +81,8 @@ static int mesh_key(const char *path, const void *data, size_t len, double scale
     char pre[200];
     const char *dot = strrchr(path, '.'), *sl = strrchr(path, '/');
     if (!dot || (sl && dot < sl) || strlen(dot) > 16) dot = "";
-    int np = snprintf(pre, sizeof pre, "%s; assimp %u.%u.%u; format %s; scale %.17g\n",
-                      KX_MESH_CACHE_VERSION, aiGetVersionMajor(),
-                      aiGetVersionMinor(), aiGetVersionRevision(), dot, scale);
+    int np = snprintf(pre, sizeof pre, "%s; assimp %s; format %s; scale %.17g\n",
+                      KX_MESH_CACHE_VERSION, KX_ASSIMP_VERSION, dot, scale);
     size_t n = (size_t)np + len;
     char *b = malloc(n ? n : 1);
     if (!b) return -1;
@@ -130,6 +130,7 @@ static int entry_parse(const char *b, size_t n, const char key[65], kx_mesh *out
         if (m.tri[i] < 0 || m.tri[i] >= nv) { kx_mesh_free(&m); return -1; }
     for (int i = 0; i < 3 * nv; i++)
         if (!isfinite(m.vert[i])) { kx_mesh_free(&m); return -1; }
+    m.closed = 1;            /* stored only after kx_mesh_check passed */
     *out = m;
     return 0;
 }
@@ -182,33 +183,20 @@ int kx_mesh_load_cached(const char *path, double scale, kx_mesh *out, int *how,
     if (!how) how = &dummy;
     *how = KX_MESH_CACHE_OFF;
     memset(out, 0, sizeof *out);
-    /* The same refusals, in the same order, as kx_mesh_load. */
-    if (!(isfinite(scale) && scale > 0.0)) {
-        snprintf(err, errsz, "%s: scale %g is not a positive number", path, scale);
-        return -1;
-    }
-    struct stat st;
-    if (stat(path, &st) != 0) {
-        snprintf(err, errsz, "%s: cannot open (%s)", path, strerror(errno));
-        return -1;
-    }
-    if (S_ISDIR(st.st_mode)) {
-        snprintf(err, errsz, "%s: is a directory, not a mesh file", path);
-        return -1;
-    }
-    void *data = NULL;
+    if (kx_mesh_file_check(path, scale, err, errsz) != 0) return -1;
+    char *data = NULL;
     size_t len = 0;
-    if (kx_mesh_read_file(path, &data, &len, err, errsz) != 0) return -1;
+    if (kx_file_read_all(path, KX_MESH_FILE_MAX, &data, &len, err, errsz) != 0) return -1;
 
     char dir[3900], key[65], file[4096];
     int cache = kx_mesh_cache_dir(dir, sizeof dir) == 0 &&
                 mesh_key(path, data, len, scale, key) == 0 &&
                 (size_t)snprintf(file, sizeof file, "%s/mesh-%s.bin", dir, key) < sizeof file;
     if (cache) {
-        void *e = NULL;
+        char *e = NULL;
         size_t en = 0;
         char e_err[64];
-        if (kx_mesh_read_file(file, &e, &en, e_err, sizeof e_err) == 0) {
+        if (kx_file_read_all(file, KX_MESH_FILE_MAX, &e, &en, e_err, sizeof e_err) == 0) {
             int hit = entry_parse(e, en, key, out) == 0;
             free(e);
             if (hit) {

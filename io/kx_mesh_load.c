@@ -1,8 +1,17 @@
 /*
 ** kx_mesh_load — element meshes from files, through assimp's C API.
+**
+** assimp is loaded at run time (dlopen of KX_ASSIMP_SONAME) by the first
+** import, not linked: a start whose meshes all come from the mesh cache
+** (kx_mesh_cache) never maps libassimp and its dependencies, whose
+** relocation alone cost about a quarter of `kneexo validate`'s
+** instructions (issue 11, item 5).
 */
+#define _GNU_SOURCE
 #include "kx_mesh_load.h"
+#include "kx_file.h"
 
+#include <dlfcn.h>
 #include <assimp/cimport.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -135,66 +144,6 @@ static int weld(kx_mesh *m, const char *path, char *err, size_t errsz)
     return 0;
 }
 
-int kx_mesh_read_file(const char *path, void **data, size_t *len,
-                      char *err, size_t errsz)
-{
-    *data = NULL;
-    *len = 0;
-    int fd = open(path, O_RDONLY | O_CLOEXEC);
-    struct stat st;
-    if (fd < 0 || fstat(fd, &st) != 0) {
-        snprintf(err, errsz, "%s: cannot open (%s)", path, strerror(errno));
-        if (fd >= 0) close(fd);
-        return -1;
-    }
-    if (!S_ISREG(st.st_mode) || st.st_size > KX_MESH_FILE_MAX) {
-        snprintf(err, errsz, "%s: %s", path, S_ISREG(st.st_mode)
-                 ? "too large for a mesh file" : "not a regular file");
-        close(fd);
-        return -1;
-    }
-    size_t cap = (size_t)st.st_size + 1, n = 0;
-    char *buf = malloc(cap);
-    if (!buf) {
-        snprintf(err, errsz, "%s: out of memory", path);
-        close(fd);
-        return -1;
-    }
-    for (;;) {
-        if (n == cap) {   /* the file grew since fstat */
-            if (cap > (size_t)KX_MESH_FILE_MAX) {
-                snprintf(err, errsz, "%s: too large for a mesh file", path);
-                free(buf);
-                close(fd);
-                return -1;
-            }
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) {
-                snprintf(err, errsz, "%s: out of memory", path);
-                free(buf);
-                close(fd);
-                return -1;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-        ssize_t r = read(fd, buf + n, cap - n);
-        if (r < 0 && errno == EINTR) continue;
-        if (r < 0) {
-            snprintf(err, errsz, "%s: reading: %s", path, strerror(errno));
-            free(buf);
-            close(fd);
-            return -1;
-        }
-        if (r == 0) break;
-        n += (size_t)r;
-    }
-    close(fd);
-    *data = buf;
-    *len = n;
-    return 0;
-}
-
 /* The extension check shared by both entry points: the hint for assimp
 ** (after the dot), or NULL with the message. */
 static const char *mesh_ext(const char *path, char *err, size_t errsz)
@@ -210,6 +159,38 @@ static const char *mesh_ext(const char *path, char *err, size_t errsz)
         return NULL;
     }
     return dot;
+}
+
+/* The three entry points of assimp's C API that the import uses. */
+static struct {
+    int tried, ok;
+    const struct aiScene *(*import)(const char *, unsigned int, unsigned int, const char *);
+    const char *(*error)(void);
+    void (*release)(const struct aiScene *);
+    char why[256];
+} ai;
+
+static int assimp_open(char *err, size_t errsz)
+{
+    if (!ai.tried) {
+        ai.tried = 1;
+        void *h = dlopen(KX_ASSIMP_SONAME, RTLD_NOW | RTLD_LOCAL);
+        if (!h) {
+            const char *e = dlerror();
+            snprintf(ai.why, sizeof ai.why, "cannot load assimp (%s; Debian package "
+                     "libassimp5): %s", KX_ASSIMP_SONAME, e ? e : "unknown error");
+        } else {
+            *(void **)&ai.import = dlsym(h, "aiImportFileFromMemory");
+            *(void **)&ai.error = dlsym(h, "aiGetErrorString");
+            *(void **)&ai.release = dlsym(h, "aiReleaseImport");
+            ai.ok = ai.import && ai.error && ai.release;
+            if (!ai.ok)
+                snprintf(ai.why, sizeof ai.why, "%s lacks assimp's C import API",
+                         KX_ASSIMP_SONAME);
+        }
+    }
+    if (!ai.ok) snprintf(err, errsz, "%s", ai.why);
+    return ai.ok ? 0 : -1;
 }
 
 int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
@@ -231,13 +212,18 @@ int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
                  KX_MESH_FILE_MAX);
         return -1;
     }
-    const struct aiScene *sc = aiImportFileFromMemory(data, (unsigned)len,
+    char why0[300];
+    if (assimp_open(why0, sizeof why0) != 0) {
+        snprintf(err, errsz, "%s: %s", path, why0);
+        return -1;
+    }
+    const struct aiScene *sc = ai.import(data, (unsigned)len,
                                                       aiProcess_Triangulate
                                                       | aiProcess_JoinIdenticalVertices
                                                       | aiProcess_PreTransformVertices,
                                                       dot + 1);
     if (!sc) {
-        const char *why = aiGetErrorString();
+        const char *why = ai.error();
         snprintf(err, errsz, "%s: not a mesh (assimp: %s)", path,
                  why && *why ? why : "unknown error");
         return -1;
@@ -246,19 +232,21 @@ int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
         snprintf(err, errsz, "%s: not a mesh (assimp: %s)", path,
                  sc->mNumMeshes == 0 ? "the file holds no meshes"
                                      : "the scene is incomplete");
-        aiReleaseImport(sc);
+        ai.release(sc);
         return -1;
     }
     kx_mesh m = { 0 };
     int rc = gather(sc, path, scale, &m.vert, &m.nvert, &m.tri, &m.ntri,
                     err, errsz);
-    aiReleaseImport(sc);
+    ai.release(sc);
     if (rc == 0) rc = weld(&m, path, err, errsz);
     if (rc == 0) {
         char why[384];
         if (kx_mesh_check(&m, why, sizeof why) != 0) {
             snprintf(err, errsz, "%s: %s", path, why);
             rc = -1;
+        } else {
+            m.closed = 1;
         }
     }
     if (rc != 0) {
@@ -269,10 +257,8 @@ int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
     return 0;
 }
 
-int kx_mesh_load(const char *path, double scale, kx_mesh *out,
-                 char *err, size_t errsz)
+int kx_mesh_file_check(const char *path, double scale, char *err, size_t errsz)
 {
-    memset(out, 0, sizeof *out);
     if (!(isfinite(scale) && scale > 0.0)) {
         snprintf(err, errsz, "%s: scale %g is not a positive number", path, scale);
         return -1;
@@ -296,9 +282,17 @@ int kx_mesh_load(const char *path, double scale, kx_mesh *out,
                  (long long)st.st_size, KX_MESH_FILE_MAX);
         return -1;
     }
-    void *data = NULL;
+    return 0;
+}
+
+int kx_mesh_load(const char *path, double scale, kx_mesh *out,
+                 char *err, size_t errsz)
+{
+    memset(out, 0, sizeof *out);
+    if (kx_mesh_file_check(path, scale, err, errsz) != 0) return -1;
+    char *data = NULL;
     size_t len = 0;
-    if (kx_mesh_read_file(path, &data, &len, err, errsz) != 0) return -1;
+    if (kx_file_read_all(path, KX_MESH_FILE_MAX, &data, &len, err, errsz) != 0) return -1;
     int rc = kx_mesh_load_buffer(data, len, path, scale, out, err, errsz);
     free(data);
     return rc;

@@ -646,73 +646,16 @@ int kx_yaml_load_buffer(const char *buf, size_t len, const char *name,
 
 int kx_yaml_load_file(const char *path, kx_yaml_doc *doc, char *err, size_t errsz)
 {
-    struct stat st;
     char *buf;
-    size_t len = 0, cap;
-    int fd, rc;
+    size_t len = 0;
+    int rc;
     if (doc)
         memset(doc, 0, sizeof *doc);
     if (!path || !path[0])
         return fail(err, errsz, "<input>", 0, 0, NULL, "no file name given");
-    {
-        char why[512];
-        fd = kx_open_regular(path, "a YAML file", &st, why, sizeof why);
-        if (fd < 0) {
-            size_t n = strlen(path);
-            const char *w = strncmp(why, path, n) == 0 && why[n] == ':' ? why + n + 2 : why;
-            return fail(err, errsz, path, 0, 0, NULL, "%s", w);
-        }
-    }
-    if (S_ISREG(st.st_mode) && (uintmax_t)st.st_size > KX_YAML_MAX_BYTES) {
-        close(fd);
-        return fail(err, errsz, path, 0, 0, NULL, "file too large (%jd bytes, limit %u)",
-                    (intmax_t)st.st_size, (unsigned)KX_YAML_MAX_BYTES);
-    }
-    cap = S_ISREG(st.st_mode) ? (size_t)st.st_size + 1 : 65536;
-    buf = malloc(cap);
-    if (!buf) {
-        close(fd);
-        return fail(err, errsz, path, 0, 0, NULL, "out of memory");
-    }
-    for (;;) {
-        ssize_t r;
-        if (len == cap) {
-            char *nb;
-            if (cap > KX_YAML_MAX_BYTES) {
-                free(buf);
-                close(fd);
-                return fail(err, errsz, path, 0, 0, NULL,
-                            "file too large (over %u bytes)", (unsigned)KX_YAML_MAX_BYTES);
-            }
-            cap = 2 * cap > (size_t)KX_YAML_MAX_BYTES + 1 ? (size_t)KX_YAML_MAX_BYTES + 1
-                                                          : 2 * cap;
-            nb = realloc(buf, cap);
-            if (!nb) {
-                free(buf);
-                close(fd);
-                return fail(err, errsz, path, 0, 0, NULL, "out of memory");
-            }
-            buf = nb;
-        }
-        r = read(fd, buf + len, cap - len);
-        if (r < 0) {
-            int e = errno;
-            if (e == EINTR)
-                continue;
-            free(buf);
-            close(fd);
-            return fail(err, errsz, path, 0, 0, NULL, "cannot read: %s", strerror(e));
-        }
-        if (r == 0)
-            break;
-        len += (size_t)r;
-    }
-    close(fd);
-    if (len > KX_YAML_MAX_BYTES) {
-        free(buf);
-        return fail(err, errsz, path, 0, 0, NULL, "file too large (over %u bytes)",
-                    (unsigned)KX_YAML_MAX_BYTES);
-    }
+    buf = kx_read_regular(path, "a YAML file", KX_YAML_MAX_BYTES, &len, err, errsz);
+    if (!buf)
+        return -1;
     rc = kx_yaml_load_buffer(buf, len, path, doc, err, errsz);
     free(buf);
     return rc;
@@ -1264,20 +1207,30 @@ int kx_yaml_vector(const kx_yaml_node *node, const char *name, size_t n,
     return 0;
 }
 
+/* A getter's key in map: 1 when it is absent and a default applies (map a
+** mapping), 0 with *v its value, -1 with the message (a required key
+** missing, map not a mapping). */
+static int lookup(const kx_yaml_node *map, const char *key, int have_default,
+                  const kx_yaml_node **v, char *err, size_t errsz)
+{
+    *v = NULL;
+    if (have_default && map && map->kind == KX_YAML_MAPPING && !kx_yaml_map_find(map, key))
+        return 1;
+    *v = need(map, key, err, errsz);
+    return *v ? 0 : -1;
+}
+
 int kx_yaml_get_number_b(const kx_yaml_node *map, const char *key, double lo, double hi,
                          int bounds, int have_default, double def, double *out,
                          char *err, size_t errsz)
 {
     const kx_yaml_node *v;
-    if (have_default && map && map->kind == KX_YAML_MAPPING &&
-        !kx_yaml_map_find(map, key)) {
+    int k = lookup(map, key, have_default, &v, err, errsz);
+    if (k > 0) {
         *out = def;
         return 0;
     }
-    v = need(map, key, err, errsz);
-    if (!v)
-        return -1;
-    return kx_yaml_number_b(v, NULL, lo, hi, bounds, out, err, errsz);
+    return k < 0 ? -1 : kx_yaml_number_b(v, NULL, lo, hi, bounds, out, err, errsz);
 }
 
 int kx_yaml_get_number(const kx_yaml_node *map, const char *key, double lo, double hi,
@@ -1292,30 +1245,24 @@ int kx_yaml_get_int(const kx_yaml_node *map, const char *key, long lo, long hi,
                     int have_default, long def, long *out, char *err, size_t errsz)
 {
     const kx_yaml_node *v;
-    if (have_default && map && map->kind == KX_YAML_MAPPING &&
-        !kx_yaml_map_find(map, key)) {
+    int k = lookup(map, key, have_default, &v, err, errsz);
+    if (k > 0) {
         *out = def;
         return 0;
     }
-    v = need(map, key, err, errsz);
-    if (!v)
-        return -1;
-    return kx_yaml_int(v, NULL, lo, hi, out, err, errsz);
+    return k < 0 ? -1 : kx_yaml_int(v, NULL, lo, hi, out, err, errsz);
 }
 
 int kx_yaml_get_bool(const kx_yaml_node *map, const char *key,
                      int have_default, int def, int *out, char *err, size_t errsz)
 {
     const kx_yaml_node *v;
-    if (have_default && map && map->kind == KX_YAML_MAPPING &&
-        !kx_yaml_map_find(map, key)) {
+    int k = lookup(map, key, have_default, &v, err, errsz);
+    if (k > 0) {
         *out = def ? 1 : 0;
         return 0;
     }
-    v = need(map, key, err, errsz);
-    if (!v)
-        return -1;
-    return kx_yaml_bool(v, NULL, out, err, errsz);
+    return k < 0 ? -1 : kx_yaml_bool(v, NULL, out, err, errsz);
 }
 
 int kx_yaml_get_string(const kx_yaml_node *map, const char *key, size_t maxlen,
@@ -1323,7 +1270,8 @@ int kx_yaml_get_string(const kx_yaml_node *map, const char *key, size_t maxlen,
                        char *err, size_t errsz)
 {
     const kx_yaml_node *v;
-    if (def && map && map->kind == KX_YAML_MAPPING && !kx_yaml_map_find(map, key)) {
+    int k = lookup(map, key, def != NULL, &v, err, errsz);
+    if (k > 0) {
         size_t n = strlen(def);
         if (!buf || n >= bufsz) {
             char pbuf[512];
@@ -1333,10 +1281,7 @@ int kx_yaml_get_string(const kx_yaml_node *map, const char *key, size_t maxlen,
         memcpy(buf, def, n + 1);
         return 0;
     }
-    v = need(map, key, err, errsz);
-    if (!v)
-        return -1;
-    return kx_yaml_string(v, NULL, maxlen, buf, bufsz, err, errsz);
+    return k < 0 ? -1 : kx_yaml_string(v, NULL, maxlen, buf, bufsz, err, errsz);
 }
 
 int kx_yaml_get_range(const kx_yaml_node *map, const char *key, double lo, double hi,

@@ -31,6 +31,7 @@ const char *const kx_run_status_name[] = { "running", "complete", "stopped", "fa
 enum { ST_RUNNING, ST_STOPPING, ST_HELD };
 
 struct kx_runner {
+    kx_warning warn[KX_NWARNING];
     const kx_model *m;
     const kx_script *s;
     const kx_gait_curve *c;
@@ -222,12 +223,11 @@ static void fwd_drive(void *ctx, double time, double theta, double theta_d,
 }
 
 /* Before the Bullet step at t: the thigh's frame and the patient's torques,
-** applied to Bullet. */
-static void patient_before_step(kx_runner *r, double t)
+** applied to Bullet; c is the motion law at t (evaluated once per step). */
+static void patient_before_step(kx_runner *r, double t, const kx_motion_sample *cp)
 {
-    kx_motion_sample c;
+    kx_motion_sample c = *cp;
     double th, vh, ankle;
-    command_eval(r, t, &c);
     kx_thigh_eval(&r->thigh, &c, r->psi, &ankle);
     if (r->thigh.curve) {
         kx_sim_set_frame(r->sim, r->psi[0], r->psi[1], r->psi[2]);
@@ -789,7 +789,14 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             return r->status;
         }
         kx_sim_out so;
-        if (r->pat_on || r->thigh.curve) patient_before_step(r, t);
+        if (r->pat_on || r->thigh.curve) {
+            if (!have_ms || ms_rev != kx_motion_revision(r->mo)) {
+                command_eval(r, t, &ms);     /* reused below, once per step */
+                have_ms = 1;
+                ms_rev = kx_motion_revision(r->mo);
+            }
+            patient_before_step(r, t, &ms);
+        }
         double tgt = r->s1_n, tgt_v = (s1_next - r->s1_n) / dt;
         if (r->free_on && r->state != ST_RUNNING && !r->hold) {
             /* a stop in free: the drive brakes (at its force limit) to a
@@ -1062,6 +1069,11 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                     smp.ref_react[j][1] = ro.joint[j][1];
                 }
             } else {
+                kx_warning *w = &r->warn[KX_WARN_REF_SOLVE];
+                if (w->count++ == 0) {
+                    w->first_t = t;
+                    snprintf(w->first, sizeof w->first, "%.199s", msg);
+                }
                 smp.ref_force = smp.ref_power = smp.ref_b[0] = smp.ref_b[1] = NAN;
                 smp.ref_i[0] = smp.ref_i[1] = NAN;
                 for (int j = 0; j < KX_NJOINT; j++) smp.ref_react[j][0] = smp.ref_react[j][1] = NAN;
@@ -1138,6 +1150,11 @@ const kx_run_summary *kx_runner_phase(const kx_runner *r, int i)
 {
     return (i >= 0 && i < r->nphase) ? &r->phase[i] : NULL;
 }
+const kx_warning *kx_runner_warning(const kx_runner *r, int id)
+{
+    return id >= 0 && id < KX_NWARNING ? &r->warn[id] : NULL;
+}
+
 int kx_runner_fallbacks(const kx_runner *r) { return r->sim ? kx_sim_fallbacks(r->sim) : r->fallbacks; }
 long kx_runner_steps(const kx_runner *r) { return r->sim ? kx_sim_steps(r->sim) : 0; }
 

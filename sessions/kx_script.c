@@ -12,6 +12,7 @@
 #define _XOPEN_SOURCE 700     /* realpath */
 
 #include "kx_script.h"
+#include "kx_args.h"
 #include "kx_base.h"
 #include "kx_path.h"
 #include "kx_yaml.h"
@@ -363,23 +364,11 @@ static int parse_gait(const kx_yaml_node *root, const char *dir, kx_script *s,
     return 0;
 }
 
-/* "WxH": both even integers in [16, 4096], no signs, no leading zeros. */
+/* "WxH" (kx_parse_wxh): both even integers in [16, 4096]. */
 static int parse_size(const char *t, int *w, int *h)
 {
     long v[2];
-    const char *p = t;
-    for (int k = 0; k < 2; k++) {
-        const char *d0 = p;
-        long x = 0;
-        while (*p >= '0' && *p <= '9' && p - d0 < 5)
-            x = 10 * x + (*p++ - '0');
-        if (p == d0 || (p - d0 > 1 && *d0 == '0'))
-            return -1;
-        if (k == 0 && *p++ != 'x')
-            return -1;
-        v[k] = x;
-    }
-    if (*p)
+    if (kx_parse_wxh(t, &v[0], &v[1]) != 0)
         return -1;
     for (int k = 0; k < 2; k++)
         if (v[k] < 16 || v[k] > 4096 || v[k] % 2)
@@ -820,41 +809,15 @@ int kx_script_load_buffer(const char *buf, size_t len, const char *name,
 static int load_path(const char *path, const kx_model_spec *spec, int max_errors,
                      int *nerrors, kx_script *out, char *err, size_t errsz)
 {
-    struct stat st;
     char dir[KX_PATH_MAX], *buf;
     size_t len = 0;
-    ssize_t r;
-    int fd, rc;
+    int rc;
 
     memset(out, 0, sizeof *out);
-    fd = kx_open_regular(path, "a session script (YAML file)", &st, err, errsz);
-    if (fd < 0)
+    buf = kx_read_regular(path, "a session script (YAML file)", KX_YAML_MAX_BYTES, &len,
+                          err, errsz);
+    if (!buf)
         return -1;
-    if ((unsigned long long)st.st_size > KX_YAML_MAX_BYTES) {
-        snprintf(err, errsz, "%s: file too large (%lld bytes, at most %u)", path,
-                 (long long)st.st_size, KX_YAML_MAX_BYTES);
-        close(fd);
-        return -1;
-    }
-    buf = malloc((size_t)st.st_size + 1);
-    if (!buf) {
-        snprintf(err, errsz, "%s: out of memory", path);
-        close(fd);
-        return -1;
-    }
-    while (len < (size_t)st.st_size &&
-           (r = read(fd, buf + len, (size_t)st.st_size - len)) != 0) {
-        if (r < 0) {
-            if (errno == EINTR)
-                continue;
-            snprintf(err, errsz, "%s: read error: %s", path, strerror(errno));
-            free(buf);
-            close(fd);
-            return -1;
-        }
-        len += (size_t)r;
-    }
-    close(fd);
 
     if (folder_of(path, dir, sizeof dir) != 0) {
         free(buf);
