@@ -25,17 +25,62 @@
 #define KX_STR(x) KX_STR_(x)
 
 const kx_studydb_col kx_studydb_summary_cols[] = {
-    { "t_start_s", 1 }, { "t_end_s", 1 }, { "simulated_s", 1 },
-    { "peak_force_N", 1 }, { "rms_force_N", 1 }, { "max_force_N", 1 }, { "margin_N", 1 },
-    { "work_positive_J", 1 }, { "work_negative_J", 1 }, { "peak_power_W", 1 },
-    { "peak_b_force_N", 1 }, { "max_knee_tracking_error_deg", 1 },
-    { "max_loop_violation_mm", 1 },
-    { "actuator_force_vs_ref_pct", 1 }, { "b_fx_vs_ref_pct", 1 }, { "b_fy_vs_ref_pct", 1 },
-    { "i_x_vs_ref_pct", 1 }, { "i_y_vs_ref_pct", 1 },
-    { "validation_samples", 1 }, { "steps", 1 }, { "mlcp_fallbacks", 1 },
-    { "stop_cause", 0 }, { "stop_t_s", 1 },
-    { "stroke_min_mm", 1 }, { "stroke_max_mm", 1 }, { "stroke_span_mm", 1 },
-    { NULL, 0 }
+    { "t_start_s", 1, NULL }, { "t_end_s", 1, NULL }, { "simulated_s", 1, NULL },
+    { "peak_force_N", 1, NULL }, { "rms_force_N", 1, NULL }, { "max_force_N", 1, NULL }, { "margin_N", 1, NULL },
+    { "work_positive_J", 1, NULL }, { "work_negative_J", 1, NULL }, { "peak_power_W", 1, NULL },
+    { "peak_b_force_N", 1, NULL }, { "max_knee_tracking_error_deg", 1, NULL },
+    { "max_loop_violation_mm", 1, NULL },
+    { "actuator_force_vs_ref_pct", 1, NULL }, { "b_fx_vs_ref_pct", 1, NULL }, { "b_fy_vs_ref_pct", 1, NULL },
+    { "i_x_vs_ref_pct", 1, NULL }, { "i_y_vs_ref_pct", 1, NULL },
+    { "validation_samples", 1, NULL }, { "steps", 1, NULL }, { "mlcp_fallbacks", 1, NULL },
+    { "stop_cause", 0, NULL }, { "stop_t_s", 1, NULL },
+    { "stroke_min_mm", 1, NULL }, { "stroke_max_mm", 1, NULL }, { "stroke_span_mm", 1, NULL },
+    /* schema 3: the rest of run.json's summary (src: its path there) */
+    { "peak_patient_torque_Nm", 1, "summary.total.peak_patient_torque_Nm" },
+    { "patient_work_positive_J", 1, "summary.total.patient_work_positive_J" },
+    { "patient_work_negative_J", 1, "summary.total.patient_work_negative_J" },
+    { "fwd_max_knee_diff_deg", 1, "summary.total.bullet_vs_forward_reference.max_knee_diff_deg" },
+    { "fwd_max_force_diff_N", 1, "summary.total.bullet_vs_forward_reference.max_force_diff_N" },
+    { "fwd_force_min_N", 1, "summary.total.bullet_vs_forward_reference.force_min_N" },
+    { "fwd_force_max_N", 1, "summary.total.bullet_vs_forward_reference.force_max_N" },
+    { "fwd_steps", 1, "summary.total.bullet_vs_forward_reference.steps" },
+    { "peak_ref_force_N", 1, "summary.total.peak_reference_force.force_N" },
+    { "peak_ref_t_s", 1, "summary.total.peak_reference_force.t_s" },
+    { "peak_ref_gravity_inertia_N", 1, "summary.total.peak_reference_force.gravity_inertia_N" },
+    { "peak_ref_passive_N", 1, "summary.total.peak_reference_force.passive_N" },
+    { "peak_ref_spastic_N", 1, "summary.total.peak_reference_force.spastic_N" },
+    { "peak_ref_voluntary_N", 1, "summary.total.peak_reference_force.voluntary_N" },
+    { "peak_ref_resistance_N", 1, "summary.total.peak_reference_force.resistance_N" },
+    { "drive_name", 0, "summary.drive.name" },
+    { "rotor_mass_at_slide_kg", 1, "summary.drive.rotor_mass_at_slide_kg" },
+    { "drive_integrated_s", 1, "summary.drive.integrated_s" },
+    { "electrical_energy_J", 1, "summary.drive.electrical_energy_J" },
+    { "electrical_energy_Wh_per_h", 1, "summary.drive.electrical_energy_Wh_per_h" },
+    { "regenerated_energy_J", 1, "summary.drive.regenerated_energy_J" },
+    { "abs_electrical_energy_J", 1, "summary.drive.abs_electrical_energy_J" },
+    { "copper_loss_J", 1, "summary.drive.copper_loss_J" },
+    { "gear_screw_loss_J", 1, "summary.drive.gear_screw_loss_J" },
+    { "friction_loss_J", 1, "summary.drive.friction_loss_J" },
+    { "linkage_work_J", 1, "summary.drive.linkage_work_J" },
+    { "rotor_kinetic_change_J", 1, "summary.drive.rotor_kinetic_change_J" },
+    { "balance_residual_J", 1, "summary.drive.balance_residual_J" },
+    { "balance_residual_pct", 1, "summary.drive.balance_residual_pct" },
+    { "peak_current_A", 1, "summary.drive.peak_current_A" },
+    { "rms_current_A", 1, "summary.drive.rms_current_A" },
+    { "continuous_current_A", 1, "summary.drive.continuous_current_A" },
+    { "peak_current_rating_A", 1, "summary.drive.peak_current_rating_A" },
+    { "rms_over_continuous_ratio", 1, "summary.drive.rms_over_continuous" },
+    { "peak_i2t_fraction", 1, "summary.drive.peak_i2t_fraction" },
+    { "peak_thrust_N", 1, "summary.drive.peak_thrust_N" },
+    { "rms_thrust_N", 1, "summary.drive.rms_thrust_N" },
+    { "peak_slide_speed_mm_s", 1, "summary.drive.peak_slide_speed_mm_s" },
+    { "peak_voltage_V", 1, "summary.drive.peak_voltage_V" },
+    { "supply_V", 1, "summary.drive.supply_V" },
+    { "peak_winding_temp_C", 1, "summary.drive.peak_winding_temp_C" },
+    { "winding_max_C", 1, "summary.drive.winding_max_C" },
+    { "winding_margin_K", 1, "summary.drive.winding_margin_K" },
+    { "peak_housing_temp_C", 1, "summary.drive.peak_housing_temp_C" },
+    { NULL, 0, NULL }
 };
 
 /* Summary figures per phase (phases table), from run.json summary.phases[i]. */
@@ -124,6 +169,22 @@ static int take_lock(kx_studydb *d, char *err, size_t errsz, int *io)
     return 0;
 }
 
+/* Whether table tbl has a column col. */
+static int has_col(kx_studydb *d, const char *tbl, const char *col)
+{
+    char sql[128];
+    snprintf(sql, sizeof sql, "PRAGMA table_info(%s)", tbl);
+    sqlite3_stmt *q;
+    int found = 0;
+    if (sqlite3_prepare_v2(d->db, sql, -1, &q, NULL) != SQLITE_OK) return 0;
+    while (!found && sqlite3_step(q) == SQLITE_ROW) {
+        const char *n = (const char *)sqlite3_column_text(q, 1);
+        found = n && !strcmp(n, col);
+    }
+    sqlite3_finalize(q);
+    return found;
+}
+
 static const char schema[] =
     "PRAGMA journal_mode=WAL;"
     "PRAGMA synchronous=NORMAL;"
@@ -157,14 +218,24 @@ static int create_tables(kx_studydb *d, const kx_study *st, char *err, size_t er
     snprintf(sql + p, sizeof sql - p, ", PRIMARY KEY(variant_id, phase));"
              "CREATE INDEX IF NOT EXISTS phases_peak ON phases(peak_force_N);");
     if (exec(d, sql, err, errsz)) return -1;
-    /* schema_version 1 had no stroke columns: added (an error is "duplicate
-    ** column", i.e. already there) */
-    static const char *const added[] = { "stroke_min_mm", "stroke_max_mm", "stroke_span_mm" };
-    for (size_t i = 0; i < sizeof added / sizeof added[0]; i++) {
-        char alt[128];
-        snprintf(alt, sizeof alt, "ALTER TABLE summary ADD COLUMN %s REAL", added[i]);
-        sqlite3_exec(d->db, alt, NULL, NULL, NULL);
+    /* older databases (schema_version 1: no stroke columns, 2: no patient,
+    ** forward-reference, peak reference force or drive columns): every
+    ** summary column the table lacks is added (NULL for the runs collected
+    ** before) and the version recorded */
+    int added = 0;
+    for (int i = 0; kx_studydb_summary_cols[i].name; i++) {
+        if (has_col(d, "summary", kx_studydb_summary_cols[i].name)) continue;
+        char alt[160];
+        snprintf(alt, sizeof alt, "ALTER TABLE summary ADD COLUMN %s %s",
+                 kx_studydb_summary_cols[i].name,
+                 kx_studydb_summary_cols[i].numeric ? "REAL" : "TEXT");
+        if (exec(d, alt, err, errsz)) return -1;
+        added = 1;
     }
+    if (added && (exec(d, "DELETE FROM schema_version", err, errsz) ||
+                  exec(d, "INSERT INTO schema_version VALUES(" KX_STR(KX_STUDYDB_SCHEMA_VERSION) ")",
+                       err, errsz)))
+        return -1;
     if (!st) return 0;
     /* variants: one column per factor key */
     p = (size_t)snprintf(sql, sizeof sql,
@@ -556,6 +627,21 @@ static void bind_num(sqlite3_stmt *s, int i, double v)
     else sqlite3_bind_null(s, i);
 }
 
+/* The item at a dotted path ("summary.drive.name") under o, or NULL. */
+static const cJSON *jpath(const cJSON *o, const char *path)
+{
+    char key[128];
+    while (o && *path) {
+        size_t n = strcspn(path, ".");
+        if (n >= sizeof key) return NULL;
+        memcpy(key, path, n);
+        key[n] = 0;
+        o = cJSON_GetObjectItemCaseSensitive(o, key);
+        path += n + (path[n] == '.');
+    }
+    return o;
+}
+
 /* A summary object's value for one of the summary columns. */
 static double fig(const cJSON *u, const char *col)
 {
@@ -620,6 +706,14 @@ static int write_rows(kx_studydb *d, size_t v, const char *status, const char *r
         for (int i = 0; kx_studydb_summary_cols[i].name; i++) {
             const char *c = kx_studydb_summary_cols[i].name;
             double x;
+            if (kx_studydb_summary_cols[i].src) {   /* run.json's figure at its path */
+                const cJSON *at = jpath(j, kx_studydb_summary_cols[i].src);
+                if (cJSON_IsString(at) && !kx_studydb_summary_cols[i].numeric)
+                    sqlite3_bind_text(s, 2 + i, at->valuestring, -1, SQLITE_TRANSIENT);
+                else if (cJSON_IsNumber(at) && kx_studydb_summary_cols[i].numeric)
+                    bind_num(s, 2 + i, at->valuedouble);
+                continue;
+            }
             if (!strcmp(c, "simulated_s") || !strcmp(c, "steps") || !strcmp(c, "mlcp_fallbacks"))
                 x = jnum(j, c);
             else if (!strcmp(c, "max_force_N")) x = jnum(lim, "max_force_N");
@@ -1003,8 +1097,9 @@ int kx_studydb_read(kx_studydb *d, kx_studydb_table *t, char *err, size_t errsz)
     s = NULL;
     /* summary rows */
     p = (size_t)snprintf(sql, SQL_MAX, "SELECT variant_id");
-    for (int i = 0; i < t->nfigs; i++)
-        p += (size_t)snprintf(sql + p, SQL_MAX - p, ", %s", kx_studydb_summary_cols[i].name);
+    for (int i = 0; i < t->nfigs; i++)   /* NULL for a column an older database lacks */
+        p += (size_t)snprintf(sql + p, SQL_MAX - p, has_col(d, "summary", kx_studydb_summary_cols[i].name)
+                              ? ", %s" : ", NULL AS %s", kx_studydb_summary_cols[i].name);
     snprintf(sql + p, SQL_MAX - p, " FROM summary");
     if (sqlite3_prepare_v2(d->db, sql, -1, &s, NULL) != SQLITE_OK) goto sqlerr;
     while (sqlite3_step(s) == SQLITE_ROW) {

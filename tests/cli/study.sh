@@ -46,7 +46,7 @@ expect_err "6 variants"
 [ "$(q "$O" 'select count(*) from variants')" = 6 ] && ok || bad "variants rows"
 [ "$(q "$O" "select count(*) from runs where status = 'complete'")" = 6 ] && ok || bad "runs not all complete"
 [ "$(q "$O" 'select count(*) from phases')" = 12 ] && ok || bad "phases rows (2 per variant)"
-[ "$(q "$O" 'select version from schema_version')" = 2 ] && ok || bad "schema_version"
+[ "$(q "$O" 'select version from schema_version')" = 3 ] && ok || bad "schema_version"
 # the factor values reached the runs: phase b's stride time follows its speed
 [ "$(q "$O" "select count(*) from variants v join phases p using(variant_id) where p.phase = 1 and abs(p.cycle_s - (0.52 + 0.72 / (v.\"phases[1].speed_kmh\" / 3.6))) < 1e-9")" = 6 ] \
   && ok || bad "phase cycle_s does not follow the speed factor"
@@ -67,6 +67,37 @@ before=$(ls "$O/v000001")
 expect_rc 0 "$KX" study $S/small.yaml --out "$O" -j 2
 expect_err "6 variants already complete, 0 to run"
 [ "$(ls "$O/v000001")" = "$before" ] && ok || bad "a complete variant ran again"
+
+# --- a study on a drive: the drive figures of run.json in the summary table ---
+O="$TMP/drive"
+expect_rc 0 "$KX" study $S/drive_small.yaml --out "$O" -j 2
+# jfig RUN_JSON KEY: the number after "KEY": in run.json (the first, i.e. summary.total's or the drive's)
+jfig() { grep -m1 "\"$2\":" "$1" | sed 's/.*:[[:space:]]*//; s/,$//'; }
+for v in 1 2; do
+  J="$O/$(q "$O" "select run_dir from runs where variant_id = $v")/run.json"
+  for c in peak_winding_temp_C electrical_energy_J copper_loss_J peak_current_A peak_patient_torque_Nm; do
+    a=$(q "$O" "select $c from summary where variant_id = $v"); b=$(jfig "$J" $c)
+    [ -n "$a" ] && awk -v a="$a" -v b="$b" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-9 * (1 + (b < 0 ? -b : b))) }' \
+      && ok || bad "variant $v: summary.$c = '$a', run.json says '$b'"
+  done
+  dn=$(q "$O" "select drive_name from summary where variant_id = $v")
+  [ "$dn" = "$(q "$O" "select \"device.drive\" from variants where variant_id = $v")" ] \
+    && grep -q "\"name\":	\"$dn\"" "$J" && ok || bad "variant $v: drive_name '$dn'"
+done
+# the small drive warms more than the sized one on the same session
+[ "$(q "$O" "select count(*) from summary a, summary b where a.drive_name = 'ec22_small' and b.drive_name = 'ec22_ball' and a.peak_winding_temp_C > b.peak_winding_temp_C")" = 1 ] \
+  && ok || bad "ec22_small not warmer than ec22_ball"
+# without a drive (the small study above) the drive columns are NULL
+[ "$(q "$TMP/small" 'select count(*) from summary where peak_winding_temp_C is null and drive_name is null')" = 6 ] \
+  && ok || bad "drive columns not NULL for runs without a drive"
+expect_rc 0 "$KX" study summary "$O"
+expect_out "peak_winding_temp_C"; expect_out "ec22_small"
+# a schema-2 database (no drive columns) is migrated when the study is opened again
+q "$O" "alter table summary drop column peak_winding_temp_C; update schema_version set version = 2"
+expect_rc 0 "$KX" study $S/drive_small.yaml --out "$O" -j 2
+[ "$(q "$O" 'select version from schema_version')" = 3 ] && ok || bad "schema_version not migrated to 3"
+q "$O" "select peak_winding_temp_C from summary" >/dev/null 2>&1 && ok || bad "peak_winding_temp_C not added back"
+expect_rc 2 "$KX" study summary "$TMP/nonesuch"
 
 # --- a refused variant is recorded, the others run ---
 O="$TMP/fail"
