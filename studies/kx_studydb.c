@@ -12,6 +12,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <sqlite3.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -783,6 +784,24 @@ fail:
     return -1;
 }
 
+/* "killed by signal 9 (SIGKILL)" */
+static void signal_reason(int sig, char *buf, size_t bufsz)
+{
+    static const struct { int sig; const char *name; } names[] = {
+        { SIGKILL, "SIGKILL" }, { SIGSEGV, "SIGSEGV" }, { SIGABRT, "SIGABRT" },
+        { SIGBUS, "SIGBUS" }, { SIGFPE, "SIGFPE" }, { SIGILL, "SIGILL" }, { SIGHUP, "SIGHUP" },
+        { SIGPIPE, "SIGPIPE" }, { SIGQUIT, "SIGQUIT" }, { SIGXCPU, "SIGXCPU" },
+        { SIGXFSZ, "SIGXFSZ" }, { SIGUSR1, "SIGUSR1" }, { SIGUSR2, "SIGUSR2" },
+        { SIGALRM, "SIGALRM" }, { SIGTERM, "SIGTERM" }, { SIGINT, "SIGINT" },
+    };
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (names[i].sig == sig) {
+            snprintf(buf, bufsz, "killed by signal %d (%s)", sig, names[i].name);
+            return;
+        }
+    snprintf(buf, bufsz, "killed by signal %d", sig);
+}
+
 int kx_studydb_collect(kx_studydb *d, size_t v, int *state, char *status, char *err,
                        size_t errsz)
 {
@@ -803,14 +822,19 @@ int kx_studydb_collect(kx_studydb *d, size_t v, int *state, char *status, char *
         if (jstr(ss, "cause")) snprintf(reason, sizeof reason, "%s", jstr(ss, "cause"));
     } else if (code >= 0) {
         st = code == 2 ? "refused" : code == 130 || code == 143 ? "interrupted" : "failed";
-        last_line(vdir, reason, sizeof reason);
-        if (code > 128 && code != 130 && code != 143 && !reason[0])
-            snprintf(reason, sizeof reason, "killed by signal %d", code - 128);
+        if (code > 128 && code != 130 && code != 143) signal_reason(code - 128, reason, sizeof reason);
+        else last_line(vdir, reason, sizeof reason);
     } else {
         cJSON_Delete(j);
         if (status) snprintf(status, 32, "pending");
         return 0;                       /* nothing to record yet */
     }
+    /* a run that died without saying why (killed: its run.json still says
+    ** incomplete): the signal, else the run's own last message */
+    if (!reason[0] && code > 128 && code != 130 && code != 143)
+        signal_reason(code - 128, reason, sizeof reason);
+    else if (!reason[0] && code != 0 && code != 3 && code >= 0)
+        last_line(vdir, reason, sizeof reason);
     if (status) snprintf(status, 32, "%s", st);
     /* run_dir relative to the study folder */
     const char *rel = have_run ? rd + strlen(d->dir) + 1 : NULL;
