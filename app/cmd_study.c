@@ -118,9 +118,35 @@ static size_t levels_to_check(const kx_study_factor *f, size_t *out, size_t cap)
     return n;
 }
 
-/* The base script, then the levels of every factor on the base (each value
-** checked against its key's bounds and the script's checks as if written
-** there): every level, or the extremes of numeric ones. */
+/* One level of a factor on the base: its overrides, checked in full (the
+** session prepared as a run would) or against the keys' bounds only. */
+static int check_level(const kx_study *st, int i, size_t l, int full, char *err, size_t errsz)
+{
+    const kx_study_factor *f = &st->f[i];
+    kx_override ov[2];
+    kx_session s;
+    char e[2048];
+    for (int k = 0; k < f->nkeys; k++) {
+        snprintf(ov[k].path, sizeof ov[k].path, "%s", f->key[k]);
+        snprintf(ov[k].value, sizeof ov[k].value, "%s", f->text[l * (size_t)f->nkeys + (size_t)k]);
+    }
+    int rc = full ? kx_session_load_set(st->base, ov, f->nkeys, &s, e, sizeof e)
+                  : kx_session_check_set(st->base, ov, f->nkeys, &s, e, sizeof e);
+    kx_session_free(&s);
+    if (rc != 0)
+        snprintf(err, errsz, "%s: factor %d (%s), level %zu: %s", f->where, i + 1, f->key[0],
+                 l + 1, e);
+    return rc;
+}
+
+/* The base script, then every level of every factor on the base: each value
+** against its key's bounds (the script parsed with it, as if written there),
+** and the full check (model, patient scaling, the design's linkage, the
+** script's checks against the model) of the extremes of numeric factors and
+** of every level of the others.  A level in between is checked in full when
+** its variant starts (a design: level whose linkage does not assemble, drops
+** a transmission angle or interferes is refused there, recorded with its
+** reason). */
 static int check_study(const kx_study *st, int quiet, char *err, size_t errsz)
 {
     kx_session s;
@@ -133,36 +159,34 @@ static int check_study(const kx_study *st, int quiet, char *err, size_t errsz)
     kx_session_free(&s);
     size_t checked = 0, total = 0;
     size_t *lv = NULL;
+    unsigned char *full = NULL;
     for (int i = 0; i < st->nf; i++) {
         const kx_study_factor *f = &st->f[i];
         total += f->nlev;
         free(lv);
+        free(full);
         lv = malloc((f->nlev + 4) * sizeof *lv);
-        if (!lv) { snprintf(err, errsz, "out of memory"); return -1; }
+        full = calloc(f->nlev + 1, 1);
+        if (!lv || !full) { free(lv); free(full); snprintf(err, errsz, "out of memory"); return -1; }
         size_t nl = levels_to_check(f, lv, f->nlev + 4);
         for (size_t j = 0; j < nl; j++) {
-            size_t l = lv[j];
-            kx_override ov[2];
-            for (int k = 0; k < f->nkeys; k++) {
-                snprintf(ov[k].path, sizeof ov[k].path, "%s", f->key[k]);
-                snprintf(ov[k].value, sizeof ov[k].value, "%s",
-                         f->text[l * (size_t)f->nkeys + (size_t)k]);
-            }
-            if (kx_session_load_set(st->base, ov, f->nkeys, &s, e, sizeof e) != 0) {
-                kx_session_free(&s);
-                free(lv);
-                snprintf(err, errsz, "%s: factor %d (%s), level %zu: %s", f->where, i + 1,
-                         f->key[0], l + 1, e);
-                return -1;
-            }
-            kx_session_free(&s);
+            if (check_level(st, i, lv[j], 1, err, errsz) != 0) { free(lv); free(full); return -1; }
+            full[lv[j]] = 1;
             checked++;
         }
+        for (size_t l = 0; l < f->nlev; l++)
+            if (!full[l] && check_level(st, i, l, 0, err, errsz) != 0) {
+                free(lv);
+                free(full);
+                return -1;
+            }
     }
     free(lv);
+    free(full);
     if (!quiet)
-        fprintf(stderr, "kneexo study: '%s': base valid, %zu factor levels valid (%zu checked: "
-                "the extremes of numeric factors); %zu variant%s\n", st->name, total, checked,
+        fprintf(stderr, "kneexo study: '%s': base valid, %zu factor levels within their keys' "
+                "bounds (%zu checked in full: the extremes of numeric factors, every level of "
+                "the others); %zu variant%s\n", st->name, total, checked,
                 st->nvariants, st->nvariants == 1 ? "" : "s");
     return 0;
 }

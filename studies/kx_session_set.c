@@ -14,10 +14,11 @@ static void remap_script(kx_script *sc, const kx_override_map *m)
     }
 }
 
-int kx_session_load_set(const char *path, const kx_override *ov, int n, kx_session *s,
-                        char *err, size_t errsz)
+static int load_set(const char *path, const kx_override *ov, int n, int full, kx_session *s,
+                    char *err, size_t errsz)
 {
-    if (n == 0) return kx_session_load(path, s, err, errsz);
+    if (n == 0 && full) return kx_session_load(path, s, err, errsz);
+    if (n == 0) return kx_session_begin(path, NULL, 0, NULL, s, err, errsz);
     memset(s, 0, sizeof *s);
     char *file = NULL, *eff = NULL;
     size_t flen = 0, elen = 0;
@@ -31,7 +32,7 @@ int kx_session_load_set(const char *path, const kx_override *ov, int n, kx_sessi
     free(eff);
     if (rc == 0) {
         remap_script(&s->script, map);
-        rc = kx_session_prepare(s, err, errsz);
+        if (full) rc = kx_session_prepare(s, err, errsz);
     }
     if (rc != 0) kx_override_remap(map, err, errsz);
     kx_override_map_free(map);
@@ -50,4 +51,16 @@ int kx_session_load_set(const char *path, const kx_override *ov, int n, kx_sessi
         snprintf(s->sets[i], l, "%s=%s", ov[i].path, ov[i].value);
     }
     return rc;
+}
+
+int kx_session_load_set(const char *path, const kx_override *ov, int n, kx_session *s,
+                        char *err, size_t errsz)
+{
+    return load_set(path, ov, n, 1, s, err, errsz);
+}
+
+int kx_session_check_set(const char *path, const kx_override *ov, int n, kx_session *s,
+                         char *err, size_t errsz)
+{
+    return load_set(path, ov, n, 0, s, err, errsz);
 }

@@ -112,6 +112,11 @@ printf 'study: x\nbase: %s/tiny_base.yaml\nfactors:\n  - key: patient.height_m\n
 expect_rc 2 "$KX" study "$TMP/bad_value.yaml" --out "$TMP/bv"
 expect_err "patient.height_m"; expect_err "level 2"
 [ ! -e "$TMP/bv" ] && ok || bad "a refused study created its folder"
+# every level is checked, not only the extremes: 70 Hz (between 50 and 100) does not divide the physics rate
+printf 'study: x\nbase: %s/tiny_base.yaml\nfactors:\n  - key: output.log_rate_hz\n    values: [50, 70, 100]\n' "$(pwd)/$S" > "$TMP/bad_mid.yaml"
+expect_rc 2 "$KX" study "$TMP/bad_mid.yaml" --out "$TMP/bm"
+expect_err "level 2: --set output.log_rate_hz=70: output.log_rate_hz: expected a rate that divides"
+[ ! -e "$TMP/bm" ] && ok || bad "a study refused for a middle level created its folder"
 printf 'study: x\nbase: tiny_base.yaml\nfactors:\n  - key: patient.height_m\n    range: {from: 1.5, to: 1.9, steps: 1001}\n  - key: patient.mass_kg\n    range: {from: 50, to: 90, steps: 1000}\n' > "$TMP/big.yaml"
 expect_rc 2 "$KX" study "$TMP/big.yaml" --out "$TMP/big"
 expect_err "1001000 variants, more than the 1000000"
