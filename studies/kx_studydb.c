@@ -902,7 +902,7 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
         /* the study's other outputs: their mean per level (e.g. the stroke
         ** span of a design study beside its worst peak force) */
         char extra[KX_STUDY_MAX_OUTPUTS * 80 + 1] = "", head[KX_STUDY_MAX_OUTPUTS * 80 + 1] = "";
-        int nextra = 0;
+        int nextra = 0, wid[KX_STUDY_MAX_OUTPUTS];
         {
             char *sv = NULL, *dp = strdup(outs);
             size_t pe = 0, ph = 0;
@@ -911,7 +911,9 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
                     !strcmp(o, "margin_N") || strlen(o) > 60)
                     continue;
                 pe += (size_t)snprintf(extra + pe, sizeof extra - pe, ", AVG(s.%s)", o);
-                ph += (size_t)snprintf(head + ph, sizeof head - ph, " %*s", o[0] ? 14 : 0, o);
+                if (nextra >= KX_STUDY_MAX_OUTPUTS) break;
+                wid[nextra] = strlen(o) > 14 ? (int)strlen(o) : 14;   /* a column as wide as its name */
+                ph += (size_t)snprintf(head + ph, sizeof head - ph, " %*s", wid[nextra], o);
                 nextra++;
             }
             free(dp);
@@ -958,8 +960,8 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
                    (long long)sqlite3_column_int64(q, 4), (long long)sqlite3_column_int64(q, 5));
             if (nextra) printf("      ");
             for (int e = 0; e < nextra; e++) {
-                if (sqlite3_column_type(q, 7 + e) == SQLITE_NULL) printf(" %14s", "-");
-                else printf(" %14.3f", sqlite3_column_double(q, 7 + e));
+                if (sqlite3_column_type(q, 7 + e) == SQLITE_NULL) printf(" %*s", wid[e], "-");
+                else printf(" %*.3f", wid[e], sqlite3_column_double(q, 7 + e));
             }
             printf("  %s\n", causes);
         }
