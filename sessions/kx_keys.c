@@ -151,7 +151,9 @@ static const kx_key table[] = {
     { "phases", "duration_s", KX_KEY_NUMBER, "s", KX_BOUND_DURATION_S, 0, 0, REQ, 0, "—",
       NULL, "phases[i].duration (s)" },
     { "phases", "cycle_s", KX_KEY_NUMBER, "s", KX_BOUND_CYCLE_S, 0, 0, REQ, 0, "—",
-      "the stride time; **exactly one** of `cycle_s`, `speed_kmh`",
+      "the stride time; **exactly one** of `cycle_s`, `speed_kmh` (a phase in control `free` "
+      "may give neither: it then keeps the previous phase's speed, the first phase 2.0 s; its "
+      "length is then `duration_s`)",
       "phases[i].cycle_s (s)" },
     { "phases", "speed_kmh", KX_KEY_NUMBER, "km/h", KX_BOUND_SPEED_KMH, 0, 0, REQ, 0, "—",
       "mapped to a stride time (below)", "phases[i].speed_kmh, cycle_s" },

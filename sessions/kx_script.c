@@ -452,17 +452,42 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
                            sizeof ph->name, err, errsz))
         return -1;
 
+    /* interaction control from this phase on (issue 13); first, since a
+    ** free phase needs no speed */
+    ph->ctl = i > 0 ? s->phases[i - 1].ctl : s->ctl;
+    if ((v = kx_yaml_map_find(item, "control")) &&
+        kx_ctl_parse(v, &ph->ctl, &ph->ctl, err, errsz))
+        return -1;
+
     /* Speed first: a length in cycles needs it. */
     nt = kx_yaml_map_find(item, "cycle_s");
     nv = kx_yaml_map_find(item, "speed_kmh");
     if (nt && nv)
         return kx_yaml_error(later(nt, nv), err, errsz,
                              "give exactly one speed: cycle_s or speed_kmh, not both");
-    if (!nt && !nv)
+    if (!nt && !nv && ph->ctl.mode == KX_MODE_FREE) {
+        /* control free: no actuator force, the command is not followed; it
+        ** (the knee_cmd columns' motion law, gait_pct, a patient's voluntary
+        ** torque) keeps the previous phase's speed, or walks the first
+        ** phase at the default stride time */
+        if (kx_yaml_map_find(item, "cycles"))
+            return kx_yaml_error(kx_yaml_map_find(item, "cycles"), err, errsz,
+                                 "a length in cycles needs a speed: give duration_s (s, > 0) "
+                                 "for a free phase without cycle_s or speed_kmh");
+        if (i > 0) {
+            ph->speed_kind = s->phases[i - 1].speed_kind;
+            ph->speed_kmh = s->phases[i - 1].speed_kmh;
+            ph->cycle_s = s->phases[i - 1].cycle_s;
+        } else {
+            ph->speed_kind = KX_SPEED_CYCLE_S;
+            ph->speed_kmh = 0.0;
+            ph->cycle_s = KX_SCRIPT_FREE_CYCLE_S;
+        }
+    } else if (!nt && !nv) {
         return kx_yaml_error(item, err, errsz,
                              "missing the speed: give cycle_s (s, [0.8, 20]) or speed_kmh "
-                             "(km/h, [0.5, 9])");
-    if (nt) {
+                             "(km/h, [0.5, 9]) (only a phase in control free may omit it)");
+    } else if (nt) {
         ph->speed_kind = KX_SPEED_CYCLE_S;
         ph->speed_kmh = 0.0;
         if (kx_keys_number(nt, "phases", "cycle_s", &ph->cycle_s, err, errsz))
@@ -569,12 +594,6 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
     } else {
         ph->rest_s = 0.0;
     }
-
-    /* interaction control from this phase on (issue 13) */
-    ph->ctl = i > 0 ? s->phases[i - 1].ctl : s->ctl;
-    if ((v = kx_yaml_map_find(item, "control")) &&
-        kx_ctl_parse(v, &ph->ctl, &ph->ctl, err, errsz))
-        return -1;
 
     *total += ph->duration + ph->rest_s;
     if (*total > KX_SCRIPT_MAX_SESSION_S)

@@ -20,6 +20,8 @@
 #define KX_SCRIPT_NAME_MAX 128            /* characters in a name */
 #define KX_SCRIPT_PATIENT_ID_MAX 32       /* patient.id: letters, digits, '-', '_' */
 #define KX_SCRIPT_MAX_SESSION_S 86400.0   /* a session is at most 24 h */
+#define KX_SCRIPT_FREE_CYCLE_S 2.0        /* a first free phase without a speed: its
+                                          ** command's stride time (not followed) */
 #define KX_SCRIPT_WHERE_MAX 320           /* "FILE:LINE:COL" text */
 #define KX_SCRIPT_MAX_WARNINGS 8          /* warnings kept (more are counted) */
 #define KX_SCRIPT_WARNING_MAX 512         /* bytes of one warning */

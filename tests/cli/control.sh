@@ -31,6 +31,25 @@ P=$(col s1_mm "$S2"); ST=$(col state "$S2")
 awk -F, -v p="$P" -v s="$ST" 'NR>1 && $s==2{if(!h){h=$p}; d=$p-h; if(d<0)d=-d; if(d>m)m=d; n++} END{exit !(n>10 && m<0.01)}' "$S2" \
   && ok || bad "the stroke is not held after the stop"
 
+# a free phase needs only its length (the free swing has no speed); a second
+# free phase keeps the previous phase's speed; position still needs one
+grep -q 'cycle_s\|speed_kmh' "$EX/free_swing.yaml" && bad "free_swing.yaml names a speed" || ok
+printf 'session: x\npatient: {height_m: 1.70, mass_kg: 72, limb_load: true, passive: {model: riener1999, damping_Nm_s_rad: 2}}\ninitial: {knee_deg: 60, knee_vel_deg_s: 0}\ncontrol: free\nphases:\n  - {duration_s: 1}\n  - {duration_s: 1, speed_kmh: 2}\n  - {duration_s: 1}\n' > "$TMP/fl.yaml"
+expect_rc 0 "$KX" validate "$TMP/fl.yaml"
+expect_rc 0 "$KX" run "$TMP/fl.yaml" --out "$TMP/flr" --quiet
+python3 - "$TMP/flr/latest/run.json" <<'PY' && ok || bad "free phases without a speed: not 2 s, then the previous phase's"
+import json, sys
+p = json.load(open(sys.argv[1]))["script"]["phases"]
+sys.exit(not (p[0]["cycle_s"] == 2 and p[0]["speed_kmh"] is None and p[2]["speed_kmh"] == 2
+              and p[2]["cycle_s"] == p[1]["cycle_s"]))
+PY
+printf 'session: x\ncontrol: free\nphases:\n  - {cycles: 3}\n' > "$TMP/fc.yaml"
+expect_rc 2 "$KX" validate "$TMP/fc.yaml"; expect_err "fc.yaml:4:14: phases.0.\.cycles: a length in cycles needs a speed"
+printf 'session: x\ncontrol: free\nphases:\n  - {duration_s: 2}\n  - {duration_s: 2, control: position}\n' > "$TMP/fp.yaml"
+expect_rc 2 "$KX" validate "$TMP/fp.yaml"; expect_err "fp.yaml:5:5: phases.1.: missing the speed"
+printf 'session: x\nphases:\n  - {duration_s: 2}\n' > "$TMP/ps.yaml"
+expect_rc 2 "$KX" validate "$TMP/ps.yaml"; expect_err "ps.yaml:3:5: phases.0.: missing the speed"
+
 printf 'session: x\ncontrol: impedant\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/imp.yaml"
 expect_rc 2 "$KX" validate "$TMP/imp.yaml"; expect_err "imp.yaml:2:10: control: 'impedant': expected position, free, transparent, impedance"
 printf 'session: x\ninitial: {knee_deg: 30}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/ini.yaml"
