@@ -184,9 +184,8 @@ void kx_ctl_sched_eval(const kx_ctl_sched *s, double t, kx_ctl_now *o)
     }
 }
 
-int kx_ctl_sched_guidance(kx_ctl_sched *s, double t, double g, char *err, size_t errsz)
+int kx_ctl_sched_guidance_ok(const kx_ctl_sched *s, double t, char *err, size_t errsz)
 {
-    if (kx_bound_check(KX_BOUND_GUIDANCE, g, "guidance", err, errsz)) return -1;
     if (s->n <= 0 || !s->ctl) {
         snprintf(err, errsz, "guidance: no phases");
         return -1;
@@ -198,6 +197,18 @@ int kx_ctl_sched_guidance(kx_ctl_sched *s, double t, double g, char *err, size_t
                  "impedance or transparent)", i + 1, kx_ctl_mode_name(m));
         return -1;
     }
+    return 0;
+}
+
+int kx_ctl_sched_guidance(kx_ctl_sched *s, double t, double g, char *err, size_t errsz)
+{
+    if (kx_bound_check(KX_BOUND_GUIDANCE, g, "guidance", err, errsz)) return -1;
+    if (s->n <= 0 || !s->ctl) {
+        snprintf(err, errsz, "guidance: no phases");
+        return -1;
+    }
+    if (kx_ctl_sched_guidance_ok(s, t, err, errsz)) return -1;
+    int i = phase_at(s, t);
     kx_ctl_now now;
     kx_ctl_sched_eval(s, t, &now);
     s->live = 1;

@@ -93,4 +93,9 @@ void kx_ctl_sched_eval(const kx_ctl_sched *s, double t, kx_ctl_now *out);
 ** not in impedance or transparent control, or G out of [0, 1]). */
 int kx_ctl_sched_guidance(kx_ctl_sched *s, double t, double g, char *err, size_t errsz);
 
+/* Whether a `guidance` command at time t would be taken (the phase at t is
+** in impedance or transparent control): 0, or -1 with the reason.  A
+** control file's lines are checked with it before the session starts. */
+int kx_ctl_sched_guidance_ok(const kx_ctl_sched *s, double t, char *err, size_t errsz);
+
 #endif

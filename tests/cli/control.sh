@@ -86,9 +86,17 @@ import json, sys
 a, b = (json.load(open(f))["summary"]["phases"][1]["rms_force_N"] for f in sys.argv[1:3])
 sys.exit(not (b < 0.85 * a))
 PY
-printf 'at 1 guidance 0.5\n' > "$TMP/gp.txt"
-expect_rc 0 "$KX" live "$EX/paper.yaml" --headless --control "$TMP/gp.txt" --out "$OUT/gp" --quiet
+# a control FILE is checked in full before the session: a guidance line in
+# position control is refused with FILE:LINE, exit 2, no run directory;
+# from a stream it is refused as it comes (logged, exit 0)
+printf 'at 0.5 speed 1.1\nat 1 guidance 0.5\n' > "$TMP/gp.txt"
+expect_rc 2 "$KX" live "$EX/paper.yaml" --headless --control "$TMP/gp.txt" --out "$OUT/gp" --quiet
+expect_err "gp.txt:2: at 1 guidance 0.5: refused: guidance: the phase '1' is in position control"
+[ -e "$OUT/gp" ] && bad "a run directory for a refused control file" || ok
+printf 'at 1 guidance 0.5\n' | "$KX" live "$EX/paper.yaml" --headless --control - --out "$OUT/gs" --quiet \
+  >"$TMP/out" 2>"$TMP/err" && ok || bad "a refused guidance from a stream ended the run"
 expect_err "refused: guidance: the phase '1' is in position control"
+grep -q ',control,"paper cycle","at 1 guidance 0.5 | refused: guidance' "$OUT/gs/latest/events.csv" && ok || bad "the stream's refused guidance is not logged"
 printf 'guidance 2\n' > "$TMP/gb.txt"
 expect_rc 2 "$KX" live "$EX/paper.yaml" --headless --control "$TMP/gb.txt" --out "$OUT/gb" --quiet
 expect_err "gb.txt:1: guidance: expected a guidance in"
