@@ -88,12 +88,21 @@ thigh_split_y_mm: -322
 # NAME`; the default `ideal` is built in (today's force source: no motor, no
 # rotor, no friction; the paper's case).  Units in the key names; efficiencies
 # are fractions; screw_efficiency_back <= 0 is a self-locking screw.
-# Sources: the motor class is maxon's EC-4pole 22 (values from a secondary
-# source, docs/drive notes: 90 W: 2.37 ohm, 28.1 mN m/A, 5.54 g cm^2; 120 W:
-# 1.27 ohm, 27.1 mN m/A, 8.91 g cm^2); thermal values of that motor could not
-# be read from a datasheet, so the two-node parameters are the published ones
-# of an open-source leg's (Dephy) actuator: 1.07 and 1.94 K/W, 16.3 and 512
-# J/K, winding limit 115 C.  Ball screw efficiency ~0.9 driving (lead-screw
+# Sources (the project's drive notes, with their own sources):
+#  - motor: "Example brushless motor class (maxon EC-4pole 22; secondary
+#    source)": maxon motor's EC-4pole 22 (22 mm, brushless) datasheet values
+#    as tabulated in "Table A1: Motor Specification Summary" of a bionic-
+#    hamstring course project (UCLA MAE 263E, github.com/nzge, report
+#    MAE-263E_report.pdf), not checked against maxon's datasheet itself:
+#    90 W: 2.37 ohm, 0.201 mH, 28.1 mN m/A, 340 rpm/V, 5.54 g cm^2;
+#    120 W: 1.27 ohm, 0.123 mH, 27.1 mN m/A, 352 rpm/V, 8.91 g cm^2.
+#  - thermal: "Thermal values for this motor could not be read from a
+#    datasheet; a two-node model with published parameters (an open-source
+#    leg's Dephy actuator)": opensourceleg (github.com/neurobionics/
+#    opensourceleg), opensourceleg/hardware/thermal.py, ThermalModel by
+#    Jianping Lin and Gray C. Thomas, U-M Locomotion Lab ("from Jack
+#    Schuchmann's test with no fans"): C_w = 0.20 x 81.46 = 16.3 J/K,
+#    R_WC 1.07 K/W, C_c 512 J/K, R_CA 1.94 K/W, windings 115 C, case 80 C.  Ball screw efficiency ~0.9 driving (lead-screw
 # handbooks; Acme ~0.3 and self-locking).  ASSUMED (no source): supply 48 V,
 # peak and continuous currents, the I^2 t time, gearhead ratios and
 # efficiencies, the back-driven ball-screw efficiency 0.8, the slide
