@@ -31,6 +31,25 @@ P=$(col s1_mm "$S2"); ST=$(col state "$S2")
 awk -F, -v p="$P" -v s="$ST" 'NR>1 && $s==2{if(!h){h=$p}; d=$p-h; if(d<0)d=-d; if(d>m)m=d; n++} END{exit !(n>10 && m<0.01)}' "$S2" \
   && ok || bad "the stroke is not held after the stop"
 
+# a free phase needs only its length (the free swing has no speed); a second
+# free phase keeps the previous phase's speed; position still needs one
+grep -q 'cycle_s\|speed_kmh' "$EX/free_swing.yaml" && bad "free_swing.yaml names a speed" || ok
+printf 'session: x\npatient: {height_m: 1.70, mass_kg: 72, limb_load: true, passive: {model: riener1999, damping_Nm_s_rad: 2}}\ninitial: {knee_deg: 60, knee_vel_deg_s: 0}\ncontrol: free\nphases:\n  - {duration_s: 1}\n  - {duration_s: 1, speed_kmh: 2}\n  - {duration_s: 1}\n' > "$TMP/fl.yaml"
+expect_rc 0 "$KX" validate "$TMP/fl.yaml"
+expect_rc 0 "$KX" run "$TMP/fl.yaml" --out "$TMP/flr" --quiet
+python3 - "$TMP/flr/latest/run.json" <<'PY' && ok || bad "free phases without a speed: not 2 s, then the previous phase's"
+import json, sys
+p = json.load(open(sys.argv[1]))["script"]["phases"]
+sys.exit(not (p[0]["cycle_s"] == 2 and p[0]["speed_kmh"] is None and p[2]["speed_kmh"] == 2
+              and p[2]["cycle_s"] == p[1]["cycle_s"]))
+PY
+printf 'session: x\ncontrol: free\nphases:\n  - {cycles: 3}\n' > "$TMP/fc.yaml"
+expect_rc 2 "$KX" validate "$TMP/fc.yaml"; expect_err "fc.yaml:4:14: phases.0.\.cycles: a length in cycles needs a speed"
+printf 'session: x\ncontrol: free\nphases:\n  - {duration_s: 2}\n  - {duration_s: 2, control: position}\n' > "$TMP/fp.yaml"
+expect_rc 2 "$KX" validate "$TMP/fp.yaml"; expect_err "fp.yaml:5:5: phases.1.: missing the speed"
+printf 'session: x\nphases:\n  - {duration_s: 2}\n' > "$TMP/ps.yaml"
+expect_rc 2 "$KX" validate "$TMP/ps.yaml"; expect_err "ps.yaml:3:5: phases.0.: missing the speed"
+
 printf 'session: x\ncontrol: impedant\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/imp.yaml"
 expect_rc 2 "$KX" validate "$TMP/imp.yaml"; expect_err "imp.yaml:2:10: control: 'impedant': expected position, free, transparent, impedance"
 printf 'session: x\ninitial: {knee_deg: 30}\nphases:\n  - {duration_s: 5, cycle_s: 2}\n' > "$TMP/ini.yaml"
@@ -67,9 +86,17 @@ import json, sys
 a, b = (json.load(open(f))["summary"]["phases"][1]["rms_force_N"] for f in sys.argv[1:3])
 sys.exit(not (b < 0.85 * a))
 PY
-printf 'at 1 guidance 0.5\n' > "$TMP/gp.txt"
-expect_rc 0 "$KX" live "$EX/paper.yaml" --headless --control "$TMP/gp.txt" --out "$OUT/gp" --quiet
+# a control FILE is checked in full before the session: a guidance line in
+# position control is refused with FILE:LINE, exit 2, no run directory;
+# from a stream it is refused as it comes (logged, exit 0)
+printf 'at 0.5 speed 1.1\nat 1 guidance 0.5\n' > "$TMP/gp.txt"
+expect_rc 2 "$KX" live "$EX/paper.yaml" --headless --control "$TMP/gp.txt" --out "$OUT/gp" --quiet
+expect_err "gp.txt:2: at 1 guidance 0.5: refused: guidance: the phase '1' is in position control"
+[ -e "$OUT/gp" ] && bad "a run directory for a refused control file" || ok
+printf 'at 1 guidance 0.5\n' | "$KX" live "$EX/paper.yaml" --headless --control - --out "$OUT/gs" --quiet \
+  >"$TMP/out" 2>"$TMP/err" && ok || bad "a refused guidance from a stream ended the run"
 expect_err "refused: guidance: the phase '1' is in position control"
+grep -q ',control,"paper cycle","at 1 guidance 0.5 | refused: guidance' "$OUT/gs/latest/events.csv" && ok || bad "the stream's refused guidance is not logged"
 printf 'guidance 2\n' > "$TMP/gb.txt"
 expect_rc 2 "$KX" live "$EX/paper.yaml" --headless --control "$TMP/gb.txt" --out "$OUT/gb" --quiet
 expect_err "gb.txt:1: guidance: expected a guidance in"
