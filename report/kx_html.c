@@ -189,9 +189,11 @@ int kx_html_write_file(const char *path, const char *text, size_t len, char *err
 /* labels and units from key names                                     */
 
 static const struct { const char *suffix, *unit; } units[] = {
-    { "_deg_s2", "deg/s²" }, { "_deg_s", "deg/s" }, { "_deg", "deg" }, { "_mm", "mm" },
-    { "_Nm", "N·m" }, { "_N", "N" }, { "_W", "W" }, { "_J", "J" }, { "_s", "s" },
-    { "_pct", "%" }, { "_Hz", "Hz" }, { "_kg", "kg" }, { "_m", "m" },
+    { "_deg_s2", "deg/s²" }, { "_deg_s", "deg/s" }, { "_deg", "deg" }, { "_mm_s", "mm/s" },
+    { "_mm", "mm" }, { "_Nm_s_rad", "N·m·s/rad" }, { "_Nm_rad", "N·m/rad" }, { "_Nm", "N·m" },
+    { "_N", "N" }, { "_Wh_per_h", "Wh/h" }, { "_W", "W" }, { "_J", "J" }, { "_s", "s" },
+    { "_pct", "%" }, { "_Hz", "Hz" }, { "_kg", "kg" }, { "_m", "m" }, { "_A", "A" },
+    { "_V", "V" }, { "_C", "°C" }, { "_K", "K" },
 };
 
 /* "peak_force_N" -> label "peak force", unit "N" */

@@ -156,6 +156,8 @@ static void status_banner(kx_sb *b, const run *r)
     }
 }
 
+static void control_table(kx_sb *b, const run *r);
+
 static void run_header(kx_sb *b, const run *r)
 {
     const cJSON *j = r->json;
@@ -175,6 +177,29 @@ static void run_header(kx_sb *b, const run *r)
     }
     kx_sb_puts(b, "</td></tr><tr><th>written (UTC)</th><td>");
     kx_sb_html(b, jstr(j, "written_utc", ""));
+    const cJSON *ctl = jget(j, "control");
+    const cJSON *sd = jget(jget(j, "summary"), "drive");
+    kx_sb_puts(b, "</td></tr><tr><th>drive</th><td id=\"kx-drive-name\">");
+    kx_sb_html(b, jstr(ctl, "drive", jstr(sd, "name", cJSON_IsObject(ctl) ? "" : "ideal (not recorded)")));
+    kx_sb_puts(b, "</td></tr><tr><th>control</th><td id=\"kx-control-modes\">");
+    const cJSON *cp = jget(ctl, "phases");
+    if (cJSON_GetArraySize(cp) == 0) kx_sb_puts(b, "not recorded (position)");
+    int one = 1;                                     /* the same mode in every phase */
+    for (int i = 1; i < cJSON_GetArraySize(cp); i++)
+        one &= !strcmp(jstr(cJSON_GetArrayItem(cp, i), "mode", ""),
+                       jstr(cJSON_GetArrayItem(cp, 0), "mode", ""));
+    for (int i = 0; i < cJSON_GetArraySize(cp); i++) {
+        const cJSON *o = cJSON_GetArrayItem(cp, i);
+        const char *m = jstr(o, "mode", "");
+        const char *prev = i ? jstr(cJSON_GetArrayItem(cp, i - 1), "mode", "") : NULL;
+        if (prev && !strcmp(prev, m)) continue;      /* a mode once per run of phases */
+        if (i) kx_sb_puts(b, "; ");
+        kx_sb_html(b, m);
+        if (!one) {
+            kx_sb_puts(b, " from ");
+            kx_sb_html(b, jstr(o, "name", ""));
+        }
+    }
     kx_sb_puts(b, "</td></tr><tr><th>simulated</th><td>");
     kx_sb_num6(b, cJSON_GetNumberValue(jget(j, "simulated_s")));
     kx_sb_puts(b, " s</td></tr><tr><th>log rate</th><td>");
@@ -191,7 +216,8 @@ static void run_header(kx_sb *b, const run *r)
     const cJSON *model = jget(j, "model");
     kv_object(b, "Patient", jget(model, "patient"));
     kv_object(b, "Device limits", jget(j, "device_limits"));
-    kv_object(b, "Drive and solver", jget(j, "solver"));
+    kv_object(b, "Solver", jget(j, "solver"));
+    control_table(b, r);
     const cJSON *w = jget(j, "warnings");
     if (cJSON_GetArraySize(w) > 0) {
         kx_sb_puts(b, "<div class=\"warn\"><b>Warnings</b><ul>");
@@ -242,32 +268,131 @@ static void summary_table(kx_sb *b, const run *r)
     kx_sb_puts(b, "</table></div>\n");
 }
 
-static void validation_table(kx_sb *b, const run *r)
+/* A per-phase table of one nested summary object (the Bullet-vs-reference
+** errors, the forward reference of the force modes, the peak reference
+** force): a column per number, data-key "total.KEY.SUB" / "phases[i].KEY.SUB".
+** unit: the unit of every column, or NULL for the units the keys name. */
+static void nested_table(kx_sb *b, const run *r, const char *key, const char *id,
+                         const char *intro, const char *unit)
 {
-    const cJSON *tv = jget(summary_of(r, -1), "bullet_vs_reference_error_pct");
+    const cJSON *tv = jget(summary_of(r, -1), key);
     if (!cJSON_IsObject(tv)) return;
-    kx_sb_puts(b, "<p>Largest |Bullet − reference| in % of the reference's range, per "
-                  "phase (samples before a stop):</p>\n<table class=\"grid\" id=\"kx-validation\"><tr><th>phase</th>");
+    kx_sb_printf(b, "<p>%s</p>\n<div class=\"scroll\"><table class=\"grid\" id=\"%s\"><tr><th>phase</th>",
+                 intro, id);
     const cJSON *it;
     cJSON_ArrayForEach(it, tv) {
+        char label[96];
+        const char *u = unit;
+        if (unit) snprintf(label, sizeof label, "%s", it->string);
+        else kx_html_key_label(it->string, label, sizeof label, &u);
         kx_sb_puts(b, "<th>");
-        kx_sb_html(b, it->string);
-        kx_sb_puts(b, "<br><span class=\"unit\">%</span></th>");
+        kx_sb_html(b, label);
+        if (*u) kx_sb_printf(b, "<br><span class=\"unit\">%s</span>", u);
+        kx_sb_puts(b, "</th>");
     }
     kx_sb_puts(b, "</tr>\n");
     int np = nphases_of(r);
     for (int p = 0; p <= np; p++) {
         int ph = p < np ? p : -1;
-        const cJSON *v = jget(summary_of(r, ph), "bullet_vs_reference_error_pct");
+        const cJSON *v = jget(summary_of(r, ph), key);
         kx_sb_puts(b, ph < 0 ? "<tr class=\"total\"><th>total</th>" : "<tr><th>");
         if (ph >= 0) { kx_sb_html(b, phase_name(r, ph)); kx_sb_puts(b, "</th>"); }
         cJSON_ArrayForEach(it, tv) {
             const cJSON *x = jget(v, it->string);
-            if (ph < 0)
-                kx_sb_printf(b, "<td data-key=\"total.bullet_vs_reference_error_pct.%s\">", it->string);
-            else
-                kx_sb_printf(b, "<td data-key=\"phases[%d].bullet_vs_reference_error_pct.%s\">",
-                             ph, it->string);
+            if (ph < 0) kx_sb_printf(b, "<td data-key=\"total.%s.%s\">", key, it->string);
+            else kx_sb_printf(b, "<td data-key=\"phases[%d].%s.%s\">", ph, key, it->string);
+            if (cJSON_IsNumber(x)) kx_sb_num6(b, x->valuedouble); else kx_sb_puts(b, "–");
+            kx_sb_puts(b, "</td>");
+        }
+        kx_sb_puts(b, "</tr>\n");
+    }
+    kx_sb_puts(b, "</table></div>\n");
+}
+
+/* The drive (run.json summary.drive, issue 13): every figure with its unit
+** (data-key "drive.KEY"), and the currents, the winding and the energy
+** balance against the drive's ratings. */
+static void drive_table(kx_sb *b, const run *r)
+{
+    const cJSON *d = jget(jget(r->json, "summary"), "drive");
+    if (!cJSON_IsObject(d)) return;
+    kx_sb_puts(b, "<h2 id=\"drive\">Drive</h2>\n");
+    double ip = cJSON_GetNumberValue(jget(d, "peak_current_A"));
+    double ipr = cJSON_GetNumberValue(jget(d, "peak_current_rating_A"));
+    double ir = cJSON_GetNumberValue(jget(d, "rms_current_A"));
+    double ic = cJSON_GetNumberValue(jget(d, "continuous_current_A"));
+    double tw = cJSON_GetNumberValue(jget(d, "peak_winding_temp_C"));
+    double twm = cJSON_GetNumberValue(jget(d, "winding_max_C"));
+    kx_sb_puts(b, "<p id=\"kx-drive-rating\">Drive <b>");
+    kx_sb_html(b, jstr(d, "name", ""));
+    kx_sb_puts(b, "</b>: peak current ");
+    kx_sb_num6(b, ip);
+    kx_sb_puts(b, " A of its ");
+    kx_sb_num6(b, ipr);
+    kx_sb_puts(b, " A peak rating (");
+    kx_sb_num6(b, ipr > 0 ? 100 * ip / ipr : NAN);
+    kx_sb_puts(b, " %), RMS current ");
+    kx_sb_num6(b, ir);
+    kx_sb_puts(b, " A of ");
+    kx_sb_num6(b, ic);
+    kx_sb_puts(b, " A continuous (");
+    kx_sb_num6(b, ic > 0 ? 100 * ir / ic : NAN);
+    kx_sb_puts(b, " %); winding at most ");
+    kx_sb_num6(b, tw);
+    kx_sb_puts(b, " °C of ");
+    kx_sb_num6(b, twm);
+    kx_sb_puts(b, " °C (margin ");
+    kx_sb_num6(b, cJSON_GetNumberValue(jget(d, "winding_margin_K")));
+    kx_sb_puts(b, " K); peak I²t fraction ");
+    kx_sb_num6(b, cJSON_GetNumberValue(jget(d, "peak_i2t_fraction")));
+    kx_sb_puts(b, "; energy balance residual ");
+    kx_sb_num6(b, cJSON_GetNumberValue(jget(d, "balance_residual_J")));
+    kx_sb_puts(b, " J (");
+    kx_sb_num6(b, cJSON_GetNumberValue(jget(d, "balance_residual_pct")));
+    kx_sb_puts(b, " % of the energy through it).</p>\n<div class=\"scroll\"><table class=\"grid\" "
+                  "id=\"kx-drive\"><tr><th>figure</th><th>value</th><th>unit</th></tr>\n");
+    const cJSON *it;
+    cJSON_ArrayForEach(it, d) {
+        char label[96];
+        const char *unit;
+        kx_html_key_label(it->string, label, sizeof label, &unit);
+        char *i2 = strstr(label, "i2t");
+        kx_sb_puts(b, "<tr><th>");
+        if (i2) { kx_sb_put(b, label, (size_t)(i2 - label)); kx_sb_puts(b, "I²t"); kx_sb_html(b, i2 + 3); }
+        else kx_sb_html(b, label);
+        if (cJSON_IsNumber(it)) {
+            kx_sb_printf(b, "</th><td data-key=\"drive.%s\">", it->string);
+            kx_sb_num6(b, it->valuedouble);
+        } else {
+            kx_sb_puts(b, "</th><td>");
+            if (cJSON_IsString(it)) kx_sb_html(b, it->valuestring);
+        }
+        kx_sb_printf(b, "</td><td class=\"unit\">%s</td></tr>\n", unit);
+    }
+    kx_sb_puts(b, "</table></div>\n");
+}
+
+/* The interaction control per phase (run.json control.phases, issue 13). */
+static void control_table(kx_sb *b, const run *r)
+{
+    const cJSON *ph = jget(jget(r->json, "control"), "phases");
+    int n = cJSON_GetArraySize(ph), gains = 0;
+    for (int i = 0; i < n; i++) gains |= jget(cJSON_GetArrayItem(ph, i), "guidance") != NULL;
+    if (!gains) return;
+    kx_sb_puts(b, "<table class=\"grid\" id=\"kx-control\"><caption>Control per phase</caption>"
+                  "<tr><th>phase</th><th>mode</th><th>guidance</th><th>stiffness<br><span class=\"unit\">"
+                  "N·m/rad</span></th><th>damping<br><span class=\"unit\">N·m·s/rad</span></th></tr>\n");
+    static const char *const keys[] = { "guidance", "stiffness_Nm_rad", "damping_Nm_s_rad" };
+    for (int i = 0; i < n; i++) {
+        const cJSON *o = cJSON_GetArrayItem(ph, i);
+        kx_sb_puts(b, "<tr><th>");
+        kx_sb_html(b, jstr(o, "name", ""));
+        kx_sb_printf(b, "</th><td data-key=\"control.phases[%d].mode\">", i);
+        kx_sb_html(b, jstr(o, "mode", ""));
+        kx_sb_puts(b, "</td>");
+        for (int k = 0; k < 3; k++) {
+            const cJSON *x = jget(o, keys[k]);
+            kx_sb_printf(b, "<td data-key=\"control.phases[%d].%s\">", i, keys[k]);
             if (cJSON_IsNumber(x)) kx_sb_num6(b, x->valuedouble); else kx_sb_puts(b, "–");
             kx_sb_puts(b, "</td>");
         }
@@ -909,6 +1034,7 @@ int kx_report_run(const char *run_dir, const char *out_path, kx_report_stats *st
     run_header(&h, &r);
     kx_sb_puts(&h, "</div>\n");
     summary_table(&h, &r);
+    drive_table(&h, &r);
 
     kx_sb_puts(&b, "{\"kind\":\"run\",\"t0\":");
     kx_sb_jnum(&b, r.d.col[0][0], 10);
@@ -997,7 +1123,17 @@ int kx_report_run(const char *run_dir, const char *out_path, kx_report_stats *st
     kx_sb_puts(&h, "<h2 id=\"validation\">Bullet vs reference</h2>\n<p>The Bullet multibody "
                    "model against the analytic reference dynamics of the commanded motion, "
                    "sample by sample.</p>\n");
-    validation_table(&h, &r);
+    nested_table(&h, &r, "bullet_vs_reference_error_pct", "kx-validation",
+                 "Largest |Bullet − reference| in % of the reference's range, per "
+                 "phase (samples before a stop):", "%");
+    nested_table(&h, &r, "bullet_vs_forward_reference", "kx-forward",
+                 "In the force modes (free, transparent, impedance): Bullet against the "
+                 "forward reference (the analytic dynamics integrated under the same force "
+                 "law), per phase: the largest knee and force differences, the force's range "
+                 "and the steps compared:", NULL);
+    nested_table(&h, &r, "peak_reference_force", "kx-peak-ref",
+                 "The reference's peak actuator force, when it came and its parts, per phase:",
+                 NULL);
     for (int f = 0; f < nfig[1]; f++)
         tfig_out(&b, &h, idx++, fig_title[1][f], fig_si[1][f], fig_ns[1][f], &ts, NULL, 0);
     kx_sb_puts(&b, "]}");

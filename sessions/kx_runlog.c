@@ -420,6 +420,25 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
     cJSON *mass = cJSON_AddArrayToObject(mo, "element_mass_kg");
     for (int i = 0; i < KX_NBODY; i++)
         cJSON_AddItemToArray(mass, cJSON_CreateNumber(m->body[i].mass));
+    /* the drive and the interaction control per phase (issue 13; outside
+    ** `summary`, so the golden logs keep their keys) */
+    cJSON *ctl = cJSON_AddObjectToObject(root, "control");
+    int di = sc->drive >= 0 && sc->drive < s->spec.ndrive ? sc->drive : 0;
+    add_str(ctl, "drive", s->spec.drive[di].name);
+    cJSON *cph = cJSON_AddArrayToObject(ctl, "phases");
+    for (int i = 0; i < sc->nphases; i++) {
+        const kx_ctl *c = &sc->phases[i].ctl;
+        cJSON *o = cJSON_CreateObject();
+        add_str(o, "name", sc->phases[i].name);
+        cJSON_AddStringToObject(o, "mode", kx_ctl_mode_name(c->mode));
+        if (c->mode == KX_MODE_TRANSPARENT) cJSON_AddNumberToObject(o, "guidance", 0);
+        if (c->mode == KX_MODE_IMPEDANCE) {
+            cJSON_AddNumberToObject(o, "guidance", c->guidance);
+            cJSON_AddNumberToObject(o, "stiffness_Nm_rad", c->stiffness);
+            cJSON_AddNumberToObject(o, "damping_Nm_s_rad", c->damping);
+        }
+        cJSON_AddItemToArray(cph, o);
+    }
     cJSON *lim = cJSON_AddObjectToObject(root, "device_limits");
     cJSON_AddNumberToObject(lim, "max_force_N", sc->limits.force_max);
     cJSON_AddItemToObject(lim, "stroke_mm", pair(sc->limits.stroke_min * 1e3,

@@ -9,7 +9,9 @@ structurally (issue 15):
   - every figure canvas (canvas.kxfig) was drawn (data-drawn) and is not
     blank: it has pixels other than its white background; every still
     (img.kx-still) decoded;
-  - a 1280x800 screenshot is not blank (many distinct colours).
+  - a 1280x800 screenshot is not blank: decoded in the browser, at least
+    SHOT_MIN_NONBG of its pixels unlike its background and SHOT_MIN_COLOURS
+    distinct colours (the thresholds and why: above screenshot_stats).
 
 A study's page (--study) is checked against its study.sqlite instead: every
 number with a data-key as the database has it (summary columns per variant,
@@ -47,8 +49,14 @@ def fail(msg):
     print("FAIL: " + msg, file=sys.stderr)
 
 
-def summary_numbers(js):
-    """(data-key, value) for every number of the summary (and the stop)."""
+def summary_numbers(js, nested=True):
+    """(data-key, value) for every number of the summary (and the stop):
+    the phases' and the total's numbers and those of their nested objects
+    (Bullet vs reference, the forward reference of the force modes, the
+    peak reference force), the drive's (summary.drive: "drive.KEY") and the
+    control's gains per phase ("control.phases[i].KEY").  nested=False: the
+    top-level numbers and the Bullet-vs-reference errors only (what a
+    comparison page shows)."""
     out = []
     summ = js.get("summary", {})
 
@@ -58,14 +66,20 @@ def summary_numbers(js):
                 continue
             if isinstance(v, (int, float)):
                 out.append((prefix + k, float(v)))
-            elif isinstance(v, dict) and k == "bullet_vs_reference_error_pct":
+            elif isinstance(v, dict) and (nested or k == "bullet_vs_reference_error_pct"):
                 for kk, vv in v.items():
-                    if isinstance(vv, (int, float)):
+                    if isinstance(vv, (int, float)) and not isinstance(vv, bool):
                         out.append((prefix + k + "." + kk, float(vv)))
     if "total" in summ:
         walk("total.", summ["total"])
     for i, ph in enumerate(summ.get("phases", [])):
         walk("phases[%d]." % i, ph)
+    if nested and isinstance(summ.get("drive"), dict):
+        walk("drive.", summ["drive"])
+    if nested and isinstance(js.get("control"), dict):
+        for i, ph in enumerate(js["control"].get("phases", [])):
+            if "guidance" in ph:
+                walk("control.phases[%d]." % i, ph)
     if isinstance(js.get("safety_stop"), dict):
         out.append(("safety_stop.t_s", float(js["safety_stop"]["t_s"])))
     return out
@@ -193,6 +207,46 @@ def study_checks(drv, page, sdir):
     db.close()
 
 
+# A screenshot is "not blank" when enough of it differs from its background
+# and it has enough distinct colours.  Measured at 1280x800 (Debian 12's
+# Chromium, headless): an empty page 0 % and 1 colour; a page of only its
+# <h1> title 0.58 % and 32 colours; a run page's header and session tables
+# as bare text (no style sheet, no figures) 4.1 % and 65 colours; kneexo's
+# run pages 6-7 % and about 100 colours at the top (the thinnest page of the
+# suite: see its "screenshot:" lines).  2 % is over three times a
+# title-only page and far from an empty one; 48 colours is over a title's
+# anti-aliased text.
+SHOT_MIN_NONBG = 0.02
+SHOT_MIN_COLOURS = 48
+
+
+def screenshot_stats(drv, png):
+    """(fraction of pixels unlike the background, distinct colours): the
+    PNG decoded by the browser (no PIL here) into a canvas off the page,
+    the background its most frequent colour, "unlike" more than 24 in a
+    channel, colours counted at 5 bits a channel."""
+    import base64
+    return drv.execute_async_script("""
+        var done = arguments[arguments.length - 1], img = new Image();
+        img.onerror = function () { done([0, 0]); };
+        img.onload = function () {
+          var c = document.createElement('canvas'); c.width = img.width; c.height = img.height;
+          var g = c.getContext('2d'); g.drawImage(img, 0, 0);
+          var d = g.getImageData(0, 0, c.width, c.height).data, n = d.length / 4;
+          var hist = new Map(), best = 0, bg = 0;
+          for (var i = 0; i < d.length; i += 4) {
+            var k = (d[i] >> 3) << 10 | (d[i + 1] >> 3) << 5 | (d[i + 2] >> 3);
+            var v = (hist.get(k) || 0) + 1; hist.set(k, v);
+            if (v > best) { best = v; bg = i; }
+          }
+          var r = d[bg], gg = d[bg + 1], b = d[bg + 2], off = 0;
+          for (var i = 0; i < d.length; i += 4)
+            if (Math.abs(d[i] - r) > 24 || Math.abs(d[i + 1] - gg) > 24 || Math.abs(d[i + 2] - b) > 24) off++;
+          done([off / n, hist.size]);
+        };
+        img.src = 'data:image/png;base64,' + arguments[0];""", base64.b64encode(png).decode())
+
+
 def run_checks(drv, page, runs, patient, study):
     # summary numbers as run.json has them
     docs = []
@@ -204,7 +258,7 @@ def run_checks(drv, page, runs, patient, study):
     for r, d in enumerate(runs):
         js = docs[r]
         prefix = "" if len(runs) == 1 else "run%d." % (r + 1)
-        keys = summary_numbers(js)
+        keys = summary_numbers(js, nested=len(runs) == 1 and not patient)
         if len(runs) > 1:
             keys = [k for k in keys if not k[0].startswith("safety_stop") and
                     not any(k[0].startswith("phases[%d]." % p) for p in
@@ -230,6 +284,19 @@ def run_checks(drv, page, runs, patient, study):
                 continue
             if float("%.6g" % v) != got:
                 fail("%s: %s shows %s, run.json has %r" % (page, prefix + key, t, v))
+        # the drive's name and the control's modes, as run.json has them
+        if len(runs) == 1 and not patient and isinstance(js.get("control"), dict):
+            for i, ph in enumerate(js["control"].get("phases", [])):
+                if "guidance" not in ph:
+                    continue
+                t = texts.get("control.phases[%d].mode" % i)
+                if t != ph.get("mode"):
+                    fail("%s: control.phases[%d].mode shows %r, run.json has %r"
+                         % (page, i, t, ph.get("mode")))
+            name = drv.execute_script(
+                "var e = document.getElementById('kx-drive-name'); return e ? e.textContent : null;")
+            if name != js["control"].get("drive"):
+                fail("%s: the drive shows %r, run.json has %r" % (page, name, js["control"].get("drive")))
         st = texts.get(prefix + "status")
         if not patient and st != js.get("status"):
             fail("%s: status shows %r, run.json has %r" % (page, st, js.get("status")))
@@ -307,8 +374,12 @@ def check_page(drv, argv):
     h = int.from_bytes(png[20:24], "big")
     if (w, h) != (1280, 800):
         fail("%s: screenshot is %dx%d, not 1280x800" % (page, w, h))
-    if len(png) < 20000:
-        fail("%s: screenshot of %d bytes looks blank" % (page, len(png)))
+    nonbg, ncol = screenshot_stats(drv, png)
+    if nonbg < SHOT_MIN_NONBG or ncol < SHOT_MIN_COLOURS:
+        fail("%s: the screenshot looks blank: %.2f %% of its pixels differ from the background "
+             "(at least %.1f %% wanted), %d distinct colours (at least %d)"
+             % (page, 100 * nonbg, 100 * SHOT_MIN_NONBG, ncol, SHOT_MIN_COLOURS))
+    print("%s: screenshot: %.2f %% non-background pixels, %d colours" % (page, 100 * nonbg, ncol))
     if bench:
         ms = drv.execute_script(
             "var m = performance.getEntriesByName('kx-load'); return m.length ? m[0].duration : null;")

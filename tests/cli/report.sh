@@ -67,6 +67,32 @@ grep -q 'id="kx-stop">SAFETY STOP at <span data-key="safety_stop.t_s">3.8275</sp
 expect_rc 0 "$KX" report "$RUN_short_demo" --quiet
 [ -s "$RUN_short_demo/report.html" ] && ok || bad "no RUN_DIR/report.html by default"
 
+# A run on a real drive (ec22_ball): the page shows the drive (its name in
+# the session table, summary.drive with units), checked in the browser like
+# every page (check_report.py: every number of summary.drive as run.json has
+# it).  The impedance example shows its control per phase and the forward
+# reference beside the Bullet-vs-reference table.
+expect_rc 0 "$KX" run "$EX/short_demo.yaml" --set device.drive=ec22_ball --out "$OUT/ec22" --quiet
+RUN_ec22="$OUT/ec22/$(runs_in "$OUT/ec22")"
+expect_rc 0 "$KX" report "$RUN_ec22" --out "$TMP/ec22.html" --quiet
+grep -q '<td id="kx-drive-name">ec22_ball</td>' "$TMP/ec22.html" && ok || bad "drive page: no drive name"
+grep -q '<td data-key="drive.peak_current_A">[0-9.e-]*</td><td class="unit">A</td>' "$TMP/ec22.html" && ok ||
+  bad "drive page: the peak current without its unit"
+grep -q '<td data-key="drive.peak_winding_temp_C">[0-9.e-]*</td><td class="unit">°C</td>' "$TMP/ec22.html" && ok ||
+  bad "drive page: the winding temperature without its unit"
+! grep -q '<figcaption>[^<]*()' "$TMP/ec22.html" && ok || bad "drive page: a figure with an empty unit"
+grep -q '<td id="kx-drive-name">ideal</td>' "$TMP/short_demo.html" && ok || bad "ideal drive not named"
+! grep -q 'id="kx-drive"' "$TMP/short_demo.html" && ok || bad "an ideal drive's page has a drive table"
+grep -q '<td id="kx-control-modes">impedance</td>' "$TMP/guidance_fade.html" && ok || bad "impedance page: control mode"
+grep -q '<td data-key="phases\[1\].bullet_vs_forward_reference.max_force_diff_N">' "$TMP/guidance_fade.html" && ok ||
+  bad "impedance page: no forward reference"
+check_later "$TMP/ec22.html" "$RUN_ec22"
+# A page without its drive table fails the browser check.
+sed '/id="kx-drive"/,/<\/table>/d' "$TMP/ec22.html" > "$TMP/nodrive.html"
+! grep -q 'data-key="drive.' "$TMP/nodrive.html" && ok || bad "nodrive.html still has the drive"
+"$PY" "$CHECK" "$TMP/nodrive.html" "$RUN_ec22" >"$TMP/chk0" 2>&1 && bad "a page without the drive passes" ||
+  { grep -q "no element data-key=drive.peak_current_A" "$TMP/chk0" && ok || bad "nodrive check: $(cat "$TMP/chk0")"; }
+
 # A comparison: two runs of the same script (differences all zero, same
 # script) and the paper's case (another script: noted), checked in the browser.
 "$KX" run "$EX/short_demo.yaml" --out "$OUT/again" --quiet >/dev/null 2>&1
@@ -163,6 +189,7 @@ expect_rc 2 "$KX" report "$TMP/old"; expect_err "no gait_pct column"
 # The browser checks of every page above, in one browser session: each page
 # reported with no failure.
 "$PY" "$CHECK" --batch "$BATCH" >"$TMP/chk" 2>&1 && ok || bad "browser checks: $(cat "$TMP/chk")"
+grep "screenshot:" "$TMP/chk" >&2     # each page's screenshot figures, for the log
 while read -r line; do
   pg=$(printf '%s\n' "$line" | tr ' ' '\n' | grep -m1 '\.html$')
   grep -q "^$pg: [0-9]* figures checked, 0 failures" "$TMP/chk" && ok || bad "browser check of $pg: $(grep "$pg" "$TMP/chk")"
