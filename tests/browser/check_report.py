@@ -212,10 +212,10 @@ def study_checks(drv, page, sdir):
 # Chromium, headless): an empty page 0 % and 1 colour; a page of only its
 # <h1> title 0.58 % and 32 colours; a run page's header and session tables
 # as bare text (no style sheet, no figures) 4.1 % and 65 colours; kneexo's
-# run pages 6-7 % and about 100 colours at the top (the thinnest page of the
-# suite: see its "screenshot:" lines).  2 % is over three times a
-# title-only page and far from an empty one; 48 colours is over a title's
-# anti-aliased text.
+# pages of tests/cli/report.sh 5.0-11.8 % (the patient's page the least)
+# and 99-326 colours.  2 % is over three times a title-only page and 2.5
+# times below the thinnest real page; 48 colours is over a title's
+# anti-aliased text and half the fewest of a real page.
 SHOT_MIN_NONBG = 0.02
 SHOT_MIN_COLOURS = 48
 
