@@ -341,12 +341,20 @@
   }
   function initCyc() {
     if (!D.cyc) return;
-    D.cyc.figs.forEach(function (f) {
-      f.ph.forEach(function (p) {
+    /* an overlay that loads redraws its own figure, when its phase is shown
+    ** (redrawing every figure at each of the F x P loads took 0.8-1.7 s of
+    ** the 45-minute session's page) */
+    D.cyc.figs.forEach(function (f, k) {
+      f.ph.forEach(function (p, ph) {
         if (!p || !p.img) return;
         p.image = new Image();
         pending++;
-        p.image.onload = p.image.onerror = function () { pending--; drawKind('cyc'); finish(); };
+        p.image.onload = p.image.onerror = function () {
+          pending--;
+          var cv = document.querySelector('canvas.kxfig[data-kind=cyc][data-i="' + k + '"]');
+          if (cv && ph === cycPhase()) drawCyc(cv);
+          finish();
+        };
         p.image.src = p.img;
       });
     });
