@@ -180,7 +180,7 @@ static void run_header(kx_sb *b, const run *r)
     const cJSON *ctl = jget(j, "control");
     const cJSON *sd = jget(jget(j, "summary"), "drive");
     kx_sb_puts(b, "</td></tr><tr><th>drive</th><td id=\"kx-drive-name\">");
-    kx_sb_html(b, jstr(ctl, "drive", jstr(sd, "name", cJSON_IsObject(ctl) ? "" : "ideal (not recorded)")));
+    kx_sb_html(b, jstr(ctl, "device_drive", jstr(sd, "name", cJSON_IsObject(ctl) ? "" : "ideal (not recorded)")));
     kx_sb_puts(b, "</td></tr><tr><th>control</th><td id=\"kx-control-modes\">");
     const cJSON *cp = jget(ctl, "phases");
     if (cJSON_GetArraySize(cp) == 0) kx_sb_puts(b, "not recorded (position)");

@@ -424,7 +424,7 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
     ** `summary`, so the golden logs keep their keys) */
     cJSON *ctl = cJSON_AddObjectToObject(root, "control");
     int di = sc->drive >= 0 && sc->drive < s->spec.ndrive ? sc->drive : 0;
-    add_str(ctl, "drive", s->spec.drive[di].name);
+    add_str(ctl, "device_drive", s->spec.drive[di].name);
     cJSON *cph = cJSON_AddArrayToObject(ctl, "phases");
     for (int i = 0; i < sc->nphases; i++) {
         const kx_ctl *c = &sc->phases[i].ctl;

@@ -295,8 +295,8 @@ def run_checks(drv, page, runs, patient, study):
                          % (page, i, t, ph.get("mode")))
             name = drv.execute_script(
                 "var e = document.getElementById('kx-drive-name'); return e ? e.textContent : null;")
-            if name != js["control"].get("drive"):
-                fail("%s: the drive shows %r, run.json has %r" % (page, name, js["control"].get("drive")))
+            if name != js["control"].get("device_drive"):
+                fail("%s: the drive shows %r, run.json has %r" % (page, name, js["control"].get("device_drive")))
         st = texts.get(prefix + "status")
         if not patient and st != js.get("status"):
             fail("%s: status shows %r, run.json has %r" % (page, st, js.get("status")))
