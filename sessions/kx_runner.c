@@ -915,20 +915,11 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                 ** I^2 t rule, the winding), then the geometric ones */
                 if (so.saturated) kx_rundrive_limit_cause(&r->drv, cause, sizeof cause);
                 else kx_rundrive_check(&r->drv, cause, sizeof cause);
-                if (cause[0]) {
-                } else if (so.s1 < L->stroke_min || so.s1 > L->stroke_max)
-                    snprintf(cause, sizeof cause, "stroke end: S1 %.2f mm outside %.1f-%.1f mm",
-                             so.s1 * 1e3, L->stroke_min * 1e3, L->stroke_max * 1e3);
-                else if (so.knee < L->knee_min || so.knee > L->knee_max)
-                    snprintf(cause, sizeof cause, "knee range: %.2f deg outside %.1f..%.1f deg",
-                             so.knee / DEG, L->knee_min / DEG, L->knee_max / DEG);
-                else if (fabs(so.knee_vel) > L->knee_vel_max)
-                    snprintf(cause, sizeof cause, "knee velocity: %.1f deg/s over %.1f deg/s",
-                             so.knee_vel / DEG, L->knee_vel_max / DEG);
             } else if (so.saturated || fabs(so.actuator_force) >= L->force_max * (1 - 1e-9))
                 snprintf(cause, sizeof cause, "force limit: |F| reached %.1f N",
                          L->force_max);
-            else if (so.s1 < L->stroke_min || so.s1 > L->stroke_max)
+            if (cause[0]) {
+            } else if (so.s1 < L->stroke_min || so.s1 > L->stroke_max)
                 snprintf(cause, sizeof cause, "stroke end: S1 %.2f mm outside %.1f-%.1f mm",
                          so.s1 * 1e3, L->stroke_min * 1e3, L->stroke_max * 1e3);
             else if (so.knee < L->knee_min || so.knee > L->knee_max)
