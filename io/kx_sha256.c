@@ -3,6 +3,7 @@
 #include <stdint.h>
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
+#include <cpuid.h>
 #define KX_SHA_NI 1
 #endif
 #include <stdio.h>
@@ -97,10 +98,15 @@ static void blocks_ni(uint32_t h[8], const unsigned char *p, size_t nblocks)
 int kx_sha256_accelerated(void)
 {
 #ifdef KX_SHA_NI
+    /* cpuid directly: clang 14 (the fuzz build) knows no "sha" feature
+    ** string for __builtin_cpu_supports.  SHA: leaf 7 EBX bit 29; SSE4.1:
+    ** leaf 1 ECX bit 19; SSSE3: leaf 1 ECX bit 9. */
     static int have = -1;
     if (have < 0) {
-        __builtin_cpu_init();
-        have = __builtin_cpu_supports("sha") && __builtin_cpu_supports("sse4.1");
+        unsigned a, b, c, d;
+        int sse = __get_cpuid(1, &a, &b, &c, &d) && (c & (1u << 19)) && (c & (1u << 9));
+        int sha = __get_cpuid_count(7, 0, &a, &b, &c, &d) && (b & (1u << 29));
+        have = sse && sha;
     }
     return have;
 #else
