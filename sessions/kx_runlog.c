@@ -12,29 +12,24 @@
 
 #define DEG (3.14159265358979323846 / 180.0)
 
-const char kx_runlog_header[] =
-    "t_s,phase,knee_cmd_deg,knee_cmd_vel_deg_s,knee_cmd_acc_deg_s2,knee_deg,"
-    "knee_vel_deg_s,s1_cmd_mm,s1_mm,actuator_force_N,actuator_power_W,b_fx_N,"
-    "b_fy_N,i_x_mm,i_y_mm,loop_err_mm,ref_actuator_force_N,ref_b_fx_N,ref_b_fy_N,"
-    "ref_i_x_mm,ref_i_y_mm,state,hip_deg,hip_vel_deg_s,hip_acc_deg_s2,patient_torque_Nm,"
-    "passive_torque_Nm,spastic_torque_Nm,voluntary_torque_Nm,resistance_torque_Nm,"
-    "ref_patient_torque_Nm,gait_pct";
-
+#define BASE_COLS \
+    "t_s,phase,knee_cmd_deg,knee_cmd_vel_deg_s,knee_cmd_acc_deg_s2,knee_deg," \
+    "knee_vel_deg_s,s1_cmd_mm,s1_mm,actuator_force_N,actuator_power_W,b_fx_N," \
+    "b_fy_N,i_x_mm,i_y_mm,loop_err_mm,ref_actuator_force_N,ref_b_fx_N,ref_b_fy_N," \
+    "ref_i_x_mm,ref_i_y_mm,state,hip_deg,hip_vel_deg_s,hip_acc_deg_s2,patient_torque_Nm," \
+    "passive_torque_Nm,spastic_torque_Nm,voluntary_torque_Nm,resistance_torque_Nm," \
+    "ref_patient_torque_Nm,gait_pct"
 /* issue 13: the drive's columns, after gait_pct, only with a non-ideal drive */
 #define DRIVE_COLS ",motor_current_A,motor_voltage_V,electrical_power_W,winding_temp_C," \
     "housing_temp_C,friction_force_N,motor_thrust_N"
-static char header_drive[sizeof kx_runlog_header + sizeof DRIVE_COLS];
+
+const char kx_runlog_header[] = BASE_COLS;
+static const char header_drive[] = BASE_COLS DRIVE_COLS;   /* joined at compile time */
 
 const char *kx_runlog_header_for(const kx_model *m)
 {
-    if (m->drive.ideal) return kx_runlog_header;
-    if (!header_drive[0]) {
-        memcpy(header_drive, kx_runlog_header, sizeof kx_runlog_header - 1);
-        memcpy(header_drive + sizeof kx_runlog_header - 1, DRIVE_COLS, sizeof DRIVE_COLS);
-    }
-    return header_drive;
+    return m->drive.ideal ? kx_runlog_header : header_drive;
 }
-
 
 double kx_runlog_gait_pct(double u)
 {
