@@ -20,7 +20,7 @@ void kx_rundrive_init(kx_rundrive *d, const kx_model *m)
     d->sum.peak_t_h = d->st.t_h;
 }
 
-void kx_rundrive_before(kx_rundrive *d, kx_sim *sim, double force_max)
+void kx_rundrive_before(kx_rundrive *d, kx_sim *sim, double force_max, double thrust)
 {
     double v = kx_sim_slide_vel(sim);
     d->fric = kx_drive_friction(&d->p, v);
@@ -28,13 +28,14 @@ void kx_rundrive_before(kx_rundrive *d, kx_sim *sim, double force_max)
     /* Bullet's motor row has one symmetric limit; the position servo's
     ** thrust may reverse inside the step, and braking allows more force per
     ** ampere than motoring: without the sign, the smaller of the two, so
-    ** the current never passes its peak */
+    ** the current never passes its peak.  A force mode knows the thrust it
+    ** asks (thrust != 0): the limit is for that sign. */
+    if (thrust != 0.0) d->sign = thrust > 0.0 ? 1.0 : -1.0;
     double lim = d->locked ? INFINITY : kx_drive_thrust_limit(&d->p, &d->st, v, d->sign);
-    if (!d->locked && !d->sign_known) {
+    if (!d->locked && thrust == 0.0) {
         double other = kx_drive_thrust_limit(&d->p, &d->st, v, -d->sign);
         if (other < lim) lim = other;
     }
-    d->sign_known = 0;
     d->limit = force_max;
     d->limit_by = "max_force_N";
     if (lim < d->limit) {

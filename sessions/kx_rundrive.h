@@ -65,9 +65,6 @@ typedef struct kx_rundrive {
     kx_drive_out out;                 /* the last step's */
     double fric;                      /* N, friction of the last step (opposes v) */
     double sign;                      /* sign of the last thrust */
-    int sign_known;                   /* 1: the caller set `sign` for this step (a force
-                                         mode knows the thrust it asks); 0: the limit is
-                                         the smaller of the two directions' (position) */
     double limit;                     /* N, the last step's thrust limit */
     const char *limit_by;             /* "max_force_N", "current", "voltage" */
     int have_v0;
@@ -80,7 +77,10 @@ typedef struct kx_rundrive {
 /* Sets up for the model's drive (on = 0 for ideal). */
 void kx_rundrive_init(kx_rundrive *d, const kx_model *m);
 /* Before the step: friction and the force limit into the sim. */
-void kx_rundrive_before(kx_rundrive *d, kx_sim *sim, double force_max);
+/* thrust: the force a force mode asks this step (its sign picks the
+** driving or back-driven limit), or 0 when unknown (the position servo:
+** the smaller of the two directions' limits). */
+void kx_rundrive_before(kx_rundrive *d, kx_sim *sim, double force_max, double thrust);
 /* After the step (its sample so, at t); logged = t >= 0 (the summary and the
 ** balance start at 0).  free_on: the motor is off (thrust 0). */
 void kx_rundrive_after(kx_rundrive *d, const kx_sim_out *so, double t, double dt,

@@ -810,7 +810,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             kx_sim_set_free(r->sim, 0);
         }
         if (r->hold) { tgt = r->hold_s1; tgt_v = 0.0; }
-        double f_th = r->fwd_th, f_w = r->fwd_w, f_tau = 0.0, f_acc = 0.0;
+        double f_th = r->fwd_th, f_w = r->fwd_w, f_tau = 0.0, f_acc = 0.0, f_ask = 0.0;
         if (r->free_on && !r->hold) {
             /* the law on Bullet's state at t_n (its rate extrapolated from the
             ** half steps), then the forward reference over the step with the
@@ -826,14 +826,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             double f_law = law_force(r, &r->cref[0], thb, 1.5 * vhb - 0.5 * r->vh_prev,
                                      r->thigh.curve ? r->psi : NULL, &sat);
             kx_sim_set_actuator_force(r->sim, f_law);
-            /* the drive's effective limit (kx_rundrive_before, which the
-            ** simulation clamps the force to) is for a thrust of the sign
-            ** the law asks now, not the last step's: at a reversal the
-            ** current and voltage limits differ driving and back-driven */
-            if (r->drv.on && f_law != 0.0) {
-                r->drv.sign = f_law > 0.0 ? 1.0 : -1.0;
-                r->drv.sign_known = 1;
-            }
+            f_ask = f_law;   /* the drive's limit is for this thrust's sign */
             r->fwd_extra = r->pat_on ? r->pat_m.voluntary + r->pat_m.resistance : 0.0;
             r->fwd_extra_d = r->fwd_extra_have ? (r->fwd_extra - r->fwd_extra_prev) / dt : 0.0;
             r->fwd_extra_prev = r->fwd_extra;
@@ -861,7 +854,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
             kx_sim_knee_now(r->sim, &thb, &vhb);
             r->vh_prev = vhb;
         }
-        if (r->drv.on) kx_rundrive_before(&r->drv, r->sim, L->force_max);
+        if (r->drv.on) kx_rundrive_before(&r->drv, r->sim, L->force_max, f_ask);
         if (kx_sim_step(r->sim, tgt, tgt_v, &so, msg,
                         sizeof msg) != 0) {
             snprintf(err, errsz, "t = %.4f s: Bullet: %s", t, msg);
