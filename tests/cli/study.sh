@@ -152,14 +152,14 @@ expect_err "$ndone variant.* already complete, $((6 - ndone)) to run"
 
 # --- a killed worker: its variant failed with the signal as reason, a rerun runs only it ---
 O="$TMP/kill"
-"$KX" study $S/resume.yaml --out "$O" -j 2 > "$TMP/kill.out" 2>&1 &
+"$KX" study $S/kill.yaml --out "$O" -j 2 > "$TMP/kill.out" 2>&1 &
 pid=$!
 # the second variant's `kneexo run` (a child of the study), once its run directory exists
 child2() { ps -o pid=,args= --ppid $pid | awk '/\/v000002 / || /\/v000002$/ { print $1 }'; }
 has_run2() { [ -n "$(ls -d "$O"/v000002/*/ 2>/dev/null)" ] && [ -n "$(child2)" ]; }
 wait_for 120 has_run2 && ok || bad "variant 2 never started its run"
 c=$(child2)
-kill -9 $c
+if [ -n "$c" ]; then kill -9 $c; else bad "variant 2's run ended before it could be killed"; fi
 wait $pid; rc=$?
 [ "$rc" = 1 ] && ok || bad "study with a killed worker exit $rc, want 1: $(tail -3 "$TMP/kill.out")"
 [ "$(q "$O" "select status || ' ' || exit_code from runs where variant_id = 2")" = "failed 137" ] \
@@ -168,7 +168,7 @@ wait $pid; rc=$?
   && ok || bad "killed variant's reason: '$(q "$O" "select reason from runs where variant_id = 2")'"
 [ "$(q "$O" "select count(*) from runs where status = 'complete'")" = 5 ] && ok || bad "the others did not complete"
 keep=$(ls "$O/v000001")
-expect_rc 0 "$KX" study $S/resume.yaml --out "$O" -j 2
+expect_rc 0 "$KX" study $S/kill.yaml --out "$O" -j 2
 expect_err "5 variants already complete, 1 to run"
 [ "$(q "$O" "select count(*) from runs where status = 'complete'")" = 6 ] && ok || bad "rerun did not complete variant 2"
 [ "$(ls "$O/v000001")" = "$keep" ] && ok || bad "rerun ran a complete variant again"
