@@ -226,7 +226,7 @@ install(FILES ${CMAKE_BINARY_DIR}/kneexo.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/
 
 # Mesh generator (regenerates assets/meshes/*.obj).
 if(EXISTS ${CMAKE_SOURCE_DIR}/assets/meshgen/kx_meshgen.c)
-  add_executable(kx_meshgen assets/meshgen/kx_meshgen.c physics/kx_meshgen.c)
+  add_executable(kx_meshgen assets/meshgen/kx_meshgen.c physics/kx_meshgen.c physics/kx_mesh.c)
   target_include_directories(kx_meshgen PRIVATE ${CMAKE_SOURCE_DIR}/physics)
   target_link_libraries(kx_meshgen PRIVATE m)
 endif()

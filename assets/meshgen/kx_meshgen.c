@@ -2,7 +2,8 @@
 ** kx_meshgen — writes the element meshes of the knee exoskeleton as
 ** Wavefront OBJ files in millimetres, each in its element frame (see
 ** physics/kx_model.h).  C11 and libm only: the generation itself is
-** physics/kx_meshgen.c (also called at run time for a changed design).
+** physics/kx_meshgen.c (also called at run time for a changed design), the
+** checks physics/kx_mesh.c.
 **
 **   kx_meshgen OUTDIR        (normally: kx_meshgen assets/meshes)
 **
@@ -15,6 +16,7 @@
 ** stretches of the coupler and the thigh frame flip no triangle over the
 ** stretch range it reports, and exits non-zero if anything fails.
 **
+** The checks are the library's (kx_mesh_massprops, physics/kx_mesh.c).
 ** The OBJ files hold shared vertices ("v") and triangles ("f") only: no
 ** normals or texture coordinates, so edge matching by index survives import.
 */#include <errno.h>
@@ -42,21 +44,6 @@ static void *xrealloc(void *p, size_t n)
     return q;
 }
 
-static double tri_volume6(const mesh *m, int i)
-{
-    const double *a = m->v + 3 * m->t[3 * i], *b = m->v + 3 * m->t[3 * i + 1],
-                 *c = m->v + 3 * m->t[3 * i + 2];
-    return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
-         + a[2] * (b[0] * c[1] - b[1] * c[0]);
-}
-
-static double mesh_volume(const mesh *m, int t0, int t1)
-{
-    double v = 0.0;
-    for (int i = t0; i < t1; i++) v += tri_volume6(m, i);
-    return v / 6.0;
-}
-
 static int cmp_pt(const void *pa, const void *pb)
 {
     const double *a = pa, *b = pb;
@@ -67,39 +54,32 @@ static int cmp_pt(const void *pa, const void *pb)
 
 /* ---- checks ---------------------------------------------------------- */
 
-typedef struct { int a, b, dir; } edge;
+/* Aluminium, kg/m^3 (the table's mass column). */
+#define DENSITY 2700.0
 
-static int cmp_edge(const void *pa, const void *pb)
+/*
+** The library's check and mass properties (physics/kx_mesh.c: closed,
+** consistently oriented, no degenerate triangle, positive volume) on a copy
+** of the millimetre mesh in metres, as the model sees it after import; plus
+** distinct vertex positions, which only the generator promises.  0, or -1
+** with the reasons on stderr; *mp the mass properties (SI).
+*/
+static int check(const char *name, const mesh *m, kx_massprops *mp)
 {
-    const edge *x = pa, *y = pb;
-    if (x->a != y->a) return x->a < y->a ? -1 : 1;
-    if (x->b != y->b) return x->b < y->b ? -1 : 1;
-    return 0;
-}
-
-/* Closed, consistently oriented, no duplicate positions, positive volume. */
-static int check(const char *name, const mesh *m)
-{
-    int ne = 3 * m->nt, bad = 0;
-    edge *e = xrealloc(NULL, (size_t)ne * sizeof *e);
-    for (int i = 0; i < m->nt; i++)
-        for (int k = 0; k < 3; k++) {
-            int p = m->t[3 * i + k], q = m->t[3 * i + (k + 1) % 3];
-            e[3 * i + k].a = p < q ? p : q;
-            e[3 * i + k].b = p < q ? q : p;
-            e[3 * i + k].dir = p < q;
-        }
-    qsort(e, (size_t)ne, sizeof *e, cmp_edge);
-    for (int i = 0; i < ne && !bad; ) {
-        int j = i;
-        while (j < ne && e[j].a == e[i].a && e[j].b == e[i].b) j++;
-        if (j - i != 2 || e[i].dir == e[i + 1].dir) {
-            fprintf(stderr, "%s: edge %d-%d used %d times\n", name, e[i].a, e[i].b, j - i);
-            bad = 1;
-        }
-        i = j;
+    int bad = 0;
+    kx_mesh km = { m->nv, m->nt, m->v, m->t, 0 }, si;
+    char msg[256];
+    if (kx_mesh_copy(&si, &km, msg, sizeof msg) != 0) {
+        fprintf(stderr, "kx_meshgen: %s\n", msg);
+        exit(1);
     }
-    free(e);
+    for (int i = 0; i < 3 * si.nvert; i++) si.vert[i] *= 1e-3;
+    si.closed = 0;                     /* run the edge test */
+    if (kx_mesh_massprops(&si, DENSITY, 0.0, mp, msg, sizeof msg) != 0) {
+        fprintf(stderr, "%s: %s\n", name, msg);
+        bad = 1;
+    }
+    kx_mesh_free(&si);
     /* distinct vertex positions (so an importer's welding changes nothing) */
     double (*v)[3] = xrealloc(NULL, (size_t)m->nv * sizeof *v);
     memcpy(v, m->v, (size_t)m->nv * sizeof *v);
@@ -113,10 +93,6 @@ static int check(const char *name, const mesh *m)
                 break;
             }
     free(v);
-    if (mesh_volume(m, 0, m->nt) <= 0.0) {
-        fprintf(stderr, "%s: volume not positive\n", name);
-        bad = 1;
-    }
     return bad ? -1 : 0;
 }
 
@@ -230,11 +206,12 @@ int main(int argc, char **argv)
             return 1;
         }
         mesh m = { km.nvert, km.ntri, km.vert, km.tri };
-        if (check(el[i].file, &m) != 0) fail = 1;
-        double lo[3], hi[3], vol = mesh_volume(&m, 0, m.nt);
+        kx_massprops mp;
+        if (check(el[i].file, &m, &mp) != 0) fail = 1;
+        double lo[3], hi[3];
         bbox(&m, lo, hi);
         printf("%-16s %6d %6d %12.0f %9.1f   [%.1f %.1f] [%.1f %.1f] [%.1f %.1f]\n",
-               el[i].file, m.nv, m.nt, vol, vol * 2.7e-3,
+               el[i].file, m.nv, m.nt, mp.volume * 1e9, mp.mass * 1e3,
                lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]);
         total += m.nt;
         if (i == 0 || i == 4) {
