@@ -3,9 +3,7 @@
 # the stroke the session uses, one point per design, by rocker arm AB.
 # usage: sh studies/plot_design.sh STUDY_DIR OUT.png
 set -eu
-D=$1; OUT=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/kxplot.XXXXXX")
-trap 'rm -rf "$T"' EXIT
+. "$(dirname "$0")/plot_lib.sh"
 sqlite3 "$D/study.sqlite" "select distinct \"design.AB_mm\" from variants order by 1" > "$T/ab"
 PLOT=""; i=0
 for ab in $(cat "$T/ab"); do
@@ -16,15 +14,10 @@ for ab in $(cat "$T/ab"); do
      where v.\"design.AB_mm\" = $ab order by 1" > "$T/ab$i.dat"
   PLOT="$PLOT '$T/ab$i.dat' using 1:2 with points pt $((4 + i)) ps 1.4 title 'AB $ab mm',"
 done
-LIMIT=$(sqlite3 "$D/study.sqlite" "select max(max_force_N) from summary")
-gnuplot <<GP
-set term pngcairo size 900,560 enhanced font 'DejaVu Sans,11'
-set output '$OUT'
+kx_plot <<GP
 set title 'Design study: O moved ±10 mm in x and y, AB ±5 mm (1.70 m, 70 kg, limb load, 2 km/h)'
 set xlabel 'stroke used in the session, max - min (mm)'
-set ylabel 'peak |actuator force| (N)'
-set grid
 set key bottom left
 set yrange [1800:$LIMIT * 1.06]
-plot $PLOT $LIMIT with lines lw 2 dt 2 lc rgb '#555555' title 'device limit (a run there stopped)'
+plot $PLOT $LIMIT_LINE 'device limit (a run there stopped)'
 GP
