@@ -6,6 +6,7 @@
 
 #include <cjson/cJSON.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -188,57 +189,127 @@ static void add_str(cJSON *o, const char *key, const char *text)
     free(t);
 }
 
-/* The drive's summary (issue 13; kx_rundrive.h for the balance). */
+/*
+** The numbers of run.json's summary blocks, declared as tables: the key,
+** where the value is (an index into the caller's list of structs and the
+** field's offset: every field a double, SI) and the unit the key names.
+*/
+enum { U_SI, U_MM, U_DEG };              /* as is, m -> mm, rad -> degrees */
+typedef struct {
+    const char *key;
+    unsigned char src;                   /* index into the bases passed to add_nums */
+    unsigned char unit;
+    size_t off;                          /* offsetof the double in that struct */
+} json_num;
+
+static void add_nums(cJSON *o, const void *const base[], const json_num *t, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        double x;
+        memcpy(&x, (const char *)base[t[i].src] + t[i].off, sizeof x);
+        if (t[i].unit == U_MM) x *= 1e3;
+        else if (t[i].unit == U_DEG) x /= DEG;
+        cJSON_AddNumberToObject(o, t[i].key, x);
+    }
+}
+#define NNUM(t) (sizeof (t) / sizeof (t)[0])
+
+/* The drive's summary (issue 13; kx_rundrive.h for the balance): from the
+** running summary (0), the drive's parameters (1) and what follows from
+** them (2). */
+typedef struct {
+    double rotor_mass, wh_per_h, residual_pct, rms_over_cont, margin;
+} drive_derived;
+#define DU(k, f, u) { k, 0, u, offsetof(kx_rundrive_summary, f) }
+#define DP(k, f) { k, 1, U_SI, offsetof(kx_drive_param, f) }
+#define DD(k, f) { k, 2, U_SI, offsetof(drive_derived, f) }
+static const json_num drive_nums[] = {
+    DD("rotor_mass_at_slide_kg", rotor_mass),
+    DU("integrated_s", t, U_SI),
+    DU("electrical_energy_J", e_el, U_SI),
+    DD("electrical_energy_Wh_per_h", wh_per_h),
+    DU("regenerated_energy_J", e_regen, U_SI),
+    DU("abs_electrical_energy_J", e_abs, U_SI),
+    DU("copper_loss_J", e_cu, U_SI),
+    DU("gear_screw_loss_J", e_gs, U_SI),
+    DU("friction_loss_J", e_fric, U_SI),
+    DU("linkage_work_J", w_link, U_SI),
+    DU("rotor_kinetic_change_J", dke, U_SI),
+    DU("balance_residual_J", residual, U_SI),
+    DD("balance_residual_pct", residual_pct),
+    DU("peak_current_A", peak_current, U_SI),
+    DU("rms_current_A", rms_current, U_SI),
+    DP("continuous_current_A", i_cont),
+    DP("peak_current_rating_A", i_peak),
+    DD("rms_over_continuous", rms_over_cont),
+    DU("peak_i2t_fraction", peak_i2t_frac, U_SI),
+    DU("peak_thrust_N", peak_thrust, U_SI),
+    DU("rms_thrust_N", rms_thrust, U_SI),
+    DU("peak_slide_speed_mm_s", peak_speed, U_MM),
+    DU("peak_voltage_V", peak_voltage, U_SI),
+    DP("supply_V", v_supply),
+    DU("peak_winding_temp_C", peak_t_w, U_SI),
+    DP("winding_max_C", t_w_max),
+    DD("winding_margin_K", margin),
+    DU("peak_housing_temp_C", peak_t_h, U_SI),
+};
+
 static cJSON *drive_json(const kx_rundrive *d)
 {
     const kx_rundrive_summary *u = &d->sum;
     const kx_drive_param *p = &d->p;
+    drive_derived dd = {
+        .rotor_mass = d->m->rotor_mass,
+        .wh_per_h = u->t > 0 ? u->e_el / u->t : 0.0,
+        .residual_pct = u->e_abs > 0 ? 100.0 * fabs(u->residual) / u->e_abs : 0.0,
+        .rms_over_cont = u->rms_current / p->i_cont,
+        .margin = p->t_w_max - u->peak_t_w,
+    };
+    const void *const base[] = { u, p, &dd };
     cJSON *o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "name", p->name);
-    cJSON_AddNumberToObject(o, "rotor_mass_at_slide_kg", d->m->rotor_mass);
-    cJSON_AddNumberToObject(o, "integrated_s", u->t);
-    cJSON_AddNumberToObject(o, "electrical_energy_J", u->e_el);
-    cJSON_AddNumberToObject(o, "electrical_energy_Wh_per_h", u->t > 0 ? u->e_el / u->t : 0.0);
-    cJSON_AddNumberToObject(o, "regenerated_energy_J", u->e_regen);
-    cJSON_AddNumberToObject(o, "abs_electrical_energy_J", u->e_abs);
-    cJSON_AddNumberToObject(o, "copper_loss_J", u->e_cu);
-    cJSON_AddNumberToObject(o, "gear_screw_loss_J", u->e_gs);
-    cJSON_AddNumberToObject(o, "friction_loss_J", u->e_fric);
-    cJSON_AddNumberToObject(o, "linkage_work_J", u->w_link);
-    cJSON_AddNumberToObject(o, "rotor_kinetic_change_J", u->dke);
-    cJSON_AddNumberToObject(o, "balance_residual_J", u->residual);
-    cJSON_AddNumberToObject(o, "balance_residual_pct", u->e_abs > 0 ? 100.0 * fabs(u->residual) / u->e_abs : 0.0);
-    cJSON_AddNumberToObject(o, "peak_current_A", u->peak_current);
-    cJSON_AddNumberToObject(o, "rms_current_A", u->rms_current);
-    cJSON_AddNumberToObject(o, "continuous_current_A", p->i_cont);
-    cJSON_AddNumberToObject(o, "peak_current_rating_A", p->i_peak);
-    cJSON_AddNumberToObject(o, "rms_over_continuous", u->rms_current / p->i_cont);
-    cJSON_AddNumberToObject(o, "peak_i2t_fraction", u->peak_i2t_frac);
-    cJSON_AddNumberToObject(o, "peak_thrust_N", u->peak_thrust);
-    cJSON_AddNumberToObject(o, "rms_thrust_N", u->rms_thrust);
-    cJSON_AddNumberToObject(o, "peak_slide_speed_mm_s", u->peak_speed * 1e3);
-    cJSON_AddNumberToObject(o, "peak_voltage_V", u->peak_voltage);
-    cJSON_AddNumberToObject(o, "supply_V", p->v_supply);
-    cJSON_AddNumberToObject(o, "peak_winding_temp_C", u->peak_t_w);
-    cJSON_AddNumberToObject(o, "winding_max_C", p->t_w_max);
-    cJSON_AddNumberToObject(o, "winding_margin_K", p->t_w_max - u->peak_t_w);
-    cJSON_AddNumberToObject(o, "peak_housing_temp_C", u->peak_t_h);
+    add_nums(o, base, drive_nums, NNUM(drive_nums));
     return o;
 }
 
+/* A phase's or the run's summary (kx_run_summary; t_start_s: 0 before a
+** sample). */
+#define SU(k, f, u) { k, 0, u, offsetof(kx_run_summary, f) }
+static const json_num summary_nums[] = {
+    SU("t_end_s", t1, U_SI),
+    SU("peak_force_N", peak_force, U_SI),
+    SU("rms_force_N", rms_force, U_SI),
+    SU("work_positive_J", work_pos, U_SI),
+    SU("work_negative_J", work_neg, U_SI),
+    SU("peak_power_W", peak_power, U_SI),
+    SU("peak_b_force_N", peak_b, U_SI),
+    SU("max_knee_tracking_error_deg", max_track_err, U_DEG),
+    SU("max_loop_violation_mm", max_loop_err, U_MM),
+};
+/* issue 12: the patient's share (zero without patient torques) */
+static const json_num patient_nums[] = {
+    SU("peak_patient_torque_Nm", peak_patient_torque, U_SI),
+    SU("patient_work_positive_J", patient_work_pos, U_SI),
+    SU("patient_work_negative_J", patient_work_neg, U_SI),
+};
+/* issue 13: Bullet against the forward reference in a force mode */
+static const json_num fwd_nums[] = {
+    SU("max_knee_diff_deg", fwd_knee_maxdiff, U_DEG),
+    SU("max_force_diff_N", fwd_force_maxdiff, U_SI),
+    SU("force_min_N", fwd_force_min, U_SI),
+    SU("force_max_N", fwd_force_max, U_SI),
+};
+static const json_num peak_ref_nums[] = {
+    SU("force_N", peak_ref_force, U_SI),
+    SU("t_s", peak_ref_t, U_SI),
+};
+
 static cJSON *summary_json(const kx_run_summary *u)
 {
+    const void *const base[] = { u };
     cJSON *o = cJSON_CreateObject();
     cJSON_AddNumberToObject(o, "t_start_s", isfinite(u->t0) ? u->t0 : 0);
-    cJSON_AddNumberToObject(o, "t_end_s", u->t1);
-    cJSON_AddNumberToObject(o, "peak_force_N", u->peak_force);
-    cJSON_AddNumberToObject(o, "rms_force_N", u->rms_force);
-    cJSON_AddNumberToObject(o, "work_positive_J", u->work_pos);
-    cJSON_AddNumberToObject(o, "work_negative_J", u->work_neg);
-    cJSON_AddNumberToObject(o, "peak_power_W", u->peak_power);
-    cJSON_AddNumberToObject(o, "peak_b_force_N", u->peak_b);
-    cJSON_AddNumberToObject(o, "max_knee_tracking_error_deg", u->max_track_err / DEG);
-    cJSON_AddNumberToObject(o, "max_loop_violation_mm", u->max_loop_err * 1e3);
+    add_nums(o, base, summary_nums, NNUM(summary_nums));
     cJSON *v = cJSON_AddObjectToObject(o, "bullet_vs_reference_error_pct");
     for (int j = 0; j < KX_NVAL; j++) {
         if (isfinite(u->val_err_pct[j]))
@@ -247,26 +318,27 @@ static cJSON *summary_json(const kx_run_summary *u)
             cJSON_AddNullToObject(v, kx_val_name[j]);
     }
     cJSON_AddNumberToObject(o, "validation_samples", (double)u->val_n);
-    /* issue 12: the patient's share (zero without patient torques) */
-    cJSON_AddNumberToObject(o, "peak_patient_torque_Nm", u->peak_patient_torque);
-    cJSON_AddNumberToObject(o, "patient_work_positive_J", u->patient_work_pos);
-    cJSON_AddNumberToObject(o, "patient_work_negative_J", u->patient_work_neg);
+    add_nums(o, base, patient_nums, NNUM(patient_nums));
     if (u->fwd_n > 0) {
-        /* issue 13: Bullet against the forward reference in a force mode */
         cJSON *f = cJSON_AddObjectToObject(o, "bullet_vs_forward_reference");
-        cJSON_AddNumberToObject(f, "max_knee_diff_deg", u->fwd_knee_maxdiff / DEG);
-        cJSON_AddNumberToObject(f, "max_force_diff_N", u->fwd_force_maxdiff);
-        cJSON_AddNumberToObject(f, "force_min_N", u->fwd_force_min);
-        cJSON_AddNumberToObject(f, "force_max_N", u->fwd_force_max);
+        add_nums(f, base, fwd_nums, NNUM(fwd_nums));
         cJSON_AddNumberToObject(f, "steps", (double)u->fwd_n);
     }
     cJSON *pk = cJSON_AddObjectToObject(o, "peak_reference_force");
-    cJSON_AddNumberToObject(pk, "force_N", u->peak_ref_force);
-    cJSON_AddNumberToObject(pk, "t_s", u->peak_ref_t);
+    add_nums(pk, base, peak_ref_nums, NNUM(peak_ref_nums));
     for (int j = 0; j < KX_NPART; j++)
         cJSON_AddNumberToObject(pk, kx_part_name[j], u->peak_ref_part[j]);
     return o;
 }
+
+/* The linkage's lengths and angles (kx_geometry; the pivots are pairs). */
+#define GU(k, f, u) { k, 0, u, offsetof(kx_geometry, f) }
+static const json_num geom_nums[] = {
+    GU("L2", L2, U_MM), GU("AB", AB, U_MM), GU("BC", BC, U_MM), GU("CD", CD, U_MM),
+    GU("ED", ED, U_MM), GU("EF", EF, U_MM), GU("DF", DF, U_MM), GU("GF", GF, U_MM),
+    GU("GH", GH, U_MM), GU("HI", HI, U_MM), GU("beta_deg", beta, U_DEG),
+    GU("delta_deg", delta, U_DEG),
+};
 
 static cJSON *pair(double a, double b)
 {
@@ -379,18 +451,7 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
     cJSON_AddItemToObject(geo, "B", pair(g->B[0] * 1e3, g->B[1] * 1e3));
     cJSON_AddItemToObject(geo, "E", pair(g->E[0] * 1e3, g->E[1] * 1e3));
     cJSON_AddItemToObject(geo, "H", pair(g->H[0] * 1e3, g->H[1] * 1e3));
-    cJSON_AddNumberToObject(geo, "L2", g->L2 * 1e3);
-    cJSON_AddNumberToObject(geo, "AB", g->AB * 1e3);
-    cJSON_AddNumberToObject(geo, "BC", g->BC * 1e3);
-    cJSON_AddNumberToObject(geo, "CD", g->CD * 1e3);
-    cJSON_AddNumberToObject(geo, "ED", g->ED * 1e3);
-    cJSON_AddNumberToObject(geo, "EF", g->EF * 1e3);
-    cJSON_AddNumberToObject(geo, "DF", g->DF * 1e3);
-    cJSON_AddNumberToObject(geo, "GF", g->GF * 1e3);
-    cJSON_AddNumberToObject(geo, "GH", g->GH * 1e3);
-    cJSON_AddNumberToObject(geo, "HI", g->HI * 1e3);
-    cJSON_AddNumberToObject(geo, "beta_deg", g->beta / DEG);
-    cJSON_AddNumberToObject(geo, "delta_deg", g->delta / DEG);
+    add_nums(geo, (const void *const[]){ g }, geom_nums, NNUM(geom_nums));
     cJSON_AddNumberToObject(geo, "alpha_deg", m->alpha / DEG);
     if (sc->design.given) {
         /* the design as given (mm) and what applying it did */
