@@ -8,6 +8,8 @@
 **   - unknown keys get a "did you mean" from the same names (kx_yaml);
 **   - `kneexo keys --markdown` prints the key tables that sessions/README.md
 **     carries (kx_keys_markdown; tests/cli/keys.sh diffs the two).
+** The row type and what works on any table are io/kx_keytab.h (the model
+** file's keys are a table of the same rows, io/kx_model_file.c).
 **
 ** Extending (e.g. a new `patient:` key): add one row to the table in
 ** kx_keys.c, in the section's order as documented, with
@@ -26,40 +28,8 @@
 #define KX_KEYS_H
 
 #include <stddef.h>
+#include "kx_keytab.h"
 #include "kx_yaml.h"
-
-enum kx_key_type {
-    KX_KEY_NUMBER,    /* plain decimal number */
-    KX_KEY_INT,       /* plain integer */
-    KX_KEY_BOOL,      /* true | false */
-    KX_KEY_STRING,    /* string */
-    KX_KEY_RANGE,     /* [lo, hi], lo < hi */
-    KX_KEY_KNEE,      /* [lo, hi] or normative */
-    KX_KEY_SIZE,      /* "WxH" */
-    KX_KEY_MAPPING,   /* a section */
-    KX_KEY_LIST       /* a list of mappings */
-};
-
-/* Flags of a row. */
-enum {
-    KX_KEYF_REQUIRED = 1,    /* no default: the key must be given */
-    KX_KEYF_LO_OPEN = 2,     /* (lo, hi] when the row gives its own bounds */
-    KX_KEYF_MODEL = 4        /* bounds from the model file (device limits) */
-};
-
-typedef struct kx_key {
-    const char *section;     /* "", "patient", "device", "output", "phases" */
-    const char *name;        /* the key */
-    int type;                /* enum kx_key_type */
-    const char *unit;        /* "m", "km/h", ... ("" none) */
-    int bound;               /* enum kx_bound_id (kx_bounds.h), or -1: lo/hi below */
-    double lo, hi;           /* if bound < 0 and a number/int (else unused) */
-    int flags;               /* KX_KEYF_* */
-    double def;              /* numeric default (numbers, ints, bools) */
-    const char *def_text;    /* the default as documented */
-    const char *accepted;    /* notes on what is accepted, after the bounds (NULL: none) */
-    const char *goes;        /* where the value goes (the field it fills, in SI) */
-} kx_key;
 
 /* The whole table and its length. */
 const kx_key *kx_keys_table(size_t *n);

@@ -1,0 +1,146 @@
+/*
+** kx_keytab — key tables of input files (see kx_keytab.h).
+*/
+#include "kx_keytab.h"
+#include "kx_bounds.h"
+#include "kx_yaml.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+const kx_key *kx_keytab_find(const kx_key *t, size_t n, const char *section,
+                             const char *name)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!strcmp(t[i].section, section) && !strcmp(t[i].name, name))
+            return &t[i];
+    return NULL;
+}
+
+const char **kx_keytab_allowed(const kx_key *t, size_t n, const char *section,
+                               const char **out, size_t outn)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < n && k + 1 < outn; i++)
+        if (!strcmp(t[i].section, section))
+            out[k++] = t[i].name;
+    if (outn)
+        out[k] = NULL;
+    return out;
+}
+
+void kx_keytab_bounds(const kx_key *k, double *lo, double *hi, int *yaml_bounds)
+{
+    const kx_bound *b = k ? kx_bound_get(k->bound) : NULL;
+    if (b) {
+        *lo = b->lo;
+        *hi = b->hi;
+        *yaml_bounds = ((b->flags & KX_BOUND_LO_OPEN) ? KX_YAML_LO_OPEN : 0) |
+                       ((b->flags & KX_BOUND_HI_OPEN) ? KX_YAML_HI_OPEN : 0);
+        if (k->bound == KX_BOUND_RAMP_S)
+            *lo = 0.0;   /* 0 or >= the stop time: the caller checks the gap */
+    } else if (k) {
+        *lo = k->lo;
+        *hi = k->hi;
+        *yaml_bounds = ((k->flags & KX_KEYF_LO_OPEN) ? KX_YAML_LO_OPEN : 0) |
+                       ((k->flags & KX_KEYF_HI_OPEN) ? KX_YAML_HI_OPEN : 0);
+    } else {
+        *lo = -INFINITY;
+        *hi = INFINITY;
+        *yaml_bounds = 0;
+    }
+}
+
+/* ---- Markdown ---- */
+
+typedef struct sbuf { char *p; size_t len, cap; int oom; } sbuf;
+
+static void put(sbuf *b, const char *fmt, ...)
+{
+    va_list ap;
+    int n;
+    if (b->oom)
+        return;
+    for (;;) {
+        va_start(ap, fmt);
+        n = vsnprintf(b->p ? b->p + b->len : NULL, b->p ? b->cap - b->len : 0, fmt, ap);
+        va_end(ap);
+        if (n < 0) {
+            b->oom = 1;
+            return;
+        }
+        if (b->p && b->len + (size_t)n < b->cap) {
+            b->len += (size_t)n;
+            return;
+        }
+        size_t nc = b->cap ? b->cap * 2 : 4096;
+        while (nc < b->len + (size_t)n + 1)
+            nc *= 2;
+        char *np = realloc(b->p, nc);
+        if (!np) {
+            b->oom = 1;
+            return;
+        }
+        b->p = np;
+        b->cap = nc;
+    }
+}
+
+static const char *type_name(int t)
+{
+    switch (t) {
+    case KX_KEY_NUMBER: return "number";
+    case KX_KEY_INT: return "integer";
+    case KX_KEY_BOOL: return "bool";
+    case KX_KEY_STRING: return "string";
+    case KX_KEY_RANGE: return "`[lo, hi]`";
+    case KX_KEY_KNEE: return "`[lo, hi]` or `normative`";
+    case KX_KEY_SIZE: return "string `\"WxH\"`";
+    case KX_KEY_MAPPING: return "mapping";
+    case KX_KEY_LIST: return "list of mappings";
+    case KX_KEY_POINT: return "`[x, y]`";
+    case KX_KEY_CHOICE: return "string";
+    case KX_KEY_FILE: return "file name";
+    case KX_KEY_NAMED: return "mapping of named mappings";
+    }
+    return "?";
+}
+
+char *kx_keytab_markdown(const kx_key *t, size_t n, const char *const sections[],
+                         const char *const titles[], size_t nsections)
+{
+    sbuf b = { NULL, 0, 0, 0 };
+    for (size_t s = 0; s < nsections; s++) {
+        put(&b, "%s**%s**\n\n", s ? "\n" : "", titles[s]);
+        put(&b, "| key | unit | type | default | accepted | goes to |\n");
+        put(&b, "|-----|------|------|---------|----------|---------|\n");
+        for (size_t i = 0; i < n; i++) {
+            const kx_key *k = &t[i];
+            const kx_bound *bd = kx_bound_get(k->bound);
+            char acc[128] = "";
+            if (strcmp(k->section, sections[s]))
+                continue;
+            /* the bounds from the bounds table or the row, then the row's notes */
+            if (bd)
+                snprintf(acc, sizeof acc, "%s%s%.15g, %.15g%s%s",
+                         k->bound == KX_BOUND_RAMP_S ? "0 or " : "",
+                         (bd->flags & KX_BOUND_LO_OPEN) ? "(" : "[", bd->lo, bd->hi,
+                         (bd->flags & KX_BOUND_HI_OPEN) ? ")" : "]", k->accepted ? "; " : "");
+            else if (k->flags & KX_KEYF_SHOW_BOUNDS)
+                snprintf(acc, sizeof acc, "%s%.15g, %.15g%s%s",
+                         (k->flags & KX_KEYF_LO_OPEN) ? "(" : "[", k->lo, k->hi,
+                         (k->flags & KX_KEYF_HI_OPEN) ? ")" : "]", k->accepted ? "; " : "");
+            put(&b, "| `%s` | %s | %s | %s | %s%s | `%s` |\n", k->name,
+                k->unit[0] ? k->unit : "—", type_name(k->type), k->def_text ? k->def_text : "—",
+                acc, k->accepted ? k->accepted : (acc[0] ? "" : "—"), k->goes);
+        }
+    }
+    if (b.oom) {
+        free(b.p);
+        return NULL;
+    }
+    return b.p;
+}
