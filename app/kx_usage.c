@@ -72,8 +72,9 @@ static const kx_usage table[] = {
       "       kneexo report --patient ID --runs DIR [--out FILE.html]\n"
       "       kneexo report STUDY_DIR [--out FILE.html]",
       "one self-contained HTML page per run, per comparison, per patient, per study", "" },
-    { "keys", "[--markdown]",
-      "the session-script keys (the README's table)", "" },
+    { "keys", "[--model] [--markdown]",
+      "the session-script keys (sessions/README.md's table), or the model file's (README.md's)",
+      "" },
 };
 
 const kx_usage *kx_usage_of(const char *cmd)

@@ -3,6 +3,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include <fcntl.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -421,6 +422,92 @@ static void test_missing(void)
     unlink(path);
 }
 
+/* Loads the asset with the value of the first "key: " (at a line's start
+** after spaces, or after "{" / ", ") replaced by `val`; returns the rc. */
+static int load_with(const char *key, const char *val, kx_model_spec *spec)
+{
+    char pat[96], path[256];
+    const char *at = NULL, *p;
+    snprintf(pat, sizeof pat, "%s: ", key);
+    for (p = strstr(asset, pat); p && !at; p = strstr(p + 1, pat))
+        if (p == asset || p[-1] == '\n') {
+            at = p;
+        } else if (p[-1] == ' ' || p[-1] == '{') {
+            const char *q = p - 1;
+            while (q > asset && *q == ' ') q--;
+            if (*q == '\n' || *q == '{' || *q == ',') at = p;
+        }
+    if (!at)
+        return 99;
+    const char *v = at + strlen(pat), *e = v;
+    while (*e && *e != '\n' && *e != ',' && *e != '}' && *e != ' ') e++;
+    size_t pre = (size_t)(v - asset);
+    char *text = malloc(strlen(asset) + strlen(val) + 1);
+    memcpy(text, asset, pre);
+    strcpy(text + pre, val);
+    strcat(text, e);
+    snprintf(path, sizeof path, "/tmp/kx_test_model_%ld_%d.yaml", (long)getpid(), tmpcount++);
+    int rc = write_file(path, text) == 0 ? kx_model_file_load(path, spec, err, sizeof err) : 98;
+    unlink(path);
+    free(text);
+    return rc;
+}
+
+/* The reader works from the key table: for every number row with its own
+** bounds, a value past the bound is refused with the key and the table's
+** interval, the bound itself is refused exactly when the row says open, and
+** an accepted value lands, times the row's factor, where the row says (an
+** element's: in some element). */
+static void test_table(void)
+{
+    size_t n;
+    const kx_key *t = kx_model_file_keys(&n);
+    int rows = 0;
+    CHECK(n > 60);
+    for (size_t i = 0; i < n; i++) {
+        const kx_key *k = &t[i];
+        char val[64], want[160];
+        kx_model_spec spec;
+        if (k->type != KX_KEY_NUMBER || k->bound >= 0)
+            continue;
+        rows++;
+        snprintf(want, sizeof want, "%s: expected a number in %s%.15g, %.15g%s", k->name,
+                 (k->flags & KX_KEYF_LO_OPEN) ? "(" : "[", k->lo, k->hi,
+                 (k->flags & KX_KEYF_HI_OPEN) ? ")" : "]");
+        snprintf(val, sizeof val, "%.15g", k->hi + 1.0 + fabs(k->hi));
+        int rc = load_with(k->name, val, &spec);
+        CHECK(rc != 0 && strstr(err, want));
+        if (rc == 0 || !strstr(err, want))
+            fprintf(stderr, "  %s past its bound: rc %d, '%s' (want '%s')\n", k->name, rc,
+                    err, want);
+        snprintf(val, sizeof val, "%.15g", k->hi);
+        rc = load_with(k->name, val, &spec);
+        int refused = rc != 0 && strstr(err, want) != NULL;
+        CHECK(refused == !!(k->flags & KX_KEYF_HI_OPEN));
+        if (refused != !!(k->flags & KX_KEYF_HI_OPEN))
+            fprintf(stderr, "  %s at its bound %g: rc %d, '%s'\n", k->name, k->hi, rc, err);
+        /* a value inside: where it goes (the first occurrence: element 0, drive 1) */
+        double x = (k->flags & KX_KEYF_HI_OPEN) ? 0.5 * (k->lo + k->hi) : k->hi;
+        snprintf(val, sizeof val, "%.17g", x);
+        if (load_with(k->name, val, &spec) != 0)
+            continue;        /* a relation to another key (drive currents, temperatures) */
+        /* the first occurrence: drive 1, the first element that gives the key */
+        const char *base = (!strcmp(k->section, "drive") || !strcmp(k->section, "thermal"))
+                           ? (const char *)&spec.drive[1] : (const char *)&spec;
+        double got;
+        memcpy(&got, base + k->off, sizeof got);
+        for (int j = 0; !strcmp(k->section, "elements") && j < KX_NBODY; j++) {
+            memcpy(&got, (const char *)&spec.element[j] + k->off, sizeof got);
+            if (got == x * k->scale)
+                break;
+        }
+        CHECK(got == x * k->scale);
+        if (got != x * k->scale)
+            fprintf(stderr, "  %s = %g went to %g, want %g\n", k->name, x, got, x * k->scale);
+    }
+    CHECK(rows > 40);
+}
+
 int main(void)
 {
     asset = read_all(ASSET);
@@ -430,6 +517,7 @@ int main(void)
     test_shipped();
     test_variants();
     test_missing();
+    test_table();
     free(asset);
     return TEST_DONE();
 }

@@ -26,4 +26,20 @@ expect_out "^phases.cycle_s	s	"
 grep -q '^| `AB_mm` | mm | number | 39.18 (the model.s) | \[20, 60\]' "$TMP/keys.md" && ok \
   || bad "design.AB_mm's bounds are not in the key table's Markdown"
 expect_rc 2 "$KX" keys --bogus
+# the model file's key table (io/kx_model_file.c): README.md carries its Markdown
+expect_rc 0 "$KX" keys --model --markdown
+cp "$TMP/out" "$TMP/mkeys.md"
+sed -n '/^<!-- model-keys:begin -->$/,/^<!-- model-keys:end -->$/p' README.md | sed '1d;$d' > "$TMP/mreadme.md"
+[ -s "$TMP/mreadme.md" ] && ok || bad "README.md has no model-keys block"
+if diff -u "$TMP/mreadme.md" "$TMP/mkeys.md" > "$TMP/diff"; then ok
+else bad "README.md's model-file key table differs from 'kneexo keys --model --markdown' (rerun it): $(head -c 600 "$TMP/diff")"; fi
+for k in O_mm L2_mm beta_deg ref_height_m gravity_m_s2 knee_deg force_max_N dt_s solver \
+         layout height_m mesh density_kg_m3 mass_override_kg torque_constant_mNm_A \
+         winding_max_C thigh_split_y_mm; do
+  grep -q "^| \`$k\` |" "$TMP/mkeys.md" && ok || bad "model key $k missing from the table"
+done
+grep -q '^| `lead_mm` | mm | number | — | (0, 100) |' "$TMP/mkeys.md" && ok \
+  || bad "drive.lead_mm's bounds are not in the model key table's Markdown"
+expect_rc 0 "$KX" keys --model
+expect_out "^geometry.AB_mm	mm	"
 done_tests
