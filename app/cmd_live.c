@@ -123,10 +123,10 @@ static int headless(kx_live *L, const char *control, FILE *f, const file_check *
 static int check_control_file(kx_live *L, void *ud, char *err, size_t errsz)
 {
     file_check *fc = ud;
-    int io = 0;
-    if (kx_control_load(fc->f, fc->name, L->s.script.total_s, &fc->items, &fc->nitems, &io,
-                        err, errsz) != 0)
-        return io ? KX_EXIT_IO : KX_EXIT_USAGE;
+    int st = kx_control_load(fc->f, fc->name, L->s.script.total_s, &fc->items, &fc->nitems,
+                             err, errsz);
+    if (st != KX_OK)
+        return kx_cmd_exit_code(st);
     /* A `guidance` line at a time whose phase is not in impedance or
     ** transparent control is known to be refused before the session: its
     ** time is its `at`, or the last `at` before it (0 without one). */

@@ -74,18 +74,14 @@ int kx_cmd_plot(int argc, char **argv)
         out = outbuf;
     }
     kx_plot_result r;
-    int why = 0;
     kx_signal_install();
     o.interrupt = &kx_signal_caught;
-    int rc = kx_plot_write(&d, out, &o, &r, &why, err, sizeof err);
+    int rc = kx_plot_write(&d, out, &o, &r, err, sizeof err);
     long nrows = d.nrows;
     kx_runread_free(&d);
-    if (rc != 0)
-        return kx_cmd_fail("plot", why == KX_PLOT_FAIL_DATA ? KX_EXIT_USAGE
-                                 : why == KX_PLOT_FAIL_IO ? KX_EXIT_IO
-                                 : why == KX_PLOT_FAIL_SIGNAL ? kx_signal_exit_code()
-                                 : KX_EXIT_INTERNAL,
-                           err);
+    if (rc != KX_OK)
+        return kx_cmd_fail("plot", kx_signal_caught ? kx_signal_exit_code()
+                                                    : kx_cmd_exit_code(rc), err);
     for (int i = 0; i < r.nfiles; i++) printf("%s\n", r.files[i]);
     if (!quiet)
         fprintf(stderr, "kneexo plot: %d files from %ld samples (at most %ld points a trace) "

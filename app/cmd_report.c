@@ -92,7 +92,7 @@ int kx_cmd_report(int argc, char **argv)
             return kx_cmd_fail("report", KX_EXIT_USAGE, "--out: the file must end in .html");
     }
     kx_report_stats st;
-    int why = 0, rc;
+    int rc;
     char def[KX_PATH_MAX];
     if (patient || runs) {
         if (!patient || !runs || npos) {
@@ -105,7 +105,7 @@ int kx_cmd_report(int argc, char **argv)
                 return kx_cmd_fail("report", KX_EXIT_USAGE, err);
             out = def;
         }
-        rc = kx_report_patient(patient, runs, out, &st, &why, err, sizeof err);
+        rc = kx_report_patient(patient, runs, out, &st, err, sizeof err);
     } else if (npos == 0) {
         snprintf(err, sizeof err, "expected RUN_DIR\n%s", usage);
         return kx_cmd_fail("report", KX_EXIT_USAGE, err);
@@ -119,7 +119,7 @@ int kx_cmd_report(int argc, char **argv)
             out = def;
         }
         if (!has_samples && has_study) {
-            rc = kx_report_study(pos[0], out, &st, &why, err, sizeof err);
+            rc = kx_report_study(pos[0], out, &st, err, sizeof err);
             if (rc == 0) {
                 printf("%s\n", out);
                 if (!quiet)
@@ -129,15 +129,13 @@ int kx_cmd_report(int argc, char **argv)
                 return kx_cmd_finish_stdout("report");
             }
         } else
-            rc = kx_report_run(pos[0], out, &st, &why, err, sizeof err);
+            rc = kx_report_run(pos[0], out, &st, err, sizeof err);
     } else {
         if (!out) out = "compare.html";
-        rc = kx_report_compare(npos, pos, out, &st, &why, err, sizeof err);
+        rc = kx_report_compare(npos, pos, out, &st, err, sizeof err);
     }
-    if (rc != 0)
-        return kx_cmd_fail("report", why == KX_REPORT_FAIL_IO ? KX_EXIT_IO
-                                     : why == KX_REPORT_FAIL_MEM ? KX_EXIT_INTERNAL
-                                     : KX_EXIT_USAGE, err);
+    if (rc != KX_OK)
+        return kx_cmd_fail("report", kx_cmd_exit_code(rc), err);
     printf("%s\n", out);
     if (!quiet)
         fprintf(stderr, "report: %.2f MB (video %.2f MB), %d run%s, %ld samples, %d cycles "

@@ -595,10 +595,10 @@ static int run_slurm(const kx_study *st, const char *dir, kx_studydb *db, const 
 static int cmd_summary(const char *dir)
 {
     kx_studydb *db;
-    int io;
     char err[2048];
-    if (kx_studydb_open_dir(dir, 0, &db, &io, err, sizeof err))
-        return kx_cmd_fail("study summary", io ? KX_EXIT_IO : KX_EXIT_USAGE, err);
+    int st = kx_studydb_open_dir(dir, 0, &db, err, sizeof err);
+    if (st != KX_OK)
+        return kx_cmd_fail("study summary", kx_cmd_exit_code(st), err);
     int rc = kx_studydb_print_summary(db, err, sizeof err);
     kx_studydb_close(db);
     if (rc) return kx_cmd_fail("study summary", KX_EXIT_IO, err);
@@ -608,10 +608,10 @@ static int cmd_summary(const char *dir)
 static int cmd_collect(const char *dir)
 {
     kx_studydb *db;
-    int io;
     char err[2048];
-    if (kx_studydb_open_dir(dir, 1, &db, &io, err, sizeof err))
-        return kx_cmd_fail("study collect", io ? KX_EXIT_IO : KX_EXIT_USAGE, err);
+    int st = kx_studydb_open_dir(dir, 1, &db, err, sizeof err);
+    if (st != KX_OK)
+        return kx_cmd_fail("study collect", kx_cmd_exit_code(st), err);
     size_t n = kx_studydb_nvariants(db), fin = 0, failed = 0, pending = 0;
     for (size_t v = 1; v <= n; v++) {
         int state;
@@ -633,10 +633,10 @@ static int cmd_collect(const char *dir)
 static int cmd_status(const char *dir)
 {
     kx_studydb *db;
-    int io;
     char err[2048];
-    if (kx_studydb_open_dir(dir, 0, &db, &io, err, sizeof err))
-        return kx_cmd_fail("study status", io ? KX_EXIT_IO : KX_EXIT_USAGE, err);
+    int st = kx_studydb_open_dir(dir, 0, &db, err, sizeof err);
+    if (st != KX_OK)
+        return kx_cmd_fail("study status", kx_cmd_exit_code(st), err);
     size_t n = kx_studydb_nvariants(db), fin = 0, failed = 0, started = 0, pending = 0;
     size_t c = 0, s = 0, f = 0;
     kx_studydb_counts(db, &c, &s, &f, err, sizeof err);
@@ -758,10 +758,10 @@ int kx_cmd_study(int argc, char **argv)
         return kx_cmd_fail("study", KX_EXIT_USAGE, err);
     }
     kx_studydb *db;
-    int io;
-    if (kx_studydb_open(out, &st, &db, &io, err, sizeof err) != 0) {
+    int ost = kx_studydb_open(out, &st, &db, err, sizeof err);
+    if (ost != KX_OK) {
         kx_study_free(&st);
-        return kx_cmd_fail("study", io ? KX_EXIT_IO : KX_EXIT_USAGE, err);
+        return kx_cmd_fail("study", kx_cmd_exit_code(ost), err);
     }
     int rc;
     if (slurm) {

@@ -73,8 +73,7 @@ int main(int argc, char **argv)
     }
     double t0 = kx_clock_s();
     kx_studydb *db;
-    int io;
-    if (kx_studydb_open(dir, &st, &db, &io, err, sizeof err) != 0) {
+    if (kx_studydb_open(dir, &st, &db, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
         return 1;
     }
@@ -120,7 +119,7 @@ int main(int argc, char **argv)
     /* the same in-process (no program start-up) */
     double tin[5];
     for (int i = 0; i < 5; i++) {
-        if (kx_studydb_open_dir(dir, 0, &db, &io, err, sizeof err) != 0) {
+        if (kx_studydb_open_dir(dir, 0, &db, err, sizeof err) != 0) {
             fprintf(stderr, "%s\n", err);
             return 1;
         }

@@ -1,4 +1,5 @@
 #include "kx_args.h"
+#include "kx_base.h"
 #include "kx_bounds.h"
 
 #include <ctype.h>
@@ -25,7 +26,7 @@ int kx_arg_number(const char *flag, const char *text, double lo, double hi,
     if (!text) {
         snprintf(err, errsz, "%s: missing value (expected a number in [%g, %g])",
                  flag, lo, hi);
-        return -1;
+        return KX_BAD_INPUT;
     }
     char *end;
     errno = 0;
@@ -33,15 +34,15 @@ int kx_arg_number(const char *flag, const char *text, double lo, double hi,
     if (!plain_number_text(text) || *end || errno == ERANGE || !isfinite(v)) {
         snprintf(err, errsz, "%s: expected a number in [%g, %g], got '%.40s'",
                  flag, lo, hi, text);
-        return -1;
+        return KX_BAD_INPUT;
     }
     if (v < lo || v > hi) {
         snprintf(err, errsz, "%s: expected a number in [%g, %g], got %g",
                  flag, lo, hi, v);
-        return -1;
+        return KX_BAD_INPUT;
     }
     *out = v;
-    return 0;
+    return KX_OK;
 }
 
 int kx_arg_int(const char *flag, const char *text, long lo, long hi,
@@ -50,7 +51,7 @@ int kx_arg_int(const char *flag, const char *text, long lo, long hi,
     if (!text) {
         snprintf(err, errsz, "%s: missing value (expected an integer in [%ld, %ld])",
                  flag, lo, hi);
-        return -1;
+        return KX_BAD_INPUT;
     }
     char *end;
     errno = 0;
@@ -58,15 +59,15 @@ int kx_arg_int(const char *flag, const char *text, long lo, long hi,
     if (!*text || *end || errno == ERANGE || isspace((unsigned char)*text)) {
         snprintf(err, errsz, "%s: expected an integer in [%ld, %ld], got '%.40s'",
                  flag, lo, hi, text);
-        return -1;
+        return KX_BAD_INPUT;
     }
     if (v < lo || v > hi) {
         snprintf(err, errsz, "%s: expected an integer in [%ld, %ld], got %ld",
                  flag, lo, hi, v);
-        return -1;
+        return KX_BAD_INPUT;
     }
     *out = v;
-    return 0;
+    return KX_OK;
 }
 
 int kx_arg_range(const char *flag, const char *text_lo, const char *text_hi,
@@ -74,36 +75,36 @@ int kx_arg_range(const char *flag, const char *text_lo, const char *text_hi,
 {
     char name[96];
     snprintf(name, sizeof name, "%s LO", flag);
-    if (kx_arg_number(name, text_lo, lo, hi, a, err, errsz) != 0) return -1;
+    if (kx_arg_number(name, text_lo, lo, hi, a, err, errsz) != 0) return KX_BAD_INPUT;
     snprintf(name, sizeof name, "%s HI", flag);
-    if (kx_arg_number(name, text_hi, lo, hi, b, err, errsz) != 0) return -1;
+    if (kx_arg_number(name, text_hi, lo, hi, b, err, errsz) != 0) return KX_BAD_INPUT;
     if (!(*a < *b)) {
         snprintf(err, errsz, "%s: expected LO < HI", flag);
-        return -1;
+        return KX_BAD_INPUT;
     }
-    return 0;
+    return KX_OK;
 }
 
 int kx_parse_wxh(const char *t, long *w, long *h)
 {
     long v[2];
     const char *p = t;
-    if (!p) return -1;
+    if (!p) return KX_BAD_INPUT;
     for (int k = 0; k < 2; k++) {
         const char *d0 = p;
         long x = 0;
         while (*p >= '0' && *p <= '9' && p - d0 < 5)
             x = 10 * x + (*p++ - '0');
         if (p == d0 || (p - d0 > 1 && *d0 == '0'))
-            return -1;
+            return KX_BAD_INPUT;
         if (k == 0 && *p++ != 'x')
-            return -1;
+            return KX_BAD_INPUT;
         v[k] = x;
     }
-    if (*p) return -1;
+    if (*p) return KX_BAD_INPUT;
     *w = v[0];
     *h = v[1];
-    return 0;
+    return KX_OK;
 }
 
 int kx_arg_size(const char *flag, const char *text, int lo, int hi,
@@ -113,17 +114,17 @@ int kx_arg_size(const char *flag, const char *text, int lo, int hi,
     if (kx_parse_wxh(text, &v[0], &v[1]) != 0) {
         snprintf(err, errsz, "%s: expected WIDTHxHEIGHT, got '%.40s'", flag,
                  text ? text : "");
-        return -1;
+        return KX_BAD_INPUT;
     }
     for (int k = 0; k < 2; k++)
         if (v[k] < lo || v[k] > hi) {
             snprintf(err, errsz, "%s: expected an integer in [%d, %d], got %ld",
                      flag, lo, hi, v[k]);
-            return -1;
+            return KX_BAD_INPUT;
         }
     *w = (int)v[0];
     *h = (int)v[1];
-    return 0;
+    return KX_OK;
 }
 
 int kx_arg_bound(const char *flag, const char *text, int id, double *out,
@@ -133,23 +134,23 @@ int kx_arg_bound(const char *flag, const char *text, int id, double *out,
     double v;
     if (!b) {
         snprintf(err, errsz, "%s: unknown bound", flag);
-        return -1;
+        return KX_BAD_INPUT;
     }
-    if (kx_arg_number(flag, text, -INFINITY, INFINITY, &v, err, errsz) != 0) return -1;
-    if (kx_bound_check(id, v, flag, err, errsz) != 0) return -1;
+    if (kx_arg_number(flag, text, -INFINITY, INFINITY, &v, err, errsz) != 0) return KX_BAD_INPUT;
+    if (kx_bound_check(id, v, flag, err, errsz) != 0) return KX_BAD_INPUT;
     *out = v;
-    return 0;
+    return KX_OK;
 }
 
 int kx_arg_window_size(const char *arg, int *w_out, int *h_out, char *err, size_t errsz)
 {
     int w, h;
-    if (kx_arg_size("--size", arg, 240, 4096, &w, &h, err, errsz) != 0) return -1;
+    if (kx_arg_size("--size", arg, 240, 4096, &w, &h, err, errsz) != 0) return KX_BAD_INPUT;
     if (w < 320 || w % 2 || h % 2) {
         snprintf(err, errsz, "--size %s: width 320..4096 and height 240..4096, both even", arg);
-        return -1;
+        return KX_BAD_INPUT;
     }
     *w_out = w;
     *h_out = h;
-    return 0;
+    return KX_OK;
 }

@@ -1,6 +1,7 @@
 /*
 ** kx_args — command-line values, range-checked in one place.  Every number
-** from a flag goes through here, and a refusal names the flag.
+** from a flag goes through here, and a refusal names the flag.  Each
+** returns KX_OK, or KX_BAD_INPUT (kx_base.h) with the message in err.
 */
 #ifndef KX_ARGS_H
 #define KX_ARGS_H
@@ -22,7 +23,7 @@ int kx_arg_range(const char *flag, const char *text_lo, const char *text_hi,
 
 /* The one "WxH" syntax (flags, scripts, KX_LIVE_SIZE): two decimal
 ** integers of 1 to 5 digits, no sign, no leading zero, joined by 'x'.
-** 0 with *w, *h; -1 when text is not of that form. */
+** KX_OK with *w, *h; KX_BAD_INPUT when text is not of that form. */
 int kx_parse_wxh(const char *text, long *w, long *h);
 
 /* "WxH" (kx_parse_wxh), each in [lo, hi]. */

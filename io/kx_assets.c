@@ -1,5 +1,6 @@
 #define _GNU_SOURCE                /* dladdr */
 #include "kx_assets.h"
+#include "kx_base.h"
 #include "kx_design.h"
 #include "kx_path.h"
 #include "kx_mesh_cache.h"
@@ -74,8 +75,11 @@ int kx_assets_build_design(const char *asset_dir, const kx_model_spec *sp,
                          spec.element[i].mesh);
         if (rc == 0) rc = kx_mesh_load_cached(path, 1e-3, &meshes[i], NULL, err, errsz);
     }
-    if (rc == 0)
-        rc = kx_design_build(&spec, design, meshes, patient, lim, out, rep, err, errsz);
+    /* the physics' refusals (a design that does not assemble, a patient out
+    ** of range) are the input's */
+    if (rc == KX_OK && kx_design_build(&spec, design, meshes, patient, lim, out, rep, err,
+                                       errsz) != 0)
+        rc = KX_BAD_INPUT;
     for (int i = 0; i < KX_NBODY; i++) kx_mesh_free(&meshes[i]);
     return rc;
 }
@@ -93,11 +97,9 @@ int kx_assets_load_model(const char *asset_dir, const kx_patient *patient,
     char path[4096];
     kx_model_spec spec;
     if (!asset_dir) asset_dir = kx_assets_dir();
-    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/kneexo-model.yaml", asset_dir) != 0)
-        return -1;
-    if (kx_model_file_load(path, &spec, err, errsz) != 0) return -1;
-    if (kx_assets_build_model(asset_dir, &spec, patient, out, err, errsz) != 0)
-        return -1;
-    if (spec_out) *spec_out = spec;
-    return 0;
+    int rc = kx_path_fmt(path, sizeof path, err, errsz, "%s/kneexo-model.yaml", asset_dir);
+    if (rc == KX_OK) rc = kx_model_file_load(path, &spec, err, errsz);
+    if (rc == KX_OK) rc = kx_assets_build_model(asset_dir, &spec, patient, out, err, errsz);
+    if (rc == KX_OK && spec_out) *spec_out = spec;
+    return rc;
 }

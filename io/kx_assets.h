@@ -24,8 +24,10 @@ const char *kx_assets_dir(void);
 ** Loads the model file and meshes under asset_dir (NULL: kx_assets_dir())
 ** and builds the model for the patient (NULL: the model file's default
 ** patient).  The spec read from the file is returned in *spec if non-NULL.
-** Returns 0; -1 with the message in err: 2-class errors (a bad file, a
-** patient out of range) are the only kind, all of them bad input.
+** Returns KX_OK, or an enum kx_status with the message in err: KX_BAD_INPUT
+** (a file missing or refused, a patient out of range, a design that does
+** not assemble), KX_IO (reading a file failed), KX_INTERNAL (out of memory,
+** no assimp).
 */
 int kx_assets_load_model(const char *asset_dir, const kx_patient *patient,
                    kx_model_spec *spec, kx_model *out, char *err, size_t errsz);

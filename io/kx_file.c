@@ -1,6 +1,7 @@
 #define _GNU_SOURCE                /* mkostemp */
 #include "kx_file.h"
 #include "kx_path.h"
+#include "kx_base.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -50,13 +51,13 @@ int kx_file_replace_begin(kx_file_replace *r, const char *path, char *err, size_
     if (!path || !*path) {
         snprintf(err, errsz, "no file name");
         errno = EINVAL;
-        return -1;
+        return KX_IO;
     }
     struct stat st;
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
         snprintf(err, errsz, "%s: exists and is not a regular file", path);
         errno = EEXIST;
-        return -1;
+        return KX_IO;
     }
     const char *slash = strrchr(path, '/');
     size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;   /* with the '/' */
@@ -64,7 +65,7 @@ int kx_file_replace_begin(kx_file_replace *r, const char *path, char *err, size_
     if (!*base) {
         snprintf(err, errsz, "%s: names a folder, not a file", path);
         errno = EISDIR;
-        return -1;
+        return KX_IO;
     }
     size_t n = dirlen + 1 + strlen(base) + 8;                  /* "." + ".XXXXXX" + NUL */
     r->path = strdup(path);
@@ -73,7 +74,7 @@ int kx_file_replace_begin(kx_file_replace *r, const char *path, char *err, size_
         release(r);
         snprintf(err, errsz, "%s: out of memory", path);
         errno = ENOMEM;
-        return -1;
+        return KX_INTERNAL;
     }
     memcpy(r->tmp, path, dirlen);
     snprintf(r->tmp + dirlen, n - dirlen, ".%s.XXXXXX", base);
@@ -83,7 +84,7 @@ int kx_file_replace_begin(kx_file_replace *r, const char *path, char *err, size_
         snprintf(err, errsz, "%s: cannot create a temporary beside it: %s", path, strerror(e));
         release(r);
         errno = e;
-        return -1;
+        return KX_IO;
     }
     if (fchmod(fd, new_file_mode()) != 0) {
         int e = errno;
@@ -92,7 +93,7 @@ int kx_file_replace_begin(kx_file_replace *r, const char *path, char *err, size_
         snprintf(err, errsz, "%s: cannot set the mode of its temporary: %s", path, strerror(e));
         release(r);
         errno = e;
-        return -1;
+        return KX_IO;
     }
     r->fd = fd;
     return 0;
@@ -115,7 +116,7 @@ int kx_file_replace_write(kx_file_replace *r, const void *p, size_t n, char *err
     int bad = r->f ? fwrite(p, 1, n, r->f) != n : kx_file_write_all(r->fd, p, n) != 0;
     if (bad) {
         snprintf(err, errsz, "writing %s: %s", r->path, strerror(errno));
-        return -1;
+        return KX_IO;
     }
     return 0;
 }
@@ -156,20 +157,21 @@ int kx_file_replace_commit(kx_file_replace *r, int sync, char *err, size_t errsz
         unlink(r->tmp);
         release(r);
         errno = e;
-        return -1;
+        return KX_IO;
     }
     release(r);
-    return 0;
+    return KX_OK;
 }
 
 int kx_file_write_atomic(const char *path, const void *data, size_t len, int sync,
                          char *err, size_t errsz)
 {
     kx_file_replace r;
-    if (kx_file_replace_begin(&r, path, err, errsz) != 0) return -1;
-    if (kx_file_replace_write(&r, data, len, err, errsz) != 0) {
+    int rc = kx_file_replace_begin(&r, path, err, errsz);
+    if (rc != KX_OK) return rc;
+    if ((rc = kx_file_replace_write(&r, data, len, err, errsz)) != KX_OK) {
         kx_file_replace_abort(&r);
-        return -1;
+        return rc;
     }
     return kx_file_replace_commit(&r, sync, err, errsz);
 }
@@ -177,6 +179,5 @@ int kx_file_write_atomic(const char *path, const void *data, size_t len, int syn
 int kx_file_read_all(const char *path, size_t max, char **out, size_t *len,
                      char *err, size_t errsz)
 {
-    *out = kx_read_regular(path, NULL, max, len, err, errsz);
-    return *out ? 0 : -1;
+    return kx_read_regular_st(path, NULL, max, out, len, err, errsz);
 }

@@ -9,6 +9,11 @@
 ** target; the target itself is replaced only when it is absent or a regular
 ** file (a device such as /dev/null or a folder is refused).  The new file
 ** gets mode 0666 less the umask, as fopen(3) would have given it.
+**
+** Every function that can fail returns an enum kx_status (kx_base.h) with
+** its message in err: a write that cannot be done (the folder is missing or
+** full, the target is a folder or a device) is KX_IO, out of memory
+** KX_INTERNAL; reading: kx_read_regular_st's (kx_path.h).
 */
 #ifndef KX_FILE_H
 #define KX_FILE_H
@@ -25,27 +30,28 @@ typedef struct kx_file_replace {
     FILE *f;         /* set by kx_file_replace_stream */
 } kx_file_replace;
 
-/* Creates the temporary for path.  Returns 0, or -1 with the reason in err
-** (errno kept: EEXIST when path is not a regular file, else the system's). */
+/* Creates the temporary for path.  Returns KX_OK, or KX_IO (KX_INTERNAL: out
+** of memory) with the reason in err (errno kept: EEXIST when path is not a
+** regular file, else the system's). */
 int kx_file_replace_begin(kx_file_replace *r, const char *path, char *err, size_t errsz);
 
 /* The temporary as a stdio stream ("wb"); NULL with err filled on failure.
 ** After this call write through the stream only. */
 FILE *kx_file_replace_stream(kx_file_replace *r, char *err, size_t errsz);
 
-/* Writes n bytes to the temporary; 0, or -1 with err. */
+/* Writes n bytes to the temporary; KX_OK, or KX_IO with err. */
 int kx_file_replace_write(kx_file_replace *r, const void *p, size_t n, char *err, size_t errsz);
 
 /* Flushes (fsync when sync != 0), closes and renames the temporary over the
 ** target.  On failure the temporary is removed and the target is untouched.
-** Either way r is released. */
+** Either way r is released.  KX_OK, or KX_IO with err. */
 int kx_file_replace_commit(kx_file_replace *r, int sync, char *err, size_t errsz);
 
 /* Closes and removes the temporary; the target is untouched; r is released.
 ** Safe on a zeroed or already released r. */
 void kx_file_replace_abort(kx_file_replace *r);
 
-/* begin + write + commit in one call. */
+/* begin + write + commit in one call (their status). */
 int kx_file_write_atomic(const char *path, const void *data, size_t len, int sync,
                          char *err, size_t errsz);
 
@@ -54,12 +60,14 @@ int kx_file_write_atomic(const char *path, const void *data, size_t len, int syn
 ** whole regular file (opened with O_NONBLOCK, so a FIFO never blocks:
 ** anything but a regular file is refused) of at most max bytes into
 ** a new NUL-terminated buffer *out (caller frees), its length in *len (may be
-** NULL).  Returns 0, or -1 with "PATH: reason" in err.
+** NULL).  Returns kx_read_regular_st's status (KX_OK; KX_BAD_INPUT, KX_IO or
+** KX_INTERNAL with "PATH: reason" in err).
 */
 int kx_file_read_all(const char *path, size_t max, char **out, size_t *len,
                      char *err, size_t errsz);
 
-/* write(2) until all n bytes are out (EINTR retried); 0 or -1 with errno. */
+/* write(2) until all n bytes are out (EINTR retried); 0 or -1 with errno
+** (a system call's convention: no message; callers make it KX_IO). */
 int kx_file_write_all(int fd, const void *p, size_t n);
 
 #endif

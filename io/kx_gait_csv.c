@@ -15,19 +15,24 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#define fail kx_fail       /* kx_base.h: the one formatter */
+/* kx_base.h's one formatter: a refusal of the file's name or content. */
+#define fail(...) kx_fail_as(KX_BAD_INPUT, __VA_ARGS__)
 
 typedef struct reader {
     FILE *f;
     const char *path;
     int line;                       /* number of the line last read */
+    int st;                         /* read_line's failure: enum kx_status */
 } reader;
 
 /*
 ** Reads one line into buf (KX_GAIT_CSV_MAX_LINE + 1 bytes), without its
 ** "\n" or "\r\n", and a UTF-8 byte-order mark on line 1.  Returns 1 for a
-** line, 0 at end of file, -1 with a message (too long, binary, read error).
+** line, 0 at end of file, -1 with a message and r->st (too long, binary:
+** KX_BAD_INPUT; a read error: KX_IO).
 */
+#define BAD_LINE(...) (r->st = KX_BAD_INPUT, kx_fail(__VA_ARGS__))
+#define IO_LINE(...) (r->st = KX_IO, kx_fail(__VA_ARGS__))
 static int read_line(reader *r, char *buf, char *err, size_t errsz)
 {
     size_t n = 0;
@@ -38,19 +43,19 @@ static int read_line(reader *r, char *buf, char *err, size_t errsz)
             int next = getc(r->f);
             if (next == '\n' || next == EOF)
                 break;
-            return fail(err, errsz, "%s:%d: carriage return inside a line at column %zu "
+            return BAD_LINE(err, errsz, "%s:%d: carriage return inside a line at column %zu "
                         "(not a CSV text file?)", r->path, r->line, n + 1);
         }
         if (ch == 0 || ch == 0x7f || (ch < 0x20 && ch != '\t'))
-            return fail(err, errsz, "%s:%d: binary data (byte 0x%02x at column %zu), "
+            return BAD_LINE(err, errsz, "%s:%d: binary data (byte 0x%02x at column %zu), "
                         "not a CSV text file", r->path, r->line, (unsigned)ch, n + 1);
         if (n >= KX_GAIT_CSV_MAX_LINE)
-            return fail(err, errsz, "%s:%d: line longer than %d bytes", r->path, r->line,
+            return BAD_LINE(err, errsz, "%s:%d: line longer than %d bytes", r->path, r->line,
                         KX_GAIT_CSV_MAX_LINE);
         buf[n++] = (char)ch;
     }
     if (ferror(r->f))
-        return fail(err, errsz, "%s:%d: read error: %s", r->path, r->line, strerror(errno));
+        return IO_LINE(err, errsz, "%s:%d: read error: %s", r->path, r->line, strerror(errno));
     if (ch == EOF && n == 0)
         return 0;
     buf[n] = '\0';
@@ -156,7 +161,7 @@ static int read_samples(reader *r, const char *column, samples *sm,
     while ((rc = read_line(r, buf, err, errsz)) == 1 && is_blank_or_comment(buf))
         ;
     if (rc < 0)
-        return -1;
+        return r->st;
     if (rc == 0)
         return fail(err, errsz, "%s: empty file (no header row%s)", r->path,
                     r->line > 1 ? ", only comments or blank lines" : "");
@@ -237,7 +242,7 @@ static int read_samples(reader *r, const char *column, samples *sm,
         sm->n++;
     }
     if (rc < 0)
-        return -1;
+        return r->st;
     if (sm->n == 0)
         return fail(err, errsz, "%s: no data rows after the header (line %d)",
                     r->path, header_line);
@@ -277,16 +282,16 @@ int kx_gait_csv_load_kind(const char *path, const char *column, int kind,
     int fd = kx_open_regular(path, "a gait CSV file", &st, why, sizeof why);
     if (fd < 0)
         return fail(err, errsz, "%s", why);
-    reader r = { fdopen(fd, "rb"), path, 0 };
+    reader r = { fdopen(fd, "rb"), path, 0, KX_OK };
     if (!r.f) {
         int e = errno;
         close(fd);
-        return fail(err, errsz, "%s: cannot open: %s", path, strerror(e));
+        return kx_fail_as(KX_IO, err, errsz, "%s: cannot open: %s", path, strerror(e));
     }
     samples *sm = malloc(sizeof *sm);
     if (!sm) {
         fclose(r.f);
-        return fail(err, errsz, "%s: out of memory", path);
+        return kx_fail_as(KX_INTERNAL, err, errsz, "%s: out of memory", path);
     }
     int rc = read_samples(&r, column, sm, err, errsz);
     fclose(r.f);
@@ -296,7 +301,7 @@ int kx_gait_csv_load_kind(const char *path, const char *column, int kind,
            ? kx_gait_build(sm->pct, sm->deg, sm->n, out, why, sizeof why)
            : kx_gait_build_fourier(sm->pct, sm->deg, sm->n, harmonics, out, why, sizeof why);
         if (rc != 0)
-            fail(err, errsz, "%s: column '%s': %s", path, column, why);
+            rc = fail(err, errsz, "%s: column '%s': %s", path, column, why);
     }
     free(sm);
     return rc;

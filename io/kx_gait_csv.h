@@ -27,8 +27,9 @@
 ** value column `column` (NULL: KX_GAIT_CSV_DEFAULT_COLUMN), as the FOURIER
 ** kind with the harmonics chosen by kx_gait_build_fourier (0: K = 15 when
 ** the file has at least 33 samples besides a 100 % one, fewer otherwise).
-** Returns 0, or -1 with the reason in err ("path:line: ..."): missing or
-** unreadable file, a directory, an empty file, binary data, a too long
+** Returns KX_OK, or an enum kx_status with the reason in err ("path:line:
+** ..."): KX_IO when reading fails, KX_INTERNAL out of memory, else
+** KX_BAD_INPUT: a missing or unreadable file, a directory, an empty file, binary data, a too long
 ** line, too many columns, a row with the wrong field count, a missing or
 ** duplicated column, a field that is not a finite number, and every
 ** refusal of the builder (pct outside [0, 100] or not increasing, values

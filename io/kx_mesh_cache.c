@@ -19,6 +19,7 @@
 #include "kx_mesh_cache.h"
 #include "kx_file.h"
 #include "kx_mesh_load.h"
+#include "kx_base.h"
 #include "kx_sha256.h"
 
 #include <errno.h>
@@ -183,10 +184,12 @@ int kx_mesh_load_cached(const char *path, double scale, kx_mesh *out, int *how,
     if (!how) how = &dummy;
     *how = KX_MESH_CACHE_OFF;
     memset(out, 0, sizeof *out);
-    if (kx_mesh_file_check(path, scale, err, errsz) != 0) return -1;
+    int rc = kx_mesh_file_check(path, scale, err, errsz);
+    if (rc != KX_OK) return rc;
     char *data = NULL;
     size_t len = 0;
-    if (kx_file_read_all(path, KX_MESH_FILE_MAX, &data, &len, err, errsz) != 0) return -1;
+    rc = kx_file_read_all(path, KX_MESH_FILE_MAX, &data, &len, err, errsz);
+    if (rc != KX_OK) return rc;
 
     char dir[3900], key[65], file[4096];
     int cache = kx_mesh_cache_dir(dir, sizeof dir) == 0 &&
@@ -202,16 +205,16 @@ int kx_mesh_load_cached(const char *path, double scale, kx_mesh *out, int *how,
             if (hit) {
                 free(data);
                 *how = KX_MESH_CACHE_HIT;
-                return 0;
+                return KX_OK;
             }
         }
     }
-    int rc = kx_mesh_load_buffer(data, len, path, scale, out, err, errsz);
+    rc = kx_mesh_load_buffer(data, len, path, scale, out, err, errsz);
     free(data);
-    if (rc != 0) return -1;
+    if (rc != KX_OK) return rc;
     if (cache) {
         *how = KX_MESH_CACHE_MISS;
         entry_store(dir, file, key, out);
     }
-    return 0;
+    return KX_OK;
 }

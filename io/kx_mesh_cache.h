@@ -33,7 +33,8 @@
 enum { KX_MESH_CACHE_OFF, KX_MESH_CACHE_HIT, KX_MESH_CACHE_MISS };
 
 /*
-** Same contract as kx_mesh_load (the same refusals and messages); *how
+** Same contract as kx_mesh_load (the same refusals, messages and enum
+** kx_status; a cache that cannot be read or written is no failure); *how
 ** (may be NULL) gets KX_MESH_CACHE_HIT, _MISS (imported, stored if it
 ** could be) or _OFF (no cache folder).
 */

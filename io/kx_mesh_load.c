@@ -9,6 +9,7 @@
 */
 #define _GNU_SOURCE
 #include "kx_mesh_load.h"
+#include "kx_base.h"
 #include "kx_file.h"
 
 #include <dlfcn.h>
@@ -54,19 +55,19 @@ static int gather(const struct aiScene *sc, const char *path, double scale,
                 snprintf(err, errsz, "%s: mesh %u, face %u has %u vertices (only "
                          "triangles are supported)", path, i, f,
                          me->mFaces[f].mNumIndices);
-                return -1;
+                return KX_BAD_INPUT;
             }
         nv += me->mNumVertices;
         nt += me->mNumFaces;
     }
     if (nt == 0) {
         snprintf(err, errsz, "%s: the file has no faces", path);
-        return -1;
+        return KX_BAD_INPUT;
     }
     if (nv > 0x7fffffff / 3 || nt > 0x7fffffff / 3) {
         snprintf(err, errsz, "%s: too large (%zu vertices, %zu triangles)", path,
                  nv, nt);
-        return -1;
+        return KX_BAD_INPUT;
     }
     double *v = malloc(nv * 3 * sizeof *v);
     int *t = malloc(nt * 3 * sizeof *t);
@@ -74,7 +75,7 @@ static int gather(const struct aiScene *sc, const char *path, double scale,
         free(v);
         free(t);
         snprintf(err, errsz, "%s: out of memory (%zu vertices)", path, nv);
-        return -1;
+        return KX_INTERNAL;
     }
     size_t iv = 0, it = 0;
     for (unsigned i = 0; i < sc->mNumMeshes; i++) {
@@ -93,7 +94,7 @@ static int gather(const struct aiScene *sc, const char *path, double scale,
                     free(t);
                     snprintf(err, errsz, "%s: mesh %u, face %u refers to vertex %u "
                              "of %u", path, i, f, q, me->mNumVertices);
-                    return -1;
+                    return KX_BAD_INPUT;
                 }
                 t[3 * it + k] = (int)(base + q);
             }
@@ -102,7 +103,7 @@ static int gather(const struct aiScene *sc, const char *path, double scale,
     *nvout = (int)nv;
     *tout = t;
     *ntout = (int)nt;
-    return 0;
+    return KX_OK;
 }
 
 /*
@@ -120,7 +121,7 @@ static int weld(kx_mesh *m, const char *path, char *err, size_t errsz)
         free(map);
         free(v);
         snprintf(err, errsz, "%s: out of memory (%d vertices)", path, m->nvert);
-        return -1;
+        return KX_INTERNAL;
     }
     for (size_t i = 0; i < n; i++) {
         memcpy(w[i].p, m->vert + 3 * i, sizeof w[i].p);
@@ -141,7 +142,7 @@ static int weld(kx_mesh *m, const char *path, char *err, size_t errsz)
     free(m->vert);
     m->vert = v;
     m->nvert = nu;
-    return 0;
+    return KX_OK;
 }
 
 /* The extension check shared by both entry points: the hint for assimp
@@ -190,7 +191,7 @@ static int assimp_open(char *err, size_t errsz)
         }
     }
     if (!ai.ok) snprintf(err, errsz, "%s", ai.why);
-    return ai.ok ? 0 : -1;
+    return ai.ok ? KX_OK : KX_INTERNAL;
 }
 
 int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
@@ -199,23 +200,23 @@ int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
     memset(out, 0, sizeof *out);
     if (!(isfinite(scale) && scale > 0.0)) {
         snprintf(err, errsz, "%s: scale %g is not a positive number", path, scale);
-        return -1;
+        return KX_BAD_INPUT;
     }
     const char *dot = mesh_ext(path, err, errsz);
-    if (!dot) return -1;
+    if (!dot) return KX_BAD_INPUT;
     if (len == 0) {
         snprintf(err, errsz, "%s: not a mesh (the file is empty)", path);
-        return -1;
+        return KX_BAD_INPUT;
     }
     if (len > KX_MESH_FILE_MAX) {
         snprintf(err, errsz, "%s: too large (%zu bytes, at most %d)", path, len,
                  KX_MESH_FILE_MAX);
-        return -1;
+        return KX_BAD_INPUT;
     }
     char why0[300];
     if (assimp_open(why0, sizeof why0) != 0) {
         snprintf(err, errsz, "%s: %s", path, why0);
-        return -1;
+        return KX_INTERNAL;            /* the installation, not the file */
     }
     const struct aiScene *sc = ai.import(data, (unsigned)len,
                                                       aiProcess_Triangulate
@@ -226,14 +227,14 @@ int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
         const char *why = ai.error();
         snprintf(err, errsz, "%s: not a mesh (assimp: %s)", path,
                  why && *why ? why : "unknown error");
-        return -1;
+        return KX_BAD_INPUT;
     }
     if ((sc->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || sc->mNumMeshes == 0) {
         snprintf(err, errsz, "%s: not a mesh (assimp: %s)", path,
                  sc->mNumMeshes == 0 ? "the file holds no meshes"
                                      : "the scene is incomplete");
         ai.release(sc);
-        return -1;
+        return KX_BAD_INPUT;
     }
     kx_mesh m = { 0 };
     int rc = gather(sc, path, scale, &m.vert, &m.nvert, &m.tri, &m.ntri,
@@ -244,56 +245,59 @@ int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
         char why[384];
         if (kx_mesh_check(&m, why, sizeof why) != 0) {
             snprintf(err, errsz, "%s: %s", path, why);
-            rc = -1;
+            rc = KX_BAD_INPUT;
         } else {
             m.closed = 1;
         }
     }
     if (rc != 0) {
         kx_mesh_free(&m);
-        return -1;
+        return rc;
     }
     *out = m;
-    return 0;
+    return KX_OK;
 }
 
 int kx_mesh_file_check(const char *path, double scale, char *err, size_t errsz)
 {
     if (!(isfinite(scale) && scale > 0.0)) {
         snprintf(err, errsz, "%s: scale %g is not a positive number", path, scale);
-        return -1;
+        return KX_BAD_INPUT;
     }
     struct stat st;
     if (stat(path, &st) != 0) {
-        snprintf(err, errsz, "%s: cannot open (%s)", path, strerror(errno));
-        return -1;
+        int e = errno;
+        snprintf(err, errsz, "%s: cannot open (%s)", path, strerror(e));
+        return e == EIO || e == ENOMEM ? KX_IO : KX_BAD_INPUT;
     }
     if (S_ISDIR(st.st_mode)) {
         snprintf(err, errsz, "%s: is a directory, not a mesh file", path);
-        return -1;
+        return KX_BAD_INPUT;
     }
     if (!S_ISREG(st.st_mode)) {
         snprintf(err, errsz, "%s: not a regular file", path);
-        return -1;
+        return KX_BAD_INPUT;
     }
-    if (!mesh_ext(path, err, errsz)) return -1;
+    if (!mesh_ext(path, err, errsz)) return KX_BAD_INPUT;
     if (st.st_size > KX_MESH_FILE_MAX) {
         snprintf(err, errsz, "%s: too large (%lld bytes, at most %d)", path,
                  (long long)st.st_size, KX_MESH_FILE_MAX);
-        return -1;
+        return KX_BAD_INPUT;
     }
-    return 0;
+    return KX_OK;
 }
 
 int kx_mesh_load(const char *path, double scale, kx_mesh *out,
                  char *err, size_t errsz)
 {
     memset(out, 0, sizeof *out);
-    if (kx_mesh_file_check(path, scale, err, errsz) != 0) return -1;
+    int rc = kx_mesh_file_check(path, scale, err, errsz);
+    if (rc != KX_OK) return rc;
     char *data = NULL;
     size_t len = 0;
-    if (kx_file_read_all(path, KX_MESH_FILE_MAX, &data, &len, err, errsz) != 0) return -1;
-    int rc = kx_mesh_load_buffer(data, len, path, scale, out, err, errsz);
+    rc = kx_file_read_all(path, KX_MESH_FILE_MAX, &data, &len, err, errsz);
+    if (rc != KX_OK) return rc;
+    rc = kx_mesh_load_buffer(data, len, path, scale, out, err, errsz);
     free(data);
     return rc;
 }

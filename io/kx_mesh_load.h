@@ -16,8 +16,10 @@
 ** Refuses a missing file, a directory, a file assimp cannot read ("PATH: not
 ** a mesh (assimp: ...)"), a file with no faces or with faces that are not
 ** triangles (points, lines), and a mesh that fails the check ("PATH: <why>").
-** Returns 0, or -1 with the reason in err (out is then empty).  Free the mesh
-** with kx_mesh_free.
+** Returns KX_OK, or an enum kx_status with the reason in err (out is then
+** empty): KX_BAD_INPUT for all of the above, KX_IO when reading fails,
+** KX_INTERNAL out of memory or without assimp.  Free the mesh with
+** kx_mesh_free.
 */
 int kx_mesh_load(const char *path, double scale, kx_mesh *out,
                  char *err, size_t errsz);
@@ -36,7 +38,8 @@ int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
 /* The refusals of a mesh file before it is read, in kx_mesh_load's order
 ** (shared with kx_mesh_cache): a scale that is not positive, a missing
 ** file, a directory, anything but a regular file, an extension other than
-** .obj/.stl, a file over KX_MESH_FILE_MAX bytes.  0, or -1 with "PATH: why".
+** .obj/.stl, a file over KX_MESH_FILE_MAX bytes.  KX_OK, or KX_BAD_INPUT
+** with "PATH: why".
 ** The file itself is read with kx_file_read_all (kx_file.h). */
 int kx_mesh_file_check(const char *path, double scale, char *err, size_t errsz);
 

@@ -17,8 +17,6 @@
 
 #include "kx_yaml.h"
 
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
 #define MM 1e-3
 
 /* Plausibility bounds, in the file's units. */
@@ -48,7 +46,7 @@ static const char *const layouts[] = { "chains", "single", NULL };
     NUM("geometry", key, KX_KEY_POINT, "mm", -COORD_MM, COORD_MM, 0, MM, SP(geom.f), 0, \
         "geom." #f " (m)")
 #define ANG(key, f) \
-    NUM("geometry", key, KX_KEY_NUMBER, "deg", -ANGLE_DEG, ANGLE_DEG, LO, DEG, SP(geom.f), 0, \
+    NUM("geometry", key, KX_KEY_NUMBER, "deg", -ANGLE_DEG, ANGLE_DEG, LO, KX_DEG, SP(geom.f), 0, \
         "geom." #f " (rad)")
 #define FAC(key, f) \
     NUM("anthropometry", key, KX_KEY_NUMBER, "", 0.0, 1.0, LO, 1.0, SP(f), 0, #f)
@@ -104,13 +102,13 @@ static const kx_key table[] = {
     FAC("limb_mass_factor", limb_mass_factor), FAC("limb_com_factor", limb_com_factor),
     FAC("limb_gyration_factor", limb_gyr_factor),
     /* ---- limits ---- */
-    NUM("limits", "knee_deg", KX_KEY_RANGE, "deg", -90.0, 180.0, 0, DEG, SP(limits.knee_min),
+    NUM("limits", "knee_deg", KX_KEY_RANGE, "deg", -90.0, 180.0, 0, KX_DEG, SP(limits.knee_min),
         SP(limits.knee_max), "limits.knee_min, knee_max (rad)"),
     NUM("limits", "stroke_mm", KX_KEY_RANGE, "mm", 0.0, 1000.0, 0, MM, SP(limits.stroke_min),
         SP(limits.stroke_max), "limits.stroke_min, stroke_max (m)"),
     NUM("limits", "force_max_N", KX_KEY_NUMBER, "N", 0.0, 1e6, LO, 1.0, SP(limits.force_max), 0,
         "limits.force_max (N)"),
-    NUM("limits", "knee_velocity_max_deg_s", KX_KEY_NUMBER, "deg/s", 0.0, 36000.0, LO, DEG,
+    NUM("limits", "knee_velocity_max_deg_s", KX_KEY_NUMBER, "deg/s", 0.0, 36000.0, LO, KX_DEG,
         SP(limits.knee_vel_max), 0, "limits.knee_vel_max (rad/s)"),
     /* ---- solver ---- */
     NUM("solver", "dt_s", KX_KEY_NUMBER, "s", 1e-5, 0.01, 0, 1.0, SP(solver.dt), 0,
@@ -211,7 +209,7 @@ static int choice(const kx_yaml_node *map, const char *key, const char *const na
     char buf[32];
     int i;
     if (kx_yaml_get_string(map, key, sizeof buf - 1, NULL, buf, sizeof buf, err, errsz))
-        return -1;
+        return KX_BAD_INPUT;
     for (i = 0; names[i]; i++)
         if (strcmp(buf, names[i]) == 0) {
             *out = i;
@@ -286,25 +284,25 @@ static int read_key(const kx_yaml_node *map, const kx_key *k, void *base, reader
     case KX_KEY_NUMBER:
         if (kx_yaml_get_number_b(map, k->name, lo, hi, fl, !(k->flags & KX_KEYF_REQUIRED),
                                  k->def, v, err, errsz))
-            return -1;
+            return KX_BAD_INPUT;
         *(double *)at = v[0] * k->scale;
         return 0;
     case KX_KEY_INT:
         if (kx_yaml_get_int(map, k->name, (long)lo, (long)hi, 0, 0, &n, err, errsz))
-            return -1;
+            return KX_BAD_INPUT;
         *(int *)at = (int)n;
         return 0;
     case KX_KEY_BOOL:
         return kx_yaml_get_bool(map, k->name, 0, 0, (int *)at, err, errsz);
     case KX_KEY_POINT:
         if (kx_yaml_get_vector(map, k->name, 2, lo, hi, v, err, errsz))
-            return -1;
+            return KX_BAD_INPUT;
         ((double *)at)[0] = v[0] * k->scale;
         ((double *)at)[1] = v[1] * k->scale;
         return 0;
     case KX_KEY_RANGE:
         if (kx_yaml_get_range(map, k->name, lo, hi, &v[0], &v[1], err, errsz))
-            return -1;
+            return KX_BAD_INPUT;
         *(double *)at = v[0] * k->scale;
         *(double *)((char *)base + k->off2) = v[1] * k->scale;
         return 0;
@@ -312,7 +310,7 @@ static int read_key(const kx_yaml_node *map, const kx_key *k, void *base, reader
         return choice(map, k->name, k->choices, (int *)at, err, errsz);
     case KX_KEY_FILE:
         if (kx_yaml_get_string(map, k->name, k->off2 - 1, NULL, at, k->off2, err, errsz))
-            return -1;
+            return KX_BAD_INPUT;
         if (!plain_file_name(at))
             return kx_yaml_error(kx_yaml_map_find(map, k->name), err, errsz,
                                  "expected a file name under assets/meshes (letters, "
@@ -322,7 +320,7 @@ static int read_key(const kx_yaml_node *map, const kx_key *k, void *base, reader
         char name[64];
         if (kx_yaml_get_string(map, k->name, sizeof name - 1, NULL, name, sizeof name,
                                err, errsz))
-            return -1;
+            return KX_BAD_INPUT;
         if (rd->name && strcmp(name, rd->name) != 0)
             return kx_yaml_error(kx_yaml_map_find(map, k->name), err, errsz,
                                  "element %zu is '%s', got '%s' (elements are in id order)",
@@ -332,7 +330,7 @@ static int read_key(const kx_yaml_node *map, const kx_key *k, void *base, reader
     case KX_KEY_MAPPING: {
         const kx_yaml_node *m;
         if (kx_yaml_get_mapping(map, k->name, &m, err, errsz))
-            return -1;
+            return KX_BAD_INPUT;
         return read_section(m, k->name, base, rd, err, errsz);
     }
     case KX_KEY_LIST:
@@ -340,7 +338,8 @@ static int read_key(const kx_yaml_node *map, const kx_key *k, void *base, reader
     case KX_KEY_NAMED:
         return read_drives(map, rd, err, errsz);
     }
-    return kx_fail(err, errsz, "%s: no reader for key type %d", k->name, k->type);
+    return kx_fail_as(KX_INTERNAL, err, errsz, "%s: no reader for key type %d", k->name,
+                      k->type);
 }
 
 /* The keys of a mapping: unknown ones refused, then each row in order. */
@@ -350,11 +349,11 @@ static int read_section(const kx_yaml_node *map, const char *section, void *base
     const char *allowed[NKEYS + 1];
     if (kx_yaml_map_check_keys(map, kx_keytab_allowed(table, NKEYS, section, allowed,
                                                       NKEYS + 1), NULL, err, errsz))
-        return -1;
+        return KX_BAD_INPUT;
     for (size_t i = 0; i < NKEYS; i++)
         if (!strcmp(table[i].section, section) &&
             read_key(map, &table[i], base, rd, err, errsz))
-            return -1;
+            return KX_BAD_INPUT;
     return 0;
 }
 
@@ -362,12 +361,12 @@ static int read_elements(const kx_yaml_node *root, reader *rd, char *err, size_t
 {
     const kx_yaml_node *seq;
     if (kx_yaml_get_sequence(root, "elements", KX_NBODY, KX_NBODY, &seq, err, errsz))
-        return -1;
+        return KX_BAD_INPUT;
     for (size_t i = 0; i < KX_NBODY; i++) {
         reader er = { rd->spec, i, kx_body_name[i] };
         if (read_section(kx_yaml_seq_item(seq, i), "elements", &rd->spec->element[i], &er,
                          err, errsz))
-            return -1;
+            return KX_BAD_INPUT;
     }
     return 0;
 }
@@ -382,7 +381,7 @@ static int read_drives(const kx_yaml_node *root, reader *rd, char *err, size_t e
     kx_drive_ideal(&s->drive[0]);
     s->ndrive = 1;
     if (!m) return 0;
-    if (kx_yaml_expect_mapping(m, "drive", err, errsz)) return -1;
+    if (kx_yaml_expect_mapping(m, "drive", err, errsz)) return KX_BAD_INPUT;
     if (m->n > KX_MAX_DRIVES - 1)
         return kx_yaml_error(m, err, errsz, "at most %d drives, got %zu", KX_MAX_DRIVES - 1,
                              m->n);
@@ -393,7 +392,7 @@ static int read_drives(const kx_yaml_node *root, reader *rd, char *err, size_t e
         int j;
         memset(p, 0, sizeof *p);
         if (kx_yaml_string(k, "drive name", KX_DRIVE_NAME - 1, name, sizeof name, err, errsz))
-            return -1;
+            return KX_BAD_INPUT;
         if (!drive_name_ok(name) || !strcmp(name, "ideal"))
             return kx_yaml_error(k, err, errsz, "a drive name is 1-31 letters, digits, '_', "
                                  "'-' and not 'ideal' (built in), got '%s'", name);
@@ -402,7 +401,7 @@ static int read_drives(const kx_yaml_node *root, reader *rd, char *err, size_t e
                 return kx_yaml_error(k, err, errsz, "drive '%s' given twice", name);
         memcpy(p->name, name, strlen(name) + 1);   /* < KX_DRIVE_NAME: checked above */
         if (read_section(d, "drive", p, rd, err, errsz))
-            return -1;
+            return KX_BAD_INPUT;
         /* what one key cannot say alone */
         const kx_yaml_node *th = kx_yaml_map_find(d, "thermal");
         if (p->i_cont > p->i_peak)
@@ -427,16 +426,17 @@ int kx_model_file_load(const char *path, kx_model_spec *out, char *err, size_t e
     kx_yaml_doc doc;
     const kx_yaml_node *root;
     kx_model_spec s;
-    int rc = -1;
     memset(&s, 0, sizeof s);
-    if (kx_yaml_load_file(path, &doc, err, errsz))
-        return -1;
+    int rc = kx_yaml_load_file(path, &doc, err, errsz);
+    if (rc != KX_OK)
+        return rc;                  /* KX_IO when reading failed */
     reader rd = { &s, 0, NULL };
+    rc = KX_BAD_INPUT;
     if (kx_yaml_doc_mapping(&doc, &root, err, errsz) ||
         read_section(root, "", &s, &rd, err, errsz))
         goto done;
     *out = s;
-    rc = 0;
+    rc = KX_OK;
 done:
     kx_yaml_free(&doc);
     return rc;

@@ -17,8 +17,10 @@
 #include "kx_model.h"
 
 /*
-** Loads `path` into *out.  Returns 0, or -1 with "FILE:LINE:COL: key.path:
-** what" in err (*out is then unspecified).
+** Loads `path` into *out.  Returns KX_OK, or KX_BAD_INPUT with
+** "FILE:LINE:COL: key.path: what" in err (the file missing, refused), KX_IO
+** (reading it failed) or KX_INTERNAL (out of memory); *out is then
+** unspecified.
 */
 int kx_model_file_load(const char *path, kx_model_spec *out, char *err, size_t errsz);
 

@@ -18,8 +18,9 @@
 /* A message that names up to two paths in full. */
 #define KX_MSG_MAX (2 * KX_PATH_MAX + 1024)
 
-/* printf into buf (bufsz bytes).  Returns 0, or -1 with "path too long
-** (N bytes, at most M): <the start and the end of the path>" in err. */
+/* printf into buf (bufsz bytes).  Returns KX_OK, or KX_BAD_INPUT with "path
+** too long (N bytes, at most M): <the start and the end of the path>" in err
+** (KX_INTERNAL if printf fails). */
 int kx_path_fmt(char *buf, size_t bufsz, char *err, size_t errsz, const char *fmt, ...)
     __attribute__((format(printf, 5, 6)));
 
@@ -35,5 +36,11 @@ int kx_open_regular(const char *path, const char *what, struct stat *st, char *e
 ** with "PATH: reason" in err. */
 char *kx_read_regular(const char *path, const char *what, size_t max, size_t *len,
                       char *err, size_t errsz);
+/* The same with its enum kx_status: KX_OK with *out (free it); KX_BAD_INPUT
+** when the file named cannot be opened (no such file, no permission), is no
+** regular file or is too large; KX_IO when the system fails (a read error,
+** out of descriptors); KX_INTERNAL out of memory.  *out is NULL on failure. */
+int kx_read_regular_st(const char *path, const char *what, size_t max, char **out,
+                       size_t *len, char *err, size_t errsz);
 
 #endif

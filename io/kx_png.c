@@ -4,6 +4,7 @@
 ** error path can free them.
 */
 #include "kx_png.h"
+#include "kx_base.h"
 #include "kx_file.h"
 
 #include <errno.h>
@@ -37,14 +38,15 @@ int kx_png_write(const char *path, const unsigned char *rgba, int w, int h,
 {
     if (w <= 0 || h <= 0 || !rgba) {
         snprintf(err, errsz, "%s: no image to write (%dx%d)", path, w, h);
-        return -1;
+        return KX_INTERNAL;
     }
     /* Written to a temporary beside the target and renamed over it, only
     ** onto a regular file (kx_file.h: never /dev/full or /dev/null). */
     kx_file_replace r;
-    if (kx_file_replace_begin(&r, path, err, errsz) != 0) return -1;
+    int rc = kx_file_replace_begin(&r, path, err, errsz);
+    if (rc != KX_OK) return rc;
     FILE *volatile f = kx_file_replace_stream(&r, err, errsz);
-    if (!f) { kx_file_replace_abort(&r); return -1; }
+    if (!f) { kx_file_replace_abort(&r); return KX_IO; }
     png_ctx ctx = { "" };
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &ctx,
                                               on_error, on_warning);
@@ -53,13 +55,13 @@ int kx_png_write(const char *path, const unsigned char *rgba, int w, int h,
         png_destroy_write_struct(&png, NULL);
         kx_file_replace_abort(&r);
         snprintf(err, errsz, "%s: out of memory", path);
-        return -1;
+        return KX_INTERNAL;
     }
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
         kx_file_replace_abort(&r);
         snprintf(err, errsz, "%s: writing failed: %s", path, ctx.msg);
-        return -1;
+        return KX_IO;
     }
     png_init_io(png, f);
     png_set_compression_level(png, 6);
@@ -80,14 +82,15 @@ int kx_png_read(const char *path, unsigned char **rgba, int *w, int *h,
     *rgba = NULL;
     FILE *volatile f = fopen(path, "rb");
     if (!f) {
-        snprintf(err, errsz, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
+        int e = errno;
+        snprintf(err, errsz, "%s: cannot open: %s", path, strerror(e));
+        return e == EIO || e == EMFILE || e == ENFILE ? KX_IO : KX_BAD_INPUT;
     }
     unsigned char sig[8];
     if (fread(sig, 1, 8, f) != 8 || png_sig_cmp(sig, 0, 8) != 0) {
         fclose(f);
         snprintf(err, errsz, "%s: not a PNG file", path);
-        return -1;
+        return KX_BAD_INPUT;
     }
     png_ctx ctx = { "" };
     png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &ctx,
@@ -99,7 +102,7 @@ int kx_png_read(const char *path, unsigned char **rgba, int *w, int *h,
         png_destroy_read_struct(&png, NULL, NULL);
         fclose(f);
         snprintf(err, errsz, "%s: out of memory", path);
-        return -1;
+        return KX_INTERNAL;
     }
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_read_struct(&png, &info, NULL);
@@ -107,7 +110,7 @@ int kx_png_read(const char *path, unsigned char **rgba, int *w, int *h,
         free(buf);
         free(rows);
         snprintf(err, errsz, "%s: bad PNG: %s", path, ctx.msg);
-        return -1;
+        return KX_BAD_INPUT;
     }
     png_init_io(png, f);
     png_set_sig_bytes(png, 8);
@@ -131,7 +134,7 @@ int kx_png_read(const char *path, unsigned char **rgba, int *w, int *h,
         fclose(f);
         snprintf(err, errsz, "%s: unsupported PNG (%ux%u)", path, (unsigned)pw,
                  (unsigned)ph);
-        return -1;
+        return KX_BAD_INPUT;
     }
     buf = malloc((size_t)pw * ph * 4);
     rows = malloc(sizeof(png_bytep) * ph);

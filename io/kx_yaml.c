@@ -13,6 +13,7 @@
 
 #include "kx_yaml.h"
 #include "kx_path.h"
+#include "kx_base.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -90,7 +91,7 @@ static int vfail(char *err, size_t errsz, const char *file, int line, int col,
 {
     size_t pos = 0;
     if (!err || errsz == 0)
-        return -1;
+        return KX_BAD_INPUT;
     err[0] = '\0';
     if (line > 0)
         app(err, errsz, &pos, "%s:%d:%d: ", file ? file : "<input>", line, col);
@@ -102,7 +103,7 @@ static int vfail(char *err, size_t errsz, const char *file, int line, int col,
         int n = vsnprintf(err + pos, errsz - pos, fmt, ap);
         (void)n;
     }
-    return -1;
+    return KX_BAD_INPUT;
 }
 
 static int fail(char *err, size_t errsz, const char *file, int line, int col,
@@ -118,7 +119,7 @@ static int fail(char *err, size_t errsz, const char *file, int line, int col,
     va_start(ap, fmt);
     vfail(err, errsz, file, line, col, path, fmt, ap);
     va_end(ap);
-    return -1;
+    return KX_BAD_INPUT;
 }
 
 /* A node's location with an explicit path (name) for messages. */
@@ -136,7 +137,7 @@ static int node_fail(const kx_yaml_node *nd, const char *path, char *err, size_t
     vfail(err, errsz, nd ? nd->file : NULL, nd ? nd->line : 0, nd ? nd->col : 0,
           path, fmt, ap);
     va_end(ap);
-    return -1;
+    return KX_BAD_INPUT;
 }
 
 const char *kx_yaml_where(const kx_yaml_node *node, char *buf, size_t bufsz)
@@ -216,7 +217,7 @@ int kx_yaml_error(const kx_yaml_node *node, char *err, size_t errsz, const char 
     vfail(err, errsz, node ? node->file : NULL, node ? node->line : 0,
           node ? node->col : 0, path, fmt, ap);
     va_end(ap);
-    return -1;
+    return KX_BAD_INPUT;
 }
 
 /* ------------------------------------------------------------------ */
@@ -341,7 +342,7 @@ static int mark_fail(builder *b, yaml_mark_t m, const char *fmt, ...)
     va_start(ap, fmt);
     vfail(b->err, b->errsz, b->doc->file, (int)m.line + 1, (int)m.column + 1, NULL, fmt, ap);
     va_end(ap);
-    return -1;
+    return KX_BAD_INPUT;
 }
 
 /* "!!str" for the standard tags, the tag itself otherwise. */
@@ -515,9 +516,9 @@ static int on_event(builder *b, const yaml_event_t *e, int *done)
     }
     case YAML_SCALAR_EVENT:
         if (check_props(b, e->start_mark, e->data.scalar.anchor, e->data.scalar.tag))
-            return -1;
+            return KX_BAD_INPUT;
         if (add_node(b, KX_YAML_SCALAR, e->start_mark, &nd))
-            return -1;
+            return KX_BAD_INPUT;
         nd->plain = e->data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
         nd->len = e->data.scalar.length;
         nd->str = malloc(nd->len + 1);
@@ -534,12 +535,12 @@ static int on_event(builder *b, const yaml_event_t *e, int *done)
         if (check_props(b, e->start_mark,
                         seq ? e->data.sequence_start.anchor : e->data.mapping_start.anchor,
                         seq ? e->data.sequence_start.tag : e->data.mapping_start.tag))
-            return -1;
+            return KX_BAD_INPUT;
         if (b->depth >= KX_YAML_MAX_DEPTH)
             return mark_fail(b, e->start_mark, "nesting deeper than %d levels",
                              KX_YAML_MAX_DEPTH);
         if (add_node(b, seq ? KX_YAML_SEQUENCE : KX_YAML_MAPPING, e->start_mark, &nd))
-            return -1;
+            return KX_BAD_INPUT;
         b->stack[b->depth].node = nd;
         b->stack[b->depth].nchild = 0;
         b->stack[b->depth].cap = 0;
@@ -593,7 +594,7 @@ static int parse(builder *b, const unsigned char *s, size_t len)
                 fail(b->err, b->errsz, b->doc->file, (int)p.problem_mark.line + 1,
                      (int)p.problem_mark.column + 1, NULL, "syntax error: %s", prob);
             }
-            rc = -1;
+            rc = KX_BAD_INPUT;
             break;
         }
         rc = on_event(b, &e, &done);
@@ -621,13 +622,13 @@ int kx_yaml_load_buffer(const char *buf, size_t len, const char *name,
     if (!buf && len) {
         fail(err, errsz, doc->file, 0, 0, NULL, "internal error: no buffer");
         kx_yaml_free(doc);
-        return -1;
+        return KX_BAD_INPUT;
     }
     if (len > KX_YAML_MAX_BYTES) {
         fail(err, errsz, doc->file, 0, 0, NULL, "input too large (%zu bytes, limit %u)",
              len, (unsigned)KX_YAML_MAX_BYTES);
         kx_yaml_free(doc);
-        return -1;
+        return KX_BAD_INPUT;
     }
     if (len >= 3 && s[0] == 0xEF && s[1] == 0xBB && s[2] == 0xBF) {
         s += 3;
@@ -639,7 +640,7 @@ int kx_yaml_load_buffer(const char *buf, size_t len, const char *name,
     b.errsz = errsz;
     if (prescan(s, len, doc->file, err, errsz) || parse(&b, s, len)) {
         kx_yaml_free(doc);
-        return -1;
+        return KX_BAD_INPUT;
     }
     return 0;
 }
@@ -653,9 +654,9 @@ int kx_yaml_load_file(const char *path, kx_yaml_doc *doc, char *err, size_t errs
         memset(doc, 0, sizeof *doc);
     if (!path || !path[0])
         return fail(err, errsz, "<input>", 0, 0, NULL, "no file name given");
-    buf = kx_read_regular(path, "a YAML file", KX_YAML_MAX_BYTES, &len, err, errsz);
-    if (!buf)
-        return -1;
+    rc = kx_read_regular_st(path, "a YAML file", KX_YAML_MAX_BYTES, &buf, &len, err, errsz);
+    if (rc != KX_OK)
+        return rc;
     rc = kx_yaml_load_buffer(buf, len, path, doc, err, errsz);
     free(buf);
     return rc;
@@ -847,7 +848,7 @@ int kx_yaml_map_check_keys(const kx_yaml_node *map, const char *const allowed[],
     char pbuf[512];
     size_t i, j;
     if (kx_yaml_expect_mapping(map, path, err, errsz))
-        return -1;
+        return KX_BAD_INPUT;
     path = name_of(map, path, pbuf, sizeof pbuf);
     for (i = 0; i < map->n; i++) {
         const kx_yaml_node *k = map->child[2 * i];
@@ -902,7 +903,7 @@ int kx_yaml_get_mapping(const kx_yaml_node *map, const char *key,
     const kx_yaml_node *v = need(map, key, err, errsz);
     *out = NULL;
     if (!v || kx_yaml_expect_mapping(v, NULL, err, errsz))
-        return -1;
+        return KX_BAD_INPUT;
     *out = v;
     return 0;
 }
@@ -914,7 +915,7 @@ int kx_yaml_get_sequence(const kx_yaml_node *map, const char *key,
     const kx_yaml_node *v = need(map, key, err, errsz);
     *out = NULL;
     if (!v || kx_yaml_expect_sequence(v, NULL, min_items, max_items, err, errsz))
-        return -1;
+        return KX_BAD_INPUT;
     *out = v;
     return 0;
 }
@@ -1174,7 +1175,7 @@ int kx_yaml_range(const kx_yaml_node *node, const char *name, double lo, double 
     for (i = 0; i < 2; i++)
         if (kx_yaml_number(node->child[i], kx_yaml_path_index(ibuf, sizeof ibuf, nm, i),
                            lo, hi, &v[i], err, errsz))
-            return -1;
+            return KX_BAD_INPUT;
     if (!(v[0] < v[1]))
         return node_fail(node, nm, err, errsz,
                          "expected [low, high] with low < high, got [%.15g, %.15g]", v[0], v[1]);
@@ -1203,13 +1204,15 @@ int kx_yaml_vector(const kx_yaml_node *node, const char *name, size_t n,
     for (i = 0; i < n; i++)
         if (kx_yaml_number(node->child[i], kx_yaml_path_index(ibuf, sizeof ibuf, nm, i),
                            lo, hi, &out[i], err, errsz))
-            return -1;
+            return KX_BAD_INPUT;
     return 0;
 }
 
 /* A getter's key in map: 1 when it is absent and a default applies (map a
 ** mapping), 0 with *v its value, -1 with the message (a required key
 ** missing, map not a mapping). */
+/* 1: absent, the default applies; 0: found (*v); LOOKUP_FAILED: missing. */
+#define LOOKUP_FAILED (-1)
 static int lookup(const kx_yaml_node *map, const char *key, int have_default,
                   const kx_yaml_node **v, char *err, size_t errsz)
 {
@@ -1217,7 +1220,7 @@ static int lookup(const kx_yaml_node *map, const char *key, int have_default,
     if (have_default && map && map->kind == KX_YAML_MAPPING && !kx_yaml_map_find(map, key))
         return 1;
     *v = need(map, key, err, errsz);
-    return *v ? 0 : -1;
+    return *v ? 0 : LOOKUP_FAILED;
 }
 
 int kx_yaml_get_number_b(const kx_yaml_node *map, const char *key, double lo, double hi,
@@ -1230,7 +1233,8 @@ int kx_yaml_get_number_b(const kx_yaml_node *map, const char *key, double lo, do
         *out = def;
         return 0;
     }
-    return k < 0 ? -1 : kx_yaml_number_b(v, NULL, lo, hi, bounds, out, err, errsz);
+    return k == LOOKUP_FAILED ? KX_BAD_INPUT
+                              : kx_yaml_number_b(v, NULL, lo, hi, bounds, out, err, errsz);
 }
 
 int kx_yaml_get_number(const kx_yaml_node *map, const char *key, double lo, double hi,
@@ -1250,7 +1254,8 @@ int kx_yaml_get_int(const kx_yaml_node *map, const char *key, long lo, long hi,
         *out = def;
         return 0;
     }
-    return k < 0 ? -1 : kx_yaml_int(v, NULL, lo, hi, out, err, errsz);
+    return k == LOOKUP_FAILED ? KX_BAD_INPUT
+                              : kx_yaml_int(v, NULL, lo, hi, out, err, errsz);
 }
 
 int kx_yaml_get_bool(const kx_yaml_node *map, const char *key,
@@ -1262,7 +1267,8 @@ int kx_yaml_get_bool(const kx_yaml_node *map, const char *key,
         *out = def ? 1 : 0;
         return 0;
     }
-    return k < 0 ? -1 : kx_yaml_bool(v, NULL, out, err, errsz);
+    return k == LOOKUP_FAILED ? KX_BAD_INPUT
+                              : kx_yaml_bool(v, NULL, out, err, errsz);
 }
 
 int kx_yaml_get_string(const kx_yaml_node *map, const char *key, size_t maxlen,
@@ -1281,7 +1287,8 @@ int kx_yaml_get_string(const kx_yaml_node *map, const char *key, size_t maxlen,
         memcpy(buf, def, n + 1);
         return 0;
     }
-    return k < 0 ? -1 : kx_yaml_string(v, NULL, maxlen, buf, bufsz, err, errsz);
+    return k == LOOKUP_FAILED ? KX_BAD_INPUT
+                              : kx_yaml_string(v, NULL, maxlen, buf, bufsz, err, errsz);
 }
 
 int kx_yaml_get_range(const kx_yaml_node *map, const char *key, double lo, double hi,
@@ -1289,7 +1296,7 @@ int kx_yaml_get_range(const kx_yaml_node *map, const char *key, double lo, doubl
 {
     const kx_yaml_node *v = need(map, key, err, errsz);
     if (!v)
-        return -1;
+        return KX_BAD_INPUT;
     return kx_yaml_range(v, NULL, lo, hi, a, b, err, errsz);
 }
 
@@ -1298,6 +1305,6 @@ int kx_yaml_get_vector(const kx_yaml_node *map, const char *key, size_t n,
 {
     const kx_yaml_node *v = need(map, key, err, errsz);
     if (!v)
-        return -1;
+        return KX_BAD_INPUT;
     return kx_yaml_vector(v, NULL, n, lo, hi, out, err, errsz);
 }

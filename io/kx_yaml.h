@@ -4,6 +4,9 @@
 ** A file (or a buffer) becomes a tree of nodes: scalars, sequences and
 ** mappings, each with its 1-based line and column and the file name, so any
 ** message can say "FILE:LINE:COL: what".  The tree is read-only once loaded.
+** Every function here that can fail returns an enum kx_status (kx_base.h):
+** KX_OK, else KX_BAD_INPUT with the message (loading may also say KX_IO or
+** KX_INTERNAL, see kx_yaml_load_file).
 **
 ** Refused when loading, with "FILE:LINE:COL: message" (or "FILE: message"
 ** when there is no position):
@@ -78,8 +81,10 @@ enum {
 };
 
 /*
-** Loading.  Both return 0 and fill *doc, or -1 with the reason in err and
-** *doc empty (safe to kx_yaml_free).  `name` is the file name used in
+** Loading.  Both return KX_OK and fill *doc, or an enum kx_status with the
+** reason in err and *doc empty (safe to kx_yaml_free): KX_BAD_INPUT (the
+** file cannot be opened, is no regular file, too large, or not acceptable
+** YAML), KX_IO (reading it failed), KX_INTERNAL (out of memory).  `name` is the file name used in
 ** messages for a buffer.  Free with kx_yaml_free.
 */
 int kx_yaml_load_file(const char *path, kx_yaml_doc *doc, char *err, size_t errsz);
@@ -102,7 +107,8 @@ const char *kx_yaml_path(const kx_yaml_node *node, char *buf, size_t bufsz);
 const char *kx_yaml_path_key(char *buf, size_t bufsz, const char *base, const char *key);
 const char *kx_yaml_path_index(char *buf, size_t bufsz, const char *base, size_t i);
 /* Writes "FILE:LINE:COL: PATH: message" (PATH = the node's path, left out
-** when empty) into err and returns -1: for semantic errors found later. */
+** when empty) into err and returns KX_BAD_INPUT: for semantic errors found
+** later. */
 int kx_yaml_error(const kx_yaml_node *node, char *err, size_t errsz,
                   const char *fmt, ...)
 #if defined(__GNUC__)

@@ -32,9 +32,20 @@ int kx_fail(char *err, size_t errsz, const char *fmt, ...)
     return -1;
 }
 
+int kx_fail_as(int status, char *err, size_t errsz, const char *fmt, ...)
+{
+    if (err && errsz) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err, errsz, fmt, ap);
+        va_end(ap);
+    }
+    return status;
+}
+
 double kx_wrap_angle(double a)
 {
-    const double pi = 3.14159265358979323846;
+    const double pi = KX_PI;
     if (!isfinite(a)) return a;
     a = fmod(a, 2.0 * pi);
     if (a <= -pi) a += 2.0 * pi;

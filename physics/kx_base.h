@@ -21,6 +21,11 @@ enum {
     KX_EXIT_IO = 4            /* an I/O failure */
 };
 
+/* Pi and the degree in radians, declared once (files and flags speak
+** degrees, the physics radians). */
+#define KX_PI 3.14159265358979323846
+#define KX_DEG (KX_PI / 180.0)
+
 /* The one error vocabulary below app/ (issue 11, item 2): what a fallible
 ** function's failure was, with its message in the caller's err buffer.
 ** Only app/ maps it to an exit code (kx_cmd_exit_code).  A run's outcome
@@ -47,6 +52,13 @@ int kx_camera_parse(const char *name);
 int kx_fail(char *err, size_t errsz, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+/* The same returning status (an enum kx_status), for the functions that
+** return one: "return kx_fail_as(KX_IO, err, errsz, ...);". */
+int kx_fail_as(int status, char *err, size_t errsz, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
 #endif
     ;
 

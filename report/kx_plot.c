@@ -9,6 +9,7 @@
 #include "kx_clock.h"
 #include "kx_cycles.h"
 #include "kx_plot.h"
+#include "kx_base.h"
 #include "kx_path.h"
 
 #include <errno.h>
@@ -23,6 +24,14 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+
+/* Why plot_write failed (kx_plot_write makes it an enum kx_status). */
+enum {
+    FAIL_DATA = 1,     /* the run lacks a column or samples: bad input */
+    FAIL_IO = 2,       /* the output folder or a temporary file */
+    FAIL_GNUPLOT = 3,  /* gnuplot missing, failing or writing nothing: internal */
+    FAIL_SIGNAL = 4    /* interrupted (opts.interrupt) */
+};
 
 extern char **environ;
 
@@ -733,8 +742,8 @@ static int figure_files(kx_plot_result *res, char (*tmpf)[KX_PATH_MAX], int *ntm
     return 0;
 }
 
-int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts *opts,
-                  kx_plot_result *res, int *why, char *err, size_t errsz)
+static int plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts *opts,
+                      kx_plot_result *res, int *why, char *err, size_t errsz)
 {
     kx_plot_opts o = opts ? *opts : (kx_plot_opts){ 0 };
     if (o.width <= 0 || o.height <= 0) { o.width = 1200; o.height = 800; }
@@ -743,7 +752,7 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
     if (o.max_points > 0 && o.max_points < 4) o.max_points = 4;
     if (!o.gnuplot) o.gnuplot = "gnuplot";
     memset(res, 0, sizeof *res);
-    *why = KX_PLOT_FAIL_DATA;
+    *why = FAIL_DATA;
 
     int ca[NTRACE], cb[NTRACE];
     for (int t = 0; t < NTRACE; t++) {
@@ -789,13 +798,13 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
     if (kx_path_fmt(probe, sizeof probe, err, errsz, "%s/.kx_plot-validation.svg.XXXXXX",
                     out_dir) != 0)
         return -1;      /* bad input: the folder's name is too long */
-    *why = KX_PLOT_FAIL_IO;
+    *why = FAIL_IO;
     if (make_dirs(out_dir, err, errsz) != 0) return -1;
     char script[KX_PATH_MAX];
     /* "./" before a relative folder: a folder named "-p..." is no option */
     if (kx_path_fmt(script, sizeof script, err, errsz, "%s%s/.kx_plot-XXXXXX",
                     out_dir[0] == '/' ? "" : "./", out_dir) != 0) {
-        *why = KX_PLOT_FAIL_DATA;
+        *why = FAIL_DATA;
         return -1;
     }
     int fd = mkstemp(script);
@@ -888,13 +897,13 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
             if (rc != 0) {
                 fclose(f);
                 PLOT_CLEANUP();
-                if (rc == 1) *why = KX_PLOT_FAIL_DATA;
+                if (rc == 1) *why = FAIL_DATA;
                 return -1;
             }
             if (write_figure(f, d, g, tmpf[ntmp - 1], &L, &m, td, t0, t1) != 0) {
                 fclose(f);
                 PLOT_CLEANUP();
-                *why = KX_PLOT_FAIL_IO;
+                *why = FAIL_IO;
                 snprintf(err, errsz, "out of memory writing the gnuplot script");
                 return -1;
             }
@@ -905,7 +914,7 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
             if (rc != 0) {
                 fclose(f);
                 PLOT_CLEANUP();
-                if (rc == 1) *why = KX_PLOT_FAIL_DATA;
+                if (rc == 1) *why = FAIL_DATA;
                 return -1;
             }
             write_cycles_figure(f, d, tmpf[ntmp - 1], &L, nph, ncyc);
@@ -920,7 +929,7 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
         return -1;
     }
 
-    *why = KX_PLOT_FAIL_GNUPLOT;
+    *why = FAIL_GNUPLOT;
     double g0 = kx_clock_s();
     int rc;
     if (o.interrupt && *o.interrupt) {
@@ -930,7 +939,7 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
         rc = run_gnuplot(o.gnuplot, script, o.interrupt, err, errsz);
     }
     res->gnuplot_s = kx_clock_s() - g0;
-    if (rc == -2) *why = KX_PLOT_FAIL_SIGNAL;
+    if (rc == -2) *why = FAIL_SIGNAL;
     if (rc != 0) { PLOT_CLEANUP(); return -1; }
     for (int i = 0; i < res->nfiles; i++) {
         struct stat st;
@@ -942,7 +951,7 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
     }
     for (int i = 0; i < res->nfiles; i++)
         if (rename(tmpf[i], res->files[i]) != 0) {
-            *why = KX_PLOT_FAIL_IO;
+            *why = FAIL_IO;
             snprintf(err, errsz, "%s: %s", res->files[i], strerror(errno));
             PLOT_CLEANUP();
             return -1;
@@ -952,4 +961,13 @@ int kx_plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_opts 
 #undef PLOT_CLEANUP
     *why = 0;
     return 0;
+}
+
+int kx_plot_write(const kx_run_data *run, const char *out_dir, const kx_plot_opts *opts,
+                  kx_plot_result *res, char *err, size_t errsz)
+{
+    int why = 0;
+    if (plot_write(run, out_dir, opts, res, &why, err, errsz) == 0) return KX_OK;
+    /* gnuplot failing and an interrupt (the caller sees its flag) are ours */
+    return why == FAIL_DATA ? KX_BAD_INPUT : why == FAIL_IO ? KX_IO : KX_INTERNAL;
 }

@@ -29,13 +29,6 @@ enum { KX_PLOT_PNG = 1, KX_PLOT_SVG = 2 };
 ** is refused as bad data (gnuplot cannot scale axes there). */
 #define KX_PLOT_MAX_ABS 1e9
 
-/* Why kx_plot_write failed: the caller maps these to exit codes. */
-enum {
-    KX_PLOT_FAIL_DATA = 1,     /* the run lacks a column or samples (exit 2) */
-    KX_PLOT_FAIL_IO = 2,       /* the output folder or a temporary file (exit 4) */
-    KX_PLOT_FAIL_GNUPLOT = 3,  /* gnuplot missing, failing or writing nothing (exit 1) */
-    KX_PLOT_FAIL_SIGNAL = 4    /* interrupted (opts.interrupt): exit 128 + the signal */
-};
 
 typedef struct kx_plot_opts {
     int width, height;         /* pixels (the SVG's size too); 0: 1200 x 800 */
@@ -46,7 +39,8 @@ typedef struct kx_plot_opts {
     const char *gnuplot;       /* program, looked up in PATH; NULL: "gnuplot" */
     const volatile int *interrupt;  /* nonzero (a signal's number): gnuplot is
                                ** killed and reaped, temporaries removed,
-                               ** nothing written (why KX_PLOT_FAIL_SIGNAL) */
+                               ** nothing written (KX_INTERNAL; the caller
+                               ** knows its flag) */
 } kx_plot_opts;
 
 typedef struct kx_plot_result {
@@ -78,9 +72,12 @@ const kx_plot_trace_info *kx_plot_traces(int *n);
 const char *const *kx_plot_figures(int *n);
 
 /* Writes every figure of run into out_dir (created if missing) as
-** NAME.png and/or NAME.svg.  Returns 0, or -1 with *why (KX_PLOT_FAIL_*)
-** and the message (gnuplot's own stderr when it fails). */
+** NAME.png and/or NAME.svg.  Returns KX_OK, or an enum kx_status with the
+** message (gnuplot's own stderr when it fails): KX_BAD_INPUT (the run lacks
+** a column or samples, a value too large to plot, an output folder name too
+** long), KX_IO (the output folder or a temporary file), KX_INTERNAL
+** (gnuplot missing, failing or writing nothing; an interrupt). */
 int kx_plot_write(const kx_run_data *run, const char *out_dir, const kx_plot_opts *opts,
-                  kx_plot_result *res, int *why, char *err, size_t errsz);
+                  kx_plot_result *res, char *err, size_t errsz);
 
 #endif

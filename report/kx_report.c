@@ -1,4 +1,5 @@
 #include "kx_report.h"
+#include "kx_base.h"
 #include "kx_runs.h"
 #include "kx_clock.h"
 #include "kx_cycles.h"
@@ -989,10 +990,10 @@ static int stills_embed(kx_sb *h, const run *r, char *err, size_t errsz)
 static int finish(kx_sb *h, const char *out, kx_report_stats *st, int *why, char *err,
                   size_t errsz)
 {
-    if (h->failed) { *why = KX_REPORT_FAIL_MEM; snprintf(err, errsz, "out of memory"); return -1; }
+    if (h->failed) { *why = KX_INTERNAL; snprintf(err, errsz, "out of memory"); return -1; }
     double t = kx_clock_s();
     if (kx_html_write_file(out, h->p, h->len, err, errsz) != 0) {
-        *why = KX_REPORT_FAIL_IO;
+        *why = KX_IO;
         return -1;
     }
     st->write_s = kx_clock_s() - t;
@@ -1001,13 +1002,13 @@ static int finish(kx_sb *h, const char *out, kx_report_stats *st, int *why, char
 }
 
 int kx_report_run(const char *run_dir, const char *out_path, kx_report_stats *st,
-                  int *why, char *err, size_t errsz)
+                  char *err, size_t errsz)
 {
+    int why = KX_BAD_INPUT;
     memset(st, 0, sizeof *st);
-    *why = KX_REPORT_FAIL_DATA;
     double t0 = kx_clock_s();
     run r;
-    if (run_load(run_dir, &r, err, errsz) != 0) return -1;
+    if (run_load(run_dir, &r, err, errsz) != 0) return why;
     st->read_s = kx_clock_s() - t0;
     st->samples = r.d.nrows;
     st->runs = 1;
@@ -1045,8 +1046,8 @@ int kx_report_run(const char *run_dir, const char *out_path, kx_report_stats *st
     kx_sb_puts(&b, ",\"marks\":");
     marks_json(&b, &r);
 
-    if (cycle_signals(&cs, &r) != 0) { *why = KX_REPORT_FAIL_MEM; snprintf(err, errsz, "out of memory"); goto out; }
-    if (per_cycle_json(&b, &h, &r, &cs, err, errsz) != 0) { *why = KX_REPORT_FAIL_MEM; goto out; }
+    if (cycle_signals(&cs, &r) != 0) { why = KX_INTERNAL; snprintf(err, errsz, "out of memory"); goto out; }
+    if (per_cycle_json(&b, &h, &r, &cs, err, errsz) != 0) { why = KX_INTERNAL; goto out; }
     trends_json(&b, &h, &r);
 
     /* time series: the signals of the figures, each embedded once */
@@ -1060,7 +1061,7 @@ int kx_report_run(const char *run_dir, const char *out_path, kx_report_stats *st
     for (size_t k = 0; k < sizeof diffs / sizeof diffs[0]; k++)
         if (sig_derive(&ts, &r, diffs[k].name, diffs[k].label, diffs[k].unit, diffs[k].a,
                        diffs[k].b, 1) == -2) {
-            *why = KX_REPORT_FAIL_MEM;
+            why = KX_INTERNAL;
             snprintf(err, errsz, "out of memory");
             goto out;
         }
@@ -1138,18 +1139,18 @@ int kx_report_run(const char *run_dir, const char *out_path, kx_report_stats *st
         tfig_out(&b, &h, idx++, fig_title[1][f], fig_si[1][f], fig_ns[1][f], &ts, NULL, 0);
     kx_sb_puts(&b, "]}");
     events_table(&h, &r);
-    if (video_embed(&h, &r, st, err, errsz) != 0) { *why = KX_REPORT_FAIL_DATA; goto out; }
-    if (stills_embed(&h, &r, err, errsz) != 0) { *why = KX_REPORT_FAIL_DATA; goto out; }
+    if (video_embed(&h, &r, st, err, errsz) != 0) { why = KX_BAD_INPUT; goto out; }
+    if (stills_embed(&h, &r, err, errsz) != 0) { why = KX_BAD_INPUT; goto out; }
     kx_html_page_end(&h, &b);
     st->build_s = kx_clock_s() - t0;
-    rc = finish(&h, out_path, st, why, err, errsz);
+    rc = finish(&h, out_path, st, &why, err, errsz);
 out:
     sigset_free(&cs);
     sigset_free(&ts);
     kx_sb_free(&h);
     kx_sb_free(&b);
     run_free(&r);
-    return rc;
+    return rc == 0 ? KX_OK : why;
 }
 
 /* ------------------------------------------------------------------ */
@@ -1170,13 +1171,13 @@ static void cmp_note(kx_sb *h, int n, run *R, const char *what, const char *key1
 }
 
 int kx_report_compare(int n, const char *const *dirs, const char *out_path,
-                      kx_report_stats *st, int *why, char *err, size_t errsz)
+                      kx_report_stats *st, char *err, size_t errsz)
 {
+    int why = KX_BAD_INPUT;
     memset(st, 0, sizeof *st);
-    *why = KX_REPORT_FAIL_DATA;
     if (n < 2 || n > KX_REPORT_MAX_RUNS) {
         snprintf(err, errsz, "a comparison takes 2 to %d runs, not %d", KX_REPORT_MAX_RUNS, n);
-        return -1;
+        return why;
     }
     double t0 = kx_clock_s();
     run R[KX_REPORT_MAX_RUNS];
@@ -1184,7 +1185,7 @@ int kx_report_compare(int n, const char *const *dirs, const char *out_path,
     for (; loaded < n; loaded++) {
         if (run_load(dirs[loaded], &R[loaded], err, errsz) != 0) {
             for (int i = 0; i < loaded; i++) run_free(&R[i]);
-            return -1;
+            return why;
         }
         st->samples += R[loaded].d.nrows;
     }
@@ -1305,7 +1306,7 @@ int kx_report_compare(int n, const char *const *dirs, const char *out_path,
     memset(S, 0, sizeof S);
     int rc = -1;
     for (int i = 0; i < n; i++)
-        if (cycle_signals(&S[i], &R[i]) != 0) { *why = KX_REPORT_FAIL_MEM; snprintf(err, errsz, "out of memory"); goto out; }
+        if (cycle_signals(&S[i], &R[i]) != 0) { why = KX_INTERNAL; snprintf(err, errsz, "out of memory"); goto out; }
     int nf = 0;
     for (int k = 0; k < S[0].n; k++) {
         int idx[KX_REPORT_MAX_RUNS];
@@ -1352,12 +1353,12 @@ int kx_report_compare(int n, const char *const *dirs, const char *out_path,
     kx_sb_puts(&h, "</div>\n");
     kx_html_page_end(&h, &b);
     st->build_s = kx_clock_s() - t0;
-    rc = finish(&h, out_path, st, why, err, errsz);
+    rc = finish(&h, out_path, st, &why, err, errsz);
 out:
     for (int i = 0; i < n; i++) { sigset_free(&S[i]); run_free(&R[i]); }
     kx_sb_free(&h);
     kx_sb_free(&b);
-    return rc;
+    return rc == 0 ? KX_OK : why;
 }
 
 /* ------------------------------------------------------------------ */
@@ -1373,13 +1374,13 @@ static int prun_cmp(const void *a, const void *b)
 }
 
 int kx_report_patient(const char *id, const char *runs_dir, const char *out_path,
-                      kx_report_stats *st, int *why, char *err, size_t errsz)
+                      kx_report_stats *st, char *err, size_t errsz)
 {
+    int why = KX_BAD_INPUT;
     memset(st, 0, sizeof *st);
-    *why = KX_REPORT_FAIL_DATA;
     double t0 = kx_clock_s();
     kx_run_list runs;           /* the latest link skipped: each run once */
-    if (kx_runs_list(runs_dir, &runs, err, errsz) != 0) return -1;
+    if (kx_runs_list(runs_dir, &runs, err, errsz) != 0) return why;
     prun *P = NULL;
     int n = 0, cap = 0;
     int failed = 0;             /* a run.json that is no regular file */
@@ -1415,12 +1416,12 @@ int kx_report_patient(const char *id, const char *runs_dir, const char *out_path
     if (failed) {
         for (int i = 0; i < n; i++) cJSON_Delete(P[i].json);
         free(P);
-        return -1;
+        return why;
     }
     if (n == 0) {
         free(P);
         snprintf(err, errsz, "%s: no run of patient '%s' (run.json model.patient.id)", runs_dir, id);
-        return -1;
+        return why;
     }
     qsort(P, (size_t)n, sizeof *P, prun_cmp);
     st->read_s = kx_clock_s() - t0;
@@ -1500,8 +1501,9 @@ int kx_report_patient(const char *id, const char *runs_dir, const char *out_path
     free(P);
     st->build_s = kx_clock_s() - t0;
     st->runs = n;
-    int rc = finish(&h, out_path, st, why, err, errsz);
+    int rc = finish(&h, out_path, st, &why, err, errsz);
     kx_sb_free(&h);
     kx_sb_free(&b);
-    return rc;
+    return rc == 0 ? KX_OK : why;
 }
+

@@ -39,12 +39,6 @@
 #define KX_REPORT_MAX_RUNS 8
 #define KX_REPORT_MAX_STILLS 8     /* snapshot_T.png stills embedded, the earliest */
 
-enum {
-    KX_REPORT_FAIL_DATA = 1,   /* a run directory is missing or unreadable (exit 2) */
-    KX_REPORT_FAIL_IO = 2,     /* the output file (exit 4) */
-    KX_REPORT_FAIL_MEM = 3     /* out of memory (exit 1) */
-};
-
 typedef struct kx_report_stats {
     size_t bytes;              /* the page's size */
     long samples;              /* rows read (all runs) */
@@ -55,18 +49,20 @@ typedef struct kx_report_stats {
     double read_s, build_s, write_s;   /* wall time of each stage */
 } kx_report_stats;
 
-/* The report of one run into out_path.  Returns 0, or -1 with *why and err. */
+/* The report of one run into out_path.  Returns KX_OK, or an enum kx_status
+** with err: KX_BAD_INPUT (a run directory missing or unreadable), KX_IO (the
+** output file), KX_INTERNAL (out of memory).  So do the others. */
 int kx_report_run(const char *run_dir, const char *out_path, kx_report_stats *st,
-                  int *why, char *err, size_t errsz);
+                  char *err, size_t errsz);
 
 /* The comparison of n (2..KX_REPORT_MAX_RUNS) runs. */
 int kx_report_compare(int n, const char *const *run_dirs, const char *out_path,
-                      kx_report_stats *st, int *why, char *err, size_t errsz);
+                      kx_report_stats *st, char *err, size_t errsz);
 
 /* The runs directly under runs_dir whose run.json's patient.id is id, in
 ** the order of their start time.  No run of that patient is
-** KX_REPORT_FAIL_DATA. */
+** KX_BAD_INPUT. */
 int kx_report_patient(const char *id, const char *runs_dir, const char *out_path,
-                      kx_report_stats *st, int *why, char *err, size_t errsz);
+                      kx_report_stats *st, char *err, size_t errsz);
 
 #endif

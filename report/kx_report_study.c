@@ -1,4 +1,5 @@
 #include "kx_report_study.h"
+#include "kx_base.h"
 #include "kx_clock.h"
 #include "kx_html.h"
 #include "kx_path.h"
@@ -562,18 +563,17 @@ static void scatter_json(kx_sb *b, kx_sb *h, const page *pg)
 }
 
 int kx_report_study(const char *study_dir, const char *out_path, kx_report_stats *st,
-                    int *why, char *err, size_t errsz)
+                    char *err, size_t errsz)
 {
+    int why = KX_BAD_INPUT;
     memset(st, 0, sizeof *st);
-    *why = KX_REPORT_FAIL_DATA;
     double t0 = kx_clock_s();
     kx_studydb *db;
-    int io = 0;
-    if (kx_studydb_open_dir(study_dir, 0, &db, &io, err, errsz) != 0) return -1;
+    if (kx_studydb_open_dir(study_dir, 0, &db, err, errsz) != 0) return why;
     kx_studydb_table t;
     int rc = kx_studydb_read(db, &t, err, errsz);
     kx_studydb_close(db);
-    if (rc != 0) return -1;
+    if (rc != 0) return why;
     st->read_s = kx_clock_s() - t0;
     t0 = kx_clock_s();
     page pg = { .dir = study_dir, .t = &t };
@@ -607,13 +607,13 @@ int kx_report_study(const char *study_dir, const char *out_path, kx_report_stats
     kx_studydb_table_free(&t);
     rc = 0;
     if (h.failed || b.failed) {
-        *why = KX_REPORT_FAIL_MEM;
+        why = KX_INTERNAL;
         snprintf(err, errsz, "out of memory");
         rc = -1;
     } else {
         double tw = kx_clock_s();
         if (kx_html_write_file(out_path, h.p, h.len, err, errsz) != 0) {
-            *why = KX_REPORT_FAIL_IO;
+            why = KX_IO;
             rc = -1;
         } else {
             st->write_s = kx_clock_s() - tw;
@@ -622,5 +622,6 @@ int kx_report_study(const char *study_dir, const char *out_path, kx_report_stats
     }
     kx_sb_free(&h);
     kx_sb_free(&b);
-    return rc;
+    return rc == 0 ? KX_OK : why;
 }
+

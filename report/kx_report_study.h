@@ -32,9 +32,9 @@
 #define KX_REPORT_STUDY_MAX_STOPS 200       /* stops and failures listed */
 #define KX_REPORT_STUDY_MAX_TABLE 5000      /* variants in the full table */
 
-/* The page of the study in study_dir into out_path.  0, or -1 with *why
-** (KX_REPORT_FAIL_*) and err. */
+/* The page of the study in study_dir into out_path.  KX_OK, or an enum
+** kx_status with err (as kx_report_run's). */
 int kx_report_study(const char *study_dir, const char *out_path, kx_report_stats *st,
-                    int *why, char *err, size_t errsz);
+                    char *err, size_t errsz);
 
 #endif

@@ -1,4 +1,5 @@
 #include "kx_control.h"
+#include "kx_base.h"
 #include "kx_args.h"
 #include "kx_script.h"
 #include "kx_bounds.h"
@@ -206,7 +207,7 @@ int kx_control_check(const kx_control_line *l, kx_control_seq *q, kx_control *ou
 }
 
 int kx_control_load(FILE *f, const char *name, double t_script, kx_control_item **items,
-                    int *nitems, int *io_failure, char *err, size_t errsz)
+                    int *nitems, char *err, size_t errsz)
 {
     enum { MAX_REPORTED = 20 };
     kx_control_line l;
@@ -217,16 +218,14 @@ int kx_control_load(FILE *f, const char *name, double t_script, kx_control_item 
     size_t used = 0;
     *items = NULL;
     *nitems = 0;
-    *io_failure = 0;
     err[0] = 0;
     kx_control_seq_init(&q, t_script);
     for (;;) {
         int r = kx_control_read_line(f, &l);
         if (r < 0) {
             snprintf(err, errsz, "%s: reading failed: %s", name, strerror(errno));
-            *io_failure = 1;
             free(v);
-            return -1;
+            return KX_IO;
         }
         if (r == 0) break;
         lineno++;
@@ -235,7 +234,7 @@ int kx_control_load(FILE *f, const char *name, double t_script, kx_control_item 
             snprintf(err, errsz, "%s:%d: control file too large (more than %ld bytes)",
                      name, lineno, KX_CONTROL_FILE_MAX);
             free(v);
-            return -1;
+            return KX_BAD_INPUT;
         }
         kx_control c;
         char why[400];
@@ -258,7 +257,7 @@ int kx_control_load(FILE *f, const char *name, double t_script, kx_control_item 
             if (!nv) {
                 snprintf(err, errsz, "%s: out of memory", name);
                 free(v);
-                return -1;
+                return KX_INTERNAL;
             }
             v = nv;
             cap = nc;
@@ -272,9 +271,9 @@ int kx_control_load(FILE *f, const char *name, double t_script, kx_control_item 
             snprintf(err + used, errsz - used, "\n%s: %d more refused lines", name,
                      nbad - MAX_REPORTED);
         free(v);
-        return -1;
+        return KX_BAD_INPUT;
     }
     *items = v;
     *nitems = n;
-    return 0;
+    return KX_OK;
 }

@@ -86,12 +86,14 @@ int kx_control_check(const kx_control_line *l, kx_control_seq *q, kx_control *ou
 
 /* A control file checked in full: every command with its line number, or
 ** every refusal (up to a bound), one a line "FILE:LINE: reason", in err.
-** Returns 0, or -1 (err filled; *io_failure set for a read failure). */
+** Returns KX_OK, or an enum kx_status with err filled: KX_BAD_INPUT (refused
+** lines, a file too large), KX_IO (reading failed), KX_INTERNAL (out of
+** memory). */
 typedef struct kx_control_item {
     kx_control c;
     int lineno;
 } kx_control_item;
 int kx_control_load(FILE *f, const char *name, double t_script, kx_control_item **items,
-                    int *nitems, int *io_failure, char *err, size_t errsz);
+                    int *nitems, char *err, size_t errsz);
 
 #endif

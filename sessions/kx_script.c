@@ -30,8 +30,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
 #define LIMIT_RTOL 1e-9        /* relative slack when comparing with the model's limits */
 
 /* The paper's case; byte for byte the same as sessions/examples/paper.yaml
@@ -210,7 +208,7 @@ static int parse_device(const kx_yaml_node *root, const kx_model_spec *spec,
         L->stroke_max = snap(b, mhi, M->stroke_max, 1e-3);
     }
     if ((v = kx_yaml_map_find(n, "knee_range_deg"))) {
-        double mlo = M->knee_min / DEG, mhi = M->knee_max / DEG;
+        double mlo = M->knee_min / KX_DEG, mhi = M->knee_max / KX_DEG;
         if (range_any(v, "degrees", &a, &b, err, errsz))
             return -1;
         if (below(a, mlo) || above(b, mhi))
@@ -218,11 +216,11 @@ static int parse_device(const kx_yaml_node *root, const kx_model_spec *spec,
                                  "[%.15g, %.15g] deg loosens the model's knee range "
                                  "[%.15g, %.15g] deg (a script may only tighten device limits)",
                                  a, b, mlo, mhi);
-        L->knee_min = snap(a, mlo, M->knee_min, DEG);
-        L->knee_max = snap(b, mhi, M->knee_max, DEG);
+        L->knee_min = snap(a, mlo, M->knee_min, KX_DEG);
+        L->knee_max = snap(b, mhi, M->knee_max, KX_DEG);
     }
     if ((v = kx_yaml_map_find(n, "max_knee_velocity_deg_s"))) {
-        double mmax = M->knee_vel_max / DEG;
+        double mmax = M->knee_vel_max / KX_DEG;
         if (num_any(v, &a, err, errsz))
             return -1;
         if (!(a > 0))
@@ -232,7 +230,7 @@ static int parse_device(const kx_yaml_node *root, const kx_model_spec *spec,
                                  "%.15g deg/s loosens the model's knee velocity limit of "
                                  "%.15g deg/s (a script may only tighten device limits)",
                                  a, mmax);
-        L->knee_vel_max = snap(a, mmax, M->knee_vel_max, DEG);
+        L->knee_vel_max = snap(a, mmax, M->knee_vel_max, KX_DEG);
     }
     return 0;
 }
@@ -539,7 +537,7 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
                                  "expected [low, high] in degrees or normative, got %s", what);
         }
     } else if (nk) {
-        double a, b, lo = s->limits.knee_min / DEG, hi = s->limits.knee_max / DEG;
+        double a, b, lo = s->limits.knee_min / KX_DEG, hi = s->limits.knee_max / KX_DEG;
         if (range_any(nk, "degrees", &a, &b, err, errsz))
             return -1;
         if (below(a, lo) || above(b, hi))
@@ -549,9 +547,9 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
         ph->normative = 0;
         if (fabs(a) <= 3.2 && fabs(b) <= 3.2 && b - a < 3.2)
             warn(s, nk, "[%.15g, %.15g] deg is a range of %.3g degrees: knee_deg is in "
-                 "degrees, were these radians ([%.1f, %.1f] deg)?", a, b, b - a, a / DEG, b / DEG);
-        ph->knee_lo = fmax(snap(a, lo, s->limits.knee_min, DEG), s->limits.knee_min);
-        ph->knee_hi = fmin(snap(b, hi, s->limits.knee_max, DEG), s->limits.knee_max);
+                 "degrees, were these radians ([%.1f, %.1f] deg)?", a, b, b - a, a / KX_DEG, b / KX_DEG);
+        ph->knee_lo = fmax(snap(a, lo, s->limits.knee_min, KX_DEG), s->limits.knee_min);
+        ph->knee_hi = fmin(snap(b, hi, s->limits.knee_max, KX_DEG), s->limits.knee_max);
     }
 
     /* Ramp and rest. */
@@ -644,18 +642,18 @@ static int parse_control(const kx_yaml_node *root, kx_script *s, char *err, size
         kx_keys_get_number(n, "initial", "knee_deg", 0, 0, &k, err, errsz) ||
         kx_keys_get_number(n, "initial", "knee_vel_deg_s", 0, 0, &w, err, errsz))
         return -1;
-    if (k * DEG < s->limits.knee_min || k * DEG > s->limits.knee_max)
+    if (k * KX_DEG < s->limits.knee_min || k * KX_DEG > s->limits.knee_max)
         return kx_yaml_error(kx_yaml_map_find(n, "knee_deg"), err, errsz,
                              "%.15g deg is outside the device's knee range "
-                             "[%.15g, %.15g] deg", k, s->limits.knee_min / DEG,
-                             s->limits.knee_max / DEG);
-    if (fabs(w * DEG) > s->limits.knee_vel_max)
+                             "[%.15g, %.15g] deg", k, s->limits.knee_min / KX_DEG,
+                             s->limits.knee_max / KX_DEG);
+    if (fabs(w * KX_DEG) > s->limits.knee_vel_max)
         return kx_yaml_error(kx_yaml_map_find(n, "knee_vel_deg_s"), err, errsz,
                              "%.15g deg/s exceeds the device's knee velocity "
-                             "limit of %.15g deg/s", w, s->limits.knee_vel_max / DEG);
+                             "limit of %.15g deg/s", w, s->limits.knee_vel_max / KX_DEG);
     s->initial_given = 1;
-    s->initial_knee = k * DEG;
-    s->initial_knee_vel = w * DEG;
+    s->initial_knee = k * KX_DEG;
+    s->initial_knee_vel = w * KX_DEG;
     return 0;
 }
 
@@ -755,14 +753,15 @@ static int load(const char *buf, size_t len, const char *path, const char *dir,
     if (strlen(path) >= sizeof out->path) {
         snprintf(err, errsz, "%.64s...: script path too long (at most %zu bytes)", path,
                  sizeof out->path - 1);
-        return -1;
+        return KX_BAD_INPUT;
     }
     snprintf(out->path, sizeof out->path, "%s", path);
-    if (kx_yaml_load_buffer(buf, len, path, &doc, err, errsz))
-        return -1;
+    rc = kx_yaml_load_buffer(buf, len, path, &doc, err, errsz);
+    if (rc != KX_OK)
+        return rc;
     rc = kx_yaml_doc_mapping(&doc, &root, err, errsz);
     if (rc == 0)
-        rc = parse_root(root, dir, spec, out, &E);
+        rc = parse_root(root, dir, spec, out, &E) ? KX_BAD_INPUT : KX_OK;
     else
         E.n = 1;
     if (nerrors)
@@ -772,7 +771,7 @@ static int load(const char *buf, size_t len, const char *path, const char *dir,
         out->text = malloc(len + 1);
         if (!out->text) {
             snprintf(err, errsz, "%s: out of memory", path);
-            rc = -1;
+            rc = KX_INTERNAL;
         } else {
             memcpy(out->text, buf, len);
             out->text[len] = '\0';
@@ -820,7 +819,7 @@ int kx_script_load_buffer(const char *buf, size_t len, const char *name,
         memset(out, 0, sizeof *out);
         snprintf(err, errsz, "%.64s...: script path too long (at most %d bytes)", name,
                  KX_PATH_MAX - 1);
-        return -1;
+        return KX_BAD_INPUT;
     }
     return load(buf, len, name, dir, spec, 1, NULL, out, err, errsz);
 }
@@ -833,16 +832,16 @@ static int load_path(const char *path, const kx_model_spec *spec, int max_errors
     int rc;
 
     memset(out, 0, sizeof *out);
-    buf = kx_read_regular(path, "a session script (YAML file)", KX_YAML_MAX_BYTES, &len,
-                          err, errsz);
-    if (!buf)
-        return -1;
+    rc = kx_read_regular_st(path, "a session script (YAML file)", KX_YAML_MAX_BYTES, &buf,
+                            &len, err, errsz);
+    if (rc != KX_OK)
+        return rc;
 
     if (folder_of(path, dir, sizeof dir) != 0) {
         free(buf);
         snprintf(err, errsz, "%.64s...: script path too long (at most %d bytes)", path,
                  KX_PATH_MAX - 1);
-        return -1;
+        return KX_BAD_INPUT;
     }
     rc = load(buf, len, path, dir, spec, max_errors, nerrors, out, err, errsz);
     free(buf);

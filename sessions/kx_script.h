@@ -89,7 +89,9 @@ typedef struct kx_script {
 ** curve nor the mechanism: syntax, keys, types, bounds, limits tightened
 ** but never loosened against spec->limits, phase ranges inside the
 ** effective knee range.  Normative ranges are left with normative = 1 for
-** kx_script_check to resolve.  Returns 0, or -1 with "FILE:LINE:COL: ...".
+** kx_script_check to resolve.  Returns KX_OK, or an enum kx_status with
+** "FILE:LINE:COL: ..." in err: KX_BAD_INPUT (the file missing or refused),
+** KX_IO (reading it failed), KX_INTERNAL (out of memory).
 */
 int kx_script_load(const char *path, const kx_model_spec *spec,
                    kx_script *out, char *err, size_t errsz);

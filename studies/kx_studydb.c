@@ -2,6 +2,7 @@
 ** kx_studydb — the study folder and study.sqlite (see kx_studydb.h).
 */
 #include "kx_studydb.h"
+#include "kx_base.h"
 #include "kx_runs.h"
 #include "kx_path.h"
 #include "kx_latest.h"
@@ -143,24 +144,23 @@ static void utc_now(char *buf, size_t n)
     strftime(buf, n, "%Y-%m-%dT%H:%M:%SZ", &tm);
 }
 
-static int take_lock(kx_studydb *d, char *err, size_t errsz, int *io)
+/* KX_OK, KX_IO (the lock file), KX_BAD_INPUT (another process holds it). */
+static int take_lock(kx_studydb *d, char *err, size_t errsz)
 {
     char p[2200];
     snprintf(p, sizeof p, "%s/study.lock", d->dir);
     d->lockfd = open(p, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (d->lockfd < 0) {
-        *io = 1;
         snprintf(err, errsz, "%s: %s", p, strerror(errno));
-        return -1;
+        return KX_IO;
     }
     if (flock(d->lockfd, LOCK_EX | LOCK_NB) != 0) {
         char pid[32] = "";
         ssize_t n = pread(d->lockfd, pid, sizeof pid - 1, 0);
         if (n > 0) pid[n] = 0;
-        *io = 0;
         snprintf(err, errsz, "%s: another study process (pid %s) is using this folder",
                  d->dir, pid[0] ? pid : "?");
-        return -1;
+        return KX_BAD_INPUT;
     }
     char pid[32];
     int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
@@ -370,15 +370,15 @@ static int fill_variants(kx_studydb *d, const kx_study *st, char *err, size_t er
     return exec(d, "COMMIT", err, errsz);
 }
 
-static int open_db(kx_studydb *d, int readonly, char *err, size_t errsz, int *io)
+/* KX_OK, or KX_IO: the database cannot be opened. */
+static int open_db(kx_studydb *d, int readonly, char *err, size_t errsz)
 {
     char p[2200];
     snprintf(p, sizeof p, "%s/study.sqlite", d->dir);
     int fl = readonly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
     if (sqlite3_open_v2(p, &d->db, fl, NULL) != SQLITE_OK) {
-        *io = 1;
         snprintf(err, errsz, "%s: %s", p, d->db ? sqlite3_errmsg(d->db) : "cannot open");
-        return -1;
+        return KX_IO;
     }
     sqlite3_busy_timeout(d->db, 10000);
     return 0;
@@ -395,13 +395,12 @@ static size_t count_variants(kx_studydb *d)
     return n;
 }
 
-int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **out, int *io,
+int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **out,
                     char *err, size_t errsz)
 {
     *out = NULL;
-    *io = 0;
     kx_studydb *d = calloc(1, sizeof *d);
-    if (!d) { snprintf(err, errsz, "out of memory"); return -1; }
+    if (!d) return kx_fail_as(KX_INTERNAL, err, errsz, "out of memory");
     d->lockfd = -1;
     snprintf(d->dir, sizeof d->dir, "%s", dir);
     /* the folder and its parents */
@@ -413,16 +412,17 @@ int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **out, int *
             if (mkdir(part, 0777) != 0 && errno != EEXIST) break;
         }
     if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
-        *io = 1;
         snprintf(err, errsz, "%s: cannot create the study folder: %s", dir, strerror(errno));
         free(d);
-        return -1;
+        return KX_IO;
     }
-    if (take_lock(d, err, errsz, io) || open_db(d, 0, err, errsz, io) ||
-        create_tables(d, st, err, errsz)) {
-        if (!*io && strstr(err, "study.sqlite")) *io = 1;
+    int rc = take_lock(d, err, errsz);
+    if (rc == KX_OK) rc = open_db(d, 0, err, errsz);
+    if (rc == KX_OK && create_tables(d, st, err, errsz))
+        rc = strstr(err, "study.sqlite") ? KX_IO : KX_BAD_INPUT;
+    if (rc != KX_OK) {
         kx_studydb_close(d);
-        return -1;
+        return rc;
     }
     char hex[65], have[128], name[200];
     definition_sha(st, hex);
@@ -432,7 +432,7 @@ int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **out, int *
         snprintf(err, errsz, "%s holds study '%s' with other variants: give this study "
                  "its own --out folder", dir, name);
         kx_studydb_close(d);
-        return -1;
+        return KX_BAD_INPUT;
     }
     if (!have[0]) {
         char now[32], sha[65], nv[32], outs[KX_STUDY_MAX_OUTPUTS * 64 + 1] = "";
@@ -457,9 +457,8 @@ int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **out, int *
             exec(d, "INSERT INTO schema_version VALUES(" KX_STR(KX_STUDYDB_SCHEMA_VERSION) ")", err, errsz) ||
             exec(d, "COMMIT", err, errsz) || fill_variants(d, st, err, errsz) ||
             meta_set(d, "definition_sha256", hex, err, errsz)) {
-            *io = 1;
             kx_studydb_close(d);
-            return -1;
+            return KX_IO;
         }
     }
     d->nvariants = count_variants(d);
@@ -467,33 +466,34 @@ int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **out, int *
     return 0;
 }
 
-int kx_studydb_open_dir(const char *dir, int lock, kx_studydb **out, int *io,
+int kx_studydb_open_dir(const char *dir, int lock, kx_studydb **out,
                         char *err, size_t errsz)
 {
     *out = NULL;
-    *io = 0;
     char p[2200];
     struct stat sb;
     snprintf(p, sizeof p, "%s/study.sqlite", dir);
     if (stat(p, &sb) != 0) {
         snprintf(err, errsz, "%s: no study here (%s: %s)", dir, p, strerror(errno));
-        return -1;
+        return KX_BAD_INPUT;
     }
     kx_studydb *d = calloc(1, sizeof *d);
-    if (!d) { snprintf(err, errsz, "out of memory"); return -1; }
+    if (!d) return kx_fail_as(KX_INTERNAL, err, errsz, "out of memory");
     d->lockfd = -1;
     snprintf(d->dir, sizeof d->dir, "%s", dir);
-    if ((lock && take_lock(d, err, errsz, io)) || open_db(d, 0, err, errsz, io) ||
-        (lock && create_tables(d, NULL, err, errsz))) {
+    int rc = lock ? take_lock(d, err, errsz) : KX_OK;
+    if (rc == KX_OK) rc = open_db(d, 0, err, errsz);
+    if (rc == KX_OK && lock && create_tables(d, NULL, err, errsz)) rc = KX_BAD_INPUT;
+    if (rc != KX_OK) {
         kx_studydb_close(d);
-        return -1;
+        return rc;
     }
     char have[128];
     kx_studydb_meta(d, "definition_sha256", have, sizeof have);
     if (!have[0]) {
         snprintf(err, errsz, "%s: study.sqlite holds no complete study definition", dir);
         kx_studydb_close(d);
-        return -1;
+        return KX_BAD_INPUT;
     }
     d->nvariants = count_variants(d);
     *out = d;

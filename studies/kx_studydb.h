@@ -37,15 +37,17 @@ enum kx_variant_state {
 typedef struct kx_studydb kx_studydb;
 
 /* Opens (creating) DIR/study.sqlite for study st: lock, schema, the study's
-** identity checked or recorded, the variants table filled.  0, or -1 with
-** the message; *io set to 1 when the failure is I/O (exit 4), 0 when it is
-** bad input (another study in DIR, locked: exit 2). */
-int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **db, int *io,
+** identity checked or recorded, the variants table filled.  KX_OK, or an
+** enum kx_status with the message: KX_IO (the folder, the lock file or the
+** database cannot be made or written), KX_BAD_INPUT (another study in DIR,
+** locked by another process), KX_INTERNAL (out of memory). */
+int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **db,
                     char *err, size_t errsz);
 
 /* Opens an existing study folder's database (collect, summary, status):
-** with the lock if `lock` (a writer), read-only otherwise. */
-int kx_studydb_open_dir(const char *dir, int lock, kx_studydb **db, int *io,
+** with the lock if `lock` (a writer), read-only otherwise.  The same
+** statuses (KX_BAD_INPUT also: no study, an incomplete one, there). */
+int kx_studydb_open_dir(const char *dir, int lock, kx_studydb **db,
                         char *err, size_t errsz);
 
 /* Number of variants recorded. */

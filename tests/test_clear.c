@@ -2,6 +2,7 @@
 ** capsules on known figures, the outlines on known poses, the pairs compared,
 ** and the model built for a patient refused when its linkage interferes. */
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_clear.h"
 #include "kx_assets.h"
 #include "kx_kin.h"
@@ -80,7 +81,7 @@ static void at_height(double h, int expect_ok)
         kx_model_free(&m);
     } else {
         /* the build refuses the patient with the pair, the knee and the overlap */
-        CHECK(rc == -1);
+        CHECK(rc == KX_BAD_INPUT);
         CHECK(strstr(err, "patient height 1.2 m") != NULL);
         CHECK(strstr(err, "cylinder and link6 overlap by") != NULL);
         CHECK(strstr(err, "at knee -5.0 deg") != NULL);

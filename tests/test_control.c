@@ -4,6 +4,7 @@
 ** the runs folder's latest link (kx_latest). */
 #define _POSIX_C_SOURCE 200809L
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_control.h"
 #include "kx_latest.h"
 #include "kx_script.h"
@@ -94,16 +95,15 @@ static void test_load(void)
     const char text[] = "at 1 speed 1.1\nbogus\n# c\n\nat 3 cycle 2\nat 2 stop\n";
     FILE *f = mem(text, sizeof text - 1);
     kx_control_item *it;
-    int n, io;
+    int n;
     char err[2000];
-    CHECK(kx_control_load(f, "c.txt", 20, &it, &n, &io, err, sizeof err) == -1);
-    CHECK(!io);
+    CHECK(kx_control_load(f, "c.txt", 20, &it, &n, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strstr(err, "c.txt:2: unknown command 'bogus'") != NULL);
     CHECK(strstr(err, "\nc.txt:6: at 2: before") != NULL);
     fclose(f);
     const char good[] = "at 1 speed 1.1\n\nat 3 cycle 2\nat 4 stop\n";
     f = mem(good, sizeof good - 1);
-    CHECK(kx_control_load(f, "g.txt", 20, &it, &n, &io, err, sizeof err) == 0);
+    CHECK(kx_control_load(f, "g.txt", 20, &it, &n, err, sizeof err) == KX_OK);
     CHECK(n == 3 && it[0].lineno == 1 && it[1].lineno == 3 && it[2].c.kind == KX_CTL_STOP);
     free(it);
     fclose(f);

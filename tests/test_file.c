@@ -1,6 +1,10 @@
 /* kx_file: atomic replacement through mkstemp + rename (issue 10, item 2). */
 #include "kx_file.h"
+#include "kx_model_file.h"
+#include "kx_png.h"
+#include "kx_yaml.h"
 #include "kx_test.h"
+#include "kx_base.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -116,11 +120,11 @@ int main(void)
 
     /* Refusals: a device, a folder, a name ending in '/', a missing folder. */
     errno = 0;
-    CHECK(kx_file_write_atomic("/dev/null", "x", 1, 0, err, sizeof err) == -1);
+    CHECK(kx_file_write_atomic("/dev/null", "x", 1, 0, err, sizeof err) == KX_IO);
     CHECK(errno == EEXIST && strstr(err, "not a regular file"));
-    CHECK(kx_file_write_atomic(dir, "x", 1, 0, err, sizeof err) == -1);
-    CHECK(kx_file_write_atomic(path_in("sub/"), "x", 1, 0, err, sizeof err) == -1);
-    CHECK(kx_file_write_atomic(path_in("nosuch/x"), "x", 1, 0, err, sizeof err) == -1);
+    CHECK(kx_file_write_atomic(dir, "x", 1, 0, err, sizeof err) == KX_IO);
+    CHECK(kx_file_write_atomic(path_in("sub/"), "x", 1, 0, err, sizeof err) == KX_IO);
+    CHECK(kx_file_write_atomic(path_in("nosuch/x"), "x", 1, 0, err, sizeof err) == KX_IO);
     CHECK(strstr(err, "nosuch/x") != NULL);
 
     /* A failed write (a full device as the temporary's home cannot be made
@@ -130,8 +134,8 @@ int main(void)
     char t3[512];
     snprintf(t3, sizeof t3, "%s", r3.tmp);
     close(r3.fd);
-    CHECK(kx_file_replace_write(&r3, "x", 1, err, sizeof err) == -1);
-    CHECK(kx_file_replace_commit(&r3, 0, err, sizeof err) == -1);
+    CHECK(kx_file_replace_write(&r3, "x", 1, err, sizeof err) == KX_IO);
+    CHECK(kx_file_replace_commit(&r3, 0, err, sizeof err) == KX_IO);
     CHECK(access(t3, F_OK) != 0 && same(a, "streamed\n"));
 
     /* Reading a whole file: contents and length; anything but a regular
@@ -141,16 +145,32 @@ int main(void)
     CHECK(kx_file_read_all(a, 1 << 20, &buf, &len, err, sizeof err) == 0);
     CHECK(buf && len == 9 && !strcmp(buf, "streamed\n"));
     free(buf);
-    CHECK(kx_file_read_all(a, 4, &buf, &len, err, sizeof err) == -1 && buf == NULL);
+    CHECK(kx_file_read_all(a, 4, &buf, &len, err, sizeof err) == KX_BAD_INPUT && buf == NULL);
     CHECK(strstr(err, "too large") != NULL);
-    CHECK(kx_file_read_all("/dev/null", 1 << 20, &buf, &len, err, sizeof err) == -1);
+    CHECK(kx_file_read_all("/dev/null", 1 << 20, &buf, &len, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strstr(err, "not a regular file") != NULL);
     const char *fifo = path_in("fifo");
     CHECK(mkfifo(fifo, 0600) == 0);
-    CHECK(kx_file_read_all(fifo, 1 << 20, &buf, &len, err, sizeof err) == -1);
+    CHECK(kx_file_read_all(fifo, 1 << 20, &buf, &len, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strstr(err, "not a regular file") != NULL);
     unlink(fifo);
-    CHECK(kx_file_read_all(path_in("nosuch"), 10, &buf, &len, err, sizeof err) == -1);
+    CHECK(kx_file_read_all(path_in("nosuch"), 10, &buf, &len, err, sizeof err) == KX_BAD_INPUT);
+
+    /* One vocabulary across io/ (kx_base.h): what the input is refused for
+    ** is KX_BAD_INPUT, what the system fails to do is KX_IO. */
+    kx_yaml_doc doc;
+    CHECK(kx_yaml_load_file(path_in("nosuch.yaml"), &doc, err, sizeof err) == KX_BAD_INPUT);
+    CHECK(strstr(err, "cannot open") != NULL);
+    kx_model_spec spec;
+    CHECK(kx_model_file_load(dir, &spec, err, sizeof err) == KX_BAD_INPUT);
+    CHECK(strstr(err, "is a directory") != NULL);
+    CHECK(kx_model_file_load(a, &spec, err, sizeof err) == KX_BAD_INPUT);   /* not YAML */
+    unsigned char px[16] = { 0 };
+    CHECK(kx_png_write(path_in("a.txt/x.png"), px, 2, 2, err, sizeof err) == KX_IO);
+    CHECK(strstr(err, "Not a directory") != NULL);
+    CHECK(kx_file_write_atomic(path_in("nosuch/y"), "y", 1, 0, err, sizeof err) == KX_IO);
+    CHECK(!strcmp(kx_status_name(KX_IO), "I/O failure") &&
+          !strcmp(kx_status_name(KX_BAD_INPUT), "bad input"));
 
     int n = entries();
     CHECK(n == 7);    /* a.txt, victim, b.png, 3 planted links, c.csv */

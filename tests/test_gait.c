@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_gait.h"
 #include "kx_gait_csv.h"
 
@@ -471,15 +472,15 @@ static void test_builtins(void)
                                err, sizeof err) == 0);
     CHECK(tmp.kind == KX_GAIT_FOURIER && tmp.harmonics == 40);
     CHECK(kx_gait_builtin_kind(KX_ASSET_DIR, "schwartz2008_free", KX_GAIT_FOURIER, 30, &tmp,
-                               err, sizeof err) == -1);
+                               err, sizeof err) == KX_BAD_INPUT);
     CHECK(has(err, "30 Fourier harmonics need at least 63 samples (2K + 3), 50 given"));
-    CHECK(kx_gait_builtin(KX_ASSET_DIR, "CGM23", &tmp, err, sizeof err) == -1);
+    CHECK(kx_gait_builtin(KX_ASSET_DIR, "CGM23", &tmp, err, sizeof err) == KX_BAD_INPUT);
     CHECK(has(err, "unknown gait curve 'CGM23'"));
     CHECK(has(err, "cgm23, schwartz2008_veryslow, schwartz2008_slow, schwartz2008_free, "
                    "schwartz2008_fast, schwartz2008_veryfast"));
-    CHECK(kx_gait_builtin(NULL, "cgm23", &tmp, err, sizeof err) == -1);
+    CHECK(kx_gait_builtin(NULL, "cgm23", &tmp, err, sizeof err) == KX_BAD_INPUT);
     CHECK(has(err, "no asset directory"));
-    CHECK(kx_gait_builtin("/nonexistent-kx", "schwartz2008_free", &tmp, err, sizeof err) == -1);
+    CHECK(kx_gait_builtin("/nonexistent-kx", "schwartz2008_free", &tmp, err, sizeof err) == KX_BAD_INPUT);
     CHECK(has(err, "/nonexistent-kx/gait/schwartz2008_knee_by_speed.csv: cannot open"));
 }
 
@@ -508,7 +509,7 @@ static const char *write_text(const char *name, const char *text)
 static void expect_csv_fail(const char *path, const char *column, int line, const char *needle)
 {
     char err[512] = "", where[600];
-    CHECK(kx_gait_csv_load(path, column, &tmp, err, sizeof err) == -1);
+    CHECK(kx_gait_csv_load(path, column, &tmp, err, sizeof err) == KX_BAD_INPUT);
     if (line > 0)
         snprintf(where, sizeof where, "%s:%d: ", path, line);
     else
@@ -554,10 +555,10 @@ static void test_csv(void)
     CHECK(tmp.kind == KX_GAIT_FOURIER && tmp.harmonics == 3 && tmp.nfit == 10);
     CHECK(tmp.ends_merged && tmp.resid_max > 0 && tmp.resid_max < 5 * D2R);
     CHECK(kx_gait_csv_load_kind(p, NULL, KX_GAIT_FOURIER, 3, &tmp, err, sizeof err) == 0);
-    CHECK(kx_gait_csv_load_kind(p, NULL, KX_GAIT_FOURIER, 4, &tmp, err, sizeof err) == -1);
+    CHECK(kx_gait_csv_load_kind(p, NULL, KX_GAIT_FOURIER, 4, &tmp, err, sizeof err) == KX_BAD_INPUT);
     CHECK(has(err, "column 'knee_deg': gait curve: 4 Fourier harmonics need at least 11 "
                    "samples (2K + 3), 10 given after merging 0 % and 100 %"));
-    CHECK(kx_gait_csv_load_kind(p, NULL, 7, 0, &tmp, err, sizeof err) == -1);
+    CHECK(kx_gait_csv_load_kind(p, NULL, 7, 0, &tmp, err, sizeof err) == KX_BAD_INPUT);
     CHECK(has(err, "unknown gait curve kind 7"));
     CHECK(kx_gait_csv_load_kind(p, NULL, KX_GAIT_SPLINE, 0, &tmp, err, sizeof err) == 0);
     CHECK(tmp.kind == KX_GAIT_SPLINE && tmp.n == 10 && tmp.ends_merged);
@@ -710,7 +711,7 @@ static void test_csv(void)
     p = write_text("flat.csv", "cycle_pct,knee_deg\n0,5\n20,5\n30,5\n40,5\n50,5\n60,5\n70,5\n"
                                "100,5\n");
     expect_csv_fail(p, NULL, 0, "column 'knee_deg': gait curve: the curve moves only");
-    CHECK(kx_gait_csv_load_kind(p, NULL, KX_GAIT_SPLINE, 0, &tmp, err, sizeof err) == -1);
+    CHECK(kx_gait_csv_load_kind(p, NULL, KX_GAIT_SPLINE, 0, &tmp, err, sizeof err) == KX_BAD_INPUT);
     CHECK(has(err, "the curve moves only 0 degrees"));
 
     /* clean up */

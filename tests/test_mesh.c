@@ -8,6 +8,7 @@
 #include "kx_mesh.h"
 #include "kx_mesh_load.h"
 #include "kx_test.h"
+#include "kx_base.h"
 
 #define PI 3.14159265358979323846
 
@@ -339,11 +340,11 @@ static void test_loader(void)
     kx_mesh m;
     int pid = (int)getpid();
 
-    CHECK(kx_mesh_load("/nonexistent/kx/none.obj", 1e-3, &m, err, sizeof err) == -1);
+    CHECK(kx_mesh_load("/nonexistent/kx/none.obj", 1e-3, &m, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strstr(err, "/nonexistent/kx/none.obj: cannot open") != NULL);
     CHECK(m.vert == NULL && m.ntri == 0);
 
-    CHECK(kx_mesh_load(KX_ASSET_DIR "/meshes", 1e-3, &m, err, sizeof err) == -1);
+    CHECK(kx_mesh_load(KX_ASSET_DIR "/meshes", 1e-3, &m, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strstr(err, "is a directory") != NULL);
 
     snprintf(path, sizeof path, "/tmp/kx_test_mesh_%d_garbage.obj", pid);
@@ -354,7 +355,7 @@ static void test_loader(void)
         junk[i] = (char)(s >> 16);
     }
     CHECK(write_file(path, junk, sizeof junk) == 0);
-    CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == -1);
+    CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == KX_BAD_INPUT);
     printf("garbage .obj: %s\n", err);
     CHECK(strstr(err, path) == err);
     CHECK(strstr(err, "not a mesh") != NULL || strstr(err, "no faces") != NULL);
@@ -362,7 +363,7 @@ static void test_loader(void)
 
     snprintf(path, sizeof path, "/tmp/kx_test_mesh_%d_garbage.bin", pid);
     CHECK(write_file(path, junk, sizeof junk) == 0);
-    CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == -1);
+    CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == KX_BAD_INPUT);
     printf("garbage .bin: %s\n", err);
     CHECK(strstr(err, "not a supported mesh file (expected .obj or .stl)") != NULL);
     remove(path);
@@ -370,7 +371,7 @@ static void test_loader(void)
     /* a garbage .stl reaches assimp and is refused by it */
     snprintf(path, sizeof path, "/tmp/kx_test_mesh_%d_garbage.stl", pid);
     CHECK(write_file(path, junk, sizeof junk) == 0);
-    CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == -1);
+    CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == KX_BAD_INPUT);
     printf("garbage .stl: %s\n", err);
     CHECK(strstr(err, path) == err);
     remove(path);
@@ -379,7 +380,7 @@ static void test_loader(void)
     snprintf(path, sizeof path, "/tmp/kx_test_mesh_%d_lines.obj", pid);
     const char *lines = "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nl 2 3\n";
     CHECK(write_file(path, lines, strlen(lines)) == 0);
-    CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == -1);
+    CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == KX_BAD_INPUT);
     printf("lines: %s\n", err);
     CHECK(strstr(err, path) == err);
     remove(path);
@@ -390,7 +391,7 @@ static void test_loader(void)
         "v 0 0 0\nv 20 0 0\nv 0 30 0\nv 20 30 0\nv 0 0 40\nv 20 0 40\nv 0 30 40\nv 20 30 40\n"
         "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\n";
     CHECK(write_file(path, open_cube, strlen(open_cube)) == 0);
-    CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == -1);
+    CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == KX_BAD_INPUT);
     printf("open: %s\n", err);
     CHECK(strstr(err, path) == err);
     CHECK(strstr(err, ": mesh is not closed: edge ") != NULL);
@@ -421,10 +422,10 @@ static void test_loader(void)
         "v 0 0 0\nv 20 0 0\nv 0 30 0\nv 20 30 0\nv 0 0 40\nv 20 0 40\nv 0 30 40\nv 20 30 40\n"
         "f 2 4 3 1\nf 7 8 6 5\nf 5 6 2 1\nf 4 8 7 3\nf 3 7 5 1\nf 6 8 4 2\n";
     CHECK(write_file(path, cube_rev, strlen(cube_rev)) == 0);
-    CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == -1);
+    CHECK(kx_mesh_load(path, 1e-3, &m, err, sizeof err) == KX_BAD_INPUT);
     printf("inside out: %s\n", err);
     CHECK(strstr(err, path) == err && strstr(err, "volume") != NULL);
-    CHECK(kx_mesh_load(path, -1.0, &m, err, sizeof err) == -1);
+    CHECK(kx_mesh_load(path, -1.0, &m, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strstr(err, "scale") != NULL);
     remove(path);
 }

@@ -19,6 +19,7 @@
 #include "kx_mesh_cache.h"
 #include "kx_mesh_load.h"
 #include "kx_test.h"
+#include "kx_base.h"
 
 static char tmpdir[256];
 
@@ -169,7 +170,7 @@ static void test_no_stale_hit(void)
     snprintf(bin, sizeof bin, "%s/cube.bin", tmpdir);
     CHECK(write_file(bin, text, (size_t)n) == 0);
     int how = -1;
-    CHECK(kx_mesh_load_cached(bin, 1e-3, &m, &how, err, sizeof err) == -1);
+    CHECK(kx_mesh_load_cached(bin, 1e-3, &m, &how, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strstr(err, "not a supported mesh file") != NULL);
     CHECK(m.vert == NULL);
     /* An open mesh: the same message as kx_mesh_load, and nothing stored. */
@@ -183,16 +184,16 @@ static void test_no_stale_hit(void)
         "v 0 0 0\nv 20 0 0\nv 0 30 0\nv 20 30 0\nv 0 0 40\nv 20 0 40\nv 0 30 40\nv 20 30 40\n"
         "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\n";
     CHECK(write_file(open_path, open_cube, strlen(open_cube)) == 0);
-    CHECK(kx_mesh_load(open_path, 1e-3, &m, msg_direct, sizeof msg_direct) == -1);
-    CHECK(kx_mesh_load_cached(open_path, 1e-3, &m, &how, err, sizeof err) == -1);
+    CHECK(kx_mesh_load(open_path, 1e-3, &m, msg_direct, sizeof msg_direct) == KX_BAD_INPUT);
+    CHECK(kx_mesh_load_cached(open_path, 1e-3, &m, &how, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strcmp(err, msg_direct) == 0);
     CHECK(strstr(err, "mesh is not closed") != NULL);
     count_dir(cdir, &e1, &t1);
     CHECK(e1 == e0 && t1 == 0);
     /* Missing file and directory: as kx_mesh_load. */
-    CHECK(kx_mesh_load_cached("/nonexistent/kx/none.obj", 1e-3, &m, &how, err, sizeof err) == -1);
+    CHECK(kx_mesh_load_cached("/nonexistent/kx/none.obj", 1e-3, &m, &how, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strstr(err, "/nonexistent/kx/none.obj: cannot open") != NULL);
-    CHECK(kx_mesh_load_cached(tmpdir, 1e-3, &m, &how, err, sizeof err) == -1);
+    CHECK(kx_mesh_load_cached(tmpdir, 1e-3, &m, &how, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strstr(err, "is a directory") != NULL);
     remove(path);
     remove(bin);

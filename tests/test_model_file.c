@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_model_file.h"
 
 #define ASSET KX_ASSET_DIR "/kneexo-model.yaml"
@@ -98,7 +99,7 @@ static void refuse_variant(const char *from, const char *to, int col_shift,
     }
     rc = kx_model_file_load(path, &spec, err, sizeof err);
     snprintf(want, sizeof want, "%s:%d:%d: %s", path, line, col, needle);
-    if (rc != -1 || strcmp(err, want) != 0) {
+    if (rc != KX_BAD_INPUT || strcmp(err, want) != 0) {
         kx_test_failures++;
         fprintf(stderr, "%s:%d: variant '%s' -> '%s':\n  got  '%s' (rc %d)\n  want '%s'\n",
                 __FILE__, srcline, from, to, err, rc, want);
@@ -378,7 +379,7 @@ static void test_missing(void)
             line++;
     snprintf(path, sizeof path, "/tmp/kx_test_model_%ld_%d.yaml", (long)getpid(), tmpcount++);
     CHECK(write_file(path, text) == 0);
-    CHECK(kx_model_file_load(path, &s, err, sizeof err) == -1);
+    CHECK(kx_model_file_load(path, &s, err, sizeof err) == KX_BAD_INPUT);
     snprintf(want, sizeof want, "%s:%d:3: geometry: missing key 'GF_mm'", path, line);
     CHECK(strcmp(err, want) == 0);
     if (strcmp(err, want) != 0)
@@ -401,7 +402,7 @@ static void test_missing(void)
             line++;
     snprintf(path, sizeof path, "/tmp/kx_test_model_%ld_%d.yaml", (long)getpid(), tmpcount++);
     CHECK(write_file(path, text) == 0);
-    CHECK(kx_model_file_load(path, &s, err, sizeof err) == -1);
+    CHECK(kx_model_file_load(path, &s, err, sizeof err) == KX_BAD_INPUT);
     snprintf(want, sizeof want, "%s:%d:3: elements: expected 8 items, got 7", path, line);
     CHECK(strcmp(err, want) == 0);
     if (strcmp(err, want) != 0)
@@ -411,12 +412,12 @@ static void test_missing(void)
 
     /* a missing file, an empty file */
     snprintf(path, sizeof path, "/tmp/kx_test_model_%ld_missing.yaml", (long)getpid());
-    CHECK(kx_model_file_load(path, &s, err, sizeof err) == -1);
+    CHECK(kx_model_file_load(path, &s, err, sizeof err) == KX_BAD_INPUT);
     snprintf(want, sizeof want, "%s: cannot open: No such file or directory", path);
     CHECK(strcmp(err, want) == 0);
     snprintf(path, sizeof path, "/tmp/kx_test_model_%ld_%d.yaml", (long)getpid(), tmpcount++);
     CHECK(write_file(path, "# nothing\n") == 0);
-    CHECK(kx_model_file_load(path, &s, err, sizeof err) == -1);
+    CHECK(kx_model_file_load(path, &s, err, sizeof err) == KX_BAD_INPUT);
     snprintf(want, sizeof want, "%s:2:1: empty document (expected a mapping)", path);
     CHECK(strcmp(err, want) == 0);
     unlink(path);

@@ -3,6 +3,7 @@
 ** knee torque against virtual work and the power balance; a fixed hip's
 ** gravity against virtual work; the script keys and their refusals. */
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_gait_csv.h"
 #include "kx_patient.h"
 #include "kx_ref.h"
@@ -373,7 +374,7 @@ static void refuse(int line, const char *yaml, const char *loc, const char *what
     int rc = load(buf, &s);
     snprintf(pre, sizeof pre, "t.yaml:%d:%d: ", ln + 1, col);
     kx_test_checks++;
-    if (rc != -1 || strncmp(err, pre, strlen(pre)) != 0 || !strstr(err, what)) {
+    if (rc != KX_BAD_INPUT || strncmp(err, pre, strlen(pre)) != 0 || !strstr(err, what)) {
         kx_test_failures++;
         fprintf(stderr, "%s:%d: expected refusal '%s...%s', got rc %d: %s\n", __FILE__, line,
                 pre, what, rc, rc ? err : "(accepted)");

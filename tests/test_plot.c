@@ -10,6 +10,7 @@
 ** test needs no link flag beyond kxapp. */
 #define _POSIX_C_SOURCE 200809L
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_cmd.h"
 #include "kx_plot.h"
 #include "kx_runread.h"
@@ -113,10 +114,9 @@ static void check_run(const char *run_dir, const char *out, int stopped, int lim
     if (rc != 0) { fprintf(stderr, "%s\n", err); return; }
     kx_plot_opts o = { 1000, 640, 0, 0, NULL, NULL };
     kx_plot_result r;
-    int why = -1;
-    rc = kx_plot_write(&d, out, &o, &r, &why, err, sizeof err);
+    rc = kx_plot_write(&d, out, &o, &r, err, sizeof err);
     if (rc != 0) fprintf(stderr, "kx_plot_write: %s\n", err);
-    CHECK(rc == 0 && why == 0);
+    CHECK(rc == KX_OK);
     int nfig;
     const char *const *figs = kx_plot_figures(&nfig);
     CHECK(nfig == 5);
@@ -209,11 +209,10 @@ int main(void)
     char err[4096];
     CHECK(kx_runread_load(demo, &d, err, sizeof err) == 0);
     kx_plot_result r;
-    int why;
     /* decimation: at most max_points a trace */
     kx_plot_opts o = { 600, 400, KX_PLOT_PNG, 500, NULL, NULL };
     snprintf(out, sizeof out, "%s/small", tmp);
-    CHECK(kx_plot_write(&d, out, &o, &r, &why, err, sizeof err) == 0);
+    CHECK(kx_plot_write(&d, out, &o, &r, err, sizeof err) == 0);
     CHECK(r.nfiles == 6);                       /* five figures and cycles */
     CHECK(r.points_per_trace <= 500 && r.points_per_trace > 250);
     img im = { 0, 0, NULL };
@@ -225,21 +224,21 @@ int main(void)
     /* failures */
     o.gnuplot = "/nonexistent/gnuplot";
     snprintf(out, sizeof out, "%s/fail", tmp);
-    CHECK(kx_plot_write(&d, out, &o, &r, &why, err, sizeof err) == -1);
-    CHECK(why == KX_PLOT_FAIL_GNUPLOT && strstr(err, "/nonexistent/gnuplot"));
+    CHECK(kx_plot_write(&d, out, &o, &r, err, sizeof err) == KX_INTERNAL);
+    CHECK(strstr(err, "/nonexistent/gnuplot"));
     o.gnuplot = "false";
-    CHECK(kx_plot_write(&d, out, &o, &r, &why, err, sizeof err) == -1);
-    CHECK(why == KX_PLOT_FAIL_GNUPLOT && strstr(err, "exit 1"));
+    CHECK(kx_plot_write(&d, out, &o, &r, err, sizeof err) == KX_INTERNAL);
+    CHECK(strstr(err, "exit 1"));
     o.gnuplot = NULL;
-    CHECK(kx_plot_write(&d, "/dev/full/plots", &o, &r, &why, err, sizeof err) == -1);
-    CHECK(why == KX_PLOT_FAIL_IO && strstr(err, "/dev/full"));
+    CHECK(kx_plot_write(&d, "/dev/full/plots", &o, &r, err, sizeof err) == KX_IO);
+    CHECK(strstr(err, "/dev/full"));
     /* a missing column: refused as bad data, naming it */
     int c = kx_runread_col(&d, "ref_b_fy_N");
     CHECK(c >= 0);
     if (c >= 0) {
         d.col_name[c][0] = 'X';
-        CHECK(kx_plot_write(&d, out, &o, &r, &why, err, sizeof err) == -1);
-        CHECK(why == KX_PLOT_FAIL_DATA && strstr(err, "ref_b_fy_N"));
+        CHECK(kx_plot_write(&d, out, &o, &r, err, sizeof err) == KX_BAD_INPUT);
+        CHECK(strstr(err, "ref_b_fy_N"));
     }
     kx_runread_free(&d);
 

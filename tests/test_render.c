@@ -19,6 +19,7 @@
 */
 #define _POSIX_C_SOURCE 200809L
 #include "kx_test.h"
+#include "kx_base.h"
 
 #include "kx_hud.h"
 #include "kx_kin.h"
@@ -277,7 +278,7 @@ int main(void)
     CHECK(back && bw == W && bh == H && memcmp(back, frame, nb) == 0);
     free(back);
     remove(path);
-    CHECK(kx_png_write("/nonexistent/dir/f.png", frame, W, H, err, sizeof err) == -1);
+    CHECK(kx_png_write("/nonexistent/dir/f.png", frame, W, H, err, sizeof err) == KX_IO);
 
     /* --- a short video, read back --- */
     snprintf(path, sizeof path, "%s/v.mp4", dir);

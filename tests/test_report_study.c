@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_report_study.h"
 #include "kx_studydb.h"
 
@@ -89,8 +90,7 @@ int main(void)
         "  - {key: session, values: [walk, walk, 'run fast', walk]}\n";
     CHECK(kx_study_load_buffer(y, strlen(y), "dir/s.yaml", &st, err, sizeof err) == 0);
     kx_studydb *db;
-    int io = 0;
-    CHECK(kx_studydb_open(dir, &st, &db, &io, err, sizeof err) == 0);
+    CHECK(kx_studydb_open(dir, &st, &db, err, sizeof err) == 0);
     variant(dir, 1, run_ok, 0, NULL);
     variant(dir, 2, run_stop, 3, NULL);
     variant(dir, 3, NULL, 2, "kneexo run: --set session=run fast: phases[0].ramp_s: too long\n");
@@ -103,7 +103,7 @@ int main(void)
     kx_study_free(&st);
 
     /* read back */
-    CHECK(kx_studydb_open_dir(dir, 0, &db, &io, err, sizeof err) == 0);
+    CHECK(kx_studydb_open_dir(dir, 0, &db, err, sizeof err) == 0);
     kx_studydb_table t;
     CHECK(kx_studydb_read(db, &t, err, sizeof err) == 0);
     kx_studydb_close(db);
@@ -135,8 +135,7 @@ int main(void)
     put(p, "<html></html>");
     snprintf(out, sizeof out, "%s/report.html", dir);
     kx_report_stats rs;
-    int why = 0;
-    CHECK(kx_report_study(dir, out, &rs, &why, err, sizeof err) == 0);
+    CHECK(kx_report_study(dir, out, &rs, err, sizeof err) == 0);
     CHECK(rs.runs == 4 && rs.bytes > 1000);
     char *h = slurp(out);
     CHECK(h != NULL);
@@ -163,10 +162,10 @@ int main(void)
     /* refusals: no study, an empty database, an output that cannot be written */
     char none[1200];
     snprintf(none, sizeof none, "%s/v000004", dir);
-    CHECK(kx_report_study(none, out, &rs, &why, err, sizeof err) != 0 && why == KX_REPORT_FAIL_DATA);
+    CHECK(kx_report_study(none, out, &rs, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strstr(err, "no study here") != NULL);
     snprintf(out, sizeof out, "%s/nodir/r.html", dir);
-    CHECK(kx_report_study(dir, out, &rs, &why, err, sizeof err) != 0 && why == KX_REPORT_FAIL_IO);
+    CHECK(kx_report_study(dir, out, &rs, err, sizeof err) == KX_IO);
 
     char cmd[1300];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_script.h"
 #include "kx_script_check.h"
 #include "kx_gait_csv.h"
@@ -63,7 +64,7 @@ static void refuse_str(int line, const char *yaml, const char *loc, const char *
     int rc = load_str(yaml, &s);
     snprintf(pre, sizeof pre, "t.yaml:%s: ", loc);
     kx_test_checks++;
-    if (rc != -1 || strncmp(err, pre, strlen(pre)) != 0 || !strstr(err, what) ||
+    if (rc != KX_BAD_INPUT || strncmp(err, pre, strlen(pre)) != 0 || !strstr(err, what) ||
         s.phases != NULL || s.text != NULL) {
         kx_test_failures++;
         fprintf(stderr, "%s:%d: expected refusal '%s...%s', got rc %d: %s\n", __FILE__, line,
@@ -380,7 +381,7 @@ static void test_corpus(void)
         snprintf(pre, sizeof pre, "%s:%s", path, line + 10);   /* "path:L:C:" */
         int rc = kx_script_load(path, &spec, &s, err, sizeof err);
         kx_test_checks++;
-        if (rc != -1 || strncmp(err, pre, strlen(pre)) != 0 || !strstr(err, txt) ||
+        if (rc != KX_BAD_INPUT || strncmp(err, pre, strlen(pre)) != 0 || !strstr(err, txt) ||
             s.phases || s.text) {
             kx_test_failures++;
             fprintf(stderr, "%s: expected '%s ...%s', got rc %d: %s\n", path, pre, txt, rc,
@@ -401,10 +402,10 @@ static void test_refusals(void)
     char buf[1024];
 
     /* Missing file, directory, binary garbage: refused with the file's name. */
-    CHECK(kx_script_load(SCRIPTS "/no_such_script.yaml", &spec, &s, err, sizeof err) == -1);
+    CHECK(kx_script_load(SCRIPTS "/no_such_script.yaml", &spec, &s, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strstr(err, SCRIPTS "/no_such_script.yaml: cannot open") == err);
     CHECK(strstr(err, "No such file") != NULL);
-    CHECK(kx_script_load(SCRIPTS, &spec, &s, err, sizeof err) == -1);
+    CHECK(kx_script_load(SCRIPTS, &spec, &s, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strstr(err, SCRIPTS ": is a directory") == err);
     {
         char path[] = "/tmp/kx_test_script_XXXXXX";
@@ -418,13 +419,13 @@ static void test_refusals(void)
         junk[7] = 0;
         CHECK(fd >= 0 && write(fd, junk, sizeof junk) == (ssize_t)sizeof junk);
         close(fd);
-        CHECK(kx_script_load(path, &spec, &s, err, sizeof err) == -1);
+        CHECK(kx_script_load(path, &spec, &s, err, sizeof err) == KX_BAD_INPUT);
         CHECK(strncmp(err, path, strlen(path)) == 0);
         printf("binary garbage: %s\n", err);
         /* A NUL inside otherwise valid text, located. */
         static const char nul[] = "session: x\nphases:\n  - {cycles: 1,\0 cycle_s: 2}\n";
         CHECK(kx_script_load_buffer(nul, sizeof nul - 1, "t.yaml", &spec, &s, err,
-                                    sizeof err) == -1);
+                                    sizeof err) == KX_BAD_INPUT);
         CHECK(strncmp(err, "t.yaml:3:", 9) == 0);
         unlink(path);
     }

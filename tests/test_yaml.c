@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_yaml.h"
 
 static char err[2048];
@@ -33,7 +34,7 @@ static void refuse_n(const char *src, size_t len, const char *prefix, const char
     kx_yaml_doc doc;
     int rc = kx_yaml_load_buffer(src, len, "t.yaml", &doc, err, sizeof err);
     kx_test_checks++;
-    if (rc != -1 || !msg_is(prefix, needle)) {
+    if (rc != KX_BAD_INPUT || !msg_is(prefix, needle)) {
         kx_test_failures++;
         fprintf(stderr, "%s:%d: refusal check failed (rc %d)\n", __FILE__, line, rc);
     }
@@ -149,19 +150,19 @@ static void test_syntax_and_structure(void)
 
     /* empty documents where a mapping is expected */
     CHECK(load("", &doc, NULL) == 0 && doc.root == NULL);
-    CHECK(kx_yaml_doc_mapping(&doc, &root, err, sizeof err) == -1 && root == NULL);
+    CHECK(kx_yaml_doc_mapping(&doc, &root, err, sizeof err) == KX_BAD_INPUT && root == NULL);
     CHECK(msg_is("t.yaml:1:1: ", "empty document (expected a mapping)"));
     kx_yaml_free(&doc);
     CHECK(load("# nothing here\n", &doc, NULL) == 0 && doc.root == NULL);
-    CHECK(kx_yaml_doc_mapping(&doc, &root, err, sizeof err) == -1);
+    CHECK(kx_yaml_doc_mapping(&doc, &root, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:2:1: ", "empty document"));
     kx_yaml_free(&doc);
     CHECK(load("---\n", &doc, NULL) == 0);
-    CHECK(kx_yaml_doc_mapping(&doc, &root, err, sizeof err) == -1);
+    CHECK(kx_yaml_doc_mapping(&doc, &root, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:2:1: ", "expected a mapping at the top level, got an empty value"));
     kx_yaml_free(&doc);
     CHECK(load("\n\n  - 1\n", &doc, NULL) == 0);
-    CHECK(kx_yaml_doc_mapping(&doc, &root, err, sizeof err) == -1);
+    CHECK(kx_yaml_doc_mapping(&doc, &root, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:3:3: ", "expected a mapping at the top level, got a sequence"));
     kx_yaml_free(&doc);
 
@@ -180,7 +181,7 @@ static void test_files(void)
     int fd;
 
     snprintf(want, sizeof want, "/tmp/kx_test_yaml_missing_%ld.yaml", (long)getpid());
-    CHECK(kx_yaml_load_file(want, &doc, err, sizeof err) == -1);
+    CHECK(kx_yaml_load_file(want, &doc, err, sizeof err) == KX_BAD_INPUT);
     {
         char w2[600];
         snprintf(w2, sizeof w2, "%s: cannot open: ", want);
@@ -188,7 +189,7 @@ static void test_files(void)
     }
     CHECK(doc.root == NULL);
 
-    CHECK(kx_yaml_load_file("/tmp", &doc, err, sizeof err) == -1);
+    CHECK(kx_yaml_load_file("/tmp", &doc, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("/tmp: ", "is a directory"));
 
     /* a file with content and a syntax error: the path is the file name */
@@ -196,7 +197,7 @@ static void test_files(void)
     CHECK(name != NULL);
     if (name) {
         snprintf(want, sizeof want, "%s:3:1: syntax error: ", name);
-        CHECK(kx_yaml_load_file(name, &doc, err, sizeof err) == -1);
+        CHECK(kx_yaml_load_file(name, &doc, err, sizeof err) == KX_BAD_INPUT);
         CHECK(msg_is(want, NULL));
         unlink(name);
     }
@@ -229,12 +230,12 @@ static void test_files(void)
         if (fd >= 0)
             close(fd);
         snprintf(want, sizeof want, "%s: file too large", name);
-        CHECK(kx_yaml_load_file(name, &doc, err, sizeof err) == -1);
+        CHECK(kx_yaml_load_file(name, &doc, err, sizeof err) == KX_BAD_INPUT);
         CHECK(msg_is(want, NULL));
         unlink(name);
     }
     big[n] = '\n';
-    CHECK(kx_yaml_load_buffer(big, n + 1, "big.yaml", &doc, err, sizeof err) == -1);
+    CHECK(kx_yaml_load_buffer(big, n + 1, "big.yaml", &doc, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("big.yaml: input too large", NULL));
     free(big);
 }
@@ -322,7 +323,7 @@ static void test_numbers(void)
         }
         v = -99;
         kx_test_checks++;
-        if (kx_yaml_get_number(root, "x", -1e300, 1e300, 0, 0, &v, err, sizeof err) != -1 ||
+        if (kx_yaml_get_number(root, "x", -1e300, 1e300, 0, 0, &v, err, sizeof err) != KX_BAD_INPUT ||
             v != -99 || strncmp(err, "t.yaml:1:4: x: ", 15) != 0) {
             kx_test_failures++;
             fprintf(stderr, "number '%s' not refused properly: %s\n", bad[i], err);
@@ -348,11 +349,11 @@ static void test_numbers(void)
     }
 
     CHECK(load("q: \"1.5\"\ns: '2'\nb: |\n  3\np: 1.5\ne:\nbig: 1e400\n", &doc, &root) == 0);
-    CHECK(kx_yaml_get_number(root, "q", 0, 10, 0, 0, &v, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_number(root, "q", 0, 10, 0, 0, &v, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:1:4: q: ", "expected a number in [0, 10], got the quoted string \"1.5\""));
-    CHECK(kx_yaml_get_number(root, "s", 0, 10, 0, 0, &v, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_number(root, "s", 0, 10, 0, 0, &v, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:2:4: s: ", "quoted string \"2\""));
-    CHECK(kx_yaml_get_number(root, "b", 0, 10, 0, 0, &v, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_number(root, "b", 0, 10, 0, 0, &v, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:3:4: b: ", "expected a number"));
     CHECK(kx_yaml_get_number(root, "p", 0, 10, 0, 0, &v, err, sizeof err) == 0 && v == 1.5);
     {
@@ -362,13 +363,13 @@ static void test_numbers(void)
     }
     /* present but empty: an error even with a default */
     v = -1;
-    CHECK(kx_yaml_get_number(root, "e", 0, 10, 1, 5.0, &v, err, sizeof err) == -1 && v == -1);
+    CHECK(kx_yaml_get_number(root, "e", 0, 10, 1, 5.0, &v, err, sizeof err) == KX_BAD_INPUT && v == -1);
     CHECK(msg_is("t.yaml:6:3: e: ", "expected a number in [0, 10], got an empty value"));
-    CHECK(kx_yaml_get_number(root, "big", -1e300, 1e300, 0, 0, &v, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_number(root, "big", -1e300, 1e300, 0, 0, &v, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:7:6: big: ", "not finite"));
     /* absent: the default, or an error at the mapping */
     CHECK(kx_yaml_get_number(root, "zz", 0, 10, 1, 5.0, &v, err, sizeof err) == 0 && v == 5.0);
-    CHECK(kx_yaml_get_number(root, "zz", 0, 10, 0, 5.0, &v, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_number(root, "zz", 0, 10, 0, 5.0, &v, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:1:1: ", "missing key 'zz'"));
     kx_yaml_free(&doc);
 
@@ -437,7 +438,7 @@ static void test_getters(void)
 
     /* walking a sequence: the path names the item, the location the value */
     CHECK(kx_yaml_get_sequence(root, "phases", 1, 10, &phases, err, sizeof err) == 0);
-    CHECK(kx_yaml_get_sequence(root, "phases", 5, 10, &phases, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_sequence(root, "phases", 5, 10, &phases, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:2:3: phases: ", "expected 5 to 10 items, got 4"));
     CHECK(kx_yaml_get_sequence(root, "phases", 1, 10, &phases, err, sizeof err) == 0);
     for (i = 0; i < 3; i++) {
@@ -447,7 +448,7 @@ static void test_getters(void)
         if (i == 1)
             CHECK(a == 5 && b == 50);
         flag = kx_yaml_get_number(ph, "cycle_s", 0.5, 20, 0, 0, &v, err, sizeof err);
-        CHECK(flag == (i == 2 ? -1 : 0));
+        CHECK(flag == (i == 2 ? KX_BAD_INPUT : 0));
         if (i == 1)
             CHECK(v == 3);
     }
@@ -455,7 +456,7 @@ static void test_getters(void)
     /* node-level, with the caller's name or the tree's */
     ph = kx_yaml_seq_item(phases, 2);
     CHECK(kx_yaml_number(kx_yaml_map_find(ph, "cycle_s"), "p3.cycle", 0.5, 20, &v, err,
-                         sizeof err) == -1);
+                         sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:5:15: p3.cycle: ", "got 0.1"));
     CHECK(kx_yaml_number(kx_yaml_map_find(ph, "cycle_s"), NULL, 0, 20, &v, err, sizeof err) == 0
           && v == 0.1);
@@ -468,116 +469,116 @@ static void test_getters(void)
     CHECK(strcmp(kx_yaml_path(root, name, sizeof name), "") == 0);
     /* unknown keys, at the key */
     CHECK(kx_yaml_map_check_keys(kx_yaml_seq_item(phases, 3), phase_keys, NULL, err,
-                                 sizeof err) == -1);
+                                 sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:6:6: phases[3]: ",
                  "unknown key 'cyle_s': did you mean 'cycle_s'? (expected one of: cycle_s, knee_deg)"));
     CHECK(kx_yaml_map_check_keys(kx_yaml_seq_item(phases, 3), phase_keys, "phase 4", err,
-                                 sizeof err) == -1);
+                                 sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:6:6: phase 4: unknown key 'cyle_s'", NULL));
-    CHECK(kx_yaml_map_check_keys(phases, phase_keys, NULL, err, sizeof err) == -1);
+    CHECK(kx_yaml_map_check_keys(phases, phase_keys, NULL, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:2:3: phases: ", "expected a mapping, got a sequence"));
     /* semantic errors found later */
     CHECK(kx_yaml_error(kx_yaml_seq_item(phases, 1), err, sizeof err, "overlaps phase %d", 0)
-          == -1);
+          == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:3:5: phases[1]: overlaps phase 0", NULL));
 
     CHECK(kx_yaml_get_mapping(root, "m", &m, err, sizeof err) == 0);
-    CHECK(kx_yaml_get_mapping(root, "phases", &m, err, sizeof err) == -1 && m == NULL);
+    CHECK(kx_yaml_get_mapping(root, "phases", &m, err, sizeof err) == KX_BAD_INPUT && m == NULL);
     CHECK(msg_is("t.yaml:2:3: phases: expected a mapping, got a sequence", NULL));
     CHECK(kx_yaml_get_mapping(root, "m", &m, err, sizeof err) == 0);
-    CHECK(kx_yaml_get_mapping(root, "nope", &ph, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_mapping(root, "nope", &ph, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:1:1: missing key 'nope'", NULL));
-    CHECK(kx_yaml_get_number(m, "absent", 0, 1, 0, 0, &v, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_number(m, "absent", 0, 1, 0, 0, &v, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:8:3: m: missing key 'absent'", NULL));
 
     /* integers */
     CHECK(kx_yaml_get_int(m, "it", 1, 100, 0, 0, &n, err, sizeof err) == 0 && n == 50);
-    CHECK(kx_yaml_get_int(m, "it", 1, 10, 0, 0, &n, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_int(m, "it", 1, 10, 0, 0, &n, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:8:7: m.it: ", "expected an integer in [1, 10], got 50"));
-    CHECK(kx_yaml_get_int(m, "frac", 1, 100, 0, 0, &n, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_int(m, "frac", 1, 100, 0, 0, &n, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:9:9: m.frac: ", "got 1.5"));
-    CHECK(kx_yaml_get_int(m, "huge", 0, 2147483647L, 0, 0, &n, err, sizeof err) == -1);
-    CHECK(kx_yaml_get_int(m, "lead", 0, 100, 0, 0, &n, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_int(m, "huge", 0, 2147483647L, 0, 0, &n, err, sizeof err) == KX_BAD_INPUT);
+    CHECK(kx_yaml_get_int(m, "lead", 0, 100, 0, 0, &n, err, sizeof err) == KX_BAD_INPUT);
     CHECK(kx_yaml_get_int(m, "absent", 0, 100, 1, 7, &n, err, sizeof err) == 0 && n == 7);
-    CHECK(kx_yaml_get_int(m, "qt", 0, 100, 0, 0, &n, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_int(m, "qt", 0, 100, 0, 0, &n, err, sizeof err) == KX_BAD_INPUT);
 
     /* booleans: true/false only */
     CHECK(kx_yaml_get_bool(m, "t", 0, 0, &flag, err, sizeof err) == 0 && flag == 1);
     CHECK(kx_yaml_get_bool(m, "f", 0, 1, &flag, err, sizeof err) == 0 && flag == 0);
-    CHECK(kx_yaml_get_bool(m, "y", 0, 0, &flag, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_bool(m, "y", 0, 0, &flag, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:14:6: m.y: ", "expected true or false, got yes"));
-    CHECK(kx_yaml_get_bool(m, "T", 0, 0, &flag, err, sizeof err) == -1);
-    CHECK(kx_yaml_get_bool(m, "qt", 0, 0, &flag, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_bool(m, "T", 0, 0, &flag, err, sizeof err) == KX_BAD_INPUT);
+    CHECK(kx_yaml_get_bool(m, "qt", 0, 0, &flag, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:16:7: m.qt: ", "got the quoted string \"true\""));
-    CHECK(kx_yaml_get_bool(m, "one", 0, 0, &flag, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_bool(m, "one", 0, 0, &flag, err, sizeof err) == KX_BAD_INPUT);
     CHECK(kx_yaml_get_bool(m, "absent", 1, 1, &flag, err, sizeof err) == 0 && flag == 1);
 
     /* strings */
     CHECK(kx_yaml_get_string(m, "name", 15, NULL, s, sizeof s, err, sizeof err) == 0 &&
           strcmp(s, "rod.obj") == 0);
-    CHECK(kx_yaml_get_string(m, "long", 15, NULL, s, sizeof s, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_string(m, "long", 15, NULL, s, sizeof s, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:19:9: m.long: ", "string too long (17 bytes, at most 15)"));
-    CHECK(kx_yaml_get_string(m, "tab", 15, NULL, s, sizeof s, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_string(m, "tab", 15, NULL, s, sizeof s, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:20:8: m.tab: ", "control character"));
     CHECK(strstr(err, "a\\x09b") != NULL);
-    CHECK(kx_yaml_get_string(m, "c1", 15, NULL, s, sizeof s, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_string(m, "c1", 15, NULL, s, sizeof s, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:21:7: m.c1: ", "control character"));
-    CHECK(kx_yaml_get_string(m, "del", 15, NULL, s, sizeof s, err, sizeof err) == -1);
-    CHECK(kx_yaml_get_string(m, "nul", 15, NULL, s, sizeof s, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_string(m, "del", 15, NULL, s, sizeof s, err, sizeof err) == KX_BAD_INPUT);
+    CHECK(kx_yaml_get_string(m, "nul", 15, NULL, s, sizeof s, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:23:8: m.nul: ", "control character in string (byte 1)"));
-    CHECK(kx_yaml_get_string(m, "none", 15, NULL, s, sizeof s, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_string(m, "none", 15, NULL, s, sizeof s, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:24:9: m.none: ", "expected a string, got null"));
-    CHECK(kx_yaml_get_string(m, "nul2", 15, NULL, s, sizeof s, err, sizeof err) == -1);
-    CHECK(kx_yaml_get_string(m, "empty", 15, NULL, s, sizeof s, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_string(m, "nul2", 15, NULL, s, sizeof s, err, sizeof err) == KX_BAD_INPUT);
+    CHECK(kx_yaml_get_string(m, "empty", 15, NULL, s, sizeof s, err, sizeof err) == KX_BAD_INPUT);
     CHECK(strstr(err, "expected a string that is not empty") != NULL);
     CHECK(kx_yaml_get_string(m, "utf", 15, NULL, s, sizeof s, err, sizeof err) == 0 &&
           strcmp(s, "h\xc3\xa9") == 0);
-    CHECK(kx_yaml_get_string(m, "seq", 15, NULL, s, sizeof s, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_string(m, "seq", 15, NULL, s, sizeof s, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:28:8: m.seq: ", "expected a string, got a sequence"));
     CHECK(kx_yaml_get_string(m, "absent", 15, "dflt", s, sizeof s, err, sizeof err) == 0 &&
           strcmp(s, "dflt") == 0);
-    CHECK(kx_yaml_get_string(m, "absent", 15, NULL, s, sizeof s, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_string(m, "absent", 15, NULL, s, sizeof s, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:8:3: m: missing key 'absent'", NULL));
 
     /* ranges [lo, hi] */
     CHECK(kx_yaml_get_range(m, "r", 0, 10, &a, &b, err, sizeof err) == 0 && a == 1 && b == 2);
-    CHECK(kx_yaml_get_range(m, "rr", 0, 10, &a, &b, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_range(m, "rr", 0, 10, &a, &b, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:30:7: m.rr: ", "expected [low, high] with low < high, got [2, 1]"));
-    CHECK(kx_yaml_get_range(m, "req", 0, 10, &a, &b, err, sizeof err) == -1);
-    CHECK(kx_yaml_get_range(m, "r1", 0, 10, &a, &b, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_range(m, "req", 0, 10, &a, &b, err, sizeof err) == KX_BAD_INPUT);
+    CHECK(kx_yaml_get_range(m, "r1", 0, 10, &a, &b, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:32:7: m.r1: ", "got a sequence of 1 items"));
-    CHECK(kx_yaml_get_range(m, "r3", 0, 200, &a, &b, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_range(m, "r3", 0, 200, &a, &b, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:33:11: m.r3[1]: ", "expected a number in [0, 200], got 300"));
-    CHECK(kx_yaml_get_range(m, "rq", 0, 200, &a, &b, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_range(m, "rq", 0, 200, &a, &b, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:34:11: m.rq[1]: ", "quoted string"));
-    CHECK(kx_yaml_get_range(m, "it", 0, 200, &a, &b, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_range(m, "it", 0, 200, &a, &b, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:8:7: m.it: ", "expected [low, high]"));
     /* vectors */
     CHECK(kx_yaml_get_vector(m, "v3", 3, 0, 5, vec, err, sizeof err) == 0 && vec[2] == 3);
-    CHECK(kx_yaml_get_vector(m, "v3", 2, 0, 5, vec, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_vector(m, "v3", 2, 0, 5, vec, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:35:7: m.v3: ", "expected a sequence of 2 numbers, got a sequence of 3"));
-    CHECK(kx_yaml_get_vector(m, "v3", 3, 0, 2.5, vec, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_vector(m, "v3", 3, 0, 2.5, vec, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:35:14: m.v3[2]: ", "expected a number in [0, 2.5], got 3"));
 
     /* open and closed bounds */
     CHECK(kx_yaml_get_number(m, "lim", 0, 2000, 0, 0, &v, err, sizeof err) == 0 && v == 2000);
     CHECK(kx_yaml_get_number_b(m, "lim", 0, 2000, KX_YAML_OPEN, 0, 0, &v, err, sizeof err)
-          == -1);
+          == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:36:8: m.lim: ", "expected a number in (0, 2000), got 2000"));
     CHECK(kx_yaml_get_number_b(m, "lim", 0, 2000, KX_YAML_LO_OPEN, 0, 0, &v, err, sizeof err)
           == 0);
     CHECK(kx_yaml_get_number_b(m, "zero", 0, 2000, KX_YAML_LO_OPEN, 0, 0, &v, err, sizeof err)
-          == -1);
+          == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:37:9: m.zero: ", "expected a number in (0, 2000], got 0"));
     CHECK(kx_yaml_get_number_b(m, "zero", 0, 2000, KX_YAML_HI_OPEN, 0, 0, &v, err, sizeof err)
           == 0);
-    CHECK(kx_yaml_get_number(m, "lim", 1e-5, 0.01, 0, 0, &v, err, sizeof err) == -1);
+    CHECK(kx_yaml_get_number(m, "lim", 1e-5, 0.01, 0, 0, &v, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:36:8: m.lim: ", "expected a number in [1e-05, 0.01], got 2000"));
     kx_yaml_free(&doc);
 
     /* a key with control characters is echoed escaped */
     CHECK(load("\"a\\x01b\": 1\n", &doc, &root) == 0);
-    CHECK(kx_yaml_map_check_keys(root, phase_keys, NULL, err, sizeof err) == -1);
+    CHECK(kx_yaml_map_check_keys(root, phase_keys, NULL, err, sizeof err) == KX_BAD_INPUT);
     CHECK(msg_is("t.yaml:1:1: unknown key 'a\\x01b'", NULL));
     kx_yaml_free(&doc);
 }
