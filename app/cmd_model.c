@@ -2,6 +2,7 @@
 ** kneexo model | kinematics | inverse — the foundation's commands.
 */
 #include "kx_args.h"
+#include "kx_base.h"
 #include "kx_cmd.h"
 #include "kx_script.h"
 #include "kx_gait.h"
@@ -16,7 +17,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 static cJSON *pair(double a, double b)
 {
@@ -57,16 +57,16 @@ static cJSON *model_json(const kx_model *m)
     for (size_t i = 0; i < sizeof L / sizeof L[0]; i++)
         cJSON_AddNumberToObject(len, L[i].k, r6(L[i].v * 1e3));
     cJSON *ang = cJSON_AddObjectToObject(root, "angles_deg");
-    cJSON_AddNumberToObject(ang, "alpha", r6(m->alpha / DEG));
-    cJSON_AddNumberToObject(ang, "beta", r6(g->beta / DEG));
-    cJSON_AddNumberToObject(ang, "delta", r6(g->delta / DEG));
+    cJSON_AddNumberToObject(ang, "alpha", r6(m->alpha / KX_DEG));
+    cJSON_AddNumberToObject(ang, "beta", r6(g->beta / KX_DEG));
+    cJSON_AddNumberToObject(ang, "delta", r6(g->delta / KX_DEG));
     cJSON *lim = cJSON_AddObjectToObject(root, "device_limits");
     cJSON_AddItemToObject(lim, "knee_range_deg",
-                          pair(r6(m->limits.knee_min / DEG), r6(m->limits.knee_max / DEG)));
+                          pair(r6(m->limits.knee_min / KX_DEG), r6(m->limits.knee_max / KX_DEG)));
     cJSON_AddItemToObject(lim, "stroke_mm",
                           pair(r6(m->limits.stroke_min * 1e3), r6(m->limits.stroke_max * 1e3)));
     cJSON_AddNumberToObject(lim, "max_force_N", m->limits.force_max);
-    cJSON_AddNumberToObject(lim, "max_knee_velocity_deg_s", r6(m->limits.knee_vel_max / DEG));
+    cJSON_AddNumberToObject(lim, "max_knee_velocity_deg_s", r6(m->limits.knee_vel_max / KX_DEG));
     cJSON *pat = cJSON_AddObjectToObject(root, "patient");
     cJSON_AddNumberToObject(pat, "height_m", m->patient.height);
     cJSON_AddNumberToObject(pat, "mass_kg", m->patient.mass);
@@ -176,7 +176,7 @@ int kx_cmd_kinematics(int argc, char **argv)
     int rc = load("kinematics", &pt, &m);
     if (rc) return rc;
     kx_pose p;
-    if (kx_kin_solve_knee(&m, knee * DEG, NULL, &p, err, sizeof err) != 0) {
+    if (kx_kin_solve_knee(&m, knee * KX_DEG, NULL, &p, err, sizeof err) != 0) {
         kx_model_free(&m);
         return kx_cmd_fail("kinematics", KX_EXIT_USAGE, err);
     }
@@ -188,25 +188,25 @@ int kx_cmd_kinematics(int argc, char **argv)
         cJSON_AddNumberToObject(root, "knee_deg", knee);
         cJSON_AddNumberToObject(root, "s1_mm", r6(p.q[KX_Q_S1] * 1e3));
         for (int j = 0; j < KX_NQ; j++)
-            if (qn[j]) cJSON_AddNumberToObject(root, qn[j], r6(p.q[j] / DEG));
+            if (qn[j]) cJSON_AddNumberToObject(root, qn[j], r6(p.q[j] / KX_DEG));
         cJSON *pts = cJSON_AddObjectToObject(root, "points_mm");
         for (int k = 0; k < KX_NPOINT; k++)
             cJSON_AddItemToObject(pts, kx_point_name[k],
                                   pair(r6(p.pt[k][0] * 1e3), r6(p.pt[k][1] * 1e3)));
         cJSON *tr = cJSON_AddObjectToObject(root, "transmission_deg");
         for (int k = 0; k < KX_NTR; k++)
-            cJSON_AddNumberToObject(tr, trn[k], r6(p.transmission[k] / DEG));
+            cJSON_AddNumberToObject(tr, trn[k], r6(p.transmission[k] / KX_DEG));
         rc = print_json("kinematics", root);
     } else {
         printf("knee %.3f deg  S1 %.3f mm\n", knee, p.q[KX_Q_S1] * 1e3);
         for (int j = 0; j < KX_NQ; j++)
-            if (qn[j]) printf("  %-9s %10.4f\n", qn[j], p.q[j] / DEG);
+            if (qn[j]) printf("  %-9s %10.4f\n", qn[j], p.q[j] / KX_DEG);
         for (int k = 0; k < KX_NPOINT; k++)
             printf("  %s  %9.3f %9.3f mm\n", kx_point_name[k], p.pt[k][0] * 1e3,
                    p.pt[k][1] * 1e3);
         printf("  transmission:");
         for (int k = 0; k < KX_NTR; k++)
-            printf(" %s %.2f", trn[k], p.transmission[k] / DEG);
+            printf(" %s %.2f", trn[k], p.transmission[k] / KX_DEG);
         printf(" deg\n");
         rc = kx_cmd_finish_stdout("kinematics");
     }
@@ -261,11 +261,11 @@ int kx_cmd_inverse(int argc, char **argv)
         kx_model_free(&m);
         return kx_cmd_fail("inverse", KX_EXIT_USAGE, err);
     }
-    double rlo = scaled ? lo * DEG : curve.fmin, rhi = scaled ? hi * DEG : curve.fmax;
+    double rlo = scaled ? lo * KX_DEG : curve.fmin, rhi = scaled ? hi * KX_DEG : curve.fmax;
     if (rlo < m.limits.knee_min - 1e-12 || rhi > m.limits.knee_max + 1e-12) {
         snprintf(err, sizeof err, "knee range %.2f..%.2f deg is outside the device's "
-                 "%.1f..%.1f deg", rlo / DEG, rhi / DEG, m.limits.knee_min / DEG,
-                 m.limits.knee_max / DEG);
+                 "%.1f..%.1f deg", rlo / KX_DEG, rhi / KX_DEG, m.limits.knee_min / KX_DEG,
+                 m.limits.knee_max / KX_DEG);
         kx_model_free(&m);
         return kx_cmd_fail("inverse", KX_EXIT_USAGE, err);
     }
@@ -295,7 +295,7 @@ int kx_cmd_inverse(int argc, char **argv)
         memcpy(guess, p.q, sizeof guess);
         gp = guess;
         printf("%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", t,
-               th / DEG, thd / DEG, thdd / DEG, p.q[KX_Q_S1] * 1e3,
+               th / KX_DEG, thd / KX_DEG, thdd / KX_DEG, p.q[KX_Q_S1] * 1e3,
                p.qd[KX_Q_S1] * 1e3, p.qdd[KX_Q_S1] * 1e3, o.actuator_force,
                o.actuator_power, p.pt[KX_PT_I][0] * 1e3, p.pt[KX_PT_I][1] * 1e3);
         for (int j = 0; j < KX_NJOINT; j++)
@@ -304,8 +304,8 @@ int kx_cmd_inverse(int argc, char **argv)
     }
     if (vmax > m.limits.knee_vel_max)
         fprintf(stderr, "kneexo inverse: warning: the knee velocity reaches %.1f deg/s, above "
-                "the device's limit %.1f deg/s (a run of this gait would stop)\n", vmax / DEG,
-                m.limits.knee_vel_max / DEG);
+                "the device's limit %.1f deg/s (a run of this gait would stop)\n", vmax / KX_DEG,
+                m.limits.knee_vel_max / KX_DEG);
     kx_model_free(&m);
     return kx_cmd_finish_stdout("inverse");
 }

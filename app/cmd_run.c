@@ -2,6 +2,7 @@
 ** kneexo run | validate | summary | simulate
 */
 #include "kx_args.h"
+#include "kx_base.h"
 #include "kx_bounds.h"
 #include "kx_file.h"
 #include "kx_cmd.h"
@@ -27,7 +28,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 /* The per-phase effort forecast (kx_predict): the table on `table` (NULL:
 ** none) and a warning on stderr, with the phase's FILE:LINE:COL, for every
@@ -50,7 +50,7 @@ static int forecast(const kx_session *s, FILE *table, char *err, size_t errsz)
         const kx_phase *p = &s->script.phases[i];
         if (table)
             fprintf(table, "%-20.20s %12.1f %14.1f %16.1f %12.2f\n", p->name, f[i].peak_force,
-                    f[i].peak_knee_vel / DEG, f[i].patient_force, f[i].peak_patient_torque);
+                    f[i].peak_knee_vel / KX_DEG, f[i].patient_force, f[i].peak_patient_torque);
         /* the forecast is the position servo's force; in a force mode (issue
         ** 13) the patient's torques move the knee instead */
         if (f[i].over_limit && p->ctl.mode == KX_MODE_POSITION) {
@@ -247,7 +247,7 @@ int kx_cmd_validate(int argc, char **argv)
                 if (d->regenerated & (1u << i)) printf(" %s", kx_body_name[i]);
             printf("; over the knee range: stroke %.2f-%.2f mm, least transmission angle "
                    "%.1f deg, least clearance %.2f mm\n", d->stroke_min * 1e3,
-                   d->stroke_max * 1e3, d->min_transmission / DEG, d->min_clearance * 1e3);
+                   d->stroke_max * 1e3, d->min_transmission / KX_DEG, d->min_clearance * 1e3);
         }
         print_warnings(&s.script);
         for (int i = 0; i < s.script.nphases; i++) {
@@ -256,7 +256,7 @@ int kx_cmd_validate(int argc, char **argv)
             if (v > s.script.limits.knee_vel_max)
                 fprintf(stderr, "%s: warning: phase '%s' peaks at %.0f deg/s, over the "
                         "%.0f deg/s limit: expect a safety stop\n", p->where, p->name,
-                        v / DEG, s.script.limits.knee_vel_max / DEG);
+                        v / KX_DEG, s.script.limits.knee_vel_max / KX_DEG);
         }
         if (forecast(&s, stdout, err, sizeof err) < 0) {
             print_lines("validate", err);
@@ -390,7 +390,7 @@ int kx_cmd_simulate(int argc, char **argv)
         for (int j = 0; j < KX_NVAL; j++)
             fprintf(stderr, " %s %.2e %%", kx_val_name[j], u->val_err_pct[j]);
         fprintf(stderr, "; loop %.2e mm; knee tracking %.2e deg; fallbacks %d\n",
-                u->max_loop_err * 1e3, u->max_track_err / DEG, kx_runner_fallbacks(r));
+                u->max_loop_err * 1e3, u->max_track_err / KX_DEG, kx_runner_fallbacks(r));
         if (st == KX_RUN_STOPPED) {
             double ts = 0;
             const char *cause = kx_runner_stop_cause(r, &ts);   /* fills ts first */

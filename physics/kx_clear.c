@@ -2,11 +2,11 @@
 ** kx_clear — the linkage's clearance with itself (see kx_clear.h).
 */
 #include "kx_clear.h"
+#include "kx_base.h"
 
 #include <math.h>
 #include <stdio.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 static double dot2(const double a[2], const double b[2]) { return a[0] * b[0] + a[1] * b[1]; }
 
@@ -187,7 +187,7 @@ int kx_clear_check(const kx_model *m, double knee_lo, double knee_hi, double ste
             snprintf(err, errsz, "the linkage interferes with itself: the outlines of %s and %s "
                      "overlap by %.2f mm at knee %.1f deg (2-D clearance check over the knee "
                      "range %.0f..%.0f deg)", kx_body_name[a], kx_body_name[b], -d * 1e3,
-                     th / DEG, knee_lo / DEG, knee_hi / DEG);
+                     th / KX_DEG, knee_lo / KX_DEG, knee_hi / KX_DEG);
             return -1;
         }
     }

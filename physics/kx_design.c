@@ -2,6 +2,7 @@
 ** kx_design — a device design applied to the model (see kx_design.h).
 */
 #include "kx_design.h"
+#include "kx_base.h"
 #include "kx_clear.h"
 #include "kx_kin.h"
 #include "kx_meshgen.h"
@@ -11,11 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
 #define CONT_STEP 0.25e-3        /* largest parameter change per continuation step, m */
 #define CONT_MAX 4000            /* continuation steps at most */
-#define RANGE_STEP (0.5 * DEG)   /* knee step of the range check */
+#define RANGE_STEP (0.5 * KX_DEG)   /* knee step of the range check */
 
 const char *const kx_design_key[KX_NDESIGN] = {
     "O_x_mm", "O_y_mm", "AB_mm", "BC_mm", "CD_mm", "ED_mm", "EF_mm", "GH_mm"
@@ -163,12 +162,12 @@ static int range_check(const kx_model *model, const kx_limits *lim, kx_design_re
             if (kx_kin_solve_knee(m, th, q, &p, msg, sizeof msg) != 0) {
                 if (strstr(msg, "stroke"))
                     snprintf(err, errsz, "the actuator leaves its stroke in the knee range "
-                             "[%.6g, %.6g] deg: %s", lim->knee_min / DEG, lim->knee_max / DEG,
+                             "[%.6g, %.6g] deg: %s", lim->knee_min / KX_DEG, lim->knee_max / KX_DEG,
                              msg);
                 else if (strstr(msg, "transmission"))
                     snprintf(err, errsz, "a transmission angle drops under %.0f deg in the "
-                             "knee range [%.6g, %.6g] deg: %s", KX_MIN_TRANSMISSION / DEG,
-                             lim->knee_min / DEG, lim->knee_max / DEG, msg);
+                             "knee range [%.6g, %.6g] deg: %s", KX_MIN_TRANSMISSION / KX_DEG,
+                             lim->knee_min / KX_DEG, lim->knee_max / KX_DEG, msg);
                 else
                     snprintf(err, errsz, "the linkage does not reach the knee range: %s", msg);
                 rc = -1;

@@ -3,15 +3,15 @@
 ** rule (the equations are in the header).
 */
 #include "kx_drive.h"
+#include "kx_base.h"
 
 #include <math.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
 
 double kx_drive_gain(const kx_drive_param *d)
 {
-    return 2.0 * PI * d->ratio / d->lead;
+    return 2.0 * KX_PI * d->ratio / d->lead;
 }
 
 double kx_drive_rotor_mass(const kx_drive_param *d)

@@ -4,14 +4,13 @@
 ** program that writes assets/meshes/ (the OBJ files)) is built from this file too.
 */
 #include "kx_meshgen.h"
+#include "kx_base.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
 
 void kx_meshgen_geom_shipped(kx_meshgen_geom *g)
 {
@@ -43,14 +42,14 @@ void kx_meshgen_geom_from_spec(const kx_model_spec *s, kx_meshgen_geom *g)
     g->S1_max = s->limits.stroke_max * 1e3;
     g->AB = q->AB * 1e3;
     g->BC = q->BC * 1e3;
-    g->beta = q->beta / DEG;
+    g->beta = q->beta / KX_DEG;
     g->CD = q->CD * 1e3;
     g->ED = q->ED * 1e3;
     g->EF = q->EF * 1e3;
     g->DF = q->DF * 1e3;
     g->GF = q->GF * 1e3;
     g->GH = q->GH * 1e3;
-    g->delta = q->delta / DEG;
+    g->delta = q->delta / KX_DEG;
     g->HI = q->HI * 1e3;
     g->thigh_split_y = s->thigh_split_y * 1e3;
 }
@@ -212,7 +211,7 @@ static void hull(poly *pts, poly *out)
 static void add_circle(poly *P, double cx, double cy, double r, int n)
 {
     for (int k = 0; k < n; k++)
-        poly_add(P, cx + r * cos(2.0 * PI * k / n), cy + r * sin(2.0 * PI * k / n));
+        poly_add(P, cx + r * cos(2.0 * KX_PI * k / n), cy + r * sin(2.0 * KX_PI * k / n));
 }
 
 /* The hull of circles (centres c, radii r), sampled N_OUTLINE per turn. */
@@ -248,9 +247,9 @@ static void outline_chain(const double (*c)[2], const double *r, int nc, poly *o
         double a0 = atan2(sg * min[1], sg * min[0]);
         double a1 = atan2(sg * mout[1], sg * mout[0]);
         double da = a1 - a0;
-        if (sg > 0) { while (da < 0) da += 2 * PI; while (da >= 2 * PI) da -= 2 * PI; }
-        else        { while (da > 0) da -= 2 * PI; while (da <= -2 * PI) da += 2 * PI; }
-        int k = (int)ceil(fabs(da) / (2 * PI / N_OUTLINE) - 1e-9);
+        if (sg > 0) { while (da < 0) da += 2 * KX_PI; while (da >= 2 * KX_PI) da -= 2 * KX_PI; }
+        else        { while (da > 0) da -= 2 * KX_PI; while (da <= -2 * KX_PI) da += 2 * KX_PI; }
+        int k = (int)ceil(fabs(da) / (2 * KX_PI / N_OUTLINE) - 1e-9);
         if (k < 1) k = 1;
         for (int j = 0; j <= k; j++) {
             double a = a0 + da * j / k;
@@ -269,7 +268,7 @@ static int inside_tri(const double *a, const double *b, const double *c,
 static double min_angle(const double *a, const double *b, const double *c)
 {
     const double *v[3] = { a, b, c };
-    double best = PI;
+    double best = KX_PI;
     for (int i = 0; i < 3; i++) {
         const double *p = v[i], *q = v[(i + 1) % 3], *s = v[(i + 2) % 3];
         double ux = q[0] - p[0], uy = q[1] - p[1], wx = s[0] - p[0], wy = s[1] - p[1];
@@ -349,7 +348,7 @@ static void boss(mesh *m, double cx, double cy, double r, double z0, double z1)
     P.n = 0;
     /* half a step off the outline samples, so no vertex meets a plate's */
     for (int k = 0; k < N_BOSS; k++) {
-        double a = 2.0 * PI * (k + 0.5) / N_BOSS;
+        double a = 2.0 * KX_PI * (k + 0.5) / N_BOSS;
         poly_add(&P, cx + r * cos(a), cy + r * sin(a));
     }
     extrude(m, &P, z0, z1);
@@ -376,7 +375,7 @@ static void revolve(mesh *m, const double (*pr)[2], int np, double zc)
         } else {
             ring[i] = m->nv;
             for (int k = 0; k < N_TURN; k++) {
-                double a = 2.0 * PI * k / N_TURN;
+                double a = 2.0 * KX_PI * k / N_TURN;
                 addv(m, pr[i][0], pr[i][1] * cos(a), zc + pr[i][1] * sin(a));
             }
         }
@@ -477,7 +476,7 @@ static void make_rod(mesh *m, const kx_meshgen_geom *g)
 
 static void make_rocker3(mesh *m, const kx_meshgen_geom *g)
 {
-    double b = g->beta * DEG;
+    double b = g->beta * KX_DEG;
     double c[3][2] = { { g->AB * cos(b), g->AB * sin(b) }, { 0.0, 0.0 }, { g->BC, 0.0 } };
     double r[3] = { R_EYE, R_PIVOT, R_EYE };
     eye_plate(m, c, r, 3, Z_ROCKER3);
@@ -509,7 +508,7 @@ static void make_link6(mesh *m, const kx_meshgen_geom *g)
 
 static void make_tibia(mesh *m, const kx_meshgen_geom *g)
 {
-    double d = g->delta * DEG;
+    double d = g->delta * KX_DEG;
     double c[3][2] = { { g->GH * cos(d), g->GH * sin(d) }, { 0.0, 0.0 }, { ANKLE_X, 0.0 } };
     double r[3] = { 10.0, R_PIVOT, 13.0 };
     eye_plate(m, c, r, 3, Z_TIBIA);

@@ -2,6 +2,7 @@
 ** kx_model — building the immutable mechanism model for a patient.
 */
 #include "kx_model.h"
+#include "kx_base.h"
 #include "kx_clear.h"
 #include "kx_bounds.h"
 #include "kx_kin.h"
@@ -10,7 +11,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 const char *const kx_point_name[KX_NPOINT] = {
     "O", "A", "B", "C", "D", "E", "F", "G", "H", "I"
@@ -55,11 +55,11 @@ void kx_model_spec_default(kx_model_spec *s)
     g->E[0] = -73.99e-3; g->E[1] = -385.74e-3;
     g->H[0] = 0.0;       g->H[1] = -419.87e-3;
     g->L2 = 0.200;
-    g->AB = 39.18e-3; g->BC = 63.8e-3; g->beta = 180.0 * DEG;
+    g->AB = 39.18e-3; g->BC = 63.8e-3; g->beta = 180.0 * KX_DEG;
     g->CD = 0.392;
     g->ED = 39.18e-3; g->EF = 0.060; g->DF = 0.090;
     g->GF = 75.76e-3;
-    g->GH = 0.030; g->delta = 166.2 * DEG;
+    g->GH = 0.030; g->delta = 166.2 * KX_DEG;
     g->HI = 0.250;
     s->ref_height = 1.70;
     s->femur_factor = 0.245;
@@ -68,12 +68,12 @@ void kx_model_spec_default(kx_model_spec *s)
     s->limb_com_factor = 0.606;
     s->limb_gyr_factor = 0.416;
     s->gravity = 9.81;
-    s->limits.knee_min = -5.0 * DEG;
-    s->limits.knee_max = 90.0 * DEG;
+    s->limits.knee_min = -5.0 * KX_DEG;
+    s->limits.knee_max = 90.0 * KX_DEG;
     s->limits.stroke_min = 0.010;
     s->limits.stroke_max = 0.100;
     s->limits.force_max = 2500.0;
-    s->limits.knee_vel_max = 360.0 * DEG;
+    s->limits.knee_vel_max = 360.0 * KX_DEG;
     s->solver.dt = 2.5e-3;
     s->solver.solver = KX_SOLVER_DANTZIG;
     s->solver.layout = KX_LAYOUT_CHAINS;

@@ -8,9 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
-#define RES_V0 (10.0 * DEG)      /* resistance: tanh(theta'/(10 deg/s)) */
+#define RES_V0 (10.0 * KX_DEG)      /* resistance: tanh(theta'/(10 deg/s)) */
 
 int kx_patient_active(const kx_patient_spec *p)
 {
@@ -25,7 +23,7 @@ int kx_patient_active(const kx_patient_spec *p)
 
 double kx_patient_riener(double knee, double hip, double ankle)
 {
-    double k = knee / DEG, h = hip / DEG, a = ankle / DEG;
+    double k = knee / KX_DEG, h = hip / KX_DEG, a = ankle / KX_DEG;
     return exp(1.800 - 0.0460 * a - 0.0352 * k + 0.0217 * h)
          - exp(-3.971 - 0.0004 * a + 0.0495 * k - 0.0128 * h)
          - 4.820 + exp(2.220 - 0.150 * k);
@@ -77,7 +75,7 @@ double kx_patient_leg(const kx_patient_spec *p, double theta, double theta_d,
 {
     if (!(p->limb_mass > 0)) return 0.0;
     double m = p->limb_mass;
-    double phi7 = -0.5 * PI - theta, w7 = -theta_d, dw7 = -theta_dd;
+    double phi7 = -0.5 * KX_PI - theta, w7 = -theta_d, dw7 = -theta_dd;
     double c = cos(phi7), s = sin(phi7);
     double rx = c * p->limb_com[0] - s * p->limb_com[1];
     double ry = s * p->limb_com[0] + c * p->limb_com[1];

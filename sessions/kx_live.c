@@ -22,7 +22,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 static const char live_default_yaml[] =
     "# kneexo live: the default session, an hour of walking at the paper's\n"
@@ -211,8 +210,8 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
         rc = kx_motion_change(s->motion, t, cycle, lo, hi, L->ramp_s, err, sizeof err);
         break;
     case KX_CTL_RANGE:
-        lo = c->a * DEG;
-        hi = c->b * DEG;
+        lo = c->a * KX_DEG;
+        hi = c->b * KX_DEG;
         rc = kx_motion_change(s->motion, t, cycle, lo, hi, L->ramp_s, err, sizeof err);
         break;
     case KX_CTL_PAUSE:

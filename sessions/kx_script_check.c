@@ -7,6 +7,7 @@
 ** so a long script of repeated phases costs one sweep per distinct range.
 */
 #include "kx_script_check.h"
+#include "kx_base.h"
 #include "kx_kin.h"
 #include "kx_gait_csv.h"
 
@@ -14,8 +15,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
 #define MEMO 64                 /* distinct ranges remembered as reachable */
 #define STROKE_TOL 1e-12        /* m, slack on the stroke limits (as kx_kin) */
 #define KNEE_TOL 1e-12          /* rad, slack on the knee limits */
@@ -41,7 +40,7 @@ static int phase_fail(const kx_phase *ph, double theta, const char *why, char *e
                       size_t errsz)
 {
     snprintf(err, errsz, "%s: phase '%s': knee %.2f deg is out of the mechanism's reach: %s",
-             ph->where_knee, ph->name, theta / DEG, why);
+             ph->where_knee, ph->name, theta / KX_DEG, why);
     return -1;
 }
 
@@ -86,8 +85,8 @@ int kx_script_check(kx_script *s, const kx_model *m, const kx_gait_curve *curve,
         L->knee_vel_max > M->knee_vel_max * (1 + 1e-12)) {
         snprintf(err, errsz, "%s: device limits looser than the model's (knee [%.6g, %.6g] "
                  "deg, stroke [%.6g, %.6g] mm, %.6g N, %.6g deg/s)", s->path,
-                 M->knee_min / DEG, M->knee_max / DEG, M->stroke_min * 1e3,
-                 M->stroke_max * 1e3, M->force_max, M->knee_vel_max / DEG);
+                 M->knee_min / KX_DEG, M->knee_max / KX_DEG, M->stroke_min * 1e3,
+                 M->stroke_max * 1e3, M->force_max, M->knee_vel_max / KX_DEG);
         return -1;
     }
 
@@ -101,9 +100,9 @@ int kx_script_check(kx_script *s, const kx_model *m, const kx_gait_curve *curve,
         if (ph->knee_lo < L->knee_min - KNEE_TOL || ph->knee_hi > L->knee_max + KNEE_TOL) {
             snprintf(err, errsz, "%s: phase '%s': the knee range [%.2f, %.2f] deg%s is outside "
                      "the device knee range [%.6g, %.6g] deg", ph->where_knee, ph->name,
-                     ph->knee_lo / DEG, ph->knee_hi / DEG,
+                     ph->knee_lo / KX_DEG, ph->knee_hi / KX_DEG,
                      ph->normative ? " (normative: the gait curve's own range)" : "",
-                     L->knee_min / DEG, L->knee_max / DEG);
+                     L->knee_min / KX_DEG, L->knee_max / KX_DEG);
             return -1;
         }
         for (int j = 0; j < nmemo && !seen; j++)

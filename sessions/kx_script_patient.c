@@ -3,6 +3,7 @@
 ** (see kx_script_patient.h and sessions/README.md).
 */
 #include "kx_script_patient.h"
+#include "kx_base.h"
 #include "kx_script.h"
 #include "kx_yaml.h"
 #include "kx_gait_csv.h"
@@ -13,8 +14,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
 
 
 /* Bounds (user units). */
@@ -101,7 +100,7 @@ static int parse_session(const kx_yaml_node *pn, const kx_model_spec *mspec,
             kx_yaml_get_number(x, "ankle_deg", -ANKLE_MAX, ANKLE_MAX, 1, 0.0, &ankle,
                                err, errsz))
             return -1;
-        sp->ankle = ankle * DEG;
+        sp->ankle = ankle * KX_DEG;
     }
     if ((x = kx_yaml_map_find(pn, "spasticity"))) {
         static const char *const k[] = { "gain_Nm_s_rad", "threshold_deg_s", "delay_s", NULL };
@@ -112,7 +111,7 @@ static int parse_session(const kx_yaml_node *pn, const kx_model_spec *mspec,
             kx_yaml_get_number(x, "threshold_deg_s", 0.0, THRESH_MAX, 1, 0.0, &th, err, errsz) ||
             kx_yaml_get_number(x, "delay_s", 0.0, DELAY_MAX, 1, 0.04, &sp->delay, err, errsz))
             return -1;
-        sp->threshold = th * DEG;
+        sp->threshold = th * KX_DEG;
         /* the delay is a whole number of physics steps */
         if ((d = kx_yaml_map_find(x, "delay_s")) && mspec && mspec->solver.dt > 0) {
             double k2 = sp->delay / mspec->solver.dt;
@@ -153,7 +152,7 @@ static int parse_thigh(const kx_yaml_node *root, kx_script_patient *p, char *err
     if (strcmp(motion, "fixed") != 0)
         return kx_yaml_error(kx_yaml_map_find(t, "motion"), err, errsz,
                              "expected fixed or curve, got '%s'", motion);
-    p->hip = hip * DEG;
+    p->hip = hip * KX_DEG;
     p->spec.hip = p->hip;
     p->thigh.hip_fixed = p->hip;
     return 0;
