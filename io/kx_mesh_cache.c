@@ -184,11 +184,9 @@ int kx_mesh_load_cached(const char *path, double scale, kx_mesh *out, int *how,
     if (!how) how = &dummy;
     *how = KX_MESH_CACHE_OFF;
     memset(out, 0, sizeof *out);
-    int rc = kx_mesh_file_check(path, scale, err, errsz);
-    if (rc != KX_OK) return rc;
-    char *data = NULL;
+    char *data;
     size_t len = 0;
-    rc = kx_file_read_all(path, KX_MESH_FILE_MAX, &data, &len, err, errsz);
+    int rc = kx_mesh_file_read(path, scale, &data, &len, err, errsz);
     if (rc != KX_OK) return rc;
 
     char dir[3900], key[65], file[4096];

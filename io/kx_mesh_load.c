@@ -258,7 +258,7 @@ int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
     return KX_OK;
 }
 
-int kx_mesh_file_check(const char *path, double scale, char *err, size_t errsz)
+static int file_check(const char *path, double scale, char *err, size_t errsz)
 {
     if (!(isfinite(scale) && scale > 0.0)) {
         snprintf(err, errsz, "%s: scale %g is not a positive number", path, scale);
@@ -287,15 +287,21 @@ int kx_mesh_file_check(const char *path, double scale, char *err, size_t errsz)
     return KX_OK;
 }
 
+int kx_mesh_file_read(const char *path, double scale, char **data, size_t *len,
+                      char *err, size_t errsz)
+{
+    *data = NULL;
+    int rc = file_check(path, scale, err, errsz);
+    return rc != KX_OK ? rc : kx_file_read_all(path, KX_MESH_FILE_MAX, data, len, err, errsz);
+}
+
 int kx_mesh_load(const char *path, double scale, kx_mesh *out,
                  char *err, size_t errsz)
 {
     memset(out, 0, sizeof *out);
-    int rc = kx_mesh_file_check(path, scale, err, errsz);
-    if (rc != KX_OK) return rc;
-    char *data = NULL;
+    char *data;
     size_t len = 0;
-    rc = kx_file_read_all(path, KX_MESH_FILE_MAX, &data, &len, err, errsz);
+    int rc = kx_mesh_file_read(path, scale, &data, &len, err, errsz);
     if (rc != KX_OK) return rc;
     rc = kx_mesh_load_buffer(data, len, path, scale, out, err, errsz);
     free(data);

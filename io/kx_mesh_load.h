@@ -35,12 +35,12 @@ int kx_mesh_load(const char *path, double scale, kx_mesh *out,
 int kx_mesh_load_buffer(const void *data, size_t len, const char *path,
                         double scale, kx_mesh *out, char *err, size_t errsz);
 
-/* The refusals of a mesh file before it is read, in kx_mesh_load's order
-** (shared with kx_mesh_cache): a scale that is not positive, a missing
-** file, a directory, anything but a regular file, an extension other than
-** .obj/.stl, a file over KX_MESH_FILE_MAX bytes.  KX_OK, or KX_BAD_INPUT
-** with "PATH: why".
-** The file itself is read with kx_file_read_all (kx_file.h). */
-int kx_mesh_file_check(const char *path, double scale, char *err, size_t errsz);
+/* A mesh file's bytes (kx_file_read_all, NUL-terminated; free them) after
+** the refusals of kx_mesh_load's order (shared with kx_mesh_cache): a scale
+** that is not positive, a missing file, a directory, anything but a regular
+** file, an extension other than .obj/.stl, a file over KX_MESH_FILE_MAX
+** bytes.  KX_OK, or an enum kx_status with "PATH: why" (*data NULL). */
+int kx_mesh_file_read(const char *path, double scale, char **data, size_t *len,
+                      char *err, size_t errsz);
 
 #endif

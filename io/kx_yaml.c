@@ -1211,8 +1211,7 @@ int kx_yaml_vector(const kx_yaml_node *node, const char *name, size_t n,
 /* A getter's key in map: 1 when it is absent and a default applies (map a
 ** mapping), 0 with *v its value, -1 with the message (a required key
 ** missing, map not a mapping). */
-/* 1: absent, the default applies; 0: found (*v); LOOKUP_FAILED: missing. */
-#define LOOKUP_FAILED (-1)
+/* 1: absent, the default applies; 0: found (*v); -1: missing (err). */
 static int lookup(const kx_yaml_node *map, const char *key, int have_default,
                   const kx_yaml_node **v, char *err, size_t errsz)
 {
@@ -1220,7 +1219,7 @@ static int lookup(const kx_yaml_node *map, const char *key, int have_default,
     if (have_default && map && map->kind == KX_YAML_MAPPING && !kx_yaml_map_find(map, key))
         return 1;
     *v = need(map, key, err, errsz);
-    return *v ? 0 : LOOKUP_FAILED;
+    return *v ? 0 : -1;
 }
 
 int kx_yaml_get_number_b(const kx_yaml_node *map, const char *key, double lo, double hi,
@@ -1233,8 +1232,7 @@ int kx_yaml_get_number_b(const kx_yaml_node *map, const char *key, double lo, do
         *out = def;
         return 0;
     }
-    return k == LOOKUP_FAILED ? KX_BAD_INPUT
-                              : kx_yaml_number_b(v, NULL, lo, hi, bounds, out, err, errsz);
+    return k < 0 ? KX_BAD_INPUT : kx_yaml_number_b(v, NULL, lo, hi, bounds, out, err, errsz);
 }
 
 int kx_yaml_get_number(const kx_yaml_node *map, const char *key, double lo, double hi,
@@ -1254,8 +1252,7 @@ int kx_yaml_get_int(const kx_yaml_node *map, const char *key, long lo, long hi,
         *out = def;
         return 0;
     }
-    return k == LOOKUP_FAILED ? KX_BAD_INPUT
-                              : kx_yaml_int(v, NULL, lo, hi, out, err, errsz);
+    return k < 0 ? KX_BAD_INPUT : kx_yaml_int(v, NULL, lo, hi, out, err, errsz);
 }
 
 int kx_yaml_get_bool(const kx_yaml_node *map, const char *key,
@@ -1267,8 +1264,7 @@ int kx_yaml_get_bool(const kx_yaml_node *map, const char *key,
         *out = def ? 1 : 0;
         return 0;
     }
-    return k == LOOKUP_FAILED ? KX_BAD_INPUT
-                              : kx_yaml_bool(v, NULL, out, err, errsz);
+    return k < 0 ? KX_BAD_INPUT : kx_yaml_bool(v, NULL, out, err, errsz);
 }
 
 int kx_yaml_get_string(const kx_yaml_node *map, const char *key, size_t maxlen,
@@ -1287,8 +1283,7 @@ int kx_yaml_get_string(const kx_yaml_node *map, const char *key, size_t maxlen,
         memcpy(buf, def, n + 1);
         return 0;
     }
-    return k == LOOKUP_FAILED ? KX_BAD_INPUT
-                              : kx_yaml_string(v, NULL, maxlen, buf, bufsz, err, errsz);
+    return k < 0 ? KX_BAD_INPUT : kx_yaml_string(v, NULL, maxlen, buf, bufsz, err, errsz);
 }
 
 int kx_yaml_get_range(const kx_yaml_node *map, const char *key, double lo, double hi,
