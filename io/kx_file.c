@@ -35,8 +35,7 @@ static void release(kx_file_replace *r)
     r->f = NULL;
 }
 
-/* The mode fopen(3) would give a new file: 0666 less the umask. */
-static mode_t new_file_mode(void)
+mode_t kx_file_new_mode(void)
 {
     mode_t m = umask(022);
     umask(m);
@@ -86,7 +85,7 @@ int kx_file_replace_begin(kx_file_replace *r, const char *path, char *err, size_
         errno = e;
         return KX_IO;
     }
-    if (fchmod(fd, new_file_mode()) != 0) {
+    if (fchmod(fd, kx_file_new_mode()) != 0) {
         int e = errno;
         close(fd);
         unlink(r->tmp);

@@ -20,6 +20,7 @@
 
 #include <stddef.h>
 #include <stdio.h>
+#include <sys/types.h>
 
 /* One replacement in progress: fill with kx_file_replace_begin, end with
 ** exactly one of commit or abort. */
@@ -33,6 +34,10 @@ typedef struct kx_file_replace {
 /* Creates the temporary for path.  Returns KX_OK, or KX_IO (KX_INTERNAL: out
 ** of memory) with the reason in err (errno kept: EEXIST when path is not a
 ** regular file, else the system's). */
+/* The mode fopen(3) would give a new file: 0666 less the process's umask
+** (for a temporary made by mkstemp, 0600, that becomes a user's file). */
+mode_t kx_file_new_mode(void);
+
 int kx_file_replace_begin(kx_file_replace *r, const char *path, char *err, size_t errsz);
 
 /* The temporary as a stdio stream ("wb"); NULL with err filled on failure.

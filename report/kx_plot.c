@@ -10,6 +10,7 @@
 #include "kx_cycles.h"
 #include "kx_plot.h"
 #include "kx_base.h"
+#include "kx_file.h"
 #include "kx_path.h"
 
 #include <errno.h>
@@ -735,6 +736,15 @@ static int figure_files(kx_plot_result *res, char (*tmpf)[KX_PATH_MAX], int *ntm
     if (tfd < 0) {
         snprintf(err, errsz, "%s: cannot write a temporary file there: %s", out_dir,
                  strerror(errno));
+        return 2;
+    }
+    /* gnuplot truncates it and keeps this mode: the figure a user's file
+    ** (0666 less the umask), not mkstemp's 0600 */
+    if (fchmod(tfd, kx_file_new_mode()) != 0) {
+        snprintf(err, errsz, "%s: cannot set a temporary's mode: %s", tmpf[*ntmp],
+                 strerror(errno));
+        close(tfd);
+        unlink(tmpf[*ntmp]);
         return 2;
     }
     close(tfd);

@@ -38,6 +38,12 @@ done
 [ "$(ls "$TMP/p1/sub" | grep -c svg)" = 0 ] && ok || bad "--format png wrote SVGs"
 expect_rc 0 "$KX" plot "$RUN" --out "$TMP/p2" --format svg --quiet
 [ "$(ls "$TMP/p2" | grep -c png)" = 0 ] && [ "$(ls "$TMP/p2" | grep -c svg)" = 6 ] && ok || bad "--format svg"
+# the figures are the user's files: 0666 less the umask (not a temporary's 0600)
+for f in $FIGS; do
+  m=$(stat -c %a "$RUN/plots/$f.png"); [ "$m" = "$(printf '%o' $((0666 & ~$(umask))))" ] && ok || bad "$f.png mode $m under umask $(umask)"
+done
+(umask 027; "$KX" plot "$RUN" --out "$TMP/pmode" --format svg --quiet)
+m=$(stat -c %a "$TMP/pmode/b_force.svg"); [ "$m" = 640 ] && ok || bad "b_force.svg mode $m under umask 027, want 640"
 
 # The safety stop.
 expect_rc 3 "$KX" run "$EX/safety_demo.yaml" --out "$TMP/runs" --quiet
