@@ -75,6 +75,78 @@ public:
     void performDiscreteCollisionDetection() override {}
 };
 
+/*
+** A point-to-point closure with the two in-plane rows only.
+**
+** The mechanism is planar in every configuration kx_sim builds: every
+** revolute joint (1 at O, 3 at B, 4 at C, 5 at E, 6 at F, 7 at H, the
+** drive's rotor) turns about the world z axis and the prismatic joint
+** (rod 2 in cylinder 1) slides along the cylinder's x axis, which lies in
+** the plane; the bases are fixed at the identity.  Every link therefore
+** moves in the plane (angular velocity along z, linear velocity in x-y),
+** whatever the loads: gravity (-g sin psi, -g cos psi, 0), the moving
+** thigh's fictitious forces (fx, fy, 0) and moments (0, 0, Mz), the knee
+** torque, the actuator/slide forces and the motor/gear rows act on the
+** joint coordinates only, and a joint coordinate can only move the links
+** in the plane.  So a closure's z row has an identically zero Jacobian
+** (no joint velocity changes the z gap): Bullet's btMultiBodyPoint2Point
+** solves it to lambda_z = 0 (with m_globalCfm as its only diagonal) and
+** pays for it a third of the closure's rows (Jacobian, response, MLCP
+** size).  This class is Bullet 3.24's btMultiBodyPoint2Point::
+** createConstraintRows (multibody-multibody case) with rows x and y only,
+** the pivots' world positions computed once for both rows; the rows'
+** impulses are getAppliedImpulse(0) (x) and (1) (y), world frame, the
+** force on body B (as btMultiBodyPoint2Point's first two rows).
+*/
+class PlanarPoint2Point : public btMultiBodyConstraint {
+public:
+    PlanarPoint2Point(btMultiBody *bodyA, int linkA, btMultiBody *bodyB, int linkB,
+                      const btVector3 &pivotInA, const btVector3 &pivotInB)
+        : btMultiBodyConstraint(bodyA, bodyB, linkA, linkB, 2, false,
+                                MULTIBODY_CONSTRAINT_POINT_TO_POINT),
+          m_pivotInA(pivotInA), m_pivotInB(pivotInB)
+    {
+        m_data.resize(2); /* the applied impulses */
+    }
+    void finalizeMultiDof() override {}
+    int getIslandIdA() const override { return island(m_bodyA, m_linkA); }
+    int getIslandIdB() const override { return island(m_bodyB, m_linkB); }
+    void debugDraw(btIDebugDraw *) override {}
+    void createConstraintRows(btMultiBodyConstraintArray &rows, btMultiBodyJacobianData &data,
+                              const btContactSolverInfo &info) override
+    {
+        btVector3 pa = m_bodyA->localPosToWorld(m_linkA, m_pivotInA);
+        btVector3 pb = m_bodyB->localPosToWorld(m_linkB, m_pivotInB);
+        for (int i = 0; i < 2; i++) {
+            btMultiBodySolverConstraint &row = rows.expandNonInitializing();
+            row.m_orgConstraint = this;
+            row.m_orgDofIndex = i;
+            row.m_relpos1CrossNormal.setValue(0, 0, 0);
+            row.m_contactNormal1.setValue(0, 0, 0);
+            row.m_relpos2CrossNormal.setValue(0, 0, 0);
+            row.m_contactNormal2.setValue(0, 0, 0);
+            row.m_angularComponentA.setValue(0, 0, 0);
+            row.m_angularComponentB.setValue(0, 0, 0);
+            row.m_solverBodyIdA = data.m_fixedBodyId;
+            row.m_solverBodyIdB = data.m_fixedBodyId;
+            btVector3 n(0, 0, 0);
+            n[i] = -1;
+            fillMultiBodyConstraint(row, data, 0, 0, btVector3(0, 0, 0), n, pa, pb,
+                                    (pa - pb).dot(n), info,
+                                    -m_maxAppliedImpulse, m_maxAppliedImpulse);
+        }
+    }
+
+private:
+    static int island(btMultiBody *mb, int link)
+    {
+        const btMultiBodyLinkCollider *c = link < 0 ? mb->getBaseCollider()
+                                                    : mb->getLink(link).m_collider;
+        return c ? c->getIslandTag() : -1;
+    }
+    btVector3 m_pivotInA, m_pivotInB;
+};
+
 } /* namespace */
 
 struct kx_sim {
@@ -109,7 +181,7 @@ struct kx_sim {
     int nmb;
     btMultiBody *mb[MB_MAX];
     btMultiBodyLinkCollider *col[KX_NBODY];
-    btMultiBodyPoint2Point *p2p[KX_SIM_NLOOP];
+    PlanarPoint2Point *p2p[KX_SIM_NLOOP];
     btMultiBodyJointMotor *motor;
     Element el[KX_NBODY];
 
@@ -509,7 +581,7 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
         const Element &ea = s->el[cl[k][0]], &eb = s->el[cl[k][1]];
         btVector3 pa = to_link_pos(ea, elem_point(g, m->alpha, cl[k][0], cl[k][2]));
         btVector3 pb = to_link_pos(eb, elem_point(g, m->alpha, cl[k][1], cl[k][2]));
-        s->p2p[k] = new btMultiBodyPoint2Point(s->mb[ea.mb], ea.link, s->mb[eb.mb], eb.link, pa, pb);
+        s->p2p[k] = new PlanarPoint2Point(s->mb[ea.mb], ea.link, s->mb[eb.mb], eb.link, pa, pb);
         s->p2p[k]->setMaxAppliedImpulse(kClosureImpulseMax);
         s->world->addMultiBodyConstraint(s->p2p[k]);
         s->p2p[k]->finalizeMultiDof();

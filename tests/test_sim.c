@@ -296,9 +296,20 @@ static void check_settings(const kx_model *m0)
     kx_pose p;
     kx_sim *s = NULL;
 
-    m.solver.cfm = 0.0;  /* singular MLCP on a planar loop: falls back to PGS */
+    /* cfm 0: with Bullet's btMultiBodyPoint2Point (three rows per closure)
+       the out-of-plane rows made the MLCP singular and every step fell back
+       to PGS; kx_sim's closures have the two in-plane rows only, so the
+       MLCP is regular and solves exactly without cfm */
+    m.solver.cfm = 0.0;
     run_cycle(&m, 0.0, &r);
     print_cycle("cfm 0", &m, &r);
+    CHECK(r.ok && r.err_pct[V_FORCE] <= 0.1 && r.fallbacks == 0);
+
+    /* MLCP inside one multibody: the solver fails, and it shows */
+    m = *m0;
+    m.solver.layout = KX_LAYOUT_SINGLE;
+    run_cycle(&m, 0.0, &r);
+    print_cycle("one multibody, Dantzig (for the record)", &m, &r);
     CHECK(r.fallbacks > 0);
 
     m = *m0;
