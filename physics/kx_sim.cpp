@@ -50,6 +50,9 @@ const double kClosureImpulseMax = 1e12;
 
 enum { MB_MAX = 4 };
 
+/* The element each point of kx_sim_out.pt is read from. */
+const int kPointElem[KX_NPOINT] = {1, 2, 3, 3, 4, 5, 5, 7, 7, 7};
+
 struct Element {
     int mb;            /* multibody index */
     int link;          /* link index in it */
@@ -73,6 +76,22 @@ class NoContactWorld : public btMultiBodyDynamicsWorld {
 public:
     using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
     void performDiscreteCollisionDetection() override {}
+
+protected:
+    /*
+    ** btMultiBodyDynamicsWorld's version adds predictMultiBodyTransforms:
+    ** each multibody's positions one step ahead, written into its
+    ** colliders' interpolation transforms, which only collision detection
+    ** (continuous, predictive contacts) reads.  Nothing reads them here (no
+    ** collision detection, the sample is read from the colliders' world
+    ** transforms), so it is left out: bit-identical results, about 4 % of a
+    ** session's instructions.  There are no rigid bodies, but the base
+    ** class's part stays.
+    */
+    void predictUnconstraintMotion(btScalar timeStep) override
+    {
+        btDiscreteDynamicsWorld::predictUnconstraintMotion(timeStep);
+    }
 };
 
 /*
@@ -184,6 +203,9 @@ struct kx_sim {
     PlanarPoint2Point *p2p[KX_SIM_NLOOP];
     btMultiBodyJointMotor *motor;
     Element el[KX_NBODY];
+    /* the sample's points in their links' frames (fixed at build) */
+    btVector3 pt_link[KX_NPOINT];
+    btVector3 loop_link[KX_SIM_NLOOP][2];
 
     double pc_prev[KX_NBODY][2]; /* CoM positions at t_{n-1} */
     double pc_cur[KX_NBODY][2];  /* CoM positions at t_n */
@@ -253,10 +275,15 @@ btVector3 to_link_pos(const Element &el, const btVector3 &p)
     return el.rp.transpose() * (p - el.com);
 }
 
-btVector3 world_of(const kx_sim *s, int e, const btVector3 &p_elem)
+/*
+** A link-frame point of element e in the world, from the link's collider
+** transform (the link frame at the state's positions: Bullet sets it at the
+** end of every step, refresh_transforms after a change of joint positions).
+** The same as localPosToWorld up to rounding, without walking the chain.
+*/
+btVector3 world_of(const kx_sim *s, int e, const btVector3 &p_link)
 {
-    const Element &el = s->el[e];
-    return s->mb[el.mb]->localPosToWorld(el.link, to_link_pos(el, p_elem));
+    return s->col[e]->getWorldTransform() * p_link;
 }
 
 /* Principal axes of a symmetric tensor: I = R diag(d) R^T, det R = +1. */
@@ -301,12 +328,12 @@ void elem_angle(const kx_sim *s, int e, double *phi, double *w)
     *w = v;
 }
 
+/* The links' CoM positions (their frames' origins; see world_of). */
 void com_positions(const kx_sim *s, double pc[KX_NBODY][2])
 {
     pc[0][0] = pc[0][1] = 0.0;
     for (int e = 1; e < KX_NBODY; e++) {
-        const Element &el = s->el[e];
-        btVector3 p = s->mb[el.mb]->localPosToWorld(el.link, btVector3(0, 0, 0));
+        const btVector3 &p = s->col[e]->getWorldTransform().getOrigin();
         pc[e][0] = p.x();
         pc[e][1] = p.y();
     }
@@ -581,6 +608,8 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
         const Element &ea = s->el[cl[k][0]], &eb = s->el[cl[k][1]];
         btVector3 pa = to_link_pos(ea, elem_point(g, m->alpha, cl[k][0], cl[k][2]));
         btVector3 pb = to_link_pos(eb, elem_point(g, m->alpha, cl[k][1], cl[k][2]));
+        s->loop_link[k][0] = pa;
+        s->loop_link[k][1] = pb;
         s->p2p[k] = new PlanarPoint2Point(s->mb[ea.mb], ea.link, s->mb[eb.mb], eb.link, pa, pb);
         s->p2p[k]->setMaxAppliedImpulse(kClosureImpulseMax);
         s->world->addMultiBodyConstraint(s->p2p[k]);
@@ -633,6 +662,8 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
         s->gear->finalizeMultiDof();
         refresh_transforms(s);
     }
+    for (int p = 0; p < KX_NPOINT; p++)
+        s->pt_link[p] = to_link_pos(s->el[kPointElem[p]], elem_point(g, m->alpha, kPointElem[p], p));
     /* CoM positions at t0 and t0 - dt (joints moved back by dt v(t0 - dt/2)) */
     com_positions(s, s->pc_cur);
     for (int e = 1; e < KX_NBODY; e++) {
@@ -640,6 +671,7 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
         btMultiBody *mb = s->mb[el.mb];
         mb->setJointPos(el.link, joint_value(e, start->q, false) - s->dt * mb->getJointVel(el.link));
     }
+    refresh_transforms(s);
     com_positions(s, s->pc_prev);
     for (int e = 1; e < KX_NBODY; e++)
         for (int i = 0; i < 2; i++)
@@ -655,19 +687,16 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
 /* Everything of the sample that depends on the positions at t_n. */
 void read_positions(const kx_sim *s, kx_sim_out *o)
 {
-    const kx_geometry *g = &s->m->geom;
-    double a = s->m->alpha;
-    static const int from[KX_NPOINT] = {1, 2, 3, 3, 4, 5, 5, 7, 7, 7};
     for (int p = 0; p < KX_NPOINT; p++) {
-        btVector3 w = world_of(s, from[p], elem_point(g, a, from[p], p));
+        btVector3 w = world_of(s, kPointElem[p], s->pt_link[p]);
         o->pt[p][0] = w.x();
         o->pt[p][1] = w.y();
     }
-    static const int cl[KX_SIM_NLOOP][3] = {{2, 3, KX_PT_A}, {4, 5, KX_PT_D}, {6, 7, KX_PT_G}};
+    static const int cl[KX_SIM_NLOOP][2] = {{2, 3}, {4, 5}, {6, 7}};
     o->loop_err_max = 0.0;
     for (int k = 0; k < KX_SIM_NLOOP; k++) {
-        btVector3 pa = world_of(s, cl[k][0], elem_point(g, a, cl[k][0], cl[k][2]));
-        btVector3 pb = world_of(s, cl[k][1], elem_point(g, a, cl[k][1], cl[k][2]));
+        btVector3 pa = world_of(s, cl[k][0], s->loop_link[k][0]);
+        btVector3 pb = world_of(s, cl[k][1], s->loop_link[k][1]);
         o->loop_err[k] = (pa - pb).length();
         if (o->loop_err[k] > o->loop_err_max) o->loop_err_max = o->loop_err[k];
     }
