@@ -95,6 +95,60 @@ protected:
 };
 
 /*
+** The joint-space response of one multibody to unit joint impulses,
+** computed once per step and shared by the closures on it:
+** col[j] = calcAccelerationDeltasMultiDof(e_{6+j}), i.e. column j of M^-1
+** in Bullet's velocity-vector layout (6 base entries, which are 0 for a
+** fixed base, then the dofs).  calcAccelerationDeltasMultiDof is linear in
+** its force and ignores the base part for a fixed base, so the response to
+** a row's Jacobian J is sum_j J[6+j] col[j]: each multibody costs ndof
+** calls a step instead of one call per row and body (the closures' rows
+** were 12 calls a step, the columns are 7).  The ABA data it uses
+** (articulated inertias of the step) are fixed from solveExternalForces on.
+*/
+class Response {
+public:
+    void init(btMultiBody *mb, const long *stamp)
+    {
+        m_mb = mb;
+        m_stamp = stamp;
+        m_have = -1;
+        int n = mb->getNumDofs() + 6;
+        m_col.resize(mb->getNumDofs() * n);
+        m_unit.resize(n);
+    }
+    btMultiBody *body() const { return m_mb; }
+    /* out = M^-1 jac (length ndof + 6) for the current step */
+    void apply(const btScalar *jac, btScalar *out, btMultiBodyJacobianData &data)
+    {
+        int nd = m_mb->getNumDofs(), n = nd + 6;
+        if (m_have != *m_stamp) {
+            for (int i = 0; i < n; i++) m_unit[i] = 0;
+            for (int j = 0; j < nd; j++) {
+                m_unit[6 + j] = 1;
+                m_mb->calcAccelerationDeltasMultiDof(&m_unit[0], &m_col[j * n], data.scratch_r,
+                                                     data.scratch_v);
+                m_unit[6 + j] = 0;
+            }
+            m_have = *m_stamp;
+        }
+        for (int i = 0; i < n; i++) out[i] = 0;
+        for (int j = 0; j < nd; j++) {
+            btScalar f = jac[6 + j];
+            if (f == 0) continue;
+            const btScalar *c = &m_col[j * n];
+            for (int i = 0; i < n; i++) out[i] += f * c[i];
+        }
+    }
+
+private:
+    btMultiBody *m_mb = nullptr;
+    const long *m_stamp = nullptr;
+    long m_have = -1;
+    btAlignedObjectArray<btScalar> m_col, m_unit;
+};
+
+/*
 ** A point-to-point closure with the two in-plane rows only.
 **
 ** The mechanism is planar in every configuration kx_sim builds: every
@@ -111,19 +165,34 @@ protected:
 ** (no joint velocity changes the z gap): Bullet's btMultiBodyPoint2Point
 ** solves it to lambda_z = 0 (with m_globalCfm as its only diagonal) and
 ** pays for it a third of the closure's rows (Jacobian, response, MLCP
-** size).  This class is Bullet 3.24's btMultiBodyPoint2Point::
-** createConstraintRows (multibody-multibody case) with rows x and y only,
-** the pivots' world positions computed once for both rows; the rows'
-** impulses are getAppliedImpulse(0) (x) and (1) (y), world frame, the
-** force on body B (as btMultiBodyPoint2Point's first two rows).
+** size).
+**
+** The rows are those of Bullet 3.24's btMultiBodyPoint2Point::
+** createConstraintRows + btMultiBodyConstraint::fillMultiBodyConstraint
+** (the multibody-multibody case: links >= 0, no angular part, relaxation
+** 1, not friction; every field of the solver row set as there), rows x
+** and y only, with three shortcuts that change rounding only:
+**  - the pivots' world positions from the links' m_cachedWorldTransform
+**    (set by forwardKinematics at the start of the step's
+**    solveExternalForces), once for both rows;
+**  - the Jacobian in the world frame from the same transforms: for each
+**    joint on the path from the link to the base, with a, b the joint's
+**    motion axes (Bullet's axisTop, axisBottom) rotated to the world and r
+**    the point minus the joint's link CoM, the point's velocity per unit
+**    joint rate is a x r + b (revolute), b (prismatic) -- what
+**    fillConstraintJacobianMultiDof computes in the link frames; the row's
+**    entry is its component along the row's normal;
+**  - the response M^-1 J from the per-step columns (class Response).
+** The rows' impulses are getAppliedImpulse(0) (x) and (1) (y), world
+** frame, the force on body B (as btMultiBodyPoint2Point's first two rows).
 */
 class PlanarPoint2Point : public btMultiBodyConstraint {
 public:
-    PlanarPoint2Point(btMultiBody *bodyA, int linkA, btMultiBody *bodyB, int linkB,
+    PlanarPoint2Point(Response *ra, int linkA, Response *rb, int linkB,
                       const btVector3 &pivotInA, const btVector3 &pivotInB)
-        : btMultiBodyConstraint(bodyA, bodyB, linkA, linkB, 2, false,
+        : btMultiBodyConstraint(ra->body(), rb->body(), linkA, linkB, 2, false,
                                 MULTIBODY_CONSTRAINT_POINT_TO_POINT),
-          m_pivotInA(pivotInA), m_pivotInB(pivotInB)
+          m_respA(ra), m_respB(rb), m_pivotInA(pivotInA), m_pivotInB(pivotInB)
     {
         m_data.resize(2); /* the applied impulses */
     }
@@ -134,35 +203,129 @@ public:
     void createConstraintRows(btMultiBodyConstraintArray &rows, btMultiBodyJacobianData &data,
                               const btContactSolverInfo &info) override
     {
-        btVector3 pa = m_bodyA->localPosToWorld(m_linkA, m_pivotInA);
-        btVector3 pb = m_bodyB->localPosToWorld(m_linkB, m_pivotInB);
+        const btTransform &ta = m_bodyA->getLink(m_linkA).m_cachedWorldTransform;
+        const btTransform &tb = m_bodyB->getLink(m_linkB).m_cachedWorldTransform;
+        btVector3 pa = ta * m_pivotInA, pb = tb * m_pivotInB;
+        /* point velocities per unit joint rate, world frame */
+        btVector3 va[kMaxDofs], vb[kMaxDofs];
+        velocities(m_bodyA, m_linkA, pa, va);
+        velocities(m_bodyB, m_linkB, pb, vb);
         for (int i = 0; i < 2; i++) {
             btMultiBodySolverConstraint &row = rows.expandNonInitializing();
             row.m_orgConstraint = this;
             row.m_orgDofIndex = i;
-            row.m_relpos1CrossNormal.setValue(0, 0, 0);
-            row.m_contactNormal1.setValue(0, 0, 0);
-            row.m_relpos2CrossNormal.setValue(0, 0, 0);
-            row.m_contactNormal2.setValue(0, 0, 0);
             row.m_angularComponentA.setValue(0, 0, 0);
             row.m_angularComponentB.setValue(0, 0, 0);
             row.m_solverBodyIdA = data.m_fixedBodyId;
             row.m_solverBodyIdB = data.m_fixedBodyId;
             btVector3 n(0, 0, 0);
             n[i] = -1;
-            fillMultiBodyConstraint(row, data, 0, 0, btVector3(0, 0, 0), n, pa, pb,
-                                    (pa - pb).dot(n), info,
-                                    -m_maxAppliedImpulse, m_maxAppliedImpulse);
+            fill(row, data, i, n, pa, pb, ta.getOrigin(), tb.getOrigin(), va, vb, info);
         }
     }
 
 private:
+    enum { kMaxDofs = 8 };
+
     static int island(btMultiBody *mb, int link)
     {
         const btMultiBodyLinkCollider *c = link < 0 ? mb->getBaseCollider()
                                                     : mb->getLink(link).m_collider;
         return c ? c->getIslandTag() : -1;
     }
+
+    /* v[dof] = the velocity of world point p (on `link`) per unit rate of
+       each dof on the path to the base; 0 for the other dofs */
+    static void velocities(const btMultiBody *mb, int link, const btVector3 &p, btVector3 *v)
+    {
+        for (int d = 0; d < mb->getNumDofs(); d++) v[d].setValue(0, 0, 0);
+        for (int l = link; l != -1; l = mb->getParent(l)) {
+            const btMultibodyLink &k = mb->getLink(l);
+            const btMatrix3x3 &R = k.m_cachedWorldTransform.getBasis();
+            btVector3 b = R * k.getAxisBottom(0);
+            if (k.m_jointType == btMultibodyLink::eRevolute)
+                v[k.m_dofOffset] = (R * k.getAxisTop(0)).cross(p - k.m_cachedWorldTransform.getOrigin()) + b;
+            else
+                v[k.m_dofOffset] = b;
+        }
+    }
+
+    /* one body's side of a row: the Jacobian (normal nrm), its response,
+       the solver indices */
+    static void side(btMultiBody *mb, Response *resp, const btVector3 &p, const btVector3 &nrm,
+                     int comp, double sign, const btVector3 *v, btMultiBodyJacobianData &data,
+                     int &dvIndex, int &jacIndex)
+    {
+        const int ndof = mb->getNumDofs() + 6;
+        dvIndex = mb->getCompanionId();
+        if (dvIndex < 0) {
+            dvIndex = data.m_deltaVelocities.size();
+            mb->setCompanionId(dvIndex);
+            data.m_deltaVelocities.resize(data.m_deltaVelocities.size() + ndof);
+        }
+        jacIndex = data.m_jacobians.size();
+        data.m_jacobians.resize(data.m_jacobians.size() + ndof);
+        data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + ndof);
+        btScalar *jac = &data.m_jacobians[jacIndex];
+        btVector3 omega = (p - mb->getBasePos()).cross(nrm);
+        jac[0] = omega[0];
+        jac[1] = omega[1];
+        jac[2] = omega[2];
+        jac[3] = nrm[0];
+        jac[4] = nrm[1];
+        jac[5] = nrm[2];
+        for (int d = 0; d < ndof - 6; d++) jac[6 + d] = sign * v[d][comp];
+        resp->apply(jac, &data.m_deltaVelocitiesUnitImpulse[jacIndex], data);
+    }
+
+    void fill(btMultiBodySolverConstraint &row, btMultiBodyJacobianData &data, int comp,
+              const btVector3 &n, const btVector3 &pa, const btVector3 &pb,
+              const btVector3 &comA, const btVector3 &comB, const btVector3 *va,
+              const btVector3 *vb, const btContactSolverInfo &info)
+    {
+        row.m_multiBodyA = m_bodyA;
+        row.m_multiBodyB = m_bodyB;
+        row.m_linkA = m_linkA;
+        row.m_linkB = m_linkB;
+        /* n = -e_comp: body A's entries are n . v = -v[comp], body B's
+           (normal -n) +v[comp] */
+        side(m_bodyA, m_respA, pa, n, comp, -1.0, va, data, row.m_deltaVelAindex, row.m_jacAindex);
+        row.m_relpos1CrossNormal = (pa - comA).cross(n);
+        row.m_contactNormal1 = n;
+        side(m_bodyB, m_respB, pb, -n, comp, 1.0, vb, data, row.m_deltaVelBindex, row.m_jacBindex);
+        row.m_relpos2CrossNormal = -(pb - comB).cross(n);
+        row.m_contactNormal2 = -n;
+
+        const int ndofA = m_bodyA->getNumDofs() + 6, ndofB = m_bodyB->getNumDofs() + 6;
+        const btScalar *jacA = &data.m_jacobians[row.m_jacAindex];
+        const btScalar *jacB = &data.m_jacobians[row.m_jacBindex];
+        const btScalar *dA = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+        const btScalar *dB = &data.m_deltaVelocitiesUnitImpulse[row.m_jacBindex];
+        btScalar denom = 0, rel_vel = 0;
+        {
+            btScalar d0 = 0, d1 = 0;
+            for (int i = 0; i < ndofA; i++) d0 += jacA[i] * dA[i];
+            for (int i = 0; i < ndofB; i++) d1 += jacB[i] * dB[i];
+            denom = d0 + d1;
+        }
+        row.m_jacDiagABInv = denom > SIMD_EPSILON ? btScalar(1) / denom : btScalar(0);
+        const btScalar *velA = m_bodyA->getVelocityVector();
+        const btScalar *velB = m_bodyB->getVelocityVector();
+        for (int i = 0; i < ndofA; i++) rel_vel += velA[i] * jacA[i];
+        for (int i = 0; i < ndofB; i++) rel_vel += velB[i] * jacB[i];
+        row.m_friction = 0;
+        row.m_appliedImpulse = 0;
+        row.m_appliedPushImpulse = 0;
+        btScalar posError = (pa - pb).dot(n);
+        btScalar positional = -posError * info.m_erp / info.m_timeStep;
+        row.m_rhs = positional * row.m_jacDiagABInv + (0 - rel_vel) * row.m_jacDiagABInv;
+        row.m_rhsPenetration = 0;
+        row.m_cfm = 0;
+        row.m_lowerLimit = -m_maxAppliedImpulse;
+        row.m_upperLimit = m_maxAppliedImpulse;
+    }
+
+    Response *m_respA, *m_respB;
     btVector3 m_pivotInA, m_pivotInB;
 };
 
@@ -201,6 +364,8 @@ struct kx_sim {
     btMultiBody *mb[MB_MAX];
     btMultiBodyLinkCollider *col[KX_NBODY];
     PlanarPoint2Point *p2p[KX_SIM_NLOOP];
+    Response resp[MB_MAX]; /* the closures' per-step responses, one per multibody */
+    long stamp;            /* incremented before each stepSimulation (resp's key) */
     btMultiBodyJointMotor *motor;
     Element el[KX_NBODY];
     /* the sample's points in their links' frames (fixed at build) */
@@ -603,6 +768,8 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
     }
     refresh_transforms(s);
     /* loop closures: body A = lower-numbered element */
+    for (int i = 0; i < s->nmb; i++)
+        s->resp[i].init(s->mb[i], &s->stamp);
     static const int cl[KX_SIM_NLOOP][3] = {{2, 3, KX_PT_A}, {4, 5, KX_PT_D}, {6, 7, KX_PT_G}};
     for (int k = 0; k < KX_SIM_NLOOP; k++) {
         const Element &ea = s->el[cl[k][0]], &eb = s->el[cl[k][1]];
@@ -610,7 +777,7 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
         btVector3 pb = to_link_pos(eb, elem_point(g, m->alpha, cl[k][1], cl[k][2]));
         s->loop_link[k][0] = pa;
         s->loop_link[k][1] = pb;
-        s->p2p[k] = new PlanarPoint2Point(s->mb[ea.mb], ea.link, s->mb[eb.mb], eb.link, pa, pb);
+        s->p2p[k] = new PlanarPoint2Point(&s->resp[ea.mb], ea.link, &s->resp[eb.mb], eb.link, pa, pb);
         s->p2p[k]->setMaxAppliedImpulse(kClosureImpulseMax);
         s->world->addMultiBodyConstraint(s->p2p[k]);
         s->p2p[k]->finalizeMultiDof();
@@ -785,6 +952,7 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
     } else {
         std::memset(s->fext, 0, sizeof s->fext);
     }
+    s->stamp++; /* a new step: the closures' responses are recomputed */
     s->world->stepSimulation(s->dt, 0, s->dt);
     s->knee_torque = 0.0;
     double force_applied = s->force_cmd;
