@@ -48,6 +48,25 @@ const double kPi = 3.14159265358979323846;
 /* Bound on the closures' impulse (N s): large enough never to be active. */
 const double kClosureImpulseMax = 1e12;
 
+/*
+** The bound the bilateral rows (closures, gear) get: with Dantzig an
+** infinite one, which btSolveDantzigLCP recognises (lo = -inf, hi = +inf)
+** and moves into its initial block, solved by one LDLT factorization
+** instead of index-by-index pivoting -- the same solution of the same MLCP
+** (a finite bound is never active), about 40 % of the solve's instructions.
+** Lemke turns the bounds into an LCP of twice the size (hi + B b), which
+** needs them finite; PGS clamps to them either way.  The single layout
+** (kept to show that the MLCP cannot handle closures inside one
+** multibody) keeps the finite bound: there the pivoting Dantzig blows up
+** and reports it (a fallback to PGS each step), where the factorization
+** gives a silently wrong answer.
+*/
+double bilateral_bound(const kx_solver *so)
+{
+    return so->solver == KX_SOLVER_DANTZIG && so->layout == KX_LAYOUT_CHAINS
+               ? double(BT_INFINITY) : kClosureImpulseMax;
+}
+
 enum { MB_MAX = 4 };
 
 /* The element each point of kx_sim_out.pt is read from. */
@@ -778,7 +797,7 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
         s->loop_link[k][0] = pa;
         s->loop_link[k][1] = pb;
         s->p2p[k] = new PlanarPoint2Point(&s->resp[ea.mb], ea.link, &s->resp[eb.mb], eb.link, pa, pb);
-        s->p2p[k]->setMaxAppliedImpulse(kClosureImpulseMax);
+        s->p2p[k]->setMaxAppliedImpulse(bilateral_bound(so));
         s->world->addMultiBodyConstraint(s->p2p[k]);
         s->p2p[k]->finalizeMultiDof();
     }
@@ -824,7 +843,7 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
                                                 btMatrix3x3::getIdentity(),
                                                 btMatrix3x3::getIdentity());
         s->gear->setGearRatio(-1.0 / G);
-        s->gear->setMaxAppliedImpulse(kClosureImpulseMax);
+        s->gear->setMaxAppliedImpulse(bilateral_bound(so));
         s->world->addMultiBodyConstraint(s->gear);
         s->gear->finalizeMultiDof();
         refresh_transforms(s);
