@@ -348,6 +348,106 @@ private:
     btVector3 m_pivotInA, m_pivotInB;
 };
 
+/*
+** The actuator: Bullet 3.24's btMultiBodyJointMotor (its targets, gains,
+** erp, rhs clamp and impulse bound, setters and getAppliedImpulse as
+** they are), with createConstraintRows filling its one row from the
+** per-step responses (class Response) instead of fillMultiBodyConstraint,
+** which calls calcAccelerationDeltasMultiDof twice for it (for its unit
+** Jacobian on the joint's dof, and for the all-zero one of its second
+** body, the same multibody).  The row is otherwise the one
+** btMultiBodyJointMotor::createConstraintRows + fillMultiBodyConstraint
+** build: rhs = (target - J v) / (J M^-1 J^T) with the motor's target
+** velocity kp erp (x* - x)/dt + v + kd (v* - v) clamped to the rhs clamp,
+** bounds -+ the maximum impulse, no row at all when that is 0 (free).
+** For one dof of a revolute or prismatic joint, one multibody.
+*/
+class ColumnMotor : public btMultiBodyJointMotor {
+public:
+    ColumnMotor(Response *resp, int link, btScalar maxImpulse)
+        : btMultiBodyJointMotor(resp->body(), link, 0, 0.0, maxImpulse), m_resp(resp)
+    {
+    }
+    void createConstraintRows(btMultiBodyConstraintArray &rows, btMultiBodyJacobianData &data,
+                              const btContactSolverInfo &info) override
+    {
+        if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+        if (m_numDofsFinalized != m_jacSizeBoth) return;
+        if (m_maxAppliedImpulse == 0.f) return;
+        btMultiBody *mb = m_bodyA;
+        const btMultibodyLink &link = mb->getLink(m_linkA);
+        btScalar x = mb->getJointPosMultiDof(m_linkA)[0];
+        btScalar v = mb->getJointVelMultiDof(m_linkA)[0];
+        btScalar target = m_kp * (m_erp * (m_desiredPosition - x) / info.m_timeStep) + v +
+                          m_kd * (m_desiredVelocity - v);
+        if (target > m_rhsClamp) target = m_rhsClamp;
+        if (target < -m_rhsClamp) target = -m_rhsClamp;
+
+        btMultiBodySolverConstraint &row = rows.expandNonInitializing();
+        row.m_orgConstraint = this;
+        row.m_orgDofIndex = 0;
+        row.m_multiBodyA = mb;
+        row.m_multiBodyB = m_bodyB;
+        row.m_linkA = m_linkA;
+        row.m_linkB = m_linkB;
+        row.m_solverBodyIdA = data.m_fixedBodyId;
+        row.m_solverBodyIdB = data.m_fixedBodyId;
+        row.m_angularComponentA.setValue(0, 0, 0);
+        row.m_angularComponentB.setValue(0, 0, 0);
+        const int ndof = mb->getNumDofs() + 6;
+        row.m_deltaVelAindex = mb->getCompanionId();
+        if (row.m_deltaVelAindex < 0) {
+            row.m_deltaVelAindex = data.m_deltaVelocities.size();
+            mb->setCompanionId(row.m_deltaVelAindex);
+            data.m_deltaVelocities.resize(data.m_deltaVelocities.size() + ndof);
+        }
+        row.m_deltaVelBindex = row.m_deltaVelAindex; /* body B is the same multibody */
+        /* A: the unit Jacobian copied from the motor's; B: zeros (resize
+           zero-fills) */
+        row.m_jacAindex = data.m_jacobians.size();
+        row.m_jacBindex = row.m_jacAindex + ndof;
+        data.m_jacobians.resize(data.m_jacobians.size() + 2 * ndof);
+        data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + 2 * ndof);
+        btScalar *jac = &data.m_jacobians[row.m_jacAindex];
+        const btScalar *jacOrg = jacobianA(0);
+        for (int i = 0; i < ndof; i++) jac[i] = jacOrg[i];
+        btScalar *dA = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+        m_resp->apply(jac, dA, data);
+        btScalar denom = 0, rel_vel = 0;
+        const btScalar *vel = mb->getVelocityVector();
+        for (int i = 0; i < ndof; i++) {
+            denom += jac[i] * dA[i];
+            rel_vel += vel[i] * jac[i];
+        }
+        row.m_jacDiagABInv = denom > SIMD_EPSILON ? btScalar(1) / denom : btScalar(0);
+        row.m_friction = 0;
+        row.m_appliedImpulse = 0;
+        row.m_appliedPushImpulse = 0;
+        row.m_rhs = btScalar(0) * row.m_jacDiagABInv + (target - rel_vel) * row.m_jacDiagABInv;
+        row.m_rhsPenetration = 0;
+        row.m_cfm = 0;
+        row.m_lowerLimit = -m_maxAppliedImpulse;
+        row.m_upperLimit = m_maxAppliedImpulse;
+        const btMatrix3x3 &R = link.m_cachedWorldTransform.getBasis();
+        if (link.m_jointType == btMultibodyLink::eRevolute) {
+            btVector3 axis = R * link.m_axes[0].m_topVec;
+            row.m_contactNormal1.setZero();
+            row.m_contactNormal2.setZero();
+            row.m_relpos1CrossNormal = axis;
+            row.m_relpos2CrossNormal = -axis;
+        } else {
+            btVector3 axis = R * link.m_axes[0].m_bottomVec;
+            row.m_contactNormal1 = axis;
+            row.m_contactNormal2 = -axis;
+            row.m_relpos1CrossNormal.setZero();
+            row.m_relpos2CrossNormal.setZero();
+        }
+    }
+
+private:
+    Response *m_resp;
+};
+
 } /* namespace */
 
 struct kx_sim {
@@ -385,7 +485,7 @@ struct kx_sim {
     PlanarPoint2Point *p2p[KX_SIM_NLOOP];
     Response resp[MB_MAX]; /* the closures' per-step responses, one per multibody */
     long stamp;            /* incremented before each stepSimulation (resp's key) */
-    btMultiBodyJointMotor *motor;
+    ColumnMotor *motor;
     Element el[KX_NBODY];
     /* the sample's points in their links' frames (fixed at build) */
     btVector3 pt_link[KX_NPOINT];
@@ -804,7 +904,7 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
     /* actuator */
     {
         const Element &er = s->el[2];
-        s->motor = new btMultiBodyJointMotor(s->mb[er.mb], er.link, 0, 0.0, s->fmax * s->dt);
+        s->motor = new ColumnMotor(&s->resp[er.mb], er.link, s->fmax * s->dt);
         s->motor->setErp(1.0);
         s->motor->setPositionTarget(start->q[KX_Q_S1], 1.0);
         s->motor->setVelocityTarget(half->qd[KX_Q_S1], 1.0);
