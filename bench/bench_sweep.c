@@ -38,7 +38,7 @@ int main(void)
         { "Lemke", 0.0025, 1.0, 1e-12, KX_SOLVER_LEMKE, KX_LAYOUT_CHAINS, 50 },
         { "cfm 1e-9", 0.0025, 1.0, 1e-9, KX_SOLVER_DANTZIG, KX_LAYOUT_CHAINS, 50 },
         { "cfm 1e-6", 0.0025, 1.0, 1e-6, KX_SOLVER_DANTZIG, KX_LAYOUT_CHAINS, 50 },
-        { "cfm 0 (MLCP fails, falls back to PGS)", 0.0025, 1.0, 0.0, KX_SOLVER_DANTZIG, KX_LAYOUT_CHAINS, 50 },
+        { "cfm 0", 0.0025, 1.0, 0.0, KX_SOLVER_DANTZIG, KX_LAYOUT_CHAINS, 50 },
         { "chains, PGS 50 iterations", 0.0025, 1.0, 1e-12, KX_SOLVER_PGS, KX_LAYOUT_CHAINS, 50 },
         { "one multibody, PGS 10 iterations", 0.0025, 1.0, 1e-12, KX_SOLVER_PGS, KX_LAYOUT_SINGLE, 10 },
         { "one multibody, PGS 100 iterations", 0.0025, 1.0, 1e-12, KX_SOLVER_PGS, KX_LAYOUT_SINGLE, 100 },

@@ -9,8 +9,11 @@
 **                     along the cylinder's x), {rocker 3 -> coupler 4}
 **                     (revolute B, revolute C), {rocker 5 -> link 6}
 **                     (revolute E, revolute F), {tibia 7} (revolute H);
-**                     loops closed by btMultiBodyPoint2Point between the
-**                     multibodies at A (2-3), D (4-5), G (6-7).
+**                     loops closed between the multibodies at A (2-3),
+**                     D (4-5), G (6-7) by planar point-to-point
+**                     constraints (btMultiBodyPoint2Point's x and y rows;
+**                     its z row is identically redundant in a planar
+**                     mechanism, see kx_sim.cpp).
 **   KX_LAYOUT_SINGLE  one fixed-base multibody with the same seven links
 **                     and the three closures inside it (kept to show why the
 **                     chains layout is needed: PGS does not converge on it,
