@@ -150,12 +150,13 @@ public:
             }
             m_have = *m_stamp;
         }
+        /* the base entries of every column are 0 (a fixed base) */
         for (int i = 0; i < n; i++) out[i] = 0;
         for (int j = 0; j < nd; j++) {
             btScalar f = jac[6 + j];
             if (f == 0) continue;
             const btScalar *c = &m_col[j * n];
-            for (int i = 0; i < n; i++) out[i] += f * c[i];
+            for (int i = 6; i < n; i++) out[i] += f * c[i];
         }
     }
 
@@ -321,9 +322,10 @@ private:
         const btScalar *dB = &data.m_deltaVelocitiesUnitImpulse[row.m_jacBindex];
         btScalar denom = 0, rel_vel = 0;
         {
+            /* the responses' base entries are 0 (fixed bases) */
             btScalar d0 = 0, d1 = 0;
-            for (int i = 0; i < ndofA; i++) d0 += jacA[i] * dA[i];
-            for (int i = 0; i < ndofB; i++) d1 += jacB[i] * dB[i];
+            for (int i = 6; i < ndofA; i++) d0 += jacA[i] * dA[i];
+            for (int i = 6; i < ndofB; i++) d1 += jacB[i] * dB[i];
             denom = d0 + d1;
         }
         row.m_jacDiagABInv = denom > SIMD_EPSILON ? btScalar(1) / denom : btScalar(0);
