@@ -92,14 +92,19 @@ for d in "$C"/*; do grep -q '"status":	"complete"' "$d/run.json" && ok || bad "$
 
 # An output folder that cannot be made (a path through a device): exit 4.
 expect_rc 4 "$KX" run --out /dev/full/runs --quiet; expect_err "/dev/full"
-# The MLCP falling back to PGS (cfm 0 in a copy of the model) is counted and
-# is a warning in run.json and in the summary.
-A="$TMP/assets-cfm0"; cp -r assets "$A"
-sed 's/^  cfm: .*/  cfm: 0/' assets/kneexo-model.yaml > "$A/kneexo-model.yaml"
-KNEEXO_ASSETS="$A" "$KX" run --out "$TMP/cfm0" >"$TMP/out" 2>"$TMP/err"
-FB="$TMP/cfm0/$(runs_in "$TMP/cfm0")"
+# The MLCP falling back to PGS is counted and is a warning in run.json and in
+# the summary.  What makes it fail: the closures inside one multibody (layout
+# single in a copy of the model; the MLCP then diverges at once, a failed run,
+# exit 1).  (cfm 0 did it while the closures had Bullet's redundant z rows; the
+# planar closures solve without cfm.)
+A="$TMP/assets-single"; cp -r assets "$A"
+sed 's/^  layout: .*/  layout: single/' assets/kneexo-model.yaml > "$A/kneexo-model.yaml"
+KNEEXO_ASSETS="$A" "$KX" run --out "$TMP/single" >"$TMP/out" 2>"$TMP/err"
+[ $? = 1 ] && ok || bad "the diverging single-layout run did not exit 1"
+FB="$TMP/single/$(runs_in "$TMP/single")"
 grep -q '"mlcp_fallbacks":	[1-9]' "$FB/run.json" && ok || bad "fallbacks not counted in run.json"
 grep -q 'fell back to PGS' "$FB/run.json" && ok || bad "no fallback warning in run.json"
+"$KX" summary "$FB" >"$TMP/out" 2>"$TMP/err"
 grep -q 'warning: the MLCP solver fell back' "$TMP/out" && ok || bad "no fallback warning in the summary"
 # A full disk (a tiny tmpfs, when this machine lets us mount one): exit 4,
 # a clear message, and the earlier run is untouched.
