@@ -21,6 +21,7 @@
 #include <cstring>
 #include <exception>
 #include <new>
+#include <stdexcept>
 
 /* Bullet's headers are not -Wextra clean (unused parameters). */
 #pragma GCC diagnostic push
@@ -213,6 +214,10 @@ public:
                                 MULTIBODY_CONSTRAINT_POINT_TO_POINT),
           m_respA(ra), m_respB(rb), m_pivotInA(pivotInA), m_pivotInB(pivotInB)
     {
+        if (ra->body()->getNumDofs() > kMaxDofs || rb->body()->getNumDofs() > kMaxDofs ||
+            linkA < 0 || linkB < 0)
+            throw std::length_error("PlanarPoint2Point: a closure on a base or a multibody "
+                                    "of more than 8 dofs");
         m_data.resize(2); /* the applied impulses */
     }
     void finalizeMultiDof() override {}
