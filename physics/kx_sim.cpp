@@ -113,6 +113,38 @@ protected:
     }
 };
 
+enum { kMaxDofs = 8 };
+
+/*
+** v[dof] = the velocity of world point p (rigid with `link`) per unit rate
+** of each dof on the path from the link to the base, w[dof] the link's
+** angular velocity per unit rate (w may be NULL); 0 for the other dofs.
+** For joint dof d of link l, with a, b its motion axes (Bullet's axisTop,
+** axisBottom) rotated to the world by l's m_cachedWorldTransform and c_l
+** that link's CoM: a x (p - c_l) + b and a (revolute), b and 0
+** (prismatic) -- what fillConstraintJacobianMultiDof computes in the link
+** frames.  Revolute and prismatic joints only (all kx_sim builds).
+*/
+void point_rates(const btMultiBody *mb, int link, const btVector3 &p, btVector3 *v, btVector3 *w)
+{
+    for (int d = 0; d < mb->getNumDofs(); d++) {
+        v[d].setValue(0, 0, 0);
+        if (w) w[d].setValue(0, 0, 0);
+    }
+    for (int l = link; l != -1; l = mb->getParent(l)) {
+        const btMultibodyLink &k = mb->getLink(l);
+        const btMatrix3x3 &R = k.m_cachedWorldTransform.getBasis();
+        btVector3 b = R * k.getAxisBottom(0);
+        if (k.m_jointType == btMultibodyLink::eRevolute) {
+            btVector3 a = R * k.getAxisTop(0);
+            v[k.m_dofOffset] = a.cross(p - k.m_cachedWorldTransform.getOrigin()) + b;
+            if (w) w[k.m_dofOffset] = a;
+        } else {
+            v[k.m_dofOffset] = b;
+        }
+    }
+}
+
 /*
 ** The joint-space response of one multibody to unit joint impulses,
 ** computed once per step and shared by the closures on it:
@@ -124,6 +156,10 @@ protected:
 ** calls a step instead of one call per row and body (the closures' rows
 ** were 12 calls a step, the columns are 7).  The ABA data it uses
 ** (articulated inertias of the step) are fixed from solveExternalForces on.
+** For up to 2 dofs (every multibody of the chains layout) the columns come
+** from the mass matrix instead (columns_direct; checked against
+** calcAccelerationDeltasMultiDof on the 60 s session and a drive +
+** impedance session: at most 1.1e-14 of the column's diagonal apart).
 */
 class Response {
 public:
@@ -141,6 +177,10 @@ public:
     void apply(const btScalar *jac, btScalar *out, btMultiBodyJacobianData &data)
     {
         int nd = m_mb->getNumDofs(), n = nd + 6;
+        if (m_have != *m_stamp && nd <= 2) {
+            columns_direct();
+            m_have = *m_stamp;
+        }
         if (m_have != *m_stamp) {
             for (int i = 0; i < n; i++) m_unit[i] = 0;
             for (int j = 0; j < nd; j++) {
@@ -162,6 +202,47 @@ public:
     }
 
 private:
+    /*
+    ** The columns from the joint-space mass matrix, for up to 2 dofs:
+    ** M_jk = sum over links i of m_i v_ij . v_ik + w_ij . I_i w_ik (v, w the
+    ** CoM's velocity and the angular velocity per unit rate, point_rates;
+    ** I_i = R_i diag(d_i) R_i^T the link's inertia in the world), inverted
+    ** in closed form.  The same matrix calcAccelerationDeltasMultiDof
+    ** applies (M^-1 from the articulated-body factorization), to rounding,
+    ** at an eighth of its cost.
+    */
+    void columns_direct()
+    {
+        const int nd = m_mb->getNumDofs(), n = nd + 6;
+        double M[2][2] = {{0, 0}, {0, 0}};
+        for (int i = 0; i < m_mb->getNumLinks(); i++) {
+            const btTransform &T = m_mb->getLink(i).m_cachedWorldTransform;
+            btVector3 v[kMaxDofs], w[kMaxDofs], wl[kMaxDofs];
+            point_rates(m_mb, i, T.getOrigin(), v, w);
+            const btVector3 &d = m_mb->getLinkInertia(i);
+            double m = m_mb->getLinkMass(i);
+            for (int j = 0; j < nd; j++) wl[j] = T.getBasis().transpose() * w[j];
+            for (int j = 0; j < nd; j++)
+                for (int k = 0; k < nd; k++)
+                    M[j][k] += m * v[j].dot(v[k]) + wl[j].dot(d * wl[k]);
+        }
+        double inv[2][2];
+        if (nd == 1) {
+            inv[0][0] = 1.0 / M[0][0];
+        } else {
+            double det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+            inv[0][0] = M[1][1] / det;
+            inv[0][1] = -M[0][1] / det;
+            inv[1][0] = -M[1][0] / det;
+            inv[1][1] = M[0][0] / det;
+        }
+        for (int j = 0; j < nd; j++) {
+            btScalar *c = &m_col[j * n];
+            for (int i = 0; i < 6; i++) c[i] = 0;
+            for (int k = 0; k < nd; k++) c[6 + k] = inv[k][j];
+        }
+    }
+
     btMultiBody *m_mb = nullptr;
     const long *m_stamp = nullptr;
     long m_have = -1;
@@ -232,8 +313,8 @@ public:
         btVector3 pa = ta * m_pivotInA, pb = tb * m_pivotInB;
         /* point velocities per unit joint rate, world frame */
         btVector3 va[kMaxDofs], vb[kMaxDofs];
-        velocities(m_bodyA, m_linkA, pa, va);
-        velocities(m_bodyB, m_linkB, pb, vb);
+        point_rates(m_bodyA, m_linkA, pa, va, nullptr);
+        point_rates(m_bodyB, m_linkB, pb, vb, nullptr);
         for (int i = 0; i < 2; i++) {
             btMultiBodySolverConstraint &row = rows.expandNonInitializing();
             row.m_orgConstraint = this;
@@ -249,29 +330,11 @@ public:
     }
 
 private:
-    enum { kMaxDofs = 8 };
-
     static int island(btMultiBody *mb, int link)
     {
         const btMultiBodyLinkCollider *c = link < 0 ? mb->getBaseCollider()
                                                     : mb->getLink(link).m_collider;
         return c ? c->getIslandTag() : -1;
-    }
-
-    /* v[dof] = the velocity of world point p (on `link`) per unit rate of
-       each dof on the path to the base; 0 for the other dofs */
-    static void velocities(const btMultiBody *mb, int link, const btVector3 &p, btVector3 *v)
-    {
-        for (int d = 0; d < mb->getNumDofs(); d++) v[d].setValue(0, 0, 0);
-        for (int l = link; l != -1; l = mb->getParent(l)) {
-            const btMultibodyLink &k = mb->getLink(l);
-            const btMatrix3x3 &R = k.m_cachedWorldTransform.getBasis();
-            btVector3 b = R * k.getAxisBottom(0);
-            if (k.m_jointType == btMultibodyLink::eRevolute)
-                v[k.m_dofOffset] = (R * k.getAxisTop(0)).cross(p - k.m_cachedWorldTransform.getOrigin()) + b;
-            else
-                v[k.m_dofOffset] = b;
-        }
     }
 
     /* one body's side of a row: the Jacobian (normal nrm), its response,
