@@ -21,6 +21,7 @@
 #include <cstring>
 #include <exception>
 #include <new>
+#include <stdexcept>
 
 /* Bullet's headers are not -Wextra clean (unused parameters). */
 #pragma GCC diagnostic push
@@ -33,7 +34,6 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <BulletDynamics/Featherstone/btMultiBodyMLCPConstraintSolver.h>
-#include <BulletDynamics/Featherstone/btMultiBodyPoint2Point.h>
 #include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
 #include <BulletDynamics/MLCPSolvers/btLemkeSolver.h>
 #pragma GCC diagnostic pop
@@ -48,7 +48,29 @@ const double kPi = 3.14159265358979323846;
 /* Bound on the closures' impulse (N s): large enough never to be active. */
 const double kClosureImpulseMax = 1e12;
 
+/*
+** The bound the bilateral rows (closures, gear) get: with Dantzig an
+** infinite one, which btSolveDantzigLCP recognises (lo = -inf, hi = +inf)
+** and moves into its initial block, solved by one LDLT factorization
+** instead of index-by-index pivoting -- the same solution of the same MLCP
+** (a finite bound is never active), about 40 % of the solve's instructions.
+** Lemke turns the bounds into an LCP of twice the size (hi + B b), which
+** needs them finite; PGS clamps to them either way.  The single layout
+** (kept to show that the MLCP cannot handle closures inside one
+** multibody) keeps the finite bound: there the pivoting Dantzig blows up
+** and reports it (a fallback to PGS each step), where the factorization
+** gives a silently wrong answer.
+*/
+double bilateral_bound(const kx_solver *so)
+{
+    return so->solver == KX_SOLVER_DANTZIG && so->layout == KX_LAYOUT_CHAINS
+               ? double(BT_INFINITY) : kClosureImpulseMax;
+}
+
 enum { MB_MAX = 4 };
+
+/* The element each point of kx_sim_out.pt is read from. */
+const int kPointElem[KX_NPOINT] = {1, 2, 3, 3, 4, 5, 5, 7, 7, 7};
 
 struct Element {
     int mb;            /* multibody index */
@@ -73,6 +95,426 @@ class NoContactWorld : public btMultiBodyDynamicsWorld {
 public:
     using btMultiBodyDynamicsWorld::btMultiBodyDynamicsWorld;
     void performDiscreteCollisionDetection() override {}
+
+protected:
+    /*
+    ** btMultiBodyDynamicsWorld's version adds predictMultiBodyTransforms:
+    ** each multibody's positions one step ahead, written into its
+    ** colliders' interpolation transforms, which only collision detection
+    ** (continuous, predictive contacts) reads.  Nothing reads them here (no
+    ** collision detection, the sample is read from the colliders' world
+    ** transforms), so it is left out: bit-identical results, about 4 % of a
+    ** session's instructions.  There are no rigid bodies, but the base
+    ** class's part stays.
+    */
+    void predictUnconstraintMotion(btScalar timeStep) override
+    {
+        btDiscreteDynamicsWorld::predictUnconstraintMotion(timeStep);
+    }
+};
+
+enum { kMaxDofs = 8 };
+
+/*
+** v[dof] = the velocity of world point p (rigid with `link`) per unit rate
+** of each dof on the path from the link to the base, w[dof] the link's
+** angular velocity per unit rate (w may be NULL); 0 for the other dofs.
+** For joint dof d of link l, with a, b its motion axes (Bullet's axisTop,
+** axisBottom) rotated to the world by l's m_cachedWorldTransform and c_l
+** that link's CoM: a x (p - c_l) + b and a (revolute), b and 0
+** (prismatic) -- what fillConstraintJacobianMultiDof computes in the link
+** frames.  Revolute and prismatic joints only (all kx_sim builds).
+*/
+void point_rates(const btMultiBody *mb, int link, const btVector3 &p, btVector3 *v, btVector3 *w)
+{
+    for (int d = 0; d < mb->getNumDofs(); d++) {
+        v[d].setValue(0, 0, 0);
+        if (w) w[d].setValue(0, 0, 0);
+    }
+    for (int l = link; l != -1; l = mb->getParent(l)) {
+        const btMultibodyLink &k = mb->getLink(l);
+        const btMatrix3x3 &R = k.m_cachedWorldTransform.getBasis();
+        btVector3 b = R * k.getAxisBottom(0);
+        if (k.m_jointType == btMultibodyLink::eRevolute) {
+            btVector3 a = R * k.getAxisTop(0);
+            v[k.m_dofOffset] = a.cross(p - k.m_cachedWorldTransform.getOrigin()) + b;
+            if (w) w[k.m_dofOffset] = a;
+        } else {
+            v[k.m_dofOffset] = b;
+        }
+    }
+}
+
+/*
+** The joint-space response of one multibody to unit joint impulses,
+** computed once per step and shared by the closures on it:
+** col[j] = calcAccelerationDeltasMultiDof(e_{6+j}), i.e. column j of M^-1
+** in Bullet's velocity-vector layout (6 base entries, which are 0 for a
+** fixed base, then the dofs).  calcAccelerationDeltasMultiDof is linear in
+** its force and ignores the base part for a fixed base, so the response to
+** a row's Jacobian J is sum_j J[6+j] col[j]: each multibody costs ndof
+** calls a step instead of one call per row and body (the closures' rows
+** were 12 calls a step, the columns are 7).  The ABA data it uses
+** (articulated inertias of the step) are fixed from solveExternalForces on.
+** For up to 2 dofs (every multibody of the chains layout) the columns come
+** from the mass matrix instead (columns_direct; checked against
+** calcAccelerationDeltasMultiDof on the 60 s session and a drive +
+** impedance session: at most 1.1e-14 of the column's diagonal apart).
+*/
+class Response {
+public:
+    void init(btMultiBody *mb, const long *stamp)
+    {
+        m_mb = mb;
+        m_stamp = stamp;
+        m_have = -1;
+        int n = mb->getNumDofs() + 6;
+        m_col.resize(mb->getNumDofs() * n);
+        m_unit.resize(n);
+    }
+    btMultiBody *body() const { return m_mb; }
+    /* out = M^-1 jac (length ndof + 6) for the current step */
+    void apply(const btScalar *jac, btScalar *out, btMultiBodyJacobianData &data)
+    {
+        int nd = m_mb->getNumDofs(), n = nd + 6;
+        if (m_have != *m_stamp && nd <= 2) {
+            columns_direct();
+            m_have = *m_stamp;
+        }
+        if (m_have != *m_stamp) {
+            for (int i = 0; i < n; i++) m_unit[i] = 0;
+            for (int j = 0; j < nd; j++) {
+                m_unit[6 + j] = 1;
+                m_mb->calcAccelerationDeltasMultiDof(&m_unit[0], &m_col[j * n], data.scratch_r,
+                                                     data.scratch_v);
+                m_unit[6 + j] = 0;
+            }
+            m_have = *m_stamp;
+        }
+        /* the base entries of every column are 0 (a fixed base) */
+        for (int i = 0; i < n; i++) out[i] = 0;
+        for (int j = 0; j < nd; j++) {
+            btScalar f = jac[6 + j];
+            if (f == 0) continue;
+            const btScalar *c = &m_col[j * n];
+            for (int i = 6; i < n; i++) out[i] += f * c[i];
+        }
+    }
+
+private:
+    /*
+    ** The columns from the joint-space mass matrix, for up to 2 dofs:
+    ** M_jk = sum over links i of m_i v_ij . v_ik + w_ij . I_i w_ik (v, w the
+    ** CoM's velocity and the angular velocity per unit rate, point_rates;
+    ** I_i = R_i diag(d_i) R_i^T the link's inertia in the world), inverted
+    ** in closed form.  The same matrix calcAccelerationDeltasMultiDof
+    ** applies (M^-1 from the articulated-body factorization), to rounding,
+    ** at an eighth of its cost.
+    */
+    void columns_direct()
+    {
+        const int nd = m_mb->getNumDofs(), n = nd + 6;
+        double M[2][2] = {{0, 0}, {0, 0}};
+        for (int i = 0; i < m_mb->getNumLinks(); i++) {
+            const btTransform &T = m_mb->getLink(i).m_cachedWorldTransform;
+            btVector3 v[kMaxDofs], w[kMaxDofs], wl[kMaxDofs];
+            point_rates(m_mb, i, T.getOrigin(), v, w);
+            const btVector3 &d = m_mb->getLinkInertia(i);
+            double m = m_mb->getLinkMass(i);
+            for (int j = 0; j < nd; j++) wl[j] = T.getBasis().transpose() * w[j];
+            for (int j = 0; j < nd; j++)
+                for (int k = 0; k < nd; k++)
+                    M[j][k] += m * v[j].dot(v[k]) + wl[j].dot(d * wl[k]);
+        }
+        double inv[2][2];
+        if (nd == 1) {
+            inv[0][0] = 1.0 / M[0][0];
+        } else {
+            double det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
+            inv[0][0] = M[1][1] / det;
+            inv[0][1] = -M[0][1] / det;
+            inv[1][0] = -M[1][0] / det;
+            inv[1][1] = M[0][0] / det;
+        }
+        for (int j = 0; j < nd; j++) {
+            btScalar *c = &m_col[j * n];
+            for (int i = 0; i < 6; i++) c[i] = 0;
+            for (int k = 0; k < nd; k++) c[6 + k] = inv[k][j];
+        }
+    }
+
+    btMultiBody *m_mb = nullptr;
+    const long *m_stamp = nullptr;
+    long m_have = -1;
+    btAlignedObjectArray<btScalar> m_col, m_unit;
+};
+
+/*
+** A point-to-point closure with the two in-plane rows only.
+**
+** The mechanism is planar in every configuration kx_sim builds: every
+** revolute joint (1 at O, 3 at B, 4 at C, 5 at E, 6 at F, 7 at H, the
+** drive's rotor) turns about the world z axis and the prismatic joint
+** (rod 2 in cylinder 1) slides along the cylinder's x axis, which lies in
+** the plane; the bases are fixed at the identity.  Every link therefore
+** moves in the plane (angular velocity along z, linear velocity in x-y),
+** whatever the loads: gravity (-g sin psi, -g cos psi, 0), the moving
+** thigh's fictitious forces (fx, fy, 0) and moments (0, 0, Mz), the knee
+** torque, the actuator/slide forces and the motor/gear rows act on the
+** joint coordinates only, and a joint coordinate can only move the links
+** in the plane.  So a closure's z row has an identically zero Jacobian
+** (no joint velocity changes the z gap): Bullet's btMultiBodyPoint2Point
+** solves it to lambda_z = 0 (with m_globalCfm as its only diagonal) and
+** pays for it a third of the closure's rows (Jacobian, response, MLCP
+** size).
+**
+** The rows are those of Bullet 3.24's btMultiBodyPoint2Point::
+** createConstraintRows + btMultiBodyConstraint::fillMultiBodyConstraint
+** (the multibody-multibody case: links >= 0, no angular part, relaxation
+** 1, not friction; every field of the solver row set as there), rows x
+** and y only, with three shortcuts that change rounding only:
+**  - the pivots' world positions from the links' m_cachedWorldTransform
+**    (set by forwardKinematics at the start of the step's
+**    solveExternalForces), once for both rows;
+**  - the Jacobian in the world frame from the same transforms: for each
+**    joint on the path from the link to the base, with a, b the joint's
+**    motion axes (Bullet's axisTop, axisBottom) rotated to the world and r
+**    the point minus the joint's link CoM, the point's velocity per unit
+**    joint rate is a x r + b (revolute), b (prismatic) -- what
+**    fillConstraintJacobianMultiDof computes in the link frames; the row's
+**    entry is its component along the row's normal;
+**  - the response M^-1 J from the per-step columns (class Response).
+** The rows' impulses are getAppliedImpulse(0) (x) and (1) (y), world
+** frame, the force on body B (as btMultiBodyPoint2Point's first two rows).
+*/
+class PlanarPoint2Point : public btMultiBodyConstraint {
+public:
+    PlanarPoint2Point(Response *ra, int linkA, Response *rb, int linkB,
+                      const btVector3 &pivotInA, const btVector3 &pivotInB)
+        : btMultiBodyConstraint(ra->body(), rb->body(), linkA, linkB, 2, false,
+                                MULTIBODY_CONSTRAINT_POINT_TO_POINT),
+          m_respA(ra), m_respB(rb), m_pivotInA(pivotInA), m_pivotInB(pivotInB)
+    {
+        if (ra->body()->getNumDofs() > kMaxDofs || rb->body()->getNumDofs() > kMaxDofs ||
+            linkA < 0 || linkB < 0)
+            throw std::length_error("PlanarPoint2Point: a closure on a base or a multibody "
+                                    "of more than 8 dofs");
+        m_data.resize(2); /* the applied impulses */
+    }
+    void finalizeMultiDof() override {}
+    int getIslandIdA() const override { return island(m_bodyA, m_linkA); }
+    int getIslandIdB() const override { return island(m_bodyB, m_linkB); }
+    void debugDraw(btIDebugDraw *) override {}
+    void createConstraintRows(btMultiBodyConstraintArray &rows, btMultiBodyJacobianData &data,
+                              const btContactSolverInfo &info) override
+    {
+        const btTransform &ta = m_bodyA->getLink(m_linkA).m_cachedWorldTransform;
+        const btTransform &tb = m_bodyB->getLink(m_linkB).m_cachedWorldTransform;
+        btVector3 pa = ta * m_pivotInA, pb = tb * m_pivotInB;
+        /* point velocities per unit joint rate, world frame */
+        btVector3 va[kMaxDofs], vb[kMaxDofs];
+        point_rates(m_bodyA, m_linkA, pa, va, nullptr);
+        point_rates(m_bodyB, m_linkB, pb, vb, nullptr);
+        for (int i = 0; i < 2; i++) {
+            btMultiBodySolverConstraint &row = rows.expandNonInitializing();
+            row.m_orgConstraint = this;
+            row.m_orgDofIndex = i;
+            row.m_angularComponentA.setValue(0, 0, 0);
+            row.m_angularComponentB.setValue(0, 0, 0);
+            row.m_solverBodyIdA = data.m_fixedBodyId;
+            row.m_solverBodyIdB = data.m_fixedBodyId;
+            btVector3 n(0, 0, 0);
+            n[i] = -1;
+            fill(row, data, i, n, pa, pb, ta.getOrigin(), tb.getOrigin(), va, vb, info);
+        }
+    }
+
+private:
+    static int island(btMultiBody *mb, int link)
+    {
+        const btMultiBodyLinkCollider *c = link < 0 ? mb->getBaseCollider()
+                                                    : mb->getLink(link).m_collider;
+        return c ? c->getIslandTag() : -1;
+    }
+
+    /* one body's side of a row: the Jacobian (normal nrm), its response,
+       the solver indices */
+    static void side(btMultiBody *mb, Response *resp, const btVector3 &p, const btVector3 &nrm,
+                     int comp, double sign, const btVector3 *v, btMultiBodyJacobianData &data,
+                     int &dvIndex, int &jacIndex)
+    {
+        const int ndof = mb->getNumDofs() + 6;
+        dvIndex = mb->getCompanionId();
+        if (dvIndex < 0) {
+            dvIndex = data.m_deltaVelocities.size();
+            mb->setCompanionId(dvIndex);
+            data.m_deltaVelocities.resize(data.m_deltaVelocities.size() + ndof);
+        }
+        jacIndex = data.m_jacobians.size();
+        data.m_jacobians.resize(data.m_jacobians.size() + ndof);
+        data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + ndof);
+        btScalar *jac = &data.m_jacobians[jacIndex];
+        btVector3 omega = (p - mb->getBasePos()).cross(nrm);
+        jac[0] = omega[0];
+        jac[1] = omega[1];
+        jac[2] = omega[2];
+        jac[3] = nrm[0];
+        jac[4] = nrm[1];
+        jac[5] = nrm[2];
+        for (int d = 0; d < ndof - 6; d++) jac[6 + d] = sign * v[d][comp];
+        resp->apply(jac, &data.m_deltaVelocitiesUnitImpulse[jacIndex], data);
+    }
+
+    void fill(btMultiBodySolverConstraint &row, btMultiBodyJacobianData &data, int comp,
+              const btVector3 &n, const btVector3 &pa, const btVector3 &pb,
+              const btVector3 &comA, const btVector3 &comB, const btVector3 *va,
+              const btVector3 *vb, const btContactSolverInfo &info)
+    {
+        row.m_multiBodyA = m_bodyA;
+        row.m_multiBodyB = m_bodyB;
+        row.m_linkA = m_linkA;
+        row.m_linkB = m_linkB;
+        /* n = -e_comp: body A's entries are n . v = -v[comp], body B's
+           (normal -n) +v[comp] */
+        side(m_bodyA, m_respA, pa, n, comp, -1.0, va, data, row.m_deltaVelAindex, row.m_jacAindex);
+        row.m_relpos1CrossNormal = (pa - comA).cross(n);
+        row.m_contactNormal1 = n;
+        side(m_bodyB, m_respB, pb, -n, comp, 1.0, vb, data, row.m_deltaVelBindex, row.m_jacBindex);
+        row.m_relpos2CrossNormal = -(pb - comB).cross(n);
+        row.m_contactNormal2 = -n;
+
+        const int ndofA = m_bodyA->getNumDofs() + 6, ndofB = m_bodyB->getNumDofs() + 6;
+        const btScalar *jacA = &data.m_jacobians[row.m_jacAindex];
+        const btScalar *jacB = &data.m_jacobians[row.m_jacBindex];
+        const btScalar *dA = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+        const btScalar *dB = &data.m_deltaVelocitiesUnitImpulse[row.m_jacBindex];
+        btScalar denom = 0, rel_vel = 0;
+        {
+            /* the responses' base entries are 0 (fixed bases) */
+            btScalar d0 = 0, d1 = 0;
+            for (int i = 6; i < ndofA; i++) d0 += jacA[i] * dA[i];
+            for (int i = 6; i < ndofB; i++) d1 += jacB[i] * dB[i];
+            denom = d0 + d1;
+        }
+        row.m_jacDiagABInv = denom > SIMD_EPSILON ? btScalar(1) / denom : btScalar(0);
+        const btScalar *velA = m_bodyA->getVelocityVector();
+        const btScalar *velB = m_bodyB->getVelocityVector();
+        for (int i = 0; i < ndofA; i++) rel_vel += velA[i] * jacA[i];
+        for (int i = 0; i < ndofB; i++) rel_vel += velB[i] * jacB[i];
+        row.m_friction = 0;
+        row.m_appliedImpulse = 0;
+        row.m_appliedPushImpulse = 0;
+        btScalar posError = (pa - pb).dot(n);
+        btScalar positional = -posError * info.m_erp / info.m_timeStep;
+        row.m_rhs = positional * row.m_jacDiagABInv + (0 - rel_vel) * row.m_jacDiagABInv;
+        row.m_rhsPenetration = 0;
+        row.m_cfm = 0;
+        row.m_lowerLimit = -m_maxAppliedImpulse;
+        row.m_upperLimit = m_maxAppliedImpulse;
+    }
+
+    Response *m_respA, *m_respB;
+    btVector3 m_pivotInA, m_pivotInB;
+};
+
+/*
+** The actuator: Bullet 3.24's btMultiBodyJointMotor (its targets, gains,
+** erp, rhs clamp and impulse bound, setters and getAppliedImpulse as
+** they are), with createConstraintRows filling its one row from the
+** per-step responses (class Response) instead of fillMultiBodyConstraint,
+** which calls calcAccelerationDeltasMultiDof twice for it (for its unit
+** Jacobian on the joint's dof, and for the all-zero one of its second
+** body, the same multibody).  The row is otherwise the one
+** btMultiBodyJointMotor::createConstraintRows + fillMultiBodyConstraint
+** build: rhs = (target - J v) / (J M^-1 J^T) with the motor's target
+** velocity kp erp (x* - x)/dt + v + kd (v* - v) clamped to the rhs clamp,
+** bounds -+ the maximum impulse, no row at all when that is 0 (free).
+** For one dof of a revolute or prismatic joint, one multibody.
+*/
+class ColumnMotor : public btMultiBodyJointMotor {
+public:
+    ColumnMotor(Response *resp, int link, btScalar maxImpulse)
+        : btMultiBodyJointMotor(resp->body(), link, 0, 0.0, maxImpulse), m_resp(resp)
+    {
+    }
+    void createConstraintRows(btMultiBodyConstraintArray &rows, btMultiBodyJacobianData &data,
+                              const btContactSolverInfo &info) override
+    {
+        if (m_numDofsFinalized != m_jacSizeBoth) finalizeMultiDof();
+        if (m_numDofsFinalized != m_jacSizeBoth) return;
+        if (m_maxAppliedImpulse == 0.f) return;
+        btMultiBody *mb = m_bodyA;
+        const btMultibodyLink &link = mb->getLink(m_linkA);
+        btScalar x = mb->getJointPosMultiDof(m_linkA)[0];
+        btScalar v = mb->getJointVelMultiDof(m_linkA)[0];
+        btScalar target = m_kp * (m_erp * (m_desiredPosition - x) / info.m_timeStep) + v +
+                          m_kd * (m_desiredVelocity - v);
+        if (target > m_rhsClamp) target = m_rhsClamp;
+        if (target < -m_rhsClamp) target = -m_rhsClamp;
+
+        btMultiBodySolverConstraint &row = rows.expandNonInitializing();
+        row.m_orgConstraint = this;
+        row.m_orgDofIndex = 0;
+        row.m_multiBodyA = mb;
+        row.m_multiBodyB = m_bodyB;
+        row.m_linkA = m_linkA;
+        row.m_linkB = m_linkB;
+        row.m_solverBodyIdA = data.m_fixedBodyId;
+        row.m_solverBodyIdB = data.m_fixedBodyId;
+        row.m_angularComponentA.setValue(0, 0, 0);
+        row.m_angularComponentB.setValue(0, 0, 0);
+        const int ndof = mb->getNumDofs() + 6;
+        row.m_deltaVelAindex = mb->getCompanionId();
+        if (row.m_deltaVelAindex < 0) {
+            row.m_deltaVelAindex = data.m_deltaVelocities.size();
+            mb->setCompanionId(row.m_deltaVelAindex);
+            data.m_deltaVelocities.resize(data.m_deltaVelocities.size() + ndof);
+        }
+        row.m_deltaVelBindex = row.m_deltaVelAindex; /* body B is the same multibody */
+        /* A: the unit Jacobian copied from the motor's; B: zeros (resize
+           zero-fills) */
+        row.m_jacAindex = data.m_jacobians.size();
+        row.m_jacBindex = row.m_jacAindex + ndof;
+        data.m_jacobians.resize(data.m_jacobians.size() + 2 * ndof);
+        data.m_deltaVelocitiesUnitImpulse.resize(data.m_deltaVelocitiesUnitImpulse.size() + 2 * ndof);
+        btScalar *jac = &data.m_jacobians[row.m_jacAindex];
+        const btScalar *jacOrg = jacobianA(0);
+        for (int i = 0; i < ndof; i++) jac[i] = jacOrg[i];
+        btScalar *dA = &data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
+        m_resp->apply(jac, dA, data);
+        btScalar denom = 0, rel_vel = 0;
+        const btScalar *vel = mb->getVelocityVector();
+        for (int i = 0; i < ndof; i++) {
+            denom += jac[i] * dA[i];
+            rel_vel += vel[i] * jac[i];
+        }
+        row.m_jacDiagABInv = denom > SIMD_EPSILON ? btScalar(1) / denom : btScalar(0);
+        row.m_friction = 0;
+        row.m_appliedImpulse = 0;
+        row.m_appliedPushImpulse = 0;
+        row.m_rhs = btScalar(0) * row.m_jacDiagABInv + (target - rel_vel) * row.m_jacDiagABInv;
+        row.m_rhsPenetration = 0;
+        row.m_cfm = 0;
+        row.m_lowerLimit = -m_maxAppliedImpulse;
+        row.m_upperLimit = m_maxAppliedImpulse;
+        const btMatrix3x3 &R = link.m_cachedWorldTransform.getBasis();
+        if (link.m_jointType == btMultibodyLink::eRevolute) {
+            btVector3 axis = R * link.m_axes[0].m_topVec;
+            row.m_contactNormal1.setZero();
+            row.m_contactNormal2.setZero();
+            row.m_relpos1CrossNormal = axis;
+            row.m_relpos2CrossNormal = -axis;
+        } else {
+            btVector3 axis = R * link.m_axes[0].m_bottomVec;
+            row.m_contactNormal1 = axis;
+            row.m_contactNormal2 = -axis;
+            row.m_relpos1CrossNormal.setZero();
+            row.m_relpos2CrossNormal.setZero();
+        }
+    }
+
+private:
+    Response *m_resp;
 };
 
 } /* namespace */
@@ -109,9 +551,14 @@ struct kx_sim {
     int nmb;
     btMultiBody *mb[MB_MAX];
     btMultiBodyLinkCollider *col[KX_NBODY];
-    btMultiBodyPoint2Point *p2p[KX_SIM_NLOOP];
-    btMultiBodyJointMotor *motor;
+    PlanarPoint2Point *p2p[KX_SIM_NLOOP];
+    Response resp[MB_MAX]; /* the closures' per-step responses, one per multibody */
+    long stamp;            /* incremented before each stepSimulation (resp's key) */
+    ColumnMotor *motor;
     Element el[KX_NBODY];
+    /* the sample's points in their links' frames (fixed at build) */
+    btVector3 pt_link[KX_NPOINT];
+    btVector3 loop_link[KX_SIM_NLOOP][2];
 
     double pc_prev[KX_NBODY][2]; /* CoM positions at t_{n-1} */
     double pc_cur[KX_NBODY][2];  /* CoM positions at t_n */
@@ -181,10 +628,15 @@ btVector3 to_link_pos(const Element &el, const btVector3 &p)
     return el.rp.transpose() * (p - el.com);
 }
 
-btVector3 world_of(const kx_sim *s, int e, const btVector3 &p_elem)
+/*
+** A link-frame point of element e in the world, from the link's collider
+** transform (the link frame at the state's positions: Bullet sets it at the
+** end of every step, refresh_transforms after a change of joint positions).
+** The same as localPosToWorld up to rounding, without walking the chain.
+*/
+btVector3 world_of(const kx_sim *s, int e, const btVector3 &p_link)
 {
-    const Element &el = s->el[e];
-    return s->mb[el.mb]->localPosToWorld(el.link, to_link_pos(el, p_elem));
+    return s->col[e]->getWorldTransform() * p_link;
 }
 
 /* Principal axes of a symmetric tensor: I = R diag(d) R^T, det R = +1. */
@@ -229,12 +681,12 @@ void elem_angle(const kx_sim *s, int e, double *phi, double *w)
     *w = v;
 }
 
+/* The links' CoM positions (their frames' origins; see world_of). */
 void com_positions(const kx_sim *s, double pc[KX_NBODY][2])
 {
     pc[0][0] = pc[0][1] = 0.0;
     for (int e = 1; e < KX_NBODY; e++) {
-        const Element &el = s->el[e];
-        btVector3 p = s->mb[el.mb]->localPosToWorld(el.link, btVector3(0, 0, 0));
+        const btVector3 &p = s->col[e]->getWorldTransform().getOrigin();
         pc[e][0] = p.x();
         pc[e][1] = p.y();
     }
@@ -504,20 +956,24 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
     }
     refresh_transforms(s);
     /* loop closures: body A = lower-numbered element */
+    for (int i = 0; i < s->nmb; i++)
+        s->resp[i].init(s->mb[i], &s->stamp);
     static const int cl[KX_SIM_NLOOP][3] = {{2, 3, KX_PT_A}, {4, 5, KX_PT_D}, {6, 7, KX_PT_G}};
     for (int k = 0; k < KX_SIM_NLOOP; k++) {
         const Element &ea = s->el[cl[k][0]], &eb = s->el[cl[k][1]];
         btVector3 pa = to_link_pos(ea, elem_point(g, m->alpha, cl[k][0], cl[k][2]));
         btVector3 pb = to_link_pos(eb, elem_point(g, m->alpha, cl[k][1], cl[k][2]));
-        s->p2p[k] = new btMultiBodyPoint2Point(s->mb[ea.mb], ea.link, s->mb[eb.mb], eb.link, pa, pb);
-        s->p2p[k]->setMaxAppliedImpulse(kClosureImpulseMax);
+        s->loop_link[k][0] = pa;
+        s->loop_link[k][1] = pb;
+        s->p2p[k] = new PlanarPoint2Point(&s->resp[ea.mb], ea.link, &s->resp[eb.mb], eb.link, pa, pb);
+        s->p2p[k]->setMaxAppliedImpulse(bilateral_bound(so));
         s->world->addMultiBodyConstraint(s->p2p[k]);
         s->p2p[k]->finalizeMultiDof();
     }
     /* actuator */
     {
         const Element &er = s->el[2];
-        s->motor = new btMultiBodyJointMotor(s->mb[er.mb], er.link, 0, 0.0, s->fmax * s->dt);
+        s->motor = new ColumnMotor(&s->resp[er.mb], er.link, s->fmax * s->dt);
         s->motor->setErp(1.0);
         s->motor->setPositionTarget(start->q[KX_Q_S1], 1.0);
         s->motor->setVelocityTarget(half->qd[KX_Q_S1], 1.0);
@@ -556,11 +1012,13 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
                                                 btMatrix3x3::getIdentity(),
                                                 btMatrix3x3::getIdentity());
         s->gear->setGearRatio(-1.0 / G);
-        s->gear->setMaxAppliedImpulse(kClosureImpulseMax);
+        s->gear->setMaxAppliedImpulse(bilateral_bound(so));
         s->world->addMultiBodyConstraint(s->gear);
         s->gear->finalizeMultiDof();
         refresh_transforms(s);
     }
+    for (int p = 0; p < KX_NPOINT; p++)
+        s->pt_link[p] = to_link_pos(s->el[kPointElem[p]], elem_point(g, m->alpha, kPointElem[p], p));
     /* CoM positions at t0 and t0 - dt (joints moved back by dt v(t0 - dt/2)) */
     com_positions(s, s->pc_cur);
     for (int e = 1; e < KX_NBODY; e++) {
@@ -568,6 +1026,7 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
         btMultiBody *mb = s->mb[el.mb];
         mb->setJointPos(el.link, joint_value(e, start->q, false) - s->dt * mb->getJointVel(el.link));
     }
+    refresh_transforms(s);
     com_positions(s, s->pc_prev);
     for (int e = 1; e < KX_NBODY; e++)
         for (int i = 0; i < 2; i++)
@@ -583,19 +1042,16 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
 /* Everything of the sample that depends on the positions at t_n. */
 void read_positions(const kx_sim *s, kx_sim_out *o)
 {
-    const kx_geometry *g = &s->m->geom;
-    double a = s->m->alpha;
-    static const int from[KX_NPOINT] = {1, 2, 3, 3, 4, 5, 5, 7, 7, 7};
     for (int p = 0; p < KX_NPOINT; p++) {
-        btVector3 w = world_of(s, from[p], elem_point(g, a, from[p], p));
+        btVector3 w = world_of(s, kPointElem[p], s->pt_link[p]);
         o->pt[p][0] = w.x();
         o->pt[p][1] = w.y();
     }
-    static const int cl[KX_SIM_NLOOP][3] = {{2, 3, KX_PT_A}, {4, 5, KX_PT_D}, {6, 7, KX_PT_G}};
+    static const int cl[KX_SIM_NLOOP][2] = {{2, 3}, {4, 5}, {6, 7}};
     o->loop_err_max = 0.0;
     for (int k = 0; k < KX_SIM_NLOOP; k++) {
-        btVector3 pa = world_of(s, cl[k][0], elem_point(g, a, cl[k][0], cl[k][2]));
-        btVector3 pb = world_of(s, cl[k][1], elem_point(g, a, cl[k][1], cl[k][2]));
+        btVector3 pa = world_of(s, cl[k][0], s->loop_link[k][0]);
+        btVector3 pb = world_of(s, cl[k][1], s->loop_link[k][1]);
         o->loop_err[k] = (pa - pb).length();
         if (o->loop_err[k] > o->loop_err_max) o->loop_err_max = o->loop_err[k];
     }
@@ -684,6 +1140,7 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
     } else {
         std::memset(s->fext, 0, sizeof s->fext);
     }
+    s->stamp++; /* a new step: the closures' responses are recomputed */
     s->world->stepSimulation(s->dt, 0, s->dt);
     s->knee_torque = 0.0;
     double force_applied = s->force_cmd;
