@@ -1,4 +1,3 @@
-/*
 ** kx_render — OSMesa (llvmpipe) renderer.  Fixed-function GL 1.5 with
 ** vertex buffers: each mesh becomes one non-indexed array of positions and
 ** normals (normals averaged across edges sharper than a crease angle, so
@@ -53,10 +52,11 @@ void kx_render_body_rgb(int body, unsigned char rgb[3])
     memcpy(rgb, c, 3);
 }
 
-/* A mesh in GL: interleaved position and normal (6 floats a vertex). */
+/* A mesh in GL: interleaved position and normal (6 floats a vertex), each
+** distinct corner once, and the triangles as indices into them. */
 typedef struct gl_mesh {
-    GLuint vbo;
-    int nvert;
+    GLuint vbo, ibo;
+    int nindex;
 } gl_mesh;
 
 enum { LEG_THIGH, LEG_KNEE, LEG_SHANK, LEG_ANKLE, LEG_FOOT, NLEG };
@@ -208,17 +208,66 @@ static float *expand_mesh(const kx_mesh *m, double cos_crease)
     return out;
 }
 
+/*
+** Corners that are equal in position and normal (bit for bit) become one
+** vertex: the same triangles as a flat array, drawn with indices, so
+** llvmpipe's vertex stage lights each shared corner once instead of up to
+** six times (its vertex cache).  Returns the vertex count, or -1.
+*/
+static int dedup_corners(const float *a, int ncorner, float **vout, GLuint **iout)
+{
+    int cap = 1;
+    while (cap < 2 * ncorner) cap <<= 1;
+    int *slot = malloc(sizeof(int) * (size_t)cap);
+    float *v = malloc(sizeof(float) * 6 * (size_t)(ncorner > 0 ? ncorner : 1));
+    GLuint *idx = malloc(sizeof(GLuint) * (size_t)(ncorner > 0 ? ncorner : 1));
+    if (!slot || !v || !idx) {
+        free(slot); free(v); free(idx);
+        return -1;
+    }
+    memset(slot, 0xff, sizeof(int) * (size_t)cap);
+    int nv = 0;
+    for (int c = 0; c < ncorner; c++) {
+        const float *p = a + 6 * c;
+        uint32_t h = 2166136261u;                 /* FNV-1a over the 24 bytes */
+        const unsigned char *b = (const unsigned char *)p;
+        for (int k = 0; k < 24; k++) h = (h ^ b[k]) * 16777619u;
+        int j = (int)(h & (uint32_t)(cap - 1));
+        while (slot[j] >= 0 && memcmp(v + 6 * slot[j], p, 24) != 0) j = (j + 1) & (cap - 1);
+        if (slot[j] < 0) {
+            memcpy(v + 6 * nv, p, 24);
+            slot[j] = nv++;
+        }
+        idx[c] = (GLuint)slot[j];
+    }
+    free(slot);
+    *vout = v;
+    *iout = idx;
+    return nv;
+}
+
 static int upload(const kx_mesh *m, double crease_deg, gl_mesh *g)
 {
     float *a = expand_mesh(m, cos(crease_deg * PI / 180));
     if (!a) return -1;
+    float *v = NULL;
+    GLuint *idx = NULL;
+    int nv = dedup_corners(a, 3 * m->ntri, &v, &idx);
+    free(a);
+    if (nv < 0) return -1;
     glGenBuffers(1, &g->vbo);
     glBindBuffer(GL_ARRAY_BUFFER, g->vbo);
-    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(sizeof(float) * 18 * (size_t)m->ntri), a,
+    glBufferData(GL_ARRAY_BUFFER, (GLsizeiptr)(sizeof(float) * 6 * (size_t)nv), v,
                  GL_STATIC_DRAW);
     glBindBuffer(GL_ARRAY_BUFFER, 0);
-    free(a);
-    g->nvert = 3 * m->ntri;
+    glGenBuffers(1, &g->ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g->ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, (GLsizeiptr)(sizeof(GLuint) * 3 * (size_t)m->ntri),
+                 idx, GL_STATIC_DRAW);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    free(v);
+    free(idx);
+    g->nindex = 3 * m->ntri;
     return 0;
 }
 
@@ -615,10 +664,14 @@ void kx_render_destroy(kx_render *r)
 {
     if (!r) return;
     if (r->ctx && make_current(r) == 0) {
-        for (int i = 0; i < KX_NBODY; i++)
+        for (int i = 0; i < KX_NBODY; i++) {
             if (r->body[i].vbo) glDeleteBuffers(1, &r->body[i].vbo);
-        for (int i = 0; i < NLEG; i++)
+            if (r->body[i].ibo) glDeleteBuffers(1, &r->body[i].ibo);
+        }
+        for (int i = 0; i < NLEG; i++) {
             if (r->legm[i].vbo) glDeleteBuffers(1, &r->legm[i].vbo);
+            if (r->legm[i].ibo) glDeleteBuffers(1, &r->legm[i].ibo);
+        }
         drop_fbo(r);
     }
     for (int c = 0; c < KX_NCAM; c++) free(r->bg[c]);
@@ -677,9 +730,10 @@ double kx_render_project(const kx_render *r, int camera, const double p[3], doub
 static void draw_mesh(const gl_mesh *g)
 {
     glBindBuffer(GL_ARRAY_BUFFER, g->vbo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g->ibo);
     glVertexPointer(3, GL_FLOAT, 6 * sizeof(float), (const void *)0);
     glNormalPointer(GL_FLOAT, 6 * sizeof(float), (const void *)(3 * sizeof(float)));
-    glDrawArrays(GL_TRIANGLES, 0, g->nvert);
+    glDrawElements(GL_TRIANGLES, g->nindex, GL_UNSIGNED_INT, (const void *)0);
 }
 
 static void load_model_view(const double view[16], double x, double y, double ang)
@@ -868,6 +922,7 @@ int kx_render_draw(kx_render *r, const kx_pose *pose, int camera,
     }
     glDisable(GL_LIGHTING);
     glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
     end_pass(r);
     GLenum e = glGetError();
     if (e != GL_NO_ERROR) {
