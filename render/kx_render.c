@@ -1,8 +1,10 @@
+/*
 ** kx_render — OSMesa (llvmpipe) renderer.  Fixed-function GL 1.5 with
-** vertex buffers: each mesh becomes one non-indexed array of positions and
-** normals (normals averaged across edges sharper than a crease angle, so
-** turned parts look round and plates keep their edges), drawn with one
-** model-view per element.
+** vertex buffers: each mesh becomes one array of positions and normals
+** (normals averaged across edges sharper than a crease angle, so turned
+** parts look round and plates keep their edges), each distinct corner once,
+** drawn with indices (the paper's model: 8,358 vertices to light a frame
+** instead of 31,440 corners; the same pixels), one model-view per element.
 **
 ** Speed: on llvmpipe the full-screen background and floor cost 4x as much
 ** as the exoskeleton itself, and they never change for a camera.  They are
