@@ -5,6 +5,7 @@
 ** base, ...) because these machines differ by 30 % from one day to the next.
 **
 **   bench_startup --base BASE/kneexo [--new NEW/kneexo] [--reps N] [--quick]
+**                 [--render]
 **
 ** For each figure: median of N (default 5) runs of each binary, wall time
 ** (fork to wait4), CPU time (user + system, wait4's rusage: the steadier
@@ -13,7 +14,11 @@
 **   run        kneexo run of the paper's case (the built-in script), run
 **              directory on a tmpfs (/dev/shm); "fsync" is the same run
 **              into a folder on disk minus the tmpfs run (fsync and disk)
-**   render     kneexo render of the paper's run directory at 640x480
+**   render     kneexo render of the paper's run directory at 640x480;
+**              "render, cold cache" gives each run an empty XDG_CACHE_HOME,
+**              so the mesh cache and Mesa's shader cache (llvmpipe keeps
+**              its compiled shaders in $XDG_CACHE_HOME/mesa_shader_cache)
+**              start empty: a first render on a fresh machine
 **   60 s       kneexo run bench/session_60s.yaml (limb load), start-up and
 **              log included, on the tmpfs
 **   30 min     kneexo run bench/session_30min.yaml on the tmpfs (--quick
@@ -21,6 +26,7 @@
 ** The mesh cache (io/kx_mesh_cache) lives in a fresh XDG_CACHE_HOME that
 ** one untimed warm-up run of each binary fills first, so "new" is a normal
 ** (warm) start; "validate, cold cache" gives each new run an empty cache.
+** --render times the two render figures only.
 ** Prints the table and each target; exit 0 even when a target is missed
 ** (the figures are the result), 1 when a run fails.
 */
@@ -109,7 +115,8 @@ typedef struct {
     double med_wall[2], min_wall[2], max_wall[2], med_rss[2], med_cpu[2];
 } figure;
 
-enum { T_VALIDATE, T_VALIDATE_COLD, T_RUN, T_RUN_DISK, T_RENDER, T_S60, T_S30M, T_N };
+enum { T_VALIDATE, T_VALIDATE_COLD, T_RUN, T_RUN_DISK, T_RENDER, T_RENDER_COLD, T_S60,
+       T_S30M, T_N };
 
 /* One run of task t with binary b; rep for unique names. */
 static void one(int t, int b, int rep, figure *f, int slot, const char *paper_dir[2])
@@ -136,6 +143,11 @@ static void one(int t, int b, int rep, figure *f, int slot, const char *paper_di
         argv[n++] = "--out"; argv[n++] = out; argv[n++] = "--quiet";
         break;
     case T_RENDER:
+    case T_RENDER_COLD:
+        if (t == T_RENDER_COLD) {
+            snprintf(cache, sizeof cache, "%s/cold-render-%d-%d", root, b, rep);
+            cache_use = cache;
+        }
         snprintf(file, sizeof file, "%s.mp4", out);
         argv[n++] = "render";
         argv[n++] = (char *)paper_dir[b];
@@ -157,8 +169,14 @@ static void one(int t, int b, int rep, figure *f, int slot, const char *paper_di
         exit(1);
     }
     rm_rf(out);
-    if (t == T_RENDER) unlink(file);
-    if (t == T_VALIDATE_COLD) rm_rf(cache);
+    if (t == T_RENDER || t == T_RENDER_COLD) unlink(file);
+    if (t == T_VALIDATE_COLD || t == T_RENDER_COLD) rm_rf(cache);
+}
+
+static int skip(int t, int quick, int render_only)
+{
+    if (render_only) return t != T_RENDER && t != T_RENDER_COLD;
+    return quick && t == T_S30M;
 }
 
 static void summarize(figure *f, int reps)
@@ -182,7 +200,7 @@ static void summarize(figure *f, int reps)
 int main(int argc, char **argv)
 {
     static char newbin[PATH_MAX];
-    int reps = 5, quick = 0;
+    int reps = 5, quick = 0, render_only = 0;
     bin[0] = NULL;
     /* default "new": the kneexo next to this program */
     ssize_t k = readlink("/proc/self/exe", newbin, sizeof newbin - 16);
@@ -197,9 +215,10 @@ int main(int argc, char **argv)
         else if (!strcmp(argv[i], "--new") && i + 1 < argc) bin[1] = argv[++i];
         else if (!strcmp(argv[i], "--reps") && i + 1 < argc) reps = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--quick")) quick = 1;
+        else if (!strcmp(argv[i], "--render")) render_only = 1;
         else {
             fprintf(stderr, "usage: bench_startup --base BASE/kneexo [--new NEW/kneexo] "
-                    "[--reps N (1-%d)] [--quick]\n", MAXREP);
+                    "[--reps N (1-%d)] [--quick] [--render]\n", MAXREP);
             return 2;
         }
     }
@@ -228,6 +247,7 @@ int main(int argc, char **argv)
         [T_RUN] = { .name = "run paper (tmpfs)" },
         [T_RUN_DISK] = { .name = "run paper (disk)" },
         [T_RENDER] = { .name = "render paper 640x480" },
+        [T_RENDER_COLD] = { .name = "render, cold cache" },
         [T_S60] = { .name = "60 s limb-load session" },
         [T_S30M] = { .name = "30 min session" },
     };
@@ -257,7 +277,7 @@ int main(int argc, char **argv)
     printf("%d runs of each, alternating; tmpfs %s\n", reps, root);
     fflush(stdout);
     for (int t = 0; t < T_N; t++) {
-        if (quick && t == T_S30M) continue;
+        if (skip(t, quick, render_only)) continue;
         for (int rep = 0; rep < reps; rep++)
             for (int j = 0; j < 2; j++) {
                 int b = (rep % 2 == 0) ? j : 1 - j;
@@ -269,7 +289,7 @@ int main(int argc, char **argv)
 
     printf("\n%-27s %21s %21s %8s\n", "figure (median)", "base", "new", "base/new");
     for (int t = 0; t < T_N; t++) {
-        if (quick && t == T_S30M) continue;
+        if (skip(t, quick, render_only)) continue;
         figure *f = &fig[t];
         printf("%-27s %8.1f ms %7.1f MB %8.1f ms %7.1f MB %7.2fx   (new %.1f-%.1f ms)\n",
                f->name, 1e3 * f->med_wall[0], f->med_rss[0], 1e3 * f->med_wall[1],
@@ -278,11 +298,21 @@ int main(int argc, char **argv)
         printf("%-27s %8.1f ms cpu    %11.1f ms cpu    %7.2fx\n", "", 1e3 * f->med_cpu[0],
                1e3 * f->med_cpu[1], f->med_cpu[0] / f->med_cpu[1]);
     }
+    const double paper_s = 2.8, s60 = 60.0, s30 = 1800.0;
+    double render_x = paper_s / fig[T_RENDER].med_wall[1];
+    if (render_only) {
+        printf("\ntargets (issue 11, whole process, new):\n");
+        printf("  render paper 640x480   %6.1fx real time (base %.1fx) [>= 8x]    %s\n",
+               render_x, paper_s / fig[T_RENDER].med_wall[0], render_x >= 8.0 ? "met" : "NOT MET");
+        printf("  render, cold cache     %6.1fx real time (base %.1fx)\n",
+               paper_s / fig[T_RENDER_COLD].med_wall[1], paper_s / fig[T_RENDER_COLD].med_wall[0]);
+        rm_rf(root);
+        rm_rf(disk);
+        return 0;
+    }
     double fs[2];
     for (int b = 0; b < 2; b++)
         fs[b] = fig[T_RUN_DISK].med_wall[b] - fig[T_RUN].med_wall[b];
-    const double paper_s = 2.8, s60 = 60.0, s30 = 1800.0;
-    double render_x = paper_s / fig[T_RENDER].med_wall[1];
     double r60[2] = { s60 / fig[T_S60].med_wall[0], s60 / fig[T_S60].med_wall[1] };
     printf("\nfsync and disk (run on disk - run on tmpfs): base %.1f ms, new %.1f ms\n",
            1e3 * fs[0], 1e3 * fs[1]);
@@ -295,6 +325,8 @@ int main(int argc, char **argv)
            1e3 * fig[T_RUN].med_wall[1], fig[T_RUN].med_wall[1] <= 0.060 ? "met" : "NOT MET");
     printf("  render paper 640x480   %6.1fx real time (base %.1fx) [>= 8x]    %s\n",
            render_x, paper_s / fig[T_RENDER].med_wall[0], render_x >= 8.0 ? "met" : "NOT MET");
+    printf("  render, cold cache     %6.1fx real time (base %.1fx)\n",
+           paper_s / fig[T_RENDER_COLD].med_wall[1], paper_s / fig[T_RENDER_COLD].med_wall[0]);
     printf("  60 s session           %6.1fx real time, base %.1fx: %.2fx base [>= 1.6x]  %s\n",
            r60[1], r60[0], r60[1] / r60[0], r60[1] / r60[0] >= 1.6 ? "met" : "NOT MET");
     if (!quick) {
