@@ -746,12 +746,11 @@ static void load_model_view(const double view[16], double x, double y, double an
     glLoadMatrixd(mv);
 }
 
-/* Background: a vertical gradient, drawn without depth. */
+/* Background: a vertical gradient, in the floor's GL state (render_background):
+** at eye z = 0 the fog factor clamps to 1, so fog leaves its colours as
+** they are, and the depth test passes without writing. */
 static void draw_background(void)
 {
-    glDisable(GL_DEPTH_TEST);
-    glDisable(GL_LIGHTING);
-    glDisable(GL_CULL_FACE);
     glMatrixMode(GL_PROJECTION);
     glLoadIdentity();
     glMatrixMode(GL_MODELVIEW);
@@ -764,22 +763,12 @@ static void draw_background(void)
     glVertex2f(1, -1);
     glVertex2f(-1, -1);
     glEnd();
-    glEnable(GL_CULL_FACE);
-    glEnable(GL_DEPTH_TEST);
 }
 
 static void draw_floor(const kx_render *r, int cam)
 {
     double y = r->floor_y, ext = 2.0, step = 0.1;
-    GLfloat fogc[4] = { 60 / 255.f, 65 / 255.f, 75 / 255.f, 1 };
-    glFogfv(GL_FOG_COLOR, fogc);
-    glFogf(GL_FOG_START, (GLfloat)(r->eye_dist[cam] * 0.9));
-    glFogf(GL_FOG_END, (GLfloat)(r->eye_dist[cam] + ext));
-    glEnable(GL_FOG);
     glLoadMatrixd(r->view[cam]);
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(1, 1);
-    glDisable(GL_CULL_FACE);
     glBegin(GL_QUADS);
     glColor3ub(52, 56, 64);
     glVertex3d(-ext, y, -ext);
@@ -799,8 +788,6 @@ static void draw_floor(const kx_render *r, int cam)
         glVertex3d(ext, y, i * step);
     }
     glEnd();
-    glEnable(GL_CULL_FACE);
-    glDisable(GL_FOG);
 }
 
 static void begin_pass(kx_render *r)
@@ -830,12 +817,31 @@ static int render_background(kx_render *r, int camera)
     begin_pass(r);
     glClearColor(0, 0, 0, 1);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    /* One GL state for the gradient, the floor and its grid (fog, depth
+    ** test without writes, no culling, no lighting, polygon offset), so they
+    ** share llvmpipe's vertex, fragment and setup variants: each distinct
+    ** state is a shader compiled (or loaded from Mesa's cache) at first use,
+    ** most of a short render's first frame.  The same pixels as drawing the
+    ** gradient without fog or depth test. */
+    const double ext = 2.0;
+    GLfloat fogc[4] = { 60 / 255.f, 65 / 255.f, 75 / 255.f, 1 };
+    glFogfv(GL_FOG_COLOR, fogc);
+    glFogf(GL_FOG_START, (GLfloat)(r->eye_dist[camera] * 0.9));
+    glFogf(GL_FOG_END, (GLfloat)(r->eye_dist[camera] + ext));
+    glEnable(GL_FOG);
+    glDepthMask(GL_FALSE);
+    glDisable(GL_LIGHTING);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1, 1);
     draw_background();
     glMatrixMode(GL_PROJECTION);
     glLoadMatrixd(r->proj);
     glMatrixMode(GL_MODELVIEW);
-    glDepthMask(GL_FALSE);
     draw_floor(r, camera);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glEnable(GL_CULL_FACE);
+    glDisable(GL_FOG);
     glDepthMask(GL_TRUE);
     end_pass(r);
     memcpy(img, r->buf, n);
