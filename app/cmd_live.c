@@ -30,6 +30,7 @@ typedef struct file_check {
     int nitems;
 } file_check;
 
+/* The control input applied to the session; returns a kx_status. */
 static int headless(kx_live *L, const char *control, FILE *f, const file_check *fc,
                     char *msg, size_t msgsz)
 {
@@ -47,24 +48,24 @@ static int headless(kx_live *L, const char *control, FILE *f, const file_check *
             kx_control c;
             char err[300];
             if (kx_control_parse(line, &c, err, sizeof err) != 1) continue;
-            int code = kx_live_apply(L, &c, i + 2, "events.csv", msg, msgsz);
-            if (code) return code;
+            int st = kx_live_apply(L, &c, i + 2, "events.csv", msg, msgsz);
+            if (st) return st;
             if (msg[0]) fprintf(stderr, "kneexo live: %s\n", msg);
         }
         /* A stop is logged by the runner as a control event too. */
-        return KX_EXIT_OK;
+        return KX_OK;
     }
     const char *src = strcmp(control, "-") ? control : "<stdin>";
-    int code = KX_EXIT_OK;
+    int st = KX_OK;
     if (fc) {
         /* A control file, checked in full before the session started. */
         for (int i = 0; i < fc->nitems; i++) {
-            code = kx_live_apply(L, &fc->items[i].c, fc->items[i].lineno, src, msg, msgsz);
-            if (code) break;
+            st = kx_live_apply(L, &fc->items[i].c, fc->items[i].lineno, src, msg, msgsz);
+            if (st) break;
             if (msg[0]) { fprintf(stderr, "kneexo live: %s\n", msg); msg[0] = 0; }
             if (L->stopped || L->ended) break;
         }
-        return code;
+        return st;
     }
     /* A stream (standard input, a pipe): line by line, the same rules; a
     ** refused line is reported, logged, and changes nothing. */
@@ -76,7 +77,7 @@ static int headless(kx_live *L, const char *control, FILE *f, const file_check *
         int got = kx_control_read_line(f, &line);
         if (got < 0) {
             snprintf(msg, msgsz, "%s: reading failed: %s", src, strerror(errno));
-            code = KX_EXIT_IO;
+            st = KX_IO;
             break;
         }
         if (got == 0) break;
@@ -90,7 +91,7 @@ static int headless(kx_live *L, const char *control, FILE *f, const file_check *
                 /* the input ends here; the session ends as at the input's end */
                 snprintf(msg, msgsz, "%s:%d: %s: control input refused from here", src,
                          lineno, err);
-                code = KX_EXIT_USAGE;
+                st = KX_BAD_INPUT;
                 break;
             }
             fprintf(stderr, "kneexo live: %s:%d: %s (line ignored)\n", src, lineno, err);
@@ -106,34 +107,36 @@ static int headless(kx_live *L, const char *control, FILE *f, const file_check *
             double t = kx_runner_time(L->r);
             if (kx_live_log_control(L, t < 0 ? 0 : t, 0, shown, what, e2, sizeof e2) != 0) {
                 snprintf(msg, msgsz, "%s", e2);
-                code = KX_EXIT_IO;
+                st = KX_IO;
                 break;
             }
             L->refused++;
             continue;
         }
-        code = kx_live_apply(L, &c, lineno, src, msg, msgsz);
-        if (code) break;
+        st = kx_live_apply(L, &c, lineno, src, msg, msgsz);
+        if (st) break;
         if (msg[0]) { fprintf(stderr, "kneexo live: %s\n", msg); msg[0] = 0; }
         if (L->stopped || L->ended) break;
     }
-    return code;
+    return st;
 }
 
+/* kx_live_open's check: the control file read and checked in full before
+** the run directory is made; returns a kx_status. */
 static int check_control_file(kx_live *L, void *ud, char *err, size_t errsz)
 {
     file_check *fc = ud;
     int st = kx_control_load(fc->f, fc->name, L->s.script.total_s, &fc->items, &fc->nitems,
                              err, errsz);
     if (st != KX_OK)
-        return kx_cmd_exit_code(st);
+        return st;
     /* A `guidance` line at a time whose phase is not in impedance or
     ** transparent control is known to be refused before the session: its
     ** time is its `at`, or the last `at` before it (0 without one). */
     kx_ctl_sched sch;
     if (kx_ctl_sched_init(&sch, &L->s.script) != 0) {
         snprintf(err, errsz, "out of memory for the control schedule");
-        return KX_EXIT_INTERNAL;
+        return KX_INTERNAL;
     }
     double t = 0.0;
     int nbad = 0;
@@ -153,7 +156,7 @@ static int check_control_file(kx_live *L, void *ud, char *err, size_t errsz)
     kx_ctl_sched_free(&sch);
     if (nbad > 20 && used + 1 < errsz)
         snprintf(err + used, errsz - used, "\n%s: %d more refused lines", fc->name, nbad - 20);
-    return nbad ? KX_EXIT_USAGE : KX_EXIT_OK;
+    return nbad ? KX_BAD_INPUT : KX_OK;
 }
 
 /* Prints a message of several lines, each as "kneexo live: LINE". */
@@ -264,28 +267,32 @@ int kx_cmd_live(int argc, char **argv)
         return kx_cmd_fail("live", KX_EXIT_INTERNAL, "out of memory");
     }
     static char big[8192 + KX_MSG_MAX];
-    int code = kx_live_open(L, script, replay, out, ramp,
-                            from_file ? check_control_file : NULL, &fc, big, sizeof big);
+    int st = kx_live_open(L, script, replay, out, ramp,
+                          from_file ? check_control_file : NULL, &fc, big, sizeof big);
     if (L->have_replay && L->replay.note[0])
         fprintf(stderr, "kneexo live: note: %s\n", L->replay.note);
-    if (code) {
+    if (st != KX_OK) {
         if (cf && cf != stdin) fclose(cf);
         free(fc.items);
         kx_live_close(L);
         free(L);
-        return fail_lines(code, big);
+        return fail_lines(kx_cmd_exit_code(st), big);
     }
     if (L->warning[0]) fprintf(stderr, "kneexo live: %s\n", L->warning);
     char msg[1200] = "";
-    if (is_headless) code = headless(L, control, cf, from_file ? &fc : NULL, msg, sizeof msg);
-    else code = api->live_window(L, &wo, msg, sizeof msg);
+    if (is_headless) st = headless(L, control, cf, from_file ? &fc : NULL, msg, sizeof msg);
+    else st = api->live_window(L, &wo, msg, sizeof msg);
     if (cf && cf != stdin) fclose(cf);
     free(fc.items);
-    if (code == KX_EXIT_OK) code = kx_live_finish(L, msg, sizeof msg);
+    if (st == KX_OK) st = kx_live_finish(L, msg, sizeof msg);
     else {
         char m2[600];
         kx_live_finish(L, m2, sizeof m2);
     }
+    /* The exit code: a failure's status, else the run's outcome (a stop,
+    ** the operator's or a safety stop, is 3 with its cause in msg). */
+    int code = st != KX_OK ? kx_cmd_exit_code(st)
+             : L->outcome == KX_RUN_STOPPED ? KX_EXIT_SAFETY : KX_EXIT_OK;
     if (!quiet && L->final_json) {
         char e2[600];
         kx_runlog_print_summary(stdout, L->final_json, e2, sizeof e2);

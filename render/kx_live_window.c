@@ -64,7 +64,7 @@
 #include "kx_args.h"
 #include "kx_path.h"
 
-#include "kx_base.h"       /* KX_EXIT_* */
+#include "kx_base.h"       /* enum kx_status */
 #include "kx_control.h"
 #include "kx_font.h"
 #include "kx_hud.h"
@@ -262,7 +262,7 @@ typedef struct win {
     double note_until;
     timed *keys; int nkey, ikey;
     timed *shots; int nshot, ishot;
-    int code;                     /* a fatal KX_EXIT_* from a command */
+    int status;                   /* a fatal kx_status from a command */
     char *msg; size_t msgsz;
     /* statistics */
     long frames;
@@ -397,9 +397,9 @@ static int apply(win *W, kx_control *c, int has_at, double at)
     char m[1200];
     W->nkeys++;
     int code = kx_live_apply(W->L, c, W->nkeys, "window", m, sizeof m);
-    if (code != KX_EXIT_OK) {
+    if (code != KX_OK) {
         snprintf(W->msg, W->msgsz, "%s", m);
-        W->code = code;
+        W->status = code;
         return -1;
     }
     if (m[0]) {                       /* refused (logged by kx_live_apply) */
@@ -422,7 +422,7 @@ static int media_event(win *W, const char *kind, const char *detail)
     const char *pn = L->s.script.phases[current_phase(L)].name;
     if (kx_log_event(L->log, kx_runner_time(L->r), kind, pn, detail, err, sizeof err) != 0) {
         snprintf(W->msg, W->msgsz, "%s", err);
-        W->code = KX_EXIT_IO;
+        W->status = KX_IO;
         return -1;
     }
     return 0;
@@ -433,10 +433,9 @@ static void video_toggle(win *W)
 {
     kx_live *L = W->L;
     char err[1300], detail[200];
-    int io = 0;
     if (W->video) {
         long n = kx_video_frames(W->video);
-        int rc = kx_video_close(W->video, &io, err, sizeof err);
+        int rc = kx_video_close(W->video, err, sizeof err);
         W->video = NULL;
         if (rc != 0) {
             note(W, 1, "video: ", err);
@@ -455,7 +454,7 @@ static void video_toggle(win *W)
         fprintf(stderr, "kneexo live: %s\n", err);
         return;
     }
-    if (kx_video_open(path, W->w, W->h, (int)FPS_MAX, NULL, &W->video, &io, err, sizeof err) != 0) {
+    if (kx_video_open(path, W->w, W->h, (int)FPS_MAX, NULL, &W->video, err, sizeof err) != KX_OK) {
         W->video = NULL;
         note(W, 1, "video: ", err);
         fprintf(stderr, "kneexo live: %s\n", err);
@@ -469,7 +468,7 @@ static void do_act(win *W, int act, int has_at, double at)
 {
     kx_live *L = W->L;
     char buf[300];
-    if (act == ACT_NONE || W->code) return;
+    if (act == ACT_NONE || W->status) return;
     /* stopping or over: only looking and recording */
     int control = act != ACT_SHOT && act != ACT_CAMERA && act != ACT_VIDEO;
     if (control && (L->stopped || kx_runner_status(L->r) != KX_RUN_RUNNING)) return;
@@ -480,7 +479,7 @@ static void do_act(win *W, int act, int has_at, double at)
         int io = 0;
         if (kx_runner_advance(L->r, at - L->s.model.solver.dt, &io, err, sizeof err) == KX_RUN_FAILED) {
             snprintf(W->msg, W->msgsz, "%s", err);
-            W->code = io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+            W->status = io ? KX_IO : KX_INTERNAL;
             return;
         }
     }
@@ -543,7 +542,7 @@ static void do_act(win *W, int act, int has_at, double at)
             /* an injected key: the frame of its time */
             if (draw(W, 0, err, sizeof err) != 0) {
                 snprintf(W->msg, W->msgsz, "live window: %s", err);
-                W->code = KX_EXIT_INTERNAL;
+                W->status = KX_INTERNAL;
                 break;
             }
         }
@@ -1008,7 +1007,7 @@ static int run(win *W)
                 return 0;
             }
         }
-        if (W->code) return -1;
+        if (W->status) return -1;
         int running = kx_runner_status(L->r) == KX_RUN_RUNNING;
         double t_frame = base_sim + (wall - base_wall) * W->speed;
         double t_now = kx_runner_time(L->r);
@@ -1026,7 +1025,7 @@ static int run(win *W)
         while (running && W->ikey < W->nkey && W->keys[W->ikey].t <= t_frame) {
             const timed *k = &W->keys[W->ikey++];
             do_act(W, k->act, 1, k->t);
-            if (W->code) return -1;
+            if (W->status) return -1;
             running = kx_runner_status(L->r) == KX_RUN_RUNNING;
         }
         double c0 = kx_clock_s();
@@ -1035,14 +1034,14 @@ static int run(win *W)
             int st = kx_runner_advance(L->r, t_frame, &io, err, sizeof err);
             if (st == KX_RUN_FAILED) {
                 snprintf(W->msg, W->msgsz, "%s", err);
-                W->code = io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+                W->status = io ? KX_IO : KX_INTERNAL;
                 return -1;
             }
         }
         double c1 = kx_clock_s();
         if (draw(W, fps, err, sizeof err) != 0) {
             snprintf(W->msg, W->msgsz, "live window: %s", err);
-            W->code = KX_EXIT_INTERNAL;
+            W->status = KX_INTERNAL;
             return -1;
         }
         double c2 = kx_clock_s();
@@ -1050,8 +1049,7 @@ static int run(win *W)
         double c3 = kx_clock_s();
         if (shot) take_env_shot(W, shot);
         if (W->video) {
-            int io = 0;
-            if (kx_video_push(W->video, W->F.px, &io, err, sizeof err) != 0) {
+            if (kx_video_push(W->video, W->F.px, err, sizeof err) != KX_OK) {
                 fprintf(stderr, "kneexo live: video %s: %s\n", W->video_name, err);
                 kx_video_abort(W->video);
                 W->video = NULL;
@@ -1095,20 +1093,20 @@ static int window(win *W, kx_live *L, const kx_live_window_opts *o, char *msg, s
     if (!o->w && env_size && *env_size) {
         if (kx_arg_window_size(env_size, &W->w, &W->h, err, sizeof err) != 0) {
             snprintf(msg, msgsz, "$KX_LIVE_SIZE: %s", err);
-            return KX_EXIT_USAGE;
+            return KX_BAD_INPUT;
         }
     }
     if (parse_timed("KX_LIVE_SCRIPT_KEYS", 1, &W->keys, &W->nkey, err, sizeof err) != 0 ||
         parse_timed("KX_LIVE_SCREENSHOT", 0, &W->shots, &W->nshot, err, sizeof err) != 0) {
         snprintf(msg, msgsz, "%s", err);
         free(W->keys);
-        return KX_EXIT_USAGE;
+        return KX_BAD_INPUT;
     }
-    int code = KX_EXIT_OK;
+    int code = KX_OK;
     kx_hud *probe = NULL;
     if (open_window(W, err, sizeof err) != 0) {
         snprintf(msg, msgsz, "%s", err);
-        code = W->dpy ? KX_EXIT_INTERNAL : KX_EXIT_USAGE;
+        code = W->dpy ? KX_INTERNAL : KX_BAD_INPUT;
         goto done;
     }
     if (tap_install(L, &W->tap, err, sizeof err) != 0 ||
@@ -1116,19 +1114,19 @@ static int window(win *W, kx_live *L, const kx_live_window_opts *o, char *msg, s
         kx_hud_create(W->w, W->h, NULL, &probe, err, sizeof err) != 0 ||
         kx_font_load(&W->font, NULL, W->h / 48 > 10 ? W->h / 48 : 10, err, sizeof err) != 0) {
         snprintf(msg, msgsz, "live window: %s", err);
-        code = KX_EXIT_INTERNAL;
+        code = KX_INTERNAL;
         goto done;
     }
     kx_hud_panel(probe, &W->hud[0], &W->hud[1], &W->hud[2], &W->hud[3]);
     W->F.w = W->w;
     W->F.h = W->h;
     W->F.px = calloc((size_t)W->w * (size_t)W->h, 4);
-    if (!W->F.px) { snprintf(msg, msgsz, "out of memory"); code = KX_EXIT_INTERNAL; goto done; }
-    if (run(W) != 0) code = W->code ? W->code : KX_EXIT_INTERNAL;
+    if (!W->F.px) { snprintf(msg, msgsz, "out of memory"); code = KX_INTERNAL; goto done; }
+    if (run(W) != 0) code = W->status ? W->status : KX_INTERNAL;
     if (W->video) {
-        if (code == KX_EXIT_OK) video_toggle(W);      /* finishes and logs it */
+        if (code == KX_OK) video_toggle(W);      /* finishes and logs it */
         else { kx_video_abort(W->video); W->video = NULL; }
-        if (W->code && code == KX_EXIT_OK) code = W->code;
+        if (W->status && code == KX_OK) code = W->status;
     }
     if (!W->quiet && W->frames > 1) {
         double span = W->wall_last - W->wall_first;
@@ -1153,7 +1151,7 @@ done:
 int kx_live_window(kx_live *L, const kx_live_window_opts *o, char *msg, size_t msgsz)
 {
     win *W = calloc(1, sizeof *W);
-    if (!W) { snprintf(msg, msgsz, "out of memory"); return KX_EXIT_INTERNAL; }
+    if (!W) { snprintf(msg, msgsz, "out of memory"); return KX_INTERNAL; }
     int code = window(W, L, o, msg, msgsz);
     free(W);
     return code;

@@ -32,7 +32,7 @@ typedef struct kx_live_window_opts {
 int kx_live_window_probe(kx_live_window_opts *o, char *err, size_t errsz);
 
 /* The window: renders the run in real time (o->speed x), keys change it.
-** Returns a KX_EXIT_* code (KX_EXIT_USAGE when no display can be opened). */
+** Returns a kx_status (KX_BAD_INPUT when no display can be opened). */
 int kx_live_window(kx_live *L, const kx_live_window_opts *o, char *msg, size_t msgsz);
 
 #endif

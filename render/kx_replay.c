@@ -219,17 +219,17 @@ int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
 
     kx_render *rd = NULL;
     kx_video *v = NULL;
-    int io = 0;
+    int vst;
     if (kx_render_create(o->width, o->height, &r.m, &rd, err, errsz) != 0) {
         replay_free(&r);
         return KX_EXIT_INTERNAL;
     }
     kx_render_set_leg(rd, o->leg);
     kx_video_opts vo = { o->preset, 23, 4 };
-    if (kx_video_open(path, o->width, o->height, o->fps, &vo, &v, &io, err, errsz) != 0) {
+    if ((vst = kx_video_open(path, o->width, o->height, o->fps, &vo, &v, err, errsz)) != KX_OK) {
         kx_render_destroy(rd);
         replay_free(&r);
-        return io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+        return vst == KX_IO ? KX_EXIT_IO : KX_EXIT_INTERNAL;
     }
     code = KX_EXIT_OK;
     int shown = -1;
@@ -248,8 +248,8 @@ int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
             code = KX_EXIT_INTERNAL;
             break;
         }
-        if (kx_video_push(v, kx_render_pixels(rd), &io, err, errsz) != 0) {
-            code = io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+        if ((vst = kx_video_push(v, kx_render_pixels(rd), err, errsz)) != KX_OK) {
+            code = vst == KX_IO ? KX_EXIT_IO : KX_EXIT_INTERNAL;
             break;
         }
         int pct = (int)(100 * (k + 1) / n);
@@ -260,7 +260,8 @@ int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
     }
     if (o->progress) fputc('\n', stderr);
     if (code == KX_EXIT_OK) {
-        if (kx_video_close(v, &io, err, errsz) != 0) code = io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+        if ((vst = kx_video_close(v, err, errsz)) != KX_OK)
+            code = vst == KX_IO ? KX_EXIT_IO : KX_EXIT_INTERNAL;
     } else {
         kx_video_abort(v);
     }

@@ -6,8 +6,8 @@
 ** limited range, 2x2 chroma averaging: about a millisecond at 720p, less
 ** than swscale's generic path cost on the encoder's side and no extra RGBA
 ** copy) and counts it in; the encoder thread encodes and muxes the slot at
-** head (x264 copies its input), then frees the slot.  A failure on the encoder thread is kept (message and io
-** flag) and returned by the next push or by close.
+** head (x264 copies its input), then frees the slot.  A failure on the encoder thread is kept (message and
+** status) and returned by the next push or by close.
 **
 ** Pitfalls (stack notes): each packet gets duration 1 (codec time base)
 ** before av_packet_rescale_ts, or the last frame has none and the frame
@@ -16,6 +16,7 @@
 */
 #define _POSIX_C_SOURCE 200809L
 #include "kx_video.h"
+#include "kx_base.h"
 #include "kx_file.h"
 #include "kx_path.h"
 
@@ -135,7 +136,8 @@ struct kx_video {
     int nslot;
     AVFrame **slot;
     int head, count;
-    int closing, failed, fail_io;
+    int closing, failed;
+    int fail_status;              /* KX_IO or KX_INTERNAL, once failed */
     char fail_msg[KX_PATH_MAX + 512];
     pthread_mutex_t mu;
     pthread_cond_t not_empty, not_full;
@@ -176,7 +178,7 @@ static int encode(kx_video *v, AVFrame *f)
         if (rc < 0) {
             averr(e, sizeof e, rc);
             snprintf(v->fail_msg, sizeof v->fail_msg, "%s: writing failed: %s", v->path, e);
-            v->fail_io = 1;
+            v->fail_status = KX_IO;
             return -1;
         }
     }
@@ -273,27 +275,25 @@ static void release(kx_video *v)
 }
 
 int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *opts,
-                  kx_video **out, int *io, char *err, size_t errsz)
+                  kx_video **out, char *err, size_t errsz)
 {
     char e[128];
     *out = NULL;
-    *io = 0;
     /* The file is written beside the target and renamed over it: only onto
     ** a regular file (never replace a device such as /dev/full). */
     struct stat st;
     if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
         snprintf(err, errsz, "%s: exists and is not a regular file", path);
-        *io = 1;
-        return -1;
+        return KX_IO;
     }
     if (w < 16 || h < 16 || (w | h) & 1 || fps < 1 || fps > 240) {
         snprintf(err, errsz, "%s: bad video format %dx%d at %d fps", path, w, h, fps);
-        return -1;
+        return KX_INTERNAL;
     }
-    if (av_ready(path, err, errsz) != 0) return -1;
+    if (av_ready(path, err, errsz) != 0) return KX_INTERNAL;
     av.av_log_set_level(AV_LOG_WARNING);
     kx_video *v = calloc(1, sizeof *v);
-    if (!v) { snprintf(err, errsz, "%s: out of memory", path); return -1; }
+    if (!v) { snprintf(err, errsz, "%s: out of memory", path); return KX_INTERNAL; }
     pthread_mutex_init(&v->mu, NULL);
     pthread_cond_init(&v->not_empty, NULL);
     pthread_cond_init(&v->not_full, NULL);
@@ -302,7 +302,7 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     v->fps = fps;
     if (kx_path_fmt(v->path, sizeof v->path, err, errsz, "%s", path) != 0) {
         release(v);
-        return -1;
+        return KX_INTERNAL;
     }
     const char *preset = opts && opts->preset ? opts->preset : "veryfast";
     int crf = opts && opts->crf > 0 ? opts->crf : 23;
@@ -313,13 +313,13 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     if (rc < 0 || !v->oc) {
         snprintf(err, errsz, "%s: no MP4 muxer in this FFmpeg", path);
         release(v);
-        return -1;
+        return KX_INTERNAL;
     }
     const AVCodec *codec = av.avcodec_find_encoder_by_name("libx264");
     if (!codec) {
         snprintf(err, errsz, "%s: this FFmpeg has no libx264 encoder", path);
         release(v);
-        return -1;
+        return KX_INTERNAL;
     }
     v->cc = av.avcodec_alloc_context3(codec);
     v->pkt = av.av_packet_alloc();
@@ -327,7 +327,7 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     if (!v->cc || !v->pkt || !v->slot) {
         snprintf(err, errsz, "%s: out of memory", path);
         release(v);
-        return -1;
+        return KX_INTERNAL;
     }
     for (int i = 0; i < v->nslot; i++) {
         AVFrame *f = v->slot[i] = av.av_frame_alloc();
@@ -339,7 +339,7 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
         if (!f || av.av_frame_get_buffer(f, 0) < 0) {
             snprintf(err, errsz, "%s: out of memory", path);
             release(v);
-            return -1;
+            return KX_INTERNAL;
         }
     }
     AVCodecContext *c = v->cc;
@@ -358,19 +358,19 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
         av.av_opt_set(c->priv_data, "crf", crfs, 0) < 0) {
         snprintf(err, errsz, "%s: libx264 refused preset '%s' or crf %d", path, preset, crf);
         release(v);
-        return -1;
+        return KX_INTERNAL;
     }
     if ((rc = av.avcodec_open2(c, codec, NULL)) < 0) {
         averr(e, sizeof e, rc);
         snprintf(err, errsz, "%s: cannot start libx264: %s", path, e);
         release(v);
-        return -1;
+        return KX_INTERNAL;
     }
     v->st = av.avformat_new_stream(v->oc, NULL);
     if (!v->st || av.avcodec_parameters_from_context(v->st->codecpar, c) < 0) {
         snprintf(err, errsz, "%s: out of memory", path);
         release(v);
-        return -1;
+        return KX_INTERNAL;
     }
     v->st->time_base = c->time_base;
     v->st->avg_frame_rate = c->framerate;
@@ -378,48 +378,43 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     ** as /proc/self/fd/N, which names the file already open, never a path
     ** someone could have replaced by a symlink. */
     if (kx_file_replace_begin(&v->out, path, err, errsz) != 0) {
-        *io = 1;
         release(v);
-        return -1;
+        return KX_IO;
     }
     v->file_open = 1;
     snprintf(v->out_proc, sizeof v->out_proc, "/proc/self/fd/%d", v->out.fd);
     if ((rc = av.avio_open(&v->oc->pb, v->out_proc, AVIO_FLAG_WRITE)) < 0) {
         averr(e, sizeof e, rc);
         snprintf(err, errsz, "%s: cannot create: %s", path, e);
-        *io = 1;
         release(v);
-        return -1;
+        return KX_IO;
     }
     v->file_open = 1;
     if ((rc = av.avformat_write_header(v->oc, NULL)) < 0) {
         averr(e, sizeof e, rc);
         snprintf(err, errsz, "%s: writing the header failed: %s", path, e);
-        *io = 1;
         release(v);
-        return -1;
+        return KX_IO;
     }
     if (pthread_create(&v->thread, NULL, encoder_main, v) != 0) {
         snprintf(err, errsz, "%s: cannot start the encoding thread", path);
         release(v);
-        return -1;
+        return KX_INTERNAL;
     }
     v->thread_started = 1;
     *out = v;
-    return 0;
+    return KX_OK;
 }
 
-int kx_video_push(kx_video *v, const unsigned char *rgba, int *io, char *err,
-                  size_t errsz)
+int kx_video_push(kx_video *v, const unsigned char *rgba, char *err, size_t errsz)
 {
-    *io = 0;
     pthread_mutex_lock(&v->mu);
     while (v->count == v->nslot && !v->failed) pthread_cond_wait(&v->not_full, &v->mu);
     if (v->failed) {
-        *io = v->fail_io;
+        int st = v->fail_status ? v->fail_status : KX_INTERNAL;
         snprintf(err, errsz, "%s", v->fail_msg);
         pthread_mutex_unlock(&v->mu);
-        return -1;
+        return st;
     }
     int tail = (v->head + v->count) % v->nslot;
     pthread_mutex_unlock(&v->mu);
@@ -428,7 +423,7 @@ int kx_video_push(kx_video *v, const unsigned char *rgba, int *io, char *err,
     AVFrame *f = v->slot[tail];
     if (!av.av_frame_is_writable(f) && av.av_frame_make_writable(f) < 0) {
         snprintf(err, errsz, "%s: out of memory", v->path);
-        return -1;
+        return KX_INTERNAL;
     }
     rgba_to_yuv420p(rgba, v->w, v->h, f);
     pthread_mutex_lock(&v->mu);
@@ -436,7 +431,7 @@ int kx_video_push(kx_video *v, const unsigned char *rgba, int *io, char *err,
     v->pushed++;
     pthread_cond_signal(&v->not_empty);
     pthread_mutex_unlock(&v->mu);
-    return 0;
+    return KX_OK;
 }
 
 static void stop_thread(kx_video *v)
@@ -450,41 +445,37 @@ static void stop_thread(kx_video *v)
     v->thread_started = 0;
 }
 
-int kx_video_close(kx_video *v, int *io, char *err, size_t errsz)
+int kx_video_close(kx_video *v, char *err, size_t errsz)
 {
     char e[128];
-    *io = 0;
     stop_thread(v);
     int rc = v->failed ? -1 : encode(v, NULL);
     if (rc != 0) {
-        *io = v->fail_io;
+        int st = v->fail_status ? v->fail_status : KX_INTERNAL;
         snprintf(err, errsz, "%s", v->fail_msg);
         release(v);
-        return -1;
+        return st;
     }
     if ((rc = av.av_write_trailer(v->oc)) < 0) {
         averr(e, sizeof e, rc);
         snprintf(err, errsz, "%s: finishing the file failed: %s", v->path, e);
-        *io = 1;
         release(v);
-        return -1;
+        return KX_IO;
     }
     rc = av.avio_closep(&v->oc->pb);
     if (rc < 0) {
         averr(e, sizeof e, rc);
         snprintf(err, errsz, "%s: closing the file failed: %s", v->path, e);
-        *io = 1;
         release(v);
-        return -1;
+        return KX_IO;
     }
     v->file_open = 0;
     if (kx_file_replace_commit(&v->out, 0, err, errsz) != 0) {
-        *io = 1;
         release(v);
-        return -1;
+        return KX_IO;
     }
     release(v);
-    return 0;
+    return KX_OK;
 }
 
 void kx_video_abort(kx_video *v)

@@ -7,8 +7,10 @@
 **
 ** The file is written under a temporary name beside the target and renamed
 ** into place by kx_video_close, so a failed or aborted export leaves no
-** partial video.  Every failing call sets *io to 1 when the cause is I/O (the
-** directory, the disk: exit 4 upstream) and 0 otherwise.
+** partial video.  Every call that can fail returns an enum kx_status
+** (kx_base.h): KX_OK; KX_IO when the cause is I/O (the directory, the disk,
+** an existing target that is not a regular file); KX_INTERNAL otherwise
+** (FFmpeg missing or refusing, memory, a bad format), with the reason in err.
 **
 ** FFmpeg's libraries are loaded (dlopen) at the first open or probe rather
 ** than linked, so programs that never write a video do not load them (they
@@ -28,18 +30,19 @@ typedef struct kx_video_opts {
 typedef struct kx_video kx_video;
 
 /* Opens path for w x h RGBA frames (even sizes) at fps frames a second.
-** opts may be NULL.  Returns 0, or -1 with the reason in err. */
+** opts may be NULL.  Returns a kx_status (KX_OK: *out is the video). */
 int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *opts,
-                  kx_video **out, int *io, char *err, size_t errsz);
+                  kx_video **out, char *err, size_t errsz);
 
 /* Queues one frame (w x h RGBA, top row first; copied).  Blocks while the
-** queue is full.  Returns 0, or -1 if the encoder has failed (its reason). */
-int kx_video_push(kx_video *v, const unsigned char *rgba, int *io, char *err,
-                  size_t errsz);
+** queue is full.  Returns KX_OK, or the encoder's failure (its status and
+** reason). */
+int kx_video_push(kx_video *v, const unsigned char *rgba, char *err, size_t errsz);
 
 /* Encodes what is queued, finishes the file and renames it into place;
-** frees v in every case.  Returns 0, or -1 (no file left behind). */
-int kx_video_close(kx_video *v, int *io, char *err, size_t errsz);
+** frees v in every case.  Returns a kx_status (a failure leaves no file
+** behind). */
+int kx_video_close(kx_video *v, char *err, size_t errsz);
 
 /* Stops, deletes the temporary file and frees v. */
 void kx_video_abort(kx_video *v);

@@ -77,13 +77,13 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
     kx_session *s = &L->s;
     int rc;
     if (replay_dir) {
-        if (kx_runread_load(replay_dir, &L->replay, err, errsz) != 0) return KX_EXIT_USAGE;
+        if (kx_runread_load(replay_dir, &L->replay, err, errsz) != 0) return KX_BAD_INPUT;
         L->have_replay = 1;
         /* the script's text is in run.json */
         char *t = L->replay.json_text ? script_from_json(L->replay.json_text) : NULL;
         if (!t) {
             snprintf(err, errsz, "%s/run.json: no script text to replay", replay_dir);
-            return KX_EXIT_USAGE;
+            return KX_BAD_INPUT;
         }
         char name[KX_PATH_MAX + 16];
         snprintf(name, sizeof name, "%s/run.json (script)", replay_dir);
@@ -96,13 +96,13 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
         rc = kx_session_begin(NULL, live_default_yaml, strlen(live_default_yaml),
                               "live (default)", s, err, errsz);
     }
-    if (rc != 0) return KX_EXIT_USAGE;
-    if (kx_session_prepare(s, err, errsz) != 0) return KX_EXIT_USAGE;
+    if (rc != 0) return KX_BAD_INPUT;
+    if (kx_session_prepare(s, err, errsz) != 0) return KX_BAD_INPUT;
     if (replay_dir) {
         char where[KX_PATH_MAX + 16];
         snprintf(where, sizeof where, "%s/run.json", replay_dir);
         if (kx_session_check_gait(s, L->replay.json_text, where, err, errsz) != 0)
-            return KX_EXIT_USAGE;
+            return KX_BAD_INPUT;
     }
     L->ctx.script = &s->script;
     L->ctx.tty = 0;
@@ -110,12 +110,12 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
     L->fwd = (kx_run_sink){ fwd_sample, fwd_event, fwd_progress, L };
     if (kx_runner_create(&s->model, &s->script, &s->curve, s->motion,
                          s->script.output.log_rate_hz, &L->fwd, &L->r, err, errsz) != 0)
-        return KX_EXIT_USAGE;
-    if (kx_log_check_out(out, err, errsz) != 0) return KX_EXIT_USAGE;
+        return KX_BAD_INPUT;
+    if (kx_log_check_out(out, err, errsz) != 0) return KX_BAD_INPUT;
     if (check && (rc = check(L, check_ud, err, errsz)) != 0) return rc;
     if (kx_log_open(out, s->script.name, kx_runlog_header_for(&s->model), &L->log, L->dir, sizeof L->dir,
                     err, errsz) != 0)
-        return KX_EXIT_IO;
+        return KX_IO;
     L->ctx.log = L->log;
     L->wall0 = kx_clock_s();
     char *text = kx_runlog_json(s, NULL, "incomplete", L->dir, 0, NULL);
@@ -123,7 +123,7 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
         free(text);
         kx_log_discard(L->log);     /* no folder for a run that could not start */
         L->log = NULL;
-        return KX_EXIT_IO;
+        return KX_IO;
     }
     free(text);
     /* latest: only a run directory that holds its run.json */
@@ -137,7 +137,7 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
     L->cycle = ph->cycle_s;
     L->lo = ph->knee_lo;
     L->hi = ph->knee_hi;
-    return KX_EXIT_OK;
+    return KX_OK;
 }
 
 /* Logs a control event: "COMMAND | what the motion made of it". */
@@ -167,12 +167,12 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
         int st = kx_runner_advance(L->r, c->at - dt, &io, err, sizeof err);
         if (st == KX_RUN_FAILED) {
             snprintf(msg, msgsz, "%s", err);
-            return io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+            return io ? KX_IO : KX_INTERNAL;
         }
         if (st != KX_RUN_RUNNING) {
             snprintf(msg, msgsz, "%s:%d: the run ended before t = %g s; command ignored",
                      src, lineno, c->at);
-            return KX_EXIT_OK;
+            return KX_OK;
         }
         t = c->at;
     }
@@ -225,7 +225,7 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
         break;
     case KX_CTL_STOP:
         rc = kx_runner_request_stop(L->r, text, err, sizeof err);
-        if (rc == 0) { L->stopped = 1; return KX_EXIT_OK; }   /* logged by the runner */
+        if (rc == 0) { L->stopped = 1; return KX_OK; }   /* logged by the runner */
         break;
     case KX_CTL_GUIDANCE:
         rc = kx_runner_set_guidance(L->r, c->a, err, sizeof err);
@@ -238,10 +238,10 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
         snprintf(what, sizeof what, "refused: %s", err);
         if (kx_live_log_control(L, t, ms.phase, text, what, e2, sizeof e2) != 0) {
             snprintf(msg, msgsz, "%s", e2);
-            return KX_EXIT_IO;
+            return KX_IO;
         }
         L->refused++;
-        return KX_EXIT_OK;
+        return KX_OK;
     }
     if (c->kind != KX_CTL_GUIDANCE) {   /* guidance leaves the motion to the script */
         L->cycle = cycle;
@@ -264,16 +264,17 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
     }
     if (kx_live_log_control(L, t, ms.phase, text, what, e2, sizeof e2) != 0) {
         snprintf(msg, msgsz, "%s", e2);
-        return KX_EXIT_IO;
+        return KX_IO;
     }
-    return KX_EXIT_OK;
+    return KX_OK;
 }
 
 int kx_live_finish(kx_live *L, char *msg, size_t msgsz)
 {
     char err[1024];
-    int code = KX_EXIT_OK;
+    int ret = KX_OK;
     kx_session *s = &L->s;
+    L->outcome = KX_RUN_FAILED;
     /* The control input is over: a session changed live has no scripted end
     ** any more, so it ramps down to rest and ends now. */
     if (!L->stopped && !isfinite(kx_motion_end_time(s->motion)) &&
@@ -282,8 +283,8 @@ int kx_live_finish(kx_live *L, char *msg, size_t msgsz)
         ** end time, or starts now if that has passed. */
         double t_end = s->script.total_s - L->ramp_s;
         kx_control c = { t_end > kx_runner_time(L->r), t_end, KX_CTL_END, L->ramp_s, 0, 1 };
-        code = kx_live_apply(L, &c, 0, "(end of control input)", msg, msgsz);
-        if (code) return code;
+        ret = kx_live_apply(L, &c, 0, "(end of control input)", msg, msgsz);
+        if (ret) return ret;
     }
     int io = 0;
     int st = kx_runner_advance(L->r, INFINITY, &io, err, sizeof err);
@@ -291,7 +292,7 @@ int kx_live_finish(kx_live *L, char *msg, size_t msgsz)
                        : st == KX_RUN_STOPPED ? "stopped" : "failed";
     if (st == KX_RUN_FAILED) {
         snprintf(msg, msgsz, "%s", err);
-        code = io ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+        ret = io ? KX_IO : KX_INTERNAL;
     }
     char *text = kx_runlog_json(s, L->r, status, L->dir, kx_clock_s() - L->wall0,
                                 st == KX_RUN_FAILED ? err : NULL);
@@ -299,7 +300,7 @@ int kx_live_finish(kx_live *L, char *msg, size_t msgsz)
     if (!text || kx_log_write_json(L->log, text, e2, sizeof e2) != 0) {
         snprintf(msg, msgsz, "%s", text ? e2 : "out of memory");
         free(text);
-        return KX_EXIT_IO;
+        return KX_IO;
     }
     if (st != KX_RUN_FAILED) {
         free(L->final_json);
@@ -307,7 +308,8 @@ int kx_live_finish(kx_live *L, char *msg, size_t msgsz)
     } else {
         free(text);
     }
-    if (st == KX_RUN_STOPPED && code == KX_EXIT_OK) {
+    L->outcome = st;
+    if (st == KX_RUN_STOPPED) {
         double ts;
         const char *command;
         if (kx_runner_operator_stop(L->r, &ts, &command)) {
@@ -316,9 +318,8 @@ int kx_live_finish(kx_live *L, char *msg, size_t msgsz)
             const char *cause = kx_runner_stop_cause(L->r, &ts);
             snprintf(msg, msgsz, "safety stop at %.3f s: %s", ts, cause);
         }
-        code = KX_EXIT_SAFETY;
     }
-    return code;
+    return ret;
 }
 
 void kx_live_close(kx_live *L)

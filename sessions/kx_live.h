@@ -34,6 +34,7 @@ typedef struct kx_live {
     double cycle, lo, hi;          /* the current targets (s, rad) */
     int stopped, ended, refused;
     int changed;                   /* 1 once a change was applied */
+    int outcome;                   /* the run's enum kx_run_status, set by kx_live_finish */
     kx_run_data replay;
     int have_replay;
     char *final_json;              /* run.json's text after kx_live_finish, unless failed */
@@ -42,11 +43,13 @@ typedef struct kx_live {
 
 /* Opens the session (script, or the run to replay, or the default live
 ** session), the runner and the run directory.  L must stay where it is
-** until kx_live_close (the runner's sink points into it).  Returns a
-** KX_EXIT_* code. */
+** until kx_live_close (the runner's sink points into it).  Returns an
+** enum kx_status (kx_base.h): KX_BAD_INPUT for a session that cannot be
+** read or prepared, KX_IO when the run directory cannot be made. */
 typedef int (*kx_live_check)(kx_live *L, void *ud, char *err, size_t errsz);
 /* check (if not NULL) runs once the session is prepared and before the run
-** directory is made; a code other than KX_EXIT_OK refuses the session.
+** directory is made; a status other than KX_OK refuses the session (and is
+** what kx_live_open returns).
 ** Once the run directory exists, out/latest points at it (kx_latest); a
 ** failure there is a warning in L->warning, not a refusal. */
 int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const char *out,
@@ -58,14 +61,18 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
 void kx_live_observe(kx_live *L, const kx_live_observer *obs);
 
 /* Applies one command (advancing the simulation to its `at` time first).
-** A refused command is logged and reported in msg, and returns KX_EXIT_OK;
-** only failures of the run return another code. */
+** A refused command is logged and reported in msg, and returns KX_OK; only
+** failures of the run return another status (KX_IO: the log; KX_INTERNAL:
+** the simulation). */
 int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
                   char *msg, size_t msgsz);
 
 /* Ends the control input (ramps down if the session has no end), runs to
 ** the end, writes run.json (its text stays in L->final_json unless the run
-** failed, for the caller's summary).  Returns a KX_EXIT_* code. */
+** failed, for the caller's summary).  Returns a kx_status: KX_OK when
+** the run ended and run.json was written, whatever the run's outcome, which
+** is in L->outcome (enum kx_run_status; a stop, the operator's or a safety
+** stop, is KX_RUN_STOPPED with its cause in msg). */
 int kx_live_finish(kx_live *L, char *msg, size_t msgsz);
 void kx_live_close(kx_live *L);
 

@@ -283,16 +283,15 @@ int main(void)
     /* --- a short video, read back --- */
     snprintf(path, sizeof path, "%s/v.mp4", dir);
     kx_video *v;
-    int io = 0;
-    CHECK(kx_video_open(path, W, H, 30, NULL, &v, &io, err, sizeof err) == 0);
+    CHECK(kx_video_open(path, W, H, 30, NULL, &v, err, sizeof err) == KX_OK);
     for (int k = 0; k < 45; k++) {
         kx_pose pk;
         kx_kin_solve_knee(&m, k * DEG, NULL, &pk, err, sizeof err);
         kx_render_draw(r, &pk, KX_CAM_SIDE, &hud, err, sizeof err);
-        CHECK(kx_video_push(v, kx_render_pixels(r), &io, err, sizeof err) == 0);
+        CHECK(kx_video_push(v, kx_render_pixels(r), err, sizeof err) == KX_OK);
     }
     CHECK(kx_video_frames(v) == 45);
-    CHECK(kx_video_close(v, &io, err, sizeof err) == 0);
+    CHECK(kx_video_close(v, err, sizeof err) == KX_OK);
     kx_video_info vi;
     CHECK(kx_video_probe(path, &vi, err, sizeof err) == 0);
     CHECK(!strcmp(vi.codec, "h264"));
@@ -308,17 +307,20 @@ int main(void)
     snprintf(cmd, sizeof cmd, "test -z \"$(ls -A '%s')\"", dir);
     CHECK(system(cmd) == 0);
     /* an aborted video leaves nothing */
-    CHECK(kx_video_open(path, W, H, 30, NULL, &v, &io, err, sizeof err) == 0);
-    CHECK(kx_video_push(v, frame, &io, err, sizeof err) == 0);
+    CHECK(kx_video_open(path, W, H, 30, NULL, &v, err, sizeof err) == KX_OK);
+    CHECK(kx_video_push(v, frame, err, sizeof err) == KX_OK);
     kx_video_abort(v);
     CHECK(access(path, F_OK) != 0);
     CHECK(system(cmd) == 0);
-    /* an unwritable place is an I/O failure */
-    io = 0;
-    CHECK(kx_video_open("/nonexistent/dir/v.mp4", W, H, 30, NULL, &v, &io, err, sizeof err) == -1);
-    CHECK(io == 1);
-    CHECK(kx_video_open(path, 641, H, 30, NULL, &v, &io, err, sizeof err) == -1);
-    CHECK(io == 0);
+    /* an unwritable place is an I/O failure (the status says so, the
+    ** message names the file); a bad format is not */
+    err[0] = 0;
+    CHECK(kx_video_open("/nonexistent/dir/v.mp4", W, H, 30, NULL, &v, err, sizeof err) == KX_IO);
+    CHECK(v == NULL && strstr(err, "/nonexistent/dir/v.mp4") != NULL);
+    CHECK(kx_video_open("/dev/null", W, H, 30, NULL, &v, err, sizeof err) == KX_IO);
+    CHECK(strstr(err, "not a regular file") != NULL);
+    CHECK(kx_video_open(path, 641, H, 30, NULL, &v, err, sizeof err) == KX_INTERNAL);
+    CHECK(access(path, F_OK) != 0);
     rmdir(dir);
 
     free(gold);
