@@ -123,8 +123,10 @@ int kx_cmd_render(int argc, char **argv)
     char path[KX_PATH_MAX];
     kx_signal_install();
     o.interrupt = &kx_signal_caught;
-    int code = api->replay_video(dir, &o, path, sizeof path, err, sizeof err);
-    if (code != KX_EXIT_OK) return kx_cmd_fail(cmd, code, err);
+    int rs = api->replay_video(dir, &o, path, sizeof path, err, sizeof err);
+    if (rs != KX_OK)     /* a signal's exit code first: it cut the video short */
+        return kx_cmd_fail(cmd, kx_signal_exit_code() ? kx_signal_exit_code()
+                                                      : kx_cmd_exit_code(rs), err);
     if (!quiet)
         fprintf(stderr, "kneexo render: %ld frames, %.2f s at %d fps, %dx%d, in %.1f s "
                 "(%.1fx real time)\n", st.frames, st.seconds, o.fps, o.width, o.height,
@@ -164,8 +166,8 @@ int kx_cmd_snapshot(int argc, char **argv)
     const kx_render_api *api = kx_render_load(err, sizeof err);
     if (!api) return kx_cmd_fail(cmd, KX_EXIT_INTERNAL, err);
     char path[KX_PATH_MAX];
-    int code = api->replay_snapshot(dir, t, &o, path, sizeof path, err, sizeof err);
-    if (code != KX_EXIT_OK) return kx_cmd_fail(cmd, code, err);
+    int rs = api->replay_snapshot(dir, t, &o, path, sizeof path, err, sizeof err);
+    if (rs != KX_OK) return kx_cmd_fail(cmd, kx_cmd_exit_code(rs), err);
     printf("%s\n", path);
     return kx_cmd_finish_stdout(cmd);
 }

@@ -158,10 +158,11 @@ int kx_cmd_run(int argc, char **argv)
         char path[KX_PATH_MAX];
         const kx_render_api *api = kx_render_load(err, sizeof err);
         int vr = api ? api->replay_video(dir, &o, path, sizeof path, err, sizeof err)
-                     : KX_EXIT_INTERNAL;
-        if (vr != KX_EXIT_OK) {
+                     : KX_INTERNAL;
+        if (vr != KX_OK) {    /* a signal's exit code first: it cut the video short */
             kx_session_free(&s);
-            return kx_cmd_fail("run", vr, err);
+            return kx_cmd_fail("run", kx_signal_exit_code() ? kx_signal_exit_code()
+                                                            : kx_cmd_exit_code(vr), err);
         }
         if (!quiet) printf("video: %s\n", path);
     }

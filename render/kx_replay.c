@@ -49,21 +49,21 @@ static void replay_free(replay *r)
     kx_runread_free(&r->d);
 }
 
-/* Returns an exit code. */
+/* Returns a kx_status. */
 static int replay_load(const char *dir, replay *r, char *err, size_t errsz)
 {
     memset(r, 0, sizeof *r);
-    if (kx_runread_load(dir, &r->d, err, errsz) != 0) return KX_EXIT_USAGE;
+    if (kx_runread_load(dir, &r->d, err, errsz) != 0) return KX_BAD_INPUT;
     if (r->d.note[0]) fprintf(stderr, "kneexo: note: %s\n", r->d.note);
     static const char *const need[] = { "t_s", "knee_deg" };
     for (int i = 0; i < 2; i++)
         if (kx_runread_col(&r->d, need[i]) < 0) {
             snprintf(err, errsz, "%s/samples.csv: no column %s", dir, need[i]);
-            return KX_EXIT_USAGE;
+            return KX_BAD_INPUT;
         }
     if (r->d.nrows < 1) {
         snprintf(err, errsz, "%s/samples.csv: no samples", dir);
-        return KX_EXIT_USAGE;
+        return KX_BAD_INPUT;
     }
     r->c_knee = kx_runread_col(&r->d, "knee_deg");
     r->c_knee_cmd = kx_runread_col(&r->d, "knee_cmd_deg");
@@ -85,7 +85,7 @@ static int replay_load(const char *dir, replay *r, char *err, size_t errsz)
     if (kx_path_fmt(mp, sizeof mp, e2, sizeof e2, "%s/kneexo-model.yaml", kx_assets_dir()) != 0 ||
         kx_model_file_load(mp, &spec, e2, sizeof e2) != 0) {
         snprintf(err, errsz, "%s: %s", dir, e2);
-        return KX_EXIT_USAGE;
+        return KX_BAD_INPUT;
     }
     /* the run's design (run.json design:), judged over the run's knee range */
     kx_design des;
@@ -100,10 +100,10 @@ static int replay_load(const char *dir, replay *r, char *err, size_t errsz)
     lim.knee_max = r->d.knee_max * DEG;
     if (kx_assets_build_design(NULL, &spec, &des, &p, &lim, &r->m, NULL, e2, sizeof e2) != 0) {
         snprintf(err, errsz, "%s: the run's patient and design: %s", dir, e2);
-        return KX_EXIT_USAGE;
+        return KX_BAD_INPUT;
     }
     r->have_model = 1;
-    return KX_EXIT_OK;
+    return KX_OK;
 }
 
 static double col_at(const replay *r, int c, long i, long j, double a)
@@ -185,18 +185,18 @@ static int check_opts(const kx_replay_opts *o, char *err, size_t errsz)
 int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
                       size_t out_sz, char *err, size_t errsz)
 {
-    if (check_opts(o, err, errsz) != 0) return KX_EXIT_USAGE;
+    if (check_opts(o, err, errsz) != 0) return KX_BAD_INPUT;
     double w0 = kx_clock_s();
     replay r;
     int code = replay_load(dir, &r, err, errsz);
-    if (code != KX_EXIT_OK) { replay_free(&r); return code; }
+    if (code != KX_OK) { replay_free(&r); return code; }
     double from = isnan(o->from) ? r.t0 : o->from, to = isnan(o->to) ? r.t1 : o->to;
     const double eps = 1e-9;
     if (!(from >= r.t0 - eps && to <= r.t1 + eps && to > from)) {
         snprintf(err, errsz, "interval %.3f..%.3f s: the run covers %.3f..%.3f s "
                  "(and --from must come before --to)", from, to, r.t0, r.t1);
         replay_free(&r);
-        return KX_EXIT_USAGE;
+        return KX_BAD_INPUT;
     }
     /* The frame count is the request's, bounded before any cast. */
     double nf = ceil((to - from) * o->fps - 1e-6);
@@ -205,7 +205,7 @@ int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
                  "(choose a shorter interval with --from/--to)", from, to, o->fps, nf,
                  KX_REPLAY_MAX_FRAMES);
         replay_free(&r);
-        return KX_EXIT_USAGE;
+        return KX_BAD_INPUT;
     }
     long n = nf < 1 ? 1 : (long)nf;
     char path[KX_PATH_MAX];
@@ -213,31 +213,31 @@ int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
                 : kx_path_fmt(path, sizeof path, err, errsz, "%s/video.mp4", dir)) != 0 ||
         (out_path && kx_path_fmt(out_path, out_sz, err, errsz, "%s", path) != 0)) {
         replay_free(&r);
-        return KX_EXIT_USAGE;
+        return KX_BAD_INPUT;
     }
-    if (kx_runread_output_check(path, err, errsz) != 0) { replay_free(&r); return KX_EXIT_USAGE; }
+    if (kx_runread_output_check(path, err, errsz) != 0) { replay_free(&r); return KX_BAD_INPUT; }
 
     kx_render *rd = NULL;
     kx_video *v = NULL;
     int vst;
     if (kx_render_create(o->width, o->height, &r.m, &rd, err, errsz) != 0) {
         replay_free(&r);
-        return KX_EXIT_INTERNAL;
+        return KX_INTERNAL;
     }
     kx_render_set_leg(rd, o->leg);
     kx_video_opts vo = { o->preset, 23, 4 };
     if ((vst = kx_video_open(path, o->width, o->height, o->fps, &vo, &v, err, errsz)) != KX_OK) {
         kx_render_destroy(rd);
         replay_free(&r);
-        return vst == KX_IO ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+        return vst;
     }
-    code = KX_EXIT_OK;
+    code = KX_OK;
     int shown = -1;
     for (long k = 0; k < n; k++) {
         if (o->interrupt && *o->interrupt) {   /* a signal: no video, no temporary */
             snprintf(err, errsz, "interrupted (signal %d) after %ld of %ld frames: no video "
                      "written", *o->interrupt, k, n);
-            code = 128 + *o->interrupt;
+            code = KX_INTERNAL;     /* the caller knows why: its flag */
             break;
         }
         double t = from + (double)k / o->fps;
@@ -245,11 +245,11 @@ int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
         replay_at(&r, t, &h);
         kx_render_set_hip(rd, r.hip);
         if (kx_render_draw(rd, &r.pose, o->camera, o->hud ? &h : NULL, err, errsz) != 0) {
-            code = KX_EXIT_INTERNAL;
+            code = KX_INTERNAL;
             break;
         }
         if ((vst = kx_video_push(v, kx_render_pixels(rd), err, errsz)) != KX_OK) {
-            code = vst == KX_IO ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+            code = vst;
             break;
         }
         int pct = (int)(100 * (k + 1) / n);
@@ -259,14 +259,13 @@ int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
         }
     }
     if (o->progress) fputc('\n', stderr);
-    if (code == KX_EXIT_OK) {
-        if ((vst = kx_video_close(v, err, errsz)) != KX_OK)
-            code = vst == KX_IO ? KX_EXIT_IO : KX_EXIT_INTERNAL;
+    if (code == KX_OK) {
+        code = kx_video_close(v, err, errsz);
     } else {
         kx_video_abort(v);
     }
     if (o->stats) {
-        o->stats->frames = code == KX_EXIT_OK ? n : 0;
+        o->stats->frames = code == KX_OK ? n : 0;
         o->stats->seconds = (double)n / o->fps;
         o->stats->wall = kx_clock_s() - w0;
         o->stats->triangles = kx_render_triangles(rd);
@@ -282,20 +281,20 @@ int kx_replay_snapshot(const char *dir, double t, const kx_replay_opts *o,
 {
     kx_replay_opts oo = *o;
     oo.fps = 30;
-    if (check_opts(&oo, err, errsz) != 0) return KX_EXIT_USAGE;
+    if (check_opts(&oo, err, errsz) != 0) return KX_BAD_INPUT;
     replay r;
     int code = replay_load(dir, &r, err, errsz);
-    if (code != KX_EXIT_OK) { replay_free(&r); return code; }
+    if (code != KX_OK) { replay_free(&r); return code; }
     if (!(t >= r.t0 - 1e-9 && t <= r.t1 + 1e-9)) {
         snprintf(err, errsz, "--t %.3f s: the run covers %.3f..%.3f s", t, r.t0, r.t1);
         replay_free(&r);
-        return KX_EXIT_USAGE;
+        return KX_BAD_INPUT;
     }
     char path[KX_PATH_MAX];
     if (o->out) {
         if (kx_path_fmt(path, sizeof path, err, errsz, "%s", o->out) != 0) {
             replay_free(&r);
-            return KX_EXIT_USAGE;
+            return KX_BAD_INPUT;
         }
     } else {
         char ts[64];
@@ -305,18 +304,18 @@ int kx_replay_snapshot(const char *dir, double t, const kx_replay_opts *o,
         if (*e == '.') *e = 0;
         if (kx_path_fmt(path, sizeof path, err, errsz, "%s/snapshot_%s.png", dir, ts) != 0) {
             replay_free(&r);
-            return KX_EXIT_USAGE;
+            return KX_BAD_INPUT;
         }
     }
     if (out_path && kx_path_fmt(out_path, out_sz, err, errsz, "%s", path) != 0) {
         replay_free(&r);
-        return KX_EXIT_USAGE;
+        return KX_BAD_INPUT;
     }
-    if (kx_runread_output_check(path, err, errsz) != 0) { replay_free(&r); return KX_EXIT_USAGE; }
+    if (kx_runread_output_check(path, err, errsz) != 0) { replay_free(&r); return KX_BAD_INPUT; }
     kx_render *rd = NULL;
     if (kx_render_create(o->width, o->height, &r.m, &rd, err, errsz) != 0) {
         replay_free(&r);
-        return KX_EXIT_INTERNAL;
+        return KX_INTERNAL;
     }
     kx_render_set_leg(rd, o->leg);
     kx_render_set_antialias(rd, 4);     /* one frame: smooth edges are affordable */
@@ -327,13 +326,13 @@ int kx_replay_snapshot(const char *dir, double t, const kx_replay_opts *o,
     for (long i = 0; i < iend; i += 20) replay_at(&r, r.d.col[0][i], &h);
     replay_at(&r, t, &h);
     kx_render_set_hip(rd, r.hip);
-    code = KX_EXIT_OK;
+    code = KX_OK;
     if (kx_render_draw(rd, &r.pose, o->camera, o->hud ? &h : NULL, err, errsz) != 0)
-        code = KX_EXIT_INTERNAL;
+        code = KX_INTERNAL;
     else if (kx_png_write(path, kx_render_pixels(rd), o->width, o->height, err, errsz) != 0)
-        code = KX_EXIT_IO;
+        code = KX_IO;
     if (o->stats) {
-        o->stats->frames = code == KX_EXIT_OK;
+        o->stats->frames = code == KX_OK;
         o->stats->triangles = kx_render_triangles(rd);
         o->stats->pose_fallbacks = r.fallbacks;
     }

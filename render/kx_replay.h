@@ -39,7 +39,7 @@ typedef struct kx_replay_opts {
     const char *preset;      /* x264 preset; NULL: veryfast */
     kx_replay_stats *stats;  /* filled if non-NULL */
     const volatile int *interrupt;  /* nonzero (a signal's number): stop at the next
-                             ** frame, no video, return 128 + it; NULL: none */
+                             ** frame, no video, return KX_INTERNAL; NULL: none */
 } kx_replay_opts;
 
 /* 30 fps, 1280x720, side camera, the whole run, leg and HUD on, no progress.
@@ -59,16 +59,17 @@ static inline void kx_replay_opts_default(kx_replay_opts *o)
 
 /*
 ** Renders RUN_DIR (or o->from..o->to of it) to an H.264 MP4.  Returns an
-** exit code: KX_EXIT_OK; KX_EXIT_USAGE for a run directory that cannot be
-** read or an interval outside it; KX_EXIT_IO when the video cannot be
-** written; KX_EXIT_INTERNAL for a renderer or encoder failure.  The reason
-** goes to err; the file written (its path) to out_path if non-NULL.
+** enum kx_status (kx_base.h): KX_OK; KX_BAD_INPUT for a run directory that
+** cannot be read or an interval outside it; KX_IO when the video cannot be
+** written; KX_INTERNAL for a renderer or encoder failure, or when
+** o->interrupt cut it short (the caller tells that by its flag).  The
+** reason goes to err; the file written (its path) to out_path if non-NULL.
 */
 int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
                       size_t out_sz, char *err, size_t errsz);
 
 /* One PNG still at time t (s) of RUN_DIR; o's fps, from, to unused.  Same
-** exit codes. */
+** statuses (KX_IO: the PNG cannot be written). */
 int kx_replay_snapshot(const char *dir, double t, const kx_replay_opts *o,
                         char *out_path, size_t out_sz, char *err, size_t errsz);
 
