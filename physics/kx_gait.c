@@ -11,8 +11,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#define KX_GAIT_PI 3.14159265358979323846
-#define DEG2RAD (KX_GAIT_PI / 180.0)
 
 #define fail kx_fail       /* kx_base.h: the one formatter */
 
@@ -170,10 +168,10 @@ static int check_samples(const double *pct, const double *deg, int n,
 
 static int check_range(const kx_gait_curve *c, char *err, size_t errsz)
 {
-    if (!(c->fmax - c->fmin >= KX_GAIT_MIN_RANGE_DEG * DEG2RAD))
+    if (!(c->fmax - c->fmin >= KX_GAIT_MIN_RANGE_DEG * KX_DEG))
         return fail(err, errsz, "gait curve: the curve moves only %g degrees (%g..%g), "
-                    "at least %g needed to scale it", (c->fmax - c->fmin) / DEG2RAD,
-                    c->fmin / DEG2RAD, c->fmax / DEG2RAD, KX_GAIT_MIN_RANGE_DEG);
+                    "at least %g needed to scale it", (c->fmax - c->fmin) / KX_DEG,
+                    c->fmin / KX_DEG, c->fmax / KX_DEG, KX_GAIT_MIN_RANGE_DEG);
     return 0;
 }
 
@@ -197,18 +195,18 @@ int kx_gait_build(const double *pct, const double *deg, int n,
         last = n - 1;
         if (pct[0] == 0.0) {
             c->ends_merged = 1;
-            c->end_gap = (deg[n - 1] - deg[0]) * DEG2RAD;
+            c->end_gap = (deg[n - 1] - deg[0]) * KX_DEG;
         } else {
             c->u[m] = 0.0;
-            c->c0[m++] = deg[n - 1] * DEG2RAD;
+            c->c0[m++] = deg[n - 1] * KX_DEG;
         }
     }
     for (int i = 0; i < last; i++) {
         c->u[m] = pct[i] / 100.0;
-        c->c0[m++] = deg[i] * DEG2RAD;
+        c->c0[m++] = deg[i] * KX_DEG;
     }
     if (c->ends_merged)
-        c->c0[0] = 0.5 * (deg[0] + deg[n - 1]) * DEG2RAD;
+        c->c0[0] = 0.5 * (deg[0] + deg[n - 1]) * KX_DEG;
     c->n = m;
     c->nsamples = n;
     if (m < KX_GAIT_MIN_SAMPLES - 1)          /* cannot happen (checked); tells the compiler */
@@ -278,7 +276,7 @@ static int spline_locate(const kx_gait_curve *c, double u, double *s)
 static void fourier_derivs(const kx_gait_curve *c, double u, int order, double *d)
 {
     double w = u - floor(u);
-    double th = 2.0 * KX_GAIT_PI * w;
+    double th = 2.0 * KX_PI * w;
     double c1 = cos(th), s1 = sin(th), ck = 1.0, sk = 0.0;
     double acc[5] = { c->fa[0], 0.0, 0.0, 0.0, 0.0 };
     for (int k = 1; k <= c->harmonics; k++) {
@@ -288,7 +286,7 @@ static void fourier_derivs(const kx_gait_curve *c, double u, int order, double *
         double a = c->fa[k], b = c->fb[k];
         double p = a * ck + b * sk;          /* orders 0, 2, 4 (signs +, -, +) */
         double q = b * ck - a * sk;          /* orders 1, 3 (signs +, -) */
-        double om = 2.0 * KX_GAIT_PI * k, wm = 1.0;
+        double om = 2.0 * KX_PI * k, wm = 1.0;
         for (int m = 0; m <= order; m++) {
             double t = (m & 1) ? q : p;
             if (m == 2 || m == 3)
@@ -355,7 +353,7 @@ static double fourier_pad(const kx_gait_curve *c, int m)
 {
     double s = m == 0 ? 4.0 * fabs(c->fa[0]) : 0.0;
     for (int k = 1; k <= c->harmonics; k++)
-        s += (k + 1.0) * pow(2.0 * KX_GAIT_PI * k, m) * (fabs(c->fa[k]) + fabs(c->fb[k]));
+        s += (k + 1.0) * pow(2.0 * KX_PI * k, m) * (fabs(c->fa[k]) + fabs(c->fb[k]));
     return 16.0 * DBL_EPSILON * s;
 }
 
@@ -517,7 +515,7 @@ int kx_gait_build_fourier(const double *pct, const double *deg, int n,
     c->n = 0;
     c->nsamples = n;
     c->ends_merged = pct[0] == 0.0 && pct[n - 1] == 100.0;
-    c->end_gap = c->ends_merged ? (deg[n - 1] - deg[0]) * DEG2RAD : 0.0;
+    c->end_gap = c->ends_merged ? (deg[n - 1] - deg[0]) * KX_DEG : 0.0;
     int m = c->ends_merged ? n - 1 : n;      /* the 100 % sample dropped */
     int K = harmonics;
     if (harmonics == 0) {
@@ -543,12 +541,12 @@ int kx_gait_build_fourier(const double *pct, const double *deg, int n,
     double *y = A + (size_t)m * p, *ys = y + m, *x = ys + m;
     for (int i = 0; i < m; i++) {
         double ui = pct[i] / 100.0;
-        ys[i] = (deg[i] - (deg[n - 1] - deg[0]) * pct[i] / 100.0 * c->ends_merged) * DEG2RAD;
+        ys[i] = (deg[i] - (deg[n - 1] - deg[0]) * pct[i] / 100.0 * c->ends_merged) * KX_DEG;
         y[i] = ys[i];
         A[i] = 1.0;
         for (int k = 1; k <= K; k++) {
-            A[(size_t)(2 * k - 1) * m + i] = cos(2.0 * KX_GAIT_PI * k * ui);
-            A[(size_t)(2 * k) * m + i] = sin(2.0 * KX_GAIT_PI * k * ui);
+            A[(size_t)(2 * k - 1) * m + i] = cos(2.0 * KX_PI * k * ui);
+            A[(size_t)(2 * k) * m + i] = sin(2.0 * KX_PI * k * ui);
         }
     }
     double ratio;

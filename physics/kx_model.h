@@ -23,6 +23,7 @@
 #include <stddef.h>
 #include "kx_mesh.h"
 #include "kx_drive.h"
+#include "kx_base.h"        /* KX_PI */
 
 #define KX_NBODY 8          /* 0 thigh frame, 1..7 moving elements */
 
@@ -136,7 +137,7 @@ typedef struct kx_model {
 } kx_model;
 
 /* Knee-angle step of the clearance check at build time, rad (0.5 deg). */
-#define KX_MODEL_CLEAR_STEP (0.5 * 3.14159265358979323846 / 180.0)
+#define KX_MODEL_CLEAR_STEP (0.5 * KX_PI / 180.0)
 
 /*
 ** Builds the model for a patient from the spec and the element meshes

@@ -90,7 +90,6 @@
 #include <string.h>
 #include <time.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 #define FPS_MAX 30.0
 #define CHART_S 10.0            /* strip chart span, s */
 #define MSG_S 4.0               /* how long a message stays, wall s */
@@ -155,8 +154,8 @@ static void tap_sample(void *ud, const kx_run_sample *s)
     T->have_last = 1;
     chart_pt *p = &T->ring[T->head];
     p->t = s->t;
-    p->cmd = (float)(s->knee_cmd / DEG);
-    p->knee = (float)(s->knee / DEG);
+    p->cmd = (float)(s->knee_cmd / KX_DEG);
+    p->knee = (float)(s->knee / KX_DEG);
     p->force = (float)s->force;
     T->head = (T->head + 1) % T->cap;
     if (T->n < T->cap) T->n++;
@@ -420,9 +419,10 @@ static int media_event(win *W, const char *kind, const char *detail)
     kx_live *L = W->L;
     char err[1300];
     const char *pn = L->s.script.phases[current_phase(L)].name;
-    if (kx_log_event(L->log, kx_runner_time(L->r), kind, pn, detail, err, sizeof err) != 0) {
+    int st = kx_log_event(L->log, kx_runner_time(L->r), kind, pn, detail, err, sizeof err);
+    if (st != KX_OK) {
         snprintf(W->msg, W->msgsz, "%s", err);
-        W->status = KX_IO;
+        W->status = st;
         return -1;
     }
     return 0;
@@ -514,7 +514,7 @@ static void do_act(win *W, int act, int has_at, double at)
     case ACT_WIDER:
     case ACT_NARROWER: {
         sync_targets(W);
-        double lo = L->lo / DEG, hi = L->hi / DEG;
+        double lo = L->lo / KX_DEG, hi = L->hi / KX_DEG;
         hi += act == ACT_WIDER ? RANGE_STEP_DEG : -RANGE_STEP_DEG;
         c.kind = KX_CTL_RANGE; c.a = round(lo * 1e6) / 1e6; c.b = round(hi * 1e6) / 1e6;
         c.nargs = 2;
@@ -762,8 +762,8 @@ static void compose(win *W, double fps)
     int ch = (int)lround(W->h * 0.27);
     int cy0 = W->h - m - ch, cy1 = W->h - m, cmid = W->w / 2;
     const kx_limits *lim = &L->s.script.limits;
-    double kmin = lim->knee_max > lim->knee_min ? lim->knee_min / DEG : -10;
-    double kmax = lim->knee_max > lim->knee_min ? lim->knee_max / DEG : 120;
+    double kmin = lim->knee_max > lim->knee_min ? lim->knee_min / KX_DEG : -10;
+    double kmax = lim->knee_max > lim->knee_min ? lim->knee_max / KX_DEG : 120;
     double kstep = nice_step((kmax - kmin) / 5);
     kmin = floor(kmin / kstep) * kstep;
     kmax = ceil(kmax / kstep) * kstep;
@@ -805,7 +805,7 @@ static void compose(win *W, double fps)
     text(F, f, kx0 + pad, y, b, C_TEXT);
     y += f->height;
     snprintf(b, sizeof b, "cycle %.2f s  range %.0f\xe2\x80\x93%.0f\xc2\xb0",
-             ms.cycle_s, ms.lo / DEG, ms.hi / DEG);
+             ms.cycle_s, ms.lo / KX_DEG, ms.hi / KX_DEG);
     text(F, f, kx0 + pad, y, b, C_TEXT);
     y += f->height;
     const char *st = W->paused ? "paused" : L->stopped ? "stopping" : ms.ramping ? "ramping" : "";
@@ -844,7 +844,7 @@ static int draw(win *W, double fps, char *err, size_t errsz)
         W->have_pose = 1;
     }
     if (!W->have_pose) {
-        snprintf(err, errsz, "no pose for the knee at %.2f deg: %s", smp.knee / DEG, e);
+        snprintf(err, errsz, "no pose for the knee at %.2f deg: %s", smp.knee / KX_DEG, e);
         return -1;
     }
     int ph = smp.phase >= 0 && smp.phase < s->script.nphases ? smp.phase : 0;
@@ -856,7 +856,7 @@ static int draw(win *W, double fps, char *err, size_t errsz)
         .phase_index = ph, .nphases = s->script.nphases,
         .t = smp.t < 0 ? 0 : smp.t,
         .t_end = kx_motion_end_time(s->motion),
-        .knee_cmd_deg = smp.knee_cmd / DEG, .knee_deg = smp.knee / DEG,
+        .knee_cmd_deg = smp.knee_cmd / KX_DEG, .knee_deg = smp.knee / KX_DEG,
         .force_N = smp.force, .force_max_N = s->script.limits.force_max,
         .state = smp.state == 2 ? KX_HUD_HELD : smp.state == 1 ? KX_HUD_STOPPING : KX_HUD_OK,
         .cause = cause && cause[0] ? cause : (L->stopped ? "stop requested" : NULL),

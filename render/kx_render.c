@@ -20,6 +20,7 @@
 */
 #define GL_GLEXT_PROTOTYPES 1
 #include "kx_render.h"
+#include "kx_base.h"
 
 #include <GL/osmesa.h>
 #include <GL/gl.h>
@@ -32,7 +33,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
 
 
 static const unsigned char body_rgb[KX_NBODY][3] = {
@@ -250,7 +250,7 @@ static int dedup_corners(const float *a, int ncorner, float **vout, GLuint **iou
 
 static int upload(const kx_mesh *m, double crease_deg, gl_mesh *g)
 {
-    float *a = expand_mesh(m, cos(crease_deg * PI / 180));
+    float *a = expand_mesh(m, cos(crease_deg * KX_PI / 180));
     if (!a) return -1;
     float *v = NULL;
     GLuint *idx = NULL;
@@ -347,7 +347,7 @@ static void tube(builder *b, const double o[2], const double d[2], const double 
         double ri = r[seg] + (r[seg + 1] - r[seg]) * w;
         double zc = -(gap + ri);
         for (int j = 0; j < RING; j++) {
-            double ph = 2 * PI * j / RING;
+            double ph = 2 * KX_PI * j / RING;
             double a = ri * cos(ph);
             add_vert(b, o[0] + si * d[0] + a * n[0], o[1] + si * d[1] + a * n[1],
                      zc + ri * sin(ph));
@@ -377,9 +377,9 @@ static void blob(builder *b, const double c[3], const double a[3], double e)
     int top = add_vert(b, c[0], c[1] + a[1], c[2]);
     int first = b->m.nvert;
     for (int i = 1; i < nlat; i++) {
-        double th = PI * i / nlat;
+        double th = KX_PI * i / nlat;
         for (int j = 0; j < RING; j++) {
-            double ph = 2 * PI * j / RING;
+            double ph = 2 * KX_PI * j / RING;
             double x = sin(th) * cos(ph), y = cos(th), z = sin(th) * sin(ph);
             x = copysign(pow(fabs(x), e), x);
             y = copysign(pow(fabs(y), e), y);
@@ -487,7 +487,7 @@ static void setup_cameras(kx_render *r)
     double h = r->m->patient.height, k = h / 1.70;
     double ytop = r->m->geom.H[1] + 0.245 * h + 0.05 * k, ybot = r->floor_y - 0.02;
     double ymid = 0.5 * (ytop + ybot), half = 0.5 * (ytop - ybot) * 1.06;
-    double fovy = 30 * PI / 180, aspect = (double)r->w / r->h;
+    double fovy = 30 * KX_PI / 180, aspect = (double)r->w / r->h;
     double hfit = half;
     /* a frame narrower than wide enough for ~0.85 m side to side: fit width */
     if (aspect * half < 0.45 * k) hfit = 0.45 * k / aspect;
@@ -501,7 +501,7 @@ static void setup_cameras(kx_render *r)
         { -0.12 * k, ymid, -0.03 * k },
     };
     for (int c = 0; c < KX_NCAM; c++) {
-        double e = el[c] * PI / 180, a = az[c] * PI / 180;
+        double e = el[c] * KX_PI / 180, a = az[c] * KX_PI / 180;
         double Dc = c == KX_CAM_THREE_QUARTER ? 1.12 * D : D;
         double eye[3] = { tgt[c][0] + Dc * cos(e) * sin(a), tgt[c][1] + Dc * sin(e),
                           tgt[c][2] + Dc * cos(e) * cos(a) };

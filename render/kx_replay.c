@@ -25,7 +25,6 @@
 #include <string.h>
 #include <time.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 /* A loaded run, ready to give frames. */
 typedef struct replay {
@@ -96,8 +95,8 @@ static int replay_load(const char *dir, replay *r, char *err, size_t errsz)
             des.given |= 1u << i;
         }
     kx_limits lim = spec.limits;
-    lim.knee_min = r->d.knee_min * DEG;
-    lim.knee_max = r->d.knee_max * DEG;
+    lim.knee_min = r->d.knee_min * KX_DEG;
+    lim.knee_max = r->d.knee_max * KX_DEG;
     if (kx_assets_build_design(NULL, &spec, &des, &p, &lim, &r->m, NULL, e2, sizeof e2) != 0) {
         snprintf(err, errsz, "%s: the run's patient and design: %s", dir, e2);
         return KX_BAD_INPUT;
@@ -123,10 +122,10 @@ static void replay_at(replay *r, double t, kx_hud_info *h)
     if (a < 0) a = 0;
     if (a > 1) a = 1;
     double knee = col_at(r, r->c_knee, i, j, a);
-    if (!isfinite(knee)) knee = r->have_pose ? r->pose.knee / DEG : 0;
+    if (!isfinite(knee)) knee = r->have_pose ? r->pose.knee / KX_DEG : 0;
     char e[256];
     kx_pose p;
-    if (kx_kin_solve_knee(&r->m, knee * DEG, r->have_pose ? r->pose.q : NULL, &p,
+    if (kx_kin_solve_knee(&r->m, knee * KX_DEG, r->have_pose ? r->pose.q : NULL, &p,
                           e, sizeof e) == 0) {
         r->pose = p;
         r->have_pose = 1;
@@ -134,9 +133,9 @@ static void replay_at(replay *r, double t, kx_hud_info *h)
         /* A logged pose the solver refuses (at a limit, say): draw the
         ** closed-form assembly; if even that fails keep the last pose. */
         memset(&p, 0, sizeof p);
-        if (kx_kin_assemble(&r->m, knee * DEG, p.q, e, sizeof e) == 0) {
+        if (kx_kin_assemble(&r->m, knee * KX_DEG, p.q, e, sizeof e) == 0) {
             kx_kin_points(&r->m, p.q, p.pt);
-            p.knee = knee * DEG;
+            p.knee = knee * KX_DEG;
             r->pose = p;
             r->have_pose = 1;
         } else if (!r->have_pose) {
@@ -161,7 +160,7 @@ static void replay_at(replay *r, double t, kx_hud_info *h)
     h->state = st == 1 ? KX_HUD_STOPPING : st == 2 ? KX_HUD_HELD : KX_HUD_OK;
     h->cause = st != 0 ? r->cause : NULL;
     double hip = col_at(r, r->c_hip, i, j, a);
-    r->hip = isfinite(hip) ? hip * 3.14159265358979323846 / 180.0 : 0.0;
+    r->hip = isfinite(hip) ? hip * KX_PI / 180.0 : 0.0;
 }
 
 static int check_opts(const kx_replay_opts *o, char *err, size_t errsz)

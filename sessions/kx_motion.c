@@ -10,8 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define KX_MOTION_PI 3.14159265358979323846
-#define RAD2DEG (180.0 / KX_MOTION_PI)
 #define GL_N 12                     /* Gauss-Legendre nodes: exact to degree 23 */
 #define DONE_EPS 1e-9               /* s: a transition this close to its end is done */
 
@@ -285,7 +283,7 @@ const kx_motion_event *kx_motion_events(const kx_motion *m, int *n)
 static void gauss_legendre(double *x, double *w)
 {
     for (int i = 0; i < GL_N; i++) {
-        double z = cos(KX_MOTION_PI * (i + 0.75) / (GL_N + 0.5)), dp = 1.0;
+        double z = cos(KX_PI * (i + 0.75) / (GL_N + 0.5)), dp = 1.0;
         for (int it = 0; it < 100; it++) {
             double p0 = 1.0, p1 = z;
             for (int j = 2; j <= GL_N; j++) {
@@ -417,7 +415,7 @@ int kx_motion_build(const kx_script *s, const kx_gait_curve *c,
         m->ph_cycle[i] = p->cycle_s;
         TRY(add_event(m, t, KX_MOTION_EV_PHASE_START, i, err, errsz,
                       "%s: cycle %.4g s, knee %.2f..%.2f deg, %.4g s walking, %.4g s rest",
-                      p->name, p->cycle_s, p->knee_lo * RAD2DEG, p->knee_hi * RAD2DEG,
+                      p->name, p->cycle_s, p->knee_lo / KX_DEG, p->knee_hi / KX_DEG,
                       d, p->rest_s));
         if (need_in) {
             TRY(chan_transition(m, CH_NU, t, r_in, 1.0 / p->cycle_s, &added, err, errsz));
@@ -760,11 +758,11 @@ int kx_motion_change(kx_motion *m, double t, double cycle_s, double lo,
                     t, cycle_s);
     if (!isfinite(lo) || !isfinite(hi) || !(lo < hi))
         return fail(err, errsz, "change at t = %.6g s: refused, the knee range needs lo < hi "
-                    "(got %.3f..%.3f deg)", t, lo * RAD2DEG, hi * RAD2DEG);
+                    "(got %.3f..%.3f deg)", t, lo / KX_DEG, hi / KX_DEG);
     if (m->have_range && (lo < m->lim.knee_min || hi > m->lim.knee_max))
         return fail(err, errsz, "change at t = %.6g s: refused, knee range %.2f..%.2f deg is "
-                    "outside the device range %.2f..%.2f deg", t, lo * RAD2DEG, hi * RAD2DEG,
-                    m->lim.knee_min * RAD2DEG, m->lim.knee_max * RAD2DEG);
+                    "outside the device range %.2f..%.2f deg", t, lo / KX_DEG, hi / KX_DEG,
+                    m->lim.knee_min / KX_DEG, m->lim.knee_max / KX_DEG);
     kx_motion *n = control_begin(m, "change", t, ramp_s, err, errsz);
     if (!n) return -1;
     int ph = n->nph_kept - 1, any = 0, added;
@@ -779,7 +777,7 @@ int kx_motion_change(kx_motion *m, double t, double cycle_s, double lo,
     n->cycle_cmd = cycle_s;
     if (add_event(n, t, KX_MOTION_EV_CONTROL, ph, err, errsz,
                   "change: cycle %.4g s, knee %.2f..%.2f deg, ramp %.4g s%s", cycle_s,
-                  lo * RAD2DEG, hi * RAD2DEG, ramp_s,
+                  lo / KX_DEG, hi / KX_DEG, ramp_s,
                   heading_to_rest(n) ? " (at rest: cycle kept for resume)" : ""))
         goto bad;
     if (any) {
@@ -794,8 +792,8 @@ int kx_motion_change(kx_motion *m, double t, double cycle_s, double lo,
             goto bad;
         if (vm > m->lim.knee_vel_max) {
             fail(err, errsz, "change at t = %.6g s: refused, the knee velocity would reach "
-                 "%.1f deg/s (at %.3f s), above the limit %.1f deg/s", t, vm * RAD2DEG, tv,
-                 m->lim.knee_vel_max * RAD2DEG);
+                 "%.1f deg/s (at %.3f s), above the limit %.1f deg/s", t, vm / KX_DEG, tv,
+                 m->lim.knee_vel_max / KX_DEG);
             goto bad;
         }
     }
@@ -909,7 +907,7 @@ int kx_motion_stop(kx_motion *m, double t_stop, double tau, char *err, size_t er
     int nev0 = m->nev;
     if (add_event(m, t_stop, KX_MOTION_EV_STOP, ph, err, errsz,
                   "controlled stop over %.4g s from %.3f deg, %.2f deg/s to %.3f deg",
-                  tau, o.theta * RAD2DEG, o.theta_d * RAD2DEG, (o.theta + D) * RAD2DEG) ||
+                  tau, o.theta / KX_DEG, o.theta_d / KX_DEG, (o.theta + D) / KX_DEG) ||
         add_event(m, t_stop + tau, KX_MOTION_EV_END, ph, err, errsz, "held after stop")) {
         m->nev = nev0;
         return -1;

@@ -13,9 +13,10 @@
 #include "kx_script.h"
 #include "kx_model.h"
 #include "kx_gait.h"
+#include "kx_base.h"         /* KX_PI */
 
 /* Knee-angle step of the reach sweep, rad (0.5 degrees). */
-#define KX_SCRIPT_REACH_STEP (0.5 * 3.14159265358979323846 / 180.0)
+#define KX_SCRIPT_REACH_STEP (0.5 * KX_PI / 180.0)
 
 /*
 ** Resolves normative ranges (knee_lo/knee_hi = curve->fmin/fmax, normative

@@ -2,6 +2,7 @@
 ** kx_study — study files (see kx_study.h and studies/README.md).
 */
 #include "kx_study.h"
+#include "kx_base.h"
 #include "kx_studydb.h"
 #include "kx_yaml.h"
 
@@ -29,7 +30,7 @@ static double uniform01(uint64_t *s) { return ((double)(next_u64(s) >> 11) + 0.5
 static double normal01(uint64_t *s)
 {
     double u1 = uniform01(s), u2 = uniform01(s);
-    return sqrt(-2.0 * log(u1)) * cos(2.0 * 3.14159265358979323846 * u2);
+    return sqrt(-2.0 * log(u1)) * cos(2.0 * KX_PI * u2);
 }
 
 /* ---- helpers ---- */
