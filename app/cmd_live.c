@@ -105,9 +105,9 @@ static int headless(kx_live *L, const char *control, FILE *f, const file_check *
             shown[k] = 0;
             shown[strcspn(shown, "\r")] = 0;
             double t = kx_runner_time(L->r);
-            if (kx_live_log_control(L, t < 0 ? 0 : t, 0, shown, what, e2, sizeof e2) != 0) {
+            if ((st = kx_live_log_control(L, t < 0 ? 0 : t, 0, shown, what, e2, sizeof e2)) !=
+                KX_OK) {
                 snprintf(msg, msgsz, "%s", e2);
-                st = KX_IO;
                 break;
             }
             L->refused++;

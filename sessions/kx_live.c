@@ -111,19 +111,21 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
     if (kx_runner_create(&s->model, &s->script, &s->curve, s->motion,
                          s->script.output.log_rate_hz, &L->fwd, &L->r, err, errsz) != 0)
         return KX_BAD_INPUT;
-    if (kx_log_check_out(out, err, errsz) != 0) return KX_BAD_INPUT;
-    if (check && (rc = check(L, check_ud, err, errsz)) != 0) return rc;
-    if (kx_log_open(out, s->script.name, kx_runlog_header_for(&s->model), &L->log, L->dir, sizeof L->dir,
-                    err, errsz) != 0)
-        return KX_IO;
+    if ((rc = kx_log_check_out(out, err, errsz)) != KX_OK) return rc;
+    if (check && (rc = check(L, check_ud, err, errsz)) != KX_OK) return rc;
+    if ((rc = kx_log_open(out, s->script.name, kx_runlog_header_for(&s->model), &L->log, L->dir,
+                          sizeof L->dir, err, errsz)) != KX_OK)
+        return rc;
     L->ctx.log = L->log;
     L->wall0 = kx_clock_s();
     char *text = kx_runlog_json(s, NULL, "incomplete", L->dir, 0, NULL);
-    if (!text || kx_log_write_json(L->log, text, err, errsz) != 0) {
+    rc = text ? kx_log_write_json(L->log, text, err, errsz)
+              : kx_fail_as(KX_INTERNAL, err, errsz, "out of memory for run.json");
+    if (rc != KX_OK) {
         free(text);
         kx_log_discard(L->log);     /* no folder for a run that could not start */
         L->log = NULL;
-        return KX_IO;
+        return rc;
     }
     free(text);
     /* latest: only a run directory that holds its run.json */
@@ -236,9 +238,9 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
         snprintf(msg, msgsz, "%s:%d: %s: refused: %s", src, lineno, text, err);
         char what[700];
         snprintf(what, sizeof what, "refused: %s", err);
-        if (kx_live_log_control(L, t, ms.phase, text, what, e2, sizeof e2) != 0) {
+        if ((rc = kx_live_log_control(L, t, ms.phase, text, what, e2, sizeof e2)) != KX_OK) {
             snprintf(msg, msgsz, "%s", e2);
-            return KX_IO;
+            return rc;
         }
         L->refused++;
         return KX_OK;
@@ -262,9 +264,9 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
                  KX_CTL_GUIDANCE_RAMP_S);
         what = gwhat;
     }
-    if (kx_live_log_control(L, t, ms.phase, text, what, e2, sizeof e2) != 0) {
+    if ((rc = kx_live_log_control(L, t, ms.phase, text, what, e2, sizeof e2)) != KX_OK) {
         snprintf(msg, msgsz, "%s", e2);
-        return KX_IO;
+        return rc;
     }
     return KX_OK;
 }
@@ -297,10 +299,12 @@ int kx_live_finish(kx_live *L, char *msg, size_t msgsz)
     char *text = kx_runlog_json(s, L->r, status, L->dir, kx_clock_s() - L->wall0,
                                 st == KX_RUN_FAILED ? err : NULL);
     char e2[600];
-    if (!text || kx_log_write_json(L->log, text, e2, sizeof e2) != 0) {
-        snprintf(msg, msgsz, "%s", text ? e2 : "out of memory");
+    int wst = text ? kx_log_write_json(L->log, text, e2, sizeof e2)
+                   : kx_fail_as(KX_INTERNAL, e2, sizeof e2, "out of memory for run.json");
+    if (wst != KX_OK) {
+        snprintf(msg, msgsz, "%s", e2);
         free(text);
-        return KX_IO;
+        return wst;
     }
     if (st != KX_RUN_FAILED) {
         free(L->final_json);

@@ -77,7 +77,7 @@ int kx_live_finish(kx_live *L, char *msg, size_t msgsz);
 void kx_live_close(kx_live *L);
 
 /* Logs a control event "COMMAND | WHAT" at time t in phase (for a refused
-** line of control input).  0, or -1 with err. */
+** line of control input).  A kx_status (kx_log_event's). */
 int kx_live_log_control(kx_live *L, double t, int phase, const char *cmd, const char *what,
                         char *err, size_t errsz);
 

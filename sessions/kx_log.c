@@ -1,5 +1,6 @@
 #define _GNU_SOURCE     /* memrchr */
 #include "kx_log.h"
+#include "kx_base.h"
 #include "kx_path.h"
 
 #include "kx_file.h"
@@ -27,16 +28,13 @@ typedef struct outbuf {
 struct kx_log {
     char dir[KX_PATH_MAX];
     outbuf samples, events;
-    int io_failed;
     int json_written;   /* run.json exists */
 };
 
-static int fail(kx_log *l, const char *what, const char *path, char *err,
-                size_t errsz)
+/* "WHAT PATH: the system's reason"; returns KX_IO. */
+static int fail(const char *what, const char *path, char *err, size_t errsz)
 {
-    if (l) l->io_failed = 1;
-    snprintf(err, errsz, "%s %s: %s", what, path, strerror(errno));
-    return -1;
+    return kx_fail_as(KX_IO, err, errsz, "%s %s: %s", what, path, strerror(errno));
 }
 
 /* Writes n bytes; *done gets how many reached the file. */
@@ -61,9 +59,9 @@ static int write_all(int fd, const char *p, size_t n, size_t *done)
 /* Writes the buffered rows in one block.  A failure part-way (a full disk)
 ** cuts the file back to its last whole row: rows reach the file whole or
 ** not at all. */
-static int ob_flush(kx_log *l, outbuf *b, char *err, size_t errsz)
+static int ob_flush(outbuf *b, char *err, size_t errsz)
 {
-    if (b->len == 0) return 0;
+    if (b->len == 0) return KX_OK;
     size_t done = 0;
     if (write_all(b->fd, b->buf, b->len, &done) != 0) {
         int e = errno;
@@ -73,42 +71,43 @@ static int ob_flush(kx_log *l, outbuf *b, char *err, size_t errsz)
             b->disk = keep;
         errno = e;
         b->len = 0;
-        return fail(l, "writing", b->path, err, errsz);
+        return fail("writing", b->path, err, errsz);
     }
     b->disk += (off_t)b->len;
     b->len = 0;
-    return 0;
+    return KX_OK;
 }
 
 /* Appends one row (and its newline) to the buffer, whole. */
-static int ob_append(kx_log *l, outbuf *b, const char *s, size_t n, char *err,
+static int ob_append(outbuf *b, const char *s, size_t n, char *err,
                      size_t errsz)
 {
     if (n + 1 > BUFCAP) {
         snprintf(err, errsz, "%s: a row of %zu bytes (at most %d)", b->path, n, BUFCAP - 1);
-        return -1;
+        return KX_INTERNAL;
     }
-    if (b->len + n + 1 > BUFCAP && ob_flush(l, b, err, errsz) != 0) return -1;
+    int rc;
+    if (b->len + n + 1 > BUFCAP && (rc = ob_flush(b, err, errsz)) != KX_OK) return rc;
     memcpy(b->buf + b->len, s, n);
     b->len += n;
     b->buf[b->len++] = '\n';
-    return 0;
+    return KX_OK;
 }
 
 static int ob_open(kx_log *l, outbuf *b, const char *name, const char *header,
                    char *err, size_t errsz)
 {
-    if (kx_path_fmt(b->path, sizeof b->path, err, errsz, "%s/%s", l->dir, name) != 0)
-        return -1;
+    int rc = kx_path_fmt(b->path, sizeof b->path, err, errsz, "%s/%s", l->dir, name);
+    if (rc != KX_OK) return rc;
     b->fd = open(b->path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (b->fd < 0) return fail(l, "creating", b->path, err, errsz);
+    if (b->fd < 0) return fail("creating", b->path, err, errsz);
     b->made = 1;
     b->buf = malloc(BUFCAP);
-    if (!b->buf) { snprintf(err, errsz, "out of memory"); return -1; }
+    if (!b->buf) return kx_fail_as(KX_INTERNAL, err, errsz, "out of memory");
     b->len = 0;
     b->disk = 0;
-    if (ob_append(l, b, header, strlen(header), err, errsz) != 0) return -1;
-    return ob_flush(l, b, err, errsz);
+    if ((rc = ob_append(b, header, strlen(header), err, errsz)) != KX_OK) return rc;
+    return ob_flush(b, err, errsz);
 }
 
 static void slug(const char *s, char *out, size_t outsz)
@@ -145,7 +144,8 @@ int kx_log_open(const char *out_dir, const char *session, const char *sample_hea
 {
     *out = NULL;
     kx_log *l = calloc(1, sizeof *l);
-    if (!l) { snprintf(err, errsz, "out of memory"); return -1; }
+    if (!l) return kx_fail_as(KX_INTERNAL, err, errsz, "out of memory");
+    int rc;
     l->samples.fd = l->events.fd = -1;
     struct stat st;
     /* Two runs may create the output folder at the same moment: EEXIST from
@@ -153,16 +153,14 @@ int kx_log_open(const char *out_dir, const char *session, const char *sample_hea
     if (stat(out_dir, &st) != 0) {
         if (errno != ENOENT || (mkdir(out_dir, 0755) != 0 && errno != EEXIST) ||
             stat(out_dir, &st) != 0) {
-            fail(l, "creating the output folder", out_dir, err, errsz);
             free(l);
-            return -1;
+            return fail("creating the output folder", out_dir, err, errsz);
         }
     }
     if (!S_ISDIR(st.st_mode)) {
-        snprintf(err, errsz, "output folder %s exists and is not a directory", out_dir);
-        l->io_failed = 1;
         free(l);
-        return -1;
+        return kx_fail_as(KX_IO, err, errsz, "output folder %s exists and is not a directory",
+                          out_dir);
     }
     char name[64], stamp[32];
     slug(session ? session : "session", name, sizeof name);
@@ -172,34 +170,35 @@ int kx_log_open(const char *out_dir, const char *session, const char *sample_hea
     strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &tm);
     int made = 0;
     for (int attempt = 0; attempt < 100 && !made; attempt++) {
-        if (kx_path_fmt(l->dir, sizeof l->dir, err, errsz, "%s/%s-%s-%06x", out_dir,
-                        stamp, name, random_suffix()) != 0) {
+        if ((rc = kx_path_fmt(l->dir, sizeof l->dir, err, errsz, "%s/%s-%s-%06x", out_dir,
+                              stamp, name, random_suffix())) != KX_OK) {
             free(l);
-            return -1;
+            return rc;
         }
         if (mkdir(l->dir, 0755) == 0) made = 1;
         else if (errno != EEXIST) {
-            fail(l, "creating the run directory", l->dir, err, errsz);
+            rc = fail("creating the run directory", l->dir, err, errsz);
             free(l);
-            return -1;
+            return rc;
         }
     }
     if (!made) {
-        snprintf(err, errsz, "could not find a free run directory name in %s", out_dir);
         free(l);
-        return -1;
+        return kx_fail_as(KX_IO, err, errsz, "could not find a free run directory name in %s",
+                          out_dir);
     }
-    if (ob_open(l, &l->samples, "samples.csv", sample_header, err, errsz) != 0 ||
-        ob_open(l, &l->events, "events.csv", "t_s,kind,phase,detail", err, errsz) != 0) {
+    if ((rc = ob_open(l, &l->samples, "samples.csv", sample_header, err, errsz)) != KX_OK ||
+        (rc = ob_open(l, &l->events, "events.csv", "t_s,kind,phase,detail", err, errsz)) !=
+            KX_OK) {
         kx_log_discard(l);      /* a run that cannot open its files leaves no folder */
-        return -1;
+        return rc;
     }
-    if (kx_path_fmt(dir, dirsz, err, errsz, "%s", l->dir) != 0) {
+    if ((rc = kx_path_fmt(dir, dirsz, err, errsz, "%s", l->dir)) != KX_OK) {
         kx_log_discard(l);
-        return -1;
+        return rc;
     }
     *out = l;
-    return 0;
+    return KX_OK;
 }
 
 int kx_log_check_out(const char *out_dir, char *err, size_t errsz)
@@ -207,17 +206,17 @@ int kx_log_check_out(const char *out_dir, char *err, size_t errsz)
     /* OUT/<stamp>-<session slug>-<hex>/run.json.tmp: the name is at most 64 */
     char probe[KX_PATH_MAX], e[64];
     if (kx_path_fmt(probe, sizeof probe, e, sizeof e, "%s/%064d/run.json.tmp", out_dir, 0) == 0)
-        return 0;
+        return KX_OK;
     size_t n = strlen(out_dir);
     snprintf(err, errsz, "output folder: path too long (%zu bytes; a run directory in it "
              "needs at most %d): %.80s...%s", n, KX_PATH_MAX - 1 - 78, out_dir,
              out_dir + (n > 60 ? n - 60 : 0));
-    return -1;
+    return KX_BAD_INPUT;
 }
 
 int kx_log_sample(kx_log *l, const char *row, char *err, size_t errsz)
 {
-    return ob_append(l, &l->samples, row, strlen(row), err, errsz);
+    return ob_append(&l->samples, row, strlen(row), err, errsz);
 }
 
 void kx_log_csv_quote(const char *s, char *buf, size_t bufsz)
@@ -240,19 +239,20 @@ int kx_log_event(kx_log *l, double t, const char *kind, const char *phase,
     kx_log_csv_quote(phase ? phase : "", qp, sizeof qp);
     kx_log_csv_quote(detail ? detail : "", qd, sizeof qd);
     int n = snprintf(row, sizeof row, "%.4f,%s,%s,%s", t, kind, qp, qd);
-    if (ob_append(l, &l->events, row, (size_t)n < sizeof row ? (size_t)n : sizeof row - 1,
-                  err, errsz) != 0)
-        return -1;
+    int rc = ob_append(&l->events, row, (size_t)n < sizeof row ? (size_t)n : sizeof row - 1,
+                       err, errsz);
+    if (rc != KX_OK) return rc;
     /* Events are rare and matter after a crash: write them at once, and the
     ** samples up to them. */
-    if (ob_flush(l, &l->samples, err, errsz) != 0) return -1;
-    return ob_flush(l, &l->events, err, errsz);
+    if ((rc = ob_flush(&l->samples, err, errsz)) != KX_OK) return rc;
+    return ob_flush(&l->events, err, errsz);
 }
 
 int kx_log_flush(kx_log *l, char *err, size_t errsz)
 {
-    if (ob_flush(l, &l->samples, err, errsz) != 0) return -1;
-    return ob_flush(l, &l->events, err, errsz);
+    int rc = ob_flush(&l->samples, err, errsz);
+    if (rc != KX_OK) return rc;
+    return ob_flush(&l->events, err, errsz);
 }
 
 int kx_log_write_json(kx_log *l, const char *text, char *err, size_t errsz)
@@ -262,36 +262,34 @@ int kx_log_write_json(kx_log *l, const char *text, char *err, size_t errsz)
     ** any moment leaves run.json, never only a temporary.  Later ones
     ** replace a run.json that exists: fsync first, then rename. */
     char fin[KX_PATH_MAX];
-    if (kx_path_fmt(fin, sizeof fin, err, errsz, "%s/run.json", l->dir) != 0) return -1;
+    int rc = kx_path_fmt(fin, sizeof fin, err, errsz, "%s/run.json", l->dir);
+    if (rc != KX_OK) return rc;
     int first = !l->json_written;
     kx_file_replace r;
     if (kx_file_replace_begin(&r, fin, err, errsz) != 0) {
-        l->io_failed = 1;
-        return -1;
+        return KX_IO;
     }
     if (kx_file_replace_write(&r, text, strlen(text), err, errsz) != 0 ||
         kx_file_replace_write(&r, "\n", 1, err, errsz) != 0) {
         kx_file_replace_abort(&r);
-        l->io_failed = 1;
-        return -1;
+        return KX_IO;
     }
     if (kx_file_replace_commit(&r, !first, err, errsz) != 0) {
-        l->io_failed = 1;
-        return -1;
+        return KX_IO;
     }
     l->json_written = 1;
     if (first) {        /* now the data, and the directory's entries */
         int fd = open(fin, O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
         if (fd < 0 || fsync(fd) != 0) {
-            fail(l, "syncing", fin, err, errsz);
+            rc = fail("syncing", fin, err, errsz);
             if (fd >= 0) close(fd);
-            return -1;
+            return rc;
         }
         close(fd);
         int dfd = open(l->dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
         if (dfd >= 0) { fsync(dfd); close(dfd); }
     }
-    return 0;
+    return KX_OK;
 }
 
 void kx_log_discard(kx_log *l)
@@ -313,17 +311,17 @@ void kx_log_discard(kx_log *l)
 
 int kx_log_close(kx_log *l, char *err, size_t errsz)
 {
-    if (!l) return 0;
-    int rc = 0;
+    if (!l) return KX_OK;
+    int rc = KX_OK, r1;
     outbuf *bs[2] = { &l->samples, &l->events };
     for (int i = 0; i < 2; i++) {
         outbuf *b = bs[i];
         if (b->fd >= 0) {
-            if (b->buf && ob_flush(l, b, err, errsz) != 0) rc = -1;
-            if (fsync(b->fd) != 0 && errno != EINVAL && rc == 0)
-                rc = fail(l, "syncing", b->path, err, errsz);
-            if (close(b->fd) != 0 && rc == 0)
-                rc = fail(l, "closing", b->path, err, errsz);
+            if (b->buf && (r1 = ob_flush(b, err, errsz)) != KX_OK && rc == KX_OK) rc = r1;
+            if (fsync(b->fd) != 0 && errno != EINVAL && rc == KX_OK)
+                rc = fail("syncing", b->path, err, errsz);
+            if (close(b->fd) != 0 && rc == KX_OK)
+                rc = fail("closing", b->path, err, errsz);
         }
         free(b->buf);
     }
@@ -331,5 +329,4 @@ int kx_log_close(kx_log *l, char *err, size_t errsz)
     return rc;
 }
 
-int kx_log_io_failed(const kx_log *l) { return l ? l->io_failed : 0; }
 const char *kx_log_dir(const kx_log *l) { return l->dir; }

@@ -15,8 +15,11 @@
 ** at any moment leaves a CSV whose every line is complete; a write that
 ** fails part-way (a full disk) truncates the file back to its last whole
 ** row.  A log that cannot create its files removes its directory.  Memory does not grow with the
-** run's length.  Every failure (a full disk, an unwritable folder) returns
-** -1 with the path and the system's reason; kx_log_io_failed tells it apart.
+** run's length.  Every fallible call returns an enum kx_status (kx_base.h)
+** with its message in err: KX_IO for what the system refuses (a full disk,
+** an unwritable folder: the path and the system's reason), KX_BAD_INPUT for
+** an output folder whose path is too long, KX_INTERNAL for memory and a row
+** longer than a block.
 */
 #ifndef KX_LOG_H
 #define KX_LOG_H
@@ -31,8 +34,8 @@ typedef struct kx_log kx_log;
 int kx_log_open(const char *out_dir, const char *session, const char *sample_header,
                 kx_log **out, char *dir, size_t dirsz, char *err, size_t errsz);
 
-/* 0 if a run directory and its files fit under out_dir (KX_PATH_MAX);
-** else -1 with "path too long ..." naming it (bad input: exit 2). */
+/* KX_OK if a run directory and its files fit under out_dir (KX_PATH_MAX);
+** else KX_BAD_INPUT with "path too long ..." naming it. */
 int kx_log_check_out(const char *out_dir, char *err, size_t errsz);
 
 /* Appends one row (text without the newline) to samples.csv. */
@@ -52,11 +55,8 @@ int kx_log_write_json(kx_log *l, const char *text, char *err, size_t errsz);
 ** (for a run that failed before its first sample).  Frees l. */
 void kx_log_discard(kx_log *l);
 
-/* Flushes, closes; returns -1 if anything failed on the way. */
+/* Flushes, closes, frees l; returns the first failure on the way. */
 int kx_log_close(kx_log *l, char *err, size_t errsz);
-
-/* 1 if a failure seen by this log was an I/O failure (ENOSPC, EIO, EACCES...). */
-int kx_log_io_failed(const kx_log *l);
 
 /* The run directory. */
 const char *kx_log_dir(const kx_log *l);

@@ -10,13 +10,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* Writes run.json; the text goes to *keep (the caller frees it) if asked. */
+/* Writes run.json; the text goes to *keep (the caller frees it) if asked.
+** Returns a kx_status. */
 static int write_json(kx_log *log, const kx_session *s, const kx_runner *r,
                       const char *status, double wall, const char *failure,
                       char **keep, char *err, size_t errsz)
 {
     char *text = kx_runlog_json(s, r, status, kx_log_dir(log), wall, failure);
-    if (!text) { snprintf(err, errsz, "out of memory"); return -1; }
+    if (!text) return kx_fail_as(KX_INTERNAL, err, errsz, "out of memory for run.json");
     int rc = kx_log_write_json(log, text, err, errsz);
     if (keep) *keep = text;
     else free(text);
@@ -34,27 +35,28 @@ int kx_session_run_dir(kx_session *s, const char *out_dir, double rate, int prog
     kx_runlog_ctx lc = { NULL, &s->script, progress, 0, NULL };
     kx_run_sink sink;
     kx_runlog_sink(&lc, &sink);
-    if (kx_log_check_out(out_dir, err, errsz) != 0) return KX_BAD_INPUT;
+    int rc = kx_log_check_out(out_dir, err, errsz);
+    if (rc != KX_OK) return rc;
     kx_runner *r;
     if (kx_runner_create(&s->model, &s->script, &s->curve, s->motion, rate, &sink, &r,
                          err, errsz) != 0)
         return KX_BAD_INPUT;
-    if (kx_log_open(out_dir, s->script.name, kx_runlog_header_for(&s->model), &log, res->dir,
-                    sizeof res->dir, err, errsz) != 0) {
+    if ((rc = kx_log_open(out_dir, s->script.name, kx_runlog_header_for(&s->model), &log,
+                          res->dir, sizeof res->dir, err, errsz)) != KX_OK) {
         kx_runner_destroy(r);
         res->dir[0] = 0;
-        return KX_IO;
+        return rc;
     }
     lc.log = log;
     if (interrupt) kx_runner_set_interrupt(r, interrupt);
     double w0 = kx_clock_s();
     /* run.json (incomplete) exists before the first sample; a run that
     ** cannot write it leaves no folder. */
-    if (write_json(log, s, NULL, "incomplete", 0, NULL, NULL, err, errsz) != 0) {
+    if ((rc = write_json(log, s, NULL, "incomplete", 0, NULL, NULL, err, errsz)) != KX_OK) {
         kx_log_discard(log);
         kx_runner_destroy(r);
         res->dir[0] = 0;
-        return KX_IO;
+        return rc;
     }
     /* latest: only a run directory that holds its run.json (a discarded one
     ** is not pointed at) */
@@ -79,7 +81,7 @@ int kx_session_run_dir(kx_session *s, const char *out_dir, double rate, int prog
         snprintf(err, errsz, "%s", jrc != 0 ? e2 : e2 + 512);
         free(res->json);
         res->json = NULL;
-        return KX_IO;
+        return jrc != KX_OK ? jrc : crc;
     }
     return KX_OK;
 }
