@@ -36,8 +36,11 @@ double kx_drive_friction(const kx_drive_param *d, double v)
     return d->visc * v + d->coulomb * tanh(v / KX_DRIVE_V_COULOMB);
 }
 
-/* Back-driven: the thrust opposes the motion. */
-static int back_driven(double thrust, double v) { return thrust * v < 0.0; }
+/* Back-driven: the thrust opposes a motion (faster than standstill). */
+static int back_driven(double thrust, double v)
+{
+    return thrust * v < 0.0 && fabs(v) > KX_DRIVE_V_STANDSTILL;
+}
 
 double kx_drive_current(const kx_drive_param *d, double thrust, double v)
 {
@@ -64,7 +67,7 @@ double kx_drive_thrust_limit(const kx_drive_param *d, const kx_drive_state *s,
     double g = kx_drive_gain(d), w = fabs(g * v);
     double r = kx_drive_resistance(d, s->t_w);
     double eb = kx_drive_eta_back(d);
-    int braking = sign * v < 0.0;
+    int braking = back_driven(sign, v);
     double i_v, f_i, f_v;
     if (!braking) {
         /* motoring: the back-EMF eats into the supply */

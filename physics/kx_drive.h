@@ -62,6 +62,12 @@ extern "C" {
 #define KX_DRIVE_NAME 32
 #define KX_DRIVE_ALPHA_CU 0.00393     /* copper, 1/K */
 #define KX_DRIVE_V_COULOMB 1e-3       /* Coulomb friction regularization, m/s */
+/* Standstill, m/s: under this slide speed the drive counts as driving (the
+** motor holds the load with the driving efficiency, the larger current, and
+** the motoring limits apply), so that round-off in a speed that is zero
+** does not flip the branch between 1/eta and eta_back (a factor 1.39 in the
+** current for ec22_small) from one step to the next. */
+#define KX_DRIVE_V_STANDSTILL 1e-5
 
 typedef struct kx_drive_param {
     char name[KX_DRIVE_NAME];

@@ -42,6 +42,23 @@ int main(void)
     /* back-driven: F = 2 pi i kt I / (p eta_b) */
     CHECK_NEAR(kx_drive_current(&d, 300, -0.05), 300 * etab / (g * 0.0281), 1e-12);
     CHECK_NEAR(kx_drive_thrust(&d, 300 * etab / (g * 0.0281), -0.05), 300, 1e-9);
+    /* standstill: a speed that is round-off of zero (either sign) is driving,
+    ** so the branch does not flip with the noise (the holding current with the
+    ** driving efficiency; the motoring limits) */
+    double i0 = kx_drive_current(&d, 300, 0.0);
+    CHECK_NEAR(kx_drive_current(&d, 300, -1e-12), i0, 1e-12);
+    CHECK_NEAR(kx_drive_current(&d, 300, 1e-12), i0, 1e-12);
+    CHECK_NEAR(kx_drive_current(&d, -300, 0.5 * KX_DRIVE_V_STANDSTILL), -i0, 1e-12);
+    CHECK_NEAR(kx_drive_current(&d, 300, -2 * KX_DRIVE_V_STANDSTILL), 300 * etab / (g * 0.0281), 1e-12);
+    CHECK_NEAR(kx_drive_thrust(&d, i0, -1e-12), 300, 1e-9);
+    {
+        kx_drive_state s0;
+        kx_drive_init(&d, &s0);
+        CHECK_NEAR(kx_drive_thrust_limit(&d, &s0, -1e-12, 1),
+                   kx_drive_thrust_limit(&d, &s0, 0.0, 1), 1e-9);
+        CHECK_NEAR(kx_drive_thrust_limit(&d, &s0, 1e-12, -1),
+                   kx_drive_thrust_limit(&d, &s0, 0.0, -1), 1e-9);
+    }
     /* round trips */
     for (double f = -500; f <= 500; f += 125)
         for (double v = -0.1; v <= 0.1; v += 0.05) {
