@@ -288,6 +288,29 @@ private:
 ** frame, the force on body B (as btMultiBodyPoint2Point's first two rows).
 */
 class PlanarPoint2Point : public btMultiBodyConstraint {
+    /* What the two rows assume, checked when a closure is made (the link
+    ** transforms are those of the built pose): a fixed base, and every joint
+    ** a 1-dof revolute about world z or a prismatic along the x-y plane,
+    ** so every point moves in the plane and the z row is identically 0. */
+    static bool planar(const btMultiBody *mb)
+    {
+        if (!mb->hasFixedBase()) return false;
+        for (int l = 0; l < mb->getNumLinks(); l++) {
+            const btMultibodyLink &k = mb->getLink(l);
+            const btMatrix3x3 &R = k.m_cachedWorldTransform.getBasis();
+            if (k.m_jointType == btMultibodyLink::eRevolute) {
+                btVector3 a = R * k.getAxisTop(0);
+                if (fabs(a.x()) > 1e-12 || fabs(a.y()) > 1e-12) return false;
+            } else if (k.m_jointType == btMultibodyLink::ePrismatic) {
+                btVector3 b = R * k.getAxisBottom(0);
+                if (fabs(b.z()) > 1e-12) return false;
+            } else {
+                return false;   /* point_rates knows these two joint types only */
+            }
+        }
+        return true;
+    }
+
 public:
     PlanarPoint2Point(Response *ra, int linkA, Response *rb, int linkB,
                       const btVector3 &pivotInA, const btVector3 &pivotInB)
@@ -299,6 +322,10 @@ public:
             linkA < 0 || linkB < 0)
             throw std::length_error("PlanarPoint2Point: a closure on a base or a multibody "
                                     "of more than 8 dofs");
+        if (!planar(ra->body()) || !planar(rb->body()))
+            throw std::invalid_argument("PlanarPoint2Point: a multibody that is not planar "
+                                        "(a floating base, a joint neither revolute about "
+                                        "world z nor prismatic in the x-y plane)");
         m_data.resize(2); /* the applied impulses */
     }
     void finalizeMultiDof() override {}
