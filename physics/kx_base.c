@@ -35,6 +35,7 @@ int kx_fail(char *err, size_t errsz, const char *fmt, ...)
 double kx_wrap_angle(double a)
 {
     const double pi = 3.14159265358979323846;
+    if (a > -pi && a <= pi) return a;   /* what the rest gives it (fmod is exact) */
     if (!isfinite(a)) return a;
     a = fmod(a, 2.0 * pi);
     if (a <= -pi) a += 2.0 * pi;
@@ -42,7 +43,12 @@ double kx_wrap_angle(double a)
     return a;
 }
 
-int kx_solve_dense(int n, int stride, double *A, double *b, double *x, double tiny)
+/* The elimination; inlined with n and stride constant for the two sizes
+** the physics solves (7: kinematics, 21: the reference), where the compiler
+** unrolls and vectorises it.  The same operations in the same order at
+** every size, so the results are the same to the bit. */
+static inline __attribute__((always_inline))
+int dense(int n, int stride, double *A, double *b, double *x, double tiny)
 {
 #define AT(i, j) A[(size_t)(i) * (size_t)stride + (size_t)(j)]
     for (int k = 0; k < n; k++) {
@@ -71,4 +77,21 @@ int kx_solve_dense(int n, int stride, double *A, double *b, double *x, double ti
     }
     return 0;
 #undef AT
+}
+
+static int dense7(double *A, double *b, double *x, double tiny)
+{
+    return dense(7, 7, A, b, x, tiny);
+}
+
+static int dense21(double *A, double *b, double *x, double tiny)
+{
+    return dense(21, 21, A, b, x, tiny);
+}
+
+int kx_solve_dense(int n, int stride, double *A, double *b, double *x, double tiny)
+{
+    if (n == 7 && stride == 7) return dense7(A, b, x, tiny);
+    if (n == 21 && stride == 21) return dense21(A, b, x, tiny);
+    return dense(n, stride, A, b, x, tiny);
 }

@@ -51,6 +51,18 @@ int kx_kin_solve_knee(const kx_model *m, double theta, const double *guess,
                       kx_pose *out, char *err, size_t errsz);
 
 /*
+** kx_kin_solve_knee along a motion, faster: the pose in closed form (circle
+** intersections) on the guess's branch (each loop's meeting point nearer
+** the guess's), held to the same convergence test as Newton-Raphson (which
+** iterates on when it fails).  The same pose to the last few bits; when the
+** branch is not clear (the guess far from both), kx_kin_solve_knee from the
+** guess.  For the runner's command; the reference keeps kx_kin_solve_knee,
+** whose results are fixed to the bit by the goldens' tie-breaks.
+*/
+int kx_kin_track_knee(const kx_model *m, double theta, const double guess[KX_NQ],
+                      kx_pose *out, char *err, size_t errsz);
+
+/*
 ** Closed-form assembly for a knee angle (circle intersections), on the
 ** branch of the paper's assembly: F left of E->G, C right of B->D (seen with
 ** y up).  Gives q without checking the device limits; used to seed

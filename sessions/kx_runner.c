@@ -771,7 +771,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         r->next_t = t1;
         r->next_have = 1;
         double s1_next = r->s1_n;
-        int reach = kx_kin_solve_knee(r->m, mc.theta, q1, &pc, msg, sizeof msg);
+        int reach = kx_kin_track_knee(r->m, mc.theta, q1, &pc, msg, sizeof msg);
         if (reach == 0) {
             s1_next = pc.q[KX_Q_S1];
             memcpy(r->cmd_q, pc.q, sizeof r->cmd_q);
