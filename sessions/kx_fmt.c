@@ -14,46 +14,65 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 static const double p10[] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9 };
-static const uint64_t u10[] = { 1ull, 10ull, 100ull, 1000ull, 10000ull, 100000ull,
-                                1000000ull, 10000000ull, 100000000ull, 1000000000ull };
+
+/* "00" .. "99" */
+static const char two[201] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+static char *fmt_printf(char *p, double x, int decimals)
+{
+    int n = snprintf(p, KX_FMT_FIXED_MAX, "%.*f", decimals, x);
+    return p + (n > 0 ? n : 0);
+}
 
 char *kx_fmt_fixed(char *p, double x, int decimals)
 {
-    if (decimals < 0 || decimals > 9 || !isfinite(x)) {
-        int n = snprintf(p, KX_FMT_FIXED_MAX, "%.*f", decimals, x);
-        return p + (n > 0 ? n : 0);
-    }
+    if (decimals < 0 || decimals > 9 || !isfinite(x)) return fmt_printf(p, x, decimals);
     double a = fabs(x);
     double y = a * p10[decimals];
-    if (!(y < 0x1p52)) {
-        int n = snprintf(p, KX_FMT_FIXED_MAX, "%.*f", decimals, x);
-        return p + (n > 0 ? n : 0);
-    }
-    double fl = floor(y);
+    if (!(y < 0x1p52)) return fmt_printf(p, x, decimals);
+    double fl = (double)(uint64_t)y;    /* floor: 0 <= y < 2^52 */
     double fr = y - fl;                 /* exact: y < 2^52 */
     double tol = y * 0x1p-51 + 0x1p-1074;
-    if (fabs(fr - 0.5) <= tol) {
-        int n = snprintf(p, KX_FMT_FIXED_MAX, "%.*f", decimals, x);
-        return p + (n > 0 ? n : 0);
-    }
+    if (fabs(fr - 0.5) <= tol) return fmt_printf(p, x, decimals);
     uint64_t r = (uint64_t)fl + (fr > 0.5);
-    uint64_t ip = r / u10[decimals], fp = r % u10[decimals];
-    char *q = p;
-    if (signbit(x)) *q++ = '-';
-    char tmp[24];
-    int k = 0;
-    do { tmp[k++] = (char)('0' + ip % 10); ip /= 10; } while (ip);
-    while (k) *q++ = tmp[--k];
-    if (decimals > 0) {
-        *q++ = '.';
-        for (int i = decimals - 1; i >= 0; i--) {
-            q[i] = (char)('0' + fp % 10);
-            fp /= 10;
-        }
-        q += decimals;
+    /* the digits from the last, two at a time: the decimals, the point, the
+    ** integer part (at least one digit), the sign */
+    char buf[32];
+    char *e = buf + sizeof buf, *w = e;
+    int fd = decimals;
+    for (; fd >= 2; fd -= 2) {
+        uint64_t q = r / 100;
+        w -= 2;
+        memcpy(w, two + 2 * (r - q * 100), 2);
+        r = q;
     }
-    *q = 0;
-    return q;
+    if (fd) {
+        uint64_t q = r / 10;
+        *--w = (char)('0' + (r - q * 10));
+        r = q;
+    }
+    if (decimals > 0) *--w = '.';
+    while (r >= 100) {
+        uint64_t q = r / 100;
+        w -= 2;
+        memcpy(w, two + 2 * (r - q * 100), 2);
+        r = q;
+    }
+    if (r >= 10) {
+        w -= 2;
+        memcpy(w, two + 2 * r, 2);
+    } else {
+        *--w = (char)('0' + r);
+    }
+    if (signbit(x)) *--w = '-';
+    size_t n = (size_t)(e - w);
+    memcpy(p, w, n);
+    p[n] = 0;
+    return p + n;
 }

@@ -48,6 +48,20 @@ double kx_runlog_gait_pct(double u)
 **            "%.6f,%.5f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f", ...)
 ** with the fixed-point numbers written by kx_fmt_fixed (printf's digits,
 ** several times faster; bench/bench_startup measures it). */
+/* ",%d" of v, as sprintf writes it. */
+static char *put_int(char *p, int v)
+{
+    char t[12];
+    int k = 0;
+    unsigned u = v < 0 ? 0u - (unsigned)v : (unsigned)v;
+    do { t[k++] = (char)('0' + u % 10); u /= 10; } while (u);
+    *p++ = ',';
+    if (v < 0) *p++ = '-';
+    while (k) *p++ = t[--k];
+    *p = 0;
+    return p;
+}
+
 void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz)
 {
     const double v[18] = {
@@ -61,13 +75,13 @@ void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz)
                                          5, 5, 5, 5, 5 };
     char tmp[48 * KX_FMT_FIXED_MAX];
     char *p = kx_fmt_fixed(tmp, s->t, 4);
-    p += sprintf(p, ",%d", s->phase);
+    p = put_int(p, s->phase);
     for (int i = 0; i < 18; i++) {
         *p++ = ',';
         p = kx_fmt_fixed(p, v[i], dec[i]);
         if (i == 12) p += sprintf(p, ",%.3e", s->loop_err * 1e3);
     }
-    p += sprintf(p, ",%d", s->state);
+    p = put_int(p, s->state);
     /* issue 12: thigh and patient */
     const double w[9] = { s->hip / DEG, s->hip_vel / DEG, s->hip_acc / DEG,
                           s->patient_torque, s->passive_torque, s->spastic_torque,
