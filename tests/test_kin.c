@@ -1,5 +1,6 @@
 /* Kinematics: the paper's check values, the assembly branch, rates against
-** finite differences, stroke-driven solving, patient scaling, refusals. */
+** finite differences, stroke-driven solving, patient scaling, refusals,
+** the closed form along a motion (kx_kin_track_knee). */
 #include "kx_test.h"
 #include "kx_kin.h"
 #include "kx_assets.h"
@@ -140,6 +141,52 @@ static void check_refusals(const kx_model *m)
     CHECK(refused_tr);
 }
 
+/* kx_kin_track_knee: the pose of kx_kin_solve_knee from the same guess (to
+** the last bits) along a walk over the range and past it, with the same
+** refusals, from near and from far guesses. */
+static void check_track(const kx_model *m)
+{
+    char e1[256], e2[256];
+    kx_pose a, b, prev;
+    CHECK(kx_kin_solve_knee(m, -5 * DEG, NULL, &prev, e1, sizeof e1) == 0);
+    int n_ok = 0, n_refused = 0;
+    double dq = 0, dpt = 0, dtr = 0;
+    for (double t = -5; t <= 150; t += 0.4) {
+        int r1 = kx_kin_solve_knee(m, t * DEG, prev.q, &a, e1, sizeof e1);
+        int r2 = kx_kin_track_knee(m, t * DEG, prev.q, &b, e2, sizeof e2);
+        CHECK(r1 == r2);
+        if (r1 != 0 || r2 != 0) {
+            n_refused++;
+            if (r1 != 0 && r2 != 0) CHECK(strcmp(e1, e2) == 0);
+            continue;
+        }
+        n_ok++;
+        for (int j = 0; j < KX_NQ; j++) dq = fmax(dq, fabs(kx_wrap_angle(a.q[j] - b.q[j])));
+        for (int k = 0; k < KX_NPOINT; k++)
+            dpt = fmax(dpt, hypot(a.pt[k][0] - b.pt[k][0], a.pt[k][1] - b.pt[k][1]));
+        for (int k = 0; k < KX_NTR; k++) dtr = fmax(dtr, fabs(a.transmission[k] - b.transmission[k]));
+        CHECK(kx_kin_residual(m, b.q) < 1e-13);
+        CHECK_NEAR(b.knee, t * DEG, 1e-12);
+        prev = a;
+    }
+    CHECK(n_ok > 200 && n_refused > 0);   /* the range and a refusal past it */
+    CHECK(dq < 1e-12);
+    CHECK(dpt < 1e-12);
+    CHECK(dtr < 1e-9);
+    /* a far guess (the straight knee's pose for 100 degrees) */
+    kx_pose z;
+    CHECK(kx_kin_solve_knee(m, 0.0, NULL, &z, e1, sizeof e1) == 0);
+    CHECK(kx_kin_solve_knee(m, 100 * DEG, z.q, &a, e1, sizeof e1) == 0);
+    CHECK(kx_kin_track_knee(m, 100 * DEG, z.q, &b, e2, sizeof e2) == 0);
+    for (int j = 0; j < KX_NQ; j++) CHECK(fabs(kx_wrap_angle(a.q[j] - b.q[j])) < 1e-12);
+    /* the guess may be the output's q */
+    b = z;
+    CHECK(kx_kin_track_knee(m, 1 * DEG, b.q, &b, e2, sizeof e2) == 0);
+    CHECK(kx_kin_solve_knee(m, 1 * DEG, z.q, &a, e1, sizeof e1) == 0);
+    CHECK(fabs(a.q[KX_Q_S1] - b.q[KX_Q_S1]) < 1e-15);
+    CHECK(kx_kin_track_knee(m, NAN, z.q, &b, e2, sizeof e2) == -1);
+}
+
 static void check_scaling(void)
 {
     kx_model m;
@@ -171,6 +218,7 @@ int main(void)
     check_rates(&m);
     check_stroke(&m);
     check_refusals(&m);
+    check_track(&m);
     check_scaling();
     CHECK_NEAR(kx_wrap_angle(3 * 3.14159265358979323846), 3.14159265358979323846, 1e-12);
     CHECK_NEAR(kx_wrap_angle(-3.14159265358979323846), 3.14159265358979323846, 1e-12);
