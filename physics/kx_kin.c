@@ -251,12 +251,13 @@ void kx_kin_points(const kx_model *m, const double q[KX_NQ],
     points_t(m, q, &t, pt);
 }
 
-/* Acute angle between two lines with directions u and v. */
+/* Acute angle between two lines with directions u and v (the links'
+** lengths are far from under- or overflow: one square root, no hypot). */
 static double line_angle(const double u[2], const double v[2])
 {
-    double nu = hypot(u[0], u[1]), nv = hypot(v[0], v[1]);
-    if (nu <= 0 || nv <= 0) return 0;
-    double c = fabs(u[0] * v[0] + u[1] * v[1]) / (nu * nv);
+    double uu = u[0] * u[0] + u[1] * u[1], vv = v[0] * v[0] + v[1] * v[1];
+    if (uu <= 0 || vv <= 0) return 0;
+    double c = fabs(u[0] * v[0] + u[1] * v[1]) / sqrt(uu * vv);
     if (c > 1) c = 1;
     return acos(c);
 }
