@@ -20,4 +20,12 @@
 */
 char *kx_fmt_fixed(char *p, double x, int decimals);
 
+/*
+** The same for printf's "%.*e" (decimals 0..9): one digit, the point, the
+** decimals, "e", the exponent's sign and at least two digits; hard cases
+** (near a rounding tie or a power of ten, extreme magnitudes, inf, nan) by
+** snprintf itself.  p must hold KX_FMT_FIXED_MAX bytes.
+*/
+char *kx_fmt_exp(char *p, double x, int decimals);
+
 #endif

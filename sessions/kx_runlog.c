@@ -46,8 +46,9 @@ double kx_runlog_gait_pct(double u)
 **   snprintf(buf, bufsz, "%.4f,%d,%.6f,%.5f,%.4f,%.6f,%.5f,%.6f,%.6f,%.5f,%.5f,"
 **            "%.5f,%.5f,%.5f,%.5f,%.3e,%.5f,%.5f,%.5f,%.5f,%.5f,%d,"
 **            "%.6f,%.5f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f", ...)
-** with the fixed-point numbers written by kx_fmt_fixed (printf's digits,
-** several times faster; bench/bench_startup measures it). */
+** with the numbers written by kx_fmt_fixed and kx_fmt_exp (printf's digits,
+** several times faster; bench/bench_startup measures it; tests/test_runlog_row
+** compares). */
 /* ",%d" of v, as sprintf writes it. */
 static char *put_int(char *p, int v)
 {
@@ -79,7 +80,7 @@ void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz)
     for (int i = 0; i < 18; i++) {
         *p++ = ',';
         p = kx_fmt_fixed(p, v[i], dec[i]);
-        if (i == 12) p += sprintf(p, ",%.3e", s->loop_err * 1e3);
+        if (i == 12) { *p++ = ','; p = kx_fmt_exp(p, s->loop_err * 1e3, 3); }
     }
     p = put_int(p, s->state);
     /* issue 12: thigh and patient */

@@ -2,7 +2,8 @@
 ** test_fmt — kx_fmt_fixed gives printf's "%.*f" text, byte for byte: ties
 ** (0.25 at one decimal), signed zeros and values rounding to zero, values
 ** next to every rounding boundary, huge values, inf and nan, and a few
-** million random doubles over the magnitudes the log writes.
+** million random doubles over the magnitudes the log writes; kx_fmt_exp
+** the same against "%.*e".
 */
 #include <math.h>
 #include <stdint.h>
@@ -22,6 +23,19 @@ static void one(double x, int d)
     if (strcmp(a, b) != 0 || end != a + strlen(a)) {
         if (mismatches++ < 10)
             fprintf(stderr, "%%.%df of %.17g: kx_fmt '%s', printf '%s'\n", d, x, a, b);
+    }
+}
+
+static long exp_mismatches;
+
+static void one_exp(double x, int d)
+{
+    char a[KX_FMT_FIXED_MAX], b[KX_FMT_FIXED_MAX];
+    char *end = kx_fmt_exp(a, x, d);
+    snprintf(b, sizeof b, "%.*e", d, x);
+    if (strcmp(a, b) != 0 || end != a + strlen(a)) {
+        if (exp_mismatches++ < 10)
+            fprintf(stderr, "%%.%de of %.17g: kx_fmt '%s', printf '%s'\n", d, x, a, b);
     }
 }
 
@@ -69,8 +83,48 @@ int main(void)
         memcpy(&x, &u, sizeof x);
         one(x, (int)(next() % 10));
     }
-    /* The fast path is taken (it is not all snprintf): a fixed value. */
     char buf[KX_FMT_FIXED_MAX];
+    /* "%.*e": the specials, every power of ten and its neighbours, the
+    ** boundaries where the rounding carries into the exponent (9.9995e-5 at
+    ** three decimals), ties, random magnitudes and bit patterns. */
+    for (size_t i = 0; i < sizeof special / sizeof special[0]; i++)
+        for (int d = 0; d <= 9; d++) one_exp(special[i], d);
+    for (int e = -300; e <= 300; e++) {
+        double x = pow(10.0, e);
+        for (int d = 0; d <= 9; d++) {
+            one_exp(x, d);
+            one_exp(nextafter(x, 0), d);
+            one_exp(-nextafter(x, INFINITY), d);
+            double c = x * (1.0 - 0.5 * pow(10.0, -d - 1));   /* carries into e */
+            one_exp(c, d);
+            one_exp(nextafter(c, 0), d);
+            one_exp(nextafter(c, INFINITY), d);
+        }
+    }
+    for (int d = 0; d <= 6; d++)
+        for (int k = 1000; k < 30000; k++) {
+            double x = (k + 0.5) * pow(10.0, -d - 7);              /* near ties */
+            one_exp(x, d);
+            one_exp(nextafter(x, 0), d);
+            one_exp(nextafter(x, INFINITY), d);
+        }
+    for (long i = 0; i < 1000000; i++) {
+        uint64_t u = next();
+        double mant = (double)(u >> 11) * 0x1p-53;
+        double x = mant * pow(10.0, (double)((int)(next() % 41) - 20));
+        if (u & 1) x = -x;
+        one_exp(x, i % 3 ? 3 : (int)(next() % 10));
+    }
+    for (long i = 0; i < 300000; i++) {
+        uint64_t u = next();
+        double x;
+        memcpy(&x, &u, sizeof x);
+        one_exp(x, (int)(next() % 10));
+    }
+    CHECK(kx_fmt_exp(buf, 3.0e-4, 3) == buf + 9 && strcmp(buf, "3.000e-04") == 0);
+    CHECK(exp_mismatches == 0);
+    if (exp_mismatches) fprintf(stderr, "%ld %%e mismatches\n", exp_mismatches);
+    /* The fast path is taken (it is not all snprintf): a fixed value. */
     CHECK(kx_fmt_fixed(buf, -3.41295, 5) == buf + 8 && strcmp(buf, "-3.41295") == 0);
     CHECK(mismatches == 0);
     if (mismatches) fprintf(stderr, "%ld mismatches\n", mismatches);
