@@ -381,7 +381,7 @@ int kx_cmd_simulate(int argc, char **argv)
         kx_session_free(&s);
         return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
     }
-    int st = kx_runner_advance(r, INFINITY, NULL, err, sizeof err);
+    int st = kx_runner_advance(r, INFINITY, err, sizeof err);
     int code = KX_EXIT_OK;
     if (st == KX_RUN_FAILED) {
         code = kx_cmd_fail("simulate", KX_EXIT_INTERNAL, err);

@@ -97,7 +97,7 @@ int main(void)
             return 1;
         }
         t0 = kx_clock_s();
-        int st = kx_runner_advance(run, INFINITY, NULL, err, sizeof err);
+        int st = kx_runner_advance(run, INFINITY, err, sizeof err);
         full[r] = kx_runner_steps(run) / (kx_clock_s() - t0);
         if (st != KX_RUN_COMPLETE) { fprintf(stderr, "bench_sim: %s\n", err); return 1; }
         kx_runner_destroy(run);

@@ -80,7 +80,7 @@ int main(void)
             continue;
         }
         double t0 = kx_clock_s();
-        int st = kx_runner_advance(r, INFINITY, NULL, err, sizeof err);
+        int st = kx_runner_advance(r, INFINITY, err, sizeof err);
         double sps = kx_runner_steps(r) / (kx_clock_s() - t0);
         const kx_run_summary *u = kx_runner_total(r);
         double worst = 0;

@@ -9,7 +9,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
 #define NR_MAX_ITER 50
 #define NR_TOL 1e-13          /* m, residual of eq. (8) */
 
@@ -302,13 +301,13 @@ int kx_kin_assemble(const kx_model *m, double theta, double q[KX_NQ],
                     char *err, size_t errsz)
 {
     const kx_geometry *g = &m->geom;
-    double p7 = -0.5 * PI - theta;
+    double p7 = -0.5 * KX_PI - theta;
     double G[2] = { g->H[0] + g->GH * cos(p7 + g->delta),
                     g->H[1] + g->GH * sin(p7 + g->delta) };
     double F[2], C[2];
     if (circle_meet(g->E, g->EF, G, g->GF, +1, F) != 0) {
         snprintf(err, errsz, "knee %.3f deg: loop E-F-G cannot close",
-                 theta * 180 / PI);
+                 theta * 180 / KX_PI);
         return -1;
     }
     double p5 = atan2(F[1] - g->E[1], F[0] - g->E[0]);
@@ -317,7 +316,7 @@ int kx_kin_assemble(const kx_model *m, double theta, double q[KX_NQ],
                     g->E[1] + g->ED * sin(p5 + m->alpha) };
     if (circle_meet(g->B, g->BC, D, g->CD, -1, C) != 0) {
         snprintf(err, errsz, "knee %.3f deg: loop B-C-D cannot close",
-                 theta * 180 / PI);
+                 theta * 180 / KX_PI);
         return -1;
     }
     double p3 = atan2(C[1] - g->B[1], C[0] - g->B[0]);
@@ -382,7 +381,7 @@ static int finish_pose(const kx_model *m, kx_pose *out, trig *t, int check_strok
     if (moved) trig_eval(m, out->q, t);
     memset(out->qd, 0, sizeof out->qd);
     memset(out->qdd, 0, sizeof out->qdd);
-    out->knee = kx_wrap_angle(-0.5 * PI - out->q[KX_Q_PHI7]);
+    out->knee = kx_wrap_angle(-0.5 * KX_PI - out->q[KX_Q_PHI7]);
     out->knee_vel = out->knee_acc = 0.0;
     points_t(m, out->q, t, out->pt);
     transmission(out->pt, out->transmission);
@@ -390,7 +389,7 @@ static int finish_pose(const kx_model *m, kx_pose *out, trig *t, int check_strok
     if (check_stroke &&
         (s1 < m->limits.stroke_min - 1e-12 || s1 > m->limits.stroke_max + 1e-12)) {
         snprintf(err, errsz, "knee %.3f deg needs stroke S1 = %.3f mm, outside "
-                 "the device's %.1f-%.1f mm", out->knee * 180 / PI, s1 * 1e3,
+                 "the device's %.1f-%.1f mm", out->knee * 180 / KX_PI, s1 * 1e3,
                  m->limits.stroke_min * 1e3, m->limits.stroke_max * 1e3);
         return -1;
     }
@@ -399,9 +398,9 @@ static int finish_pose(const kx_model *m, kx_pose *out, trig *t, int check_strok
         if (out->transmission[k] < KX_MIN_TRANSMISSION) {
             snprintf(err, errsz, "knee %.3f deg: transmission angle at %s is "
                      "%.2f deg, under the %.0f deg minimum",
-                     out->knee * 180 / PI, trname[k],
-                     out->transmission[k] * 180 / PI,
-                     KX_MIN_TRANSMISSION * 180 / PI);
+                     out->knee * 180 / KX_PI, trname[k],
+                     out->transmission[k] * 180 / KX_PI,
+                     KX_MIN_TRANSMISSION * 180 / KX_PI);
             return -1;
         }
     return 0;
@@ -502,13 +501,13 @@ int kx_kin_solve_knee(const kx_model *m, double theta, const double *guess,
         return -1;
     }
     /* Keep the guess's angles continuous with the target phi7. */
-    double p7 = -0.5 * PI - theta;
+    double p7 = -0.5 * KX_PI - theta;
     out->q[KX_Q_PHI7] = p7;
     char msg[160];
     trig t;
     if (newton(m, KX_Q_PHI7, p7, out->q, &t, 0, msg, sizeof msg) != 0) {
         snprintf(err, errsz, "knee %.3f deg cannot be reached: %s",
-                 theta * 180 / PI, msg);
+                 theta * 180 / KX_PI, msg);
         return -1;
     }
     return finish_pose(m, out, &t, 1, err, errsz);
@@ -525,7 +524,7 @@ int kx_kin_track_knee(const kx_model *m, double theta, const double guess[KX_NQ]
     char msg[160];
     /* the closed form on the guess's branch, checked by Newton's test (it
     ** iterates on if the check fails) */
-    if (closed_form(m, kx_wrap_angle(-0.5 * PI - theta), g, out->q, &t) != 0 ||
+    if (closed_form(m, kx_wrap_angle(-0.5 * KX_PI - theta), g, out->q, &t) != 0 ||
         newton(m, KX_Q_PHI7, out->q[KX_Q_PHI7], out->q, &t, 1, msg, sizeof msg) != 0)
         return kx_kin_solve_knee(m, theta, g, out, err, errsz);
     return finish_pose(m, out, &t, 1, err, errsz);
@@ -542,9 +541,9 @@ int kx_kin_close_knee(const kx_model *m, double theta, double q[KX_NQ],
     memcpy(w, q, sizeof w);
     char msg[160];
     trig t;
-    if (newton(m, KX_Q_PHI7, -0.5 * PI - theta, w, &t, 0, msg, sizeof msg) != 0) {
+    if (newton(m, KX_Q_PHI7, -0.5 * KX_PI - theta, w, &t, 0, msg, sizeof msg) != 0) {
         snprintf(err, errsz, "knee %.3f deg: the loops do not close: %s",
-                 theta * 180 / PI, msg);
+                 theta * 180 / KX_PI, msg);
         return -1;
     }
     memcpy(q, w, sizeof w);

@@ -44,7 +44,6 @@
 
 namespace {
 
-const double kPi = 3.14159265358979323846;
 /* Bound on the closures' impulse (N s): large enough never to be active. */
 const double kClosureImpulseMax = 1e12;
 
@@ -1094,7 +1093,7 @@ void read_positions(const kx_sim *s, kx_sim_out *o)
         o->q[i] = kx_wrap_angle(phi);
     }
     o->s1 = o->q[KX_Q_S1];
-    o->knee = kx_wrap_angle(-0.5 * kPi - o->q[KX_Q_PHI7]);
+    o->knee = kx_wrap_angle(-0.5 * KX_PI - o->q[KX_Q_PHI7]);
 }
 
 void read_rates(const kx_sim *s, double qd[KX_NQ])
@@ -1306,7 +1305,7 @@ void kx_sim_knee_now(const kx_sim *s, double *theta, double *theta_vel_half)
 {
     const Element &e7 = s->el[7];
     const btMultiBody *mb = s->mb[e7.mb];
-    *theta = kx_wrap_angle(-0.5 * kPi - mb->getJointPos(e7.link));
+    *theta = kx_wrap_angle(-0.5 * KX_PI - mb->getJointPos(e7.link));
     *theta_vel_half = -mb->getJointVel(e7.link);
 }
 

@@ -476,10 +476,9 @@ static void do_act(win *W, int act, int has_at, double at)
         kx_runner_status(L->r) == KX_RUN_RUNNING) {
         /* an injected key that is no command: the simulation reaches its time first */
         char err[600];
-        int io = 0;
-        if (kx_runner_advance(L->r, at - L->s.model.solver.dt, &io, err, sizeof err) == KX_RUN_FAILED) {
+        if (kx_runner_advance(L->r, at - L->s.model.solver.dt, err, sizeof err) == KX_RUN_FAILED) {
             snprintf(W->msg, W->msgsz, "%s", err);
-            W->status = io ? KX_IO : KX_INTERNAL;
+            W->status = kx_runner_failure(L->r);
             return;
         }
     }
@@ -1030,11 +1029,10 @@ static int run(win *W)
         }
         double c0 = kx_clock_s();
         if (running) {
-            int io = 0;
-            int st = kx_runner_advance(L->r, t_frame, &io, err, sizeof err);
+            int st = kx_runner_advance(L->r, t_frame, err, sizeof err);
             if (st == KX_RUN_FAILED) {
                 snprintf(W->msg, W->msgsz, "%s", err);
-                W->status = io ? KX_IO : KX_INTERNAL;
+                W->status = kx_runner_failure(L->r);
                 return -1;
             }
         }

@@ -165,11 +165,10 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
     double t = kx_runner_time(L->r);
     if (t < 0) t = 0;
     if (c->has_at && c->at > t) {
-        int io = 0;
-        int st = kx_runner_advance(L->r, c->at - dt, &io, err, sizeof err);
+        int st = kx_runner_advance(L->r, c->at - dt, err, sizeof err);
         if (st == KX_RUN_FAILED) {
             snprintf(msg, msgsz, "%s", err);
-            return io ? KX_IO : KX_INTERNAL;
+            return kx_runner_failure(L->r);
         }
         if (st != KX_RUN_RUNNING) {
             snprintf(msg, msgsz, "%s:%d: the run ended before t = %g s; command ignored",
@@ -288,13 +287,12 @@ int kx_live_finish(kx_live *L, char *msg, size_t msgsz)
         ret = kx_live_apply(L, &c, 0, "(end of control input)", msg, msgsz);
         if (ret) return ret;
     }
-    int io = 0;
-    int st = kx_runner_advance(L->r, INFINITY, &io, err, sizeof err);
+    int st = kx_runner_advance(L->r, INFINITY, err, sizeof err);
     const char *status = st == KX_RUN_COMPLETE ? "complete"
                        : st == KX_RUN_STOPPED ? "stopped" : "failed";
     if (st == KX_RUN_FAILED) {
         snprintf(msg, msgsz, "%s", err);
-        ret = io ? KX_IO : KX_INTERNAL;
+        ret = kx_runner_failure(L->r);
     }
     char *text = kx_runlog_json(s, L->r, status, L->dir, kx_clock_s() - L->wall0,
                                 st == KX_RUN_FAILED ? err : NULL);

@@ -1,3 +1,4 @@
+#include "kx_base.h"
 #include "kx_clock.h"
 #include "kx_fmt.h"
 #include "kx_runlog.h"
@@ -11,7 +12,6 @@
 #include <string.h>
 #include <time.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 #define BASE_COLS \
     "t_s,phase,knee_cmd_deg,knee_cmd_vel_deg_s,knee_cmd_acc_deg_s2,knee_deg," \
@@ -67,8 +67,8 @@ static char *put_int(char *p, int v)
 void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz)
 {
     const double v[18] = {
-        s->knee_cmd / DEG, s->knee_cmd_vel / DEG, s->knee_cmd_acc / DEG,
-        s->knee / DEG, s->knee_vel / DEG, s->s1_cmd * 1e3, s->s1 * 1e3, s->force,
+        s->knee_cmd / KX_DEG, s->knee_cmd_vel / KX_DEG, s->knee_cmd_acc / KX_DEG,
+        s->knee / KX_DEG, s->knee_vel / KX_DEG, s->s1_cmd * 1e3, s->s1 * 1e3, s->force,
         s->power, s->b[0], s->b[1], s->i[0] * 1e3, s->i[1] * 1e3,
         /* loop_err (%.3e) goes between */
         s->ref_force, s->ref_b[0], s->ref_b[1], s->ref_i[0] * 1e3, s->ref_i[1] * 1e3
@@ -85,7 +85,7 @@ void kx_runlog_row(const kx_run_sample *s, char *buf, size_t bufsz)
     }
     p = put_int(p, s->state);
     /* issue 12: thigh and patient */
-    const double w[9] = { s->hip / DEG, s->hip_vel / DEG, s->hip_acc / DEG,
+    const double w[9] = { s->hip / KX_DEG, s->hip_vel / KX_DEG, s->hip_acc / KX_DEG,
                           s->patient_torque, s->passive_torque, s->spastic_torque,
                           s->voluntary_torque, s->resistance_torque, s->ref_patient_torque };
     static const signed char dw[9] = { 6, 5, 4, 5, 5, 5, 5, 5, 5 };
@@ -223,7 +223,7 @@ static void add_nums(cJSON *o, const void *const base[], const json_num *t, size
         double x;
         memcpy(&x, (const char *)base[t[i].src] + t[i].off, sizeof x);
         if (t[i].unit == U_MM) x *= 1e3;
-        else if (t[i].unit == U_DEG) x /= DEG;
+        else if (t[i].unit == U_DEG) x /= KX_DEG;
         cJSON_AddNumberToObject(o, t[i].key, x);
     }
 }
@@ -435,7 +435,7 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
         /* the speed as given (null when the phase gave cycle_s) */
         if (p->speed_kind == KX_SPEED_KMH) cJSON_AddNumberToObject(o, "speed_kmh", p->speed_kmh);
         else cJSON_AddNullToObject(o, "speed_kmh");
-        cJSON_AddItemToObject(o, "knee_deg", pair(p->knee_lo / DEG, p->knee_hi / DEG));
+        cJSON_AddItemToObject(o, "knee_deg", pair(p->knee_lo / KX_DEG, p->knee_hi / KX_DEG));
         cJSON_AddNumberToObject(o, "ramp_s", p->ramp_s);
         cJSON_AddNumberToObject(o, "rest_s", p->rest_s);
         cJSON_AddItemToArray(phs, o);
@@ -467,7 +467,7 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
     cJSON_AddItemToObject(geo, "E", pair(g->E[0] * 1e3, g->E[1] * 1e3));
     cJSON_AddItemToObject(geo, "H", pair(g->H[0] * 1e3, g->H[1] * 1e3));
     add_nums(geo, (const void *const[]){ g }, geom_nums, NNUM(geom_nums));
-    cJSON_AddNumberToObject(geo, "alpha_deg", m->alpha / DEG);
+    cJSON_AddNumberToObject(geo, "alpha_deg", m->alpha / KX_DEG);
     if (sc->design.given) {
         /* the design as given (mm) and what applying it did */
         cJSON *de = cJSON_AddObjectToObject(root, "design");
@@ -484,7 +484,7 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
                     cJSON_AddItemToArray(rg, cJSON_CreateString(kx_body_name[i]));
             cJSON_AddItemToObject(de, "stroke_over_knee_range_mm",
                                   pair(dr->stroke_min * 1e3, dr->stroke_max * 1e3));
-            cJSON_AddNumberToObject(de, "min_transmission_deg", dr->min_transmission / DEG);
+            cJSON_AddNumberToObject(de, "min_transmission_deg", dr->min_transmission / KX_DEG);
             cJSON_AddNumberToObject(de, "min_clearance_mm", dr->min_clearance * 1e3);
         }
     }
@@ -514,9 +514,9 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
     cJSON_AddNumberToObject(lim, "max_force_N", sc->limits.force_max);
     cJSON_AddItemToObject(lim, "stroke_mm", pair(sc->limits.stroke_min * 1e3,
                                                  sc->limits.stroke_max * 1e3));
-    cJSON_AddItemToObject(lim, "knee_range_deg", pair(sc->limits.knee_min / DEG,
-                                                      sc->limits.knee_max / DEG));
-    cJSON_AddNumberToObject(lim, "max_knee_velocity_deg_s", sc->limits.knee_vel_max / DEG);
+    cJSON_AddItemToObject(lim, "knee_range_deg", pair(sc->limits.knee_min / KX_DEG,
+                                                      sc->limits.knee_max / KX_DEG));
+    cJSON_AddNumberToObject(lim, "max_knee_velocity_deg_s", sc->limits.knee_vel_max / KX_DEG);
     cJSON *sol = cJSON_AddObjectToObject(root, "solver");
     static const char *const sn[] = { "dantzig", "lemke", "pgs" };
     static const char *const ln[] = { "chains", "single" };

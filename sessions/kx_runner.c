@@ -17,7 +17,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 const char *const kx_val_name[KX_NVAL] = {
     "actuator_force", "b_fx", "b_fy", "i_x", "i_y"
@@ -46,6 +45,7 @@ struct kx_runner {
     double ref_q[KX_NQ];
     int ref_have;
     int status;
+    int failure;                  /* a failed run's enum kx_status (KX_OK: none said) */
     int state;
     double t_stop, t_hold_end;
     /* a knee excursion at the force limit in progress (see kx_runner.h) */
@@ -347,14 +347,14 @@ static int tables_build(kx_runner *r, char *err, size_t errsz)
 {
     const kx_script *s = r->s;
     const kx_model *m = r->m;
-    double lo = s->limits.knee_min - 5.0 * DEG, hi = s->limits.knee_max + 5.0 * DEG;
-    if (kx_fwd_build(m, s->ptq.hip, lo, hi, 0.1 * DEG, &r->fwd, err, errsz) != 0) {
+    double lo = s->limits.knee_min - 5.0 * KX_DEG, hi = s->limits.knee_max + 5.0 * KX_DEG;
+    if (kx_fwd_build(m, s->ptq.hip, lo, hi, 0.1 * KX_DEG, &r->fwd, err, errsz) != 0) {
         lo = m->limits.knee_min;
         hi = m->limits.knee_max;
-        if (kx_fwd_build(m, s->ptq.hip, lo, hi, 0.1 * DEG, &r->fwd, err, errsz) != 0)
+        if (kx_fwd_build(m, s->ptq.hip, lo, hi, 0.1 * KX_DEG, &r->fwd, err, errsz) != 0)
             return -1;
     }
-    return kx_imp_device_table(m, s->ptq.hip, lo, hi, 0.1 * DEG, &r->dev, err, errsz);
+    return kx_imp_device_table(m, s->ptq.hip, lo, hi, 0.1 * KX_DEG, &r->dev, err, errsz);
 }
 
 /* The patient's spec as the runner uses it (the limb from the model). */
@@ -407,7 +407,7 @@ static int free_start(kx_runner *r, double t0, kx_pose *p0, kx_pose *ph, double 
     double f = law_force(r, &cr, th, w, pp, NULL);
     if (kx_fwd_accel_frame(&r->fwd, th, w, tau, f, pp, a0) != 0) {
         snprintf(err, errsz, "the initial knee %.3f deg is outside the forward table",
-                 th / DEG);
+                 th / KX_DEG);
         return -1;
     }
     if (kx_kin_solve_knee(m, th, NULL, p0, err, errsz) != 0 ||
@@ -561,6 +561,14 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
     return 0;
 }
 
+/* A sink's failure: its status is the run's failure (a value that is no
+** status counts as I/O, the log's); returns -1. */
+static int sink_failed(kx_runner *r, int rc)
+{
+    r->failure = rc == KX_BAD_INPUT || rc == KX_IO || rc == KX_INTERNAL ? rc : KX_IO;
+    return -1;
+}
+
 /* Logs the knee excursion in progress, ending at t. */
 static int excursion_end(kx_runner *r, double t, char *err, size_t errsz)
 {
@@ -568,20 +576,20 @@ static int excursion_end(kx_runner *r, double t, char *err, size_t errsz)
     r->exc_on = 0;
     snprintf(detail, sizeof detail, "measured knee %.2f deg from the command (knee %.2f deg, "
              "command %.2f deg) at %.4f s with |F| at the %.1f N limit; from %.4f s to %.4f s "
-             "(threshold %.1f deg)", r->exc_peak / DEG, r->exc_peak_knee / DEG,
-             r->exc_peak_cmd / DEG, r->exc_peak_t, r->s->limits.force_max, r->exc_t0, t,
+             "(threshold %.1f deg)", r->exc_peak / KX_DEG, r->exc_peak_knee / KX_DEG,
+             r->exc_peak_cmd / KX_DEG, r->exc_peak_t, r->s->limits.force_max, r->exc_t0, t,
              KX_RUN_EXCURSION_DEG);
-    if (r->sink.event &&
-        r->sink.event(r->sink.ud, t, "knee_excursion", r->exc_phase, detail, err, errsz) != 0)
-        return -1;
-    return 0;
+    int rc = r->sink.event
+           ? r->sink.event(r->sink.ud, t, "knee_excursion", r->exc_phase, detail, err, errsz)
+           : KX_OK;
+    return rc != KX_OK ? sink_failed(r, rc) : 0;
 }
 
 /* The excursion monitor for the step at t (see kx_runner.h). */
 static int excursion_step(kx_runner *r, double t, int ph, int saturated, double knee,
                           double cmd, char *err, size_t errsz)
 {
-    double e = fabs(knee - cmd), thr = KX_RUN_EXCURSION_DEG * DEG;
+    double e = fabs(knee - cmd), thr = KX_RUN_EXCURSION_DEG * KX_DEG;
     if (!r->exc_on) {
         if (saturated && e > thr) {
             r->exc_on = 1;
@@ -613,20 +621,21 @@ static int emit_events_until(kx_runner *r, double t, char *err, size_t errsz)
         ** whoever applied the control (with the command's text). */
         if (e->kind == KX_MOTION_EV_END || e->kind == KX_MOTION_EV_STOP ||
             e->kind == KX_MOTION_EV_CONTROL) continue;
-        if (r->sink.event &&
-            r->sink.event(r->sink.ud, e->t, kx_motion_event_kind_name(e->kind),
-                          e->phase, e->detail, err, errsz) != 0)
-            return -1;
+        int rc = r->sink.event
+               ? r->sink.event(r->sink.ud, e->t, kx_motion_event_kind_name(e->kind), e->phase,
+                               e->detail, err, errsz)
+               : KX_OK;
+        if (rc != KX_OK) return sink_failed(r, rc);
     }
     return 0;
 }
 
-/* Starts a controlled stop.  Returns 0, or -1 with err; *io (may be NULL)
-** is set to 1 only when the failure was the sink's (the log's I/O), not the
-** motion's refusal to plan the stop. */
+/* Starts a controlled stop.  Returns 0, or -1 with err (r->failure is the
+** sink's status when the sink failed; the motion's refusal to plan the stop
+** leaves it: internal). */
 static int begin_stop(kx_runner *r, double t_event, double t_stop,
                       const char *kind, const char *cause, int phase,
-                      int *io, char *err, size_t errsz)
+                      char *err, size_t errsz)
 {
     char msg[300];
     if (r->thigh.curve) {
@@ -643,12 +652,9 @@ static int begin_stop(kx_runner *r, double t_event, double t_stop,
     r->t_stop = t_event;
     r->t_hold_end = t_stop + KX_RUN_STOP_S + KX_RUN_HOLD_S;
     snprintf(r->cause, sizeof r->cause, "%s", cause);
-    if (r->sink.event &&
-        r->sink.event(r->sink.ud, t_event, kind, phase, cause, err, errsz) != 0) {
-        if (io) *io = 1;
-        return -1;
-    }
-    return 0;
+    int rc = r->sink.event ? r->sink.event(r->sink.ud, t_event, kind, phase, cause, err, errsz)
+                           : KX_OK;
+    return rc != KX_OK ? sink_failed(r, rc) : 0;
 }
 
 int kx_runner_request_stop(kx_runner *r, const char *cause, char *err, size_t errsz)
@@ -662,7 +668,8 @@ int kx_runner_request_stop(kx_runner *r, const char *cause, char *err, size_t er
     double t = (double)r->k * r->dt;
     double t_event = t < 0 ? 0 : t, t_stop = t < 0 ? 0 : t + r->dt;
     int rc = begin_stop(r, t_event, t_stop, "control", cause,
-                        r->last_phase < 0 ? 0 : r->last_phase, NULL, err, errsz);
+                        r->last_phase < 0 ? 0 : r->last_phase, err, errsz);
+    if (rc != 0) r->failure = KX_OK;   /* the run goes on: a refused stop is not its failure */
     if (rc == 0) {
         r->cause[0] = 0;            /* a requested stop is not a safety stop */
         r->operator_stop = 1;
@@ -725,10 +732,8 @@ static int interact_step(kx_runner *r, double t, char *err, size_t errsz)
     return 0;
 }
 
-int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
-                      char *err, size_t errsz)
+int kx_runner_advance(kx_runner *r, double t_until, char *err, size_t errsz)
 {
-    if (io_failure) *io_failure = 0;
     if (r->status != KX_RUN_RUNNING) return r->status;
     const kx_limits *L = &r->s->limits;
     double dt = r->dt;
@@ -778,8 +783,7 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         } else if (r->state == ST_RUNNING && t >= 0) {
             char cause[500];
             snprintf(cause, sizeof cause, "command out of reach: %s", msg);
-            if (begin_stop(r, t, t1, "safety_stop", cause, mc.phase, io_failure,
-                           err, errsz) != 0) {
+            if (begin_stop(r, t, t1, "safety_stop", cause, mc.phase, err, errsz) != 0) {
                 r->status = KX_RUN_FAILED;
                 return r->status;
             }
@@ -888,7 +892,6 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         if (ph < 0) ph = 0;
         if (ph >= r->nphase) ph = r->nphase - 1;
         if (emit_events_until(r, t, err, errsz) != 0) {
-            if (io_failure) *io_failure = 1;
             r->status = KX_RUN_FAILED;
             return r->status;
         }
@@ -917,13 +920,13 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                          so.s1 * 1e3, L->stroke_min * 1e3, L->stroke_max * 1e3);
             else if (so.knee < L->knee_min || so.knee > L->knee_max)
                 snprintf(cause, sizeof cause, "knee range: %.2f deg outside %.1f..%.1f deg",
-                         so.knee / DEG, L->knee_min / DEG, L->knee_max / DEG);
+                         so.knee / KX_DEG, L->knee_min / KX_DEG, L->knee_max / KX_DEG);
             else if (fabs(so.knee_vel) > L->knee_vel_max)
                 snprintf(cause, sizeof cause, "knee velocity: %.1f deg/s over %.1f deg/s",
-                         so.knee_vel / DEG, L->knee_vel_max / DEG);
+                         so.knee_vel / KX_DEG, L->knee_vel_max / KX_DEG);
             if (cause[0] &&
-                begin_stop(r, t, t1, "safety_stop", cause, ph, io_failure, err, errsz) != 0) {
-                /* an I/O failure only if the log failed (begin_stop says) */
+                begin_stop(r, t, t1, "safety_stop", cause, ph, err, errsz) != 0) {
+                /* the log's status if the log failed (begin_stop keeps it) */
                 r->status = KX_RUN_FAILED;
                 return r->status;
             }
@@ -931,7 +934,6 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
         if (excursion_step(r, t, ph, so.saturated ||
                            fabs(so.actuator_force) >= L->force_max * (1 - 1e-9),
                            so.knee, ms.theta, err, errsz) != 0) {
-            if (io_failure) *io_failure = 1;
             r->status = KX_RUN_FAILED;
             return r->status;
         }
@@ -1069,8 +1071,9 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                 summary_val(&r->total, sim, ref);
                 summary_val(&r->phase[ph], sim, ref);
             }
-            if (r->sink.sample && r->sink.sample(r->sink.ud, &smp, err, errsz) != 0) {
-                if (io_failure) *io_failure = 1;
+            int rc = r->sink.sample ? r->sink.sample(r->sink.ud, &smp, err, errsz) : KX_OK;
+            if (rc != KX_OK) {
+                sink_failed(r, rc);
                 r->status = KX_RUN_FAILED;
                 return r->status;
             }
@@ -1085,12 +1088,10 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
     double t_fin = (double)(r->k - 1) * dt;
     r->fallbacks = kx_sim_fallbacks(r->sim);
     if (r->status == KX_RUN_COMPLETE && emit_events_until(r, t_fin + 1.0, err, errsz) != 0) {
-        if (io_failure) *io_failure = 1;
         r->status = KX_RUN_FAILED;
         return r->status;
     }
     if (r->exc_on && excursion_end(r, t_fin, err, errsz) != 0) {
-        if (io_failure) *io_failure = 1;
         r->status = KX_RUN_FAILED;
         return r->status;
     }
@@ -1103,9 +1104,10 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
                         : r->status == KX_RUN_STOPPED && r->operator_stop ? "operator" : "";
         snprintf(detail, sizeof detail, "%s%s%s", kx_run_status_name[r->status],
                  why[0] ? ": " : "", why);
-        if (r->sink.event(r->sink.ud, t_fin, "end",
-                          r->last_phase < 0 ? 0 : r->last_phase, detail, err, errsz) != 0) {
-            if (io_failure) *io_failure = 1;
+        int rc = r->sink.event(r->sink.ud, t_fin, "end", r->last_phase < 0 ? 0 : r->last_phase,
+                               detail, err, errsz);
+        if (rc != KX_OK) {
+            sink_failed(r, rc);
             r->status = KX_RUN_FAILED;
         }
     }
@@ -1117,6 +1119,11 @@ int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
 void kx_runner_set_interrupt(kx_runner *r, const volatile int *flag) { r->interrupt = flag; }
 double kx_runner_time(const kx_runner *r) { return (double)r->k * r->dt; }
 int kx_runner_status(const kx_runner *r) { return r->status; }
+int kx_runner_failure(const kx_runner *r)
+{
+    if (r->status != KX_RUN_FAILED) return KX_OK;
+    return r->failure != KX_OK ? r->failure : KX_INTERNAL;
+}
 const kx_rundrive *kx_runner_drive(const kx_runner *r) { return r->drv.on ? &r->drv : NULL; }
 const char *kx_runner_stop_cause(const kx_runner *r, double *t_stop)
 {

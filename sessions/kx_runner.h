@@ -37,6 +37,7 @@
 #include "kx_model.h"
 #include "kx_motion.h"
 #include "kx_script.h"
+#include "kx_base.h"        /* enum kx_status */
 
 #define KX_RUN_STOP_S 0.25        /* controlled stop: rest within, s */
 #define KX_RUN_FWD_SUB 10         /* control free: RK4 steps of the forward reference per physics step */
@@ -118,7 +119,8 @@ enum kx_run_status { KX_RUN_RUNNING, KX_RUN_COMPLETE, KX_RUN_STOPPED, KX_RUN_FAI
 /* "running", "complete", "stopped", "failed", "interrupted" */
 extern const char *const kx_run_status_name[];
 
-/* Where samples and events go. */
+/* Where samples and events go.  sample and event return an enum kx_status
+** (KX_OK, or the failure that ends the run: kx_runner_failure). */
 typedef struct kx_run_sink {
     int (*sample)(void *ud, const kx_run_sample *s, char *err, size_t errsz);
     int (*event)(void *ud, double t, const char *kind, int phase,
@@ -141,12 +143,17 @@ int kx_runner_create(const kx_model *m, const kx_script *s,
                      char *err, size_t errsz);
 
 /*
-** Simulates up to time t_until (or the end).  Returns the status
-** (KX_RUN_RUNNING if t_until came first); on KX_RUN_FAILED err says why
-** (a sink I/O failure sets *io_failure when non-NULL).
+** Simulates up to time t_until (or the end).  Returns the run's status
+** (KX_RUN_RUNNING if t_until came first); on KX_RUN_FAILED err says why and
+** kx_runner_failure what kind of failure it was.
 */
-int kx_runner_advance(kx_runner *r, double t_until, int *io_failure,
-                      char *err, size_t errsz);
+int kx_runner_advance(kx_runner *r, double t_until, char *err, size_t errsz);
+
+/* A failed run's enum kx_status (kx_base.h): the sink's status when the
+** sink failed (KX_IO for the log; a sink value that is no status counts as
+** KX_IO), else KX_INTERNAL (a diverged simulation, a solve, a stop the
+** motion could not plan); KX_OK unless the status is KX_RUN_FAILED. */
+int kx_runner_failure(const kx_runner *r);
 
 /* A flag (a signal handler's) read before every step: once it is nonzero
 ** the run ends at that step with KX_RUN_INTERRUPTED, its summaries so far

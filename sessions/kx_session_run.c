@@ -62,11 +62,10 @@ int kx_session_run_dir(kx_session *s, const char *out_dir, double rate, int prog
     ** is not pointed at) */
     (void)kx_latest_update(out_dir, res->dir, res->warning, sizeof res->warning);
     if (started) started(ctx, res);
-    int io = 0;
-    int st = kx_runner_advance(r, INFINITY, &io, res->failure, sizeof res->failure);
+    int st = kx_runner_advance(r, INFINITY, res->failure, sizeof res->failure);
     double wall = kx_clock_s() - w0;
     res->status = st;
-    if (st == KX_RUN_FAILED) res->failed = io ? KX_IO : KX_INTERNAL;
+    if (st == KX_RUN_FAILED) res->failed = kx_runner_failure(r);
     else res->failure[0] = 0;
     char e2[KX_MSG_MAX];
     int jrc = write_json(log, s, r, kx_run_status_name[st],

@@ -66,7 +66,7 @@ static int run(const char *yaml, kx_session *s, cap *c, kx_runner **r)
         fprintf(stderr, "%s\n", err);
         return -1;
     }
-    int st = kx_runner_advance(*r, INFINITY, NULL, err, sizeof err);
+    int st = kx_runner_advance(*r, INFINITY, err, sizeof err);
     if (st == KX_RUN_FAILED) fprintf(stderr, "run failed: %s\n", err);
     return st;
 }

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
+#define DEG KX_DEG
 
 typedef struct cap {
     long n;
@@ -24,15 +24,20 @@ typedef struct cap {
     double knee_at_stop, knee_min_after;
     int stopped_seen;
     double last_hip_vel, hip_vel_max;  /* issue 12: the thigh at the end, while running */
+    long fail_at;               /* > 0: the sample sink returns fail_rc at this sample */
+    int fail_rc;
 } cap;
 
 static int on_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
 {
-    (void)err; (void)errsz;
     cap *c = ud;
     if (c->n > 0 && !(s->t > c->t_prev)) c->monotone = 0;
     c->t_prev = s->t;
     c->n++;
+    if (c->fail_at > 0 && c->n == c->fail_at) {
+        snprintf(err, errsz, "the sink refused sample %ld", c->n);
+        return c->fail_rc;
+    }
     c->last_hip_vel = s->hip_vel;
     if (fabs(fabs(s->force) - 1200.0) < 1e-6 && fabs(s->knee - s->knee_cmd) > c->max_sat_err)
         c->max_sat_err = fabs(s->knee - s->knee_cmd);
@@ -66,7 +71,11 @@ static int run_buffer(const char *yaml, kx_session *s, cap *c, kx_runner **rout)
 {
     char err[1024];
     memset(s, 0, sizeof *s);
+    long fail_at = c->fail_at;
+    int fail_rc = c->fail_rc;
     memset(c, 0, sizeof *c);
+    c->fail_at = fail_at;
+    c->fail_rc = fail_rc;
     c->monotone = 1;
     if (kx_session_begin(NULL, yaml, strlen(yaml), "test.yaml", s, err, sizeof err) != 0) {
         fprintf(stderr, "%s\n", err);
@@ -82,7 +91,7 @@ static int run_buffer(const char *yaml, kx_session *s, cap *c, kx_runner **rout)
         fprintf(stderr, "%s\n", err);
         return -1;
     }
-    int st = kx_runner_advance(*rout, INFINITY, NULL, err, sizeof err);
+    int st = kx_runner_advance(*rout, INFINITY, err, sizeof err);
     if (st == KX_RUN_FAILED) fprintf(stderr, "run failed: %s\n", err);
     return st;
 }
@@ -97,10 +106,13 @@ static void paper_case(int limb)
              limb ? "true" : "false");
     kx_session s;
     cap c;
+    memset(&c, 0, sizeof c);
     kx_runner *r = NULL;
+    memset(&c, 0, sizeof c);
     int st = run_buffer(yaml, &s, &c, &r);
     CHECK(st == KX_RUN_COMPLETE);
     if (r) {
+        CHECK(kx_runner_failure(r) == KX_OK);     /* a run that did not fail */
         const kx_run_summary *u = kx_runner_total(r);
         printf("paper case%s:", limb ? " with limb load" : "");
         for (int j = 0; j < KX_NVAL; j++) {
@@ -137,10 +149,13 @@ static void patient_case(const char *label, const char *patient_extra, const cha
              patient_extra[0] ? ", " : "", patient_extra, thigh, knee);
     kx_session s;
     cap c;
+    memset(&c, 0, sizeof c);
     kx_runner *r = NULL;
+    memset(&c, 0, sizeof c);
     int st = run_buffer(yaml, &s, &c, &r);
     CHECK(st == KX_RUN_COMPLETE);
     if (r) {
+        CHECK(kx_runner_failure(r) == KX_OK);     /* a run that did not fail */
         const kx_run_summary *u = kx_runner_total(r);
         printf("patient %-12s:", label);
         for (int j = 0; j < KX_NVAL; j++) {
@@ -169,6 +184,7 @@ static void safety_stop(void)
         "phases:\n  - {name: high, duration_s: 20, cycle_s: 5.0, knee_deg: [0, 85]}\n";
     kx_session s;
     cap c;
+    memset(&c, 0, sizeof c);
     kx_runner *r = NULL;
     int st = run_buffer(yaml, &s, &c, &r);
     CHECK(st == KX_RUN_STOPPED);
@@ -216,6 +232,7 @@ static void spastic_stop(void)
                  gain);
         kx_session s;
         cap c;
+        memset(&c, 0, sizeof c);
         kx_runner *r = NULL;
         int st = run_buffer(yaml, &s, &c, &r);
         if (gain) {
@@ -248,6 +265,7 @@ static void thigh_stop(void)
         "phases:\n  - {name: walk, duration_s: 20, cycle_s: 1.2, knee_deg: [0, 70], ramp_s: 2}\n";
     kx_session s;
     cap c;
+    memset(&c, 0, sizeof c);
     kx_runner *r = NULL;
     int st = run_buffer(yaml, &s, &c, &r);
     CHECK(st == KX_RUN_STOPPED);
@@ -259,8 +277,34 @@ static void thigh_stop(void)
     kx_session_free(&s);
 }
 
+/* A sink's failure ends the run as failed; kx_runner_failure is the sink's
+** status (a value that is no status counts as I/O, the log's). */
+static void sink_failure(int rc, int want)
+{
+    static const char yaml[] =
+        "session: sinkfail\nphases:\n  - {name: walk, cycles: 1, cycle_s: 2.8}\n";
+    kx_session s;
+    cap c;
+    memset(&c, 0, sizeof c);
+    c.fail_at = 10;
+    c.fail_rc = rc;
+    kx_runner *r = NULL;
+    int st = run_buffer(yaml, &s, &c, &r);
+    CHECK(st == KX_RUN_FAILED);
+    CHECK(c.n == 10);               /* it stopped at the refused sample */
+    if (r) {
+        CHECK(kx_runner_failure(r) == want);
+        CHECK(kx_runner_status(r) == KX_RUN_FAILED);
+    }
+    kx_runner_destroy(r);
+    kx_session_free(&s);
+}
+
 int main(void)
 {
+    sink_failure(KX_IO, KX_IO);
+    sink_failure(-1, KX_IO);
+    sink_failure(KX_INTERNAL, KX_INTERNAL);
     paper_case(0);
     paper_case(1);
     patient_case("passive", "passive: {model: riener1999}", "", "");
