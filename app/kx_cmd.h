@@ -6,8 +6,18 @@
 #define KX_CMD_H
 
 #include <stdio.h>
-#include "kx_base.h"   /* KX_EXIT_* */
+#include "kx_base.h"   /* enum kx_status */
 #include "kx_model.h"
+
+/* kneexo's exit codes: app/ alone speaks them (below app/ a function
+** returns an enum kx_status, kx_cmd_exit_code maps it). */
+enum {
+    KX_EXIT_OK = 0,
+    KX_EXIT_INTERNAL = 1,     /* internal failure or a failed comparison */
+    KX_EXIT_USAGE = 2,        /* bad input or usage */
+    KX_EXIT_SAFETY = 3,       /* a stop: safety, or the operator's (live) */
+    KX_EXIT_IO = 4            /* an I/O failure */
+};
 
 
 typedef struct kx_command {

@@ -1,8 +1,8 @@
 /*
 ** kx_base — what every layer shares (physics <- io <- sessions <- render,
-** report <- app): the process exit codes that library functions still
-** return (issue 11, item 2 replaces them by a status below app/), and the
-** camera names.
+** report <- app): pi, the status of a fallible function (enum kx_status;
+** the process exit codes are app/'s, kx_cmd.h), the camera names, small
+** numerics.
 */
 #ifndef KX_BASE_H
 #define KX_BASE_H
@@ -12,14 +12,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-enum {
-    KX_EXIT_OK = 0,
-    KX_EXIT_INTERNAL = 1,     /* internal failure or a failed comparison */
-    KX_EXIT_USAGE = 2,        /* bad input or usage */
-    KX_EXIT_SAFETY = 3,       /* a stop: safety, or the operator's (live) */
-    KX_EXIT_IO = 4            /* an I/O failure */
-};
 
 /* Pi and the degree in radians, declared once (files and flags speak
 ** degrees, the physics radians). */
