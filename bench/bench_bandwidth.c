@@ -11,6 +11,7 @@
 **   usage: build/bench_bandwidth   (from the repository root)
 */
 #include "kx_fwd.h"
+#include "kx_base.h"
 #include "kx_imp.h"
 #include "kx_session.h"
 
@@ -18,13 +19,12 @@
 #include <stdio.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 static int range_of(const kx_fwd_table *t, double lo, double hi, double *mmin, double *mmax)
 {
     *mmin = 1e300;
     *mmax = 0;
-    for (double th = lo; th <= hi; th += 0.5 * DEG) {
+    for (double th = lo; th <= hi; th += 0.5 * KX_DEG) {
         kx_fwd_coef c;
         if (kx_fwd_eval(t, th, &c) != 0) return -1;
         if (c.M < *mmin) *mmin = c.M;
@@ -44,7 +44,7 @@ int main(void)
     const double dt = 0.0025;
     char err[1024];
     printf("loop: %.0f Hz (dt %.4g s), Nyquist %.0f Hz, explicit-law stability omega dt = 2: "
-           "%.0f Hz\n", 1 / dt, dt, 0.5 / dt, 2 / dt / (2 * 3.14159265358979323846));
+           "%.0f Hz\n", 1 / dt, dt, 0.5 / dt, 2 / dt / (2 * KX_PI));
     for (int k = 0; k < 2; k++) {
         kx_session s;
         memset(&s, 0, sizeof s);
@@ -55,19 +55,19 @@ int main(void)
         }
         double lo = s.script.limits.knee_min, hi = s.script.limits.knee_max;
         kx_fwd_table t;
-        int rc = k == 0 ? kx_imp_device_table(&s.model, 0.0, lo, hi, 0.1 * DEG, &t, err, sizeof err)
-                        : kx_fwd_build(&s.model, 0.0, lo, hi, 0.1 * DEG, &t, err, sizeof err);
+        int rc = k == 0 ? kx_imp_device_table(&s.model, 0.0, lo, hi, 0.1 * KX_DEG, &t, err, sizeof err)
+                        : kx_fwd_build(&s.model, 0.0, lo, hi, 0.1 * KX_DEG, &t, err, sizeof err);
         double mn, mx;
         if (rc || range_of(&t, lo, hi, &mn, &mx)) {
             fprintf(stderr, "bench_bandwidth: %s\n", rc ? err : "outside the table");
             return 1;
         }
-        printf("%s: M %.4g .. %.4g kg m^2 over [%.0f, %.0f] deg\n", what[k], mn, mx, lo / DEG,
-               hi / DEG);
+        printf("%s: M %.4g .. %.4g kg m^2 over [%.0f, %.0f] deg\n", what[k], mn, mx, lo / KX_DEG,
+               hi / KX_DEG);
         for (int j = 0; j < 2; j++)
             printf("  K %5.0f N m/rad, D %.1f N m s/rad: f_n %.1f .. %.1f Hz, zeta %.3f .. %.3f\n",
-                   K[j], D[j], sqrt(K[j] / mx) / (2 * 3.14159265358979323846),
-                   sqrt(K[j] / mn) / (2 * 3.14159265358979323846),
+                   K[j], D[j], sqrt(K[j] / mx) / (2 * KX_PI),
+                   sqrt(K[j] / mn) / (2 * KX_PI),
                    D[j] / (2 * sqrt(K[j] * mx)), D[j] / (2 * sqrt(K[j] * mn)));
         kx_fwd_free(&t);
         kx_session_free(&s);

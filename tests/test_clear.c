@@ -10,7 +10,6 @@
 #include <math.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 static void segments(void)
 {
@@ -68,15 +67,15 @@ static void at_height(double h, int expect_ok)
         CHECK(kx_clear_outline(&m, &p, 0, c) == 0);
         CHECK(kx_clear_pose(&m, &p, NULL, NULL) > 0);
         kx_clear_result r;
-        CHECK(kx_clear_check(&m, m.limits.knee_min, m.limits.knee_max, 0.5 * DEG, &r, err,
+        CHECK(kx_clear_check(&m, m.limits.knee_min, m.limits.knee_max, 0.5 * KX_DEG, &r, err,
                              sizeof err) == 0);
         CHECK(r.poses == 191 && r.clearance > 0);
         printf("%.2f m: least clearance %.2f mm (%s, %s) at knee %.1f deg\n", h,
-               r.clearance * 1e3, kx_body_name[r.body_a], kx_body_name[r.body_b], r.knee / DEG);
+               r.clearance * 1e3, kx_body_name[r.body_a], kx_body_name[r.body_b], r.knee / KX_DEG);
         /* a narrower half-width test: a model whose cylinder is made wider
         ** than the gap to link 6 interferes at the same pose */
         for (int i = 0; i < m.mesh[1].nvert; i++) m.mesh[1].vert[3 * i + 1] *= 20.0;
-        CHECK(kx_clear_check(&m, 0.0, 0.0, 0.5 * DEG, &r, err, sizeof err) == -1);
+        CHECK(kx_clear_check(&m, 0.0, 0.0, 0.5 * KX_DEG, &r, err, sizeof err) == -1);
         CHECK(strstr(err, "cylinder") != NULL && strstr(err, "overlap") != NULL);
         kx_model_free(&m);
     } else {

@@ -4,11 +4,11 @@
 ** and RMS force, peak knee and work, resampling by gait_pct; and a log
 ** without gait_pct refused. */
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_cycles.h"
 
 #include <string.h>
 
-#define PI 3.14159265358979323846
 #define N 551
 
 static double col[7][N];
@@ -29,9 +29,9 @@ int main(void)
         col[1][k] = t >= 2.5 ? 1 : 0;
         col[2][k] = (t >= 4.5 && t < 4.6) ? 1 : 0;
         col[3][k] = k % 100;
-        col[4][k] = 100 * sin(2 * PI * t);
+        col[4][k] = 100 * sin(2 * KX_PI * t);
         col[5][k] = 10;
-        col[6][k] = 30 + 20 * sin(2 * PI * t);
+        col[6][k] = 30 + 20 * sin(2 * KX_PI * t);
     }
     kx_cycles cy;
     char err[256];

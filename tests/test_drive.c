@@ -1,12 +1,12 @@
 /* test_drive — the drive model: force and current both ways, self-locking,
 ** R(T), thermal steady state, the I^2 t trip time, energy bookkeeping. */
 #include "kx_drive.h"
+#include "kx_base.h"
 #include "kx_test.h"
 
 #include <math.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
 
 static kx_drive_param ball(void)
 {
@@ -25,7 +25,7 @@ static kx_drive_param ball(void)
 int main(void)
 {
     kx_drive_param d = ball();
-    double g = 2 * PI * 4.8 / 0.002;
+    double g = 2 * KX_PI * 4.8 / 0.002;
     CHECK_NEAR(kx_drive_gain(&d), g, 1e-9);
     /* the figure: 5.5 g cm^2 at 2 mm without gearhead ~ 5.4 kg */
     kx_drive_param d1 = d;

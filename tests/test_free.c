@@ -5,6 +5,7 @@
 ** and again with a drive's rotor (issue 13) geared to the slide in Bullet
 ** against the reference with m_r (dS1/dtheta)^2 in M. */
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_fwd.h"
 #include "kx_kin.h"
 #include "kx_patient.h"
@@ -13,7 +14,6 @@
 
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 static char err[512];
 static kx_patient_spec pat;
@@ -31,15 +31,15 @@ static void passive_drive(void *ctx, double time, double theta, double theta_d,
 static double swing(kx_model *m, int rotor)
 {
     kx_fwd_table t;
-    CHECK(kx_fwd_build(m, 0.0, m->limits.knee_min - 10 * DEG, m->limits.knee_max,
-                       0.1 * DEG, &t, err, sizeof err) == 0);
+    CHECK(kx_fwd_build(m, 0.0, m->limits.knee_min - 10 * KX_DEG, m->limits.knee_max,
+                       0.1 * KX_DEG, &t, err, sizeof err) == 0);
     kx_pose rest;
-    CHECK(kx_kin_solve_knee(m, 60 * DEG, NULL, &rest, err, sizeof err) == 0);
+    CHECK(kx_kin_solve_knee(m, 60 * KX_DEG, NULL, &rest, err, sizeof err) == 0);
     /* Bullet's state holds the rates at t0 - dt/2: those of the released
     ** motion, theta'(-dt/2) = theta'(0) - theta''(0) dt/2, from the forward
     ** equation (rates 0 there would be a first-order start error). */
     double a0, dt = m->solver.dt;
-    CHECK(kx_fwd_accel(&t, 60 * DEG, 0.0, kx_patient_passive(&pat, 1.0, 60 * DEG, 0.0),
+    CHECK(kx_fwd_accel(&t, 60 * KX_DEG, 0.0, kx_patient_passive(&pat, 1.0, 60 * KX_DEG, 0.0),
                        0.0, &a0) == 0);
     kx_pose half = rest;
     CHECK(kx_kin_rates_knee(m, &half, -0.5 * a0 * dt, 0.0, err, sizeof err) == 0);
@@ -48,7 +48,7 @@ static double swing(kx_model *m, int rotor)
     if (!s) { fprintf(stderr, "%s\n", err); return NAN; }
     kx_sim_set_free(s, 1);
 
-    double th = 60 * DEG, w = 0, maxe = 0, maxf = 0, maxm = 0, maxr = 0;
+    double th = 60 * KX_DEG, w = 0, maxe = 0, maxf = 0, maxm = 0, maxr = 0;
     double thmin = th, vprev = -1.5 * a0 * dt;   /* theta'(-3dt/2) */
     int sub = 10, nsteps = (int)(10.0 / dt + 0.5);
     for (int n = 0; n <= nsteps; n++) {
@@ -74,13 +74,13 @@ static double swing(kx_model *m, int rotor)
     }
     printf("free swing from 60 deg, 10 s%s: reference lowest %.3f deg, end %.3f deg; "
            "Bullet within %.4f deg; actuator force max %.3g N (rotor's inertial force "
-           "max %.3g N)\n", rotor ? " with a rotor" : "", thmin / DEG, th / DEG, maxe / DEG,
+           "max %.3g N)\n", rotor ? " with a rotor" : "", thmin / KX_DEG, th / KX_DEG, maxe / KX_DEG,
            maxf, maxr);
-    CHECK(maxe < 0.05 * DEG);
+    CHECK(maxe < 0.05 * KX_DEG);
     CHECK(maxf < 1e-6 && maxm == 0.0);
     if (rotor) CHECK(maxr > 10.0); else CHECK(maxr == 0.0);
-    CHECK(thmin < 0.0 && thmin > -5 * DEG);     /* the issue: swings to about -2.5 */
-    CHECK(fabs(th - 9 * DEG) < 1.5 * DEG);      /* and settles near 9 */
+    CHECK(thmin < 0.0 && thmin > -5 * KX_DEG);     /* the issue: swings to about -2.5 */
+    CHECK(fabs(th - 9 * KX_DEG) < 1.5 * KX_DEG);      /* and settles near 9 */
     kx_sim_destroy(s);
     kx_fwd_free(&t);
     return thmin;
@@ -113,7 +113,7 @@ int main(void)
     CHECK_NEAR(m.rotor_mass, 256.43, 0.01);
     double lo_rotor = swing(&m, 1);
     /* the rotor's inertia changes the swing (it overshoots further: -2.82 deg) */
-    CHECK(fabs(lo_rotor - lo_ideal) > 0.05 * DEG);
+    CHECK(fabs(lo_rotor - lo_ideal) > 0.05 * KX_DEG);
     kx_model_free(&m);
     return TEST_DONE();
 }

@@ -3,6 +3,7 @@
 ** the inverse reference's actuator force replayed forward reproducing the
 ** commanded motion. */
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_gait_csv.h"
 #include "kx_fwd.h"
 #include "kx_ref.h"
@@ -10,7 +11,6 @@
 
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 static char err[512];
 
@@ -18,7 +18,7 @@ static char err[512];
 static void table_vs_ref(const kx_model *m, const kx_fwd_table *t)
 {
     double worst_T = 0, worst_V = 0;
-    for (double th = -4 * DEG; th < 89 * DEG; th += 3.7 * DEG) {
+    for (double th = -4 * KX_DEG; th < 89 * KX_DEG; th += 3.7 * KX_DEG) {
         kx_pose p;
         kx_ref_out o;
         double w = 1.3;
@@ -40,7 +40,7 @@ static void table_vs_ref(const kx_model *m, const kx_fwd_table *t)
 /* Released at rest at 60 degrees, unforced, 10 s: energy stays. */
 static void free_swing(const kx_fwd_table *t)
 {
-    double th = 15 * DEG, w = 0, E0 = kx_fwd_energy(t, th, w), dEmax = 0;
+    double th = 15 * KX_DEG, w = 0, E0 = kx_fwd_energy(t, th, w), dEmax = 0;
     double thmin = th;
     for (int k = 0; k < 10000; k++) {
         int rc = kx_fwd_step(t, k * 1e-3, 1e-3, &th, &w, NULL, NULL, err, sizeof err);
@@ -53,8 +53,8 @@ static void free_swing(const kx_fwd_table *t)
     kx_fwd_coef c;
     CHECK(kx_fwd_eval(t, 0.0, &c) == 0);  /* the bottom: the largest kinetic energy */
     printf("free swing 10 s from 15 deg: lowest %.3f deg, energy drift %.3e J "
-           "(swing energy %.3f J)\n", thmin / DEG, dEmax, E0 - c.V);
-    CHECK(thmin < -14.5 * DEG);           /* through the bottom (0 deg) to the other side */
+           "(swing energy %.3f J)\n", thmin / KX_DEG, dEmax, E0 - c.V);
+    CHECK(thmin < -14.5 * KX_DEG);           /* through the bottom (0 deg) to the other side */
     CHECK(dEmax < 1e-9 * fabs(E0 - c.V) + 1e-12);
 }
 
@@ -105,8 +105,8 @@ static void replay_motion(const kx_model *m, const kx_fwd_table *t,
         if (rc) { fprintf(stderr, "%s\n", err); return; }
     }
     printf("inverse force replayed forward over a 2.8 s cycle: knee within %.3e deg, "
-           "acceleration residual %.3e rad/s^2\n", maxe / DEG, maxres);
-    CHECK(maxe < 1e-4 * DEG);
+           "acceleration residual %.3e rad/s^2\n", maxe / KX_DEG, maxres);
+    CHECK(maxe < 1e-4 * KX_DEG);
     CHECK(maxres < 1e-4);
 }
 
@@ -124,12 +124,12 @@ int main(void)
     const kx_model *ms[2] = { &m, &ml };
     for (int i = 0; i < 2; i++) {
         kx_fwd_table t;
-        int rc = kx_fwd_build(ms[i], 0.0, ms[i]->limits.knee_min - 15 * DEG,
+        int rc = kx_fwd_build(ms[i], 0.0, ms[i]->limits.knee_min - 15 * KX_DEG,
                               ms[i]->limits.knee_max,
-                              0.1 * DEG, &t, err, sizeof err);
+                              0.1 * KX_DEG, &t, err, sizeof err);
         CHECK(rc == 0);
         if (rc) { fprintf(stderr, "%s\n", err); continue; }
-        CHECK(kx_fwd_eval(&t, ms[i]->limits.knee_max + 1 * DEG, &(kx_fwd_coef){0}) == -1);
+        CHECK(kx_fwd_eval(&t, ms[i]->limits.knee_max + 1 * KX_DEG, &(kx_fwd_coef){0}) == -1);
         table_vs_ref(ms[i], &t);
         free_swing(&t);
         replay_motion(ms[i], &t, &g);

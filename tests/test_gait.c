@@ -13,8 +13,7 @@
 #include "kx_gait.h"
 #include "kx_gait_csv.h"
 
-#define PI 3.14159265358979323846
-#define D2R (PI / 180.0)
+#define D2R (KX_PI / 180.0)
 
 static kx_gait_curve cgm;            /* 40 KB each: keep them off the stack */
 static kx_gait_curve tmp;
@@ -22,7 +21,7 @@ static kx_gait_curve tmp;
 /* A smooth periodic test function, degrees, and its derivatives per cycle. */
 static double fn(double u, int k)
 {
-    double w1 = 2 * PI, w2 = 4 * PI;
+    double w1 = 2 * KX_PI, w2 = 4 * KX_PI;
     switch (k) {
     case 0: return 30 + 20 * sin(w1 * u) + 10 * cos(w2 * u);
     case 1: return 20 * w1 * cos(w1 * u) - 10 * w2 * sin(w2 * u);
@@ -182,7 +181,7 @@ static void test_synthetic(void)
     }
     /* the classical spline error bounds at h = 0.01 (Hall & Meyer 1976):
        5/384 h^4, h^3/24, 3/8 h^2 times max |f''''| */
-    double M4 = (20 * pow(2 * PI, 4) + 10 * pow(4 * PI, 4)) * D2R, hh = 0.01;
+    double M4 = (20 * pow(2 * KX_PI, 4) + 10 * pow(4 * KX_PI, 4)) * D2R, hh = 0.01;
     CHECK(e0 <= 5.0 / 384 * pow(hh, 4) * M4);
     CHECK(e1 <= 1.0 / 24 * pow(hh, 3) * M4);
     CHECK(e2 <= 3.0 / 8 * hh * hh * M4);
@@ -736,7 +735,7 @@ static kx_gait_curve sc;             /* CGM23, spline, for comparison */
 /* The exact series of the synthetic tests, degrees, per cycle^k. */
 static double series(double u, int k)
 {
-    double w1 = 2 * PI, w3 = 6 * PI;
+    double w1 = 2 * KX_PI, w3 = 6 * KX_PI;
     switch (k) {
     case 0: return 30 + 20 * sin(w1 * u) + 5 * cos(w3 * u);
     case 1: return 20 * w1 * cos(w1 * u) - 5 * w3 * sin(w3 * u);
@@ -755,7 +754,7 @@ static double series_error(const kx_gait_curve *c)
         double u = i / 20011.0, d[5];
         kx_gait_eval_derivs(c, u, 4, d);
         for (int k = 0; k <= 4; k++) {
-            double want = series(u, k) * D2R, scale = 1 + 20 * pow(6 * PI, k) * D2R;
+            double want = series(u, k) * D2R, scale = 1 + 20 * pow(6 * KX_PI, k) * D2R;
             worst = fmax(worst, fabs(d[k] - want) / scale);
         }
     }

@@ -12,6 +12,7 @@
 ** And the law itself: at rest, transparent, its force holds the device's
 ** own weight (-V_d'/S1'), and K, D act on the errors. */
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_runner.h"
 #include "kx_session.h"
 #include "kx_script.h"
@@ -21,7 +22,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 typedef struct cap {
     double knee_min, knee_max, t_last, knee_last;
@@ -93,14 +93,14 @@ static void validation(const char *drive)
                "within %.3f N = %.4f %% of the cycle's range %.1f N (%.4f %% of max_force_N "
                "%.0f N); %ld steps; tracking of the command %.2f deg; peak %.1f N\n",
                drive[0] ? " on the drive ec22_ball (rotor, friction)" : "",
-               u->fwd_knee_maxdiff / DEG, u->fwd_force_maxdiff, pct, range, pct_max,
-               s.script.limits.force_max, u->fwd_n, u->max_track_err / DEG, u->peak_force);
+               u->fwd_knee_maxdiff / KX_DEG, u->fwd_force_maxdiff, pct, range, pct_max,
+               s.script.limits.force_max, u->fwd_n, u->max_track_err / KX_DEG, u->peak_force);
         CHECK(u->fwd_n >= 1120);
-        CHECK(u->fwd_knee_maxdiff < 0.05 * DEG);
+        CHECK(u->fwd_knee_maxdiff < 0.05 * KX_DEG);
         CHECK(pct < 0.1);
         CHECK(pct_max < 0.1);
         /* the impedance lets the knee off the command (a servo would not) */
-        CHECK(u->max_track_err > 1.0 * DEG);
+        CHECK(u->max_track_err > 1.0 * KX_DEG);
         CHECK(range > 500.0);
     }
     kx_runner_destroy(r);
@@ -127,11 +127,11 @@ static void thigh(const char *control)
         const kx_run_summary *u = kx_runner_total(r);
         double range = u->fwd_force_max - u->fwd_force_min;
         printf("moving thigh, %s, 20 s: knee within %.5f deg, force within %.3f N (%.4f %% "
-               "of its range %.1f N); tracking %.2f deg\n", control, u->fwd_knee_maxdiff / DEG,
+               "of its range %.1f N); tracking %.2f deg\n", control, u->fwd_knee_maxdiff / KX_DEG,
                u->fwd_force_maxdiff, range > 0 ? 100 * u->fwd_force_maxdiff / range : 0.0,
-               range, u->max_track_err / DEG);
+               range, u->max_track_err / KX_DEG);
         CHECK(u->fwd_n > 8000);
-        CHECK(u->fwd_knee_maxdiff < 0.05 * DEG);
+        CHECK(u->fwd_knee_maxdiff < 0.05 * KX_DEG);
         if (range > 0) CHECK(100 * u->fwd_force_maxdiff / range < 0.1);
     }
     kx_runner_destroy(r);
@@ -163,12 +163,12 @@ static void switching(void)
         printf("position -> impedance 0.2 -> position: largest force step between samples "
                "%.1f N at %.3f s, command step %.3f deg; impedance phase off the command by "
                "%.2f deg, Bullet within %.5f deg of the forward reference; back in position "
-               "%.3f deg\n", c.max_fstep, c.max_fstep_t, c.max_cmdstep / DEG,
-               p1->max_track_err / DEG, u->fwd_knee_maxdiff / DEG, p2->max_track_err / DEG);
+               "%.3f deg\n", c.max_fstep, c.max_fstep_t, c.max_cmdstep / KX_DEG,
+               p1->max_track_err / KX_DEG, u->fwd_knee_maxdiff / KX_DEG, p2->max_track_err / KX_DEG);
         CHECK(c.max_fstep < 150.0);
-        CHECK(p1->max_track_err > 5 * DEG);   /* the impedance let the knee go */
-        CHECK(u->fwd_knee_maxdiff < 0.05 * DEG);
-        CHECK(p2->max_track_err < 0.05 * DEG);  /* the servo follows its (offset) command */
+        CHECK(p1->max_track_err > 5 * KX_DEG);   /* the impedance let the knee go */
+        CHECK(u->fwd_knee_maxdiff < 0.05 * KX_DEG);
+        CHECK(p2->max_track_err < 0.05 * KX_DEG);  /* the servo follows its (offset) command */
     }
     kx_runner_destroy(r);
     kx_session_free(&s);
@@ -191,16 +191,16 @@ static void transparent(int effort)
         const kx_run_summary *u = kx_runner_total(r);
         printf("transparent, effort %d, 20 s: tracking of the command %.4f deg, knee "
                "%.2f..%.2f deg, Bullet within %.5f deg of the forward reference, peak %.1f N\n",
-               effort, u->max_track_err / DEG, c.knee_min / DEG, c.knee_max / DEG,
-               u->fwd_knee_maxdiff / DEG, u->peak_force);
-        CHECK(u->fwd_knee_maxdiff < 0.05 * DEG);
+               effort, u->max_track_err / KX_DEG, c.knee_min / KX_DEG, c.knee_max / KX_DEG,
+               u->fwd_knee_maxdiff / KX_DEG, u->peak_force);
+        CHECK(u->fwd_knee_maxdiff < 0.05 * KX_DEG);
         if (effort) {
-            CHECK(u->max_track_err < 0.05 * DEG);
-            CHECK(c.knee_max > 55 * DEG);      /* it walks the gait */
+            CHECK(u->max_track_err < 0.05 * KX_DEG);
+            CHECK(c.knee_max > 55 * KX_DEG);      /* it walks the gait */
         } else {
-            CHECK(c.knee_max < 12 * DEG);      /* it hangs near the passive equilibrium */
-            CHECK(fabs(c.knee_last - 9.3 * DEG) < 1.0 * DEG);
-            CHECK(u->max_track_err > 40 * DEG);
+            CHECK(c.knee_max < 12 * KX_DEG);      /* it hangs near the passive equilibrium */
+            CHECK(fabs(c.knee_last - 9.3 * KX_DEG) < 1.0 * KX_DEG);
+            CHECK(u->max_track_err > 40 * KX_DEG);
         }
         CHECK(u->peak_force < 60.0);           /* only the device's own dynamics */
     }
@@ -217,26 +217,26 @@ static void law(void)
     CHECK(kx_session_begin(NULL, y, strlen(y), "x.yaml", &s, err, sizeof err) == 0);
     CHECK(kx_session_prepare(&s, err, sizeof err) == 0);
     kx_fwd_table dev;
-    CHECK(kx_imp_device_table(&s.model, 0.0, -5 * DEG, 90 * DEG, 0.1 * DEG, &dev, err,
+    CHECK(kx_imp_device_table(&s.model, 0.0, -5 * KX_DEG, 90 * KX_DEG, 0.1 * KX_DEG, &dev, err,
                               sizeof err) == 0);
     kx_fwd_coef c;
-    CHECK(kx_fwd_eval(&dev, 30 * DEG, &c) == 0);
+    CHECK(kx_fwd_eval(&dev, 30 * KX_DEG, &c) == 0);
     kx_imp_gains g = { 0, 0, 1, 0 };
-    kx_imp_ref at = { 30 * DEG, 0, 0 };
+    kx_imp_ref at = { 30 * KX_DEG, 0, 0 };
     double f;
-    CHECK(kx_imp_force(&dev, &g, &at, 30 * DEG, 0, NULL, &f) == 0);
+    CHECK(kx_imp_force(&dev, &g, &at, 30 * KX_DEG, 0, NULL, &f) == 0);
     /* the frame's form at the table's hip and at rest: the same gravity */
     double f0, psi0[3] = { 0, 0, 0 };
-    CHECK(kx_imp_force(&dev, &g, &at, 30 * DEG, 0, psi0, &f0) == 0);
+    CHECK(kx_imp_force(&dev, &g, &at, 30 * KX_DEG, 0, psi0, &f0) == 0);
     CHECK(fabs(f0 - f) < 1e-6 * fabs(f) + 1e-9);
     CHECK(fabs(f - c.dV / c.dS1) < 1e-9);
     /* a 1 deg error at K = 100: 100 (pi/180) / S1' more */
     kx_imp_gains g2 = { 100, 0, 1, 0 };
     double f2;
-    CHECK(kx_imp_force(&dev, &g2, &at, 29 * DEG, 0, NULL, &f2) == 0);
+    CHECK(kx_imp_force(&dev, &g2, &at, 29 * KX_DEG, 0, NULL, &f2) == 0);
     kx_fwd_coef c2;
-    kx_fwd_eval(&dev, 29 * DEG, &c2);
-    CHECK(fabs(f2 - (100 * DEG + c2.dV) / c2.dS1) < 1e-9);
+    kx_fwd_eval(&dev, 29 * KX_DEG, &c2);
+    CHECK(fabs(f2 - (100 * KX_DEG + c2.dV) / c2.dS1) < 1e-9);
     int sat;
     CHECK(kx_imp_limit(3000, 2500, &sat) == 2500 && sat == 1);
     CHECK(kx_imp_limit(-10, 2500, &sat) == -10 && sat == 0);

@@ -2,12 +2,12 @@
 ** finite differences, stroke-driven solving, patient scaling, refusals,
 ** the closed form along a motion (kx_kin_track_knee). */
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_kin.h"
 #include "kx_assets.h"
 
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 static void check_assembly(const kx_model *m)
 {
@@ -23,7 +23,7 @@ static void check_assembly(const kx_model *m)
         CHECK_NEAR(p.pt[want[i].k][0] * 1e3, want[i].x, 0.006);
         CHECK_NEAR(p.pt[want[i].k][1] * 1e3, want[i].y, 0.006);
     }
-    CHECK_NEAR(p.q[KX_Q_PHI7], -90.0 * DEG, 1e-12);
+    CHECK_NEAR(p.q[KX_Q_PHI7], -90.0 * KX_DEG, 1e-12);
     CHECK(kx_kin_residual(m, p.q) < 1e-12);
 }
 
@@ -33,9 +33,9 @@ static void check_values(const kx_model *m)
     char err[256];
     for (int i = 0; i < 3; i++) {
         kx_pose p;
-        CHECK(kx_kin_solve_knee(m, th[i] * DEG, NULL, &p, err, sizeof err) == 0);
+        CHECK(kx_kin_solve_knee(m, th[i] * KX_DEG, NULL, &p, err, sizeof err) == 0);
         CHECK_NEAR(p.q[KX_Q_S1] * 1e3, s1[i], 0.01);
-        CHECK_NEAR(p.knee, th[i] * DEG, 1e-12);
+        CHECK_NEAR(p.knee, th[i] * KX_DEG, 1e-12);
     }
     /* Over the device range the stroke stays within 44.7-62.3 mm and the
     ** transmission angles above 38 degrees over [-10, 90]. */
@@ -44,7 +44,7 @@ static void check_values(const kx_model *m)
     const double *g = NULL;
     double prev[KX_NQ];
     for (double t = -10; t <= 90.0001; t += 0.25) {
-        int rc = kx_kin_solve_knee(m, t * DEG, g, &p, err, sizeof err);
+        int rc = kx_kin_solve_knee(m, t * KX_DEG, g, &p, err, sizeof err);
         CHECK(rc == 0);
         if (rc) { fprintf(stderr, "%s\n", err); break; }
         memcpy(prev, p.q, sizeof prev);
@@ -57,7 +57,7 @@ static void check_values(const kx_model *m)
     }
     CHECK(smin >= 44.6e-3 && smin <= 44.8e-3);
     CHECK(smax >= 62.2e-3 && smax <= 62.4e-3);
-    CHECK(trmin > 38.0 * DEG);
+    CHECK(trmin > 38.0 * KX_DEG);
 }
 
 static void check_rates(const kx_model *m)
@@ -66,7 +66,7 @@ static void check_rates(const kx_model *m)
     double h = 1e-5;
     for (double t = 0; t <= 80; t += 20) {
         kx_pose p, pp, pm;
-        double th = t * DEG, thd = 2.1, thdd = -7.3;
+        double th = t * KX_DEG, thd = 2.1, thdd = -7.3;
         CHECK(kx_kin_solve_knee(m, th, NULL, &p, err, sizeof err) == 0);
         CHECK(kx_kin_rates_knee(m, &p, thd, thdd, err, sizeof err) == 0);
         /* q(t +- h) along theta(t) = th + thd t + thdd t^2 / 2 */
@@ -107,9 +107,9 @@ static void check_stroke(const kx_model *m)
 {
     char err[256];
     kx_pose p, ps;
-    CHECK(kx_kin_solve_knee(m, 42 * DEG, NULL, &p, err, sizeof err) == 0);
+    CHECK(kx_kin_solve_knee(m, 42 * KX_DEG, NULL, &p, err, sizeof err) == 0);
     CHECK(kx_kin_solve_stroke(m, p.q[KX_Q_S1], NULL, &ps, err, sizeof err) == 0);
-    CHECK_NEAR(ps.knee, 42 * DEG, 1e-9);
+    CHECK_NEAR(ps.knee, 42 * KX_DEG, 1e-9);
     /* Outside the stroke limits: refused with a message naming them. */
     CHECK(kx_kin_solve_stroke(m, 0.005, NULL, &ps, err, sizeof err) == -1);
     CHECK(strstr(err, "outside") != NULL);
@@ -123,19 +123,19 @@ static void check_refusals(const kx_model *m)
     CHECK(kx_kin_solve_knee(m, NAN, NULL, &p, err, sizeof err) == -1);
     /* Far past the range: the loop cannot close or a transmission angle
     ** collapses; either way a clear refusal. */
-    CHECK(kx_kin_solve_knee(m, 150 * DEG, NULL, &p, err, sizeof err) == -1);
+    CHECK(kx_kin_solve_knee(m, 150 * KX_DEG, NULL, &p, err, sizeof err) == -1);
     CHECK(strlen(err) > 10);
     /* A narrowed stroke makes a reachable knee angle out of reach. */
     kx_model n = *m;
     n.limits.stroke_min = 0.050;
     CHECK(kx_kin_solve_knee(&n, 0.0, NULL, &p, err, sizeof err) == 0);
-    CHECK(kx_kin_solve_knee(&n, 80 * DEG, NULL, &p, err, sizeof err) == -1);
+    CHECK(kx_kin_solve_knee(&n, 80 * KX_DEG, NULL, &p, err, sizeof err) == -1);
     CHECK(strstr(err, "stroke") != NULL);
     /* A transmission angle under 20 degrees is refused: find where G's
     ** angle drops below it by walking past 90. */
     int refused_tr = 0;
     for (double t = 90; t < 180 && !refused_tr; t += 1) {
-        if (kx_kin_solve_knee(m, t * DEG, NULL, &p, err, sizeof err) != 0 &&
+        if (kx_kin_solve_knee(m, t * KX_DEG, NULL, &p, err, sizeof err) != 0 &&
             strstr(err, "transmission")) refused_tr = 1;
     }
     CHECK(refused_tr);
@@ -148,12 +148,12 @@ static void check_track(const kx_model *m)
 {
     char e1[256], e2[256];
     kx_pose a, b, prev;
-    CHECK(kx_kin_solve_knee(m, -5 * DEG, NULL, &prev, e1, sizeof e1) == 0);
+    CHECK(kx_kin_solve_knee(m, -5 * KX_DEG, NULL, &prev, e1, sizeof e1) == 0);
     int n_ok = 0, n_refused = 0;
     double dq = 0, dpt = 0, dtr = 0;
     for (double t = -5; t <= 150; t += 0.4) {
-        int r1 = kx_kin_solve_knee(m, t * DEG, prev.q, &a, e1, sizeof e1);
-        int r2 = kx_kin_track_knee(m, t * DEG, prev.q, &b, e2, sizeof e2);
+        int r1 = kx_kin_solve_knee(m, t * KX_DEG, prev.q, &a, e1, sizeof e1);
+        int r2 = kx_kin_track_knee(m, t * KX_DEG, prev.q, &b, e2, sizeof e2);
         CHECK(r1 == r2);
         if (r1 != 0 || r2 != 0) {
             n_refused++;
@@ -166,7 +166,7 @@ static void check_track(const kx_model *m)
             dpt = fmax(dpt, hypot(a.pt[k][0] - b.pt[k][0], a.pt[k][1] - b.pt[k][1]));
         for (int k = 0; k < KX_NTR; k++) dtr = fmax(dtr, fabs(a.transmission[k] - b.transmission[k]));
         CHECK(kx_kin_residual(m, b.q) < 1e-13);
-        CHECK_NEAR(b.knee, t * DEG, 1e-12);
+        CHECK_NEAR(b.knee, t * KX_DEG, 1e-12);
         prev = a;
     }
     CHECK(n_ok > 200 && n_refused > 0);   /* the range and a refusal past it */
@@ -176,13 +176,13 @@ static void check_track(const kx_model *m)
     /* a far guess (the straight knee's pose for 100 degrees) */
     kx_pose z;
     CHECK(kx_kin_solve_knee(m, 0.0, NULL, &z, e1, sizeof e1) == 0);
-    CHECK(kx_kin_solve_knee(m, 100 * DEG, z.q, &a, e1, sizeof e1) == 0);
-    CHECK(kx_kin_track_knee(m, 100 * DEG, z.q, &b, e2, sizeof e2) == 0);
+    CHECK(kx_kin_solve_knee(m, 100 * KX_DEG, z.q, &a, e1, sizeof e1) == 0);
+    CHECK(kx_kin_track_knee(m, 100 * KX_DEG, z.q, &b, e2, sizeof e2) == 0);
     for (int j = 0; j < KX_NQ; j++) CHECK(fabs(kx_wrap_angle(a.q[j] - b.q[j])) < 1e-12);
     /* the guess may be the output's q */
     b = z;
-    CHECK(kx_kin_track_knee(m, 1 * DEG, b.q, &b, e2, sizeof e2) == 0);
-    CHECK(kx_kin_solve_knee(m, 1 * DEG, z.q, &a, e1, sizeof e1) == 0);
+    CHECK(kx_kin_track_knee(m, 1 * KX_DEG, b.q, &b, e2, sizeof e2) == 0);
+    CHECK(kx_kin_solve_knee(m, 1 * KX_DEG, z.q, &a, e1, sizeof e1) == 0);
     CHECK(fabs(a.q[KX_Q_S1] - b.q[KX_Q_S1]) < 1e-15);
     CHECK(kx_kin_track_knee(m, NAN, z.q, &b, e2, sizeof e2) == -1);
 }
@@ -199,7 +199,7 @@ static void check_scaling(void)
     CHECK_NEAR(m.geom.CD * 1e3, 392.0 + d, 1e-9);
     CHECK_NEAR(m.geom.O[1] * 1e3, -257.91, 1e-9);
     kx_pose p;
-    CHECK(kx_kin_solve_knee(&m, 30 * DEG, NULL, &p, err, sizeof err) == 0);
+    CHECK(kx_kin_solve_knee(&m, 30 * KX_DEG, NULL, &p, err, sizeof err) == 0);
     CHECK(kx_kin_residual(&m, p.q) < 1e-12);
     kx_model_free(&m);
 }
@@ -212,7 +212,7 @@ int main(void)
         fprintf(stderr, "model: %s\n", err);
         return 1;
     }
-    CHECK_NEAR(m.alpha / DEG, 129.096, 0.001);
+    CHECK_NEAR(m.alpha / KX_DEG, 129.096, 0.001);
     check_assembly(&m);
     check_values(&m);
     check_rates(&m);
@@ -220,8 +220,8 @@ int main(void)
     check_refusals(&m);
     check_track(&m);
     check_scaling();
-    CHECK_NEAR(kx_wrap_angle(3 * 3.14159265358979323846), 3.14159265358979323846, 1e-12);
-    CHECK_NEAR(kx_wrap_angle(-3.14159265358979323846), 3.14159265358979323846, 1e-12);
+    CHECK_NEAR(kx_wrap_angle(3 * KX_PI), KX_PI, 1e-12);
+    CHECK_NEAR(kx_wrap_angle(-KX_PI), KX_PI, 1e-12);
     kx_model_free(&m);
     return TEST_DONE();
 }

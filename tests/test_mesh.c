@@ -10,7 +10,6 @@
 #include "kx_test.h"
 #include "kx_base.h"
 
-#define PI 3.14159265358979323846
 
 /* ---- meshes built in code -------------------------------------------- */
 
@@ -167,16 +166,16 @@ static void test_regular_prism(void)
     static double p[N][2];
     const double R = 0.05, cx = 0.3, cy = -0.4, z0 = 0.01, z1 = 0.09, rho = 7800.0;
     for (int i = 0; i < N; i++) {
-        p[i][0] = cx + R * cos(2 * PI * i / N + 0.1);
-        p[i][1] = cy + R * sin(2 * PI * i / N + 0.1);
+        p[i][0] = cx + R * cos(2 * KX_PI * i / N + 0.1);
+        p[i][1] = cy + R * sin(2 * KX_PI * i / N + 0.1);
     }
     kx_mesh m;
     make_prism(&m, (const double (*)[2])p, N, z0, z1);
     char err[256] = "";
     kx_massprops mp;
     CHECK(kx_mesh_massprops(&m, rho, 0.0, &mp, err, sizeof err) == 0);
-    double h = z1 - z0, A = 0.5 * N * R * R * sin(2 * PI / N);
-    double J = A * R * R * (1 + 2 * cos(PI / N) * cos(PI / N)) / 6.0, M = rho * A * h;
+    double h = z1 - z0, A = 0.5 * N * R * R * sin(2 * KX_PI / N);
+    double J = A * R * R * (1 + 2 * cos(KX_PI / N) * cos(KX_PI / N)) / 6.0, M = rho * A * h;
     CHECK_NEAR(mp.volume, A * h, 1e-12 * A * h);
     CHECK_NEAR(mp.com[0], cx, 1e-12);
     CHECK_NEAR(mp.com[1], cy, 1e-12);
@@ -441,7 +440,7 @@ static void test_assets(void)
 {
     /* joints of each element in its frame (mm), which its mesh must cover */
     const double al = acos((39.18 * 39.18 + 60.0 * 60.0 - 90.0 * 90.0) / (2 * 39.18 * 60.0));
-    const double dl = 166.2 * PI / 180.0;
+    const double dl = 166.2 * KX_PI / 180.0;
     const double joints[8][4][2] = {
         { { 0, 0 }, { 6.62, -257.91 }, { -73.99, -385.74 }, { 0, -419.87 } },
         { { 0, 0 }, { 0, 0 }, { 0, 0 }, { 0, 0 } },

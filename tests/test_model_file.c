@@ -14,8 +14,6 @@
 #include "kx_model_file.h"
 
 #define ASSET KX_ASSET_DIR "/kneexo-model.yaml"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
 
 static char err[2048];
 static char *asset;          /* the shipped file's text */
@@ -160,14 +158,14 @@ static void test_shipped(void)
     NEAR(g->L2, 0.200);
     NEAR(g->AB, 0.03918);
     NEAR(g->BC, 0.0638);
-    NEAR(g->beta, PI);
+    NEAR(g->beta, KX_PI);
     NEAR(g->CD, 0.392);
     NEAR(g->ED, 0.03918);
     NEAR(g->EF, 0.060);
     NEAR(g->DF, 0.090);
     NEAR(g->GF, 0.07576);
     NEAR(g->GH, 0.030);
-    NEAR(g->delta, 166.2 * PI / 180.0);
+    NEAR(g->delta, 166.2 * KX_PI / 180.0);
     NEAR(g->delta, 2.9007372168145755);
     NEAR(g->HI, 0.250);
     NEAR(s.ref_height, 1.70);
@@ -177,13 +175,13 @@ static void test_shipped(void)
     NEAR(s.limb_com_factor, 0.606);
     NEAR(s.limb_gyr_factor, 0.416);
     NEAR(s.gravity, 9.81);
-    NEAR(s.limits.knee_min, -5 * DEG);
-    NEAR(s.limits.knee_max, 90 * DEG);
-    NEAR(s.limits.knee_max, PI / 2);
+    NEAR(s.limits.knee_min, -5 * KX_DEG);
+    NEAR(s.limits.knee_max, 90 * KX_DEG);
+    NEAR(s.limits.knee_max, KX_PI / 2);
     NEAR(s.limits.stroke_min, 0.010);
     NEAR(s.limits.stroke_max, 0.100);
     NEAR(s.limits.force_max, 2500);
-    NEAR(s.limits.knee_vel_max, 2 * PI);
+    NEAR(s.limits.knee_vel_max, 2 * KX_PI);
     NEAR(s.solver.dt, 0.0025);
     CHECK(s.solver.solver == KX_SOLVER_DANTZIG);
     CHECK(s.solver.layout == KX_LAYOUT_CHAINS);
@@ -273,7 +271,7 @@ static void test_variants(void)
     CHECK(load_variant("limb_load: false", "limb_load: true", &s) == 0 &&
           s.patient_default.limb_load == 1);
     CHECK(load_variant("  delta_deg: 166.2", "  delta_deg: -90", &s) == 0 &&
-          fabs(s.geom.delta + PI / 2) < 1e-15);
+          fabs(s.geom.delta + KX_PI / 2) < 1e-15);
     CHECK(load_variant("  CD_mm: 392", "  CD_mm: 400.5", &s) == 0 &&
           fabs(s.geom.CD - 0.4005) < 1e-15);
     CHECK(load_variant("mass_override_kg: 0.9}", "mass_override_kg: 1.5e0}", &s) == 0 &&

@@ -4,6 +4,7 @@
 ** events, controlled stop, live changes, refusals, cost.
 */
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_motion.h"
 #include "kx_gait_csv.h"
 
@@ -11,7 +12,6 @@
 #include <string.h>
 #include <time.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 static kx_gait_curve curve;
 
@@ -25,8 +25,8 @@ static kx_phase ph(const char *name, double cycle, double lo_deg, double hi_deg,
     p.duration = dur;
     p.speed_kind = KX_SPEED_CYCLE_S;
     p.cycle_s = cycle;
-    p.knee_lo = lo_deg * DEG;
-    p.knee_hi = hi_deg * DEG;
+    p.knee_lo = lo_deg * KX_DEG;
+    p.knee_hi = hi_deg * KX_DEG;
     p.ramp_s = ramp;
     p.rest_s = rest;
     return p;
@@ -39,9 +39,9 @@ static void script(kx_script *s, const kx_phase *p, int n, int steady)
     s->steady = steady;
     s->nphases = n;
     s->phases = (kx_phase *)p;
-    s->limits.knee_min = -5.0 * DEG;
-    s->limits.knee_max = 90.0 * DEG;
-    s->limits.knee_vel_max = 360.0 * DEG;
+    s->limits.knee_min = -5.0 * KX_DEG;
+    s->limits.knee_max = 90.0 * KX_DEG;
+    s->limits.knee_vel_max = 360.0 * KX_DEG;
     s->limits.force_max = 2500.0;
     s->limits.stroke_min = 0.010;
     s->limits.stroke_max = 0.100;
@@ -188,18 +188,18 @@ static void test_script(void)
     /* starts and ends at rest in the pose of the curve at 0 % */
     kx_motion_sample o;
     kx_motion_eval(m, 0.0, &o);
-    CHECK_NEAR(o.theta, g0_pose(0, 50 * DEG), 1e-12);
+    CHECK_NEAR(o.theta, g0_pose(0, 50 * KX_DEG), 1e-12);
     CHECK(o.theta_d == 0.0 && o.theta_dd == 0.0);
     CHECK(o.a == 0.0 && o.nu == 0.0 && o.state == KX_MOTION_RAMPING);
     kx_motion_eval(m, T, &o);
-    CHECK_NEAR(o.theta, g0_pose(0, 55 * DEG), 1e-12);
+    CHECK_NEAR(o.theta, g0_pose(0, 55 * KX_DEG), 1e-12);
     CHECK(fabs(o.theta_d) < 1e-12 && fabs(o.theta_dd) < 1e-12);
     kx_motion_eval(m, T + 50.0, &o);
     CHECK(o.state == KX_MOTION_RESTING && o.theta_d == 0.0);
     /* the rest of phase 1: standing still in the pose at 0 % of its range */
     for (double t = 23.0; t <= 26.0; t += 0.25) {
         kx_motion_eval(m, t, &o);
-        CHECK_NEAR(o.theta, g0_pose(5 * DEG, 60 * DEG), 1e-12);
+        CHECK_NEAR(o.theta, g0_pose(5 * KX_DEG, 60 * KX_DEG), 1e-12);
         CHECK(fabs(o.theta_d) < 1e-12);
         if (t > 23.0 && t < 26.0) CHECK(o.state == KX_MOTION_RESTING && o.resting);
     }
@@ -226,8 +226,8 @@ static void test_script(void)
     for (double t = 0.0; t <= T; t += 0.001) {
         kx_motion_eval(m, t, &o);
         if (o.theta < o.lo - 1e-12 || o.theta > o.hi + 1e-12) bad++;
-        if (o.lo < -1e-15 || o.lo > 5 * DEG + 1e-15 || o.hi < 50 * DEG - 1e-15 ||
-            o.hi > 60 * DEG + 1e-15) bad++;
+        if (o.lo < -1e-15 || o.lo > 5 * KX_DEG + 1e-15 || o.hi < 50 * KX_DEG - 1e-15 ||
+            o.hi > 60 * KX_DEG + 1e-15) bad++;
         if (o.a < amin) amin = o.a;
         if (o.a > amax) amax = o.a;
         if (o.nu < numin) numin = o.nu;
@@ -362,7 +362,7 @@ static void test_stop_in_range(void)
         double old_end = o.theta + o.theta_d * tau / 2 + o.theta_dd * tau * tau / 12;
         if (old_end < worst_old) { worst_old = old_end; best = t; }
     }
-    CHECK(worst_old < -1e-3 * DEG);   /* the case where the old stop left [0, 90] */
+    CHECK(worst_old < -1e-3 * KX_DEG);   /* the case where the old stop left [0, 90] */
     CHECK(kx_motion_stop(m, best, tau, err, sizeof err) == 0);
     double lo = 1e9, hi = -1e9;
     for (double t = best; t <= best + tau + 0.01; t += 1e-4) {
@@ -372,8 +372,8 @@ static void test_stop_in_range(void)
         if (o.theta > hi) hi = o.theta;
     }
     printf("stop at %.3f s: old end %.3f deg, new path %.4f..%.4f deg\n", best,
-           worst_old / DEG, lo / DEG, hi / DEG);
-    CHECK(lo >= -1e-12 && hi <= 90 * DEG + 1e-12);
+           worst_old / KX_DEG, lo / KX_DEG, hi / KX_DEG);
+    CHECK(lo >= -1e-12 && hi <= 90 * KX_DEG + 1e-12);
     kx_motion_free(m);
 }
 
@@ -425,7 +425,7 @@ static void test_stop(void)
         if (d2 > e2) e2 = d2;
     }
     printf("stop: from %.2f deg/s, %.1f deg/s^2; jerk max %.1f rad/s^3 (bound %.1f); FD %.1e %.1e\n",
-           s0.theta_d / DEG, s0.theta_dd / DEG, jmax, jerk, e1, e2);
+           s0.theta_d / KX_DEG, s0.theta_dd / KX_DEG, jmax, jerk, e1, e2);
     CHECK(jmax <= jerk * 1.01);
     CHECK(jmax >= jerk * 0.95);
     CHECK(e1 < 1e-6 && e2 < 1e-4);
@@ -455,22 +455,22 @@ static void test_live(void)
     kx_motion_sample r_before;
     kx_motion_eval(m, 4.0, &r_before);
     CHECK(kx_motion_revision(m) == rev0);              /* evaluating changes nothing */
-    CHECK(kx_motion_change(m, 5.0, 2.0, 0, 60 * DEG, 2.0, err, sizeof err) == 0);
+    CHECK(kx_motion_change(m, 5.0, 2.0, 0, 60 * KX_DEG, 2.0, err, sizeof err) == 0);
     CHECK(kx_motion_revision(m) != rev0);
     CHECK(kx_motion_end_time(m) == INFINITY);
     /* mid-transition, twice nested */
-    CHECK(kx_motion_change(m, 6.0, 1.6, 10 * DEG, 55 * DEG, 1.5, err, sizeof err) == 0);
-    CHECK(kx_motion_change(m, 6.5, 2.4, 0, 50 * DEG, 1.0, err, sizeof err) == 0);
+    CHECK(kx_motion_change(m, 6.0, 1.6, 10 * KX_DEG, 55 * KX_DEG, 1.5, err, sizeof err) == 0);
+    CHECK(kx_motion_change(m, 6.5, 2.4, 0, 50 * KX_DEG, 1.0, err, sizeof err) == 0);
     /* refusals leave the motion as it was */
     kx_motion_sample before, after;
     kx_motion_eval(m, 7.3, &before);
     CHECK(kx_motion_change(m, 6.0, 2.0, 0, 1, 1, err, sizeof err) == -1);      /* past */
     CHECK(kx_motion_change(m, 7.0, 2.0, 1.0, 0.5, 1, err, sizeof err) == -1);  /* lo >= hi */
-    CHECK(kx_motion_change(m, 7.0, 2.0, -10 * DEG, 50 * DEG, 1, err, sizeof err) == -1);
-    CHECK(kx_motion_change(m, 7.0, 2.0, 0, 95 * DEG, 1, err, sizeof err) == -1);
-    CHECK(kx_motion_change(m, 7.0, 0.0, 0, 50 * DEG, 1, err, sizeof err) == -1);
-    CHECK(kx_motion_change(m, 7.0, 2.0, 0, 50 * DEG, 0.0, err, sizeof err) == -1);
-    CHECK(kx_motion_change(m, 7.0, 0.3, 0, 60 * DEG, 1, err, sizeof err) == -1); /* too fast */
+    CHECK(kx_motion_change(m, 7.0, 2.0, -10 * KX_DEG, 50 * KX_DEG, 1, err, sizeof err) == -1);
+    CHECK(kx_motion_change(m, 7.0, 2.0, 0, 95 * KX_DEG, 1, err, sizeof err) == -1);
+    CHECK(kx_motion_change(m, 7.0, 0.0, 0, 50 * KX_DEG, 1, err, sizeof err) == -1);
+    CHECK(kx_motion_change(m, 7.0, 2.0, 0, 50 * KX_DEG, 0.0, err, sizeof err) == -1);
+    CHECK(kx_motion_change(m, 7.0, 0.3, 0, 60 * KX_DEG, 1, err, sizeof err) == -1); /* too fast */
     CHECK(strstr(err, "velocity") != NULL);
     CHECK(kx_motion_resume(m, 7.0, 1, err, sizeof err) == -1);                /* not paused */
     kx_motion_eval(m, 7.3, &after);
@@ -485,27 +485,27 @@ static void test_live(void)
     kx_motion_sample o;
     kx_motion_eval(m, 17.0, &o);
     CHECK(o.state == KX_MOTION_RESTING && o.a == 0.0 && o.nu == 0.0);
-    CHECK_NEAR(o.theta, g0_pose(0, 50 * DEG), 1e-12);
+    CHECK_NEAR(o.theta, g0_pose(0, 50 * KX_DEG), 1e-12);
     /* while paused: the range moves the rest pose, the cycle waits for resume */
-    CHECK(kx_motion_change(m, 17.5, 1.9, 5 * DEG, 55 * DEG, 1.0, err, sizeof err) == 0);
+    CHECK(kx_motion_change(m, 17.5, 1.9, 5 * KX_DEG, 55 * KX_DEG, 1.0, err, sizeof err) == 0);
     kx_motion_eval(m, 19.0, &o);
     CHECK(o.state == KX_MOTION_RESTING && o.nu == 0.0);
-    CHECK_NEAR(o.theta, g0_pose(5 * DEG, 55 * DEG), 1e-12);
+    CHECK_NEAR(o.theta, g0_pose(5 * KX_DEG, 55 * KX_DEG), 1e-12);
     rev1 = kx_motion_revision(m);
     CHECK(kx_motion_resume(m, 19.0, 1.5, err, sizeof err) == 0);
     CHECK(kx_motion_revision(m) != rev1);
     kx_motion_eval(m, 21.0, &o);
     CHECK(o.state == KX_MOTION_WALKING && fabs(o.cycle_s - 1.9) < 1e-14 && o.phase == 0);
-    CHECK(kx_motion_change(m, 25.0, 2.2, 0, 58 * DEG, 2.0, err, sizeof err) == 0);
+    CHECK(kx_motion_change(m, 25.0, 2.2, 0, 58 * KX_DEG, 2.0, err, sizeof err) == 0);
     rev1 = kx_motion_revision(m);
     CHECK(kx_motion_finish(m, 30.0, 2.0, err, sizeof err) == 0);
     CHECK(kx_motion_revision(m) != rev1);
     CHECK(kx_motion_end_time(m) == 32.0);
     kx_motion_eval(m, 32.0, &o);
     CHECK(fabs(o.theta_d) < 1e-12 && fabs(o.theta_dd) < 1e-12);
-    CHECK_NEAR(o.theta, g0_pose(0, 58 * DEG), 1e-12);
+    CHECK_NEAR(o.theta, g0_pose(0, 58 * KX_DEG), 1e-12);
     kx_motion_eval(m, 120.0, &o);                      /* the script's phase b never came */
-    CHECK(o.state == KX_MOTION_RESTING && o.phase == 0 && o.hi == 58 * DEG);
+    CHECK(o.state == KX_MOTION_RESTING && o.phase == 0 && o.hi == 58 * KX_DEG);
 
     int ne;
     const kx_motion_event *ev = kx_motion_events(m, &ne);
@@ -540,7 +540,7 @@ static void test_live(void)
         kx_motion_eval(m, t, &o);
         if (o.theta < o.lo - 1e-12 || o.theta > o.hi + 1e-12) bad++;
         if (o.a < 0.0 || o.a > 1.0 + 1e-15 || o.nu < 0.0) bad++;
-        if (o.lo < -1e-15 || o.hi > 60 * DEG + 1e-15 || o.hi - o.lo < 40 * DEG) bad++;
+        if (o.lo < -1e-15 || o.hi > 60 * KX_DEG + 1e-15 || o.hi - o.lo < 40 * KX_DEG) bad++;
     }
     CHECK(bad == 0);
     kx_motion_free(m);
@@ -550,7 +550,7 @@ static void test_live(void)
     if (!m) return;
     int ok = 0;
     for (int i = 0; i < 40; i++)
-        if (kx_motion_change(m, 3.0 + 0.01 * i, 2.0 + 0.01 * i, 0, (40 + 0.1 * i) * DEG, 5.0,
+        if (kx_motion_change(m, 3.0 + 0.01 * i, 2.0 + 0.01 * i, 0, (40 + 0.1 * i) * KX_DEG, 5.0,
                              err, sizeof err) == 0) ok++;
     CHECK(ok == KX_MOTION_MAX_NEST + 1);
     CHECK(strstr(err, "overlapping") != NULL);

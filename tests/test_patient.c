@@ -12,27 +12,25 @@
 
 #include <string.h>
 
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
 
 static void riener_values(void)
 {
     /* Issue 12 / Riener & Edrich 1999, hip 0, ankle 0 (two decimals). */
     CHECK_NEAR(kx_patient_riener(0, 0, 0), 10.42, 0.005);
-    CHECK_NEAR(kx_patient_riener(13.9 * DEG, 0, 0), 0.00, 0.02);
-    CHECK_NEAR(kx_patient_riener(30 * DEG, 0, 0), -2.70, 0.005);
-    CHECK_NEAR(kx_patient_riener(60 * DEG, 0, 0), -4.45, 0.005);
-    CHECK_NEAR(kx_patient_riener(90 * DEG, 0, 0), -6.19, 0.005);
+    CHECK_NEAR(kx_patient_riener(13.9 * KX_DEG, 0, 0), 0.00, 0.02);
+    CHECK_NEAR(kx_patient_riener(30 * KX_DEG, 0, 0), -2.70, 0.005);
+    CHECK_NEAR(kx_patient_riener(60 * KX_DEG, 0, 0), -4.45, 0.005);
+    CHECK_NEAR(kx_patient_riener(90 * KX_DEG, 0, 0), -6.19, 0.005);
     /* hip flexed: 16.0 at 0 (hip 30), 47 at 0 and 16.7 at 20 (hip 90) */
-    CHECK_NEAR(kx_patient_riener(0, 30 * DEG, 0), 16.0, 0.05);
-    CHECK_NEAR(kx_patient_riener(0, 90 * DEG, 0), 47.0, 0.5);
-    CHECK_NEAR(kx_patient_riener(20 * DEG, 90 * DEG, 0), 16.7, 0.05);
+    CHECK_NEAR(kx_patient_riener(0, 30 * KX_DEG, 0), 16.0, 0.05);
+    CHECK_NEAR(kx_patient_riener(0, 90 * KX_DEG, 0), 47.0, 0.5);
+    CHECK_NEAR(kx_patient_riener(20 * KX_DEG, 90 * KX_DEG, 0), 16.7, 0.05);
     /* local stiffness about 91 N m/rad at 0 deg (the 0.150 term; 1.50 would give ~1000) */
     double h = 1e-4;
     double k0 = -(kx_patient_riener(h, 0, 0) - kx_patient_riener(-h, 0, 0)) / (2 * h);
     CHECK_NEAR(k0, 91.0, 1.0);
     /* plantarflexion lowers the first term */
-    CHECK(kx_patient_riener(0, 0, 20 * DEG) < kx_patient_riener(0, 0, 0));
+    CHECK(kx_patient_riener(0, 0, 20 * KX_DEG) < kx_patient_riener(0, 0, 0));
 }
 
 static void torques(void)
@@ -41,37 +39,37 @@ static void torques(void)
     memset(&p, 0, sizeof p);
     p.passive_model = KX_PASSIVE_RIENER1999;
     p.damping = 0.1;
-    p.threshold = 30 * DEG;
+    p.threshold = 30 * KX_DEG;
     p.v0[KX_PAT_SCALE] = 2.0;
-    CHECK_NEAR(kx_patient_passive(&p, 2.0, 30 * DEG, 1.0), 2 * -2.70 - 0.1, 0.02);
+    CHECK_NEAR(kx_patient_passive(&p, 2.0, 30 * KX_DEG, 1.0), 2 * -2.70 - 0.1, 0.02);
     /* spastic: resists the stretch beyond the threshold, both ways */
-    double v = 90 * DEG;
-    CHECK_NEAR(kx_patient_spastic(&p, 10.0, v), -10.0 * (60 * DEG), 1e-12);
-    CHECK_NEAR(kx_patient_spastic(&p, 10.0, -v), 10.0 * (60 * DEG), 1e-12);
-    CHECK(kx_patient_spastic(&p, 10.0, 20 * DEG) == 0.0);
+    double v = 90 * KX_DEG;
+    CHECK_NEAR(kx_patient_spastic(&p, 10.0, v), -10.0 * (60 * KX_DEG), 1e-12);
+    CHECK_NEAR(kx_patient_spastic(&p, 10.0, -v), 10.0 * (60 * KX_DEG), 1e-12);
+    CHECK(kx_patient_spastic(&p, 10.0, 20 * KX_DEG) == 0.0);
     /* tau_leg at rest: m g l sin(theta) (hip 0), flexing positive */
     p.limb_mass = 4.0;
     p.limb_com[0] = 0.25;
     p.limb_izz = 0.05;
     p.gravity = 9.81;
-    CHECK_NEAR(kx_patient_leg(&p, 40 * DEG, 0, 0), 4.0 * 9.81 * 0.25 * sin(40 * DEG), 1e-12);
+    CHECK_NEAR(kx_patient_leg(&p, 40 * KX_DEG, 0, 0), 4.0 * 9.81 * 0.25 * sin(40 * KX_DEG), 1e-12);
     CHECK_NEAR(kx_patient_leg(&p, 0, 0, 2.0), (0.05 + 4.0 * 0.0625) * 2.0, 1e-12);
     /* seated (hip 90): the shank hangs at knee 90 deg */
-    p.hip = 90 * DEG;
-    CHECK_NEAR(kx_patient_leg(&p, 90 * DEG, 0, 0), 0.0, 1e-12);
-    CHECK(kx_patient_leg(&p, 30 * DEG, 0, 0) < 0);   /* extended: gravity flexes it */
+    p.hip = 90 * KX_DEG;
+    CHECK_NEAR(kx_patient_leg(&p, 90 * KX_DEG, 0, 0), 0.0, 1e-12);
+    CHECK(kx_patient_leg(&p, 30 * KX_DEG, 0, 0) < 0);   /* extended: gravity flexes it */
     p.hip = 0;
     /* beta = 1: the patient supplies tau_leg in all (passive + spastic + vol) */
     kx_patient_torque m, c;
     p.v0[KX_PAT_EFFORT] = 1.0;
     p.v0[KX_PAT_GAIN] = 10.0;
-    kx_patient_eval(&p, 1.0, 40 * DEG, 1.0, 3.0, 2.0, 40 * DEG, 1.0, 2.0, &m, &c);
-    CHECK_NEAR(c.total, kx_patient_leg(&p, 40 * DEG, 1.0, 3.0), 1e-9);
+    kx_patient_eval(&p, 1.0, 40 * KX_DEG, 1.0, 3.0, 2.0, 40 * KX_DEG, 1.0, 2.0, &m, &c);
+    CHECK_NEAR(c.total, kx_patient_leg(&p, 40 * KX_DEG, 1.0, 3.0), 1e-9);
     CHECK_NEAR(m.total, c.total, 1e-12);
     /* resistance: -R tanh(v / 10 deg/s) */
     memset(&p, 0, sizeof p);
     p.v0[KX_PAT_RESIST] = 5.0;
-    kx_patient_eval(&p, 0, 0, 10 * DEG, 0, 0, 0, 0, 0, NULL, &c);
+    kx_patient_eval(&p, 0, 0, 10 * KX_DEG, 0, 0, 0, 0, 0, NULL, &c);
     CHECK_NEAR(c.resistance, -5.0 * tanh(1.0), 1e-12);
     CHECK(kx_patient_active(&p));
     p.v0[KX_PAT_RESIST] = 0.0;
@@ -135,12 +133,12 @@ static void virtual_work(const kx_model *m)
         kx_pose p, pp, pm;
         kx_ref_out o0, o1;
         kx_ref_load ld = { 5.0, 0, 0, 0 };
-        CHECK(kx_ref_at_knee(m, th * DEG, 0, 0, NULL, &p, &o0, err, sizeof err) == 0);
-        CHECK(kx_ref_at_knee_load(m, th * DEG, 0, 0, NULL, &ld, &p, &o1, err, sizeof err) == 0);
+        CHECK(kx_ref_at_knee(m, th * KX_DEG, 0, 0, NULL, &p, &o0, err, sizeof err) == 0);
+        CHECK(kx_ref_at_knee_load(m, th * KX_DEG, 0, 0, NULL, &ld, &p, &o1, err, sizeof err) == 0);
         /* dS1/dtheta by the positions alone */
         double h = 1e-6;
-        CHECK(kx_kin_solve_knee(m, th * DEG + h, p.q, &pp, err, sizeof err) == 0);
-        CHECK(kx_kin_solve_knee(m, th * DEG - h, p.q, &pm, err, sizeof err) == 0);
+        CHECK(kx_kin_solve_knee(m, th * KX_DEG + h, p.q, &pp, err, sizeof err) == 0);
+        CHECK(kx_kin_solve_knee(m, th * KX_DEG - h, p.q, &pm, err, sizeof err) == 0);
         double dsdth = (pp.q[KX_Q_S1] - pm.q[KX_Q_S1]) / (2 * h);
         double expect = -5.0 / dsdth;
         double e = fabs((o1.actuator_force - o0.actuator_force) - expect) / fabs(expect);
@@ -156,12 +154,12 @@ static void virtual_work(const kx_model *m)
         CHECK_NEAR(sum[0], 0.0, 1e-6);
         CHECK_NEAR(sum[1], mt * m->gravity, 1e-6);
         /* a fixed hip at 90 deg: F dS1 = dV with the rotated gravity */
-        kx_ref_load seat = { 0, 90 * DEG, 0, 0 };
+        kx_ref_load seat = { 0, 90 * KX_DEG, 0, 0 };
         kx_pose q1, q2;
-        CHECK(kx_ref_at_knee_load(m, th * DEG, 0, 0, NULL, &seat, &p, &o1, err, sizeof err) == 0);
+        CHECK(kx_ref_at_knee_load(m, th * KX_DEG, 0, 0, NULL, &seat, &p, &o1, err, sizeof err) == 0);
         CHECK(kx_kin_solve_stroke(m, p.q[KX_Q_S1] + h, p.q, &q1, err, sizeof err) == 0);
         CHECK(kx_kin_solve_stroke(m, p.q[KX_Q_S1] - h, p.q, &q2, err, sizeof err) == 0);
-        double dV = (potential(m, &q1, 90 * DEG) - potential(m, &q2, 90 * DEG)) / (2 * h);
+        double dV = (potential(m, &q1, 90 * KX_DEG) - potential(m, &q2, 90 * KX_DEG)) / (2 * h);
         CHECK_NEAR(o1.actuator_force, dV, 1e-5 * (1 + fabs(dV)));
     }
     printf("virtual work: an added 5 N m at the knee changes F by -tau/(dS1/dtheta) "
@@ -206,13 +204,13 @@ static void power_balance(const kx_model *m, const kx_gait_curve *g)
 ** terms) every element's Newton-Euler equations must hold with them. */
 static void frame_state(double t, double *th, double *thd, double *thdd, double psi[3])
 {
-    double w = 2 * PI / 1.3, v = 2 * PI / 1.1;
-    *th = (30 + 20 * sin(w * t)) * DEG;
-    *thd = 20 * DEG * w * cos(w * t);
-    *thdd = -20 * DEG * w * w * sin(w * t);
-    psi[0] = (15 + 20 * sin(v * t + 0.4)) * DEG;
-    psi[1] = 20 * DEG * v * cos(v * t + 0.4);
-    psi[2] = -20 * DEG * v * v * sin(v * t + 0.4);
+    double w = 2 * KX_PI / 1.3, v = 2 * KX_PI / 1.1;
+    *th = (30 + 20 * sin(w * t)) * KX_DEG;
+    *thd = 20 * KX_DEG * w * cos(w * t);
+    *thdd = -20 * KX_DEG * w * w * sin(w * t);
+    psi[0] = (15 + 20 * sin(v * t + 0.4)) * KX_DEG;
+    psi[1] = 20 * KX_DEG * v * cos(v * t + 0.4);
+    psi[2] = -20 * KX_DEG * v * v * sin(v * t + 0.4);
 }
 
 /* Inertial CoM position and absolute angle of element i at time t. */
@@ -404,10 +402,10 @@ static void script_keys(void)
         const kx_patient_spec *p = &s.ptq.spec;
         CHECK(p->passive_model == KX_PASSIVE_RIENER1999);
         CHECK_NEAR(p->damping, 0.2, 1e-15);
-        CHECK_NEAR(p->ankle, 10 * DEG, 1e-15);
-        CHECK_NEAR(p->threshold, 40 * DEG, 1e-15);
+        CHECK_NEAR(p->ankle, 10 * KX_DEG, 1e-15);
+        CHECK_NEAR(p->threshold, 40 * KX_DEG, 1e-15);
         CHECK_NEAR(p->delay, 0.03, 1e-15);
-        CHECK_NEAR(p->hip, 90 * DEG, 1e-15);
+        CHECK_NEAR(p->hip, 90 * KX_DEG, 1e-15);
         CHECK(p->v0[KX_PAT_SCALE] == 1.5 && p->v0[KX_PAT_GAIN] == 8 &&
               p->v0[KX_PAT_EFFORT] == 0.2 && p->v0[KX_PAT_RESIST] == 2);
         CHECK(p->nstep == 2);

@@ -1,13 +1,13 @@
 /* Reference inverse dynamics: power balance, static hold against virtual
 ** work, constraint rank, global balance and sign conventions. */
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_gait_csv.h"
 #include "kx_ref.h"
 #include "kx_assets.h"
 
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 /* Potential energy of the mechanism at a pose (J). */
 static double potential(const kx_model *m, const kx_pose *p)
@@ -96,7 +96,7 @@ static void check_static(const kx_model *m)
     for (double t = -5; t <= 90; t += 19) {
         kx_pose p, pp, pm;
         kx_ref_out o;
-        CHECK(kx_ref_at_knee(m, t * DEG, 0, 0, NULL, &p, &o, err, sizeof err) == 0);
+        CHECK(kx_ref_at_knee(m, t * KX_DEG, 0, 0, NULL, &p, &o, err, sizeof err) == 0);
         double s = p.q[KX_Q_S1], h = 1e-6;
         CHECK(kx_kin_solve_stroke(m, s + h, p.q, &pp, err, sizeof err) == 0);
         CHECK(kx_kin_solve_stroke(m, s - h, p.q, &pm, err, sizeof err) == 0);
@@ -129,8 +129,8 @@ int main(void)
     ** (at knee 0 it hangs through H and has none): it adds to the load. */
     kx_pose p;
     kx_ref_out a, b;
-    CHECK(kx_ref_at_knee(&m, 45 * DEG, 0, 0, NULL, &p, &a, err, sizeof err) == 0);
-    CHECK(kx_ref_at_knee(&ml, 45 * DEG, 0, 0, NULL, &p, &b, err, sizeof err) == 0);
+    CHECK(kx_ref_at_knee(&m, 45 * KX_DEG, 0, 0, NULL, &p, &a, err, sizeof err) == 0);
+    CHECK(kx_ref_at_knee(&ml, 45 * KX_DEG, 0, 0, NULL, &p, &b, err, sizeof err) == 0);
     CHECK(fabs(b.actuator_force) > fabs(a.actuator_force) + 10.0);
     printf("static hold at knee 45 deg: %.3f N (exoskeleton), %.3f N (with limb)\n",
            a.actuator_force, b.actuator_force);

@@ -33,7 +33,6 @@
 #include <string.h>
 #include <unistd.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 #define W 640
 #define H 360
 #define GOLDEN "tests/golden/render/side_knee30.png"
@@ -81,7 +80,7 @@ static int classify(const unsigned char *px)
         double cosang = (p[0] * c[0] + p[1] * c[1] + p[2] * c[2]) / (pl * cl);
         if (cosang > bc) { bc = cosang; best = b; }
     }
-    return bc >= cos(8 * DEG) ? best : -1;
+    return bc >= cos(8 * KX_DEG) ? best : -1;
 }
 
 static int body_at(const kx_render *r, const double pt[2], double z, double px[2])
@@ -173,8 +172,8 @@ int main(void)
     CHECK(kx_render_create(641, 360, &m, &bad, err, sizeof err) == -1);
 
     kx_pose p30, p60;
-    CHECK(kx_kin_solve_knee(&m, 30 * DEG, NULL, &p30, err, sizeof err) == 0);
-    CHECK(kx_kin_solve_knee(&m, 60 * DEG, p30.q, &p60, err, sizeof err) == 0);
+    CHECK(kx_kin_solve_knee(&m, 30 * KX_DEG, NULL, &p30, err, sizeof err) == 0);
+    CHECK(kx_kin_solve_knee(&m, 60 * KX_DEG, p30.q, &p60, err, sizeof err) == 0);
     kx_hud_info hud = { "golden session", "swing", 1, 3, 1.25, 20.0, 31.0, 30.0,
                         -415.0, 1200.0, KX_HUD_OK, NULL };
     size_t nb = (size_t)W * H * 4;
@@ -286,7 +285,7 @@ int main(void)
     CHECK(kx_video_open(path, W, H, 30, NULL, &v, err, sizeof err) == KX_OK);
     for (int k = 0; k < 45; k++) {
         kx_pose pk;
-        kx_kin_solve_knee(&m, k * DEG, NULL, &pk, err, sizeof err);
+        kx_kin_solve_knee(&m, k * KX_DEG, NULL, &pk, err, sizeof err);
         kx_render_draw(r, &pk, KX_CAM_SIDE, &hud, err, sizeof err);
         CHECK(kx_video_push(v, kx_render_pixels(r), err, sizeof err) == KX_OK);
     }

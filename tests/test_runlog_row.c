@@ -5,13 +5,13 @@
 ** INT_MIN and INT_MAX), with and without the drive's columns.
 */
 #include "kx_runlog.h"
+#include "kx_base.h"
 #include "kx_test.h"
 
 #include <limits.h>
 #include <stdint.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 static char *put(char *p, const char *fmt, int d, double x)
 {
@@ -24,8 +24,8 @@ static void by_printf(const kx_run_sample *s, char *p)
     p = put(p, "%.*f", 4, s->t);
     p += sprintf(p, ",%d", s->phase);
     const double v[18] = {
-        s->knee_cmd / DEG, s->knee_cmd_vel / DEG, s->knee_cmd_acc / DEG,
-        s->knee / DEG, s->knee_vel / DEG, s->s1_cmd * 1e3, s->s1 * 1e3, s->force,
+        s->knee_cmd / KX_DEG, s->knee_cmd_vel / KX_DEG, s->knee_cmd_acc / KX_DEG,
+        s->knee / KX_DEG, s->knee_vel / KX_DEG, s->s1_cmd * 1e3, s->s1 * 1e3, s->force,
         s->power, s->b[0], s->b[1], s->i[0] * 1e3, s->i[1] * 1e3,
         s->ref_force, s->ref_b[0], s->ref_b[1], s->ref_i[0] * 1e3, s->ref_i[1] * 1e3
     };
@@ -35,7 +35,7 @@ static void by_printf(const kx_run_sample *s, char *p)
         if (i == 12) p += sprintf(p, ",%.3e", s->loop_err * 1e3);
     }
     p += sprintf(p, ",%d", s->state);
-    const double w[9] = { s->hip / DEG, s->hip_vel / DEG, s->hip_acc / DEG,
+    const double w[9] = { s->hip / KX_DEG, s->hip_vel / KX_DEG, s->hip_acc / KX_DEG,
                           s->patient_torque, s->passive_torque, s->spastic_torque,
                           s->voluntary_torque, s->resistance_torque, s->ref_patient_torque };
     static const int dw[9] = { 6, 5, 4, 5, 5, 5, 5, 5, 5 };

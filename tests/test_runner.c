@@ -2,6 +2,7 @@
 ** without the limb load, a safety stop with the knee yielding, the log's
 ** samples, motion continuity as simulated. */
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_runner.h"
 #include "kx_session.h"
 #include "kx_script.h"
@@ -10,7 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG KX_DEG
 
 typedef struct cap {
     long n;
@@ -120,9 +120,9 @@ static void paper_case(int limb)
             CHECK(u->val_err_pct[j] <= 0.1);
         }
         printf("; loop %.2e mm; tracking %.2e deg; fallbacks %d\n",
-               u->max_loop_err * 1e3, u->max_track_err / DEG, kx_runner_fallbacks(r));
+               u->max_loop_err * 1e3, u->max_track_err / KX_DEG, kx_runner_fallbacks(r));
         CHECK(u->max_loop_err <= 1e-6);           /* 0.001 mm */
-        CHECK(u->max_track_err <= 0.05 * DEG);
+        CHECK(u->max_track_err <= 0.05 * KX_DEG);
         CHECK(kx_runner_fallbacks(r) == 0);       /* the MLCP never fell back to PGS */
         CHECK(c.n == 561);                        /* 0 .. 2.8 s at 200 Hz */
         CHECK(c.monotone);
@@ -163,10 +163,10 @@ static void patient_case(const char *label, const char *patient_extra, const cha
             CHECK(u->val_err_pct[j] <= 0.1);
         }
         printf("; loop %.2e mm; tracking %.2e deg; peak patient torque %.2f N m; "
-               "peak force %.1f N\n", u->max_loop_err * 1e3, u->max_track_err / DEG,
+               "peak force %.1f N\n", u->max_loop_err * 1e3, u->max_track_err / KX_DEG,
                u->peak_patient_torque, u->peak_force);
         CHECK(u->max_loop_err <= 1e-6);
-        CHECK(u->max_track_err <= 0.05 * DEG);
+        CHECK(u->max_track_err <= 0.05 * KX_DEG);
         if (patient_extra[0]) CHECK(u->peak_patient_torque > 0.5);  /* really there */
         CHECK(u->val_n == 561);
     }
@@ -198,13 +198,13 @@ static void safety_stop(void)
         ** the limb's weight) while the command holds. */
         CHECK(c.stopped_seen);
         CHECK(fabs(c.max_state_force - 1200.0) < 1e-6);
-        CHECK(c.knee_min_after < c.knee_at_stop - 1.0 * DEG);
+        CHECK(c.knee_min_after < c.knee_at_stop - 1.0 * KX_DEG);
         /* The knee's yield at the force limit is one knee_excursion event,
         ** logged once (not per sample), its size the largest error seen at
         ** the limit in the samples. */
         CHECK(c.excursions == 1);
-        CHECK(c.max_sat_err > KX_RUN_EXCURSION_DEG * DEG);
-        CHECK_NEAR(c.exc_deg, c.max_sat_err / DEG, 0.2);
+        CHECK(c.max_sat_err > KX_RUN_EXCURSION_DEG * KX_DEG);
+        CHECK_NEAR(c.exc_deg, c.max_sat_err / KX_DEG, 0.2);
         CHECK(c.exc_t > ts && c.exc_t <= kx_runner_total(r)->t1 + 1e-9);
         printf("safety stop at %.4f s: knee excursion %.2f deg, logged at %.4f s\n", ts,
                c.exc_deg, c.exc_t);

@@ -17,8 +17,6 @@
 #include "kx_ref.h"
 #include "kx_assets.h"
 
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
 #define SCRIPTS "tests/scripts"
 #define EXAMPLES "sessions/examples"
 
@@ -115,9 +113,9 @@ static void test_full(kx_script *full)
     CHECK(s->limits.force_max == 2000.0);
     CHECK_NEAR(s->limits.stroke_min, 0.020, 1e-15);
     CHECK_NEAR(s->limits.stroke_max, 0.090, 1e-15);
-    CHECK_NEAR(s->limits.knee_min, -2 * DEG, 1e-15);
-    CHECK_NEAR(s->limits.knee_max, 80 * DEG, 1e-15);
-    CHECK_NEAR(s->limits.knee_vel_max, 300 * DEG, 1e-14);
+    CHECK_NEAR(s->limits.knee_min, -2 * KX_DEG, 1e-15);
+    CHECK_NEAR(s->limits.knee_max, 80 * KX_DEG, 1e-15);
+    CHECK_NEAR(s->limits.knee_vel_max, 300 * KX_DEG, 1e-14);
     CHECK(strcmp(s->gait, "schwartz2008_free") == 0 && s->gait_is_file == 0);
     CHECK(s->steady == 0);
     CHECK(s->output.video == 1 && s->output.fps == 25);
@@ -134,7 +132,7 @@ static void test_full(kx_script *full)
     CHECK_NEAR(p[0].duration, 30.0, 1e-12);
     CHECK(p[0].normative == 0);
     CHECK(p[0].knee_lo == 0.0);
-    CHECK_NEAR(p[0].knee_hi, 40 * DEG, 1e-15);
+    CHECK_NEAR(p[0].knee_hi, 40 * KX_DEG, 1e-15);
     CHECK(p[0].ramp_s == 4.0 && p[0].rest_s == 5.0);
     CHECK(strcmp(p[0].where, SCRIPTS "/good_full.yaml:21:5") == 0);
     CHECK(strcmp(p[0].where_knee, SCRIPTS "/good_full.yaml:24:15") == 0);
@@ -555,8 +553,8 @@ static void test_gait_csv(void)
     CHECK(rc == 0);
     if (rc)
         fprintf(stderr, "%s\n", err);
-    CHECK_NEAR(curve2.fmin, 5 * DEG, 0.05 * DEG);
-    CHECK_NEAR(curve2.fmax, 55 * DEG, 0.05 * DEG);
+    CHECK_NEAR(curve2.fmin, 5 * KX_DEG, 0.05 * KX_DEG);
+    CHECK_NEAR(curve2.fmax, 55 * KX_DEG, 0.05 * KX_DEG);
     kx_script_free(&s);
     /* From a buffer, relative to the current directory (the repo root). */
     CHECK(load_str("session: x\ngait: tests/scripts/knee_sine.csv\n"
@@ -649,7 +647,7 @@ static void test_examples(void)
                 vmax = fmax(vmax, kx_script_phase_peak_velocity(&s.phases[k], &curve2));
             }
             printf("%-20s %-14s %5d phases %8.1f s  peak knee velocity %.0f deg/s\n", files[i],
-                   s.name, s.nphases, s.total_s, vmax / DEG);
+                   s.name, s.nphases, s.total_s, vmax / KX_DEG);
             CHECK(vmax < s.limits.knee_vel_max);
             kx_model_free(&m);
         }
@@ -660,7 +658,7 @@ static void test_examples(void)
             int rests = 0;
             for (int k = 0; k < s.nphases && k < 4; k++) {
                 CHECK(s.phases[k].cycle_s == T[k]);
-                CHECK_NEAR(s.phases[k].knee_hi, hi[k] * DEG, 1e-12);
+                CHECK_NEAR(s.phases[k].knee_hi, hi[k] * KX_DEG, 1e-12);
                 rests += s.phases[k].rest_s > 0;
             }
             CHECK(rests >= 1);
@@ -730,12 +728,12 @@ static void test_check(void)
     CHECK(kx_script_check(&s, &m, &cgm, err, sizeof err) == 0);
     CHECK(s.phases[0].normative == 1 && s.phases[0].knee_lo == cgm.fmin &&
           s.phases[0].knee_hi == cgm.fmax);
-    CHECK(s.phases[1].normative == 0 && s.phases[1].knee_hi == 60 * DEG);
+    CHECK(s.phases[1].normative == 0 && s.phases[1].knee_hi == 60 * KX_DEG);
     /* Peak velocity: exact bound against a dense sampling. */
     double vb = kx_script_phase_peak_velocity(&s.phases[1], &cgm), vs = 0;
     for (int k = 0; k < 20000; k++) {
         double th, thd, thdd;
-        kx_gait_scaled_at_time(&cgm, 2.0 * k / 20000.0, 2.0, 0, 60 * DEG, &th, &thd, &thdd);
+        kx_gait_scaled_at_time(&cgm, 2.0 * k / 20000.0, 2.0, 0, 60 * KX_DEG, &th, &thd, &thdd);
         vs = fmax(vs, fabs(thd));
     }
     CHECK(vb >= vs - 1e-12 && vb <= vs * 1.001);
@@ -743,7 +741,7 @@ static void test_check(void)
     kx_phase ph2 = s.phases[1];
     ph2.cycle_s = 1.0;
     CHECK_NEAR(kx_script_phase_peak_velocity(&ph2, &cgm), 2 * vb, 1e-9);
-    ph2.knee_hi = 30 * DEG;
+    ph2.knee_hi = 30 * KX_DEG;
     CHECK_NEAR(kx_script_phase_peak_velocity(&ph2, &cgm), vb, 1e-9);
     kx_script_free(&s);
     /* Unresolved normative: the curve's own range. */
@@ -775,7 +773,7 @@ static void test_check(void)
     kx_pose pose;
     CHECK(kx_kin_solve_knee(&m, 0.0, NULL, &pose, err, sizeof err) == 0);
     double s1_0 = pose.q[KX_Q_S1];
-    CHECK(kx_kin_solve_knee(&m, 60 * DEG, NULL, &pose, err, sizeof err) == 0);
+    CHECK(kx_kin_solve_knee(&m, 60 * KX_DEG, NULL, &pose, err, sizeof err) == 0);
     double s1_60 = pose.q[KX_Q_S1];
     printf("S1 at knee 0: %.2f mm, at 60 deg: %.2f mm\n", s1_0 * 1e3, s1_60 * 1e3);
     CHECK(s1_60 < s1_0);
@@ -789,10 +787,10 @@ static void test_check(void)
     CHECK(strstr(err, "out of the mechanism's reach") != NULL);
     CHECK(strstr(err, "outside the script's stroke limits [55, 100] mm") != NULL);
     /* The angle named is the first one of the 0.5-degree sweep past the limit. */
-    double th_bad = atof(strstr(err, "knee ") + 5) * DEG;
+    double th_bad = atof(strstr(err, "knee ") + 5) * KX_DEG;
     CHECK(kx_kin_solve_knee(&m, th_bad, NULL, &pose, err, sizeof err) == 0);
     CHECK(pose.q[KX_Q_S1] < 0.055);
-    CHECK(kx_kin_solve_knee(&m, th_bad - 0.5 * DEG, NULL, &pose, err, sizeof err) == 0);
+    CHECK(kx_kin_solve_knee(&m, th_bad - 0.5 * KX_DEG, NULL, &pose, err, sizeof err) == 0);
     CHECK(pose.q[KX_Q_S1] >= 0.055);
     kx_script_free(&s);
 

@@ -4,6 +4,7 @@
 ** limit, loops over 100 cycles, MLCP fallbacks, refusals. */
 #define _POSIX_C_SOURCE 200809L
 #include "kx_test.h"
+#include "kx_base.h"
 #include "kx_sim.h"
 #include "kx_ref.h"
 #include "kx_assets.h"
@@ -12,18 +13,16 @@
 #include <string.h>
 #include <time.h>
 
-#define PI 3.14159265358979323846
-#define DEG (PI / 180.0)
 #define CYCLE_S 2.8
 
 /* Stand-in knee law, smooth and periodic with exact derivatives:
 ** theta(t) = 35 deg - 30 deg cos(2 pi t / T) (5..65 degrees). */
 static void knee_law(double t, double *th, double *thd, double *thdd)
 {
-    double w = 2.0 * PI / CYCLE_S;
-    *th = 35.0 * DEG - 30.0 * DEG * cos(w * t);
-    *thd = 30.0 * DEG * w * sin(w * t);
-    *thdd = 30.0 * DEG * w * w * cos(w * t);
+    double w = 2.0 * KX_PI / CYCLE_S;
+    *th = 35.0 * KX_DEG - 30.0 * KX_DEG * cos(w * t);
+    *thd = 30.0 * KX_DEG * w * sin(w * t);
+    *thdd = 30.0 * KX_DEG * w * w * cos(w * t);
 }
 
 /* Pose, rates and reference dynamics at t; guess may alias pose->q. */
@@ -144,7 +143,7 @@ static void print_cycle(const char *what, const kx_model *m, const cycle_result 
            : m->solver.solver == KX_SOLVER_LEMKE ? "Lemke" : "PGS");
     for (int k = 0; k < NV; k++) printf(" %s %.2e %%", v_name[k], r->err_pct[k]);
     printf("; loop %.2e mm, knee %.2e deg, fallbacks %d, %.0f steps/s with reference\n",
-           r->loop_max * 1e3, r->knee_max / DEG, r->fallbacks, r->steps_per_s);
+           r->loop_max * 1e3, r->knee_max / KX_DEG, r->fallbacks, r->steps_per_s);
 }
 
 /* The validation: <= 0.1 % of range on the five quantities (and far less
@@ -159,7 +158,7 @@ static void check_validation(const kx_model *m, const char *what)
     for (int j = 0; j < KX_NJOINT; j++)
         for (int c = 0; c < 2; c++) CHECK(r.joint_pct[j][c] <= 0.01);
     CHECK(r.loop_max <= 1e-6);
-    CHECK(r.knee_max <= 0.05 * DEG);
+    CHECK(r.knee_max <= 0.05 * KX_DEG);
     CHECK(r.fallbacks == 0);
     CHECK(r.saturated == 0);
 }
@@ -170,7 +169,7 @@ static void check_static_hold(const kx_model *m)
 {
     char err[256];
     kx_pose p, dp;
-    CHECK(kx_kin_solve_knee(m, 30.0 * DEG, NULL, &p, err, sizeof err) == 0);
+    CHECK(kx_kin_solve_knee(m, 30.0 * KX_DEG, NULL, &p, err, sizeof err) == 0);
     dp = p;
     CHECK(kx_kin_rates_stroke(m, &dp, 1.0, 0.0, err, sizeof err) == 0);
     double f_vw = 0.0, weight = 0.0;
@@ -183,7 +182,7 @@ static void check_static_hold(const kx_model *m)
         weight += m->gravity * m->body[i].mass;
     }
     kx_pose rest;
-    CHECK(kx_kin_solve_knee(m, 30.0 * DEG, p.q, &rest, err, sizeof err) == 0);
+    CHECK(kx_kin_solve_knee(m, 30.0 * KX_DEG, p.q, &rest, err, sizeof err) == 0);
     kx_sim *s;
     CHECK(kx_sim_create(m, 0.0, &rest, &rest, &s, err, sizeof err) == 0);
     if (!s) return;
@@ -196,7 +195,7 @@ static void check_static_hold(const kx_model *m)
     for (int n = 0; n < 1000; n++) {
         rc |= kx_sim_step(s, rest.q[KX_Q_S1], 0.0, &o, err, sizeof err);
         fdev = fmax(fdev, fabs(o.actuator_force - f_vw));
-        kdev = fmax(kdev, fabs(o.knee - 30.0 * DEG));
+        kdev = fmax(kdev, fabs(o.knee - 30.0 * KX_DEG));
         double sx = 0, sy = 0;
         static const int ground[] = {KX_J_O, KX_J_B, KX_J_E, KX_J_H};
         for (int j = 0; j < 4; j++) {
@@ -208,10 +207,10 @@ static void check_static_hold(const kx_model *m)
     CHECK(rc == 0);
     printf("static hold at 30 deg: virtual work %.6f N, sim %.6f N (max dev %.2e N), "
            "knee drift %.2e deg, ground-force balance %.2e N\n",
-           f_vw, o.actuator_force, fdev, kdev / DEG, gdev);
+           f_vw, o.actuator_force, fdev, kdev / KX_DEG, gdev);
     CHECK(fabs(f_vw) > 1e-3);                 /* the hold is not trivial */
     CHECK(fdev <= 1e-6 * fabs(f_vw) + 1e-9);
-    CHECK(kdev <= 1e-6 * DEG);
+    CHECK(kdev <= 1e-6 * KX_DEG);
     CHECK(gdev <= 1e-6 * weight);
     kx_sim_destroy(s);
 }
@@ -227,11 +226,11 @@ static void check_force_limit(const kx_model *m)
     CHECK(lim.ok);
     printf("force limit %.1f N (free run peaks at %.1f N): %d saturated samples, "
            "max |F| %.3f N, knee off by up to %.3f deg\n", limit,
-           free_run.force_abs_max, lim.saturated, lim.force_abs_max, lim.knee_max / DEG);
+           free_run.force_abs_max, lim.saturated, lim.force_abs_max, lim.knee_max / KX_DEG);
     CHECK(lim.saturated > 10);
     CHECK(lim.force_abs_max <= limit * (1.0 + 1e-9));
     CHECK(lim.sat_force_dev <= 1e-6 * limit);
-    CHECK(lim.knee_max > 0.5 * DEG);
+    CHECK(lim.knee_max > 0.5 * KX_DEG);
 }
 
 /* 100 cycles with a tabulated stroke: the loops stay closed, no drift. */
@@ -273,10 +272,10 @@ static void check_long_run(const kx_model *m)
         knee_end = fabs(o.knee - th);
         printf("100 cycles: loop max %.2e mm, knee error at the end %.2e deg, "
                "%.0f steps/s with readout (%.0fx real time), fallbacks %d\n",
-               loop * 1e3, knee_end / DEG, 100.0 * n_cycle / el,
+               loop * 1e3, knee_end / KX_DEG, 100.0 * n_cycle / el,
                100.0 * CYCLE_S / el, kx_sim_fallbacks(s));
         CHECK(loop <= 1e-6);
-        CHECK(knee_end <= 0.05 * DEG);
+        CHECK(knee_end <= 0.05 * KX_DEG);
         CHECK(kx_sim_fallbacks(s) == 0);
         CHECK(fabs(kx_sim_time(s) - 100.0 * n_cycle * dt) < 1e-9);
         CHECK(kx_sim_steps(s) == 100L * n_cycle);
@@ -325,7 +324,7 @@ static void check_settings(const kx_model *m0)
     print_cycle("Lemke", &m, &r);
     CHECK(r.ok && r.err_pct[V_FORCE] <= 0.1 && r.fallbacks == 0);
 
-    CHECK(kx_kin_solve_knee(m0, 30.0 * DEG, NULL, &p, err, sizeof err) == 0);
+    CHECK(kx_kin_solve_knee(m0, 30.0 * KX_DEG, NULL, &p, err, sizeof err) == 0);
     m = *m0;
     m.solver.dt = 0.0;
     CHECK(kx_sim_create(&m, 0.0, &p, &p, &s, err, sizeof err) == -1 && s == NULL);
