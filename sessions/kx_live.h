@@ -1,7 +1,7 @@
 /*
 ** kx_live — a live session: the runner with a log, changed by control
 ** commands as it goes.  Used headless (control file, replay) by
-** app/cmd_live.c and by the window (app/kx_live_window.c), which follows
+** app/cmd_live.c and by the window (render/kx_live_window.c), which follows
 ** the run through an observer.  No output: the caller prints.
 */
 #ifndef KX_LIVE_H
