@@ -280,10 +280,10 @@ static void transmission(double pt[KX_NPOINT][2], double tr[KX_NTR])
     tr[KX_TR_G] = line_angle(gf, hg);
 }
 
-/* Intersection of circles (c1, r1) and (c2, r2) on the side `side` of the
-** line c1 -> c2 (+1 left, -1 right). */
-static int circle_meet(const double c1[2], double r1, const double c2[2],
-                       double r2, int side, double out[2])
+/* Both meeting points of circles (c1, r1) and (c2, r2): out[0] on the left
+** of the line c1 -> c2 (side +1), out[1] on its right (side -1). */
+static int circle_meet2(const double c1[2], double r1, const double c2[2],
+                        double r2, double out[2][2])
 {
     double dx = c2[0] - c1[0], dy = c2[1] - c1[1];
     double d = hypot(dx, dy);
@@ -292,9 +292,29 @@ static int circle_meet(const double c1[2], double r1, const double c2[2],
     double h2 = r1 * r1 - a * a;
     double h = h2 > 0 ? sqrt(h2) : 0;
     double ux = dx / d, uy = dy / d;
-    out[0] = c1[0] + a * ux - side * h * uy;
-    out[1] = c1[1] + a * uy + side * h * ux;
+    for (int k = 0; k < 2; k++) {
+        int side = k ? -1 : +1;
+        out[k][0] = c1[0] + a * ux - side * h * uy;
+        out[k][1] = c1[1] + a * uy + side * h * ux;
+    }
     return 0;
+}
+
+/* The rest of a closed-form pose from the loops' angles: A at the rocker's
+** arm (c3b, s3b = cos, sin of phi3 - beta), then phi1 and S1; fills q. */
+static void close_pose(const kx_model *m, double p3, double p4, double p5, double p6,
+                       double p7, double c3b, double s3b, double q[KX_NQ])
+{
+    const kx_geometry *g = &m->geom;
+    double A[2] = { g->B[0] + g->AB * c3b, g->B[1] + g->AB * s3b };
+    double len = hypot(A[0] - g->O[0], A[1] - g->O[1]);
+    q[KX_Q_PHI1] = atan2(A[1] - g->O[1], A[0] - g->O[0]);
+    q[KX_Q_S1] = len - g->L2;
+    q[KX_Q_PHI3] = p3;
+    q[KX_Q_PHI4] = p4;
+    q[KX_Q_PHI5] = p5;
+    q[KX_Q_PHI6] = p6;
+    q[KX_Q_PHI7] = p7;
 }
 
 int kx_kin_assemble(const kx_model *m, double theta, double q[KX_NQ],
@@ -304,33 +324,27 @@ int kx_kin_assemble(const kx_model *m, double theta, double q[KX_NQ],
     double p7 = -0.5 * KX_PI - theta;
     double G[2] = { g->H[0] + g->GH * cos(p7 + g->delta),
                     g->H[1] + g->GH * sin(p7 + g->delta) };
-    double F[2], C[2];
-    if (circle_meet(g->E, g->EF, G, g->GF, +1, F) != 0) {
+    double F2[2][2], C2[2][2];
+    /* the assembly branch: F on the left of E -> G, C on the right of B -> D */
+    if (circle_meet2(g->E, g->EF, G, g->GF, F2) != 0) {
         snprintf(err, errsz, "knee %.3f deg: loop E-F-G cannot close",
                  theta * 180 / KX_PI);
         return -1;
     }
+    const double *F = F2[0];
     double p5 = atan2(F[1] - g->E[1], F[0] - g->E[0]);
     double p6 = atan2(F[1] - G[1], F[0] - G[0]);
     double D[2] = { g->E[0] + g->ED * cos(p5 + m->alpha),
                     g->E[1] + g->ED * sin(p5 + m->alpha) };
-    if (circle_meet(g->B, g->BC, D, g->CD, -1, C) != 0) {
+    if (circle_meet2(g->B, g->BC, D, g->CD, C2) != 0) {
         snprintf(err, errsz, "knee %.3f deg: loop B-C-D cannot close",
                  theta * 180 / KX_PI);
         return -1;
     }
+    const double *C = C2[1];
     double p3 = atan2(C[1] - g->B[1], C[0] - g->B[0]);
     double p4 = atan2(C[1] - D[1], C[0] - D[0]);
-    double A[2] = { g->B[0] + g->AB * cos(p3 - g->beta),
-                    g->B[1] + g->AB * sin(p3 - g->beta) };
-    double len = hypot(A[0] - g->O[0], A[1] - g->O[1]);
-    q[KX_Q_PHI1] = atan2(A[1] - g->O[1], A[0] - g->O[0]);
-    q[KX_Q_S1] = len - g->L2;
-    q[KX_Q_PHI3] = p3;
-    q[KX_Q_PHI4] = p4;
-    q[KX_Q_PHI5] = p5;
-    q[KX_Q_PHI6] = p6;
-    q[KX_Q_PHI7] = p7;
+    close_pose(m, p3, p4, p5, p6, p7, cos(p3 - g->beta), sin(p3 - g->beta), q);
     return 0;
 }
 
@@ -406,26 +420,6 @@ static int finish_pose(const kx_model *m, kx_pose *out, trig *t, int check_strok
     return 0;
 }
 
-/* Both meeting points of circles (c1, r1) and (c2, r2), out[0] on the side
-** +1 of c1 -> c2, out[1] on the side -1 (as circle_meet gives them). */
-static int circle_meet2(const double c1[2], double r1, const double c2[2],
-                        double r2, double out[2][2])
-{
-    double dx = c2[0] - c1[0], dy = c2[1] - c1[1];
-    double d = hypot(dx, dy);
-    if (!(d > 0) || d > r1 + r2 || d < fabs(r1 - r2)) return -1;
-    double a = (r1 * r1 - r2 * r2 + d * d) / (2 * d);
-    double h2 = r1 * r1 - a * a;
-    double h = h2 > 0 ? sqrt(h2) : 0;
-    double ux = dx / d, uy = dy / d;
-    for (int k = 0; k < 2; k++) {
-        int side = k ? -1 : +1;
-        out[k][0] = c1[0] + a * ux - side * h * uy;
-        out[k][1] = c1[1] + a * uy + side * h * ux;
-    }
-    return 0;
-}
-
 /* Of the two angles a[0], a[1], the one nearer the guess's angle g: its
 ** index, or -1 when the choice is not clear (the nearer one far from g, or
 ** the other not much farther). */
@@ -467,15 +461,7 @@ static int closed_form(const kx_model *m, double p7, const double *guess,
     double p3 = a[kc];
     double p4 = atan2(C[kc][1] - D[1], C[kc][0] - D[0]);
     t->c3b = cos(p3 - g->beta); t->s3b = sin(p3 - g->beta);
-    double A[2] = { g->B[0] + g->AB * t->c3b, g->B[1] + g->AB * t->s3b };
-    double len = hypot(A[0] - g->O[0], A[1] - g->O[1]);
-    q[KX_Q_PHI1] = atan2(A[1] - g->O[1], A[0] - g->O[0]);
-    q[KX_Q_S1] = len - g->L2;
-    q[KX_Q_PHI3] = p3;
-    q[KX_Q_PHI4] = p4;
-    q[KX_Q_PHI5] = p5;
-    q[KX_Q_PHI6] = p6;
-    q[KX_Q_PHI7] = p7;
+    close_pose(m, p3, p4, p5, p6, p7, t->c3b, t->s3b, q);
     t->c1 = cos(q[KX_Q_PHI1]); t->s1 = sin(q[KX_Q_PHI1]);
     t->c3 = cos(p3); t->s3 = sin(p3);
     t->c4 = cos(p4); t->s4 = sin(p4);
