@@ -49,6 +49,7 @@ KNEEXO_DATA="$TMP/nodata" "$P/bin/kneexo" model >"$TMP/out" 2>"$TMP/err"; rc=$?
 cat >"$TMP/prog.c" <<'C'
 #include <stdio.h>
 #include "kx_assets.h"
+#include "kx_base.h"
 #include "kx_kin.h"
 #include "kx_ref.h"
 int main(void)
@@ -58,7 +59,7 @@ int main(void)
     kx_pose p;
     kx_ref_out o;
     if (kx_assets_load_model(NULL, NULL, NULL, &m, err, sizeof err) != 0) { fprintf(stderr, "%s\n", err); return 2; }
-    if (kx_kin_solve_knee(&m, 30 * 3.14159265358979323846 / 180, NULL, &p, err, sizeof err) != 0 ||
+    if (kx_kin_solve_knee(&m, 30 * KX_DEG, NULL, &p, err, sizeof err) != 0 ||
         kx_ref_at_knee(&m, p.knee, 1.0, 0.0, p.q, &p, &o, err, sizeof err) != 0) { fprintf(stderr, "%s\n", err); return 1; }
     printf("data %s knee %.6f rad force %.6f N\n", kx_assets_dir(), p.knee, o.actuator_force);
     kx_model_free(&m);
