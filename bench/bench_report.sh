@@ -22,7 +22,7 @@ for i in 1 2 3; do
   /usr/bin/time -f "%e %U %S" -o "$TMP/t" "$KX" report "$RUN" --out "$TMP/r.html" 2>"$TMP/err" >/dev/null
   cat "$TMP/err"
   read -r e u s < "$TMP/t"
-  echo "  wall $e s, cpu $(echo "$u + $s" | bc) s"
+  echo "  wall $e s, cpu $(awk -v u="$u" -v s="$s" 'BEGIN { printf "%.2f", u + s }') s"
   best=$(printf '%s\n%s\n' "${best:-$e}" "$e" | sort -n | head -1)
 done
 echo "report written in $best s (best of 3, target <= 3 s); $(wc -c < "$TMP/r.html") bytes (target <= 15 MB)"

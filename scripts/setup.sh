@@ -17,7 +17,7 @@ PKGS="
   libx11-dev xvfb xauth
   clang libclang-rt-14-dev
   valgrind
-  procps
+  procps time
   chromium chromium-driver python3-selenium
   libsqlite3-dev sqlite3
   slurmctld slurmd slurm-client munge
