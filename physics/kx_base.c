@@ -21,26 +21,28 @@ const char *kx_status_name(int status)
     return status >= 0 && status <= KX_INTERNAL ? name[status] : "unknown status";
 }
 
+static int vfail(int status, char *err, size_t errsz, const char *fmt, va_list ap)
+{
+    if (err && errsz) vsnprintf(err, errsz, fmt, ap);
+    return status;
+}
+
 int kx_fail(char *err, size_t errsz, const char *fmt, ...)
 {
-    if (err && errsz) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return -1;
+    va_list ap;
+    va_start(ap, fmt);
+    int rc = vfail(-1, err, errsz, fmt, ap);
+    va_end(ap);
+    return rc;
 }
 
 int kx_fail_as(int status, char *err, size_t errsz, const char *fmt, ...)
 {
-    if (err && errsz) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errsz, fmt, ap);
-        va_end(ap);
-    }
-    return status;
+    va_list ap;
+    va_start(ap, fmt);
+    int rc = vfail(status, err, errsz, fmt, ap);
+    va_end(ap);
+    return rc;
 }
 
 double kx_wrap_angle(double a)

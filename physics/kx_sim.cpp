@@ -176,17 +176,17 @@ public:
     void apply(const btScalar *jac, btScalar *out, btMultiBodyJacobianData &data)
     {
         int nd = m_mb->getNumDofs(), n = nd + 6;
-        if (m_have != *m_stamp && nd <= 2) {
-            columns_direct();
-            m_have = *m_stamp;
-        }
         if (m_have != *m_stamp) {
-            for (int i = 0; i < n; i++) m_unit[i] = 0;
-            for (int j = 0; j < nd; j++) {
-                m_unit[6 + j] = 1;
-                m_mb->calcAccelerationDeltasMultiDof(&m_unit[0], &m_col[j * n], data.scratch_r,
-                                                     data.scratch_v);
-                m_unit[6 + j] = 0;
+            if (nd <= 2) {
+                columns_direct();
+            } else {
+                for (int i = 0; i < n; i++) m_unit[i] = 0;
+                for (int j = 0; j < nd; j++) {
+                    m_unit[6 + j] = 1;
+                    m_mb->calcAccelerationDeltasMultiDof(&m_unit[0], &m_col[j * n],
+                                                         data.scratch_r, data.scratch_v);
+                    m_unit[6 + j] = 0;
+                }
             }
             m_have = *m_stamp;
         }
@@ -579,7 +579,6 @@ struct kx_sim {
     btMultiBodyLinkCollider *col[KX_NBODY];
     PlanarPoint2Point *p2p[KX_SIM_NLOOP];
     Response resp[MB_MAX]; /* the closures' per-step responses, one per multibody */
-    long stamp;            /* incremented before each stepSimulation (resp's key) */
     ColumnMotor *motor;
     Element el[KX_NBODY];
     /* the sample's points in their links' frames (fixed at build) */
@@ -983,7 +982,7 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
     refresh_transforms(s);
     /* loop closures: body A = lower-numbered element */
     for (int i = 0; i < s->nmb; i++)
-        s->resp[i].init(s->mb[i], &s->stamp);
+        s->resp[i].init(s->mb[i], &s->steps);  /* a new step, new columns */
     static const int cl[KX_SIM_NLOOP][3] = {{2, 3, KX_PT_A}, {4, 5, KX_PT_D}, {6, 7, KX_PT_G}};
     for (int k = 0; k < KX_SIM_NLOOP; k++) {
         const Element &ea = s->el[cl[k][0]], &eb = s->el[cl[k][1]];
@@ -1166,7 +1165,6 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
     } else {
         std::memset(s->fext, 0, sizeof s->fext);
     }
-    s->stamp++; /* a new step: the closures' responses are recomputed */
     s->world->stepSimulation(s->dt, 0, s->dt);
     s->knee_torque = 0.0;
     double force_applied = s->force_cmd;
