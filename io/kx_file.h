@@ -31,13 +31,13 @@ typedef struct kx_file_replace {
     FILE *f;         /* set by kx_file_replace_stream */
 } kx_file_replace;
 
-/* Creates the temporary for path.  Returns KX_OK, or KX_IO (KX_INTERNAL: out
-** of memory) with the reason in err (errno kept: EEXIST when path is not a
-** regular file, else the system's). */
 /* The mode fopen(3) would give a new file: 0666 less the process's umask
 ** (for a temporary made by mkstemp, 0600, that becomes a user's file). */
 mode_t kx_file_new_mode(void);
 
+/* Creates the temporary for path.  Returns KX_OK, or KX_IO (KX_INTERNAL: out
+** of memory) with the reason in err (errno kept: EEXIST when path is not a
+** regular file, else the system's). */
 int kx_file_replace_begin(kx_file_replace *r, const char *path, char *err, size_t errsz);
 
 /* The temporary as a stdio stream ("wb"); NULL with err filled on failure.

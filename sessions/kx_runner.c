@@ -948,8 +948,7 @@ int kx_runner_advance(kx_runner *r, double t_until, char *err, size_t errsz)
         summary_step(&r->total, t, dt, so.actuator_force, power, bmag, track, so.loop_err_max);
         summary_step(&r->phase[ph], t, dt, so.actuator_force, power, bmag, track,
                      so.loop_err_max);
-        summary_stroke(&r->total, so.s1);
-        summary_stroke(&r->phase[ph], so.s1);
+        summary_stroke(&r->total, so.s1);   /* the run's range (run.json) only */
         r->last_phase = ph;
         if (r->free_on && !r->hold && state == ST_RUNNING) {
             /* the law's force on both sides (with a drive's rotor: the motor's

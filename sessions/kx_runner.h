@@ -108,7 +108,8 @@ typedef struct kx_run_summary {
                                        law's on Bullet's state; with a drive's rotor the
                                        motor's thrust, before rotor inertia and friction) */
     double fwd_force_min, fwd_force_max; /* the forward reference's force range, N */
-    double stroke_min, stroke_max;  /* measured S1 range, m (+-inf before a sample) */
+    double stroke_min, stroke_max;  /* measured S1 range, m (+-inf before a sample;
+                                    ** kept in the run's total only) */
     /* accumulators */
     double sum_f2, val_maxdiff[KX_NVAL], val_min[KX_NVAL], val_max[KX_NVAL];
     double last_t, last_p;
