@@ -350,10 +350,11 @@ static int read_section(const kx_yaml_node *map, const char *section, void *base
     if (kx_yaml_map_check_keys(map, kx_keytab_allowed(table, NKEYS, section, allowed,
                                                       NKEYS + 1), NULL, err, errsz))
         return KX_BAD_INPUT;
-    for (size_t i = 0; i < NKEYS; i++)
-        if (!strcmp(table[i].section, section) &&
-            read_key(map, &table[i], base, rd, err, errsz))
-            return KX_BAD_INPUT;
+    for (size_t i = 0; i < NKEYS; i++) {
+        int rc = strcmp(table[i].section, section) ? KX_OK
+                 : read_key(map, &table[i], base, rd, err, errsz);
+        if (rc != KX_OK) return rc;   /* bad input, or KX_INTERNAL from read_key */
+    }
     return 0;
 }
 
@@ -364,9 +365,9 @@ static int read_elements(const kx_yaml_node *root, reader *rd, char *err, size_t
         return KX_BAD_INPUT;
     for (size_t i = 0; i < KX_NBODY; i++) {
         reader er = { rd->spec, i, kx_body_name[i] };
-        if (read_section(kx_yaml_seq_item(seq, i), "elements", &rd->spec->element[i], &er,
-                         err, errsz))
-            return KX_BAD_INPUT;
+        int rc = read_section(kx_yaml_seq_item(seq, i), "elements", &rd->spec->element[i],
+                              &er, err, errsz);
+        if (rc != KX_OK) return rc;
     }
     return 0;
 }
@@ -400,8 +401,8 @@ static int read_drives(const kx_yaml_node *root, reader *rd, char *err, size_t e
             if (!strcmp(s->drive[j].name, name))
                 return kx_yaml_error(k, err, errsz, "drive '%s' given twice", name);
         memcpy(p->name, name, strlen(name) + 1);   /* < KX_DRIVE_NAME: checked above */
-        if (read_section(d, "drive", p, rd, err, errsz))
-            return KX_BAD_INPUT;
+        int rc = read_section(d, "drive", p, rd, err, errsz);
+        if (rc != KX_OK) return rc;
         /* what one key cannot say alone */
         const kx_yaml_node *th = kx_yaml_map_find(d, "thermal");
         if (p->i_cont > p->i_peak)
@@ -431,9 +432,9 @@ int kx_model_file_load(const char *path, kx_model_spec *out, char *err, size_t e
     if (rc != KX_OK)
         return rc;                  /* KX_IO when reading failed */
     reader rd = { &s, 0, NULL };
-    rc = KX_BAD_INPUT;
-    if (kx_yaml_doc_mapping(&doc, &root, err, errsz) ||
-        read_section(root, "", &s, &rd, err, errsz))
+    rc = kx_yaml_doc_mapping(&doc, &root, err, errsz) ? KX_BAD_INPUT
+         : read_section(root, "", &s, &rd, err, errsz);
+    if (rc != KX_OK)
         goto done;
     *out = s;
     rc = KX_OK;
