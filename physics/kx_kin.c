@@ -317,34 +317,17 @@ static void close_pose(const kx_model *m, double p3, double p4, double p5, doubl
     q[KX_Q_PHI7] = p7;
 }
 
+static int closed_form(const kx_model *m, double p7, const double *guess,
+                       double q[KX_NQ], trig *t);
+
 int kx_kin_assemble(const kx_model *m, double theta, double q[KX_NQ],
                     char *err, size_t errsz)
 {
-    const kx_geometry *g = &m->geom;
-    double p7 = -0.5 * KX_PI - theta;
-    double G[2] = { g->H[0] + g->GH * cos(p7 + g->delta),
-                    g->H[1] + g->GH * sin(p7 + g->delta) };
-    double F2[2][2], C2[2][2];
-    /* the assembly branch: F on the left of E -> G, C on the right of B -> D */
-    if (circle_meet2(g->E, g->EF, G, g->GF, F2) != 0) {
-        snprintf(err, errsz, "knee %.3f deg: loop E-F-G cannot close",
-                 theta * 180 / KX_PI);
-        return -1;
-    }
-    const double *F = F2[0];
-    double p5 = atan2(F[1] - g->E[1], F[0] - g->E[0]);
-    double p6 = atan2(F[1] - G[1], F[0] - G[0]);
-    double D[2] = { g->E[0] + g->ED * cos(p5 + m->alpha),
-                    g->E[1] + g->ED * sin(p5 + m->alpha) };
-    if (circle_meet2(g->B, g->BC, D, g->CD, C2) != 0) {
-        snprintf(err, errsz, "knee %.3f deg: loop B-C-D cannot close",
-                 theta * 180 / KX_PI);
-        return -1;
-    }
-    const double *C = C2[1];
-    double p3 = atan2(C[1] - g->B[1], C[0] - g->B[0]);
-    double p4 = atan2(C[1] - D[1], C[0] - D[0]);
-    close_pose(m, p3, p4, p5, p6, p7, cos(p3 - g->beta), sin(p3 - g->beta), q);
+    trig t;
+    int rc = closed_form(m, -0.5 * KX_PI - theta, NULL, q, &t);
+    if (rc != 0)
+        return kx_fail(err, errsz, "knee %.3f deg: loop %s cannot close",
+                       theta * 180 / KX_PI, rc == 1 ? "E-F-G" : "B-C-D");
     return 0;
 }
 
@@ -433,11 +416,12 @@ static int nearer(const double a[2], double g)
 }
 
 /*
-** The pose at phi7 = p7 in closed form (as kx_kin_assemble) on the branch of
-** the guess: each loop's meeting point the one whose angle (phi5, phi3) is
-** nearer the guess's.  Fills q and the trig_eval of q.  Returns 0, or -1
-** when the loops do not close or the branch is not clear (then Newton from
-** the guess decides, as it did alone).
+** The pose at phi7 = p7 in closed form.  guess NULL: on the assembly branch
+** (F on the left of E -> G, C on the right of B -> D; kx_kin_assemble);
+** else on the branch of the guess: each loop's meeting point the one whose
+** angle (phi5, phi3) is nearer the guess's.  Fills q and the trig_eval of
+** q.  Returns 0; 1 or 2 when loop E-F-G or B-C-D does not close; 3 when the
+** guess's branch is not clear (then Newton from the guess decides).
 */
 static int closed_form(const kx_model *m, double p7, const double *guess,
                        double q[KX_NQ], trig *t)
@@ -446,18 +430,18 @@ static int closed_form(const kx_model *m, double p7, const double *guess,
     t->c7d = cos(p7 + g->delta); t->s7d = sin(p7 + g->delta);
     double G[2] = { g->H[0] + g->GH * t->c7d, g->H[1] + g->GH * t->s7d };
     double F[2][2], C[2][2], a[2];
-    if (circle_meet2(g->E, g->EF, G, g->GF, F) != 0) return -1;
+    if (circle_meet2(g->E, g->EF, G, g->GF, F) != 0) return 1;
     for (int k = 0; k < 2; k++) a[k] = atan2(F[k][1] - g->E[1], F[k][0] - g->E[0]);
-    int kf = nearer(a, guess[KX_Q_PHI5]);
-    if (kf < 0) return -1;
+    int kf = guess ? nearer(a, guess[KX_Q_PHI5]) : 0;
+    if (kf < 0) return 3;
     double p5 = a[kf];
     double p6 = atan2(F[kf][1] - G[1], F[kf][0] - G[0]);
     t->c5a = cos(p5 + m->alpha); t->s5a = sin(p5 + m->alpha);
     double D[2] = { g->E[0] + g->ED * t->c5a, g->E[1] + g->ED * t->s5a };
-    if (circle_meet2(g->B, g->BC, D, g->CD, C) != 0) return -1;
+    if (circle_meet2(g->B, g->BC, D, g->CD, C) != 0) return 2;
     for (int k = 0; k < 2; k++) a[k] = atan2(C[k][1] - g->B[1], C[k][0] - g->B[0]);
-    int kc = nearer(a, guess[KX_Q_PHI3]);
-    if (kc < 0) return -1;
+    int kc = guess ? nearer(a, guess[KX_Q_PHI3]) : 1;
+    if (kc < 0) return 3;
     double p3 = a[kc];
     double p4 = atan2(C[kc][1] - D[1], C[kc][0] - D[0]);
     t->c3b = cos(p3 - g->beta); t->s3b = sin(p3 - g->beta);
