@@ -10,6 +10,7 @@
 #   KX_ASAN_BUILD   build directory (default build-asan)
 set -eu
 cd "$(dirname "$0")/.."
+KX_ROOT=$(pwd)
 BUILD=${KX_ASAN_BUILD:-build-asan}
 t0=$(date +%s)
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKX_SANITIZE=ON -DKX_WERROR=ON >/dev/null
@@ -36,5 +37,6 @@ export ASAN_OPTIONS UBSAN_OPTIONS
 cd "$BUILD"
 rc=0
 ctest --output-on-failure -j"$(nproc)" --timeout 3000 || rc=$?
+[ "$rc" = 0 ] || sh "$KX_ROOT/scripts/ctest-failures.sh" .
 echo "sanitize.sh: tests ran in $(( $(date +%s) - t1 )) s"
 exit $rc

@@ -21,5 +21,8 @@ cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DKX_WERROR=ON \
       -DKX_CI_SANITIZE=$SAN -DKX_CI_FUZZ=$FUZ >/dev/null
 cmake --build "$BUILD" -j"$(nproc)"
 cd "$BUILD"
-ctest --output-on-failure -j"$(nproc)" --timeout 1500
+rc=0
+ctest --output-on-failure -j"$(nproc)" --timeout 1500 || rc=$?
+[ "$rc" = 0 ] || sh "$KX_ROOT/scripts/ctest-failures.sh" .
 echo "test.sh: done in $(( $(date +%s) - KX_T0 )) s"
+exit $rc

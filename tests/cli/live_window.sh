@@ -19,21 +19,29 @@ expect_err "use --headless"
 [ ! -e "$OUT/nodisplay" ] && ok || bad "no display: a run directory was made"
 expect_rc 2 "$KX" live --size 1281x720 --headless --control /dev/null
 
-if ! command -v xvfb-run >/dev/null 2>&1 || ! command -v xauth >/dev/null 2>&1; then
-  echo "note: xvfb-run or xauth not installed (packages xvfb, xauth); window tests skipped"
+if ! command -v Xvfb >/dev/null 2>&1; then
+  echo "note: Xvfb not installed (package xvfb); window tests skipped"
   done_tests
   exit $?
 fi
-# The command's own exit status, not xvfb-run's: xvfb-run exits 5 when its
-# clean-up of its temporary folder races (seen on a busy machine) whatever
-# the command did.
-XR() {
-  rm -f "$TMP/xr.rc"
-  xvfb-run -a -s "-screen 0 1280x800x24" sh -c '"$@"; echo $? > "$0"' "$TMP/xr.rc" "$@"
-  xr=$?
-  [ -s "$TMP/xr.rc" ] && return "$(cat "$TMP/xr.rc")"
-  return $xr
-}
+# One X server of our own for the whole test.  -displayfd: the server picks
+# a free display number itself and writes it once it accepts connections,
+# so two tests (or two suites) never race for a number the way `xvfb-run -a`
+# does (it checks /tmp/.X*-lock, then starts the server: seen failing under
+# concurrent suites), and nothing is guessed about when it is ready.
+# Local connections need no cookie (the server has no -auth file).
+mkfifo "$TMP/xfd"
+Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3>"$TMP/xfd" >"$TMP/xvfb.log" 2>&1 &
+XPID=$!
+trap 'kill "$XPID" 2>/dev/null; wait "$XPID" 2>/dev/null; rm -rf "$TMP"' EXIT
+# the fifo's read returns at the server's write, or at its exit (EOF) if it
+# could not start
+XDISP=$(head -n 1 "$TMP/xfd")
+case $XDISP in
+  [0-9]*) ;;
+  *) bad "Xvfb did not start: $(tail -c 400 "$TMP/xvfb.log")"; done_tests; exit 1;;
+esac
+XR() { DISPLAY=":$XDISP" "$@"; }
 rundir() { echo "$1/$(ls "$1" | tail -1)"; }
 
 # Pixels of colour R G B (each channel within TOL, default 0) in the
