@@ -224,12 +224,12 @@ int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
         return KX_INTERNAL;
     }
     kx_render_set_leg(rd, o->leg);
+    /* FFmpeg loads on a thread of its own while the first frame is drawn
+    ** (Mesa compiles its shaders then), and the video opens after that
+    ** frame.  Not sooner: Mesa's start-up asks the dynamic loader about
+    ** itself (dladdr), which waits for a dlopen in progress. */
+    kx_video_preload();
     kx_video_opts vo = { o->preset, 23, 4 };
-    if ((vst = kx_video_open(path, o->width, o->height, o->fps, &vo, &v, err, errsz)) != KX_OK) {
-        kx_render_destroy(rd);
-        replay_free(&r);
-        return vst;
-    }
     code = KX_OK;
     int shown = -1;
     for (long k = 0; k < n; k++) {
@@ -247,6 +247,9 @@ int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
             code = KX_INTERNAL;
             break;
         }
+        if (!v && (code = kx_video_open(path, o->width, o->height, o->fps, &vo, &v, err,
+                                        errsz)) != KX_OK)
+            break;
         if ((vst = kx_video_push(v, kx_render_pixels(rd), err, errsz)) != KX_OK) {
             code = vst;
             break;
@@ -260,7 +263,7 @@ int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
     if (o->progress) fputc('\n', stderr);
     if (code == KX_OK) {
         code = kx_video_close(v, err, errsz);
-    } else {
+    } else if (v) {
         kx_video_abort(v);
     }
     if (o->stats) {

@@ -111,6 +111,31 @@ static void av_load(void)
 #undef X
 }
 
+static void *preload_main(void *arg)
+{
+    (void)arg;
+    pthread_once(&av_once, av_load);
+    return NULL;
+}
+
+static void preload_start(void)
+{
+    /* detached: its only product is av_once's state, which every open
+    ** waits for; if the thread cannot start, the first open loads instead */
+    pthread_t th;
+    pthread_attr_t at;
+    if (pthread_attr_init(&at) != 0) return;
+    pthread_attr_setdetachstate(&at, PTHREAD_CREATE_DETACHED);
+    (void)pthread_create(&th, &at, preload_main, NULL);
+    pthread_attr_destroy(&at);
+}
+
+void kx_video_preload(void)
+{
+    static pthread_once_t started = PTHREAD_ONCE_INIT;
+    pthread_once(&started, preload_start);
+}
+
 /* Returns 0 when FFmpeg is loaded, else -1 with the reason in err. */
 static int av_ready(const char *path, char *err, size_t errsz)
 {
@@ -352,6 +377,14 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     c->color_range = AVCOL_RANGE_MPEG;
     c->colorspace = AVCOL_SPC_SMPTE170M;    /* rgba_to_yuv420p's matrix, BT.601 */
     if (v->oc->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    /* x264's threads: half the processors, at least one.  Its own default
+    ** (1.5 a processor, and lookahead threads) competes with the renderer
+    ** beside it, the caller's thread and Mesa's rasterizer threads: on 2
+    ** processors one x264 thread exports 640x480 at 12.4x real time
+    ** against 9.8x and 1280x720 at 6.5x against 5.0x (bench_render 20,
+    ** medians of 3), the same bytes. */
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    c->thread_count = ncpu >= 4 ? (int)(ncpu / 2) : 1;
     char crfs[16];
     snprintf(crfs, sizeof crfs, "%d", crf);
     if (av.av_opt_set(c->priv_data, "preset", preset, 0) < 0 ||
