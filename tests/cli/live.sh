@@ -155,6 +155,16 @@ tail -1 "$NA/samples.csv" | grep -q '^20.0000,' && ok || bad "a session changed 
 printf 'at 2 speed 1.1\n' > "$TMP/at2.ctl"
 expect_rc 0 "$KX" live --headless --control "$TMP/at2.ctl" --out "$OUT/at2" --quiet sessions/examples/short_demo.yaml
 tail -1 "$(rundir "$OUT/at2")/samples.csv" | grep -q '^20.0000,' && ok || bad "at 2 speed 1.1 cut the session short"
+# (7b) A command at a time the simulation already stands on (to rounding:
+# step 1520 of 2.5 ms is t = 3.8000000000000003) applies and is logged at
+# its own time.  The first command takes the run to 3.8; the second finds
+# it there.  (Seen in the window under load, where a frame can stop the
+# run just short of a key's time: "at 3.8000000000000003 range 0 90".)
+printf 'at 3.8 speed 1.05\nat 3.8 range 0 50\n' > "$TMP/same_t.ctl"
+expect_rc 0 "$KX" live --headless --control "$TMP/same_t.ctl" --out "$OUT/same_t" --quiet sessions/examples/short_demo.yaml
+ST=$(rundir "$OUT/same_t")
+grep -q '^3.8000,control,.*"at 3.8 range 0 50 | change' "$ST/events.csv" && ok ||
+  bad "a command at the present was not logged at its own time: $(grep 'range 0 50' "$ST/events.csv")"
 # (8) A directory as the control file: exit 2 and no run directory.
 expect_rc 2 "$KX" live --headless --control "$TMP" --out "$OUT/ctldir" --quiet; expect_err "is a directory"
 [ -d "$OUT/ctldir" ] && bad "a refused control file left a run directory" || ok
