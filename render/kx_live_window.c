@@ -1048,10 +1048,15 @@ static int run(win *W)
         if (shot) take_env_shot(W, shot);
         if (W->video) {
             if (kx_video_push(W->video, W->F.px, err, sizeof err) != KX_OK) {
+                /* the encoder failed (or could not start: kx_video_open
+                ** returns before it has) */
                 fprintf(stderr, "kneexo live: video %s: %s\n", W->video_name, err);
                 kx_video_abort(W->video);
                 W->video = NULL;
                 note(W, 1, "video: ", err);
+                char detail[200];
+                snprintf(detail, sizeof detail, "failed %s", W->video_name);
+                media_event(W, "video", detail);
             }
         }
         W->frames++;

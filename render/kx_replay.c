@@ -224,11 +224,11 @@ int kx_replay_video(const char *dir, const kx_replay_opts *o, char *out_path,
         return KX_INTERNAL;
     }
     kx_render_set_leg(rd, o->leg);
-    /* FFmpeg loads on a thread of its own while the first frame is drawn
-    ** (Mesa compiles its shaders then), and the video opens after that
-    ** frame.  Not sooner: Mesa's start-up asks the dynamic loader about
-    ** itself (dladdr), which waits for a dlopen in progress. */
-    kx_video_preload();
+    /* The video opens after the first frame, and its encoder starts (FFmpeg
+    ** loaded, libx264 opened) on its own thread while the next frames are
+    ** drawn.  Not sooner: Mesa's first frame compiles its shaders, and
+    ** LLVM's JIT asks the dynamic loader for symbols, which waits for a
+    ** dlopen in progress. */
     kx_video_opts vo = { o->preset, 23, 4 };
     code = KX_OK;
     int shown = -1;

@@ -46,9 +46,6 @@
     X(avutil, av_opt_set) \
     X(avutil, av_frame_alloc) \
     X(avutil, av_frame_free) \
-    X(avutil, av_frame_get_buffer) \
-    X(avutil, av_frame_is_writable) \
-    X(avutil, av_frame_make_writable) \
     X(avutil, av_get_pix_fmt_name) \
     X(avcodec, avcodec_send_frame) \
     X(avcodec, avcodec_receive_packet) \
@@ -111,31 +108,6 @@ static void av_load(void)
 #undef X
 }
 
-static void *preload_main(void *arg)
-{
-    (void)arg;
-    pthread_once(&av_once, av_load);
-    return NULL;
-}
-
-static void preload_start(void)
-{
-    /* detached: its only product is av_once's state, which every open
-    ** waits for; if the thread cannot start, the first open loads instead */
-    pthread_t th;
-    pthread_attr_t at;
-    if (pthread_attr_init(&at) != 0) return;
-    pthread_attr_setdetachstate(&at, PTHREAD_CREATE_DETACHED);
-    (void)pthread_create(&th, &at, preload_main, NULL);
-    pthread_attr_destroy(&at);
-}
-
-void kx_video_preload(void)
-{
-    static pthread_once_t started = PTHREAD_ONCE_INIT;
-    pthread_once(&started, preload_start);
-}
-
 /* Returns 0 when FFmpeg is loaded, else -1 with the reason in err. */
 static int av_ready(const char *path, char *err, size_t errsz)
 {
@@ -148,27 +120,34 @@ static int av_ready(const char *path, char *err, size_t errsz)
 struct kx_video {
     int w, h, fps;
     char path[KX_PATH_MAX];
+    char preset[32];
+    int crf;
     kx_file_replace out;          /* the temporary beside path (kx_file.h) */
     char out_proc[64];            /* /proc/self/fd/N: FFmpeg opens it by this name */
+    /* the encoder thread's, from its start on */
     AVFormatContext *oc;
     AVCodecContext *cc;
     AVStream *st;
-
     AVPacket *pkt;
+    AVFrame *wrap;                /* points at the slot being encoded */
     long pts;                     /* frames encoded */
     long pushed;                  /* frames queued */
-    /* the queue */
-    int nslot;
-    AVFrame **slot;
+    /* the queue: nslot yuv420p frames of our own (size frame_bytes); it may
+    ** grow up to cap slots while the encoder is still starting */
+    size_t frame_bytes;
+    int nslot, cap;
+    uint8_t **slot;
     int head, count;
+    int opened;                   /* the encoder has started */
     int closing, failed;
     int fail_status;              /* KX_IO or KX_INTERNAL, once failed */
-    char fail_msg[KX_PATH_MAX + 512];
+    char fail_msg[KX_PATH_MAX + 1024];
     pthread_mutex_t mu;
     pthread_cond_t not_empty, not_full;
     pthread_t thread;
     int thread_started;
-    int file_open;
+    int file_open;                /* the temporary exists */
+    int avio_open;                /* FFmpeg has it open */
 };
 
 static void averr(char *buf, size_t n, int e)
@@ -242,20 +221,112 @@ static void uv_row(const unsigned char *restrict a, const unsigned char *restric
     }
 }
 
-static void rgba_to_yuv420p(const unsigned char *rgba, int w, int h, AVFrame *f)
+/* Into a slot: the Y plane (w x h), then U and V (w/2 x h/2 each). */
+static void rgba_to_yuv420p(const unsigned char *rgba, int w, int h, uint8_t *yuv)
 {
+    uint8_t *Y = yuv, *U = Y + (size_t)w * h, *V = U + (size_t)(w / 2) * (h / 2);
     for (int y = 0; y < h; y += 2) {
         const unsigned char *r0 = rgba + (size_t)y * w * 4, *r1 = r0 + (size_t)w * 4;
-        y_row(r0, f->data[0] + (size_t)y * f->linesize[0], w);
-        y_row(r1, f->data[0] + (size_t)(y + 1) * f->linesize[0], w);
-        uv_row(r0, r1, f->data[1] + (size_t)(y / 2) * f->linesize[1],
-               f->data[2] + (size_t)(y / 2) * f->linesize[2], w / 2);
+        y_row(r0, Y + (size_t)y * w, w);
+        y_row(r1, Y + (size_t)(y + 1) * w, w);
+        uv_row(r0, r1, U + (size_t)(y / 2) * (w / 2), V + (size_t)(y / 2) * (w / 2), w / 2);
     }
+}
+
+/*
+** The encoder's start, on its own thread so that a caller's frames are
+** drawn meanwhile: FFmpeg's libraries (loaded here the first time: ~70 ms
+** of dynamic linking), the MP4 muxer, libx264, the header.  Returns 0, or
+** -1 with the reason and status in v->fail_msg and v->fail_status.
+*/
+static int start_encoder(kx_video *v)
+{
+    char e[128];
+    char *m = v->fail_msg;
+    size_t mz = sizeof v->fail_msg;
+    v->fail_status = KX_INTERNAL;
+    if (av_ready(v->path, m, mz) != 0) return -1;
+    av.av_log_set_level(AV_LOG_WARNING);
+    /* Always MP4, whatever the file is called. */
+    int rc = av.avformat_alloc_output_context2(&v->oc, NULL, "mp4", v->path);
+    if (rc < 0 || !v->oc) {
+        snprintf(m, mz, "%s: no MP4 muxer in this FFmpeg", v->path);
+        return -1;
+    }
+    const AVCodec *codec = av.avcodec_find_encoder_by_name("libx264");
+    if (!codec) {
+        snprintf(m, mz, "%s: this FFmpeg has no libx264 encoder", v->path);
+        return -1;
+    }
+    v->cc = av.avcodec_alloc_context3(codec);
+    v->pkt = av.av_packet_alloc();
+    v->wrap = av.av_frame_alloc();
+    if (!v->cc || !v->pkt || !v->wrap) {
+        snprintf(m, mz, "%s: out of memory", v->path);
+        return -1;
+    }
+    AVCodecContext *c = v->cc;
+    c->width = v->w;
+    c->height = v->h;
+    c->pix_fmt = AV_PIX_FMT_YUV420P;
+    c->time_base = (AVRational){ 1, v->fps };
+    c->framerate = (AVRational){ v->fps, 1 };
+    c->gop_size = 2 * v->fps;
+    c->color_range = AVCOL_RANGE_MPEG;
+    c->colorspace = AVCOL_SPC_SMPTE170M;    /* rgba_to_yuv420p's matrix, BT.601 */
+    if (v->oc->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    /* x264's threads: half the processors, at least one.  Its own default
+    ** (1.5 a processor, and lookahead threads) competes with the renderer
+    ** beside it, the caller's thread and Mesa's rasterizer threads: on 2
+    ** processors one x264 thread exports 640x480 at 12.4x real time
+    ** against 9.8x and 1280x720 at 6.5x against 5.0x (bench_render 20,
+    ** medians of 3), the same bytes. */
+    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+    c->thread_count = ncpu >= 4 ? (int)(ncpu / 2) : 1;
+    char crfs[16];
+    snprintf(crfs, sizeof crfs, "%d", v->crf);
+    if (av.av_opt_set(c->priv_data, "preset", v->preset, 0) < 0 ||
+        av.av_opt_set(c->priv_data, "crf", crfs, 0) < 0) {
+        snprintf(m, mz, "%s: libx264 refused preset '%s' or crf %d", v->path, v->preset, v->crf);
+        return -1;
+    }
+    if ((rc = av.avcodec_open2(c, codec, NULL)) < 0) {
+        averr(e, sizeof e, rc);
+        snprintf(m, mz, "%s: cannot start libx264: %s", v->path, e);
+        return -1;
+    }
+    v->st = av.avformat_new_stream(v->oc, NULL);
+    if (!v->st || av.avcodec_parameters_from_context(v->st->codecpar, c) < 0) {
+        snprintf(m, mz, "%s: out of memory", v->path);
+        return -1;
+    }
+    v->st->time_base = c->time_base;
+    v->st->avg_frame_rate = c->framerate;
+    v->fail_status = KX_IO;
+    if ((rc = av.avio_open(&v->oc->pb, v->out_proc, AVIO_FLAG_WRITE)) < 0) {
+        averr(e, sizeof e, rc);
+        snprintf(m, mz, "%s: cannot create: %s", v->path, e);
+        return -1;
+    }
+    v->avio_open = 1;
+    if ((rc = av.avformat_write_header(v->oc, NULL)) < 0) {
+        averr(e, sizeof e, rc);
+        snprintf(m, mz, "%s: writing the header failed: %s", v->path, e);
+        return -1;
+    }
+    v->fail_status = 0;
+    return 0;
 }
 
 static void *encoder_main(void *arg)
 {
     kx_video *v = arg;
+    int ok = start_encoder(v) == 0;
+    pthread_mutex_lock(&v->mu);
+    if (ok) v->opened = 1;
+    else v->failed = 1;
+    pthread_cond_broadcast(&v->not_full);    /* a producer waiting learns it */
+    pthread_mutex_unlock(&v->mu);
     for (;;) {
         pthread_mutex_lock(&v->mu);
         while (v->count == 0 && !v->closing) pthread_cond_wait(&v->not_empty, &v->mu);
@@ -264,10 +335,20 @@ static void *encoder_main(void *arg)
             break;
         }
         int failed = v->failed;
-        AVFrame *f = v->slot[v->head];
+        uint8_t *yuv = v->slot[v->head];
         pthread_mutex_unlock(&v->mu);
         int rc = -1;
         if (!failed) {
+            /* not reference-counted: avcodec_send_frame takes its own copy */
+            AVFrame *f = v->wrap;
+            f->format = AV_PIX_FMT_YUV420P;
+            f->width = v->w;
+            f->height = v->h;
+            f->data[0] = yuv;
+            f->data[1] = yuv + (size_t)v->w * v->h;
+            f->data[2] = f->data[1] + (size_t)(v->w / 2) * (v->h / 2);
+            f->linesize[0] = v->w;
+            f->linesize[1] = f->linesize[2] = v->w / 2;
             f->pts = v->pts++;
             rc = encode(v, f);
         }
@@ -281,17 +362,19 @@ static void *encoder_main(void *arg)
     return NULL;
 }
 
+/* After the encoder thread has ended (or never started). */
 static void release(kx_video *v)
 {
     if (v->cc) av.avcodec_free_context(&v->cc);
     if (v->oc) {
-        if (v->file_open) av.avio_closep(&v->oc->pb);
+        if (v->avio_open) av.avio_closep(&v->oc->pb);
         av.avformat_free_context(v->oc);
     }
     if (v->file_open) kx_file_replace_abort(&v->out);
-    av.av_packet_free(&v->pkt);
+    if (v->pkt) av.av_packet_free(&v->pkt);
+    if (v->wrap) av.av_frame_free(&v->wrap);
     if (v->slot)
-        for (int i = 0; i < v->nslot; i++) av.av_frame_free(&v->slot[i]);
+        for (int i = 0; i < v->nslot; i++) free(v->slot[i]);
     free(v->slot);
     pthread_mutex_destroy(&v->mu);
     pthread_cond_destroy(&v->not_empty);
@@ -299,10 +382,12 @@ static void release(kx_video *v)
     free(v);
 }
 
+/* The most frames held while the encoder starts: 32 MB of them. */
+#define KX_VIDEO_START_BYTES (32u << 20)
+
 int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *opts,
                   kx_video **out, char *err, size_t errsz)
 {
-    char e[128];
     *out = NULL;
     /* The file is written beside the target and renamed over it: only onto
     ** a regular file (never replace a device such as /dev/full). */
@@ -315,8 +400,6 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
         snprintf(err, errsz, "%s: bad video format %dx%d at %d fps", path, w, h, fps);
         return KX_INTERNAL;
     }
-    if (av_ready(path, err, errsz) != 0) return KX_INTERNAL;
-    av.av_log_set_level(AV_LOG_WARNING);
     kx_video *v = calloc(1, sizeof *v);
     if (!v) { snprintf(err, errsz, "%s: out of memory", path); return KX_INTERNAL; }
     pthread_mutex_init(&v->mu, NULL);
@@ -330,83 +413,30 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
         return KX_INTERNAL;
     }
     const char *preset = opts && opts->preset ? opts->preset : "veryfast";
-    int crf = opts && opts->crf > 0 ? opts->crf : 23;
+    if (strlen(preset) >= sizeof v->preset) {
+        snprintf(err, errsz, "%s: libx264 has no preset '%.40s'", path, preset);
+        release(v);
+        return KX_INTERNAL;
+    }
+    snprintf(v->preset, sizeof v->preset, "%s", preset);
+    v->crf = opts && opts->crf > 0 ? opts->crf : 23;
     v->nslot = opts && opts->queue > 0 ? opts->queue : 4;
-
-    /* Always MP4, whatever the file is called. */
-    int rc = av.avformat_alloc_output_context2(&v->oc, NULL, "mp4", path);
-    if (rc < 0 || !v->oc) {
-        snprintf(err, errsz, "%s: no MP4 muxer in this FFmpeg", path);
-        release(v);
-        return KX_INTERNAL;
-    }
-    const AVCodec *codec = av.avcodec_find_encoder_by_name("libx264");
-    if (!codec) {
-        snprintf(err, errsz, "%s: this FFmpeg has no libx264 encoder", path);
-        release(v);
-        return KX_INTERNAL;
-    }
-    v->cc = av.avcodec_alloc_context3(codec);
-    v->pkt = av.av_packet_alloc();
-    v->slot = calloc((size_t)v->nslot, sizeof *v->slot);
-    if (!v->cc || !v->pkt || !v->slot) {
+    v->frame_bytes = (size_t)w * h + 2 * (size_t)(w / 2) * (h / 2);
+    size_t cap = KX_VIDEO_START_BYTES / v->frame_bytes;
+    v->cap = cap > (size_t)v->nslot ? (int)(cap < 1024 ? cap : 1024) : v->nslot;
+    v->slot = calloc((size_t)v->cap, sizeof *v->slot);
+    if (!v->slot) {
         snprintf(err, errsz, "%s: out of memory", path);
         release(v);
         return KX_INTERNAL;
     }
-    for (int i = 0; i < v->nslot; i++) {
-        AVFrame *f = v->slot[i] = av.av_frame_alloc();
-        if (f) {
-            f->format = AV_PIX_FMT_YUV420P;
-            f->width = w;
-            f->height = h;
-        }
-        if (!f || av.av_frame_get_buffer(f, 0) < 0) {
+    for (int i = 0; i < v->nslot; i++)
+        if (!(v->slot[i] = malloc(v->frame_bytes))) {
+            v->nslot = i;
             snprintf(err, errsz, "%s: out of memory", path);
             release(v);
             return KX_INTERNAL;
         }
-    }
-    AVCodecContext *c = v->cc;
-    c->width = w;
-    c->height = h;
-    c->pix_fmt = AV_PIX_FMT_YUV420P;
-    c->time_base = (AVRational){ 1, fps };
-    c->framerate = (AVRational){ fps, 1 };
-    c->gop_size = 2 * fps;
-    c->color_range = AVCOL_RANGE_MPEG;
-    c->colorspace = AVCOL_SPC_SMPTE170M;    /* rgba_to_yuv420p's matrix, BT.601 */
-    if (v->oc->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-    /* x264's threads: half the processors, at least one.  Its own default
-    ** (1.5 a processor, and lookahead threads) competes with the renderer
-    ** beside it, the caller's thread and Mesa's rasterizer threads: on 2
-    ** processors one x264 thread exports 640x480 at 12.4x real time
-    ** against 9.8x and 1280x720 at 6.5x against 5.0x (bench_render 20,
-    ** medians of 3), the same bytes. */
-    long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
-    c->thread_count = ncpu >= 4 ? (int)(ncpu / 2) : 1;
-    char crfs[16];
-    snprintf(crfs, sizeof crfs, "%d", crf);
-    if (av.av_opt_set(c->priv_data, "preset", preset, 0) < 0 ||
-        av.av_opt_set(c->priv_data, "crf", crfs, 0) < 0) {
-        snprintf(err, errsz, "%s: libx264 refused preset '%s' or crf %d", path, preset, crf);
-        release(v);
-        return KX_INTERNAL;
-    }
-    if ((rc = av.avcodec_open2(c, codec, NULL)) < 0) {
-        averr(e, sizeof e, rc);
-        snprintf(err, errsz, "%s: cannot start libx264: %s", path, e);
-        release(v);
-        return KX_INTERNAL;
-    }
-    v->st = av.avformat_new_stream(v->oc, NULL);
-    if (!v->st || av.avcodec_parameters_from_context(v->st->codecpar, c) < 0) {
-        snprintf(err, errsz, "%s: out of memory", path);
-        release(v);
-        return KX_INTERNAL;
-    }
-    v->st->time_base = c->time_base;
-    v->st->avg_frame_rate = c->framerate;
     /* The temporary is created by mkstemp (kx_file.h) and handed to FFmpeg
     ** as /proc/self/fd/N, which names the file already open, never a path
     ** someone could have replaced by a symlink. */
@@ -416,19 +446,6 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     }
     v->file_open = 1;
     snprintf(v->out_proc, sizeof v->out_proc, "/proc/self/fd/%d", v->out.fd);
-    if ((rc = av.avio_open(&v->oc->pb, v->out_proc, AVIO_FLAG_WRITE)) < 0) {
-        averr(e, sizeof e, rc);
-        snprintf(err, errsz, "%s: cannot create: %s", path, e);
-        release(v);
-        return KX_IO;
-    }
-    v->file_open = 1;
-    if ((rc = av.avformat_write_header(v->oc, NULL)) < 0) {
-        averr(e, sizeof e, rc);
-        snprintf(err, errsz, "%s: writing the header failed: %s", path, e);
-        release(v);
-        return KX_IO;
-    }
     if (pthread_create(&v->thread, NULL, encoder_main, v) != 0) {
         snprintf(err, errsz, "%s: cannot start the encoding thread", path);
         release(v);
@@ -442,6 +459,13 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
 int kx_video_push(kx_video *v, const unsigned char *rgba, char *err, size_t errsz)
 {
     pthread_mutex_lock(&v->mu);
+    if (v->count == v->nslot && !v->opened && !v->failed && v->head == 0 &&
+        v->nslot < v->cap) {
+        /* the encoder is still starting: hold the frame in a new slot (the
+        ** queue is still linear, head 0, so it grows at its end) */
+        uint8_t *b = malloc(v->frame_bytes);
+        if (b) v->slot[v->nslot++] = b;
+    }
     while (v->count == v->nslot && !v->failed) pthread_cond_wait(&v->not_full, &v->mu);
     if (v->failed) {
         int st = v->fail_status ? v->fail_status : KX_INTERNAL;
@@ -450,15 +474,10 @@ int kx_video_push(kx_video *v, const unsigned char *rgba, char *err, size_t errs
         return st;
     }
     int tail = (v->head + v->count) % v->nslot;
+    uint8_t *yuv = v->slot[tail];
     pthread_mutex_unlock(&v->mu);
-    /* the slot at tail is the producer's until it is counted in; x264 has
-    ** copied what it was given, but check that nothing still holds it */
-    AVFrame *f = v->slot[tail];
-    if (!av.av_frame_is_writable(f) && av.av_frame_make_writable(f) < 0) {
-        snprintf(err, errsz, "%s: out of memory", v->path);
-        return KX_INTERNAL;
-    }
-    rgba_to_yuv420p(rgba, v->w, v->h, f);
+    /* the slot at tail is the producer's until it is counted in */
+    rgba_to_yuv420p(rgba, v->w, v->h, yuv);
     pthread_mutex_lock(&v->mu);
     v->count++;
     v->pushed++;
@@ -496,17 +515,19 @@ int kx_video_close(kx_video *v, char *err, size_t errsz)
         return KX_IO;
     }
     rc = av.avio_closep(&v->oc->pb);
+    v->avio_open = 0;
     if (rc < 0) {
         averr(e, sizeof e, rc);
         snprintf(err, errsz, "%s: closing the file failed: %s", v->path, e);
         release(v);
         return KX_IO;
     }
-    v->file_open = 0;
     if (kx_file_replace_commit(&v->out, 0, err, errsz) != 0) {
+        v->file_open = 0;          /* commit removes the temporary on failure */
         release(v);
         return KX_IO;
     }
+    v->file_open = 0;
     release(v);
     return KX_OK;
 }

@@ -29,15 +29,15 @@ typedef struct kx_video_opts {
 
 typedef struct kx_video kx_video;
 
-/* Starts loading FFmpeg's libraries on a thread of its own and returns at
-** once, for a caller that knows a video is coming and has other work to do
-** first (the loading is ~70 ms of dynamic linking: 130-odd libraries).
-** The next open or probe waits for it and reports its failure, if any.
-** Harmless when called again or when FFmpeg is already loaded. */
-void kx_video_preload(void);
 
 /* Opens path for w x h RGBA frames (even sizes) at fps frames a second.
-** opts may be NULL.  Returns a kx_status (KX_OK: *out is the video). */
+** opts may be NULL.  Returns a kx_status (KX_OK: *out is the video).  What
+** can be checked at once is: the format, the target (KX_IO: not a regular
+** file, a folder that refuses the temporary).  The encoder itself starts
+** on the encoding thread (FFmpeg loaded the first time, libx264 opened, the
+** header written) while the caller goes on; frames pushed meanwhile are
+** held (up to 32 MB of them), and a failure to start is returned by the
+** next push or by close. */
 int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *opts,
                   kx_video **out, char *err, size_t errsz);
 
