@@ -320,6 +320,29 @@ int main(void)
     CHECK(strstr(err, "not a regular file") != NULL);
     CHECK(kx_video_open(path, 641, H, 30, NULL, &v, err, sizeof err) == KX_INTERNAL);
     CHECK(access(path, F_OK) != 0);
+    /* the encoder starts on its thread: a start that fails (libx264 refuses
+    ** a preset it does not have) comes back from a push or from close, with its reason,
+    ** and leaves nothing; frames pushed before it failed are dropped */
+    kx_video_opts badp = { "no-such-preset", 23, 2 };
+    CHECK(kx_video_open(path, W, H, 30, &badp, &v, err, sizeof err) == KX_OK);
+    int st = KX_OK;
+    for (int k = 0; k < 200 && st == KX_OK; k++) st = kx_video_push(v, frame, err, sizeof err);
+    int cst = kx_video_close(v, err, sizeof err);
+    CHECK(st == KX_INTERNAL || cst == KX_INTERNAL);
+    CHECK(cst == KX_INTERNAL);
+    CHECK(strstr(err, "cannot start libx264") != NULL && strstr(err, path) != NULL);
+    CHECK(access(path, F_OK) != 0);
+    CHECK(system(cmd) == 0);
+    /* frames pushed while the encoder starts are held, not lost: 60 at
+    ** once (more than the 2-slot queue) make a 60-frame video */
+    kx_video_opts q2 = { NULL, 23, 2 };
+    CHECK(kx_video_open(path, W, H, 30, &q2, &v, err, sizeof err) == KX_OK);
+    for (int k = 0; k < 60; k++) CHECK(kx_video_push(v, k & 1 ? frame : other, err, sizeof err) == KX_OK);
+    CHECK(kx_video_frames(v) == 60);
+    CHECK(kx_video_close(v, err, sizeof err) == KX_OK);
+    CHECK(kx_video_probe(path, &vi, err, sizeof err) == 0);
+    CHECK(vi.frames == 60);
+    remove(path);
     rmdir(dir);
 
     free(gold);
