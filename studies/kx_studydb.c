@@ -100,21 +100,45 @@ struct kx_studydb {
     size_t nvariants;
 };
 
-static int sqlfail(sqlite3 *db, const char *what, char *err, size_t errsz)
+/*
+** A failed SQLite call as a kx_status, from its result code (not from the
+** message): the disk, the file system or permissions are I/O; a file that
+** is no study database (not SQLite, damaged, or another program's tables)
+** is bad input; memory and misuse are internal.
+*/
+static int sql_status(int rc)
 {
-    snprintf(err, errsz, "study.sqlite: %s: %s", what, db ? sqlite3_errmsg(db) : "?");
-    return -1;
+    switch (rc & 0xff) {
+    case SQLITE_IOERR: case SQLITE_FULL: case SQLITE_CANTOPEN: case SQLITE_READONLY:
+    case SQLITE_PERM: case SQLITE_BUSY: case SQLITE_LOCKED: case SQLITE_NOLFS:
+    case SQLITE_PROTOCOL:
+        return KX_IO;
+    case SQLITE_NOMEM: case SQLITE_MISUSE: case SQLITE_INTERNAL: case SQLITE_ABORT:
+        return KX_INTERNAL;
+    default:            /* ERROR, CORRUPT, NOTADB, CONSTRAINT, MISMATCH, SCHEMA, ... */
+        return KX_BAD_INPUT;
+    }
 }
 
+/* Returns the failure's kx_status (never KX_OK), the message in err. */
+static int sqlfail(const kx_studydb *d, const char *what, char *err, size_t errsz)
+{
+    snprintf(err, errsz, "%.2000s/study.sqlite: %s: %s", d->dir, what,
+             d->db ? sqlite3_errmsg(d->db) : "?");
+    return d->db ? sql_status(sqlite3_extended_errcode(d->db)) : KX_INTERNAL;
+}
+
+/* KX_OK, or the failure's kx_status with the message in err. */
 static int exec(kx_studydb *d, const char *sql, char *err, size_t errsz)
 {
     char *m = NULL;
-    if (sqlite3_exec(d->db, sql, NULL, NULL, &m) != SQLITE_OK) {
-        snprintf(err, errsz, "study.sqlite: %s", m ? m : "error");
+    int rc = sqlite3_exec(d->db, sql, NULL, NULL, &m);
+    if (rc != SQLITE_OK) {
+        snprintf(err, errsz, "%.2000s/study.sqlite: %s", d->dir, m ? m : sqlite3_errstr(rc));
         sqlite3_free(m);
-        return -1;
+        return sql_status(rc);
     }
-    return 0;
+    return KX_OK;
 }
 
 void kx_studydb_variant_dir(const char *dir, size_t v, char *buf, size_t bufsz)
@@ -200,7 +224,8 @@ static const char schema[] =
 
 static int create_tables(kx_studydb *d, const kx_study *st, char *err, size_t errsz)
 {
-    if (exec(d, schema, err, errsz)) return -1;
+    int rc;
+    if ((rc = exec(d, schema, err, errsz)) != KX_OK) return rc;
     /* summary and phases: one column per figure */
     char sql[8192];
     size_t p = (size_t)snprintf(sql, sizeof sql,
@@ -218,7 +243,7 @@ static int create_tables(kx_studydb *d, const kx_study *st, char *err, size_t er
         p += (size_t)snprintf(sql + p, sizeof sql - p, ", %s REAL", phase_fig[i]);
     snprintf(sql + p, sizeof sql - p, ", PRIMARY KEY(variant_id, phase));"
              "CREATE INDEX IF NOT EXISTS phases_peak ON phases(peak_force_N);");
-    if (exec(d, sql, err, errsz)) return -1;
+    if ((rc = exec(d, sql, err, errsz)) != KX_OK) return rc;
     /* older databases (schema_version 1: no stroke columns, 2: no patient,
     ** forward-reference, peak reference force or drive columns): every
     ** summary column the table lacks is added (NULL for the runs collected
@@ -230,14 +255,14 @@ static int create_tables(kx_studydb *d, const kx_study *st, char *err, size_t er
         snprintf(alt, sizeof alt, "ALTER TABLE summary ADD COLUMN %s %s",
                  kx_studydb_summary_cols[i].name,
                  kx_studydb_summary_cols[i].numeric ? "REAL" : "TEXT");
-        if (exec(d, alt, err, errsz)) return -1;
+        if ((rc = exec(d, alt, err, errsz)) != KX_OK) return rc;
         added = 1;
     }
-    if (added && (exec(d, "DELETE FROM schema_version", err, errsz) ||
-                  exec(d, "INSERT INTO schema_version VALUES(" KX_STR(KX_STUDYDB_SCHEMA_VERSION) ")",
-                       err, errsz)))
-        return -1;
-    if (!st) return 0;
+    if (added && ((rc = exec(d, "DELETE FROM schema_version", err, errsz)) != KX_OK ||
+                  (rc = exec(d, "INSERT INTO schema_version VALUES("
+                                KX_STR(KX_STUDYDB_SCHEMA_VERSION) ")", err, errsz)) != KX_OK))
+        return rc;
+    if (!st) return KX_OK;
     /* variants: one column per factor key */
     p = (size_t)snprintf(sql, sizeof sql,
         "CREATE TABLE IF NOT EXISTS variants(variant_id INTEGER PRIMARY KEY, dir TEXT NOT NULL");
@@ -285,10 +310,10 @@ static int meta_set(kx_studydb *d, const char *k, const char *v, char *err, size
     sqlite3_stmt *s;
     if (sqlite3_prepare_v2(d->db, "INSERT OR REPLACE INTO study(key, value) VALUES(?, ?)", -1,
                            &s, NULL) != SQLITE_OK)
-        return sqlfail(d->db, "study", err, errsz);
+        return sqlfail(d, "study", err, errsz);
     sqlite3_bind_text(s, 1, k, -1, SQLITE_TRANSIENT);
     sqlite3_bind_text(s, 2, v, -1, SQLITE_TRANSIENT);
-    int rc = sqlite3_step(s) == SQLITE_DONE ? 0 : sqlfail(d->db, "study", err, errsz);
+    int rc = sqlite3_step(s) == SQLITE_DONE ? 0 : sqlfail(d, "study", err, errsz);
     sqlite3_finalize(s);
     return rc;
 }
@@ -333,7 +358,7 @@ static int fill_variants(kx_studydb *d, const kx_study *st, char *err, size_t er
     if (exec(d, "BEGIN", err, errsz)) return -1;
     sqlite3_stmt *s;
     if (sqlite3_prepare_v2(d->db, sql, -1, &s, NULL) != SQLITE_OK) {
-        sqlfail(d->db, "variants", err, errsz);
+        sqlfail(d, "variants", err, errsz);
         exec(d, "ROLLBACK", err + errsz / 2, errsz / 2);
         return -1;
     }
@@ -346,7 +371,7 @@ static int fill_variants(kx_studydb *d, const kx_study *st, char *err, size_t er
         sqlite3_bind_text(s, 2, vd, -1, SQLITE_TRANSIENT);
         for (int i = 0; i < n; i++) bind_value(s, 3 + i, ov[i].value);
         if (sqlite3_step(s) != SQLITE_DONE) {
-            sqlfail(d->db, "variants", err, errsz);
+            sqlfail(d, "variants", err, errsz);
             sqlite3_finalize(s);
             exec(d, "ROLLBACK", err + errsz / 2, errsz / 2);
             return -1;
@@ -357,7 +382,7 @@ static int fill_variants(kx_studydb *d, const kx_study *st, char *err, size_t er
     sqlite3_stmt *f;
     if (sqlite3_prepare_v2(d->db, "INSERT OR REPLACE INTO factors(factor, key, levels) VALUES(?, ?, ?)",
                            -1, &f, NULL) != SQLITE_OK)
-        return sqlfail(d->db, "factors", err, errsz);
+        return sqlfail(d, "factors", err, errsz);
     for (int i = 0; i < st->nf; i++)
         for (int k = 0; k < st->f[i].nkeys; k++) {
             sqlite3_bind_int(f, 1, i);
@@ -418,8 +443,7 @@ int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **out,
     }
     int rc = take_lock(d, err, errsz);
     if (rc == KX_OK) rc = open_db(d, 0, err, errsz);
-    if (rc == KX_OK && create_tables(d, st, err, errsz))
-        rc = strstr(err, "study.sqlite") ? KX_IO : KX_BAD_INPUT;
+    if (rc == KX_OK) rc = create_tables(d, st, err, errsz);
     if (rc != KX_OK) {
         kx_studydb_close(d);
         return rc;
@@ -483,7 +507,10 @@ int kx_studydb_open_dir(const char *dir, int lock, kx_studydb **out,
     snprintf(d->dir, sizeof d->dir, "%s", dir);
     int rc = lock ? take_lock(d, err, errsz) : KX_OK;
     if (rc == KX_OK) rc = open_db(d, 0, err, errsz);
-    if (rc == KX_OK && lock && create_tables(d, NULL, err, errsz)) rc = KX_BAD_INPUT;
+    if (rc == KX_OK && lock) rc = create_tables(d, NULL, err, errsz);
+    /* read-only use: a file that is no SQLite database says so here, not
+    ** as a study without its definition */
+    if (rc == KX_OK && !lock) rc = exec(d, "SELECT count(*) FROM sqlite_master", err, errsz);
     if (rc != KX_OK) {
         kx_studydb_close(d);
         return rc;
@@ -777,7 +804,7 @@ static int write_rows(kx_studydb *d, size_t v, const char *status, const char *r
     if (exec(d, "COMMIT", err, errsz)) goto fail;
     return 0;
 sqlerr:
-    sqlfail(d->db, "writing a run", err, errsz);
+    sqlfail(d, "writing a run", err, errsz);
 fail:
     if (s) sqlite3_finalize(s);
     sqlite3_exec(d->db, "ROLLBACK", NULL, NULL, NULL);
@@ -848,7 +875,7 @@ int kx_studydb_final(kx_studydb *d, unsigned char *final, char *err, size_t errs
     sqlite3_stmt *s;
     if (sqlite3_prepare_v2(d->db, "SELECT variant_id FROM runs WHERE status IN "
                            "('complete', 'stopped')", -1, &s, NULL) != SQLITE_OK)
-        return sqlfail(d->db, "runs", err, errsz);
+        return sqlfail(d, "runs", err, errsz);
     while (sqlite3_step(s) == SQLITE_ROW) {
         sqlite3_int64 v = sqlite3_column_int64(s, 0);
         if (v >= 1 && (size_t)v <= d->nvariants) final[v] = 1;
@@ -864,7 +891,7 @@ int kx_studydb_counts(kx_studydb *d, size_t *complete, size_t *stopped, size_t *
     if (sqlite3_prepare_v2(d->db, "SELECT SUM(status = 'complete'), SUM(status = 'stopped'), "
                            "SUM(status NOT IN ('complete', 'stopped')) FROM runs", -1, &s,
                            NULL) != SQLITE_OK)
-        return sqlfail(d->db, "runs", err, errsz);
+        return sqlfail(d, "runs", err, errsz);
     if (sqlite3_step(s) == SQLITE_ROW) {
         if (complete) *complete = (size_t)sqlite3_column_int64(s, 0);
         if (stopped) *stopped = (size_t)sqlite3_column_int64(s, 1);
@@ -894,7 +921,7 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
     sqlite3_stmt *fs;
     if (sqlite3_prepare_v2(d->db, "SELECT key FROM factors ORDER BY factor, rowid", -1, &fs,
                            NULL) != SQLITE_OK)
-        return sqlfail(d->db, "factors", err, errsz);
+        return sqlfail(d, "factors", err, errsz);
     while (sqlite3_step(fs) == SQLITE_ROW) {
         char key[KX_OVERRIDE_PATH_MAX], id[600], sql[4096];
         snprintf(key, sizeof key, "%s", (const char *)sqlite3_column_text(fs, 0));
@@ -929,7 +956,7 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
         sqlite3_stmt *q;
         if (sqlite3_prepare_v2(d->db, sql, -1, &q, NULL) != SQLITE_OK) {
             sqlite3_finalize(fs);
-            return sqlfail(d->db, "summary", err, errsz);
+            return sqlfail(d, "summary", err, errsz);
         }
         printf("\n%-16s %5s %14s %12s %8s %7s%s%s  %s\n", key, "runs", "worst_peak_N",
                "worst_margin_N", "stopped", "failed", nextra ? " mean:" : "", head,
@@ -1166,7 +1193,7 @@ oom:
     snprintf(err, errsz, "out of memory reading the study");
     goto fail;
 sqlerr:
-    sqlfail(d->db, "reading the study", err, errsz);
+    sqlfail(d, "reading the study", err, errsz);
 fail:
     if (s) sqlite3_finalize(s);
     free(sql);

@@ -121,6 +121,26 @@ printf 'study: x\nbase: tiny_base.yaml\nfactors:\n  - key: patient.height_m\n   
 expect_rc 2 "$KX" study "$TMP/big.yaml" --out "$TMP/big"
 expect_err "1001000 variants, more than the 1000000"
 
+# --- a study.sqlite that is no study database is bad input (exit 2, from
+# SQLite's result code), not an I/O failure; a full disk is I/O (exit 4) ---
+mkdir -p "$TMP/notdb"
+printf 'this is not an SQLite file, but it is long enough to be read as one: %0200d\n' 0 > "$TMP/notdb/study.sqlite"
+expect_rc 2 "$KX" study $S/small.yaml --out "$TMP/notdb"
+expect_err "study.sqlite: file is not a database"
+expect_rc 2 "$KX" study summary "$TMP/notdb"
+expect_err "study.sqlite: file is not a database"
+if [ -w /dev/full ] && [ -d /dev/shm ] && command -v mount >/dev/null && [ "$(id -u)" = 0 ]; then
+  # a 64 kB tmpfs: the database's first pages do not fit
+  mkdir -p "$TMP/full"
+  if mount -t tmpfs -o size=64k tmpfs "$TMP/full" 2>/dev/null; then
+    dd if=/dev/zero of="$TMP/full/fill" bs=4k count=15 2>/dev/null
+    expect_rc 4 "$KX" study $S/small.yaml --out "$TMP/full/s"
+    umount "$TMP/full"
+  else
+    echo "note: cannot mount a tmpfs here; the full-disk study case skipped"
+  fi
+fi
+
 # --- two studies never share a folder ---
 expect_rc 2 "$KX" study $S/one_refused.yaml --out "$TMP/small"
 expect_err "holds study 'small' with other variants"
