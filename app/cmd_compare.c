@@ -89,11 +89,11 @@ int kx_cmd_compare(int argc, char **argv)
         return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
     }
     kx_run_data run, gold;
-    if (kx_runread_load(pos[0], &run, err, sizeof err) != 0)
-        return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
-    if (kx_runread_load(pos[1], &gold, err, sizeof err) != 0) {
+    int rs = kx_runread_load(pos[0], &run, err, sizeof err);
+    if (rs != KX_OK) return kx_cmd_fail("compare", kx_cmd_exit_code(rs), err);
+    if ((rs = kx_runread_load(pos[1], &gold, err, sizeof err)) != KX_OK) {
         kx_runread_free(&run);
-        return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+        return kx_cmd_fail("compare", kx_cmd_exit_code(rs), err);
     }
     if (run.note[0]) fprintf(stderr, "kneexo compare: note: %s\n", run.note);
     if (gold.note[0]) fprintf(stderr, "kneexo compare: note: %s\n", gold.note);

@@ -62,8 +62,8 @@ int kx_cmd_plot(int argc, char **argv)
                            "usage: kneexo plot RUN_DIR [--out DIR] [--size WxH] "
                            "[--format png|svg|both]");
     kx_run_data d;
-    if (kx_runread_load(dir, &d, err, sizeof err) != 0)
-        return kx_cmd_fail("plot", KX_EXIT_USAGE, err);
+    int rs = kx_runread_load(dir, &d, err, sizeof err);
+    if (rs != KX_OK) return kx_cmd_fail("plot", kx_cmd_exit_code(rs), err);
     if (d.note[0]) fprintf(stderr, "kneexo plot: note: %s\n", d.note);
     char outbuf[KX_PATH_MAX];
     if (!out) {

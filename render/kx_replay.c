@@ -52,7 +52,8 @@ static void replay_free(replay *r)
 static int replay_load(const char *dir, replay *r, char *err, size_t errsz)
 {
     memset(r, 0, sizeof *r);
-    if (kx_runread_load(dir, &r->d, err, errsz) != 0) return KX_BAD_INPUT;
+    int st = kx_runread_load(dir, &r->d, err, errsz);
+    if (st != KX_OK) return st;
     if (r->d.note[0]) fprintf(stderr, "kneexo: note: %s\n", r->d.note);
     static const char *const need[] = { "t_s", "knee_deg" };
     for (int i = 0; i < 2; i++)

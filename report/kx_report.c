@@ -43,14 +43,16 @@ static void run_free(run *r)
     kx_runread_free(&r->d);
 }
 
+/* A kx_status (kx_runread_load's; a run without run.json is bad input). */
 static int run_load(const char *dir, run *r, char *err, size_t errsz)
 {
     memset(r, 0, sizeof *r);
-    if (kx_runread_load(dir, &r->d, err, errsz) != 0) return -1;
+    int st = kx_runread_load(dir, &r->d, err, errsz);
+    if (st != KX_OK) return st;
     if (!r->d.json_text) {
         snprintf(err, errsz, "%s/run.json: missing or unreadable", dir);
         kx_runread_free(&r->d);
-        return -1;
+        return KX_BAD_INPUT;
     }
     r->json = cJSON_Parse(r->d.json_text);
     if (!cJSON_IsObject(r->json)) {
@@ -58,19 +60,19 @@ static int run_load(const char *dir, run *r, char *err, size_t errsz)
         cJSON_Delete(r->json);
         r->json = NULL;
         kx_runread_free(&r->d);
-        return -1;
+        return KX_BAD_INPUT;
     }
     if (r->d.nrows < 2) {
         snprintf(err, errsz, "%s/samples.csv: fewer than 2 samples", dir);
         run_free(r);
-        return -1;
+        return KX_BAD_INPUT;
     }
     r->dt = (r->d.col[0][r->d.nrows - 1] - r->d.col[0][0]) / (double)(r->d.nrows - 1);
     if (kx_cycles_find(&r->d, &r->cy, err, errsz) != 0) {
         run_free(r);
-        return -1;
+        return KX_BAD_INPUT;
     }
-    return 0;
+    return KX_OK;
 }
 
 static const cJSON *jget(const cJSON *o, const char *k)
@@ -1008,7 +1010,8 @@ int kx_report_run(const char *run_dir, const char *out_path, kx_report_stats *st
     memset(st, 0, sizeof *st);
     double t0 = kx_clock_s();
     run r;
-    if (run_load(run_dir, &r, err, errsz) != 0) return why;
+    int rl = run_load(run_dir, &r, err, errsz);
+    if (rl != KX_OK) return rl;
     st->read_s = kx_clock_s() - t0;
     st->samples = r.d.nrows;
     st->runs = 1;
@@ -1183,9 +1186,10 @@ int kx_report_compare(int n, const char *const *dirs, const char *out_path,
     run R[KX_REPORT_MAX_RUNS];
     int loaded = 0;
     for (; loaded < n; loaded++) {
-        if (run_load(dirs[loaded], &R[loaded], err, errsz) != 0) {
+        int rl = run_load(dirs[loaded], &R[loaded], err, errsz);
+        if (rl != KX_OK) {
             for (int i = 0; i < loaded; i++) run_free(&R[i]);
-            return why;
+            return rl;
         }
         st->samples += R[loaded].d.nrows;
     }

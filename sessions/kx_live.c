@@ -77,7 +77,7 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
     kx_session *s = &L->s;
     int rc;
     if (replay_dir) {
-        if (kx_runread_load(replay_dir, &L->replay, err, errsz) != 0) return KX_BAD_INPUT;
+        if ((rc = kx_runread_load(replay_dir, &L->replay, err, errsz)) != KX_OK) return rc;
         L->have_replay = 1;
         /* the script's text is in run.json */
         char *t = L->replay.json_text ? script_from_json(L->replay.json_text) : NULL;

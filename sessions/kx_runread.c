@@ -1,5 +1,6 @@
 #define _GNU_SOURCE     /* memrchr */
 #include "kx_runread.h"
+#include "kx_base.h"        /* enum kx_status */
 #include "kx_keys.h"
 #include "kx_design.h"
 #include "kx_script.h"
@@ -13,10 +14,14 @@
 #include <sys/stat.h>
 
 /* A file of the run directory, whole (io/kx_path.h: a regular file; 4 GB at most). */
-static char *slurp(const char *path, size_t *len, char *err, size_t errsz)
+/* The file, or NULL with *st (kx_read_regular_st's status: a missing file
+** is bad input, a failing disk I/O) and the reason in err. */
+static char *slurp(const char *path, size_t *len, int *st, char *err, size_t errsz)
 {
-    return kx_read_regular(path, "a file of a run directory", (size_t)1 << 32, len, err,
-                           errsz);
+    char *buf = NULL;
+    *st = kx_read_regular_st(path, "a file of a run directory", (size_t)1 << 32, &buf, len,
+                             err, errsz);
+    return buf;
 }
 
 /* Every number read back from a run directory is range-checked here: a
@@ -132,14 +137,15 @@ static double field_num(const char *s, char **end)
 static int load_samples(kx_run_data *d, char *err, size_t errsz)
 {
     char path[KX_PATH_MAX];
-    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/samples.csv", d->dir) != 0) return -1;
+    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/samples.csv", d->dir) != 0) return KX_BAD_INPUT;
     size_t len;
-    char *buf = slurp(path, &len, err, errsz);
-    if (!buf) return -1;
+    int st;
+    char *buf = slurp(path, &len, &st, err, errsz);
+    if (!buf) return st;
     if (memchr(buf, 0, len)) {
         snprintf(err, errsz, "%s: binary data (a NUL byte)", path);
         free(buf);
-        return -1;
+        return KX_BAD_INPUT;
     }
     long lines = 0;
     for (size_t i = 0; i < len; i++) if (buf[i] == '\n') lines++;
@@ -148,7 +154,7 @@ static int load_samples(kx_run_data *d, char *err, size_t errsz)
     if (!line) {
         snprintf(err, errsz, "%s: empty", path);
         free(buf);
-        return -1;
+        return KX_BAD_INPUT;
     }
     char *f[KX_RUNREAD_MAX_COLS + 1];
     size_t ll = strlen(line);
@@ -157,7 +163,7 @@ static int load_samples(kx_run_data *d, char *err, size_t errsz)
     if (nc > KX_RUNREAD_MAX_COLS || nc < 2 || strcmp(f[0], "t_s") != 0) {
         snprintf(err, errsz, "%s:1: not a kneexo samples header", path);
         free(buf);
-        return -1;
+        return KX_BAD_INPUT;
     }
     d->ncols = nc;
     for (int j = 0; j < nc; j++) {
@@ -166,7 +172,7 @@ static int load_samples(kx_run_data *d, char *err, size_t errsz)
         if (!d->col_name[j] || !d->col[j]) {
             snprintf(err, errsz, "%s: out of memory", path);
             free(buf);
-            return -1;
+            return KX_INTERNAL;
         }
     }
     long row = 0, lineno = 1;
@@ -179,7 +185,7 @@ static int load_samples(kx_run_data *d, char *err, size_t errsz)
         if (n != nc) {
             snprintf(err, errsz, "%s:%ld: %d fields, the header has %d", path, lineno, n, nc);
             free(buf);
-            return -1;
+            return KX_BAD_INPUT;
         }
         for (int j = 0; j < nc; j++) {
             char *end;
@@ -188,47 +194,48 @@ static int load_samples(kx_run_data *d, char *err, size_t errsz)
                 snprintf(err, errsz, "%s:%ld: column %s: '%.30s' is not a number", path,
                          lineno, d->col_name[j], f[j]);
                 free(buf);
-                return -1;
+                return KX_BAD_INPUT;
             }
             char why[128];
             if (check_value(d->col_name[j], v, why, sizeof why) != 0) {
                 snprintf(err, errsz, "%s:%ld: column %s: %.30s: %s", path, lineno,
                          d->col_name[j], f[j], why);
                 free(buf);
-                return -1;
+                return KX_BAD_INPUT;
             }
             d->col[j][row] = v;
         }
         if (row > 0 && !(d->col[0][row] > d->col[0][row - 1])) {
             snprintf(err, errsz, "%s:%ld: t_s does not increase", path, lineno);
             free(buf);
-            return -1;
+            return KX_BAD_INPUT;
         }
         row++;
     }
     d->nrows = row;
     free(buf);
-    return 0;
+    return KX_OK;
 }
 
 static int load_events(kx_run_data *d, char *err, size_t errsz)
 {
     char path[KX_PATH_MAX];
-    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/events.csv", d->dir) != 0) return -1;
+    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/events.csv", d->dir) != 0) return KX_BAD_INPUT;
     size_t len;
-    char *buf = slurp(path, &len, err, errsz);
-    if (!buf) return -1;
+    int st;
+    char *buf = slurp(path, &len, &st, err, errsz);
+    if (!buf) return st;
     long lines = 1;
     for (size_t i = 0; i < len; i++) if (buf[i] == '\n') lines++;
     drop_torn(d, path, buf, &len, lines - 1);
     d->events = calloc((size_t)lines, sizeof *d->events);
-    if (!d->events) { free(buf); snprintf(err, errsz, "out of memory"); return -1; }
+    if (!d->events) { free(buf); snprintf(err, errsz, "out of memory"); return KX_INTERNAL; }
     char *save = NULL, *line = strtok_r(buf, "\n", &save);
     long lineno = 1;
     if (!line || strncmp(line, "t_s,kind,phase,detail", 21) != 0) {
         snprintf(err, errsz, "%s:1: not a kneexo events header", path);
         free(buf);
-        return -1;
+        return KX_BAD_INPUT;
     }
     while ((line = strtok_r(NULL, "\n", &save)) != NULL) {
         lineno++;
@@ -237,7 +244,7 @@ static int load_events(kx_run_data *d, char *err, size_t errsz)
         if (n != 4) {
             snprintf(err, errsz, "%s:%ld: %d fields, expected 4", path, lineno, n);
             free(buf);
-            return -1;
+            return KX_BAD_INPUT;
         }
         kx_run_event *e = &d->events[d->nevents++];
         char *end, why[128];
@@ -246,14 +253,14 @@ static int load_events(kx_run_data *d, char *err, size_t errsz)
             snprintf(err, errsz, "%s:%ld: t_s: '%.30s': %s", path, lineno, f[0],
                      end == f[0] || *end ? "not a number" : why);
             free(buf);
-            return -1;
+            return KX_BAD_INPUT;
         }
         snprintf(e->kind, sizeof e->kind, "%s", f[1]);
         snprintf(e->phase, sizeof e->phase, "%s", f[2]);
         snprintf(e->detail, sizeof e->detail, "%s", f[3]);
     }
     free(buf);
-    return 0;
+    return KX_OK;
 }
 
 /* A number of run.json in [lo, hi] (or absent: dflt); -1 with the key. */
@@ -278,17 +285,24 @@ static int jnum(const char *path, const cJSON *o, const char *where, const char 
 static int load_json(kx_run_data *d, char *err, size_t errsz)
 {
     char path[KX_PATH_MAX], e[256];
-    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/run.json", d->dir) != 0) return -1;
+    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/run.json", d->dir) != 0) return KX_BAD_INPUT;
     d->max_force = 2500;
     d->knee_min = -5;
     d->knee_max = 90;
     d->height = 1.70;
     d->mass = 72;
-    d->json_text = slurp(path, NULL, e, sizeof e);
-    if (!d->json_text) return 0;
+    int st;
+    d->json_text = slurp(path, NULL, &st, e, sizeof e);
+    if (!d->json_text) {
+        /* optional (a run killed before writing it, an older run); a disk
+        ** that fails reading it is not */
+        if (st != KX_IO) return KX_OK;
+        snprintf(err, errsz, "%s", e);
+        return KX_IO;
+    }
     cJSON *root = cJSON_Parse(d->json_text);
-    if (!root) return 0;
-    int rc = -1;
+    if (!root) return KX_OK;
+    int rc = KX_BAD_INPUT;
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(root, "status");
     if (cJSON_IsString(v)) snprintf(d->status, sizeof d->status, "%s", v->valuestring);
     v = cJSON_GetObjectItemCaseSensitive(root, "session");
@@ -338,7 +352,11 @@ static int load_json(kx_run_data *d, char *err, size_t errsz)
     }
     if (n > 0) {
         d->phase_name = calloc((size_t)n, sizeof *d->phase_name);
-        if (!d->phase_name) { snprintf(err, errsz, "%s: out of memory", path); goto out; }
+        if (!d->phase_name) {
+            snprintf(err, errsz, "%s: out of memory", path);
+            rc = KX_INTERNAL;
+            goto out;
+        }
         d->nphases = n;
         int i = 0;
         const cJSON *p;
@@ -348,7 +366,7 @@ static int load_json(kx_run_data *d, char *err, size_t errsz)
             snprintf(d->phase_name[i++], 160, "%s", cJSON_IsString(nm) ? nm->valuestring : "");
         }
     }
-    rc = 0;
+    rc = KX_OK;
 out:
     cJSON_Delete(root);
     return rc;
@@ -357,22 +375,18 @@ out:
 int kx_runread_load(const char *dir, kx_run_data *d, char *err, size_t errsz)
 {
     memset(d, 0, sizeof *d);
-    if (kx_path_fmt(d->dir, sizeof d->dir, err, errsz, "%s", dir) != 0) return -1;
+    if (kx_path_fmt(d->dir, sizeof d->dir, err, errsz, "%s", dir) != 0) return KX_BAD_INPUT;
     struct stat st;
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
         snprintf(err, errsz, "%s: not a run directory (%s)", dir,
                  errno ? strerror(errno) : "not a directory");
-        return -1;
+        return KX_BAD_INPUT;
     }
-    if (load_samples(d, err, errsz) != 0 || load_events(d, err, errsz) != 0) {
-        kx_runread_free(d);
-        return -1;
-    }
-    if (load_json(d, err, errsz) != 0) {
-        kx_runread_free(d);
-        return -1;
-    }
-    return 0;
+    int rc = load_samples(d, err, errsz);
+    if (rc == KX_OK) rc = load_events(d, err, errsz);
+    if (rc == KX_OK) rc = load_json(d, err, errsz);
+    if (rc != KX_OK) kx_runread_free(d);
+    return rc;
 }
 
 void kx_runread_free(kx_run_data *d)

@@ -42,8 +42,10 @@ typedef struct kx_run_data {
     char note[2 * 4096 + 256];            /* what was forgiven (a torn last row), or "" */
 } kx_run_data;
 
-/* Loads RUN_DIR/samples.csv, events.csv and run.json.  Returns 0, or -1
-** with the reason ("RUN_DIR/samples.csv:12: ...").  A file that ends in a
+/* Loads RUN_DIR/samples.csv, events.csv and run.json.  Returns a kx_status
+** (kx_base.h) with the reason ("RUN_DIR/samples.csv:12: ..."): KX_BAD_INPUT
+** for a folder that is no run directory or a file that does not parse,
+** KX_IO when reading fails (the disk), KX_INTERNAL out of memory.  A file that ends in a
 ** torn row (a run killed or out of space while writing) loses that row,
 ** and out->note says so: the caller shows it. */
 int kx_runread_load(const char *dir, kx_run_data *out, char *err, size_t errsz);
