@@ -47,8 +47,8 @@ static int write_golden(int argc, char **argv)
         snprintf(err, sizeof err, "expected RUN_DIR and GOLDEN_DIR\n%s", usage);
         return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
     }
-    if (kx_golden_write(pos[0], pos[1], (int)every, err, sizeof err) != 0)
-        return kx_cmd_fail("compare", KX_EXIT_USAGE, err);
+    int gs = kx_golden_write(pos[0], pos[1], (int)every, err, sizeof err);
+    if (gs != KX_OK) return kx_cmd_fail("compare", kx_cmd_exit_code(gs), err);
     printf("golden %s written from %s (every %ld samples)\n", pos[1], pos[0], every);
     return kx_cmd_finish_stdout("compare");
 }

@@ -46,12 +46,13 @@ cJSON *kx_run_json_parse(const kx_run_data *d, char *err, size_t errsz)
 }
 
 
-/* Writes text to dir/name through a temporary file and a rename. */
+/* Writes text to dir/name through a temporary file and a rename: a
+** kx_status (KX_IO when the disk or the folder refuses). */
 static int put_file(const char *dir, const char *name, const char *text, size_t len,
                     char *err, size_t errsz)
 {
     char fin[KX_PATH_MAX];
-    if (kx_path_fmt(fin, sizeof fin, err, errsz, "%s/%s", dir, name) != 0) return -1;
+    if (kx_path_fmt(fin, sizeof fin, err, errsz, "%s/%s", dir, name) != 0) return KX_BAD_INPUT;
     return kx_file_write_atomic(fin, text, len, 0, err, errsz);
 }
 
@@ -60,11 +61,12 @@ static int write_samples(const char *run_dir, const char *gdir, int every,
 {
     char path[KX_PATH_MAX], *buf;
     size_t len;
-    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/samples.csv", run_dir) != 0 ||
-        kx_file_read_all(path, READ_MAX, &buf, &len, err, errsz) != 0)
-        return -1;
+    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/samples.csv", run_dir) != 0)
+        return KX_BAD_INPUT;
+    int st = kx_file_read_all(path, READ_MAX, &buf, &len, err, errsz);
+    if (st != KX_OK) return st;
     char *out = malloc(len + 2);
-    if (!out) { free(buf); snprintf(err, errsz, "out of memory"); return -1; }
+    if (!out) { free(buf); snprintf(err, errsz, "out of memory"); return KX_INTERNAL; }
     size_t o = 0;
     long row = -1;                        /* -1: the header */
     const char *last = NULL;
@@ -158,19 +160,24 @@ int kx_golden_write(const char *run_dir, const char *gdir, int every, char *err,
 {
     /* Never into a run directory or any folder that is not a golden
     ** (issue 10, item 1): checked before anything is read or written. */
-    if (kx_golden_target_check(gdir, err, errsz) != 0) return -1;
-    if (every < 1) { snprintf(err, errsz, "every: expected >= 1, got %d", every); return -1; }
+    if (kx_golden_target_check(gdir, err, errsz) != 0) return KX_BAD_INPUT;
+    if (every < 1) {
+        snprintf(err, errsz, "every: expected >= 1, got %d", every);
+        return KX_BAD_INPUT;
+    }
     kx_run_data d;
-    if (kx_runread_load(run_dir, &d, err, errsz) != 0) return -1;
+    int rc = kx_runread_load(run_dir, &d, err, errsz);
+    if (rc != KX_OK) return rc;
     cJSON *root = kx_run_json_parse(&d, err, errsz);
-    if (!root) { kx_runread_free(&d); return -1; }
-    int rc = -1;
+    if (!root) { kx_runread_free(&d); return KX_BAD_INPUT; }
+    rc = KX_INTERNAL;                       /* out of memory unless said otherwise */
     char *text = NULL, *ev = NULL;
     cJSON *g = cJSON_CreateObject();
     if (!g) { snprintf(err, errsz, "out of memory"); goto out; }
     const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "status");
     if (!cJSON_IsString(st)) {
         snprintf(err, errsz, "%s/run.json: no \"status\"", run_dir);
+        rc = KX_BAD_INPUT;
         goto out;
     }
     const cJSON *se = cJSON_GetObjectItemCaseSensitive(root, "session");
@@ -189,25 +196,29 @@ int kx_golden_write(const char *run_dir, const char *gdir, int every, char *err,
 
     struct stat sb;
     if (mkdir(gdir, 0777) != 0 && !(errno == EEXIST && stat(gdir, &sb) == 0 && S_ISDIR(sb.st_mode))) {
+        rc = errno == EEXIST ? KX_BAD_INPUT : KX_IO;
         snprintf(err, errsz, "creating %s: %s", gdir,
                  errno == EEXIST ? "exists and is not a directory" : strerror(errno));
         goto out;
     }
-    if (write_samples(run_dir, gdir, every, err, errsz) != 0) goto out;
+    if ((rc = write_samples(run_dir, gdir, every, err, errsz)) != KX_OK) goto out;
     char path[KX_PATH_MAX];
     size_t len;
-    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/events.csv", run_dir) != 0 ||
-        kx_file_read_all(path, READ_MAX, &ev, &len, err, errsz) != 0)
+    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/events.csv", run_dir) != 0) {
+        rc = KX_BAD_INPUT;
         goto out;
-    if (put_file(gdir, "events.csv", ev, len, err, errsz) != 0) goto out;
+    }
+    if ((rc = kx_file_read_all(path, READ_MAX, &ev, &len, err, errsz)) != KX_OK) goto out;
+    if ((rc = put_file(gdir, "events.csv", ev, len, err, errsz)) != KX_OK) goto out;
+    rc = KX_INTERNAL;
     size_t tl = strlen(text);
     char *t2 = realloc(text, tl + 2);
     if (!t2) { snprintf(err, errsz, "out of memory"); goto out; }
     text = t2;
     text[tl] = '\n';
     text[tl + 1] = 0;
-    if (put_file(gdir, "run.json", text, tl + 1, err, errsz) != 0) goto out;
-    rc = 0;
+    if ((rc = put_file(gdir, "run.json", text, tl + 1, err, errsz)) != KX_OK) goto out;
+    rc = KX_OK;
 out:
     free(ev);
     free(text);

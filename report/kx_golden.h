@@ -37,6 +37,10 @@ struct cJSON *kx_run_json_parse(const kx_run_data *d, char *err, size_t errsz);
 */
 int kx_golden_target_check(const char *golden_dir, char *err, size_t errsz);
 
+/* Writes a golden of run_dir (every every-th sample, its events, its
+** results) into golden_dir.  Returns a kx_status: KX_BAD_INPUT for a
+** refused target or a run directory that does not read, KX_IO when the
+** disk or the folder refuses the write, KX_INTERNAL out of memory. */
 int kx_golden_write(const char *run_dir, const char *golden_dir, int every,
                     char *err, size_t errsz);
 
