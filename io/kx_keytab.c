@@ -2,11 +2,11 @@
 ** kx_keytab — key tables of input files (see kx_keytab.h).
 */
 #include "kx_keytab.h"
+#include "kx_sb.h"
 #include "kx_bounds.h"
 #include "kx_yaml.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -56,39 +56,6 @@ void kx_keytab_bounds(const kx_key *k, double *lo, double *hi, int *yaml_bounds)
 
 /* ---- Markdown ---- */
 
-typedef struct sbuf { char *p; size_t len, cap; int oom; } sbuf;
-
-static void put(sbuf *b, const char *fmt, ...)
-{
-    va_list ap;
-    int n;
-    if (b->oom)
-        return;
-    for (;;) {
-        va_start(ap, fmt);
-        n = vsnprintf(b->p ? b->p + b->len : NULL, b->p ? b->cap - b->len : 0, fmt, ap);
-        va_end(ap);
-        if (n < 0) {
-            b->oom = 1;
-            return;
-        }
-        if (b->p && b->len + (size_t)n < b->cap) {
-            b->len += (size_t)n;
-            return;
-        }
-        size_t nc = b->cap ? b->cap * 2 : 4096;
-        while (nc < b->len + (size_t)n + 1)
-            nc *= 2;
-        char *np = realloc(b->p, nc);
-        if (!np) {
-            b->oom = 1;
-            return;
-        }
-        b->p = np;
-        b->cap = nc;
-    }
-}
-
 static const char *type_name(int t)
 {
     switch (t) {
@@ -112,11 +79,12 @@ static const char *type_name(int t)
 char *kx_keytab_markdown(const kx_key *t, size_t n, const char *const sections[],
                          const char *const titles[], size_t nsections)
 {
-    sbuf b = { NULL, 0, 0, 0 };
+    kx_sb b;
+    kx_sb_init(&b);
     for (size_t s = 0; s < nsections; s++) {
-        put(&b, "%s**%s**\n\n", s ? "\n" : "", titles[s]);
-        put(&b, "| key | unit | type | default | accepted | goes to |\n");
-        put(&b, "|-----|------|------|---------|----------|---------|\n");
+        kx_sb_printf(&b, "%s**%s**\n\n", s ? "\n" : "", titles[s]);
+        kx_sb_printf(&b, "| key | unit | type | default | accepted | goes to |\n");
+        kx_sb_printf(&b, "|-----|------|------|---------|----------|---------|\n");
         for (size_t i = 0; i < n; i++) {
             const kx_key *k = &t[i];
             const kx_bound *bd = kx_bound_get(k->bound);
@@ -133,13 +101,13 @@ char *kx_keytab_markdown(const kx_key *t, size_t n, const char *const sections[]
                 snprintf(acc, sizeof acc, "%s%.15g, %.15g%s%s",
                          (k->flags & KX_KEYF_LO_OPEN) ? "(" : "[", k->lo, k->hi,
                          (k->flags & KX_KEYF_HI_OPEN) ? ")" : "]", k->accepted ? "; " : "");
-            put(&b, "| `%s` | %s | %s | %s | %s%s | `%s` |\n", k->name,
+            kx_sb_printf(&b, "| `%s` | %s | %s | %s | %s%s | `%s` |\n", k->name,
                 k->unit[0] ? k->unit : "—", type_name(k->type), k->def_text ? k->def_text : "—",
                 acc, k->accepted ? k->accepted : (acc[0] ? "" : "—"), k->goes);
         }
     }
-    if (b.oom) {
-        free(b.p);
+    if (b.failed) {
+        kx_sb_free(&b);
         return NULL;
     }
     return b.p;

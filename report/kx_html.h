@@ -1,27 +1,16 @@
 /*
-** kx_html — what the HTML report writer needs: a growing text buffer
-** (kx_sb), HTML escaping, base64, numbers for JSON, and PNG images encoded
-** into memory through libpng (for dense overlays embedded as data: URLs).
-** A buffer that failed to grow remembers it (sb->failed); the writer checks
-** once at the end.
+** kx_html — what the HTML report writer needs on top of io/'s growing
+** text buffer (kx_sb.h): HTML escaping, base64, numbers for JSON, and PNG
+** images encoded into memory through libpng (for dense overlays embedded
+** as data: URLs).
 */
 #ifndef KX_HTML_H
 #define KX_HTML_H
 
+#include "kx_sb.h"
+
 #include <stddef.h>
 
-typedef struct kx_sb {
-    char *p;
-    size_t len, cap;
-    int failed;                /* 1: out of memory at some append */
-} kx_sb;
-
-void kx_sb_init(kx_sb *b);
-void kx_sb_free(kx_sb *b);
-void kx_sb_put(kx_sb *b, const char *s, size_t n);
-void kx_sb_puts(kx_sb *b, const char *s);
-void kx_sb_printf(kx_sb *b, const char *fmt, ...)
-    __attribute__((format(printf, 2, 3)));
 /* s with & < > " ' escaped for HTML text and attribute values. */
 void kx_sb_html(kx_sb *b, const char *s);
 /* s as a JSON string literal, quotes included ("</" written as "<\/" so it
