@@ -18,6 +18,14 @@
 
 static char err[2048];
 
+/* needle inside the table that starts at t (before its </table>), or NULL */
+static const char *in_table(const char *t, const char *needle)
+{
+    if (!t) return NULL;
+    const char *end = strstr(t, "</table>"), *p = strstr(t, needle);
+    return p && end && p < end ? p : NULL;
+}
+
 static void put(const char *path, const char *text)
 {
     FILE *f = fopen(path, "w");
@@ -150,8 +158,15 @@ int main(void)
     /* highest peak first: variant 1 then 2; smallest margin first: 2 then 1 */
     const char *w = strstr(h, "id=\"kx-worst-peak\""), *m = strstr(h, "id=\"kx-worst-margin\"");
     CHECK(w && m && w < m);
-    CHECK(strstr(w, "<tr data-variant=\"1\"") < strstr(w, "<tr data-variant=\"2\""));
-    CHECK(strstr(m, "<tr data-variant=\"2\"") < strstr(m, "<tr data-variant=\"1\""));
+    /* rows looked for inside each table only (up to its </table>), and
+    ** both found: a missing row must not pass as "before" (NULL < p) */
+    const char *w1 = in_table(w, "<tr data-variant=\"1\""), *w2 = in_table(w, "<tr data-variant=\"2\"");
+    const char *m1 = in_table(m, "<tr data-variant=\"1\""), *m2 = in_table(m, "<tr data-variant=\"2\"");
+    CHECK(w1 && w2 && w1 < w2);
+    CHECK(m1 && m2 && m2 < m1);
+    /* variant 3 (no summary) and 4 (not run) are in neither table */
+    CHECK(!in_table(w, "<tr data-variant=\"3\"") && !in_table(w, "<tr data-variant=\"4\""));
+    CHECK(!in_table(m, "<tr data-variant=\"3\"") && !in_table(m, "<tr data-variant=\"4\""));
     CHECK(strstr(h, "<a href=\"v000001/20260101T000000Z-x-000001/report.html\">") != NULL);
     CHECK(strstr(h, "<a href=\"v000002/") == NULL);          /* no report there: named only */
     CHECK(strstr(h, "\"cats\":[\"walk\",\"'run fast'\"]") != NULL);
