@@ -26,6 +26,8 @@ typedef struct cap {
     double last_hip_vel, hip_vel_max;  /* issue 12: the thigh at the end, while running */
     long fail_at;               /* > 0: the sample sink returns fail_rc at this sample */
     int fail_rc;
+    long ref_nan, ref_nan_before; /* samples with a NaN reference force (all; before t_mark) */
+    double t_mark;
 } cap;
 
 static int on_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
@@ -39,6 +41,10 @@ static int on_sample(void *ud, const kx_run_sample *s, char *err, size_t errsz)
         return c->fail_rc;
     }
     c->last_hip_vel = s->hip_vel;
+    if (isnan(s->ref_force)) {
+        c->ref_nan++;
+        if (s->t < c->t_mark) c->ref_nan_before++;
+    }
     if (fabs(fabs(s->force) - 1200.0) < 1e-6 && fabs(s->knee - s->knee_cmd) > c->max_sat_err)
         c->max_sat_err = fabs(s->knee - s->knee_cmd);
     if (fabs(s->hip_vel) > c->hip_vel_max) c->hip_vel_max = fabs(s->hip_vel);
@@ -300,6 +306,61 @@ static void sink_failure(int rc, int want)
     kx_session_free(&s);
 }
 
+
+/* The counted warning (KX_WARN_REF_SOLVE).  No sound model makes the
+** reference solve fail while Bullet goes on, so the model is broken under
+** the runner at 1 s of a free swing: the coupler CD made 10 m long, the
+** linkage no longer closes.  Bullet's multibody, built at creation, swings
+** on; the command's pose fails too, which is a controlled stop ("command
+** out of reach"), and the reference solve fails at every logged sample from
+** then: those samples' ref_* are NaN and the warning counts them, with the
+** first one's time and reason, while the run logs on through its stop. */
+static void ref_solve_warning(void)
+{
+    const char *yaml =
+        "session: warn\n"
+        "patient: {height_m: 1.70, mass_kg: 72, limb_load: true,\n"
+        "          passive: {model: riener1999, damping_Nm_s_rad: 2}}\n"
+        "control: free\n"
+        "initial: {knee_deg: 60, knee_vel_deg_s: 0}\n"
+        "phases:\n  - {name: released, duration_s: 2}\n";
+    char err[1024];
+    kx_session s;
+    cap c;
+    memset(&c, 0, sizeof c);
+    memset(&s, 0, sizeof s);
+    CHECK(kx_session_begin(NULL, yaml, strlen(yaml), "warn.yaml", &s, err, sizeof err) == 0);
+    CHECK(kx_session_prepare(&s, err, sizeof err) == 0);
+    c.t_mark = 1.0;
+    kx_run_sink sink = { on_sample, on_event, NULL, &c };
+    kx_runner *r = NULL;
+    CHECK(kx_runner_create(&s.model, &s.script, &s.curve, s.motion, 200, &sink, &r,
+                           err, sizeof err) == 0);
+    if (!r) return;
+    CHECK(kx_runner_advance(r, 1.0 - 1e-9, err, sizeof err) == KX_RUN_RUNNING);
+    CHECK(kx_runner_warning(r, KX_WARN_REF_SOLVE)->count == 0);
+    CHECK(c.ref_nan == 0);
+    long n_before = c.n;
+    double cd = s.model.geom.CD;
+    s.model.geom.CD = 10.0;                 /* m: the loop cannot close */
+    int st = kx_runner_advance(r, INFINITY, err, sizeof err);
+    s.model.geom.CD = cd;
+    double ts = 0;
+    const char *cause = kx_runner_stop_cause(r, &ts);
+    const kx_warning *w = kx_runner_warning(r, KX_WARN_REF_SOLVE);
+    printf("reference-solve warning: %ld samples, first at %.4f s: %s (the run: status %d, "
+           "%s at %.3f s)\n", w->count, w->first_t, w->first, st, cause ? cause : "-", ts);
+    CHECK(st == KX_RUN_STOPPED);
+    CHECK(cause && strstr(cause, "command out of reach") != NULL);
+    CHECK(c.ref_nan_before == 0);
+    CHECK(c.n - n_before > 100);             /* it logged on through the stop */
+    CHECK(w->count == c.ref_nan && w->count == c.n - n_before);   /* every one of them */
+    CHECK(w->first_t >= 1.0 - 1e-9 && w->first_t <= 1.0 + 0.005 + 1e-9);
+    CHECK(strstr(w->first, "cannot be reached") != NULL);
+    kx_runner_destroy(r);
+    kx_session_free(&s);
+}
+
 int main(void)
 {
     sink_failure(KX_IO, KX_IO);
@@ -319,5 +380,6 @@ int main(void)
     safety_stop();
     spastic_stop();
     thigh_stop();
+    ref_solve_warning();
     return TEST_DONE();
 }
