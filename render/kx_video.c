@@ -423,7 +423,8 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     v->nslot = opts && opts->queue > 0 ? opts->queue : 4;
     v->frame_bytes = (size_t)w * h + 2 * (size_t)(w / 2) * (h / 2);
     size_t cap = KX_VIDEO_START_BYTES / v->frame_bytes;
-    v->cap = cap > (size_t)v->nslot ? (int)(cap < 1024 ? cap : 1024) : v->nslot;
+    int capn = cap < 1024 ? (int)cap : 1024;
+    v->cap = capn > v->nslot ? capn : v->nslot;       /* never fewer than the queue */
     v->slot = calloc((size_t)v->cap, sizeof *v->slot);
     if (!v->slot) {
         snprintf(err, errsz, "%s: out of memory", path);

@@ -198,7 +198,8 @@ int kx_golden_write(const char *run_dir, const char *gdir, int every, char *err,
     if (mkdir(gdir, 0777) != 0 && !(errno == EEXIST && stat(gdir, &sb) == 0 && S_ISDIR(sb.st_mode))) {
         /* a path that leads nowhere (no parent, a file on the way, a file
         ** there) is the caller's; a folder or disk that refuses is I/O */
-        rc = (errno == EEXIST || errno == ENOENT || errno == ENOTDIR) ? KX_BAD_INPUT : KX_IO;
+        rc = (errno == EEXIST || errno == ENOENT || errno == ENOTDIR || errno == ELOOP ||
+              errno == ENAMETOOLONG) ? KX_BAD_INPUT : KX_IO;
         snprintf(err, errsz, "creating %s: %s", gdir,
                  errno == EEXIST ? "exists and is not a directory" : strerror(errno));
         goto out;

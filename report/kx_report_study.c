@@ -569,11 +569,12 @@ int kx_report_study(const char *study_dir, const char *out_path, kx_report_stats
     memset(st, 0, sizeof *st);
     double t0 = kx_clock_s();
     kx_studydb *db;
-    if (kx_studydb_open_dir(study_dir, 0, &db, err, errsz) != 0) return why;
+    int rc = kx_studydb_open_dir(study_dir, 0, &db, err, errsz);
+    if (rc != KX_OK) return rc;
     kx_studydb_table t;
-    int rc = kx_studydb_read(db, &t, err, errsz);
+    rc = kx_studydb_read(db, &t, err, errsz);
     kx_studydb_close(db);
-    if (rc != 0) return why;
+    if (rc != KX_OK) return rc;
     st->read_s = kx_clock_s() - t0;
     t0 = kx_clock_s();
     page pg = { .dir = study_dir, .t = &t };

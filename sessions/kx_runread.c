@@ -296,7 +296,7 @@ static int load_json(kx_run_data *d, char *err, size_t errsz)
     if (!d->json_text) {
         /* optional (a run killed before writing it, an older run); a disk
         ** that fails reading it is not */
-        if (st != KX_IO) return KX_OK;
+        if (st == KX_BAD_INPUT) return KX_OK;
         snprintf(err, errsz, "%s", e);
         return KX_IO;
     }

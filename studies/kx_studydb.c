@@ -355,12 +355,13 @@ static int fill_variants(kx_studydb *d, const kx_study *st, char *err, size_t er
     p += (size_t)snprintf(sql + p, sizeof sql - p, ") VALUES(?, ?");
     for (int i = 0; i < ncol; i++) p += (size_t)snprintf(sql + p, sizeof sql - p, ", ?");
     snprintf(sql + p, sizeof sql - p, ")");
-    if (exec(d, "BEGIN", err, errsz)) return -1;
+    int rc;
+    if ((rc = exec(d, "BEGIN", err, errsz)) != KX_OK) return rc;
     sqlite3_stmt *s;
     if (sqlite3_prepare_v2(d->db, sql, -1, &s, NULL) != SQLITE_OK) {
-        sqlfail(d, "variants", err, errsz);
+        rc = sqlfail(d, "variants", err, errsz);
         exec(d, "ROLLBACK", err + errsz / 2, errsz / 2);
-        return -1;
+        return rc;
     }
     static kx_override ov[2 * KX_STUDY_MAX_FACTORS];
     for (size_t v = 1; v <= st->nvariants; v++) {
@@ -371,10 +372,10 @@ static int fill_variants(kx_studydb *d, const kx_study *st, char *err, size_t er
         sqlite3_bind_text(s, 2, vd, -1, SQLITE_TRANSIENT);
         for (int i = 0; i < n; i++) bind_value(s, 3 + i, ov[i].value);
         if (sqlite3_step(s) != SQLITE_DONE) {
-            sqlfail(d, "variants", err, errsz);
+            rc = sqlfail(d, "variants", err, errsz);
             sqlite3_finalize(s);
             exec(d, "ROLLBACK", err + errsz / 2, errsz / 2);
-            return -1;
+            return rc;
         }
         sqlite3_reset(s);
     }
@@ -467,22 +468,23 @@ int kx_studydb_open(const char *dir, const kx_study *st, kx_studydb **out,
             if (i) strcat(outs, " ");
             strcat(outs, st->out[i]);
         }
-        if (exec(d, "BEGIN", err, errsz) ||
-            meta_set(d, "name", st->name, err, errsz) ||
-            meta_set(d, "study_file", st->path, err, errsz) ||
-            meta_set(d, "study_sha256", sha, err, errsz) ||
-            meta_set(d, "study_text", st->text ? st->text : "", err, errsz) ||
-            meta_set(d, "base", st->base, err, errsz) ||
-            meta_set(d, "combine", st->rows ? "rows" : "grid", err, errsz) ||
-            meta_set(d, "variants", nv, err, errsz) ||
-            meta_set(d, "outputs", outs, err, errsz) ||
-            meta_set(d, "created_utc", now, err, errsz) ||
-            exec(d, "DELETE FROM schema_version", err, errsz) ||
-            exec(d, "INSERT INTO schema_version VALUES(" KX_STR(KX_STUDYDB_SCHEMA_VERSION) ")", err, errsz) ||
-            exec(d, "COMMIT", err, errsz) || fill_variants(d, st, err, errsz) ||
-            meta_set(d, "definition_sha256", hex, err, errsz)) {
+        if ((rc = exec(d, "BEGIN", err, errsz)) ||
+            (rc = meta_set(d, "name", st->name, err, errsz)) ||
+            (rc = meta_set(d, "study_file", st->path, err, errsz)) ||
+            (rc = meta_set(d, "study_sha256", sha, err, errsz)) ||
+            (rc = meta_set(d, "study_text", st->text ? st->text : "", err, errsz)) ||
+            (rc = meta_set(d, "base", st->base, err, errsz)) ||
+            (rc = meta_set(d, "combine", st->rows ? "rows" : "grid", err, errsz)) ||
+            (rc = meta_set(d, "variants", nv, err, errsz)) ||
+            (rc = meta_set(d, "outputs", outs, err, errsz)) ||
+            (rc = meta_set(d, "created_utc", now, err, errsz)) ||
+            (rc = exec(d, "DELETE FROM schema_version", err, errsz)) ||
+            (rc = exec(d, "INSERT INTO schema_version VALUES("
+                          KX_STR(KX_STUDYDB_SCHEMA_VERSION) ")", err, errsz)) ||
+            (rc = exec(d, "COMMIT", err, errsz)) || (rc = fill_variants(d, st, err, errsz)) ||
+            (rc = meta_set(d, "definition_sha256", hex, err, errsz))) {
             kx_studydb_close(d);
-            return KX_IO;
+            return rc;           /* SQLite's cause: the disk (I/O), memory, ... */
         }
     }
     d->nvariants = count_variants(d);
@@ -1080,7 +1082,8 @@ int kx_studydb_read(kx_studydb *d, kx_studydb_table *t, char *err, size_t errsz)
     ** KX_OVERRIDE_PATH_MAX bytes), 2 keys a factor */
     enum { SQL_MAX = 2 * KX_STUDY_MAX_FACTORS * (2 * KX_OVERRIDE_PATH_MAX + 8) + 4096 };
     char *sql = malloc(SQL_MAX);
-    if (!sql) { snprintf(err, errsz, "out of memory reading the study"); return -1; }
+    int rc = KX_BAD_INPUT;
+    if (!sql) { snprintf(err, errsz, "out of memory reading the study"); return KX_INTERNAL; }
     /* factors */
     if (sqlite3_prepare_v2(d->db, "SELECT factor, key, levels FROM factors ORDER BY factor, rowid",
                            -1, &s, NULL) != SQLITE_OK)
@@ -1188,15 +1191,16 @@ int kx_studydb_read(kx_studydb *d, kx_studydb_table *t, char *err, size_t errsz)
         s = NULL;
     }
     free(sql);
-    return 0;
+    return KX_OK;
 oom:
     snprintf(err, errsz, "out of memory reading the study");
+    rc = KX_INTERNAL;
     goto fail;
 sqlerr:
-    sqlfail(d, "reading the study", err, errsz);
+    rc = sqlfail(d, "reading the study", err, errsz);
 fail:
     if (s) sqlite3_finalize(s);
     free(sql);
     kx_studydb_table_free(t);
-    return -1;
+    return rc;
 }

@@ -117,7 +117,9 @@ typedef struct kx_studydb_table {
 } kx_studydb_table;
 
 /* Reads the factors, variants, runs, summary (and the phases' highest
-** knee_hi_deg) into t.  0, or -1 with the message (t left empty). */
+** knee_hi_deg) into t.  A kx_status with the message (t left empty on
+** failure): SQLite's cause (the disk: KX_IO), KX_BAD_INPUT for a database
+** that is not a study's, KX_INTERNAL out of memory. */
 int kx_studydb_read(kx_studydb *db, kx_studydb_table *t, char *err, size_t errsz);
 void kx_studydb_table_free(kx_studydb_table *t);
 /* The index of a summary column in kx_studydb_summary_cols, or -1. */

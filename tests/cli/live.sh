@@ -165,6 +165,14 @@ expect_rc 0 "$KX" live --headless --control "$TMP/same_t.ctl" --out "$OUT/same_t
 ST=$(rundir "$OUT/same_t")
 grep -q '^3.8000,control,.*"at 3.8 range 0 50 | change' "$ST/events.csv" && ok ||
   bad "a command at the present was not logged at its own time: $(grep 'range 0 50' "$ST/events.csv")"
+# ... but never before a command already applied: one without `at` lands on
+# the present (3.8000000000000003), and the next `at 3.8` applies after it,
+# not refused as going back
+printf 'at 3.8 speed 1.05\nspeed 1.1\nat 3.8 range 0 50\n' > "$TMP/same_t2.ctl"
+expect_rc 0 "$KX" live --headless --control "$TMP/same_t2.ctl" --out "$OUT/same_t2" --quiet sessions/examples/short_demo.yaml
+ST2=$(rundir "$OUT/same_t2")
+grep -q 'refused' "$ST2/events.csv" && bad "a command at the present after one without at was refused: $(grep refused "$ST2/events.csv")" || ok
+[ "$(grep -c ',control,.*| change' "$ST2/events.csv")" = 3 ] && ok || bad "not all three commands applied: $(grep control "$ST2/events.csv")"
 # (8) A directory as the control file: exit 2 and no run directory.
 expect_rc 2 "$KX" live --headless --control "$TMP" --out "$OUT/ctldir" --quiet; expect_err "is a directory"
 [ -d "$OUT/ctldir" ] && bad "a refused control file left a run directory" || ok
