@@ -265,6 +265,12 @@ static int start_encoder(kx_video *v)
         snprintf(m, mz, "%s: out of memory", v->path);
         return -1;
     }
+    /* the frame that points at a slot: its format once, its planes a frame */
+    v->wrap->format = AV_PIX_FMT_YUV420P;
+    v->wrap->width = v->w;
+    v->wrap->height = v->h;
+    v->wrap->linesize[0] = v->w;
+    v->wrap->linesize[1] = v->wrap->linesize[2] = v->w / 2;
     AVCodecContext *c = v->cc;
     c->width = v->w;
     c->height = v->h;
@@ -341,14 +347,9 @@ static void *encoder_main(void *arg)
         if (!failed) {
             /* not reference-counted: avcodec_send_frame takes its own copy */
             AVFrame *f = v->wrap;
-            f->format = AV_PIX_FMT_YUV420P;
-            f->width = v->w;
-            f->height = v->h;
             f->data[0] = yuv;
             f->data[1] = yuv + (size_t)v->w * v->h;
             f->data[2] = f->data[1] + (size_t)(v->w / 2) * (v->h / 2);
-            f->linesize[0] = v->w;
-            f->linesize[1] = f->linesize[2] = v->w / 2;
             f->pts = v->pts++;
             rc = encode(v, f);
         }

@@ -164,7 +164,7 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
     ** before the session's start (the runner's pre-roll runs before t = 0). */
     double t = kx_runner_time(L->r);
     if (t < 0) t = 0;
-    if (c->has_at && fabs(c->at - t) <= 1e-9 && c->at >= L->t_applied) {
+    if (c->has_at && fabs(c->at - t) <= 1e-9 && c->at >= kx_motion_last_control(s->motion)) {
         /* the present to rounding (a step's time k*dt is 3.8000000000000003
         ** where the command says 3.8): the command's own time, whether the
         ** simulation stopped just short of it or on it -- never before a
@@ -250,7 +250,6 @@ int kx_live_apply(kx_live *L, const kx_control *c, int lineno, const char *src,
         L->refused++;
         return KX_OK;
     }
-    L->t_applied = t;
     if (c->kind != KX_CTL_GUIDANCE) {   /* guidance leaves the motion to the script */
         L->cycle = cycle;
         L->lo = lo;

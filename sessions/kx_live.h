@@ -34,7 +34,6 @@ typedef struct kx_live {
     double cycle, lo, hi;          /* the current targets (s, rad) */
     int stopped, ended, refused;
     int changed;                   /* 1 once a change was applied */
-    double t_applied;              /* s, the time of the last command applied (0 at first) */
     int outcome;                   /* the run's enum kx_run_status, set by kx_live_finish */
     kx_run_data replay;
     int have_replay;

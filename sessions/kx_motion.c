@@ -581,6 +581,7 @@ void kx_motion_eval(const kx_motion *m, double t, kx_motion_sample *out)
 }
 
 double kx_motion_end_time(const kx_motion *m) { return m->t_end; }
+double kx_motion_last_control(const kx_motion *m) { return m->t_last; }
 unsigned long kx_motion_revision(const kx_motion *m) { return m->rev; }
 
 int kx_motion_nsegments(const kx_motion *m)

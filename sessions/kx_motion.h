@@ -196,6 +196,9 @@ unsigned long kx_motion_revision(const kx_motion *m);
 /* End of the session, s: the script's end (walking + rest of every phase),
 ** INFINITY after a live control until _finish or _stop sets it. */
 double kx_motion_end_time(const kx_motion *m);
+/* The time of the last control applied (0 before any), s: a later control
+** may not come before it. */
+double kx_motion_last_control(const kx_motion *m);
 
 /* The events in time order (non-decreasing t); *n gets their count.  The
 ** pointer is valid until the next control call or kx_motion_free.  A

@@ -150,12 +150,10 @@ expect_rc 2 "$KX" compare --write-golden "$TMP/nosuch" "$TMP/w3"
 # a disk that refuses the write is an I/O failure (exit 4), not bad input:
 # a 16 kB tmpfs (the paper's samples, every row, are ~60 kB); the golden
 # folder is left without a partial file
-if [ "$(id -u)" = 0 ] && mkdir -p "$TMP/full" && mount -t tmpfs -o size=16k tmpfs "$TMP/full" 2>/dev/null; then
+if small_tmpfs "$TMP/full" 16k; then
   expect_rc 4 "$KX" compare --write-golden "$RUN" "$TMP/full/g" --every 1
   expect_err "full/g/samples.csv"
   [ -z "$(ls -A "$TMP/full/g" 2>/dev/null)" ] && ok || bad "a failed --write-golden left files: $(ls -A "$TMP/full/g")"
   umount "$TMP/full"
-else
-  echo "note: cannot mount a tmpfs here (not root?); the full-disk golden case skipped"
 fi
 done_tests

@@ -33,4 +33,14 @@ wait_for() {
     sleep 0.05
   done
 }
+# small_tmpfs DIR SIZE : mounts a SIZE tmpfs (e.g. 16k) on DIR, a disk that
+# fills up; returns 1 (with a note) where that cannot be done (not root, no
+# mount).  The caller umounts DIR.
+small_tmpfs() {
+  if [ "$(id -u)" = 0 ] && mkdir -p "$1" && mount -t tmpfs -o size="$2" tmpfs "$1" 2>/dev/null; then
+    return 0
+  fi
+  echo "note: cannot mount a tmpfs on $1 here; its full-disk case skipped"
+  return 1
+}
 done_tests() { echo "$((CHECKS-FAILS)) passed, $FAILS failed"; [ "$FAILS" = 0 ]; }

@@ -108,8 +108,7 @@ grep -q 'fell back to PGS' "$FB/run.json" && ok || bad "no fallback warning in r
 grep -q 'warning: the MLCP solver fell back' "$TMP/out" && ok || bad "no fallback warning in the summary"
 # A full disk (a tiny tmpfs, when this machine lets us mount one): exit 4,
 # a clear message, and the earlier run is untouched.
-mkdir -p "$TMP/tiny"
-if mount -t tmpfs -o size=400k tmpfs "$TMP/tiny" 2>/dev/null; then
+if small_tmpfs "$TMP/tiny" 400k; then
   # an earlier run on the same small disk, then one that does not fit
   expect_rc 0 "$KX" run --out "$TMP/tiny/runs" --quiet
   EARLY="$TMP/tiny/runs/$(runs_in "$TMP/tiny/runs")"
@@ -119,7 +118,5 @@ if mount -t tmpfs -o size=400k tmpfs "$TMP/tiny" 2>/dev/null; then
   grep -q '"status":	"complete"' "$EARLY/run.json" && ok || bad "earlier run's status damaged"
   cmp -s "$EARLY/samples.csv" "$TMP/early.csv" && ok || bad "earlier run's samples damaged"
   umount "$TMP/tiny"
-else
-  echo "note: cannot mount a tmpfs here; full-disk case skipped"
 fi
 done_tests

@@ -129,16 +129,11 @@ expect_rc 2 "$KX" study $S/small.yaml --out "$TMP/notdb"
 expect_err "study.sqlite: file is not a database"
 expect_rc 2 "$KX" study summary "$TMP/notdb"
 expect_err "study.sqlite: file is not a database"
-if [ -w /dev/full ] && [ -d /dev/shm ] && command -v mount >/dev/null && [ "$(id -u)" = 0 ]; then
-  # a 64 kB tmpfs: the database's first pages do not fit
-  mkdir -p "$TMP/full"
-  if mount -t tmpfs -o size=64k tmpfs "$TMP/full" 2>/dev/null; then
-    dd if=/dev/zero of="$TMP/full/fill" bs=4k count=15 2>/dev/null
-    expect_rc 4 "$KX" study $S/small.yaml --out "$TMP/full/s"
-    umount "$TMP/full"
-  else
-    echo "note: cannot mount a tmpfs here; the full-disk study case skipped"
-  fi
+# a 64 kB tmpfs, 60 kB of it filled: the database's first pages do not fit
+if small_tmpfs "$TMP/full" 64k; then
+  dd if=/dev/zero of="$TMP/full/fill" bs=4k count=15 2>/dev/null
+  expect_rc 4 "$KX" study $S/small.yaml --out "$TMP/full/s"
+  umount "$TMP/full"
 fi
 
 # --- two studies never share a folder ---
