@@ -90,7 +90,7 @@ int kx_fwd_build(const kx_model *m, double psi, double th_lo, double th_hi,
         if (kx_kin_solve_knee(m, th, guess, &p, msg, sizeof msg) != 0 ||
             kx_kin_rates_knee(m, &p, 1.0, 0.0, msg, sizeof msg) != 0) {
             snprintf(err, errsz, "forward reference: knee %.3f deg: %s",
-                     th * 180 / KX_PI, msg);
+                     th / KX_DEG, msg);
             kx_fwd_free(t);
             return -1;
         }
@@ -211,8 +211,8 @@ int kx_fwd_step_frame(const kx_fwd_table *t, double time, double h, double *thet
     }
     if (rc) {
         snprintf(err, errsz, "forward reference: knee %.3f deg at t = %.4f s is "
-                 "outside the tabulated %.1f..%.1f deg", th * 180 / KX_PI, time,
-                 t->th0 * 180 / KX_PI, (t->th0 + (t->n - 1) * t->h) * 180 / KX_PI);
+                 "outside the tabulated %.1f..%.1f deg", th / KX_DEG, time,
+                 t->th0 / KX_DEG, (t->th0 + (t->n - 1) * t->h) / KX_DEG);
         return -1;
     }
     *theta = th + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);

@@ -327,7 +327,7 @@ int kx_kin_assemble(const kx_model *m, double theta, double q[KX_NQ],
     int rc = closed_form(m, -0.5 * KX_PI - theta, NULL, q, &t);
     if (rc != 0)
         return kx_fail(err, errsz, "knee %.3f deg: loop %s cannot close",
-                       theta * 180 / KX_PI, rc == 1 ? "E-F-G" : "B-C-D");
+                       theta / KX_DEG, rc == 1 ? "E-F-G" : "B-C-D");
     return 0;
 }
 
@@ -386,7 +386,7 @@ static int finish_pose(const kx_model *m, kx_pose *out, trig *t, int check_strok
     if (check_stroke &&
         (s1 < m->limits.stroke_min - 1e-12 || s1 > m->limits.stroke_max + 1e-12)) {
         snprintf(err, errsz, "knee %.3f deg needs stroke S1 = %.3f mm, outside "
-                 "the device's %.1f-%.1f mm", out->knee * 180 / KX_PI, s1 * 1e3,
+                 "the device's %.1f-%.1f mm", out->knee / KX_DEG, s1 * 1e3,
                  m->limits.stroke_min * 1e3, m->limits.stroke_max * 1e3);
         return -1;
     }
@@ -395,9 +395,9 @@ static int finish_pose(const kx_model *m, kx_pose *out, trig *t, int check_strok
         if (out->transmission[k] < KX_MIN_TRANSMISSION) {
             snprintf(err, errsz, "knee %.3f deg: transmission angle at %s is "
                      "%.2f deg, under the %.0f deg minimum",
-                     out->knee * 180 / KX_PI, trname[k],
-                     out->transmission[k] * 180 / KX_PI,
-                     KX_MIN_TRANSMISSION * 180 / KX_PI);
+                     out->knee / KX_DEG, trname[k],
+                     out->transmission[k] / KX_DEG,
+                     KX_MIN_TRANSMISSION / KX_DEG);
             return -1;
         }
     return 0;
@@ -477,7 +477,7 @@ int kx_kin_solve_knee(const kx_model *m, double theta, const double *guess,
     trig t;
     if (newton(m, KX_Q_PHI7, p7, out->q, &t, 0, msg, sizeof msg) != 0) {
         snprintf(err, errsz, "knee %.3f deg cannot be reached: %s",
-                 theta * 180 / KX_PI, msg);
+                 theta / KX_DEG, msg);
         return -1;
     }
     return finish_pose(m, out, &t, 1, err, errsz);
@@ -513,7 +513,7 @@ int kx_kin_close_knee(const kx_model *m, double theta, double q[KX_NQ],
     trig t;
     if (newton(m, KX_Q_PHI7, -0.5 * KX_PI - theta, w, &t, 0, msg, sizeof msg) != 0) {
         snprintf(err, errsz, "knee %.3f deg: the loops do not close: %s",
-                 theta * 180 / KX_PI, msg);
+                 theta / KX_DEG, msg);
         return -1;
     }
     memcpy(q, w, sizeof w);

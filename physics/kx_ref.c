@@ -134,7 +134,7 @@ int kx_ref_solve_load(const kx_model *m, const kx_pose *p, const kx_ref_load *ld
     b[3 * 6 + 2] += ld->knee_torque;
     if (kx_solve_dense(NX, NX, &A[0][0], b, x, 1e-12) != 0) {
         snprintf(err, errsz, "reference dynamics: singular configuration "
-                 "(knee %.3f deg)", p->knee * 180.0 / KX_PI);
+                 "(knee %.3f deg)", p->knee / KX_DEG);
         return -1;
     }
     for (int j = 0; j < KX_NJOINT; j++) {
