@@ -106,20 +106,34 @@ static int golden_entry(const char *name)
     return 0;
 }
 
+/* The status of a failed look at or creation of a golden path: a path that
+** leads nowhere (no parent, a file on the way, a name too long, a loop) is
+** the caller's; a folder or disk that refuses (EACCES, EIO, ENOSPC…) is I/O. */
+static int path_status(int e)
+{
+    return (e == EEXIST || e == ENOENT || e == ENOTDIR || e == ELOOP || e == ENAMETOOLONG)
+               ? KX_BAD_INPUT : KX_IO;
+}
+
 int kx_golden_target_check(const char *gdir, char *err, size_t errsz)
 {
     struct stat sb;
     if (stat(gdir, &sb) != 0) {
-        if (errno == ENOENT) return 0;                      /* a new golden folder */
-        snprintf(err, errsz, "%s: %s", gdir, strerror(errno));
-        return -1;
+        if (errno == ENOENT) return KX_OK;                  /* a new golden folder */
+        int e = errno;
+        snprintf(err, errsz, "%s: %s", gdir, strerror(e));
+        return path_status(e);
     }
     if (!S_ISDIR(sb.st_mode)) {
         snprintf(err, errsz, "%s: exists and is not a directory", gdir);
-        return -1;
+        return KX_BAD_INPUT;
     }
     DIR *dp = opendir(gdir);
-    if (!dp) { snprintf(err, errsz, "%s: %s", gdir, strerror(errno)); return -1; }
+    if (!dp) {
+        int e = errno;
+        snprintf(err, errsz, "reading %s: %s", gdir, strerror(e));
+        return path_status(e);
+    }
     int has_json = 0, other = 0;
     char stranger[256] = "";
     struct dirent *de;
@@ -133,14 +147,15 @@ int kx_golden_target_check(const char *gdir, char *err, size_t errsz)
     if (other) {
         snprintf(err, errsz, "%s is not a golden folder (it holds %s); refusing to write a "
                  "golden there: give a new folder or an existing golden", gdir, stranger);
-        return -1;
+        return KX_BAD_INPUT;
     }
-    if (!has_json) return 0;          /* empty, or only a golden's data files */
+    if (!has_json) return KX_OK;      /* empty, or only a golden's data files */
     char path[KX_PATH_MAX], *text;
     size_t len;
-    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/run.json", gdir) != 0 ||
-        kx_file_read_all(path, READ_MAX, &text, &len, err, errsz) != 0)
-        return -1;
+    if (kx_path_fmt(path, sizeof path, err, errsz, "%s/run.json", gdir) != 0)
+        return KX_BAD_INPUT;
+    int st = kx_file_read_all(path, READ_MAX, &text, &len, err, errsz);
+    if (st != KX_OK) return st;
     cJSON *root = cJSON_ParseWithLength(text, len);
     free(text);
     const cJSON *g = root ? cJSON_GetObjectItemCaseSensitive(root, "golden") : NULL;
@@ -151,16 +166,17 @@ int kx_golden_target_check(const char *gdir, char *err, size_t errsz)
         snprintf(err, errsz, "%s is a run directory, not a golden folder (its run.json has "
                  "no \"golden\" record); refusing to overwrite it: give a new folder or "
                  "an existing golden", gdir);
-        return -1;
+        return KX_BAD_INPUT;
     }
-    return 0;
+    return KX_OK;
 }
 
 int kx_golden_write(const char *run_dir, const char *gdir, int every, char *err, size_t errsz)
 {
     /* Never into a run directory or any folder that is not a golden
     ** (issue 10, item 1): checked before anything is read or written. */
-    if (kx_golden_target_check(gdir, err, errsz) != 0) return KX_BAD_INPUT;
+    int tc = kx_golden_target_check(gdir, err, errsz);
+    if (tc != KX_OK) return tc;
     if (every < 1) {
         snprintf(err, errsz, "every: expected >= 1, got %d", every);
         return KX_BAD_INPUT;
@@ -196,10 +212,7 @@ int kx_golden_write(const char *run_dir, const char *gdir, int every, char *err,
 
     struct stat sb;
     if (mkdir(gdir, 0777) != 0 && !(errno == EEXIST && stat(gdir, &sb) == 0 && S_ISDIR(sb.st_mode))) {
-        /* a path that leads nowhere (no parent, a file on the way, a file
-        ** there) is the caller's; a folder or disk that refuses is I/O */
-        rc = (errno == EEXIST || errno == ENOENT || errno == ENOTDIR || errno == ELOOP ||
-              errno == ENAMETOOLONG) ? KX_BAD_INPUT : KX_IO;
+        rc = path_status(errno);
         snprintf(err, errsz, "creating %s: %s", gdir,
                  errno == EEXIST ? "exists and is not a directory" : strerror(errno));
         goto out;

@@ -22,7 +22,9 @@ struct cJSON *kx_run_json_parse(const kx_run_data *d, char *err, size_t errsz);
 /*
 ** Writes the golden log of the run in run_dir into golden_dir (created if
 ** missing; its three files replaced): every `every`-th sample row and the
-** last.  Returns 0, or -1 with the reason.  golden_dir must pass
+** last.  Returns a kx_status with the reason: KX_BAD_INPUT for a target
+** that is no golden folder or a path that leads nowhere, KX_IO for a folder
+** or disk that refuses, the reader's status for the run.  golden_dir must pass
 ** kx_golden_target_check first (checked here; nothing is written otherwise).
 */
 /*
@@ -33,7 +35,9 @@ struct cJSON *kx_run_json_parse(const kx_run_data *d, char *err, size_t errsz);
 **     run.json (and ".NAME.XXXXXX" temporaries of an interrupted write),
 **     whose run.json, if present, is a golden's: a JSON object with a
 **     "golden" object carrying "every" (a run's run.json never has one).
-** Returns 0 when golden_dir may be written, else -1 with the reason.
+** Returns KX_OK when golden_dir may be written; KX_BAD_INPUT when it is not
+** a golden folder or its path leads nowhere; KX_IO when it cannot be
+** inspected (a folder that refuses to be read, a failing disk).
 */
 int kx_golden_target_check(const char *golden_dir, char *err, size_t errsz);
 

@@ -156,4 +156,19 @@ if small_tmpfs "$TMP/full" 16k; then
   [ -z "$(ls -A "$TMP/full/g" 2>/dev/null)" ] && ok || bad "a failed --write-golden left files: $(ls -A "$TMP/full/g")"
   umount "$TMP/full"
 fi
+# A golden folder that cannot be inspected (a user who may not read it) is
+# I/O, exit 4, not bad input; it needs root (to become another user) and a
+# binary that user may run.
+if [ "$(id -u)" = 0 ] && command -v setpriv >/dev/null &&
+   setpriv --reuid=65534 --regid=65534 --clear-groups "$KX" --version >/dev/null 2>&1; then
+  chmod 0711 "$TMP"
+  mkdir -m 0311 "$TMP/unreadable"
+  setpriv --reuid=65534 --regid=65534 --clear-groups \
+    "$KX" compare --write-golden "$RUN" "$TMP/unreadable" --every 1 >/dev/null 2>"$TMP/err"; rc=$?
+  [ "$rc" = 4 ] && ok || bad "an unreadable golden folder: exit $rc, expected 4: $(head -c 300 "$TMP/err")"
+  expect_err "reading $TMP/unreadable: Permission denied"
+  chmod 0700 "$TMP"
+else
+  echo "note: not root, or user 65534 cannot run $KX: the unreadable-folder case is skipped"
+fi
 done_tests

@@ -78,8 +78,19 @@ KD="$K/$(runs_in "$K")"
 grep -q '"status":	"incomplete"' "$KD/run.json" && ok || bad "killed run's status is not incomplete"
 krows=$(($(wc -l < "$KD/samples.csv") - 1))
 [ "$krows" -gt 10 ] && ok || bad "killed run logged only $krows rows"
-awk -F, 'NR==1{n=NF} NF!=n{bad=1} END{exit bad}' "$KD/samples.csv" && ok || bad "killed run left a partial row"
-[ "$(tail -c1 "$KD/samples.csv" | od -An -c | tr -d ' ')" = '\n' ] && ok || bad "killed run's CSV ends mid-line"
+# Every whole line is a whole row.  A SIGKILL can land inside the write of a
+# block (the kernel stops a regular-file write between pages), so the last
+# line may be torn (no line end); then the readers drop it with a note.
+if [ "$(tail -c1 "$KD/samples.csv" | od -An -c | tr -d ' ')" = '\n' ]; then
+  awk -F, 'NR==1{n=NF} NF!=n{bad=1} END{exit bad}' "$KD/samples.csv" && ok || bad "killed run left a partial row"
+  expect_rc 0 "$KX" plot "$KD" --out "$TMP/kplots" --format svg
+  if grep -q "torn" "$TMP/err"; then bad "a killed run's whole last row was called torn"; else ok; fi
+else
+  head -n "$((krows + 1))" "$KD/samples.csv" | awk -F, 'NR==1{n=NF} NF!=n{bad=1} END{exit bad}' && ok \
+    || bad "killed run left a partial row before its last line"
+  expect_rc 0 "$KX" plot "$KD" --out "$TMP/kplots" --format svg
+  expect_err "samples.csv:$((krows + 2)): the last row is torn"
+fi
 
 # Two runs at once into the same folder never collide.
 C="$TMP/conc"
