@@ -14,7 +14,6 @@
 #include "kx_runlog.h"
 #include "kx_runner.h"
 #include "kx_runread.h"
-#include "kx_script_control.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -130,33 +129,8 @@ static int check_control_file(kx_live *L, void *ud, char *err, size_t errsz)
                              err, errsz);
     if (st != KX_OK)
         return st;
-    /* A `guidance` line at a time whose phase is not in impedance or
-    ** transparent control is known to be refused before the session: its
-    ** time is its `at`, or the last `at` before it (0 without one). */
-    kx_ctl_sched sch;
-    if (kx_ctl_sched_init(&sch, &L->s.script) != 0) {
-        snprintf(err, errsz, "out of memory for the control schedule");
-        return KX_INTERNAL;
-    }
-    double t = 0.0;
-    int nbad = 0;
-    size_t used = 0;
-    for (int i = 0; i < fc->nitems; i++) {
-        const kx_control *c = &fc->items[i].c;
-        char why[300], text[160];
-        if (c->has_at) t = c->at;
-        if (c->kind != KX_CTL_GUIDANCE || !kx_ctl_sched_guidance_ok(&sch, t, why, sizeof why))
-            continue;
-        if (++nbad > 20 || used + 1 >= errsz) continue;
-        kx_control_format(c, text, sizeof text);
-        int w = snprintf(err + used, errsz - used, "%s%s:%d: %s: refused: %s", used ? "\n" : "",
-                         fc->name, fc->items[i].lineno, text, why);
-        if (w > 0) used += (size_t)w < errsz - used ? (size_t)w : errsz - used - 1;
-    }
-    kx_ctl_sched_free(&sch);
-    if (nbad > 20 && used + 1 < errsz)
-        snprintf(err + used, errsz - used, "\n%s: %d more refused lines", fc->name, nbad - 20);
-    return nbad ? KX_BAD_INPUT : KX_OK;
+    return kx_control_check_guidance(fc->items, fc->nitems, &L->s.script, fc->name, err,
+                                     errsz);
 }
 
 /* Prints a message of several lines, each as "kneexo live: LINE". */

@@ -3,9 +3,11 @@
 #include "kx_args.h"
 #include "kx_script.h"
 #include "kx_bounds.h"
+#include "kx_script_control.h"
 
 #include <ctype.h>
 #include <errno.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -206,19 +208,59 @@ int kx_control_check(const kx_control_line *l, kx_control_seq *q, kx_control *ou
     return 1;
 }
 
+/* The refusals of one file, gathered into the caller's message buffer: the
+** first KX_CONTROL_REPORTED as "NAME:LINE: text", one a line, then a count
+** of the rest (refusals_end).  A full buffer drops lines, never the count. */
+typedef struct refusals {
+    char *err;
+    size_t errsz, used;
+    const char *name;
+    int n;
+} refusals;
+
+static void refusals_init(refusals *r, const char *name, char *err, size_t errsz)
+{
+    *r = (refusals){ .err = err, .errsz = errsz, .name = name };
+    if (errsz) err[0] = 0;
+}
+
+__attribute__((format(printf, 3, 4)))
+static void refusals_add(refusals *r, int lineno, const char *fmt, ...)
+{
+    if (++r->n > KX_CONTROL_REPORTED || r->used + 1 >= r->errsz) return;
+    int w = snprintf(r->err + r->used, r->errsz - r->used, "%s%s:%d: ", r->used ? "\n" : "",
+                     r->name, lineno);
+    if (w > 0) r->used += (size_t)w < r->errsz - r->used ? (size_t)w : r->errsz - r->used - 1;
+    if (r->used + 1 >= r->errsz) return;
+    va_list ap;
+    va_start(ap, fmt);
+    w = vsnprintf(r->err + r->used, r->errsz - r->used, fmt, ap);
+    va_end(ap);
+    if (w > 0) r->used += (size_t)w < r->errsz - r->used ? (size_t)w : r->errsz - r->used - 1;
+}
+
+/* Appends "NAME: N more refused lines" when some were not listed; returns
+** how many refusals there were. */
+static int refusals_end(refusals *r)
+{
+    if (r->n > KX_CONTROL_REPORTED && r->used + 1 < r->errsz)
+        snprintf(r->err + r->used, r->errsz - r->used, "\n%s: %d more refused lines", r->name,
+                 r->n - KX_CONTROL_REPORTED);
+    return r->n;
+}
+
 int kx_control_load(FILE *f, const char *name, double t_script, kx_control_item **items,
                     int *nitems, char *err, size_t errsz)
 {
-    enum { MAX_REPORTED = 20 };
     kx_control_line l;
     kx_control_seq q;
     kx_control_item *v = NULL;
-    int n = 0, cap = 0, lineno = 0, nbad = 0;
+    int n = 0, cap = 0, lineno = 0;
     long total = 0;
-    size_t used = 0;
+    refusals bad;
     *items = NULL;
     *nitems = 0;
-    err[0] = 0;
+    refusals_init(&bad, name, err, errsz);
     kx_control_seq_init(&q, t_script);
     for (;;) {
         int r = kx_control_read_line(f, &l);
@@ -241,13 +283,7 @@ int kx_control_load(FILE *f, const char *name, double t_script, kx_control_item 
         int k = kx_control_check(&l, &q, &c, why, sizeof why);
         if (k == 0) continue;
         if (k < 0) {
-            nbad++;
-            if (nbad <= MAX_REPORTED && used < errsz) {
-                int w = snprintf(err + used, errsz - used, "%s%s:%d: %s", used ? "\n" : "",
-                                 name, lineno, why);
-                if (w > 0) used += (size_t)w;
-                if (used >= errsz) used = errsz - 1;
-            }
+            refusals_add(&bad, lineno, "%s", why);
             if (l.binary) break;          /* nothing after binary data is read */
             continue;
         }
@@ -266,14 +302,36 @@ int kx_control_load(FILE *f, const char *name, double t_script, kx_control_item 
         v[n].lineno = lineno;
         n++;
     }
-    if (nbad) {
-        if (nbad > MAX_REPORTED && used < errsz)
-            snprintf(err + used, errsz - used, "\n%s: %d more refused lines", name,
-                     nbad - MAX_REPORTED);
+    if (refusals_end(&bad)) {
         free(v);
         return KX_BAD_INPUT;
     }
     *items = v;
     *nitems = n;
     return KX_OK;
+}
+
+int kx_control_check_guidance(const kx_control_item *items, int nitems,
+                              const struct kx_script *sc, const char *name, char *err,
+                              size_t errsz)
+{
+    kx_ctl_sched sch;
+    if (kx_ctl_sched_init(&sch, sc) != 0) {
+        snprintf(err, errsz, "out of memory for the control schedule");
+        return KX_INTERNAL;
+    }
+    refusals bad;
+    refusals_init(&bad, name, err, errsz);
+    double t = 0.0;
+    for (int i = 0; i < nitems; i++) {
+        const kx_control *c = &items[i].c;
+        char why[300], text[160];
+        if (c->has_at) t = c->at;
+        if (c->kind != KX_CTL_GUIDANCE || !kx_ctl_sched_guidance_ok(&sch, t, why, sizeof why))
+            continue;
+        kx_control_format(c, text, sizeof text);
+        refusals_add(&bad, items[i].lineno, "%s: refused: %s", text, why);
+    }
+    kx_ctl_sched_free(&sch);
+    return refusals_end(&bad) ? KX_BAD_INPUT : KX_OK;
 }

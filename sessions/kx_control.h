@@ -96,4 +96,19 @@ typedef struct kx_control_item {
 int kx_control_load(FILE *f, const char *name, double t_script, kx_control_item **items,
                     int *nitems, char *err, size_t errsz);
 
+/* The `guidance` lines of a loaded control file that the script refuses
+** before the session starts: a line's time is its `at`, or the last `at`
+** before it (0 without one), and a phase not in impedance or transparent
+** control refuses guidance.  Each refusal is one line "NAME:LINE: COMMAND:
+** refused: reason" in err (up to KX_CONTROL_REPORTED, then a count).
+** Returns KX_OK, KX_BAD_INPUT with the refusals, or KX_INTERNAL (out of
+** memory). */
+struct kx_script;
+int kx_control_check_guidance(const kx_control_item *items, int nitems,
+                              const struct kx_script *sc, const char *name, char *err,
+                              size_t errsz);
+
+/* How many refused lines a file's message lists before "N more refused lines". */
+#define KX_CONTROL_REPORTED 20
+
 #endif

@@ -7,6 +7,7 @@
 #include "kx_base.h"
 #include "kx_control.h"
 #include "kx_latest.h"
+#include "kx_model.h"
 #include "kx_script.h"
 #include "kx_usage.h"
 
@@ -109,6 +110,60 @@ static void test_load(void)
     fclose(f);
 }
 
+/* More refusals than are listed: the first KX_CONTROL_REPORTED, then a
+** count; guidance refused before the session by a phase in position
+** control, allowed in an impedance phase (its time the last `at` before). */
+static void test_refusals(void)
+{
+    char text[2000] = "";
+    for (int i = 0; i < KX_CONTROL_REPORTED + 5; i++) strcat(text, "nope\n");
+    FILE *f = mem(text, strlen(text));
+    kx_control_item *it;
+    int n;
+    char err[4000];
+    CHECK(kx_control_load(f, "r.txt", 20, &it, &n, err, sizeof err) == KX_BAD_INPUT);
+    fclose(f);
+    CHECK(strstr(err, "r.txt:20: unknown command 'nope'") != NULL);
+    CHECK(strstr(err, "r.txt:21:") == NULL);
+    CHECK(strstr(err, "\nr.txt: 5 more refused lines") != NULL);
+    /* a small buffer keeps whole messages short, never overruns */
+    char small[40];
+    f = mem(text, strlen(text));
+    CHECK(kx_control_load(f, "r.txt", 20, &it, &n, small, sizeof small) == KX_BAD_INPUT);
+    fclose(f);
+    CHECK(strlen(small) < sizeof small && !strncmp(small, "r.txt:1: unknown", 16));
+
+    kx_model_spec spec;
+    kx_model_spec_default(&spec);
+    const char yaml[] =
+        "session: g\n"
+        "phases:\n"
+        "  - {name: pos, duration_s: 5, cycle_s: 2.8}\n"
+        "  - {name: imp, duration_s: 5, cycle_s: 2.8,\n"
+        "     control: {impedance: {guidance: 1}}}\n";
+    kx_script sc;
+    CHECK(kx_script_load_buffer(yaml, strlen(yaml), "g.yaml", &spec, &sc, err, sizeof err) ==
+          KX_OK);
+    const char ctl[] = "guidance 0.5\nat 6 guidance 0.4\nguidance 0.3\nat 2 speed 1\n";
+    f = mem(ctl, strlen(ctl));
+    CHECK(kx_control_load(f, "c.txt", sc.total_s, &it, &n, err, sizeof err) == KX_BAD_INPUT);
+    fclose(f);                     /* "at 2" after "at 6": refused by the load */
+    const char ctl2[] = "guidance 0.5\nat 6 guidance 0.4\nguidance 0.3\nat 7 speed 1\n"
+                        "guidance 0.2\nat 8 range 0 60\n";
+    f = mem(ctl2, strlen(ctl2));
+    CHECK(kx_control_load(f, "c.txt", sc.total_s, &it, &n, err, sizeof err) == KX_OK);
+    fclose(f);
+    CHECK(n == 6);
+    CHECK(kx_control_check_guidance(it, n, &sc, "c.txt", err, sizeof err) == KX_BAD_INPUT);
+    CHECK(strstr(err, "c.txt:1: guidance 0.5: refused: ") != NULL);
+    CHECK(strstr(err, "c.txt:2:") == NULL && strstr(err, "c.txt:3:") == NULL &&
+          strstr(err, "c.txt:5:") == NULL);
+    CHECK(strchr(err, '\n') == NULL);          /* one refusal, one line */
+    CHECK(kx_control_check_guidance(it + 1, n - 1, &sc, "c.txt", err, sizeof err) == KX_OK);
+    free(it);
+    kx_script_free(&sc);
+}
+
 static void test_usage(void)
 {
     char b[80];
@@ -158,6 +213,7 @@ int main(void)
     test_lines();
     test_order();
     test_load();
+    test_refusals();
     test_usage();
     test_latest();
     return TEST_DONE();
