@@ -84,6 +84,10 @@ const kx_studydb_col kx_studydb_summary_cols[] = {
     { "peak_housing_temp_C", 1, "summary.drive.peak_housing_temp_C" },
     { NULL, 0, NULL }
 };
+/* a bound for the per-column flags of summary_cols_present */
+#define KX_STUDYDB_MAX_COLS 128
+_Static_assert(sizeof kx_studydb_summary_cols / sizeof kx_studydb_summary_cols[0] <=
+                   KX_STUDYDB_MAX_COLS, "KX_STUDYDB_MAX_COLS is too small");
 
 /* Summary figures per phase (phases table), from run.json summary.phases[i]. */
 static const char *const phase_fig[] = {
@@ -194,20 +198,27 @@ static int take_lock(kx_studydb *d, char *err, size_t errsz)
     return 0;
 }
 
-/* Whether table tbl has a column col. */
-static int has_col(kx_studydb *d, const char *tbl, const char *col)
+/* Which of kx_studydb_summary_cols the summary table has (one PRAGMA for
+** all of them): present[i] set for each; no table, none.  KX_OK, or the
+** failure's kx_status with the message in err. */
+static int summary_cols_present(kx_studydb *d, unsigned char *present, char *err,
+                                size_t errsz)
 {
-    char sql[128];
-    snprintf(sql, sizeof sql, "PRAGMA table_info(%s)", tbl);
+    int ncols = 0;
+    while (kx_studydb_summary_cols[ncols].name) ncols++;
+    memset(present, 0, (size_t)ncols);
     sqlite3_stmt *q;
-    int found = 0;
-    if (sqlite3_prepare_v2(d->db, sql, -1, &q, NULL) != SQLITE_OK) return 0;
-    while (!found && sqlite3_step(q) == SQLITE_ROW) {
+    if (sqlite3_prepare_v2(d->db, "PRAGMA table_info(summary)", -1, &q, NULL) != SQLITE_OK)
+        return sqlfail(d, "reading the summary's columns", err, errsz);
+    int rc;
+    while ((rc = sqlite3_step(q)) == SQLITE_ROW) {
         const char *n = (const char *)sqlite3_column_text(q, 1);
-        found = n && !strcmp(n, col);
+        for (int i = 0; n && i < ncols; i++)
+            if (!strcmp(n, kx_studydb_summary_cols[i].name)) present[i] = 1;
     }
     sqlite3_finalize(q);
-    return found;
+    if (rc != SQLITE_DONE) return sqlfail(d, "reading the summary's columns", err, errsz);
+    return KX_OK;
 }
 
 static const char schema[] =
@@ -249,8 +260,10 @@ static int create_tables(kx_studydb *d, const kx_study *st, char *err, size_t er
     ** summary column the table lacks is added (NULL for the runs collected
     ** before) and the version recorded */
     int added = 0;
+    unsigned char present[KX_STUDYDB_MAX_COLS];
+    if ((rc = summary_cols_present(d, present, err, errsz)) != KX_OK) return rc;
     for (int i = 0; kx_studydb_summary_cols[i].name; i++) {
-        if (has_col(d, "summary", kx_studydb_summary_cols[i].name)) continue;
+        if (present[i]) continue;
         char alt[160];
         snprintf(alt, sizeof alt, "ALTER TABLE summary ADD COLUMN %s %s",
                  kx_studydb_summary_cols[i].name,
@@ -1152,10 +1165,12 @@ int kx_studydb_read(kx_studydb *d, kx_studydb_table *t, char *err, size_t errsz)
     sqlite3_finalize(s);
     s = NULL;
     /* summary rows */
+    unsigned char present[KX_STUDYDB_MAX_COLS];
+    if ((rc = summary_cols_present(d, present, err, errsz)) != KX_OK) goto fail;
     p = (size_t)snprintf(sql, SQL_MAX, "SELECT variant_id");
     for (int i = 0; i < t->nfigs; i++)   /* NULL for a column an older database lacks */
-        p += (size_t)snprintf(sql + p, SQL_MAX - p, has_col(d, "summary", kx_studydb_summary_cols[i].name)
-                              ? ", %s" : ", NULL AS %s", kx_studydb_summary_cols[i].name);
+        p += (size_t)snprintf(sql + p, SQL_MAX - p, present[i] ? ", %s" : ", NULL AS %s",
+                              kx_studydb_summary_cols[i].name);
     snprintf(sql + p, SQL_MAX - p, " FROM summary");
     if (sqlite3_prepare_v2(d->db, sql, -1, &s, NULL) != SQLITE_OK) goto sqlerr;
     while (sqlite3_step(s) == SQLITE_ROW) {
