@@ -12,6 +12,8 @@
 #include "kx_args.h"
 #include "kx_clock.h"
 #include "kx_cmd.h"
+#include "kx_file.h"
+#include "kx_path.h"
 #include "kx_session_set.h"
 #include "kx_study.h"
 #include "kx_studydb.h"
@@ -53,17 +55,14 @@ static void clear_dir(const char *p)
     if (lstat(p, &sb) == 0) nftw(p, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
 }
 
-static int write_file(const char *dir, const char *name, const char *text)
+/* DIR/NAME replaced atomically by text (kx_file.h: a temporary of its own
+** beside it, renamed over it); KX_OK, or the status with "PATH: reason". */
+static int write_file(const char *dir, const char *name, const char *text, char *err,
+                      size_t errsz)
 {
-    char tmp[4200], fin[4200];
-    snprintf(tmp, sizeof tmp, "%s/%s.tmp", dir, name);
-    snprintf(fin, sizeof fin, "%s/%s", dir, name);
-    FILE *f = fopen(tmp, "w");
-    if (!f) return -1;
-    int ok = fputs(text, f) >= 0;
-    ok = (fclose(f) == 0) && ok;
-    if (!ok || rename(tmp, fin) != 0) return -1;
-    return 0;
+    char fin[4200];
+    if (kx_path_fmt(fin, sizeof fin, err, errsz, "%s/%s", dir, name) != KX_OK) return KX_IO;
+    return kx_file_write_atomic(fin, text, strlen(text), 0, err, errsz);
 }
 
 static void self_exe(char *buf, size_t bufsz)
@@ -366,8 +365,7 @@ static int run_local(const kx_study *st, const char *dir, kx_studydb *db, int jo
         char vdir[2200], num[16], stt[32];
         kx_studydb_variant_dir(dir, v, vdir, sizeof vdir);
         snprintf(num, sizeof num, "%d\n", code);
-        if (write_file(vdir, "exit_code", num) != 0) {
-            snprintf(err, errsz, "%s/exit_code: %s", vdir, strerror(errno));
+        if (write_file(vdir, "exit_code", num, err, errsz) != KX_OK) {
             rc = KX_EXIT_IO;
             break;
         }
@@ -395,7 +393,7 @@ static int run_local(const kx_study *st, const char *dir, kx_studydb *db, int jo
             kx_studydb_variant_dir(dir, running[k].v, vdir, sizeof vdir);
             snprintf(num, sizeof num, "%d\n", code);
             int state;
-            if (write_file(vdir, "exit_code", num) == 0)
+            if (write_file(vdir, "exit_code", num, e2, sizeof e2) == KX_OK)
                 kx_studydb_collect(db, running[k].v, &state, stt, e2, sizeof e2);
         }
         nr = 0;
@@ -580,10 +578,7 @@ static int run_slurm(const kx_study *st, const char *dir, kx_studydb *db, const 
     if (semi) *semi = 0;
     char jobs[600];
     snprintf(jobs, sizeof jobs, "%s %s\n", jid, jid2);
-    if (write_file(sdir, "jobs", jobs) != 0) {
-        snprintf(err, errsz, "%s/jobs: %s", sdir, strerror(errno));
-        return KX_EXIT_IO;
-    }
+    if (write_file(sdir, "jobs", jobs, err, errsz) != KX_OK) return KX_EXIT_IO;
     printf("submitted job array %s (%zu task%s, %zu variant%s) and collect job %s; "
            "progress: kneexo study status %s\n", jid, ntasks, ntasks == 1 ? "" : "s", nt,
            nt == 1 ? "" : "s", jid2, dir);

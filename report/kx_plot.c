@@ -720,35 +720,19 @@ static int run_gnuplot(const char *prog, const char *script, const volatile int 
 }
 
 /* The next figure's file name (out_dir/NAME.EXT, into res->files) and its
-** temporary beside it (made by mkstemp, into tmpf[*ntmp], counted).  0; 1
-** when a path is too long; 2 when the temporary cannot be made. */
-static int figure_files(kx_plot_result *res, char (*tmpf)[KX_PATH_MAX], int *ntmp,
+** replacement begun (kx_file.h: a temporary beside it, into rep[*nrep],
+** counted), which gnuplot writes by its name.  0; 1 when a path is too
+** long; 2 when the temporary cannot be made. */
+static int figure_files(kx_plot_result *res, kx_file_replace *rep, int *nrep,
                         const char *out_dir, const char *name, const char *ext,
                         char *err, size_t errsz)
 {
     char *path = res->files[res->nfiles++];
     if (kx_path_fmt(path, sizeof res->files[0], err, errsz, "%s/%s.%s", out_dir, name,
-                    ext) != 0 ||
-        kx_path_fmt(tmpf[*ntmp], KX_PATH_MAX, err, errsz, "%s/.%s.%s.XXXXXX", out_dir,
-                    name, ext) != 0)
+                    ext) != 0)
         return 1;
-    int tfd = mkstemp(tmpf[*ntmp]);
-    if (tfd < 0) {
-        snprintf(err, errsz, "%s: cannot write a temporary file there: %s", out_dir,
-                 strerror(errno));
-        return 2;
-    }
-    /* gnuplot truncates it and keeps this mode: the figure a user's file
-    ** (0666 less the umask), not mkstemp's 0600 */
-    if (fchmod(tfd, kx_file_new_mode()) != 0) {
-        snprintf(err, errsz, "%s: cannot set a temporary's mode: %s", tmpf[*ntmp],
-                 strerror(errno));
-        close(tfd);
-        unlink(tmpf[*ntmp]);
-        return 2;
-    }
-    close(tfd);
-    (*ntmp)++;
+    if (kx_file_replace_begin(&rep[*nrep], path, err, errsz) != KX_OK) return 2;
+    (*nrep)++;
     return 0;
 }
 
@@ -864,19 +848,19 @@ static int plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_o
     L.win = win;
     L.dt = n > 1 ? (d->col[0][n - 1] - d->col[0][0]) / (double)(n - 1) : 0;
 
-    /* Each figure is written by gnuplot to a temporary of its own (made
-    ** here, O_EXCL), renamed to its name once gnuplot succeeded: never a
-    ** half-written PNG under the real name.  TODO(house): kx_file. */
-    char (*tmpf)[KX_PATH_MAX] = calloc(16, sizeof *tmpf);
-    int ntmp = 0;
-    if (!tmpf) {
+    /* Each figure is written by gnuplot to a temporary of its own (a
+    ** kx_file replacement begun here), renamed to its name once gnuplot
+    ** succeeded: never a half-written PNG under the real name. */
+    kx_file_replace *rep = calloc(16, sizeof *rep);
+    int nrep = 0;
+    if (!rep) {
         fclose(f);
         unlink(script);
         snprintf(err, errsz, "out of memory");
         return -1;
     }
-#define PLOT_CLEANUP() do { for (int q = 0; q < ntmp; q++) unlink(tmpf[q]); free(tmpf); \
-                            unlink(script); } while (0)
+#define PLOT_CLEANUP() do { for (int q = 0; q < nrep; q++) kx_file_replace_abort(&rep[q]); \
+                            free(rep); unlink(script); } while (0)
     fputs("# kneexo plot: generated, removed after use\nset encoding utf8\n", f);
     trace_data td[NTRACE];
     for (int t = 0; t < NTRACE; t++) {
@@ -902,7 +886,7 @@ static int plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_o
                     "rgb '#FFFFFF' linewidth 1\n", o.width, o.height, font);
         for (int g = 0; g < NFIG; g++) {
             if (res->nfiles >= (int)(sizeof res->files / sizeof res->files[0])) break;
-            int rc = figure_files(res, tmpf, &ntmp, out_dir, figs[g].name,
+            int rc = figure_files(res, rep, &nrep, out_dir, figs[g].name,
                                   bit == KX_PLOT_PNG ? "png" : "svg", err, errsz);
             if (rc != 0) {
                 fclose(f);
@@ -910,7 +894,7 @@ static int plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_o
                 if (rc == 1) *why = FAIL_DATA;
                 return -1;
             }
-            if (write_figure(f, d, g, tmpf[ntmp - 1], &L, &m, td, t0, t1) != 0) {
+            if (write_figure(f, d, g, rep[nrep - 1].tmp, &L, &m, td, t0, t1) != 0) {
                 fclose(f);
                 PLOT_CLEANUP();
                 *why = FAIL_IO;
@@ -919,7 +903,7 @@ static int plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_o
             }
         }
         if (have_cycles && res->nfiles < (int)(sizeof res->files / sizeof res->files[0])) {
-            int rc = figure_files(res, tmpf, &ntmp, out_dir, "cycles",
+            int rc = figure_files(res, rep, &nrep, out_dir, "cycles",
                                   bit == KX_PLOT_PNG ? "png" : "svg", err, errsz);
             if (rc != 0) {
                 fclose(f);
@@ -927,7 +911,7 @@ static int plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_o
                 if (rc == 1) *why = FAIL_DATA;
                 return -1;
             }
-            write_cycles_figure(f, d, tmpf[ntmp - 1], &L, nph, ncyc);
+            write_cycles_figure(f, d, rep[nrep - 1].tmp, &L, nph, ncyc);
         }
     }
     int werr = ferror(f);
@@ -953,20 +937,19 @@ static int plot_write(const kx_run_data *d, const char *out_dir, const kx_plot_o
     if (rc != 0) { PLOT_CLEANUP(); return -1; }
     for (int i = 0; i < res->nfiles; i++) {
         struct stat st;
-        if (stat(tmpf[i], &st) != 0 || st.st_size == 0) {
+        if (stat(rep[i].tmp, &st) != 0 || st.st_size == 0) {
             snprintf(err, errsz, "%s did not write %s", o.gnuplot, res->files[i]);
             PLOT_CLEANUP();
             return -1;
         }
     }
     for (int i = 0; i < res->nfiles; i++)
-        if (rename(tmpf[i], res->files[i]) != 0) {
-            *why = FAIL_IO;
-            snprintf(err, errsz, "%s: %s", res->files[i], strerror(errno));
+        if (kx_file_replace_commit(&rep[i], 0, err, errsz) != KX_OK) {
+            *why = FAIL_IO;          /* commit released rep[i]; abort skips it */
             PLOT_CLEANUP();
             return -1;
         }
-    free(tmpf);
+    free(rep);
     unlink(script);
 #undef PLOT_CLEANUP
     *why = 0;
