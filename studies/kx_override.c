@@ -11,6 +11,7 @@
 */
 #include "kx_override.h"
 #include "kx_yaml.h"
+#include "kx_path.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -576,44 +577,7 @@ void kx_override_map_free(kx_override_map *m)
 int kx_override_read_file(const char *path, char **buf, size_t *len,
                           char *err, size_t errsz)
 {
-    struct stat st;
-    *buf = NULL;
     *len = 0;
-    int fd = open(path, O_RDONLY);
-    if (fd < 0) {
-        snprintf(err, errsz, "%s: cannot open the session script: %s", path, strerror(errno));
-        return -1;
-    }
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        snprintf(err, errsz, "%s: %s, expected a session script (YAML file)", path,
-                 S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file");
-        close(fd);
-        return -1;
-    }
-    if ((unsigned long long)st.st_size > KX_YAML_MAX_BYTES) {
-        snprintf(err, errsz, "%s: file too large (%lld bytes, at most %u)", path,
-                 (long long)st.st_size, KX_YAML_MAX_BYTES);
-        close(fd);
-        return -1;
-    }
-    char *b = malloc((size_t)st.st_size + 1);
-    if (!b) { close(fd); snprintf(err, errsz, "%s: out of memory", path); return -1; }
-    size_t n = 0;
-    while (n < (size_t)st.st_size) {
-        ssize_t r = read(fd, b + n, (size_t)st.st_size - n);
-        if (r < 0 && errno == EINTR) continue;
-        if (r < 0) {
-            snprintf(err, errsz, "%s: read error: %s", path, strerror(errno));
-            free(b);
-            close(fd);
-            return -1;
-        }
-        if (r == 0) break;
-        n += (size_t)r;
-    }
-    close(fd);
-    b[n] = 0;
-    *buf = b;
-    *len = n;
-    return 0;
+    return kx_read_regular_st(path, "a session script", KX_YAML_MAX_BYTES, buf,
+                              len, err, errsz);
 }

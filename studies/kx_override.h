@@ -53,7 +53,8 @@ void kx_override_remap(const kx_override_map *map, char *msg, size_t msgsz);
 void kx_override_map_free(kx_override_map *map);
 
 /* A session script's bytes (a regular file of at most KX_YAML_MAX_BYTES),
-** malloc'd and NUL-terminated into *buf.  0, or -1 with "PATH: reason". */
+** malloc'd and NUL-terminated into *buf: kx_read_regular_st (kx_path.h)
+** with its status, KX_OK or the failure's with "PATH: reason". */
 int kx_override_read_file(const char *path, char **buf, size_t *len,
                           char *err, size_t errsz);
 

@@ -2,6 +2,7 @@
 ** kx_study — study files (see kx_study.h and studies/README.md).
 */
 #include "kx_study.h"
+#include "kx_path.h"
 #include "kx_base.h"
 #include "kx_studydb.h"
 #include "kx_yaml.h"
@@ -319,7 +320,8 @@ int kx_study_load(const char *path, kx_study *st, char *err, size_t errsz)
     char *buf;
     size_t len;
     memset(st, 0, sizeof *st);
-    if (kx_override_read_file(path, &buf, &len, err, errsz)) return -1;
+    if (kx_read_regular_st(path, "a study file", KX_YAML_MAX_BYTES, &buf, &len, err, errsz))
+        return -1;
     int rc = kx_study_load_buffer(buf, len, path, st, err, errsz);
     free(buf);
     return rc;

@@ -554,25 +554,13 @@ void kx_studydb_close(kx_studydb *d)
 
 /* ---- a variant's folder ---- */
 
+/* A small file of a variant's folder (kx_read_regular_st), or NULL when it
+** is missing, unreadable or over max bytes: the caller takes that as "no
+** such record" (a variant not yet run, or a run that left nothing). */
 static char *read_small(const char *path, size_t max)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 8192, n = 0;
-    char *b = malloc(cap);
-    size_t r;
-    while (b && (r = fread(b + n, 1, cap - n - 1, f)) > 0) {
-        n += r;
-        if (n + 1 >= cap) {
-            if (cap >= max) break;
-            char *nb = realloc(b, cap *= 2);
-            if (!nb) { free(b); b = NULL; }
-            else b = nb;
-        }
-    }
-    fclose(f);
-    if (b) b[n] = 0;
-    return b;
+    char *t, e[8];
+    return kx_read_regular_st(path, NULL, max, &t, NULL, e, sizeof e) == KX_OK ? t : NULL;
 }
 
 /* The newest run directory (name order: kx_log names them by time) holding
