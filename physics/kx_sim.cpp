@@ -592,19 +592,6 @@ struct kx_sim {
 
 namespace {
 
-void set_err(char *err, size_t errsz, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-void set_err(char *err, size_t errsz, const char *fmt, ...)
-{
-    if (!err || errsz == 0)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    std::vsnprintf(err, errsz, fmt, ap);
-    va_end(ap);
-}
-
 
 /* Points of the linkage in the element frames (z = 0). */
 btVector3 elem_point(const kx_geometry *g, double alpha, int e, int pt)
@@ -787,29 +774,29 @@ int create(const kx_model *m, double t0, const kx_pose *start, const kx_pose *ha
 {
     const kx_solver *so = &m->solver;
     if (!(so->dt > 0.0 && so->dt < 1.0)) {
-        set_err(err, errsz, "kx_sim_create: time step %g s out of (0, 1)", so->dt);
+        kx_fail(err, errsz, "kx_sim_create: time step %g s out of (0, 1)", so->dt);
         return -1;
     }
     if (so->layout != KX_LAYOUT_CHAINS && so->layout != KX_LAYOUT_SINGLE) {
-        set_err(err, errsz, "kx_sim_create: unknown layout %d", so->layout);
+        kx_fail(err, errsz, "kx_sim_create: unknown layout %d", so->layout);
         return -1;
     }
     if (so->solver != KX_SOLVER_DANTZIG && so->solver != KX_SOLVER_LEMKE &&
         so->solver != KX_SOLVER_PGS) {
-        set_err(err, errsz, "kx_sim_create: unknown solver %d", so->solver);
+        kx_fail(err, errsz, "kx_sim_create: unknown solver %d", so->solver);
         return -1;
     }
     if (so->iterations < 1 || !(so->cfm >= 0.0) || !(so->erp >= 0.0 && so->erp <= 1.0)) {
-        set_err(err, errsz, "kx_sim_create: bad solver settings (iterations %d >= 1, cfm %g >= 0, erp %g in [0, 1])",
+        kx_fail(err, errsz, "kx_sim_create: bad solver settings (iterations %d >= 1, cfm %g >= 0, erp %g in [0, 1])",
                 so->iterations, so->cfm, so->erp);
         return -1;
     }
     if (!(m->gravity >= 0.0) || !(m->limits.force_max > 0.0)) {
-        set_err(err, errsz, "kx_sim_create: gravity (%g m/s^2) must be >= 0 and the force limit (%g N) > 0", m->gravity, m->limits.force_max);
+        kx_fail(err, errsz, "kx_sim_create: gravity (%g m/s^2) must be >= 0 and the force limit (%g N) > 0", m->gravity, m->limits.force_max);
         return -1;
     }
     if (!finite_pose(start) || !finite_pose(half)) {
-        set_err(err, errsz, "kx_sim_create: the start pose is not finite");
+        kx_fail(err, errsz, "kx_sim_create: the start pose is not finite");
         return -1;
     }
     kx_sim *s = new kx_sim();
@@ -849,13 +836,13 @@ int build(kx_sim *s, const kx_model *m, double t0, const kx_pose *start,
         Element &el = s->el[e];
         btVector3 d;
         if (!(b->mass > 0.0) || !std::isfinite(b->mass)) {
-            set_err(err, errsz, "kx_sim_create: element %d has mass %g kg (must be > 0)",
+            kx_fail(err, errsz, "kx_sim_create: element %d has mass %g kg (must be > 0)",
                     e, b->mass);
             return -1;
         }
         principal(b->inertia, el.rp, d);
         if (!(d.x() > 0.0 && d.y() > 0.0 && d.z() > 0.0)) {
-            set_err(err, errsz, "kx_sim_create: element %d has a non-positive principal inertia (%g, %g, %g kg m^2)",
+            kx_fail(err, errsz, "kx_sim_create: element %d has a non-positive principal inertia (%g, %g, %g kg m^2)",
                     e, d.x(), d.y(), d.z());
             return -1;
         }
@@ -1114,7 +1101,7 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
          char *err, size_t errsz)
 {
     if (!std::isfinite(s1_target) || !std::isfinite(s1_vel_target)) {
-        set_err(err, errsz, "kx_sim_step: non-finite motor target at t = %g s", s->t);
+        kx_fail(err, errsz, "kx_sim_step: non-finite motor target at t = %g s", s->t);
         return -1;
     }
     kx_sim_out o;
@@ -1177,7 +1164,7 @@ int step(kx_sim *s, double s1_target, double s1_vel_target, kx_sim_out *out,
     com_positions(s, pc_next);
     for (int e = 1; e < KX_NBODY; e++)
         if (!std::isfinite(pc_next[e][0]) || !std::isfinite(pc_next[e][1])) {
-            set_err(err, errsz, "kx_sim_step: the simulation became non-finite at t = %g s", o.t);
+            kx_fail(err, errsz, "kx_sim_step: the simulation became non-finite at t = %g s", o.t);
             return -1;
         }
     if (out) {
@@ -1244,18 +1231,18 @@ int kx_sim_create(const kx_model *m, double t0, const kx_pose *start,
                   char *err, size_t errsz)
 {
     if (!m || !start || !start_half_back || !out) {
-        set_err(err, errsz, "kx_sim_create: NULL argument");
+        kx_fail(err, errsz, "kx_sim_create: NULL argument");
         return -1;
     }
     *out = NULL;
     try {
         return create(m, t0, start, start_half_back, out, err, errsz);
     } catch (const std::bad_alloc &) {
-        set_err(err, errsz, "kx_sim_create: out of memory");
+        kx_fail(err, errsz, "kx_sim_create: out of memory");
     } catch (const std::exception &ex) {
-        set_err(err, errsz, "kx_sim_create: exception: %s", ex.what());
+        kx_fail(err, errsz, "kx_sim_create: exception: %s", ex.what());
     } catch (...) {
-        set_err(err, errsz, "kx_sim_create: unknown exception");
+        kx_fail(err, errsz, "kx_sim_create: unknown exception");
     }
     return -1;
 }
@@ -1264,15 +1251,15 @@ int kx_sim_step(kx_sim *s, double s1_target, double s1_vel_target,
                 kx_sim_out *out, char *err, size_t errsz)
 {
     if (!s) {
-        set_err(err, errsz, "kx_sim_step: NULL sim");
+        kx_fail(err, errsz, "kx_sim_step: NULL sim");
         return -1;
     }
     try {
         return step(s, s1_target, s1_vel_target, out, err, errsz);
     } catch (const std::exception &ex) {
-        set_err(err, errsz, "kx_sim_step: exception: %s", ex.what());
+        kx_fail(err, errsz, "kx_sim_step: exception: %s", ex.what());
     } catch (...) {
-        set_err(err, errsz, "kx_sim_step: unknown exception");
+        kx_fail(err, errsz, "kx_sim_step: unknown exception");
     }
     return -1;
 }
