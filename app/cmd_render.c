@@ -4,6 +4,7 @@
 ** checked.
 */
 #include "kx_args.h"
+#include "kx_bounds.h"
 #include "kx_cmd.h"
 #include "kx_path.h"
 #include "kx_render_load.h"
@@ -32,17 +33,17 @@ static int common_flag(int argc, char **argv, int *i, kx_replay_opts *o,
         if (!v || !*v) { snprintf(err, errsz, "--out: expected a file name"); return -1; }
         o->out = v;
     } else if (!strcmp(a, "--size")) {
-        if (kx_arg_size(a, v, 16, 4096, &o->width, &o->height, err, errsz) != 0) return -1;
-        if ((o->width | o->height) & 1) {
-            snprintf(err, errsz, "--size: %dx%d: width and height must be even (H.264 "
-                     "4:2:0)", o->width, o->height);
+        char why[128];
+        if (kx_video_size(v, &o->width, &o->height, why, sizeof why) != KX_OK) {
+            snprintf(err, errsz, "--size: %s, got '%.40s'", why, v ? v : "");
             return -1;
         }
     } else if (!strcmp(a, "--camera")) {
         o->camera = kx_camera_parse(v);
         if (o->camera < 0) {
-            snprintf(err, errsz, "--camera: expected side, front or three-quarter, got '%.40s'",
-                     v ? v : "");
+            char names[64];
+            kx_camera_list(names, sizeof names);
+            snprintf(err, errsz, "--camera: expected one of %s, got '%.40s'", names, v ? v : "");
             return -1;
         }
     } else if (!strcmp(a, "--no-leg")) {
@@ -73,7 +74,8 @@ int kx_cmd_render(int argc, char **argv)
         if (c > 0) continue;
         if (!strcmp(a, "--fps")) {
             long f;
-            if (kx_arg_int(a, v, 1, 120, &f, err, sizeof err) != 0)
+            if (kx_arg_int(a, v, (long)kx_bound_get(KX_BOUND_FPS)->lo,
+                           (long)kx_bound_get(KX_BOUND_FPS)->hi, &f, err, sizeof err) != 0)
                 return kx_cmd_fail(cmd, KX_EXIT_USAGE, err);
             o.fps = (int)f;
             i++;

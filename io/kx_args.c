@@ -127,6 +127,23 @@ int kx_arg_size(const char *flag, const char *text, int lo, int hi,
     return KX_OK;
 }
 
+int kx_video_size(const char *text, int *w, int *h, char *err, size_t errsz)
+{
+    const kx_bound *b = kx_bound_get(KX_BOUND_SIZE_PX);
+    long v[2];
+    int ok = text && kx_parse_wxh(text, &v[0], &v[1]) == 0;
+    for (int k = 0; ok && k < 2; k++)
+        ok = v[k] >= b->lo && v[k] <= b->hi && v[k] % 2 == 0;
+    if (!ok) {
+        snprintf(err, errsz, "expected \"WxH\" with W and H even integers in [%g, %g] "
+                 "(e.g. 1280x720)", b->lo, b->hi);
+        return KX_BAD_INPUT;
+    }
+    *w = (int)v[0];
+    *h = (int)v[1];
+    return KX_OK;
+}
+
 int kx_arg_bound(const char *flag, const char *text, int id, double *out,
                  char *err, size_t errsz)
 {

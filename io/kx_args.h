@@ -29,6 +29,12 @@ int kx_parse_wxh(const char *text, long *w, long *h);
 /* "WxH" (kx_parse_wxh), each in [lo, hi]. */
 int kx_arg_size(const char *flag, const char *text, int lo, int hi,
                 int *w, int *h, char *err, size_t errsz);
+/* A video's size "WxH" (`--size`, a script's output.size): W and H even
+** (H.264 4:2:0) integers in KX_BOUND_SIZE_PX.  KX_OK with *w, *h, or
+** KX_BAD_INPUT with "expected ..." in err (text NULL: that message); the
+** caller adds the flag or key and what it got. */
+int kx_video_size(const char *text, int *w, int *h, char *err, size_t errsz);
+
 /* A live window's size "WxH" (`--size`, $KX_LIVE_SIZE): width 320..4096,
 ** height 240..4096, both even. */
 int kx_arg_window_size(const char *arg, int *w, int *h, char *err, size_t errsz);

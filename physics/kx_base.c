@@ -15,6 +15,17 @@ int kx_camera_parse(const char *name)
     return -1;
 }
 
+void kx_camera_list(char *buf, size_t bufsz)
+{
+    size_t k = 0;
+    if (bufsz) buf[0] = 0;
+    for (int i = 0; i < KX_NCAM && k < bufsz; i++) {
+        int w = snprintf(buf + k, bufsz - k, "%s%s", i ? ", " : "", kx_camera_name[i]);
+        if (w < 0) break;
+        k += (size_t)w;
+    }
+}
+
 const char *kx_status_name(int status)
 {
     static const char *const name[] = { "ok", "bad input", "I/O failure", "internal failure" };

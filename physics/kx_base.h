@@ -37,6 +37,8 @@ enum kx_camera { KX_CAM_SIDE, KX_CAM_FRONT, KX_CAM_THREE_QUARTER, KX_NCAM };
 extern const char *const kx_camera_name[KX_NCAM];   /* "side", "front", "three-quarter" */
 /* Camera id by name, or -1. */
 int kx_camera_parse(const char *name);
+/* The camera names for a message, "side, front, three-quarter", into buf. */
+void kx_camera_list(char *buf, size_t bufsz);
 
 /* The one message formatter of fallible functions: printf into err (errsz
 ** bytes; err NULL or errsz 0: nothing written); returns -1, so that

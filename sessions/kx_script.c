@@ -362,20 +362,6 @@ static int parse_gait(const kx_yaml_node *root, const char *dir, kx_script *s,
     return 0;
 }
 
-/* "WxH" (kx_parse_wxh): both even integers in [16, 4096]. */
-static int parse_size(const char *t, int *w, int *h)
-{
-    long v[2];
-    if (kx_parse_wxh(t, &v[0], &v[1]) != 0)
-        return -1;
-    for (int k = 0; k < 2; k++)
-        if (v[k] < 16 || v[k] > 4096 || v[k] % 2)
-            return -1;
-    *w = (int)v[0];
-    *h = (int)v[1];
-    return 0;
-}
-
 static int parse_output(const kx_yaml_node *root, const kx_model_spec *spec,
                         kx_script_output *o, char *err, size_t errsz)
 {
@@ -408,26 +394,23 @@ static int parse_output(const kx_yaml_node *root, const kx_model_spec *spec,
     }
     o->fps = (int)fps;
     if ((v = kx_yaml_map_find(n, "size"))) {
-        char what[96];
-        if (v->kind != KX_YAML_SCALAR || v->len >= sizeof buf || parse_size(v->str, &o->width,
-                                                                          &o->height)) {
+        char what[96], why[128];
+        const char *t = v->kind == KX_YAML_SCALAR && v->len < sizeof buf ? v->str : NULL;
+        if (kx_video_size(t, &o->width, &o->height, why, sizeof why) != KX_OK) {
             what_of(v, what, sizeof what);
-            return kx_yaml_error(v, err, errsz,
-                                 "expected \"WxH\" with W and H even integers in [16, 4096] "
-                                 "(e.g. 1280x720), got %s", what);
+            return kx_yaml_error(v, err, errsz, "%s, got %s", why, what);
         }
     }
     if ((v = kx_yaml_map_find(n, "camera"))) {
-        const char *const *cams = kx_camera_name;
-        int k;
         if (kx_yaml_string(v, NULL, sizeof buf - 1, buf, sizeof buf, err, errsz))
             return -1;
-        for (k = 0; k < KX_NCAM && strcmp(buf, cams[k]) != 0; k++)
-            ;
-        if (k == KX_NCAM)
-            return kx_yaml_error(v, err, errsz,
-                                 "expected one of side, front, three-quarter, got '%s'", buf);
-        snprintf(o->camera, sizeof o->camera, "%s", cams[k]);
+        int k = kx_camera_parse(buf);
+        if (k < 0) {
+            char names[64];
+            kx_camera_list(names, sizeof names);
+            return kx_yaml_error(v, err, errsz, "expected one of %s, got '%s'", names, buf);
+        }
+        snprintf(o->camera, sizeof o->camera, "%s", kx_camera_name[k]);
     }
     return 0;
 }
