@@ -48,7 +48,7 @@ static double render_only_fps(const kx_model *m, int w, int h, int n)
     kx_hud_info hud = { "bench", "walk", 0, 1, 0, 60, 0, 0, 100, 2500, 0, NULL };
     double t0 = kx_clock_s();
     for (int k = 0; k < n; k++) {
-        double th = 0.5 * (1 - cos(k * 0.1)) * 60 * KX_PI / 180;
+        double th = 0.5 * (1 - cos(k * 0.1)) * 60 * KX_DEG;
         kx_kin_solve_knee(m, th, k ? p.q : NULL, &p, err, sizeof err);
         hud.t = k / 30.0;
         if (kx_render_draw(r, &p, KX_CAM_SIDE, &hud, err, sizeof err) != 0) break;

@@ -36,7 +36,7 @@ typedef struct kx_frame_state {
 } kx_frame_state;
 
 /* Minimum transmission angle accepted by the solvers, rad (20 degrees). */
-#define KX_MIN_TRANSMISSION (20.0 * KX_PI / 180.0)
+#define KX_MIN_TRANSMISSION (20.0 * KX_DEG)
 
 /*
 ** Position analysis for a knee angle theta (rad): Newton-Raphson on eq. (8)

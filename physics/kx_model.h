@@ -137,7 +137,7 @@ typedef struct kx_model {
 } kx_model;
 
 /* Knee-angle step of the clearance check at build time, rad (0.5 deg). */
-#define KX_MODEL_CLEAR_STEP (0.5 * KX_PI / 180.0)
+#define KX_MODEL_CLEAR_STEP (0.5 * KX_DEG)
 
 /*
 ** Builds the model for a patient from the spec and the element meshes

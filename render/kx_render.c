@@ -250,7 +250,7 @@ static int dedup_corners(const float *a, int ncorner, float **vout, GLuint **iou
 
 static int upload(const kx_mesh *m, double crease_deg, gl_mesh *g)
 {
-    float *a = expand_mesh(m, cos(crease_deg * KX_PI / 180));
+    float *a = expand_mesh(m, cos(crease_deg * KX_DEG));
     if (!a) return -1;
     float *v = NULL;
     GLuint *idx = NULL;
@@ -487,7 +487,7 @@ static void setup_cameras(kx_render *r)
     double h = r->m->patient.height, k = h / 1.70;
     double ytop = r->m->geom.H[1] + 0.245 * h + 0.05 * k, ybot = r->floor_y - 0.02;
     double ymid = 0.5 * (ytop + ybot), half = 0.5 * (ytop - ybot) * 1.06;
-    double fovy = 30 * KX_PI / 180, aspect = (double)r->w / r->h;
+    double fovy = 30 * KX_DEG, aspect = (double)r->w / r->h;
     double hfit = half;
     /* a frame narrower than wide enough for ~0.85 m side to side: fit width */
     if (aspect * half < 0.45 * k) hfit = 0.45 * k / aspect;
@@ -501,7 +501,7 @@ static void setup_cameras(kx_render *r)
         { -0.12 * k, ymid, -0.03 * k },
     };
     for (int c = 0; c < KX_NCAM; c++) {
-        double e = el[c] * KX_PI / 180, a = az[c] * KX_PI / 180;
+        double e = el[c] * KX_DEG, a = az[c] * KX_DEG;
         double Dc = c == KX_CAM_THREE_QUARTER ? 1.12 * D : D;
         double eye[3] = { tgt[c][0] + Dc * cos(e) * sin(a), tgt[c][1] + Dc * sin(e),
                           tgt[c][2] + Dc * cos(e) * cos(a) };

@@ -161,7 +161,7 @@ static void replay_at(replay *r, double t, kx_hud_info *h)
     h->state = st == 1 ? KX_HUD_STOPPING : st == 2 ? KX_HUD_HELD : KX_HUD_OK;
     h->cause = st != 0 ? r->cause : NULL;
     double hip = col_at(r, r->c_hip, i, j, a);
-    r->hip = isfinite(hip) ? hip * KX_PI / 180.0 : 0.0;
+    r->hip = isfinite(hip) ? hip * KX_DEG : 0.0;
 }
 
 static int check_opts(const kx_replay_opts *o, char *err, size_t errsz)

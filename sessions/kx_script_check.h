@@ -16,7 +16,7 @@
 #include "kx_base.h"         /* KX_PI */
 
 /* Knee-angle step of the reach sweep, rad (0.5 degrees). */
-#define KX_SCRIPT_REACH_STEP (0.5 * KX_PI / 180.0)
+#define KX_SCRIPT_REACH_STEP (0.5 * KX_DEG)
 
 /*
 ** Resolves normative ranges (knee_lo/knee_hi = curve->fmin/fmax, normative
