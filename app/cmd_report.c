@@ -13,6 +13,7 @@
 ** stderr unless --quiet.
 */
 #include "kx_cmd.h"
+#include "kx_script.h"
 #include "kx_path.h"
 #include "kx_report.h"
 #include "kx_report_study.h"
@@ -37,21 +38,18 @@ static int is_file(const char *dir, const char *name, char *err, size_t errsz)
     return stat(p, &st) == 0 && S_ISREG(st.st_mode);
 }
 
-/* A patient id is a pseudonymous key: letters, digits, '-', '_', 1-32 chars. */
+/* A patient id is a pseudonymous key (kx_script.h): letters, digits, '-', '_'. */
 static int check_id(const char *id, char *err, size_t errsz)
 {
     size_t n = strlen(id);
-    if (n < 1 || n > 32) {
-        snprintf(err, errsz, "--patient: '%.40s' must be 1 to 32 characters", id);
+    if (n < 1 || n > KX_SCRIPT_PATIENT_ID_MAX) {
+        snprintf(err, errsz, "--patient: '%.40s' must be 1 to %d characters", id,
+                 KX_SCRIPT_PATIENT_ID_MAX);
         return -1;
     }
-    for (size_t i = 0; i < n; i++) {
-        char c = id[i];
-        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-              c == '-' || c == '_')) {
-            snprintf(err, errsz, "--patient: '%.40s': only letters, digits, '-' and '_'", id);
-            return -1;
-        }
+    if (!kx_script_patient_id_chars_ok(id)) {
+        snprintf(err, errsz, "--patient: '%.40s': only letters, digits, '-' and '_'", id);
+        return -1;
     }
     return 0;
 }

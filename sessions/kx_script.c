@@ -145,12 +145,19 @@ static int parse_patient_id(const kx_yaml_node *n, char *id, size_t idsz, char *
         return -1;
     if (!id[0])
         return kx_yaml_error(v, err, errsz, "an empty id (leave the key out instead)");
+    if (!kx_script_patient_id_chars_ok(id))
+        return kx_yaml_error(v, err, errsz, "'%s': only letters, digits, '-' and '_' "
+                             "(a pseudonymous key, not a name)", id);
+    return 0;
+}
+
+int kx_script_patient_id_chars_ok(const char *id)
+{
     for (const char *c = id; *c; c++)
         if (!((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') ||
               (*c >= '0' && *c <= '9') || *c == '-' || *c == '_'))
-            return kx_yaml_error(v, err, errsz, "'%s': only letters, digits, '-' and '_' "
-                                 "(a pseudonymous key, not a name)", id);
-    return 0;
+            return 0;
+    return 1;
 }
 
 static int parse_patient(const kx_yaml_node *root, const kx_model_spec *spec,

@@ -19,6 +19,9 @@
 #define KX_SCRIPT_MAX_PHASES 10000
 #define KX_SCRIPT_NAME_MAX 128            /* characters in a name */
 #define KX_SCRIPT_PATIENT_ID_MAX 32       /* patient.id: letters, digits, '-', '_' */
+/* Whether id's characters are a patient id's (letters, digits, '-', '_';
+** its length checked apart, 1 to KX_SCRIPT_PATIENT_ID_MAX). */
+int kx_script_patient_id_chars_ok(const char *id);
 #define KX_SCRIPT_MAX_SESSION_S 86400.0   /* a session is at most 24 h */
 #define KX_SCRIPT_FREE_CYCLE_S 2.0        /* a first free phase without a speed: its
                                           ** command's stride time (not followed) */
