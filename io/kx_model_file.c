@@ -24,9 +24,6 @@
 #define LEN_MAX_MM 2000.0      /* lengths in (0, 2000) mm */
 #define ANGLE_DEG 360.0        /* angles in (-360, 360] */
 
-/* Order = enum kx_solver_kind / enum kx_layout_kind. */
-static const char *const solvers[] = { "dantzig", "lemke", "pgs", NULL };
-static const char *const layouts[] = { "chains", "single", NULL };
 
 #define REQ KX_KEYF_REQUIRED
 #define SHOWB KX_KEYF_SHOW_BOUNDS
@@ -114,10 +111,10 @@ static const kx_key table[] = {
     NUM("solver", "dt_s", KX_KEY_NUMBER, "s", 1e-5, 0.01, 0, 1.0, SP(solver.dt), 0,
         "solver.dt (s)"),
     { "solver", "solver", KX_KEY_CHOICE, "", -1, 0.0, 0.0, REQ, 0.0, NULL,
-      "`dantzig`, `lemke`, `pgs`", "solver.solver", 0.0, SP(solver.solver), 0, solvers },
+      "`dantzig`, `lemke`, `pgs`", "solver.solver", 0.0, SP(solver.solver), 0, kx_solver_name },
     { "solver", "layout", KX_KEY_CHOICE, "", -1, 0.0, 0.0, REQ, 0.0, NULL,
       "`chains` (one multibody per open chain), `single`", "solver.layout", 0.0,
-      SP(solver.layout), 0, layouts },
+      SP(solver.layout), 0, kx_layout_name },
     NUM("solver", "iterations", KX_KEY_INT, "", 1, 100000, 0, 1.0, SP(solver.iterations), 0,
         "solver.iterations"),
     NUM("solver", "cfm", KX_KEY_NUMBER, "", 0.0, 1.0, 0, 1.0, SP(solver.cfm), 0, "solver.cfm"),

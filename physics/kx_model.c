@@ -11,6 +11,9 @@
 #include <stdio.h>
 #include <string.h>
 
+const char *const kx_solver_name[KX_NSOLVER + 1] = { "dantzig", "lemke", "pgs", NULL };
+const char *const kx_layout_name[KX_NLAYOUT + 1] = { "chains", "single", NULL };
+
 
 const char *const kx_point_name[KX_NPOINT] = {
     "O", "A", "B", "C", "D", "E", "F", "G", "H", "I"

@@ -67,8 +67,12 @@ typedef struct kx_patient {
     int limb_load;                   /* 1: element 7 carries shank + foot */
 } kx_patient;
 
-enum kx_solver_kind { KX_SOLVER_DANTZIG, KX_SOLVER_LEMKE, KX_SOLVER_PGS };
-enum kx_layout_kind { KX_LAYOUT_CHAINS, KX_LAYOUT_SINGLE };
+enum kx_solver_kind { KX_SOLVER_DANTZIG, KX_SOLVER_LEMKE, KX_SOLVER_PGS, KX_NSOLVER };
+enum kx_layout_kind { KX_LAYOUT_CHAINS, KX_LAYOUT_SINGLE, KX_NLAYOUT };
+/* Their names in the model file and run.json, by enum, NULL-terminated:
+** "dantzig", "lemke", "pgs"; "chains", "single". */
+extern const char *const kx_solver_name[KX_NSOLVER + 1];
+extern const char *const kx_layout_name[KX_NLAYOUT + 1];
 
 typedef struct kx_solver {
     double dt;                       /* time step, s */

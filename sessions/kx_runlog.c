@@ -518,11 +518,10 @@ char *kx_runlog_json(const kx_session *s, const kx_runner *r, const char *status
                                                       sc->limits.knee_max / KX_DEG));
     cJSON_AddNumberToObject(lim, "max_knee_velocity_deg_s", sc->limits.knee_vel_max / KX_DEG);
     cJSON *sol = cJSON_AddObjectToObject(root, "solver");
-    static const char *const sn[] = { "dantzig", "lemke", "pgs" };
-    static const char *const ln[] = { "chains", "single" };
+    int sk = m->solver.solver, lk = m->solver.layout;
     cJSON_AddNumberToObject(sol, "dt_s", m->solver.dt);
-    cJSON_AddStringToObject(sol, "solver", sn[m->solver.solver % 3]);
-    cJSON_AddStringToObject(sol, "layout", ln[m->solver.layout % 2]);
+    cJSON_AddStringToObject(sol, "solver", sk >= 0 && sk < KX_NSOLVER ? kx_solver_name[sk] : "?");
+    cJSON_AddStringToObject(sol, "layout", lk >= 0 && lk < KX_NLAYOUT ? kx_layout_name[lk] : "?");
     cJSON_AddNumberToObject(sol, "iterations", m->solver.iterations);
     cJSON_AddNumberToObject(sol, "cfm", m->solver.cfm);
     cJSON_AddNumberToObject(sol, "erp", m->solver.erp);
