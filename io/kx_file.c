@@ -10,20 +10,28 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-int kx_file_write_all(int fd, const void *p, size_t n)
+int kx_file_write_all_done(int fd, const void *p, size_t n, size_t *done)
 {
     const char *c = p;
-    while (n > 0) {
-        ssize_t w = write(fd, c, n);
+    size_t k = 0;
+    int rc = 0;
+    while (k < n) {
+        ssize_t w = write(fd, c + k, n - k);
         if (w < 0) {
             if (errno == EINTR) continue;
-            return -1;
+            rc = -1;
+            break;
         }
-        if (w == 0) { errno = EIO; return -1; }
-        c += w;
-        n -= (size_t)w;
+        if (w == 0) { errno = EIO; rc = -1; break; }
+        k += (size_t)w;
     }
-    return 0;
+    if (done) *done = k;
+    return rc;
+}
+
+int kx_file_write_all(int fd, const void *p, size_t n)
+{
+    return kx_file_write_all_done(fd, p, n, NULL);
 }
 
 static void release(kx_file_replace *r)

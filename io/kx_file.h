@@ -74,5 +74,8 @@ int kx_file_read_all(const char *path, size_t max, char **out, size_t *len,
 /* write(2) until all n bytes are out (EINTR retried); 0 or -1 with errno
 ** (a system call's convention: no message; callers make it KX_IO). */
 int kx_file_write_all(int fd, const void *p, size_t n);
+/* The same telling how many bytes reached the file (*done, also on failure:
+** a full disk part-way). */
+int kx_file_write_all_done(int fd, const void *p, size_t n, size_t *done);
 
 #endif

@@ -37,25 +37,6 @@ static int fail(const char *what, const char *path, char *err, size_t errsz)
     return kx_fail_as(KX_IO, err, errsz, "%s %s: %s", what, path, strerror(errno));
 }
 
-/* Writes n bytes; *done gets how many reached the file. */
-static int write_all(int fd, const char *p, size_t n, size_t *done)
-{
-    size_t k = 0;
-    int rc = 0;
-    while (k < n) {
-        ssize_t w = write(fd, p + k, n - k);
-        if (w < 0) {
-            if (errno == EINTR) continue;
-            rc = -1;
-            break;
-        }
-        if (w == 0) { errno = EIO; rc = -1; break; }
-        k += (size_t)w;
-    }
-    if (done) *done = k;
-    return rc;
-}
-
 /* Writes the buffered rows in one block.  A failure part-way (a full disk)
 ** cuts the file back to its last whole row: rows reach the file whole or
 ** not at all. */
@@ -63,7 +44,7 @@ static int ob_flush(outbuf *b, char *err, size_t errsz)
 {
     if (b->len == 0) return KX_OK;
     size_t done = 0;
-    if (write_all(b->fd, b->buf, b->len, &done) != 0) {
+    if (kx_file_write_all_done(b->fd, b->buf, b->len, &done) != 0) {
         int e = errno;
         const char *nl = done ? memrchr(b->buf, '\n', done) : NULL;
         off_t keep = b->disk + (nl ? (off_t)(nl - b->buf) + 1 : 0);
