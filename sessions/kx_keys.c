@@ -5,6 +5,7 @@
 #include "kx_bounds.h"
 #include "kx_script_control.h"
 
+#include <stdio.h>
 #include <string.h>
 
 #define REQ KX_KEYF_REQUIRED
@@ -13,11 +14,17 @@
 #define BYHAND 0.0, 0, 0, NULL  /* no destination: kx_script.c reads the value by hand */
 
 /* Sections in the order they are documented. */
-static const char *const sections[] = { "", "patient", "device", "design", "output",
-                                        "initial", "impedance", "phases" };
-static const char *const section_title[] = { "Top level", "`patient`", "`device`",
+static const char *const sections[] = { "", "patient", "passive", "spasticity", "device",
+                                        "design", "output", "initial", "thigh", "impedance",
+                                        "phases" };
+static const char *const section_title[] = { "Top level", "`patient`",
+                                             "`patient: {passive: ...}` (issue 12; *Patient "
+                                             "torques* below)",
+                                             "`patient: {spasticity: ...}` (issue 12)",
+                                             "`device`",
                                              "`design` (the device's geometry, issue 14)",
                                              "`output`", "`initial` (a released start)",
+                                             "`thigh` (issue 12; see *`thigh`* below)",
                                              "`control: {impedance: ...}` (session level or "
                                              "a phase's)",
                                              "`phases` (each item)" };
@@ -74,11 +81,28 @@ static const kx_key table[] = {
     { "patient", "spasticity", KX_KEY_MAPPING, "", NB, 0, 0, "off",
       "`{gain_Nm_s_rad, threshold_deg_s, delay_s}`, see *Patient torques* below",
       "kx_script.ptq.spec", BYHAND },
-    { "patient", "effort", KX_KEY_NUMBER, "", -1, 0.0, 1.0, 0, 0.0, "0",
+    { "patient", "effort", KX_KEY_NUMBER, "", -1, 0.0, 1.0, SHOWB, 0.0, "0",
       "the voluntary effort β; ≠ 0 needs `limb_load: true`; per phase",
       "kx_script.ptq.spec.v0[KX_PAT_EFFORT]", BYHAND },
-    { "patient", "resistance_Nm", KX_KEY_NUMBER, "N·m", -1, 0.0, 50.0, 0, 0.0, "0",
+    { "patient", "resistance_Nm", KX_KEY_NUMBER, "N·m", -1, 0.0, 50.0, SHOWB, 0.0, "0",
       "per phase", "kx_script.ptq.spec.v0[KX_PAT_RESIST] (N m)", BYHAND },
+    /* ---- patient.passive (issue 12; sessions/kx_script_patient.c) ---- */
+    { "passive", "model", KX_KEY_STRING, "", NB, 0, 0, "`none`", "`riener1999` or `none`",
+      "kx_script.ptq.spec.passive_model", BYHAND },
+    { "passive", "scale", KX_KEY_NUMBER, "", -1, 0.0, 5.0, SHOWB, 1.0, "1",
+      "multiplies the moment (a stiff or a lax knee); per phase",
+      "kx_script.ptq.spec.v0[KX_PAT_SCALE]", BYHAND },
+    { "passive", "damping_Nm_s_rad", KX_KEY_NUMBER, "N·m·s/rad", -1, 0.0, 10.0, SHOWB, 0.1,
+      "0.1", "adds −b·θ̇ (only with a model)", "kx_script.ptq.spec.damping", BYHAND },
+    { "passive", "ankle_deg", KX_KEY_NUMBER, "deg", -1, -50.0, 50.0, SHOWB, 0.0, "0",
+      "plantarflexion positive", "kx_script.ptq.spec.ankle (rad)", BYHAND },
+    /* ---- patient.spasticity ---- */
+    { "spasticity", "gain_Nm_s_rad", KX_KEY_NUMBER, "N·m·s/rad", -1, 0.0, 100.0, SHOWB, 0.0,
+      "0 (off)", "per phase", "kx_script.ptq.spec.v0[KX_PAT_GAIN]", BYHAND },
+    { "spasticity", "threshold_deg_s", KX_KEY_NUMBER, "deg/s", -1, 0.0, 500.0, SHOWB, 0.0, "0",
+      NULL, "kx_script.ptq.spec.threshold (rad/s)", BYHAND },
+    { "spasticity", "delay_s", KX_KEY_NUMBER, "s", -1, 0.0, 0.2, SHOWB, 0.04, "0.04",
+      "a whole number of physics steps", "kx_script.ptq.spec.delay (s)", BYHAND },
     /* ---- device ---- */
     { "device", "max_force_N", KX_KEY_NUMBER, "N", NB, KX_KEYF_MODEL, 0, "2500 (the model's)",
       "(0, model's]", "limits.force_max (N)", BYHAND },
@@ -133,6 +157,12 @@ static const kx_key table[] = {
     { "initial", "knee_vel_deg_s", KX_KEY_NUMBER, "deg/s", -1, -3600.0, 3600.0, 0, 0.0, "0",
       "at most the device's `max_knee_velocity_deg_s`", "kx_script.initial_knee_vel (rad/s)",
       BYHAND },
+    /* ---- thigh (issue 12) ---- */
+    { "thigh", "motion", KX_KEY_STRING, "", NB, 0, 0, "`fixed`",
+      "`fixed` or `curve` (the gait's hip column)", "kx_script.ptq.thigh.curve", BYHAND },
+    { "thigh", "hip_deg", KX_KEY_NUMBER, "deg", -1, -30.0, 120.0, SHOWB, 0.0, "0",
+      "`fixed` only: the thigh's hip flexion ψ, 0 vertical (the paper), 90 seated",
+      "kx_script.ptq.thigh.hip (rad)", BYHAND },
     /* ---- impedance ---- */
     { "impedance", "guidance", KX_KEY_NUMBER, "", KX_BOUND_GUIDANCE, 0, 0, 0, 1.0,
       "1 (the previous impedance's)", "K = guidance × stiffness, D = guidance × damping; "
@@ -212,19 +242,57 @@ void kx_keys_bounds(const kx_key *k, double *lo, double *hi, int *yaml_bounds)
     kx_keytab_bounds(k, lo, hi, yaml_bounds);
 }
 
+/* A row the parser asks for must be in the table (else its bounds would
+** silently be (-inf, inf)). */
+static const kx_key *row(const char *section, const char *name, int type, char *err,
+                         size_t errsz)
+{
+    const kx_key *k = kx_keys_find(section, name);
+    if (!k || k->type != type)
+        snprintf(err, errsz, "internal: no %s row %s%s%s in the key table (sessions/kx_keys.c)",
+                 type == KX_KEY_NUMBER ? "number" : type == KX_KEY_INT ? "integer" : "bool",
+                 section, *section ? "." : "", name);
+    return k && k->type == type ? k : NULL;
+}
+
 int kx_keys_number(const kx_yaml_node *node, const char *section, const char *name,
                    double *out, char *err, size_t errsz)
 {
+    const kx_key *k = row(section, name, KX_KEY_NUMBER, err, errsz);
+    if (!k) return -1;
     double lo, hi;
     int fl;
-    kx_keytab_bounds(kx_keys_find(section, name), &lo, &hi, &fl);
+    kx_keytab_bounds(k, &lo, &hi, &fl);
     return kx_yaml_number_b(node, NULL, lo, hi, fl, out, err, errsz);
+}
+
+
+int kx_keys_get_int(const kx_yaml_node *map, const char *section, const char *name, long *out,
+                    char *err, size_t errsz)
+{
+    const kx_key *k = row(section, name, KX_KEY_INT, err, errsz);
+    if (!k) return -1;
+    double lo, hi;
+    int fl;
+    kx_keytab_bounds(k, &lo, &hi, &fl);
+    return kx_yaml_get_int(map, name, (long)lo, (long)hi, !(k->flags & KX_KEYF_REQUIRED),
+                           (long)k->def, out, err, errsz);
+}
+
+int kx_keys_get_bool(const kx_yaml_node *map, const char *section, const char *name,
+                     int have_default, int def, int *out, char *err, size_t errsz)
+{
+    const kx_key *k = row(section, name, KX_KEY_BOOL, err, errsz);
+    if (!k) return -1;
+    if (!have_default) def = k->def != 0;
+    return kx_yaml_get_bool(map, name, 1, def, out, err, errsz);
 }
 
 int kx_keys_get_number(const kx_yaml_node *map, const char *section, const char *name,
                        int have_default, double def, double *out, char *err, size_t errsz)
 {
-    const kx_key *k = kx_keys_find(section, name);
+    const kx_key *k = row(section, name, KX_KEY_NUMBER, err, errsz);
+    if (!k) return -1;
     double lo, hi;
     int fl;
     kx_keytab_bounds(k, &lo, &hi, &fl);

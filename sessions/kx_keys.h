@@ -3,8 +3,9 @@
 ** once"; the model is Redis' standardConfig table).  One row per key: its
 ** section, name, type, unit, bounds, default, what is accepted, and where
 ** its value goes.  From this table
-**   - the script parser (kx_script.c) takes each mapping's allowed keys
-**     (kx_keys_allowed) and each number's bounds (kx_keys_get_number);
+**   - the script parser (kx_script*.c) takes each mapping's allowed keys
+**     (kx_keys_allowed) and each number's, integer's and bool's bounds and
+**     default (kx_keys_get_number, _int, _bool; a row missing is an error);
 **   - unknown keys get a "did you mean" from the same names (kx_yaml);
 **   - `kneexo keys --markdown` prints the key tables that sessions/README.md
 **     carries (kx_keys_markdown; tests/cli/keys.sh diffs the two).
@@ -19,10 +20,10 @@
 ** then read it in the parser with kx_keys_get_number(map, "patient",
 ** "effort_pct", ...) (bounds and default come from the row), and re-run
 ** `kneexo keys --markdown` into sessions/README.md between its markers.
-** Sections: "" (top level), "patient", "device", "design", "output", "initial",
-** "phases" (each
-** item of the list); a new section is a new string (keep KX_KEYS_SECTIONS
-** in kx_keys.c in order).
+** Sections: "" (top level), "patient", "passive" and "spasticity" (the
+** patient's), "device", "design", "output", "initial", "thigh", "impedance",
+** "phases" (each item of the list); a new section is a new string in
+** kx_keys.c's sections[] (in the documented order) with its title.
 */
 #ifndef KX_KEYS_H
 #define KX_KEYS_H
@@ -51,6 +52,14 @@ void kx_keys_bounds(const kx_key *k, double *lo, double *hi, int *yaml_bounds);
 */
 int kx_keys_get_number(const kx_yaml_node *map, const char *section, const char *name,
                        int have_default, double def, double *out, char *err, size_t errsz);
+/* map[name] as an integer inside the row's bounds, the row's default when
+** missing (a required row: an error). */
+int kx_keys_get_int(const kx_yaml_node *map, const char *section, const char *name, long *out,
+                    char *err, size_t errsz);
+/* map[name] as true | false: a missing key gives def (have_default) or the
+** row's default. */
+int kx_keys_get_bool(const kx_yaml_node *map, const char *section, const char *name,
+                     int have_default, int def, int *out, char *err, size_t errsz);
 /* The node alone (for a value the caller found), inside the row's bounds. */
 int kx_keys_number(const kx_yaml_node *node, const char *section, const char *name,
                    double *out, char *err, size_t errsz);

@@ -172,7 +172,8 @@ static int parse_patient(const kx_yaml_node *root, const kx_model_spec *spec,
     if (kx_yaml_map_check_keys(n, keys, NULL, err, errsz) ||
         kx_keys_get_number(n, "patient", "height_m", 1, p->height, &p->height, err, errsz) ||
         kx_keys_get_number(n, "patient", "mass_kg", 1, p->mass, &p->mass, err, errsz) ||
-        kx_yaml_get_bool(n, "limb_load", 1, p->limb_load, &p->limb_load, err, errsz) ||
+        kx_keys_get_bool(n, "patient", "limb_load", 1, p->limb_load, &p->limb_load, err,
+                         errsz) ||
         parse_patient_id(n, id, idsz, err, errsz))
         return -1;
     return 0;
@@ -385,9 +386,8 @@ static int parse_output(const kx_yaml_node *root, const kx_model_spec *spec,
     if (!n)
         return 0;
     if (kx_yaml_map_check_keys(n, keys, NULL, err, errsz) ||
-        kx_yaml_get_bool(n, "video", 1, 0, &o->video, err, errsz) ||
-        kx_yaml_get_int(n, "fps", (long)kx_bound_get(KX_BOUND_FPS)->lo,
-                        (long)kx_bound_get(KX_BOUND_FPS)->hi, 1, 30, &fps, err, errsz) ||
+        kx_keys_get_bool(n, "output", "video", 0, 0, &o->video, err, errsz) ||
+        kx_keys_get_int(n, "output", "fps", &fps, err, errsz) ||
         kx_keys_get_number(n, "output", "log_rate_hz", 0, 0, &o->log_rate_hz, err, errsz))
         return -1;
     /* A logged sample is a physics step: the rate must divide the physics
@@ -675,7 +675,7 @@ static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_
     STEP(parse_drive(root, spec, &s->drive, m, sizeof m));
     STEP(parse_design(root, spec, s, m, sizeof m));
     STEP(parse_gait(root, dir, s, m, sizeof m));
-    STEP(kx_yaml_get_bool(root, "steady", 1, 0, &s->steady, m, sizeof m));
+    STEP(kx_keys_get_bool(root, "", "steady", 0, 0, &s->steady, m, sizeof m));
     STEP(parse_control(root, s, m, sizeof m));
     STEP(parse_output(root, spec, &s->output, m, sizeof m));
     if (kx_yaml_get_sequence(root, "phases", 1, KX_SCRIPT_MAX_PHASES, &seq, m, sizeof m)) {

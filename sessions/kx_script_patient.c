@@ -6,6 +6,7 @@
 #include "kx_base.h"
 #include "kx_script.h"
 #include "kx_yaml.h"
+#include "kx_keys.h"
 #include "kx_gait_csv.h"
 #include "kx_path.h"
 
@@ -15,17 +16,6 @@
 #include <string.h>
 
 
-
-/* Bounds (user units). */
-#define SCALE_MAX 5.0
-#define DAMP_MAX 10.0
-#define ANKLE_MAX 50.0
-#define GAIN_MAX 100.0
-#define THRESH_MAX 500.0
-#define DELAY_MAX 0.2
-#define RESIST_MAX 50.0
-#define HIP_MIN -30.0
-#define HIP_MAX 120.0
 
 /* The per-phase scalars (session level or a phase's override). */
 static int parse_scalars(const kx_yaml_node *n, int session, double v[KX_PAT_NCHAN],
@@ -38,8 +28,8 @@ static int parse_scalars(const kx_yaml_node *n, int session, double v[KX_PAT_NCH
             static const char *const k[] = { "scale", NULL };
             if (kx_yaml_map_check_keys(x, k, NULL, err, errsz)) return -1;
         }
-        if (kx_yaml_get_number(x, "scale", 0.0, SCALE_MAX, 1, v[KX_PAT_SCALE],
-                               &v[KX_PAT_SCALE], err, errsz))
+        if (kx_keys_get_number(x, "passive", "scale", 1, v[KX_PAT_SCALE], &v[KX_PAT_SCALE],
+                               err, errsz))
             return -1;
         if ((where[KX_PAT_SCALE] = kx_yaml_map_find(x, "scale")) == NULL && !session)
             where[KX_PAT_SCALE] = x;
@@ -51,16 +41,16 @@ static int parse_scalars(const kx_yaml_node *n, int session, double v[KX_PAT_NCH
             static const char *const k[] = { "gain_Nm_s_rad", NULL };
             if (kx_yaml_map_check_keys(x, k, NULL, err, errsz)) return -1;
         }
-        if (kx_yaml_get_number(x, "gain_Nm_s_rad", 0.0, GAIN_MAX, 1, v[KX_PAT_GAIN], &g,
+        if (kx_keys_get_number(x, "spasticity", "gain_Nm_s_rad", 1, v[KX_PAT_GAIN], &g,
                                err, errsz))
             return -1;
         v[KX_PAT_GAIN] = g;
         if ((where[KX_PAT_GAIN] = kx_yaml_map_find(x, "gain_Nm_s_rad")) == NULL && !session)
             where[KX_PAT_GAIN] = x;
     }
-    if (kx_yaml_get_number(n, "effort", 0.0, 1.0, 1, v[KX_PAT_EFFORT], &v[KX_PAT_EFFORT],
+    if (kx_keys_get_number(n, "patient", "effort", 1, v[KX_PAT_EFFORT], &v[KX_PAT_EFFORT],
                            err, errsz) ||
-        kx_yaml_get_number(n, "resistance_Nm", 0.0, RESIST_MAX, 1, v[KX_PAT_RESIST],
+        kx_keys_get_number(n, "patient", "resistance_Nm", 1, v[KX_PAT_RESIST],
                            &v[KX_PAT_RESIST], err, errsz))
         return -1;
     if ((x = kx_yaml_map_find(n, "effort"))) where[KX_PAT_EFFORT] = x;
@@ -74,17 +64,16 @@ static int parse_session(const kx_yaml_node *pn, const kx_model_spec *mspec,
 {
     kx_patient_spec *sp = &p->spec;
     const kx_yaml_node *x;
-    sp->v0[KX_PAT_SCALE] = 1.0;
-    sp->damping = 0.1;
-    sp->delay = 0.04;
+    sp->v0[KX_PAT_SCALE] = kx_keys_find("passive", "scale")->def;
+    sp->damping = kx_keys_find("passive", "damping_Nm_s_rad")->def;
+    sp->delay = kx_keys_find("spasticity", "delay_s")->def;
     if (!pn) return 0;
     kx_yaml_where(pn, p->where, sizeof p->where);
     if ((x = kx_yaml_map_find(pn, "passive"))) {
-        static const char *const k[] = { "model", "scale", "damping_Nm_s_rad", "ankle_deg", NULL };
         char model[32];
         double ankle;
         if (kx_yaml_expect_mapping(x, NULL, err, errsz) ||
-            kx_yaml_map_check_keys(x, k, NULL, err, errsz) ||
+            kx_yaml_map_check_keys(x, kx_keys_allowed("passive"), NULL, err, errsz) ||
             kx_yaml_get_string(x, "model", sizeof model - 1, "none", model, sizeof model,
                                err, errsz))
             return -1;
@@ -95,21 +84,19 @@ static int parse_session(const kx_yaml_node *pn, const kx_model_spec *mspec,
         else
             return kx_yaml_error(kx_yaml_map_find(x, "model"), err, errsz,
                                  "expected riener1999 or none, got '%s'", model);
-        if (kx_yaml_get_number(x, "damping_Nm_s_rad", 0.0, DAMP_MAX, 1, 0.1, &sp->damping,
-                               err, errsz) ||
-            kx_yaml_get_number(x, "ankle_deg", -ANKLE_MAX, ANKLE_MAX, 1, 0.0, &ankle,
-                               err, errsz))
+        if (kx_keys_get_number(x, "passive", "damping_Nm_s_rad", 0, 0, &sp->damping, err,
+                               errsz) ||
+            kx_keys_get_number(x, "passive", "ankle_deg", 0, 0, &ankle, err, errsz))
             return -1;
         sp->ankle = ankle * KX_DEG;
     }
     if ((x = kx_yaml_map_find(pn, "spasticity"))) {
-        static const char *const k[] = { "gain_Nm_s_rad", "threshold_deg_s", "delay_s", NULL };
         double th;
         const kx_yaml_node *d;
         if (kx_yaml_expect_mapping(x, NULL, err, errsz) ||
-            kx_yaml_map_check_keys(x, k, NULL, err, errsz) ||
-            kx_yaml_get_number(x, "threshold_deg_s", 0.0, THRESH_MAX, 1, 0.0, &th, err, errsz) ||
-            kx_yaml_get_number(x, "delay_s", 0.0, DELAY_MAX, 1, 0.04, &sp->delay, err, errsz))
+            kx_yaml_map_check_keys(x, kx_keys_allowed("spasticity"), NULL, err, errsz) ||
+            kx_keys_get_number(x, "spasticity", "threshold_deg_s", 0, 0, &th, err, errsz) ||
+            kx_keys_get_number(x, "spasticity", "delay_s", 0, 0, &sp->delay, err, errsz))
             return -1;
         sp->threshold = th * KX_DEG;
         /* the delay is a whole number of physics steps */
@@ -127,16 +114,15 @@ static int parse_session(const kx_yaml_node *pn, const kx_model_spec *mspec,
 static int parse_thigh(const kx_yaml_node *root, kx_script_patient *p, char *err,
                        size_t errsz)
 {
-    static const char *const k[] = { "motion", "hip_deg", NULL };
     const kx_yaml_node *t = kx_yaml_map_find(root, "thigh");
     char motion[16];
     double hip;
     if (!t) return 0;
     if (kx_yaml_expect_mapping(t, NULL, err, errsz) ||
-        kx_yaml_map_check_keys(t, k, NULL, err, errsz) ||
+        kx_yaml_map_check_keys(t, kx_keys_allowed("thigh"), NULL, err, errsz) ||
         kx_yaml_get_string(t, "motion", sizeof motion - 1, "fixed", motion, sizeof motion,
                            err, errsz) ||
-        kx_yaml_get_number(t, "hip_deg", HIP_MIN, HIP_MAX, 1, 0.0, &hip, err, errsz))
+        kx_keys_get_number(t, "thigh", "hip_deg", 0, 0, &hip, err, errsz))
         return -1;
     kx_yaml_where(kx_yaml_map_find(t, "motion") ? kx_yaml_map_find(t, "motion") : t,
                   p->where_thigh, sizeof p->where_thigh);

@@ -13,7 +13,8 @@ else bad "sessions/README.md's key table differs from 'kneexo keys --markdown' (
 for k in session height_m mass_kg limb_load max_force_N stroke_mm knee_range_deg \
          max_knee_velocity_deg_s video fps size camera log_rate_hz name cycles duration_s \
          cycle_s speed_kmh knee_deg ramp_s rest_s design O_x_mm O_y_mm AB_mm BC_mm CD_mm ED_mm \
-         EF_mm GH_mm; do
+         EF_mm GH_mm model scale damping_Nm_s_rad ankle_deg gain_Nm_s_rad threshold_deg_s \
+         delay_s effort resistance_Nm motion hip_deg; do
   grep -q "^| \`$k\` |" "$TMP/keys.md" && ok || bad "key $k missing from the table"
 done
 # the parser's allowed list is the table's: an unknown phase key lists the phase rows
@@ -25,6 +26,14 @@ expect_out "^phases.cycle_s	s	"
 # a design key's bounds are the table's, in the Markdown too
 grep -q '^| `AB_mm` | mm | number | 39.18 (the model.s) | \[20, 60\]' "$TMP/keys.md" && ok \
   || bad "design.AB_mm's bounds are not in the key table's Markdown"
+# the patient's and the thigh's sub-keys: bounds and allowed keys from their rows
+printf 'session: x\npatient: {limb_load: true, passive: {model: riener1999, scale: 6}}\nphases:\n  - {cycles: 1, cycle_s: 2}\n' > "$TMP/p1.yaml"
+expect_rc 2 "$KX" validate "$TMP/p1.yaml"; expect_err "p1.yaml:2:64: patient.passive.scale: expected a number in \[0, 5\], got 6"
+grep -q '^| `scale` | — | number | 1 | \[0, 5\]' "$TMP/keys.md" && ok || bad "passive.scale's bounds are not in the key table's Markdown"
+printf 'session: x\nthigh: {motion: fixed, hip_deg: 121}\nphases:\n  - {cycles: 1, cycle_s: 2}\n' > "$TMP/p2.yaml"
+expect_rc 2 "$KX" validate "$TMP/p2.yaml"; expect_err "thigh.hip_deg: expected a number in \[-30, 120\], got 121"
+printf 'session: x\npatient: {spasticity: {gain_Nm_s_rad: 10, delay: 0.1}}\nphases:\n  - {cycles: 1, cycle_s: 2}\n' > "$TMP/p3.yaml"
+expect_rc 2 "$KX" validate "$TMP/p3.yaml"; expect_err "(expected one of: gain_Nm_s_rad, threshold_deg_s, delay_s)"
 expect_rc 2 "$KX" keys --bogus
 # the model file's key table (io/kx_model_file.c): README.md carries its Markdown
 expect_rc 0 "$KX" keys --model --markdown
