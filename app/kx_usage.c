@@ -12,7 +12,7 @@ static const kx_usage table[] = {
     { "inverse", "[--cycle-s T] [--knee-range-deg LO HI] [--samples N]\n"
       "       " PATIENT " [--gait NAME]",
       "reference inverse dynamics over one steady gait cycle (CSV on stdout)",
-      "--cycle-s is a script's cycle_s: [0.8, 20] s.\n" },
+      "--cycle-s is a script's cycle_s, inside its bounds (kneexo keys).\n" },
     { "simulate", "[--cycle-s T] [--cycles N] [--knee-range-deg LO HI]\n"
       "       " PATIENT " [--dt S] [--rate HZ]",
       "steady gait on the Bullet model beside the reference (CSV on stdout)", "" },

@@ -133,14 +133,7 @@ static const char *excerpt(const char *s, char *out, size_t outsz)
 static int name_like(const char *s)
 {
     size_t n = strlen(s);
-    if (n == 0 || n > 40) return 0;
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-              c == '_' || c == '-' || c == '.' || c == ' ' || c == '%' || c == '(' || c == ')'))
-            return 0;
-    }
-    return 1;
+    return n > 0 && n <= 40 && kx_chars_ok(s, "_-. %()");
 }
 
 /* The rows, kept with their line numbers for messages. */

@@ -229,30 +229,13 @@ static int choice(const kx_yaml_node *map, const char *key, const char *const na
 /* A bare file name: letters, digits, '_', '-', '.', not starting with '.'. */
 static int plain_file_name(const char *s)
 {
-    size_t i;
-    if (!s[0] || s[0] == '.')
-        return 0;
-    for (i = 0; s[i]; i++) {
-        char c = s[i];
-        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-              c == '_' || c == '-' || c == '.'))
-            return 0;
-    }
-    return 1;
+    return s[0] && s[0] != '.' && kx_chars_ok(s, "_-.");
 }
 
 /* A drive name: 1-31 letters, digits, '_', '-' (a script names it). */
 static int drive_name_ok(const char *s)
 {
-    size_t i;
-    if (!s[0]) return 0;
-    for (i = 0; s[i]; i++) {
-        char c = s[i];
-        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-              c == '_' || c == '-'))
-            return 0;
-    }
-    return 1;
+    return s[0] && kx_chars_ok(s, "_-");
 }
 
 /* Where a section is read: the struct its rows fill, the spec (for the

@@ -26,6 +26,17 @@ void kx_camera_list(char *buf, size_t bufsz)
     }
 }
 
+int kx_chars_ok(const char *s, const char *extra)
+{
+    for (; *s; s++) {
+        char c = *s;
+        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+              strchr(extra, c)))
+            return 0;
+    }
+    return 1;
+}
+
 const char *kx_status_name(int status)
 {
     static const char *const name[] = { "ok", "bad input", "I/O failure", "internal failure" };

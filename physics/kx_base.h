@@ -17,6 +17,9 @@ extern "C" {
 ** degrees, the physics radians). */
 #define KX_PI 3.14159265358979323846
 #define KX_DEG (KX_PI / 180.0)
+/* A macro's value as a string literal: KX_STR(KX_NJOINT) is "9". */
+#define KX_STR_(x) #x
+#define KX_STR(x) KX_STR_(x)
 
 /* The one error vocabulary below app/ (issue 11, item 2): what a fallible
 ** function's failure was, with its message in the caller's err buffer.
@@ -28,6 +31,10 @@ enum kx_status {
     KX_IO = 2,                /* reading or writing failed */
     KX_INTERNAL = 3           /* anything else: a solve, memory, a bug */
 };
+/* Whether every character of s is an ASCII letter, a digit or one of extra
+** (names: file names, drive names, patient ids, column names); "" passes. */
+int kx_chars_ok(const char *s, const char *extra);
+
 /* "ok", "bad input", "I/O failure", "internal failure". */
 const char *kx_status_name(int status);
 

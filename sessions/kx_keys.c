@@ -3,6 +3,7 @@
 */
 #include "kx_keys.h"
 #include "kx_bounds.h"
+#include "kx_base.h"
 #include "kx_script_control.h"
 
 #include <stdio.h>
@@ -143,9 +144,10 @@ static const kx_key table[] = {
       "`true`: render `video.mp4` into the run directory", "output.video", BYHAND },
     { "output", "fps", KX_KEY_INT, "1/s", KX_BOUND_FPS, 0, 0, 0, 30, "30", NULL, "output.fps",
       BYHAND },
-    { "output", "size", KX_KEY_SIZE, "px", NB, 0, 0, "`1280x720`",
+    { "output", "size", KX_KEY_SIZE, "px", NB, 0, 0,
+      "`" KX_STR(KX_OUTPUT_WIDTH_DEFAULT) "x" KX_STR(KX_OUTPUT_HEIGHT_DEFAULT) "`",
       "W and H integers in [16, 4096], both even (H.264)", "output.width, height", BYHAND },
-    { "output", "camera", KX_KEY_STRING, "", NB, 0, 0, "`side`",
+    { "output", "camera", KX_KEY_STRING, "", NB, 0, 0, "`" KX_OUTPUT_CAMERA_DEFAULT "`",
       "`side`, `front`, `three-quarter`", "output.camera", BYHAND },
     { "output", "log_rate_hz", KX_KEY_NUMBER, "Hz", KX_BOUND_LOG_RATE_HZ, 0, 0, 0, 200,
       "200", "rows per second in `samples.csv`; must divide the physics rate "

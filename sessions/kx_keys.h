@@ -32,6 +32,12 @@
 #include "kx_keytab.h"
 #include "kx_yaml.h"
 
+/* The defaults of output.size and output.camera (text rows: their
+** documented default is made from these). */
+#define KX_OUTPUT_WIDTH_DEFAULT 1280
+#define KX_OUTPUT_HEIGHT_DEFAULT 720
+#define KX_OUTPUT_CAMERA_DEFAULT "side"
+
 /* The whole table and its length. */
 const kx_key *kx_keys_table(size_t *n);
 

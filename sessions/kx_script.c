@@ -153,11 +153,7 @@ static int parse_patient_id(const kx_yaml_node *n, char *id, size_t idsz, char *
 
 int kx_script_patient_id_chars_ok(const char *id)
 {
-    for (const char *c = id; *c; c++)
-        if (!((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') ||
-              (*c >= '0' && *c <= '9') || *c == '-' || *c == '_'))
-            return 0;
-    return 1;
+    return kx_chars_ok(id, "-_");
 }
 
 static int parse_patient(const kx_yaml_node *root, const kx_model_spec *spec,
@@ -376,13 +372,13 @@ static int parse_output(const kx_yaml_node *root, const kx_model_spec *spec,
     const char *const *keys = kx_keys_allowed("output");
     const kx_yaml_node *n = kx_yaml_map_find(root, "output"), *v;
     char buf[64];
-    long fps = 30;
-    o->video = 0;
-    o->fps = 30;
-    o->width = 1280;
-    o->height = 720;
-    snprintf(o->camera, sizeof o->camera, "side");
-    o->log_rate_hz = 200.0;
+    long fps = (long)kx_keys_find("output", "fps")->def;
+    o->video = kx_keys_find("output", "video")->def != 0;
+    o->fps = (int)fps;
+    o->width = KX_OUTPUT_WIDTH_DEFAULT;
+    o->height = KX_OUTPUT_HEIGHT_DEFAULT;
+    snprintf(o->camera, sizeof o->camera, "%s", KX_OUTPUT_CAMERA_DEFAULT);
+    o->log_rate_hz = kx_keys_find("output", "log_rate_hz")->def;
     if (!n)
         return 0;
     if (kx_yaml_map_check_keys(n, keys, NULL, err, errsz) ||

@@ -4,6 +4,7 @@
 #include "kx_study.h"
 #include "kx_path.h"
 #include "kx_base.h"
+#include "kx_bounds.h"
 #include "kx_studydb.h"
 #include "kx_yaml.h"
 
@@ -132,7 +133,8 @@ static int parse_factor(const kx_yaml_node *fm, kx_study_factor *f, char *err, s
         double hlo, hhi, bm, bs;
         if (kx_yaml_get_int(pop, "n", 1, KX_STUDY_MAX_LEVELS, 0, 0, &n, err, errsz) ||
             kx_yaml_get_int(pop, "seed", 0, 2147483647L, 0, 0, &seed, err, errsz) ||
-            kx_yaml_get_range(pop, "height_m", 0.5, 2.5, &hlo, &hhi, err, errsz) ||
+            kx_yaml_get_range(pop, "height_m", kx_bound_get(KX_BOUND_HEIGHT_M)->lo,
+                              kx_bound_get(KX_BOUND_HEIGHT_M)->hi, &hlo, &hhi, err, errsz) ||
             kx_yaml_get_number(pop, "bmi_mean", 10, 60, 0, 0, &bm, err, errsz) ||
             kx_yaml_get_number(pop, "bmi_sd", 0, 20, 0, 0, &bs, err, errsz))
             return -1;

@@ -23,8 +23,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#define KX_STR_(x) #x
-#define KX_STR(x) KX_STR_(x)
 
 const kx_studydb_col kx_studydb_summary_cols[] = {
     { "t_start_s", 1, NULL }, { "t_end_s", 1, NULL }, { "simulated_s", 1, NULL },
