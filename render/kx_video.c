@@ -46,6 +46,10 @@
     X(avutil, av_opt_set) \
     X(avutil, av_frame_alloc) \
     X(avutil, av_frame_free) \
+    X(avutil, av_buffer_create) \
+    X(avutil, av_buffer_ref) \
+    X(avutil, av_buffer_unref) \
+    X(avutil, av_buffer_get_ref_count) \
     X(avutil, av_get_pix_fmt_name) \
     X(avcodec, avcodec_send_frame) \
     X(avcodec, avcodec_receive_packet) \
@@ -137,6 +141,8 @@ struct kx_video {
     size_t frame_bytes;
     int nslot, cap;
     uint8_t **slot;
+    AVBufferRef **slotbuf;        /* the encoder's: each slot as an FFmpeg buffer (made
+                                  ** on its first use; its memory stays the slot's) */
     int head, count;
     int opened;                   /* the encoder has started */
     int closing, failed;
@@ -157,6 +163,14 @@ static void averr(char *buf, size_t n, int e)
 
 /* Sends a frame (NULL: flush) and writes the packets that come out.
 ** Returns 0, or -1 with the reason in v->fail_msg. */
+/* The free callback of a slot's FFmpeg buffer: the memory is the slot's,
+** freed with the queue. */
+static void keep_slot(void *opaque, uint8_t *data)
+{
+    (void)opaque;
+    (void)data;
+}
+
 static int encode(kx_video *v, AVFrame *f)
 {
     char e[128];
@@ -345,13 +359,29 @@ static void *encoder_main(void *arg)
         pthread_mutex_unlock(&v->mu);
         int rc = -1;
         if (!failed) {
-            /* not reference-counted: avcodec_send_frame takes its own copy */
+            /* Reference-counted, so avcodec_send_frame takes a reference
+            ** instead of a copy of its own; libx264 copies the picture into
+            ** its own frame before avcodec_send_frame/receive_packet return
+            ** (checked below: the slot is written again only when FFmpeg
+            ** holds no reference to it). */
             AVFrame *f = v->wrap;
-            f->data[0] = yuv;
-            f->data[1] = yuv + (size_t)v->w * v->h;
-            f->data[2] = f->data[1] + (size_t)(v->w / 2) * (v->h / 2);
-            f->pts = v->pts++;
-            rc = encode(v, f);
+            AVBufferRef **sb = &v->slotbuf[v->head];
+            if (!*sb) *sb = av.av_buffer_create(yuv, v->frame_bytes, keep_slot, NULL, 0);
+            if (*sb && (f->buf[0] = av.av_buffer_ref(*sb))) {
+                f->data[0] = yuv;
+                f->data[1] = yuv + (size_t)v->w * v->h;
+                f->data[2] = f->data[1] + (size_t)(v->w / 2) * (v->h / 2);
+                f->pts = v->pts++;
+                rc = encode(v, f);
+                av.av_buffer_unref(&f->buf[0]);
+                if (rc == 0 && av.av_buffer_get_ref_count(*sb) != 1) {
+                    snprintf(v->fail_msg, sizeof v->fail_msg, "%s: internal: FFmpeg kept a "
+                             "reference to a frame it had encoded", v->path);
+                    rc = -1;
+                }
+            } else {
+                snprintf(v->fail_msg, sizeof v->fail_msg, "%s: out of memory", v->path);
+            }
         }
         pthread_mutex_lock(&v->mu);
         if (rc != 0) v->failed = 1;
@@ -374,6 +404,10 @@ static void release(kx_video *v)
     if (v->file_open) kx_file_replace_abort(&v->out);
     if (v->pkt) av.av_packet_free(&v->pkt);
     if (v->wrap) av.av_frame_free(&v->wrap);
+    if (v->slotbuf)
+        for (int i = 0; i < v->cap; i++)
+            if (v->slotbuf[i]) av.av_buffer_unref(&v->slotbuf[i]);
+    free(v->slotbuf);
     if (v->slot)
         for (int i = 0; i < v->nslot; i++) free(v->slot[i]);
     free(v->slot);
@@ -427,7 +461,8 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
     int capn = cap < 1024 ? (int)cap : 1024;
     v->cap = capn > v->nslot ? capn : v->nslot;       /* never fewer than the queue */
     v->slot = calloc((size_t)v->cap, sizeof *v->slot);
-    if (!v->slot) {
+    v->slotbuf = calloc((size_t)v->cap, sizeof *v->slotbuf);
+    if (!v->slot || !v->slotbuf) {
         snprintf(err, errsz, "%s: out of memory", path);
         release(v);
         return KX_INTERNAL;
