@@ -142,7 +142,8 @@ target_include_directories(kxreport PUBLIC ${CMAKE_SOURCE_DIR}/report)
 target_link_libraries(kxreport PUBLIC kxsessions kxstudies PRIVATE PkgConfig::CJSON PkgConfig::PNG)
 
 # studies: --set overrides on a script's document, study files, the study
-# database (issue 14).  Beside render and report, on sessions only.
+# database (issue 14).  On sessions only, beside render; report reads study
+# databases, so report links it (the edge above), never the other way.
 file(GLOB KX_STUDIES_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/studies/*.c)
 add_library(kxstudies STATIC ${KX_STUDIES_SRC})
 target_include_directories(kxstudies PUBLIC ${CMAKE_SOURCE_DIR}/studies)
