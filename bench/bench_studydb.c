@@ -3,8 +3,9 @@
 ** (a 100 x 100 grid) whose variant folders all hold a copy of one real
 ** run.json (synthetic rows: the same figures everywhere), collected into a
 ** fresh database; prints the collector's time per variant, the database's
-** size, and the time of `kneexo study summary` over it (wall, the median of
-** 5, with the load average at the time: the machine may be shared).
+** size, the time of `kneexo study summary` over it and of writing its page
+** (`kneexo report STUDY_DIR`: wall, size, bytes a variant; medians of 5,
+** with the load average at the time: the machine may be shared).
 **
 ** usage: bench_studydb RUN.json [WORKDIR]   (WORKDIR default /tmp; removed after)
 ** Targets: database under 50 MB, summary under 1 s.
@@ -145,6 +146,19 @@ int main(int argc, char **argv)
         tv[i] = kx_clock_s() - t0;
     }
     double best_v = median5(tv);
+    /* the study's page (kneexo report STUDY_DIR), as a user writes it */
+    char page[1300];
+    snprintf(page, sizeof page, "%s/study.html", dir);
+    snprintf(cmd, sizeof cmd, "%s report %s --out %s > /dev/null", kx, dir, page);
+    double tr[5];
+    for (int i = 0; i < 5; i++) {
+        t0 = kx_clock_s();
+        if (system(cmd) != 0) { fprintf(stderr, "%s failed\n", cmd); return 1; }
+        tr[i] = kx_clock_s() - t0;
+    }
+    double best_r = median5(tr);
+    struct stat pb;
+    if (stat(page, &pb) != 0) { fprintf(stderr, "%s: not written\n", page); return 1; }
     printf("variants: %zu\n", st.nvariants);
     printf("create + variants table: %.3f s\n", t_open);
     printf("collect: %.3f s total, %.2f ms per variant (run.json %zu bytes)\n", t_collect,
@@ -153,6 +167,9 @@ int main(int argc, char **argv)
     printf("kneexo study summary: %.3f s wall, median of 5 (target < 1 s); the query and "
            "table in-process %.3f s; `kneexo version` alone %.3f s (medians of 5); load "
            "average %.2f before, %.2f after\n", best, best_in, best_v, load0, loadavg());
+    printf("kneexo report (the study's page): %.3f s wall, median of 5; %.2f MB, %.0f bytes "
+           "a variant\n", best_r, (double)pb.st_size / 1e6,
+           (double)pb.st_size / (double)st.nvariants);
     if (getenv("KEEP")) { printf("kept %s\n", dir); return 0; }
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
