@@ -18,10 +18,10 @@
 #include <unistd.h>
 
 #define RENDER_USAGE "usage: kneexo render RUN_DIR [--out FILE.mp4] [--fps N] [--size WxH] " \
-    "[--camera side|front|three-quarter] [--from T] [--to T] [--no-leg] [--no-hud] " \
+    "[--camera " KX_CAM_NAMES_BAR "] [--from T] [--to T] [--no-leg] [--no-hud] " \
     "[--preset P] [--quiet]"
 #define SNAPSHOT_USAGE "usage: kneexo snapshot RUN_DIR --t SECONDS [--out FILE.png] " \
-    "[--size WxH] [--camera side|front|three-quarter] [--no-leg] [--no-hud]"
+    "[--size WxH] [--camera " KX_CAM_NAMES_BAR "] [--no-leg] [--no-hud]"
 
 /* The flags render and snapshot share.  Returns 1 if argv[*i] was one, 0
 ** if not, -1 on a bad value (message in err). */

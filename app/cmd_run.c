@@ -127,9 +127,10 @@ int kx_cmd_run(int argc, char **argv)
     if (!script && nov > 0)
         return kx_cmd_fail("run", KX_EXIT_USAGE, "--set needs a session script");
     kx_session s;
-    if (kx_session_load_set(script, ov, nov, &s, err, sizeof err) != 0) {
+    int lst = kx_session_load_set(script, ov, nov, &s, err, sizeof err);
+    if (lst != KX_OK) {
         kx_session_free(&s);
-        return kx_cmd_fail("run", KX_EXIT_USAGE, err);
+        return kx_cmd_fail("run", kx_cmd_exit_code(lst), err);
     }
     /* the forecast's warnings, before the run starts */
     if (forecast(&s, NULL, err, sizeof err) < 0) {
@@ -228,7 +229,10 @@ int kx_cmd_validate(int argc, char **argv)
                 fprintf(stderr, "kneexo validate: %s: and %d more errors\n", scripts[k],
                         nerr - KX_SCRIPT_MAX_ERRORS);
             kx_session_free(&s);
-            bad = 1;
+            /* the exit code of the worst: I/O, then internal, then bad input */
+            int c = kx_cmd_exit_code(lr);
+            if (!bad || c == KX_EXIT_IO || (c == KX_EXIT_INTERNAL && bad == KX_EXIT_USAGE))
+                bad = c;
             continue;
         }
         printf("%s%s: valid: session '%s', %d phase%s, %.1f s, patient %.2f m %.1f kg%s\n",
@@ -267,7 +271,7 @@ int kx_cmd_validate(int argc, char **argv)
     }
     free(scripts);
     int f = kx_cmd_finish_stdout("validate");
-    return bad ? KX_EXIT_USAGE : f;
+    return bad ? bad : f;
 }
 
 int kx_cmd_summary(int argc, char **argv)
@@ -357,14 +361,15 @@ int kx_cmd_simulate(int argc, char **argv)
              "patient: {height_m: %.17g, mass_kg: %.17g, limb_load: %s}\n"
              "phases:\n  - {name: steady, cycles: %ld, cycle_s: %.17g, knee_deg: %s}\n",
              pt.height, pt.mass, pt.limb_load ? "true" : "false", cycles, T, range);
-    if (kx_session_begin(NULL, yaml, strlen(yaml), "simulate", &s, err, sizeof err) != 0) {
+    int bst = kx_session_begin(NULL, yaml, strlen(yaml), "simulate", &s, err, sizeof err);
+    if (bst != KX_OK) {
         kx_session_free(&s);
-        return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+        return kx_cmd_fail("simulate", kx_cmd_exit_code(bst), err);
     }
     if (dt > 0) s.spec.solver.dt = dt;
-    if (kx_session_prepare(&s, err, sizeof err) != 0) {
+    if ((bst = kx_session_prepare(&s, err, sizeof err)) != KX_OK) {
         kx_session_free(&s);
-        return kx_cmd_fail("simulate", KX_EXIT_USAGE, err);
+        return kx_cmd_fail("simulate", kx_cmd_exit_code(bst), err);
     }
     printf("%s", kx_runlog_header);
     static const char jn[] = "oabcdefgh";

@@ -150,10 +150,11 @@ static int check_study(const kx_study *st, int quiet, char *err, size_t errsz)
 {
     kx_session s;
     char e[2048];
-    if (kx_session_load(st->base, &s, e, sizeof e) != 0) {
+    int rc = kx_session_load(st->base, &s, e, sizeof e);
+    if (rc != KX_OK) {
         kx_session_free(&s);
         snprintf(err, errsz, "%s: the base session: %s", st->path, e);
-        return -1;
+        return rc;
     }
     kx_session_free(&s);
     size_t checked = 0, total = 0;
@@ -166,18 +167,27 @@ static int check_study(const kx_study *st, int quiet, char *err, size_t errsz)
         free(full);
         lv = malloc((f->nlev + 4) * sizeof *lv);
         full = calloc(f->nlev + 1, 1);
-        if (!lv || !full) { free(lv); free(full); snprintf(err, errsz, "out of memory"); return -1; }
+        if (!lv || !full) {
+            free(lv);
+            free(full);
+            snprintf(err, errsz, "out of memory");
+            return KX_INTERNAL;
+        }
         size_t nl = levels_to_check(f, lv, f->nlev + 4);
         for (size_t j = 0; j < nl; j++) {
-            if (check_level(st, i, lv[j], 1, err, errsz) != 0) { free(lv); free(full); return -1; }
+            if ((rc = check_level(st, i, lv[j], 1, err, errsz)) != KX_OK) {
+                free(lv);
+                free(full);
+                return rc;
+            }
             full[lv[j]] = 1;
             checked++;
         }
         for (size_t l = 0; l < f->nlev; l++)
-            if (!full[l] && check_level(st, i, l, 0, err, errsz) != 0) {
+            if (!full[l] && (rc = check_level(st, i, l, 0, err, errsz)) != KX_OK) {
                 free(lv);
                 free(full);
-                return -1;
+                return rc;
             }
     }
     free(lv);
@@ -517,7 +527,8 @@ static int run_slurm(const kx_study *st, const char *dir, kx_studydb *db, const 
                    "  if [ -f \"$d/exit_code\" ] && grep -qx '[03]' \"$d/exit_code\"; then return 0; fi\n"
                    "  rm -rf \"$d\" && mkdir -p \"$d\" || return 1\n"
                    "  \"$KX\" run \"$BASE\" \"$@\" --out \"$d\" --quiet >\"$d/child.log\" 2>&1 </dev/null\n"
-                   "  echo $? >\"$d/exit_code.tmp\" && mv \"$d/exit_code.tmp\" \"$d/exit_code\"\n}\n");
+                   "  rc=$?; t=$(mktemp \"$d/.exit_code.XXXXXX\") && echo $rc >\"$t\" &&\n"
+                   "    mv -f \"$t\" \"$d/exit_code\"\n}\n");
         for (size_t i = t * per; i < nt && i < (t + 1) * per; i++) {
             size_t v = todo[i];
             int k = kx_study_variant(st, v, ov);
@@ -730,9 +741,10 @@ int kx_cmd_study(int argc, char **argv)
         return kx_cmd_fail("study", KX_EXIT_USAGE, "--partition, --time and --max-parallel "
                            "need --slurm");
     static kx_study st;
-    if (kx_study_load(path, &st, err, sizeof err) != 0) {
+    int lst = kx_study_load(path, &st, err, sizeof err);
+    if (lst != KX_OK) {
         kx_study_free(&st);
-        return kx_cmd_fail("study", KX_EXIT_USAGE, err);
+        return kx_cmd_fail("study", kx_cmd_exit_code(lst), err);
     }
     char defout[1200];
     if (!out) {   /* runs/<study file name without .yaml> */
@@ -748,9 +760,10 @@ int kx_cmd_study(int argc, char **argv)
         snprintf(defout, sizeof defout, "runs/%.*s", (int)l, b);
         out = defout;
     }
-    if (check_study(&st, quiet, err, sizeof err) != 0) {
+    int cst = check_study(&st, quiet, err, sizeof err);
+    if (cst != KX_OK) {
         kx_study_free(&st);
-        return kx_cmd_fail("study", KX_EXIT_USAGE, err);
+        return kx_cmd_fail("study", kx_cmd_exit_code(cst), err);
     }
     kx_studydb *db;
     int ost = kx_studydb_open(out, &st, &db, err, sizeof err);

@@ -1,4 +1,5 @@
 #include "kx_usage.h"
+#include "kx_base.h"
 
 #include <string.h>
 
@@ -50,11 +51,11 @@ static const kx_usage table[] = {
       "'RESULT: PASS' or 'RESULT: FAIL (N mismatches)'.\n"
       "Exit 0 within tolerance, 1 mismatch, 2 bad input.\n" },
     { "render", "RUN_DIR [--out FILE.mp4] [--fps N] [--size WxH]\n"
-      "       [--camera side|front|three-quarter] [--from T] [--to T] [--no-leg]\n"
+      "       [--camera " KX_CAM_NAMES_BAR "] [--from T] [--to T] [--no-leg]\n"
       "       [--no-hud] [--preset P] [--quiet]",
       "render a run to an H.264 MP4", "" },
     { "snapshot", "RUN_DIR --t SECONDS [--out FILE.png] [--size WxH]\n"
-      "       [--camera side|front|three-quarter] [--no-leg] [--no-hud]",
+      "       [--camera " KX_CAM_NAMES_BAR "] [--no-leg] [--no-hud]",
       "a still of a run", "" },
     { "plot", "RUN_DIR [--out DIR] [--size WxH] [--format png|svg|both]\n"
       "       [--max-points N] [--quiet]",

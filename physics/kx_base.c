@@ -6,7 +6,8 @@
 #include <stddef.h>
 #include <string.h>
 
-const char *const kx_camera_name[KX_NCAM] = { "side", "front", "three-quarter" };
+const char *const kx_camera_name[KX_NCAM] = { KX_CAM_SIDE_NAME, KX_CAM_FRONT_NAME,
+                                              KX_CAM_THREE_QUARTER_NAME };
 
 int kx_camera_parse(const char *name)
 {

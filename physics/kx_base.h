@@ -41,7 +41,15 @@ const char *kx_status_name(int status);
 /* The render cameras, by name in scripts (output: camera:) and flags
 ** (--camera); declared once here for sessions/ and render/. */
 enum kx_camera { KX_CAM_SIDE, KX_CAM_FRONT, KX_CAM_THREE_QUARTER, KX_NCAM };
-extern const char *const kx_camera_name[KX_NCAM];   /* "side", "front", "three-quarter" */
+#define KX_CAM_SIDE_NAME "side"
+#define KX_CAM_FRONT_NAME "front"
+#define KX_CAM_THREE_QUARTER_NAME "three-quarter"
+/* for usage lines and documentation: "side|front|three-quarter" and
+** "`side`, `front`, `three-quarter`" */
+#define KX_CAM_NAMES_BAR KX_CAM_SIDE_NAME "|" KX_CAM_FRONT_NAME "|" KX_CAM_THREE_QUARTER_NAME
+#define KX_CAM_NAMES_MD "`" KX_CAM_SIDE_NAME "`, `" KX_CAM_FRONT_NAME "`, `" \
+                        KX_CAM_THREE_QUARTER_NAME "`"
+extern const char *const kx_camera_name[KX_NCAM];   /* the names above, by enum */
 /* Camera id by name, or -1. */
 int kx_camera_parse(const char *name);
 /* The camera names for a message, "side, front, three-quarter", into buf. */

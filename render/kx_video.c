@@ -161,8 +161,6 @@ static void averr(char *buf, size_t n, int e)
     if (av.av_strerror(e, buf, n) < 0) snprintf(buf, n, "error %d", e);
 }
 
-/* Sends a frame (NULL: flush) and writes the packets that come out.
-** Returns 0, or -1 with the reason in v->fail_msg. */
 /* The free callback of a slot's FFmpeg buffer: the memory is the slot's,
 ** freed with the queue. */
 static void keep_slot(void *opaque, uint8_t *data)
@@ -171,6 +169,8 @@ static void keep_slot(void *opaque, uint8_t *data)
     (void)data;
 }
 
+/* Sends a frame (NULL: flush) and writes the packets that come out.
+** Returns 0, or -1 with the reason in v->fail_msg. */
 static int encode(kx_video *v, AVFrame *f)
 {
     char e[128];

@@ -36,8 +36,10 @@ struct cJSON *kx_run_json_parse(const kx_run_data *d, char *err, size_t errsz);
 **     whose run.json, if present, is a golden's: a JSON object with a
 **     "golden" object carrying "every" (a run's run.json never has one).
 ** Returns KX_OK when golden_dir may be written; KX_BAD_INPUT when it is not
-** a golden folder or its path leads nowhere; KX_IO when it cannot be
-** inspected (a folder that refuses to be read, a failing disk).
+** a golden folder or its path leads nowhere; KX_IO when the folder cannot
+** be looked at or listed (one that refuses to be read, a failing disk); its
+** run.json, when present, with the reader's status (kx_read_regular_st: a
+** run.json that may not be opened is bad input, a failed read I/O).
 */
 int kx_golden_target_check(const char *golden_dir, char *err, size_t errsz);
 

@@ -209,43 +209,60 @@ int kx_control_check(const kx_control_line *l, kx_control_seq *q, kx_control *ou
 }
 
 /* The refusals of one file, gathered into the caller's message buffer: the
-** first KX_CONTROL_REPORTED as "NAME:LINE: text", one a line, then a count
-** of the rest (refusals_end).  A full buffer drops lines, never the count. */
+** first KX_CONTROL_REPORTED as "NAME:LINE: text", one a line, each whole
+** or not at all, then "NAME: N more refused lines" for those not listed
+** (refusals_end).  Room for that count is kept while listing. */
 typedef struct refusals {
     char *err;
-    size_t errsz, used;
+    size_t errsz, used, reserve;
     const char *name;
-    int n;
+    int n, shown, full;      /* refusals, those listed, no room for another */
 } refusals;
 
 static void refusals_init(refusals *r, const char *name, char *err, size_t errsz)
 {
-    *r = (refusals){ .err = err, .errsz = errsz, .name = name };
+    /* "\nNAME: 2147483647 more refused lines" */
+    *r = (refusals){ .err = err, .errsz = errsz, .name = name,
+                     .reserve = strlen(name) + sizeof "\n: 2147483647 more refused lines" };
     if (errsz) err[0] = 0;
 }
 
 __attribute__((format(printf, 3, 4)))
 static void refusals_add(refusals *r, int lineno, const char *fmt, ...)
 {
-    if (++r->n > KX_CONTROL_REPORTED || r->used + 1 >= r->errsz) return;
-    int w = snprintf(r->err + r->used, r->errsz - r->used, "%s%s:%d: ", r->used ? "\n" : "",
-                     r->name, lineno);
-    if (w > 0) r->used += (size_t)w < r->errsz - r->used ? (size_t)w : r->errsz - r->used - 1;
-    if (r->used + 1 >= r->errsz) return;
+    r->n++;
+    if (r->full || r->shown >= KX_CONTROL_REPORTED) return;
+    char head[64];
+    int hn = snprintf(head, sizeof head, ":%d: ", lineno);
     va_list ap;
     va_start(ap, fmt);
-    w = vsnprintf(r->err + r->used, r->errsz - r->used, fmt, ap);
+    int tn = vsnprintf(NULL, 0, fmt, ap);
     va_end(ap);
-    if (w > 0) r->used += (size_t)w < r->errsz - r->used ? (size_t)w : r->errsz - r->used - 1;
+    if (hn < 0 || tn < 0) return;
+    size_t need = (r->used ? 1 : 0) + strlen(r->name) + (size_t)hn + (size_t)tn;
+    if (r->used + need + r->reserve >= r->errsz) {
+        r->full = 1;                               /* no room: the rest is counted */
+        return;
+    }
+    char *o = r->err + r->used;
+    size_t room = r->errsz - r->used;
+    int w = snprintf(o, room, "%s%s%s", r->used ? "\n" : "", r->name, head);
+    va_start(ap, fmt);
+    vsnprintf(o + w, room - (size_t)w, fmt, ap);
+    va_end(ap);
+    r->used += need;
+    r->shown++;
 }
 
-/* Appends "NAME: N more refused lines" when some were not listed; returns
-** how many refusals there were. */
+/* Appends the count of the refusals not listed ("NAME: N more refused
+** lines"; "NAME: N refused lines" when none could be); returns how many
+** refusals there were. */
 static int refusals_end(refusals *r)
 {
-    if (r->n > KX_CONTROL_REPORTED && r->used + 1 < r->errsz)
-        snprintf(r->err + r->used, r->errsz - r->used, "\n%s: %d more refused lines", r->name,
-                 r->n - KX_CONTROL_REPORTED);
+    int rest = r->n - r->shown;
+    if (rest > 0 && r->used + 1 < r->errsz)
+        snprintf(r->err + r->used, r->errsz - r->used, r->shown ? "\n%s: %d more refused lines"
+                 : "%s: %d refused lines", r->name, rest);
     return r->n;
 }
 

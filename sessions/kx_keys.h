@@ -29,6 +29,7 @@
 #define KX_KEYS_H
 
 #include <stddef.h>
+#include "kx_base.h"
 #include "kx_keytab.h"
 #include "kx_yaml.h"
 
@@ -36,7 +37,7 @@
 ** documented default is made from these). */
 #define KX_OUTPUT_WIDTH_DEFAULT 1280
 #define KX_OUTPUT_HEIGHT_DEFAULT 720
-#define KX_OUTPUT_CAMERA_DEFAULT "side"
+#define KX_OUTPUT_CAMERA_DEFAULT KX_CAM_SIDE_NAME   /* kx_base.h */
 
 /* The whole table and its length. */
 const kx_key *kx_keys_table(size_t *n);

@@ -20,24 +20,25 @@ int kx_session_prepare(kx_session *s, char *err, size_t errsz)
             snprintf(err, errsz, "%s: gait: %s", s->script.where_gait, msg);
         else
             snprintf(err, errsz, "%s: gait: %s", s->script.path, msg);
-        return -1;
+        return KX_BAD_INPUT;
     }
     s->gait_file[0] = s->gait_sha256[0] = 0;
     if (s->script.gait_is_file) {
         /* the curve's identity for run.json: absolute path and SHA-256 */
         size_t n;
-        char *bytes = kx_read_regular(s->script.gait, "a gait CSV file", 1u << 26, &n,
-                                      msg, sizeof msg);
-        if (!bytes) {
+        char *bytes;
+        int st = kx_read_regular_st(s->script.gait, "a gait CSV file", 1u << 26, &bytes, &n,
+                                    msg, sizeof msg);
+        if (st != KX_OK) {
             snprintf(err, errsz, "%s: gait: %s", s->script.where_gait, msg);
-            return -1;
+            return st;
         }
         kx_sha256_hex(bytes, n, s->gait_sha256);
         free(bytes);
         if (!realpath(s->script.gait, s->gait_file))
             snprintf(s->gait_file, sizeof s->gait_file, "%s", s->script.gait);
     }
-    if (kx_script_load_thigh(&s->script, kx_assets_dir(), err, errsz) != 0) return -1;
+    if (kx_script_load_thigh(&s->script, kx_assets_dir(), err, errsz) != 0) return KX_BAD_INPUT;
     if (kx_assets_build_design(NULL, &s->spec, &s->script.design, &s->script.patient,
                                &s->script.limits, &s->model, &s->design_rep,
                                msg, sizeof msg) != 0) {
@@ -50,20 +51,20 @@ int kx_session_prepare(kx_session *s, char *err, size_t errsz)
             snprintf(err, errsz, "%s: patient: %s", s->script.ptq.where, msg);
         else
             snprintf(err, errsz, "%s", msg);
-        return -1;
+        return KX_BAD_INPUT;
     }
     s->have_model = 1;
     kx_model_set_drive(&s->model, &s->spec.drive[s->script.drive]);
-    if (kx_script_check(&s->script, &s->model, &s->curve, err, errsz) != 0) return -1;
+    if (kx_script_check(&s->script, &s->model, &s->curve, err, errsz) != 0) return KX_BAD_INPUT;
     if (kx_motion_build(&s->script, &s->curve, &s->motion, msg, sizeof msg) != 0) {
         size_t n = strlen(s->script.path);
         if (n && !strncmp(msg, s->script.path, n))   /* already "FILE:LINE:COL: ..." */
             snprintf(err, errsz, "%s", msg);
         else
             snprintf(err, errsz, "%s: %s", s->script.path, msg);
-        return -1;
+        return KX_BAD_INPUT;
     }
-    return 0;
+    return KX_OK;
 }
 
 int kx_session_begin(const char *path, const char *text, size_t len, const char *name,
@@ -71,15 +72,14 @@ int kx_session_begin(const char *path, const char *text, size_t len, const char 
 {
     memset(s, 0, sizeof *s);
     char p[KX_PATH_MAX];
-    if (kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir()) != 0)
-        return -1;
-    if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
-    int rc = path ? kx_script_load(path, &s->spec, &s->script, err, errsz)
-           : text ? kx_script_load_buffer(text, len, name, &s->spec, &s->script, err, errsz)
-                  : kx_script_paper(&s->spec, &s->script, err, errsz);
-    if (rc != 0) return -1;
+    int rc = kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir());
+    if (rc != KX_OK || (rc = kx_model_file_load(p, &s->spec, err, errsz)) != KX_OK) return rc;
+    rc = path ? kx_script_load(path, &s->spec, &s->script, err, errsz)
+       : text ? kx_script_load_buffer(text, len, name, &s->spec, &s->script, err, errsz)
+              : kx_script_paper(&s->spec, &s->script, err, errsz);
+    if (rc != 0) return rc > 0 ? rc : KX_BAD_INPUT;
     s->have_script = 1;
-    return 0;
+    return KX_OK;
 }
 
 int kx_session_begin_text(const char *path, const char *text, size_t len,
@@ -95,22 +95,22 @@ int kx_session_validate(const char *path, int max_errors, kx_session *s, int *ne
     memset(s, 0, sizeof *s);
     *nerrors = 1;
     char p[KX_PATH_MAX];
-    if (kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir()) != 0)
-        return -1;
-    if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
-    if (kx_script_load_all(path, &s->spec, max_errors, nerrors, &s->script, err, errsz) != 0)
-        return -1;
+    int rc = kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir());
+    if (rc != KX_OK || (rc = kx_model_file_load(p, &s->spec, err, errsz)) != KX_OK) return rc;
+    if ((rc = kx_script_load_all(path, &s->spec, max_errors, nerrors, &s->script, err, errsz)) !=
+        0)
+        return rc > 0 ? rc : KX_BAD_INPUT;
     s->have_script = 1;
     *nerrors = 1;
-    if (kx_session_prepare(s, err, errsz) != 0) return -1;
+    if ((rc = kx_session_prepare(s, err, errsz)) != KX_OK) return rc;
     *nerrors = 0;
-    return 0;
+    return KX_OK;
 }
 
 int kx_session_load(const char *path, kx_session *s, char *err, size_t errsz)
 {
-    if (kx_session_begin(path, NULL, 0, NULL, s, err, errsz) != 0) return -1;
-    return kx_session_prepare(s, err, errsz);
+    int rc = kx_session_begin(path, NULL, 0, NULL, s, err, errsz);
+    return rc != KX_OK ? rc : kx_session_prepare(s, err, errsz);
 }
 
 /* run.json's gait object, or NULL */
@@ -137,7 +137,7 @@ int kx_session_begin_replay(const char *json_text, const char *text, const char 
     if (b) {
         if (kx_path_fmt(base, sizeof base, err, errsz, "%s", b) != 0) {
             cJSON_Delete(root);
-            return -1;
+            return KX_BAD_INPUT;
         }
     } else {
         /* a run.json from before the gait record: the script's folder */
@@ -148,14 +148,13 @@ int kx_session_begin_replay(const char *json_text, const char *text, const char 
     }
     cJSON_Delete(root);
     char p[KX_PATH_MAX];
-    if (kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir()) != 0)
-        return -1;
-    if (kx_model_file_load(p, &s->spec, err, errsz) != 0) return -1;
-    if (kx_script_load_text(text, strlen(text), name, base, &s->spec, &s->script, err,
-                            errsz) != 0)
-        return -1;
+    int rc = kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir());
+    if (rc != KX_OK || (rc = kx_model_file_load(p, &s->spec, err, errsz)) != KX_OK) return rc;
+    if ((rc = kx_script_load_text(text, strlen(text), name, base, &s->spec, &s->script, err,
+                                  errsz)) != 0)
+        return rc > 0 ? rc : KX_BAD_INPUT;
     s->have_script = 1;
-    return 0;
+    return KX_OK;
 }
 
 int kx_session_check_gait(const kx_session *s, const char *json_text, const char *where,

@@ -38,8 +38,10 @@ typedef struct kx_session {
 ** The model file into s->spec and the script into s->script, nothing built
 ** yet (a caller may adjust s->spec, e.g. the time step, then call
 ** kx_session_prepare): the script from the file `path`, else from `text`
-** (len bytes, `name` for messages), else the paper's case.  Returns 0, or
-** -1 with the message (bad input).  kx_session_free in either case.
+** (len bytes, `name` for messages), else the paper's case.  Returns KX_OK,
+** or an enum kx_status with the message: KX_BAD_INPUT (a file missing or
+** refused), KX_IO (reading the model file or the script failed),
+** KX_INTERNAL (out of memory).  kx_session_free in either case.
 */
 int kx_session_begin(const char *path, const char *text, size_t len, const char *name,
                      kx_session *s, char *err, size_t errsz);
@@ -50,13 +52,14 @@ int kx_session_begin_text(const char *path, const char *text, size_t len,
                           kx_session *s, char *err, size_t errsz);
 
 /* kx_session_begin (path NULL: the paper's case) then kx_session_prepare.
-** Returns 0, or -1 with the message (all failures here are bad input:
-** exit 2). */
+** Returns KX_OK, or the status of the one that failed (as
+** kx_session_begin's). */
 int kx_session_load(const char *path, kx_session *s, char *err, size_t errsz);
 
 /* kx_session_load of a file, collecting up to max_errors refusals of the
 ** script (kx_script_load_all; newline-separated in err, *nerrors found);
-** the checks against the mechanism add one.  Returns 0 (*nerrors = 0) or -1. */
+** the checks against the mechanism add one.  Returns KX_OK (*nerrors = 0)
+** or an enum kx_status (as kx_session_begin's). */
 int kx_session_validate(const char *path, int max_errors, kx_session *s, int *nerrors,
                         char *err, size_t errsz);
 

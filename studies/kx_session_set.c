@@ -1,4 +1,5 @@
 #include "kx_session_set.h"
+#include "kx_base.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,10 +24,11 @@ static int load_set(const char *path, const kx_override *ov, int n, int full, kx
     char *file = NULL, *eff = NULL;
     size_t flen = 0, elen = 0;
     kx_override_map *map = NULL;
-    if (kx_override_read_file(path, &file, &flen, err, errsz) != 0) return -1;
+    int st = kx_override_read_file(path, &file, &flen, err, errsz);
+    if (st != KX_OK) return st;
     if (kx_override_apply(file, flen, path, ov, n, &eff, &elen, &map, err, errsz) != 0) {
         free(file);
-        return -1;
+        return KX_BAD_INPUT;
     }
     int rc = kx_session_begin_text(path, eff, elen, s, err, errsz);
     free(eff);
@@ -41,13 +43,13 @@ static int load_set(const char *path, const kx_override *ov, int n, int full, kx
     s->sets = calloc((size_t)n, sizeof *s->sets);
     if (!s->sets) {
         snprintf(err, errsz, "out of memory");
-        return -1;
+        return KX_INTERNAL;
     }
     s->nsets = n;
     for (int i = 0; i < n; i++) {
         size_t l = strlen(ov[i].path) + strlen(ov[i].value) + 2;
         s->sets[i] = malloc(l);
-        if (!s->sets[i]) { snprintf(err, errsz, "out of memory"); return -1; }
+        if (!s->sets[i]) { snprintf(err, errsz, "out of memory"); return KX_INTERNAL; }
         snprintf(s->sets[i], l, "%s=%s", ov[i].path, ov[i].value);
     }
     return rc;

@@ -12,16 +12,17 @@
 #include "kx_session.h"
 
 /* Like kx_session_load(path) with n overrides (n = 0: exactly
-** kx_session_load).  0, or -1 with the message (bad input); kx_session_free
-** in either case. */
+** kx_session_load).  KX_OK, or an enum kx_status with the message (as
+** kx_session_load's; a refused --set is bad input); kx_session_free in
+** either case. */
 int kx_session_load_set(const char *path, const kx_override *ov, int n, kx_session *s,
                         char *err, size_t errsz);
 
 /* The first half of kx_session_load_set: the script parsed with the
 ** overrides, every value checked against its key's bounds (and the script's
 ** own rules), without the model, the patient scaling, the design's linkage
-** or the checks of kx_session_prepare.  0, or -1 with the message;
-** kx_session_free in either case. */
+** or the checks of kx_session_prepare.  KX_OK, or an enum kx_status with
+** the message; kx_session_free in either case. */
 int kx_session_check_set(const char *path, const kx_override *ov, int n, kx_session *s,
                          char *err, size_t errsz);
 

@@ -322,11 +322,12 @@ int kx_study_load(const char *path, kx_study *st, char *err, size_t errsz)
     char *buf;
     size_t len;
     memset(st, 0, sizeof *st);
-    if (kx_read_regular_st(path, "a study file", KX_YAML_MAX_BYTES, &buf, &len, err, errsz))
-        return -1;
+    int rs = kx_read_regular_st(path, "a study file", KX_YAML_MAX_BYTES, &buf, &len, err,
+                                errsz);
+    if (rs != KX_OK) return rs;
     int rc = kx_study_load_buffer(buf, len, path, st, err, errsz);
     free(buf);
-    return rc;
+    return rc == 0 ? KX_OK : KX_BAD_INPUT;
 }
 
 size_t kx_study_level(const kx_study *st, size_t v, int i)

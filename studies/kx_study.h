@@ -40,8 +40,9 @@ typedef struct kx_study {
 } kx_study;
 
 /* Parses and checks a study file (syntax, keys, counts; not the values
-** against the script: the caller validates them).  Returns 0, or -1 with
-** "FILE:LINE:COL: ...".  kx_study_free in either case. */
+** against the script: the caller validates them).  Returns KX_OK, or an
+** enum kx_status with "FILE:LINE:COL: ..." (KX_BAD_INPUT) or the reader's
+** "FILE: reason" (KX_IO when reading failed).  kx_study_free in either case. */
 int kx_study_load(const char *path, kx_study *st, char *err, size_t errsz);
 int kx_study_load_buffer(const char *buf, size_t len, const char *path, kx_study *st,
                          char *err, size_t errsz);

@@ -638,9 +638,19 @@ static void last_line(const char *vdir, char *buf, size_t bufsz)
     char p[4200];
     buf[0] = 0;
     if (snprintf(p, sizeof p, "%s/child.log", vdir) >= (int)sizeof p) return;
-    char *t = read_small(p, 1u << 20);
-    if (!t) return;
-    size_t n = strlen(t);
+    /* its last 64 KiB: a long log's end is what says why */
+    enum { TAIL = 64 * 1024 };
+    struct stat sb;
+    char e[8];
+    int fd = kx_open_regular(p, NULL, &sb, e, sizeof e);
+    if (fd < 0) return;
+    char *t = malloc(TAIL + 1);
+    off_t off = sb.st_size > TAIL ? sb.st_size - TAIL : 0;
+    ssize_t r = t ? pread(fd, t, TAIL, off) : -1;
+    close(fd);
+    if (r <= 0) { free(t); return; }
+    t[r] = 0;
+    size_t n = strlen(t);          /* up to a NUL byte, if the log holds one */
     while (n && (t[n - 1] == '\n' || t[n - 1] == '\r' || t[n - 1] == ' ')) t[--n] = 0;
     char *l = strrchr(t, '\n');
     l = l ? l + 1 : t;

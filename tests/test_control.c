@@ -126,12 +126,18 @@ static void test_refusals(void)
     CHECK(strstr(err, "r.txt:20: unknown command 'nope'") != NULL);
     CHECK(strstr(err, "r.txt:21:") == NULL);
     CHECK(strstr(err, "\nr.txt: 5 more refused lines") != NULL);
-    /* a small buffer keeps whole messages short, never overruns */
-    char small[40];
+    /* a small buffer lists whole lines only, and always keeps room for the count */
+    char small[160];
     f = mem(text, strlen(text));
     CHECK(kx_control_load(f, "r.txt", 20, &it, &n, small, sizeof small) == KX_BAD_INPUT);
     fclose(f);
-    CHECK(strlen(small) < sizeof small && !strncmp(small, "r.txt:1: unknown", 16));
+    CHECK(!strcmp(small, "r.txt:1: unknown command 'nope' (expected speed, cycle, range, "
+                         "pause, resume, stop, end or guidance)\nr.txt: 24 more refused lines"));
+    char tiny[40];
+    f = mem(text, strlen(text));
+    CHECK(kx_control_load(f, "r.txt", 20, &it, &n, tiny, sizeof tiny) == KX_BAD_INPUT);
+    fclose(f);
+    CHECK(!strcmp(tiny, "r.txt: 25 refused lines"));
 
     kx_model_spec spec;
     kx_model_spec_default(&spec);

@@ -101,6 +101,25 @@ wait $p1; r1=$?; wait $p2; r2=$?
 [ "$(runs_in "$C" | wc -l)" = 2 ] && ok || bad "concurrent runs share a directory"
 for d in "$C"/*; do grep -q '"status":	"complete"' "$d/run.json" && ok || bad "$d not complete"; done
 
+# A script the system fails to read (/proc/self/mem: a regular file whose
+# read at offset 0 is EIO) is an I/O failure, exit 4, in every command that
+# loads one; a missing one stays bad input, exit 2.
+if cat /proc/self/mem 2>&1 | grep -q "Input/output error"; then
+  expect_rc 4 "$KX" validate /proc/self/mem; expect_err "/proc/self/mem: read error: Input/output error"
+  expect_rc 4 "$KX" validate "$EX/paper.yaml" /proc/self/mem "$TMP/none.yaml"
+  expect_rc 4 "$KX" run /proc/self/mem --out "$TMP/eio" --quiet
+  expect_rc 4 "$KX" run /proc/self/mem --set patient.height_m=1.8 --out "$TMP/eio" --quiet
+  expect_rc 4 "$KX" live /proc/self/mem --headless --control /dev/null --out "$TMP/eio"
+  expect_rc 4 "$KX" study /proc/self/mem --out "$TMP/eio"
+  printf 'study: s\nbase: /proc/self/mem\nfactors:\n  - {key: patient.height_m, values: [1.7]}\n' > "$TMP/eio.yaml"
+  expect_rc 4 "$KX" study "$TMP/eio.yaml" --out "$TMP/eio"
+  expect_err "eio.yaml: the base session: /proc/self/mem: read error"
+  [ ! -e "$TMP/eio" ] && ok || bad "an unreadable script left $TMP/eio behind"
+else
+  echo "note: /proc/self/mem reads without EIO here: the read-error cases are skipped"
+fi
+expect_rc 2 "$KX" validate "$TMP/none.yaml"
+
 # An output folder that cannot be made (a path through a device): exit 4.
 expect_rc 4 "$KX" run --out /dev/full/runs --quiet; expect_err "/dev/full"
 # The MLCP falling back to PGS is counted and is a warning in run.json and in
