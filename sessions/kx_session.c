@@ -15,12 +15,13 @@
 int kx_session_prepare(kx_session *s, char *err, size_t errsz)
 {
     char msg[1024];
-    if (kx_script_load_gait(&s->script, kx_assets_dir(), &s->curve, msg, sizeof msg) != 0) {
+    int gst = kx_script_load_gait(&s->script, kx_assets_dir(), &s->curve, msg, sizeof msg);
+    if (gst != 0) {
         if (s->script.where_gait[0])
             snprintf(err, errsz, "%s: gait: %s", s->script.where_gait, msg);
         else
             snprintf(err, errsz, "%s: gait: %s", s->script.path, msg);
-        return KX_BAD_INPUT;
+        return gst > 0 ? gst : KX_BAD_INPUT;
     }
     s->gait_file[0] = s->gait_sha256[0] = 0;
     if (s->script.gait_is_file) {

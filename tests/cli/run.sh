@@ -114,6 +114,9 @@ if cat /proc/self/mem 2>&1 | grep -q "Input/output error"; then
   printf 'study: s\nbase: /proc/self/mem\nfactors:\n  - {key: patient.height_m, values: [1.7]}\n' > "$TMP/eio.yaml"
   expect_rc 4 "$KX" study "$TMP/eio.yaml" --out "$TMP/eio"
   expect_err "eio.yaml: the base session: /proc/self/mem: read error"
+  printf 'session: g\ngait: /proc/self/mem\nphases:\n  - {cycles: 1, cycle_s: 2}\n' > "$TMP/eio_gait.yaml"
+  expect_rc 4 "$KX" validate "$TMP/eio_gait.yaml"; expect_err "eio_gait.yaml:2:7: gait: /proc/self/mem"
+  expect_rc 4 "$KX" run "$TMP/eio_gait.yaml" --out "$TMP/eio" --quiet
   [ ! -e "$TMP/eio" ] && ok || bad "an unreadable script left $TMP/eio behind"
 else
   echo "note: /proc/self/mem reads without EIO here: the read-error cases are skipped"
