@@ -162,9 +162,11 @@ int kx_arg_bound(const char *flag, const char *text, int id, double *out,
 int kx_arg_window_size(const char *arg, int *w_out, int *h_out, char *err, size_t errsz)
 {
     int w, h;
-    if (kx_arg_size("--size", arg, 240, 4096, &w, &h, err, errsz) != 0) return KX_BAD_INPUT;
+    int hi = (int)kx_bound_get(KX_BOUND_SIZE_PX)->hi;
+    if (kx_arg_size("--size", arg, 240, hi, &w, &h, err, errsz) != 0) return KX_BAD_INPUT;
     if (w < 320 || w % 2 || h % 2) {
-        snprintf(err, errsz, "--size %s: width 320..4096 and height 240..4096, both even", arg);
+        snprintf(err, errsz, "--size %s: width 320..%d and height 240..%d, both even", arg, hi,
+                 hi);
         return KX_BAD_INPUT;
     }
     *w_out = w;

@@ -35,8 +35,8 @@ int kx_arg_size(const char *flag, const char *text, int lo, int hi,
 ** caller adds the flag or key and what it got. */
 int kx_video_size(const char *text, int *w, int *h, char *err, size_t errsz);
 
-/* A live window's size "WxH" (`--size`, $KX_LIVE_SIZE): width 320..4096,
-** height 240..4096, both even. */
+/* A live window's size "WxH" (`--size`, $KX_LIVE_SIZE): width at least 320,
+** height at least 240, both even, at most KX_BOUND_SIZE_PX's maximum. */
 int kx_arg_window_size(const char *arg, int *w, int *h, char *err, size_t errsz);
 
 #endif

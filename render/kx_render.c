@@ -21,6 +21,7 @@
 #define GL_GLEXT_PROTOTYPES 1
 #include "kx_render.h"
 #include "kx_base.h"
+#include "kx_bounds.h"
 
 #include <GL/osmesa.h>
 #include <GL/gl.h>
@@ -587,8 +588,10 @@ int kx_render_create(int w, int h, const kx_model *m, kx_render **out,
                      char *err, size_t errsz)
 {
     *out = NULL;
-    if (w < 16 || h < 16 || w > 4096 || h > 4096 || (w | h) & 1) {
-        snprintf(err, errsz, "render: frame size %dx%d: expected even sizes in 16..4096", w, h);
+    const kx_bound *sz = kx_bound_get(KX_BOUND_SIZE_PX);
+    if (w < sz->lo || h < sz->lo || w > sz->hi || h > sz->hi || (w | h) & 1) {
+        snprintf(err, errsz, "render: frame size %dx%d: expected even sizes in %g..%g", w, h,
+                 sz->lo, sz->hi);
         return -1;
     }
     /* llvmpipe allocates and frees big buffers on every draw; keep glibc

@@ -25,7 +25,7 @@
 typedef struct kx_render kx_render;
 
 /*
-** A renderer for frames of w x h pixels (both even, 16..4096) of the model
+** A renderer for frames of w x h pixels (both even, in KX_BOUND_SIZE_PX) of the model
 ** (which must outlive it).  Loads the HUD font.  Returns 0, or -1 with the
 ** reason in err (no OSMesa context, a missing font, out of memory).
 */

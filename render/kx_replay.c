@@ -9,6 +9,7 @@
 #include "kx_replay.h"
 
 #include "kx_base.h"
+#include "kx_bounds.h"
 #include "kx_kin.h"
 #include "kx_path.h"
 #include "kx_png.h"
@@ -166,13 +167,15 @@ static void replay_at(replay *r, double t, kx_hud_info *h)
 
 static int check_opts(const kx_replay_opts *o, char *err, size_t errsz)
 {
-    if (o->fps < 1 || o->fps > 120) {
-        snprintf(err, errsz, "fps %d: expected 1..120", o->fps);
+    const kx_bound *fb = kx_bound_get(KX_BOUND_FPS), *sz = kx_bound_get(KX_BOUND_SIZE_PX);
+    if (o->fps < fb->lo || o->fps > fb->hi) {
+        snprintf(err, errsz, "fps %d: expected %g..%g", o->fps, fb->lo, fb->hi);
         return -1;
     }
-    if (o->width < 16 || o->height < 16 || o->width > 4096 || o->height > 4096 ||
+    if (o->width < sz->lo || o->height < sz->lo || o->width > sz->hi || o->height > sz->hi ||
         (o->width | o->height) & 1) {
-        snprintf(err, errsz, "size %dx%d: expected even sizes in 16..4096", o->width, o->height);
+        snprintf(err, errsz, "size %dx%d: expected even sizes in %g..%g", o->width, o->height,
+                 sz->lo, sz->hi);
         return -1;
     }
     if (o->camera < 0 || o->camera >= KX_NCAM) {

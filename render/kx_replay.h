@@ -29,8 +29,8 @@ typedef struct kx_replay_stats {
 
 typedef struct kx_replay_opts {
     const char *out;         /* NULL: RUN_DIR/video.mp4 (snapshot: RUN_DIR/snapshot_T.png) */
-    int fps;                 /* 1..120 */
-    int width, height;       /* even, 16..4096 */
+    int fps;                 /* in KX_BOUND_FPS */
+    int width, height;       /* even, in KX_BOUND_SIZE_PX */
     int camera;              /* enum kx_camera */
     double from, to;         /* s; NaN: the log's first / last sample */
     int leg;                 /* 1: the translucent patient leg */

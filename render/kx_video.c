@@ -17,6 +17,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "kx_video.h"
 #include "kx_base.h"
+#include "kx_bounds.h"
 #include "kx_file.h"
 #include "kx_path.h"
 
@@ -431,7 +432,9 @@ int kx_video_open(const char *path, int w, int h, int fps, const kx_video_opts *
         snprintf(err, errsz, "%s: exists and is not a regular file", path);
         return KX_IO;
     }
-    if (w < 16 || h < 16 || (w | h) & 1 || fps < 1 || fps > 240) {
+    const kx_bound *fb = kx_bound_get(KX_BOUND_FPS), *sz = kx_bound_get(KX_BOUND_SIZE_PX);
+    if (w < sz->lo || h < sz->lo || w > sz->hi || h > sz->hi || (w | h) & 1 || fps < fb->lo ||
+        fps > fb->hi) {
         snprintf(err, errsz, "%s: bad video format %dx%d at %d fps", path, w, h, fps);
         return KX_INTERNAL;
     }

@@ -3,6 +3,7 @@
 */
 #include "kx_keys.h"
 #include "kx_bounds.h"
+#include "kx_script.h"
 #include "kx_base.h"
 #include "kx_script_control.h"
 
@@ -73,7 +74,8 @@ static const kx_key table[] = {
       "(Winter's anthropometry: 0.061 of body mass, scaled with height)",
       "patient.limb_load", BYHAND },
     { "patient", "id", KX_KEY_STRING, "", NB, 0, 0, "none",
-      "an optional **pseudonymous** key for `kneexo report --patient ID` (1–32 letters, "
+      "an optional **pseudonymous** key for `kneexo report --patient ID` (1–"
+      KX_STR(KX_SCRIPT_PATIENT_ID_MAX) " letters, "
       "digits, `-`, `_`): never a name or anything identifying — it is written in the clear "
       "into run.json and the reports", "kx_script.patient_id", BYHAND },
     { "patient", "passive", KX_KEY_MAPPING, "", NB, 0, 0, "`{model: none}`",

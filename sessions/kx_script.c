@@ -468,9 +468,12 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
             ph->cycle_s = KX_SCRIPT_FREE_CYCLE_S;
         }
     } else if (!nt && !nv) {
+        char tb[64], vb[64];
         return kx_yaml_error(item, err, errsz,
-                             "missing the speed: give cycle_s (s, [0.8, 20]) or speed_kmh "
-                             "(km/h, [0.5, 9]) (only a phase in control free may omit it)");
+                             "missing the speed: give cycle_s (%s) or speed_kmh "
+                             "(%s) (only a phase in control free may omit it)",
+                             kx_bound_text(KX_BOUND_CYCLE_S, tb, sizeof tb),
+                             kx_bound_text(KX_BOUND_SPEED_KMH, vb, sizeof vb));
     } else if (nt) {
         ph->speed_kind = KX_SPEED_CYCLE_S;
         ph->speed_kmh = 0.0;
@@ -563,14 +566,12 @@ static int parse_phase(const kx_yaml_node *item, int i, kx_script *s, double *to
                                  "steady: true starts the motion on the periodic cycle, so the "
                                  "first phase has no ramp (remove ramp_s or set it to 0)");
     } else {
-        ph->ramp_s = (s->steady && i == 0) ? 0.0 : fmin(2.0, ph->duration);
+        ph->ramp_s = (s->steady && i == 0) ? 0.0
+                     : fmin(kx_keys_find("phases", "ramp_s")->def, ph->duration);
     }
     if ((v = kx_yaml_map_find(item, "rest_s"))) {
-        if (num_any(v, &ph->rest_s, err, errsz))
+        if (kx_keys_number(v, "phases", "rest_s", &ph->rest_s, err, errsz))
             return -1;
-        if (ph->rest_s < 0 || ph->rest_s > KX_SCRIPT_MAX_SESSION_S)
-            return kx_yaml_error(v, err, errsz, "expected a time in [0, 86400] s, got %.15g",
-                                 ph->rest_s);
         if (s->steady && ph->rest_s > 0)
             return kx_yaml_error(v, err, errsz,
                                  "steady: true keeps the motion on the periodic cycle, so no "

@@ -23,7 +23,7 @@ const char *kx_ctl_mode_name(int mode)
 void kx_ctl_default(kx_ctl *c)
 {
     c->mode = KX_MODE_POSITION;
-    c->guidance = 1.0;
+    c->guidance = kx_keys_find("impedance", "guidance")->def;
     c->stiffness = KX_CTL_STIFFNESS_DEFAULT;
     c->damping = KX_CTL_DAMPING_DEFAULT;
 }
@@ -43,7 +43,8 @@ int kx_ctl_parse(const kx_yaml_node *node, const kx_ctl *prev, kx_ctl *out,
                                  "transparent, impedance or {impedance: {guidance, "
                                  "stiffness_Nm_rad, damping_Nm_s_rad}}", m);
         c.mode = k;
-        if (k == KX_MODE_IMPEDANCE && prev->mode != KX_MODE_IMPEDANCE) c.guidance = 1.0;
+        if (k == KX_MODE_IMPEDANCE && prev->mode != KX_MODE_IMPEDANCE)
+            c.guidance = kx_keys_find("impedance", "guidance")->def;
         *out = c;
         return 0;
     }
@@ -55,7 +56,8 @@ int kx_ctl_parse(const kx_yaml_node *node, const kx_ctl *prev, kx_ctl *out,
     if (!imp || imp->n == 0) {
         if (imp && imp->kind == KX_YAML_MAPPING) {
             c.mode = KX_MODE_IMPEDANCE;
-            if (prev->mode != KX_MODE_IMPEDANCE) c.guidance = 1.0;
+            if (prev->mode != KX_MODE_IMPEDANCE)
+                c.guidance = kx_keys_find("impedance", "guidance")->def;
             *out = c;
             return 0;
         }
@@ -66,7 +68,8 @@ int kx_ctl_parse(const kx_yaml_node *node, const kx_ctl *prev, kx_ctl *out,
     if (kx_yaml_expect_mapping(imp, NULL, err, errsz) ||
         kx_yaml_map_check_keys(imp, kx_keys_allowed("impedance"), NULL, err, errsz))
         return -1;
-    double g0 = prev->mode == KX_MODE_IMPEDANCE ? prev->guidance : 1.0;
+    double g0 = prev->mode == KX_MODE_IMPEDANCE ? prev->guidance
+                                                : kx_keys_find("impedance", "guidance")->def;
     if (kx_keys_get_number(imp, "impedance", "guidance", 1, g0, &c.guidance, err, errsz) ||
         kx_keys_get_number(imp, "impedance", "stiffness_Nm_rad", 1, prev->stiffness,
                            &c.stiffness, err, errsz) ||

@@ -498,7 +498,7 @@ static void test_refusals(void)
     REFUSE("session: x\nphases: [{cycles: 1, cycle_s: 2, ramp_s: .inf}]\n", "2:42",
            "phases[0].ramp_s: expected a number");
     REFUSE("session: x\nphases: [{cycles: 1, cycle_s: 2, rest_s: 86401}]\n", "2:42",
-           "expected a time in [0, 86400] s, got 86401");
+           "phases[0].rest_s: expected a number in [0, 86400], got 86401");
     REFUSE("session: x\nphases: [{duration_s: 86400.5, cycle_s: 2}]\n", "2:23",
            "phases[0].duration_s: expected a number in [0.01, 86400], got 86400.5");
     REFUSE("session: x\nphases: [{duration_s: 0, cycle_s: 2}]\n", "2:23", "[0.01, 86400], got 0");

@@ -1,4 +1,4 @@
-# expect: 6:13: phases[0].rest_s: expected a time in [0, 86400] s, got -0.5
+# expect: 6:13: phases[0].rest_s: expected a number in [0, 86400], got -0.5
 session: x
 phases:
   - cycles: 2
