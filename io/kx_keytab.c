@@ -101,6 +101,16 @@ char *kx_keytab_markdown(const kx_key *t, size_t n, const char *const sections[]
                 snprintf(acc, sizeof acc, "%s%.15g, %.15g%s%s",
                          (k->flags & KX_KEYF_LO_OPEN) ? "(" : "[", k->lo, k->hi,
                          (k->flags & KX_KEYF_HI_OPEN) ? ")" : "]", k->accepted ? "; " : "");
+            else if (k->type == KX_KEY_CHOICE && k->choices) {
+                /* the names the reader takes, from the row's own list */
+                size_t a = 0;
+                for (int c = 0; k->choices[c] && a + 1 < sizeof acc; c++) {
+                    int w = snprintf(acc + a, sizeof acc - a, "%s`%s`", c ? ", " : "",
+                                     k->choices[c]);
+                    if (w > 0) a += (size_t)w < sizeof acc - a ? (size_t)w : sizeof acc - a - 1;
+                }
+                if (k->accepted && a + 1 < sizeof acc) snprintf(acc + a, sizeof acc - a, "; ");
+            }
             kx_sb_printf(&b, "| `%s` | %s | %s | %s | %s%s | `%s` |\n", k->name,
                 k->unit[0] ? k->unit : "—", type_name(k->type), k->def_text ? k->def_text : "—",
                 acc, k->accepted ? k->accepted : (acc[0] ? "" : "—"), k->goes);

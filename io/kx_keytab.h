@@ -37,7 +37,8 @@ enum {
     KX_KEYF_LO_OPEN = 2,     /* (lo, hi] when the row gives its own bounds */
     KX_KEYF_MODEL = 4,       /* bounds from the model file (device limits) */
     KX_KEYF_HI_OPEN = 8,     /* [lo, hi) when the row gives its own bounds */
-    KX_KEYF_SHOW_BOUNDS = 16 /* the Markdown shows the row's own bounds */
+    KX_KEYF_SHOW_BOUNDS = 16, /* the Markdown shows the row's own bounds */
+    KX_KEYF_PER_PHASE = 32   /* a phase may set it too (a script's phases[i].patient) */
 };
 
 typedef struct kx_key {

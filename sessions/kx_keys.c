@@ -12,6 +12,7 @@
 
 #define REQ KX_KEYF_REQUIRED
 #define SHOWB KX_KEYF_SHOW_BOUNDS   /* the Markdown shows the row's own bounds */
+#define PHASE KX_KEYF_PER_PHASE       /* a phase's patient: may set it */
 #define NB -1, 0.0, 0.0      /* no bounds of its own */
 #define BYHAND 0.0, 0, 0, NULL  /* no destination: kx_script.c reads the value by hand */
 
@@ -78,21 +79,21 @@ static const kx_key table[] = {
       KX_STR(KX_SCRIPT_PATIENT_ID_MAX) " letters, "
       "digits, `-`, `_`): never a name or anything identifying — it is written in the clear "
       "into run.json and the reports", "kx_script.patient_id", BYHAND },
-    { "patient", "passive", KX_KEY_MAPPING, "", NB, 0, 0, "`{model: none}`",
+    { "patient", "passive", KX_KEY_MAPPING, "", NB, PHASE, 0, "`{model: none}`",
       "`{model: riener1999 | none, scale, damping_Nm_s_rad, ankle_deg}`, see *Patient "
       "torques* below", "kx_script.ptq.spec", BYHAND },
-    { "patient", "spasticity", KX_KEY_MAPPING, "", NB, 0, 0, "off",
+    { "patient", "spasticity", KX_KEY_MAPPING, "", NB, PHASE, 0, "off",
       "`{gain_Nm_s_rad, threshold_deg_s, delay_s}`, see *Patient torques* below",
       "kx_script.ptq.spec", BYHAND },
-    { "patient", "effort", KX_KEY_NUMBER, "", -1, 0.0, 1.0, SHOWB, 0.0, "0",
+    { "patient", "effort", KX_KEY_NUMBER, "", -1, 0.0, 1.0, SHOWB | PHASE, 0.0, "0",
       "the voluntary effort β; ≠ 0 needs `limb_load: true`; per phase",
       "kx_script.ptq.spec.v0[KX_PAT_EFFORT]", BYHAND },
-    { "patient", "resistance_Nm", KX_KEY_NUMBER, "N·m", -1, 0.0, 50.0, SHOWB, 0.0, "0",
+    { "patient", "resistance_Nm", KX_KEY_NUMBER, "N·m", -1, 0.0, 50.0, SHOWB | PHASE, 0.0, "0",
       "per phase", "kx_script.ptq.spec.v0[KX_PAT_RESIST] (N m)", BYHAND },
     /* ---- patient.passive (issue 12; sessions/kx_script_patient.c) ---- */
     { "passive", "model", KX_KEY_STRING, "", NB, 0, 0, "`none`", "`riener1999` or `none`",
       "kx_script.ptq.spec.passive_model", BYHAND },
-    { "passive", "scale", KX_KEY_NUMBER, "", -1, 0.0, 5.0, SHOWB, 1.0, "1",
+    { "passive", "scale", KX_KEY_NUMBER, "", -1, 0.0, 5.0, SHOWB | PHASE, 1.0, "1",
       "multiplies the moment (a stiff or a lax knee); per phase",
       "kx_script.ptq.spec.v0[KX_PAT_SCALE]", BYHAND },
     { "passive", "damping_Nm_s_rad", KX_KEY_NUMBER, "N·m·s/rad", -1, 0.0, 10.0, SHOWB, 0.1,
@@ -100,7 +101,8 @@ static const kx_key table[] = {
     { "passive", "ankle_deg", KX_KEY_NUMBER, "deg", -1, -50.0, 50.0, SHOWB, 0.0, "0",
       "plantarflexion positive", "kx_script.ptq.spec.ankle (rad)", BYHAND },
     /* ---- patient.spasticity ---- */
-    { "spasticity", "gain_Nm_s_rad", KX_KEY_NUMBER, "N·m·s/rad", -1, 0.0, 100.0, SHOWB, 0.0,
+    { "spasticity", "gain_Nm_s_rad", KX_KEY_NUMBER, "N·m·s/rad", -1, 0.0, 100.0, SHOWB | PHASE,
+      0.0,
       "0 (off)", "per phase", "kx_script.ptq.spec.v0[KX_PAT_GAIN]", BYHAND },
     { "spasticity", "threshold_deg_s", KX_KEY_NUMBER, "deg/s", -1, 0.0, 500.0, SHOWB, 0.0, "0",
       NULL, "kx_script.ptq.spec.threshold (rad/s)", BYHAND },
@@ -236,6 +238,28 @@ const char *const *kx_keys_allowed(const char *section)
         return none;
     if (!built[s]) {
         kx_keytab_allowed(table, NKEYS, section, lists[s], NKEYS + 1);
+        built[s] = 1;
+    }
+    return lists[s];
+}
+
+const char *const *kx_keys_allowed_phase(const char *section)
+{
+    /* Built on first use, per section, from the rows flagged PHASE. */
+    static const char *lists[NSECTIONS][NKEYS + 1];
+    static int built[NSECTIONS];
+    static const char *const none[] = { NULL };
+    size_t s;
+    for (s = 0; s < NSECTIONS && strcmp(sections[s], section); s++)
+        ;
+    if (s == NSECTIONS)
+        return none;
+    if (!built[s]) {
+        size_t k = 0;
+        for (size_t i = 0; i < NKEYS; i++)
+            if (!strcmp(table[i].section, section) && (table[i].flags & KX_KEYF_PER_PHASE))
+                lists[s][k++] = table[i].name;
+        lists[s][k] = NULL;
         built[s] = 1;
     }
     return lists[s];

@@ -49,6 +49,10 @@ const kx_key *kx_keys_find(const char *section, const char *name);
 ** (static storage, built once; never NULL). */
 const char *const *kx_keys_allowed(const char *section);
 
+/* The keys of a section a phase may set (rows flagged KX_KEYF_PER_PHASE:
+** a phase's `patient:` mapping and its passive/spasticity), the same form. */
+const char *const *kx_keys_allowed_phase(const char *section);
+
 /* The bounds of a number row (from kx_bounds or the row). */
 void kx_keys_bounds(const kx_key *k, double *lo, double *hi, int *yaml_bounds);
 

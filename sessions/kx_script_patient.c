@@ -24,10 +24,9 @@ static int parse_scalars(const kx_yaml_node *n, int session, double v[KX_PAT_NCH
     const kx_yaml_node *x;
     if ((x = kx_yaml_map_find(n, "passive"))) {
         if (kx_yaml_expect_mapping(x, NULL, err, errsz)) return -1;
-        if (!session) {
-            static const char *const k[] = { "scale", NULL };
-            if (kx_yaml_map_check_keys(x, k, NULL, err, errsz)) return -1;
-        }
+        if (!session &&
+            kx_yaml_map_check_keys(x, kx_keys_allowed_phase("passive"), NULL, err, errsz))
+            return -1;
         if (kx_keys_get_number(x, "passive", "scale", 1, v[KX_PAT_SCALE], &v[KX_PAT_SCALE],
                                err, errsz))
             return -1;
@@ -37,10 +36,9 @@ static int parse_scalars(const kx_yaml_node *n, int session, double v[KX_PAT_NCH
     if ((x = kx_yaml_map_find(n, "spasticity"))) {
         double g;
         if (kx_yaml_expect_mapping(x, NULL, err, errsz)) return -1;
-        if (!session) {
-            static const char *const k[] = { "gain_Nm_s_rad", NULL };
-            if (kx_yaml_map_check_keys(x, k, NULL, err, errsz)) return -1;
-        }
+        if (!session &&
+            kx_yaml_map_check_keys(x, kx_keys_allowed_phase("spasticity"), NULL, err, errsz))
+            return -1;
         if (kx_keys_get_number(x, "spasticity", "gain_Nm_s_rad", 1, v[KX_PAT_GAIN], &g,
                                err, errsz))
             return -1;
@@ -168,15 +166,13 @@ int kx_script_patient_parse(const kx_yaml_node *root, const kx_model_spec *mspec
         const kx_yaml_node *item = seq ? kx_yaml_seq_item(seq, (size_t)i) : NULL;
         const kx_yaml_node *o = item ? kx_yaml_map_find(item, "patient") : NULL;
         const kx_yaml_node *w[KX_PAT_NCHAN] = { NULL, NULL, NULL, NULL };
-        static const char *const k[] = { "passive", "spasticity", "effort", "resistance_Nm",
-                                         NULL };
         memcpy(st->v, prev, sizeof st->v);
         st->t0 = t;
         int down = ph->rest_s > 0 || (i == s->nphases - 1 && !s->steady);
         st->tau = fmin(ph->ramp_s, down ? 0.5 * ph->duration : ph->duration);
         if (o) {
             if (kx_yaml_expect_mapping(o, NULL, err, errsz) ||
-                kx_yaml_map_check_keys(o, k, NULL, err, errsz) ||
+                kx_yaml_map_check_keys(o, kx_keys_allowed_phase("patient"), NULL, err, errsz) ||
                 parse_scalars(o, 0, st->v, w, err, errsz))
                 return -1;
             if (w[KX_PAT_SCALE] && p->spec.passive_model == KX_PASSIVE_NONE)
