@@ -7,6 +7,7 @@
 ** message; an accepted spec holds finite, positive lengths.
 */
 #include "kx_fuzz_util.h"
+#include "kx_model_build.h"
 #include "kx_kin.h"
 #include "kx_model_file.h"
 

@@ -7,6 +7,7 @@
 ** accepted script has 1..KX_SCRIPT_MAX_PHASES phases with finite times.
 */
 #include "kx_fuzz_util.h"
+#include "kx_model_build.h"
 #include "kx_gait_csv.h"
 #include "kx_motion.h"
 #include "kx_script.h"

@@ -7,6 +7,7 @@
 ** kx_yaml's range-checking getters.
 */
 #include "kx_model_file.h"
+#include "kx_model_build.h"
 #include "kx_base.h"
 #include "kx_bounds.h"
 #include "kx_keytab.h"

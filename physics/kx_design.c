@@ -2,6 +2,7 @@
 ** kx_design — a device design applied to the model (see kx_design.h).
 */
 #include "kx_design.h"
+#include "kx_model_build.h"
 #include "kx_base.h"
 #include "kx_clear.h"
 #include "kx_kin.h"

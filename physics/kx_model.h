@@ -140,20 +140,6 @@ typedef struct kx_model {
     double rotor_mass;
 } kx_model;
 
-/* Knee-angle step of the clearance check at build time, rad (0.5 deg). */
-#define KX_MODEL_CLEAR_STEP (0.5 * KX_DEG)
-
-/*
-** Builds the model for a patient from the spec and the element meshes
-** (element frames, canonical geometry, metres).  Copies the meshes.
-** Returns 0, or -1 with the reason in err (bad mesh, patient out of range,
-** geometry that does not assemble, a linkage that interferes with itself at
-** the patient's size: kx_clear_check over the knee limits).  Free with
-** kx_model_free.
-*/
-int kx_model_build(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
-                   const kx_patient *patient, kx_model *out,
-                   char *err, size_t errsz);
 void kx_model_free(kx_model *m);
 
 /* Chooses the model's drive (copied) and its rotor mass at the slide. */
@@ -161,18 +147,9 @@ void kx_model_set_drive(kx_model *m, const kx_drive_param *d);
 
 /* Fills d with the built-in ideal drive (name "ideal"). */
 void kx_drive_ideal(kx_drive_param *d);
-/*
-** kx_model_build with the reference assembly at knee 0 solved from `seed`
-** (q, kx_kin.h: a pose that followed the assembly branch, kx_design) instead
-** of the closed-form assembly, and WITHOUT the clearance check (the caller
-** checks, with its own words).  Same refusals otherwise.
-*/
-int kx_model_build_seeded(const kx_model_spec *spec, const kx_mesh meshes[KX_NBODY],
-                          const kx_patient *patient, const double seed[7], kx_model *out,
-                          char *err, size_t errsz);
 
 /*
-** The geometry part of kx_model_build only: patient, limits, solver, the
+** The geometry part of kx_model_build (kx_model_build.h) only: patient, limits, solver, the
 ** patient-scaled geometry and alpha; no meshes, no masses, no assembly
 ** (enough for kx_kin on the positions).  Nothing to free.  Returns 0, or -1
 ** with the reason (patient out of range, a length not positive, element 5

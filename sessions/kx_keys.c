@@ -3,9 +3,7 @@
 */
 #include "kx_keys.h"
 #include "kx_bounds.h"
-#include "kx_script.h"
 #include "kx_base.h"
-#include "kx_script_control.h"
 
 #include <stdio.h>
 #include <string.h>

@@ -33,6 +33,13 @@
 #include "kx_keytab.h"
 #include "kx_yaml.h"
 
+/* patient.id: at most this many letters, digits, '-', '_' (kx_script). */
+#define KX_SCRIPT_PATIENT_ID_MAX 32
+/* The impedance defaults (the first impedance of a session), N m/rad and
+** N m s/rad: their rows' defaults. */
+#define KX_CTL_STIFFNESS_DEFAULT 300.0
+#define KX_CTL_DAMPING_DEFAULT 1.5
+
 /* The defaults of output.size and output.camera (text rows: their
 ** documented default is made from these). */
 #define KX_OUTPUT_WIDTH_DEFAULT 1280

@@ -10,6 +10,7 @@
 #define KX_SCRIPT_H
 
 #include <stddef.h>
+#include "kx_keys.h"          /* KX_SCRIPT_PATIENT_ID_MAX */
 #include "kx_path.h"
 #include "kx_model.h"
 #include "kx_design.h"
@@ -18,7 +19,6 @@
 
 #define KX_SCRIPT_MAX_PHASES 10000
 #define KX_SCRIPT_NAME_MAX 128            /* characters in a name */
-#define KX_SCRIPT_PATIENT_ID_MAX 32       /* patient.id: letters, digits, '-', '_' */
 /* Whether id's characters are a patient id's (letters, digits, '-', '_';
 ** its length checked apart, 1 to KX_SCRIPT_PATIENT_ID_MAX). */
 int kx_script_patient_id_chars_ok(const char *id);

@@ -24,8 +24,8 @@ void kx_ctl_default(kx_ctl *c)
 {
     c->mode = KX_MODE_POSITION;
     c->guidance = kx_keys_find("impedance", "guidance")->def;
-    c->stiffness = KX_CTL_STIFFNESS_DEFAULT;
-    c->damping = KX_CTL_DAMPING_DEFAULT;
+    c->stiffness = kx_keys_find("impedance", "stiffness_Nm_rad")->def;
+    c->damping = kx_keys_find("impedance", "damping_Nm_s_rad")->def;
 }
 
 int kx_ctl_parse(const kx_yaml_node *node, const kx_ctl *prev, kx_ctl *out,

@@ -28,8 +28,6 @@ struct kx_yaml_node;
 enum kx_control_mode { KX_MODE_POSITION, KX_MODE_FREE, KX_MODE_IMPEDANCE,
                        KX_MODE_TRANSPARENT };
 
-#define KX_CTL_STIFFNESS_DEFAULT 300.0   /* N m/rad */
-#define KX_CTL_DAMPING_DEFAULT 1.5       /* N m s/rad */
 #define KX_CTL_GUIDANCE_RAMP_S 1.0       /* live `guidance`: ramped over, s */
 
 typedef struct kx_ctl {

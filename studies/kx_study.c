@@ -5,7 +5,7 @@
 #include "kx_path.h"
 #include "kx_base.h"
 #include "kx_bounds.h"
-#include "kx_studydb.h"
+#include "kx_study_cols.h"
 #include "kx_yaml.h"
 
 #include <math.h>
@@ -351,14 +351,6 @@ int kx_study_variant(const kx_study *st, size_t v, kx_override *ov)
         }
     }
     return n;
-}
-
-int kx_study_output_known(const char *name)
-{
-    for (int i = 0; kx_studydb_summary_cols[i].name; i++)
-        if (!strcmp(kx_studydb_summary_cols[i].name, name) && kx_studydb_summary_cols[i].numeric)
-            return 1;
-    return 0;
 }
 
 void kx_study_free(kx_study *st)

@@ -54,9 +54,6 @@ int kx_study_variant(const kx_study *st, size_t v, kx_override *ov);
 /* The level of factor i in variant v. */
 size_t kx_study_level(const kx_study *st, size_t v, int i);
 
-/* Is `name` a summary column kx_studydb knows (for outputs:)? */
-int kx_study_output_known(const char *name);
-
 void kx_study_free(kx_study *st);
 
 #endif

@@ -16,16 +16,11 @@
 
 #include <stddef.h>
 #include "kx_study.h"
+#include "kx_study_cols.h"
 
 #define KX_STUDYDB_SCHEMA_VERSION 3   /* 2: summary.stroke_*_mm; 3: the patient, forward-reference,
                                          ** peak reference force and drive figures */
 
-/* A summary column: its name (unit in the name), whether it is a number and,
-** for the figures copied as they are, their path in run.json ("summary.drive.
-** peak_winding_temp_C"; NULL for the others).  NULL in the table when the run
-** lacks the figure (no drive, no forward reference). */
-typedef struct kx_studydb_col { const char *name; int numeric; const char *src; } kx_studydb_col;
-extern const kx_studydb_col kx_studydb_summary_cols[];   /* NULL-terminated */
 
 /* What a variant's folder says. */
 enum kx_variant_state {

@@ -5,6 +5,7 @@
 ** refused with the reason when it does not assemble, leaves its stroke,
 ** drops a transmission angle under 20 degrees or interferes with itself. */
 #include "kx_test.h"
+#include "kx_model_build.h"
 #include "kx_assets.h"
 #include "kx_design.h"
 #include "kx_kin.h"
