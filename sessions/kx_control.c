@@ -3,7 +3,7 @@
 #include "kx_args.h"
 #include "kx_script.h"
 #include "kx_bounds.h"
-#include "kx_script_control.h"
+#include "kx_ctl_sched.h"
 
 #include <ctype.h>
 #include <errno.h>

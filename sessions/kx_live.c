@@ -4,6 +4,7 @@
 ** canonical text ("at T COMMAND ARGS"), so a run can be replayed.
 */
 #include "kx_live.h"
+#include "kx_ctl_sched.h"
 
 #include "kx_base.h"
 #include "kx_clock.h"

@@ -107,6 +107,7 @@
 
 #include <stddef.h>
 #include "kx_gait.h"
+#include "kx_motion_sample.h"
 #include "kx_script.h"
 
 #define KX_MOTION_STOP_MAX_S   0.25   /* longest controlled stop, s */
@@ -115,32 +116,6 @@
 #define KX_MOTION_DETAIL_MAX   160    /* characters of an event's detail text */
 
 typedef struct kx_motion kx_motion;  /* opaque */
-
-enum kx_motion_state {
-    KX_MOTION_WALKING,    /* every schedule constant, a = 1 */
-    KX_MOTION_RAMPING,    /* some schedule in transition */
-    KX_MOTION_RESTING,    /* standing still (a = 0, nu = 0), no transition */
-    KX_MOTION_STOPPING,   /* inside a controlled stop */
-    KX_MOTION_HELD        /* after a controlled stop: the pose is held */
-};
-
-typedef struct kx_motion_sample {
-    double t;                  /* s */
-    double theta;              /* knee command, rad */
-    double theta_d;            /* rad/s */
-    double theta_dd;           /* rad/s^2 */
-    int phase;                 /* script phase index, 0-based */
-    double u;                  /* gait phase, cycles (not wrapped) */
-    double nu;                 /* gait frequency, cycles/s */
-    double cycle_s;            /* 1/nu, s; 0 when nu = 0 */
-    double lo, hi;             /* knee range now, rad */
-    double a;                  /* gait amplitude, [0, 1] */
-    double a_d, a_dd;          /* its rates, 1/s, 1/s^2 (the thigh's curve uses them) */
-    double nu_d;               /* d nu/dt, cycles/s^2 */
-    int state;                 /* enum kx_motion_state */
-    int ramping;               /* 1: some schedule in transition (or stopping) */
-    int resting;               /* 1: standing still (RESTING or HELD) */
-} kx_motion_sample;
 
 enum kx_motion_event_kind {
     KX_MOTION_EV_PHASE_START,

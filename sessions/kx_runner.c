@@ -3,6 +3,7 @@
 ** monitor, samples and events to a sink.
 */
 #include "kx_runner.h"
+#include "kx_ctl_sched.h"
 #include "kx_sim.h"
 #include "kx_kin.h"
 #include "kx_patient.h"

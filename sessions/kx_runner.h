@@ -34,6 +34,7 @@
 
 #include <stddef.h>
 #include "kx_gait.h"
+#include "kx_ctl_sched.h"
 #include "kx_model.h"
 #include "kx_motion.h"
 #include "kx_script.h"

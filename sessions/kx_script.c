@@ -693,7 +693,8 @@ static int parse_root(const kx_yaml_node *root, const char *dir, const kx_model_
     s->total_s = total;
     if (E->n) return -1;
     /* issue 12: patient torques, thigh and the phases' patient overrides */
-    if (kx_script_patient_parse(root, spec, s, m, sizeof m)) {
+    if (kx_script_patient_parse(root, spec, s->phases, s->nphases, s->steady,
+                                s->patient.limb_load, &s->ptq, m, sizeof m)) {
         note(E, m);
         return -1;
     }

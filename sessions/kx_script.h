@@ -14,41 +14,21 @@
 #include "kx_path.h"
 #include "kx_model.h"
 #include "kx_design.h"
+#include "kx_phase.h"
 #include "kx_script_patient.h"
 #include "kx_script_control.h"
 
 #define KX_SCRIPT_MAX_PHASES 10000
-#define KX_SCRIPT_NAME_MAX 128            /* characters in a name */
 /* Whether id's characters are a patient id's (letters, digits, '-', '_';
 ** its length checked apart, 1 to KX_SCRIPT_PATIENT_ID_MAX). */
 int kx_script_patient_id_chars_ok(const char *id);
 #define KX_SCRIPT_MAX_SESSION_S 86400.0   /* a session is at most 24 h */
 #define KX_SCRIPT_FREE_CYCLE_S 2.0        /* a first free phase without a speed: its
                                           ** command's stride time (not followed) */
-#define KX_SCRIPT_WHERE_MAX 320           /* "FILE:LINE:COL" text */
 #define KX_SCRIPT_MAX_WARNINGS 8          /* warnings kept (more are counted) */
 #define KX_SCRIPT_WARNING_MAX 512         /* bytes of one warning */
 
-enum kx_len_kind { KX_LEN_CYCLES, KX_LEN_DURATION };
-enum kx_speed_kind { KX_SPEED_CYCLE_S, KX_SPEED_KMH };
 
-typedef struct kx_phase {
-    char name[KX_SCRIPT_NAME_MAX + 1];
-    int length_kind;                 /* enum kx_len_kind */
-    double cycles;                   /* if KX_LEN_CYCLES */
-    double duration;                 /* s, of the walking part (cycles x cycle_s if given in cycles) */
-    int speed_kind;                  /* enum kx_speed_kind (how it was given) */
-    double speed_kmh;                /* if given as speed_kmh */
-    double cycle_s;                  /* stride time, s (resolved) */
-    int normative;                   /* 1: knee range is the curve unscaled */
-    double knee_lo, knee_hi;         /* rad (resolved from the curve if normative) */
-    double ramp_s;                   /* s, transition at the start of the phase */
-    int ramp_given;                  /* 1: ramp_s was given in the script */
-    double rest_s;                   /* s, standing still at the end (0: none) */
-    char where[KX_SCRIPT_WHERE_MAX]; /* location of the phase's mapping, for messages */
-    char where_knee[KX_SCRIPT_WHERE_MAX]; /* location of knee_deg (or the phase) */
-    kx_ctl ctl;                      /* interaction control from this phase on (issue 13) */
-} kx_phase;
 
 typedef struct kx_script_output {
     int video;                       /* 1: leave video.mp4 in the run directory */

@@ -28,7 +28,6 @@ struct kx_yaml_node;
 enum kx_control_mode { KX_MODE_POSITION, KX_MODE_FREE, KX_MODE_IMPEDANCE,
                        KX_MODE_TRANSPARENT };
 
-#define KX_CTL_GUIDANCE_RAMP_S 1.0       /* live `guidance`: ramped over, s */
 
 typedef struct kx_ctl {
     int mode;                /* enum kx_control_mode */
@@ -52,48 +51,4 @@ int kx_ctl_parse(const struct kx_yaml_node *node, const kx_ctl *prev, kx_ctl *ou
 
 /* The gains of the force-controlled modes at one instant (kx_imp_gains'
 ** fields plus what the log and the runner need). */
-typedef struct kx_ctl_now {
-    int force;               /* 1: a force mode (free, transparent, impedance) */
-    int mode;                /* the phase's mode */
-    int phase;               /* its index */
-    double guidance;         /* 0..1 */
-    double K, D, comp;       /* N m/rad, N m s/rad, 0..1 */
-    double ff;               /* 0..1: the limb's feed-forward (kx_imp.h), 1 -> 0 over
-                                the ramp out of position, else 0 */
-} kx_ctl_now;
-
-typedef struct kx_ctl_sched {
-    int n;
-    kx_ctl *ctl;             /* n, one per phase (owned copies) */
-    double *t0, *tau;        /* phase start, ramp length, s (owned) */
-    /* live guidance: from t_live on, ramped over KX_CTL_GUIDANCE_RAMP_S from
-    ** g_from to g_live, until the next phase starts (whose ramp starts
-    ** from g_live) */
-    int live;
-    double t_live, g_from, g_live;
-    int live_phase;
-} kx_ctl_sched;
-
-/* Builds the schedule from the phases (t0 from their durations and rests,
-** the ramp as the patient's schedule: ramp_s, at most the walking time,
-** half of it when the phase ramps down).  Returns 0 or -1 (out of memory). */
-struct kx_script;
-int kx_ctl_sched_init(kx_ctl_sched *s, const struct kx_script *sc);
-void kx_ctl_sched_free(kx_ctl_sched *s);
-
-/* The gains at time t.  Within phase i's ramp the gains go from phase
-** i-1's to phase i's with the quintic smoothstep; position counts as
-** guidance 1 at the next phase's stiffness and damping, free as gains 0 and
-** no compensation. */
-void kx_ctl_sched_eval(const kx_ctl_sched *s, double t, kx_ctl_now *out);
-
-/* Live `guidance G` at time t: 0, or -1 with the reason (the phase then is
-** not in impedance or transparent control, or G out of [0, 1]). */
-int kx_ctl_sched_guidance(kx_ctl_sched *s, double t, double g, char *err, size_t errsz);
-
-/* Whether a `guidance` command at time t would be taken (the phase at t is
-** in impedance or transparent control): 0, or -1 with the reason.  A
-** control file's lines are checked with it before the session starts. */
-int kx_ctl_sched_guidance_ok(const kx_ctl_sched *s, double t, char *err, size_t errsz);
-
 #endif

@@ -4,7 +4,8 @@
 */
 #include "kx_script_patient.h"
 #include "kx_base.h"
-#include "kx_script.h"
+#include "kx_phase.h"
+#include "kx_model.h"
 #include "kx_yaml.h"
 #include "kx_keys.h"
 #include "kx_gait_csv.h"
@@ -143,9 +144,9 @@ static int parse_thigh(const kx_yaml_node *root, kx_script_patient *p, char *err
 }
 
 int kx_script_patient_parse(const kx_yaml_node *root, const kx_model_spec *mspec,
-                            kx_script *s, char *err, size_t errsz)
+                            const kx_phase *phases, int nphases, int steady, int limb_load,
+                            kx_script_patient *p, char *err, size_t errsz)
 {
-    kx_script_patient *p = &s->ptq;
     const kx_yaml_node *where[KX_PAT_NCHAN] = { NULL, NULL, NULL, NULL };
     const kx_yaml_node *pn = kx_yaml_map_find(root, "patient");
     memset(p, 0, sizeof *p);
@@ -153,22 +154,22 @@ int kx_script_patient_parse(const kx_yaml_node *root, const kx_model_spec *mspec
         return -1;
     const kx_yaml_node *effort_at = where[KX_PAT_EFFORT] && p->spec.v0[KX_PAT_EFFORT] != 0
                                   ? where[KX_PAT_EFFORT] : NULL;
-    if (s->nphases > 0) {
-        p->steps = calloc((size_t)s->nphases, sizeof *p->steps);
+    if (nphases > 0) {
+        p->steps = calloc((size_t)nphases, sizeof *p->steps);
         if (!p->steps) return kx_yaml_error(root, err, errsz, "out of memory");
     }
     const kx_yaml_node *seq = kx_yaml_map_find(root, "phases");
     double t = 0.0;
     const double *prev = p->spec.v0;
-    for (int i = 0; i < s->nphases; i++) {
-        const kx_phase *ph = &s->phases[i];
+    for (int i = 0; i < nphases; i++) {
+        const kx_phase *ph = &phases[i];
         kx_pat_step *st = &p->steps[i];
         const kx_yaml_node *item = seq ? kx_yaml_seq_item(seq, (size_t)i) : NULL;
         const kx_yaml_node *o = item ? kx_yaml_map_find(item, "patient") : NULL;
         const kx_yaml_node *w[KX_PAT_NCHAN] = { NULL, NULL, NULL, NULL };
         memcpy(st->v, prev, sizeof st->v);
         st->t0 = t;
-        int down = ph->rest_s > 0 || (i == s->nphases - 1 && !s->steady);
+        int down = ph->rest_s > 0 || (i == nphases - 1 && !steady);
         st->tau = fmin(ph->ramp_s, down ? 0.5 * ph->duration : ph->duration);
         if (o) {
             if (kx_yaml_expect_mapping(o, NULL, err, errsz) ||
@@ -190,27 +191,27 @@ int kx_script_patient_parse(const kx_yaml_node *root, const kx_model_spec *mspec
         prev = st->v;
         t += ph->duration + ph->rest_s;
     }
-    if (effort_at && !s->patient.limb_load)
+    if (effort_at && !limb_load)
         return kx_yaml_error(effort_at, err, errsz,
                              "a voluntary effort moves the patient's own shank and foot: it "
                              "needs patient.limb_load: true");
-    p->spec.nstep = s->nphases;
+    p->spec.nstep = nphases;
     p->spec.step = p->steps;
     p->thigh.ankle_fixed = p->spec.ankle;
     return 0;
 }
 
-int kx_script_load_thigh(kx_script *s, const char *asset_dir, char *err, size_t errsz)
+int kx_script_load_thigh(kx_script_patient *p, const char *gait, int gait_is_file,
+                         const char *asset_dir, char *err, size_t errsz)
 {
-    kx_script_patient *p = &s->ptq;
     char path[KX_PATH_MAX], msg[KX_MSG_MAX];
     const char *hipcol, *file;
     int ankle = 0;
     if (!p->thigh_curve) return 0;
-    if (s->gait_is_file) {
-        file = s->gait;
+    if (gait_is_file) {
+        file = gait;
         hipcol = "hip_deg";
-    } else if (strcmp(s->gait, "cgm23") == 0) {
+    } else if (strcmp(gait, "cgm23") == 0) {
         if (kx_path_fmt(path, sizeof path, err, errsz, "%s/gait/cgm23_spontaneous_sagittal.csv",
                         asset_dir) != 0)
             return -1;
@@ -219,7 +220,7 @@ int kx_script_load_thigh(kx_script *s, const char *asset_dir, char *err, size_t 
         ankle = 1;
     } else {
         snprintf(err, errsz, "%s: thigh motion curve: the gait '%s' has no hip column (cgm23 "
-                 "has one; a CSV gait may add hip_deg)", p->where_thigh, s->gait);
+                 "has one; a CSV gait may add hip_deg)", p->where_thigh, gait);
         return -1;
     }
     p->hip_curve = malloc(sizeof *p->hip_curve);

@@ -30,21 +30,25 @@ typedef struct kx_script_patient {
 
 
 /*
-** Parses the keys after the phases are parsed (phases' start times,
-** durations and ramps known).  Every value is range-checked with its
+** Parses the keys into *p after the phases are parsed (phases[0..nphases):
+** their start times, durations and ramps known; steady and limb_load the
+** script's).  Every value is range-checked with its
 ** FILE:LINE:COL.  Returns 0 or -1.
 */
+struct kx_phase;
 int kx_script_patient_parse(const struct kx_yaml_node *root,
-                            const struct kx_model_spec *mspec, struct kx_script *s,
+                            const struct kx_model_spec *mspec, const struct kx_phase *phases,
+                            int nphases, int steady, int limb_load, kx_script_patient *p,
                             char *err, size_t errsz);
 
 /*
 ** For thigh.motion: curve, loads the hip (and ankle) curves from the
-** script's gait: the built-in cgm23 (its hip_mean_deg and ankle_mean_deg
+** script's gait (its name or CSV path, gait_is_file): the built-in cgm23 (its hip_mean_deg and ankle_mean_deg
 ** columns) or a CSV gait's hip_deg column (the ankle is then ankle_deg).
 ** Nothing to do for a fixed thigh.  Returns 0, or -1 with "FILE:LINE:COL: ...".
 */
-int kx_script_load_thigh(struct kx_script *s, const char *asset_dir, char *err, size_t errsz);
+int kx_script_load_thigh(kx_script_patient *p, const char *gait, int gait_is_file,
+                         const char *asset_dir, char *err, size_t errsz);
 
 void kx_script_patient_free(kx_script_patient *p);
 

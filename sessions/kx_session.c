@@ -39,7 +39,8 @@ int kx_session_prepare(kx_session *s, char *err, size_t errsz)
         if (!realpath(s->script.gait, s->gait_file))
             snprintf(s->gait_file, sizeof s->gait_file, "%s", s->script.gait);
     }
-    if (kx_script_load_thigh(&s->script, kx_assets_dir(), err, errsz) != 0) return KX_BAD_INPUT;
+    if (kx_script_load_thigh(&s->script.ptq, s->script.gait, s->script.gait_is_file,
+                             kx_assets_dir(), err, errsz) != 0) return KX_BAD_INPUT;
     if (kx_assets_build_design(NULL, &s->spec, &s->script.design, &s->script.patient,
                                &s->script.limits, &s->model, &s->design_rep,
                                msg, sizeof msg) != 0) {

@@ -2,7 +2,7 @@
 ** kx_thigh — the thigh's hip flexion over a session (see kx_thigh.h).
 */
 #include "kx_thigh.h"
-#include "kx_motion.h"
+#include "kx_motion_sample.h"
 
 #include <math.h>
 

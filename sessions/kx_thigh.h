@@ -20,7 +20,7 @@
 
 #include "kx_gait.h"
 
-struct kx_motion_sample;   /* kx_motion.h */
+struct kx_motion_sample;   /* kx_motion_sample.h */
 
 typedef struct kx_thigh {
     int curve;                    /* 1: psi follows hip */
