@@ -605,7 +605,7 @@ static int cmd_summary(const char *dir)
     int st = kx_studydb_open_dir(dir, 0, &db, err, sizeof err);
     if (st != KX_OK)
         return kx_cmd_fail("study summary", kx_cmd_exit_code(st), err);
-    int rc = kx_studydb_print_summary(db, err, sizeof err);
+    int rc = kx_studydb_print_summary(db, stdout, err, sizeof err);
     kx_studydb_close(db);
     if (rc) return kx_cmd_fail("study summary", KX_EXIT_IO, err);
     return kx_cmd_finish_stdout("study summary");

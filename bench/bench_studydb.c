@@ -124,14 +124,11 @@ int main(int argc, char **argv)
             fprintf(stderr, "%s\n", err);
             return 1;
         }
-        fflush(stdout);
-        FILE *keep = stdout;
         FILE *nul = fopen("/dev/null", "w");
-        stdout = nul;
+        if (!nul) { perror("/dev/null"); return 1; }
         t0 = kx_clock_s();
-        int rc = kx_studydb_print_summary(db, err, sizeof err);
+        int rc = kx_studydb_print_summary(db, nul, err, sizeof err);
         double t = kx_clock_s() - t0;
-        stdout = keep;
         fclose(nul);
         kx_studydb_close(db);
         if (rc != 0) { fprintf(stderr, "%s\n", err); return 1; }

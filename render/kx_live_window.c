@@ -39,10 +39,10 @@
 ** When the run ends by itself the last frame stays up 1.5 s (any key
 ** closes it sooner).
 **
-** The live run's samples reach the window through a sink that forwards to
-** the run log: kx_live_open has already created the runner, so before the
-** first step it is created again, identically, with the forwarding sink
-** (the runner's creation has no side effects; nothing has been simulated).
+** The live run's samples reach the window through an observer of the live
+** session (kx_live_observe, sessions/kx_live.h): the runner kx_live_open
+** created keeps logging, and each sample is also handed to the window
+** (tap_install below); nothing is created twice.
 **
 ** Environment, for tests (times are simulated seconds, so a run is the same
 ** whatever the frame rate):

@@ -858,14 +858,14 @@ static void cause_kind(const char *c, char *buf, size_t bufsz)
     snprintf(buf, bufsz, "%.*s", (int)n, c);
 }
 
-int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
+int kx_studydb_print_summary(kx_studydb *d, FILE *out, char *err, size_t errsz)
 {
     char name[200], outs[KX_STUDY_MAX_OUTPUTS * 64 + 1];
     kx_studydb_meta(d, "name", name, sizeof name);
     kx_studydb_meta(d, "outputs", outs, sizeof outs);
     size_t c = 0, st = 0, f = 0;
     if (kx_studydb_counts(d, &c, &st, &f, err, errsz)) return -1;
-    printf("study '%s': %zu variants, %zu complete, %zu stopped, %zu failed or refused, "
+    fprintf(out, "study '%s': %zu variants, %zu complete, %zu stopped, %zu failed or refused, "
            "%zu not run\n", name, d->nvariants, c, st, f, d->nvariants - c - st - f);
     sqlite3_stmt *fs;
     if (sqlite3_prepare_v2(d->db, "SELECT key FROM factors ORDER BY factor, rowid", -1, &fs,
@@ -907,7 +907,7 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
             sqlite3_finalize(fs);
             return sqlfail(d, "summary", err, errsz);
         }
-        printf("\n%-16s %5s %14s %12s %8s %7s%s%s  %s\n", key, "runs", "worst_peak_N",
+        fprintf(out, "\n%-16s %5s %14s %12s %8s %7s%s%s  %s\n", key, "runs", "worst_peak_N",
                "worst_margin_N", "stopped", "failed", nextra ? " mean:" : "", head,
                "stop causes");
         while (sqlite3_step(q) == SQLITE_ROW) {
@@ -931,22 +931,22 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
                 }
                 free(dup);
             }
-            printf("%-16s %5lld %14s %12s %8lld %7lld", lv ? lv : "(none)",
+            fprintf(out, "%-16s %5lld %14s %12s %8lld %7lld", lv ? lv : "(none)",
                    (long long)sqlite3_column_int64(q, 1), pk, mg,
                    (long long)sqlite3_column_int64(q, 4), (long long)sqlite3_column_int64(q, 5));
-            if (nextra) printf("      ");
+            if (nextra) fprintf(out, "      ");
             for (int e = 0; e < nextra; e++) {
-                if (sqlite3_column_type(q, 7 + e) == SQLITE_NULL) printf(" %*s", wid[e], "-");
-                else printf(" %*.3f", wid[e], sqlite3_column_double(q, 7 + e));
+                if (sqlite3_column_type(q, 7 + e) == SQLITE_NULL) fprintf(out, " %*s", wid[e], "-");
+                else fprintf(out, " %*.3f", wid[e], sqlite3_column_double(q, 7 + e));
             }
-            printf("  %s\n", causes);
+            fprintf(out, "  %s\n", causes);
         }
         sqlite3_finalize(q);
     }
     sqlite3_finalize(fs);
     /* the outputs: worst of each over the study */
     if (outs[0]) {
-        printf("\n%-30s %14s %14s %14s\n", "output", "min", "mean", "max");
+        fprintf(out, "\n%-30s %14s %14s %14s\n", "output", "min", "mean", "max");
         char *save = NULL, *dup = strdup(outs);
         for (char *o = dup ? strtok_r(dup, " ", &save) : NULL; o; o = strtok_r(NULL, " ", &save)) {
             if (!kx_study_output_known(o)) continue;
@@ -955,7 +955,7 @@ int kx_studydb_print_summary(kx_studydb *d, char *err, size_t errsz)
             sqlite3_stmt *q;
             if (sqlite3_prepare_v2(d->db, sql, -1, &q, NULL) == SQLITE_OK) {
                 if (sqlite3_step(q) == SQLITE_ROW && sqlite3_column_type(q, 0) != SQLITE_NULL)
-                    printf("%-30s %14.3f %14.3f %14.3f\n", o, sqlite3_column_double(q, 0),
+                    fprintf(out, "%-30s %14.3f %14.3f %14.3f\n", o, sqlite3_column_double(q, 0),
                            sqlite3_column_double(q, 1), sqlite3_column_double(q, 2));
                 sqlite3_finalize(q);
             }

@@ -15,6 +15,7 @@
 #define KX_STUDYDB_H
 
 #include <stddef.h>
+#include <stdio.h>
 #include "kx_study.h"
 #include "kx_study_cols.h"
 
@@ -68,8 +69,8 @@ int kx_studydb_final(kx_studydb *db, unsigned char *final, char *err, size_t err
 void kx_studydb_meta(kx_studydb *db, const char *key, char *buf, size_t bufsz);
 
 /* Prints the per-factor-level summary (worst peak force, worst margin,
-** stops and why) to stdout. */
-int kx_studydb_print_summary(kx_studydb *db, char *err, size_t errsz);
+** stops and why) to out. */
+int kx_studydb_print_summary(kx_studydb *db, FILE *out, char *err, size_t errsz);
 
 /* Counts of runs rows per status into the given variables (any may be NULL). */
 int kx_studydb_counts(kx_studydb *db, size_t *complete, size_t *stopped, size_t *failed,
