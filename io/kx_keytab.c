@@ -20,16 +20,22 @@ const kx_key *kx_keytab_find(const kx_key *t, size_t n, const char *section,
     return NULL;
 }
 
-const char **kx_keytab_allowed(const kx_key *t, size_t n, const char *section,
-                               const char **out, size_t outn)
+const char **kx_keytab_allowed_flagged(const kx_key *t, size_t n, const char *section,
+                                       int flags, const char **out, size_t outn)
 {
     size_t k = 0;
     for (size_t i = 0; i < n && k + 1 < outn; i++)
-        if (!strcmp(t[i].section, section))
+        if (!strcmp(t[i].section, section) && (!flags || (t[i].flags & flags)))
             out[k++] = t[i].name;
     if (outn)
         out[k] = NULL;
     return out;
+}
+
+const char **kx_keytab_allowed(const kx_key *t, size_t n, const char *section,
+                               const char **out, size_t outn)
+{
+    return kx_keytab_allowed_flagged(t, n, section, 0, out, outn);
 }
 
 void kx_keytab_bounds(const kx_key *k, double *lo, double *hi, int *yaml_bounds)

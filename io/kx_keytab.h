@@ -68,6 +68,9 @@ const kx_key *kx_keytab_find(const kx_key *t, size_t n, const char *section,
 ** kx_yaml_map_check_keys (at most outn - 1 keys); returns out. */
 const char **kx_keytab_allowed(const kx_key *t, size_t n, const char *section,
                                const char **out, size_t outn);
+/* The same for the rows carrying any of flags (0: every row). */
+const char **kx_keytab_allowed_flagged(const kx_key *t, size_t n, const char *section,
+                                       int flags, const char **out, size_t outn);
 
 /* The bounds of a number row (from kx_bounds or the row) and their
 ** KX_YAML_* openness; no row: (-inf, inf). */

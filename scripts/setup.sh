@@ -18,7 +18,7 @@ PKGS="
   clang libclang-rt-14-dev
   valgrind
   procps time
-  chromium chromium-driver python3-selenium
+  chromium chromium-driver python3 python3-selenium
   libsqlite3-dev sqlite3
   slurmctld slurmd slurm-client munge
 "

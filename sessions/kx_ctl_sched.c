@@ -26,10 +26,9 @@ int kx_ctl_sched_init(kx_ctl_sched *s, const kx_script *sc)
     double t = 0.0;
     for (int i = 0; i < sc->nphases; i++) {
         const kx_phase *ph = &sc->phases[i];
-        int down = ph->rest_s > 0 || (i == sc->nphases - 1 && !sc->steady);
         s->ctl[i] = ph->ctl;
         s->t0[i] = t;
-        s->tau[i] = fmin(ph->ramp_s, down ? 0.5 * ph->duration : ph->duration);
+        s->tau[i] = kx_phase_ramp_in(ph, i == sc->nphases - 1, sc->steady);
         t += ph->duration + ph->rest_s;
     }
     s->live_phase = -1;

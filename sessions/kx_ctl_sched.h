@@ -37,8 +37,8 @@ typedef struct kx_ctl_sched {
 } kx_ctl_sched;
 
 /* Builds the schedule from the phases (t0 from their durations and rests,
-** the ramp as the patient's schedule: ramp_s, at most the walking time,
-** half of it when the phase ramps down).  Returns 0 or -1 (out of memory). */
+** each ramp kx_phase_ramp_in's, as the patient's schedule).  Returns 0 or
+** -1 (out of memory). */
 struct kx_script;
 int kx_ctl_sched_init(kx_ctl_sched *s, const struct kx_script *sc);
 void kx_ctl_sched_free(kx_ctl_sched *s);

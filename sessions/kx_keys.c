@@ -223,45 +223,29 @@ const kx_key *kx_keys_find(const char *section, const char *name)
     return kx_keytab_find(table, NKEYS, section, name);
 }
 
-const char *const *kx_keys_allowed(const char *section)
+/* The keys of a section (per_phase: only the rows flagged PHASE) as a
+** NULL-terminated list, built on first use: (NKEYS + 1) slots each. */
+static const char *const *allowed(const char *section, int per_phase)
 {
-    /* Built on first use, per section: (NKEYS + 1) slots each. */
-    static const char *lists[NSECTIONS][NKEYS + 1];
-    static int built[NSECTIONS];
+    static const char *lists[2][NSECTIONS][NKEYS + 1];
+    static int built[2][NSECTIONS];
     static const char *const none[] = { NULL };
     size_t s;
     for (s = 0; s < NSECTIONS && strcmp(sections[s], section); s++)
         ;
     if (s == NSECTIONS)
         return none;
-    if (!built[s]) {
-        kx_keytab_allowed(table, NKEYS, section, lists[s], NKEYS + 1);
-        built[s] = 1;
+    if (!built[per_phase][s]) {
+        kx_keytab_allowed_flagged(table, NKEYS, section, per_phase ? KX_KEYF_PER_PHASE : 0,
+                                  lists[per_phase][s], NKEYS + 1);
+        built[per_phase][s] = 1;
     }
-    return lists[s];
+    return lists[per_phase][s];
 }
 
-const char *const *kx_keys_allowed_phase(const char *section)
-{
-    /* Built on first use, per section, from the rows flagged PHASE. */
-    static const char *lists[NSECTIONS][NKEYS + 1];
-    static int built[NSECTIONS];
-    static const char *const none[] = { NULL };
-    size_t s;
-    for (s = 0; s < NSECTIONS && strcmp(sections[s], section); s++)
-        ;
-    if (s == NSECTIONS)
-        return none;
-    if (!built[s]) {
-        size_t k = 0;
-        for (size_t i = 0; i < NKEYS; i++)
-            if (!strcmp(table[i].section, section) && (table[i].flags & KX_KEYF_PER_PHASE))
-                lists[s][k++] = table[i].name;
-        lists[s][k] = NULL;
-        built[s] = 1;
-    }
-    return lists[s];
-}
+const char *const *kx_keys_allowed(const char *section) { return allowed(section, 0); }
+
+const char *const *kx_keys_allowed_phase(const char *section) { return allowed(section, 1); }
 
 void kx_keys_bounds(const kx_key *k, double *lo, double *hi, int *yaml_bounds)
 {

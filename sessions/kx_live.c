@@ -97,7 +97,7 @@ int kx_live_open(kx_live *L, const char *script, const char *replay_dir, const c
         rc = kx_session_begin(NULL, live_default_yaml, strlen(live_default_yaml),
                               "live (default)", s, err, errsz);
     }
-    if (rc != 0) return rc > 0 ? rc : KX_BAD_INPUT;
+    if (rc != KX_OK) return rc;
     if ((rc = kx_session_prepare(s, err, errsz)) != KX_OK) return rc;
     if (replay_dir) {
         char where[KX_PATH_MAX + 16];

@@ -7,6 +7,7 @@
 #ifndef KX_PHASE_H
 #define KX_PHASE_H
 
+#include <math.h>
 #include "kx_script_control.h"
 
 #define KX_SCRIPT_NAME_MAX 128            /* characters in a name */
@@ -32,5 +33,15 @@ typedef struct kx_phase {
     char where_knee[KX_SCRIPT_WHERE_MAX]; /* location of knee_deg (or the phase) */
     kx_ctl ctl;                      /* interaction control from this phase on (issue 13) */
 } kx_phase;
+
+/* The length of the ramp into a phase for the schedules that follow it (the
+** control's gains, the patient's torques), s: its ramp_s, at most its walking
+** time, half of that when it also ramps down (it rests at its end, or it is
+** the last phase of a session that is not steady). */
+static inline double kx_phase_ramp_in(const kx_phase *ph, int last, int steady)
+{
+    int down = ph->rest_s > 0 || (last && !steady);
+    return fmin(ph->ramp_s, down ? 0.5 * ph->duration : ph->duration);
+}
 
 #endif

@@ -747,11 +747,12 @@ static int load(const char *buf, size_t len, const char *path, const char *dir,
     rc = kx_yaml_load_buffer(buf, len, path, &doc, err, errsz);
     if (rc != KX_OK)
         return rc;
-    rc = kx_yaml_doc_mapping(&doc, &root, err, errsz);
-    if (rc == 0)
+    if (kx_yaml_doc_mapping(&doc, &root, err, errsz) == 0) {
         rc = parse_root(root, dir, spec, out, &E) ? KX_BAD_INPUT : KX_OK;
-    else
+    } else {
+        rc = KX_BAD_INPUT;
         E.n = 1;
+    }
     if (nerrors)
         *nerrors = E.n;
     kx_yaml_free(&doc);

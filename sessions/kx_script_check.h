@@ -49,8 +49,8 @@ double kx_script_phase_peak_velocity(const kx_phase *ph, const kx_gait_curve *c)
 ** The script's gait curve: a built-in one from asset_dir (the assets
 ** directory, e.g. kx_assets_dir() in app/) or the CSV file s->gait
 ** (already resolved against the script's directory; knee_deg column).
-** Returns KX_OK, or an enum kx_status (the CSV reader's: KX_IO when reading
-** failed) or -1 (a built-in curve refused) with the reason in err.
+** Returns KX_OK, or the gait loader's enum kx_status (KX_BAD_INPUT, KX_IO
+** when reading failed) with the reason in err.
 */
 int kx_script_load_gait(const kx_script *s, const char *asset_dir, kx_gait_curve *out,
                         char *err, size_t errsz);

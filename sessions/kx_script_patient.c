@@ -169,8 +169,7 @@ int kx_script_patient_parse(const kx_yaml_node *root, const kx_model_spec *mspec
         const kx_yaml_node *w[KX_PAT_NCHAN] = { NULL, NULL, NULL, NULL };
         memcpy(st->v, prev, sizeof st->v);
         st->t0 = t;
-        int down = ph->rest_s > 0 || (i == nphases - 1 && !steady);
-        st->tau = fmin(ph->ramp_s, down ? 0.5 * ph->duration : ph->duration);
+        st->tau = kx_phase_ramp_in(ph, i == nphases - 1, steady);
         if (o) {
             if (kx_yaml_expect_mapping(o, NULL, err, errsz) ||
                 kx_yaml_map_check_keys(o, kx_keys_allowed_phase("patient"), NULL, err, errsz) ||

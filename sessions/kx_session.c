@@ -12,16 +12,24 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The assets' model file into s->spec; KX_OK or its loader's status. */
+static int load_model_file(kx_session *s, char *err, size_t errsz)
+{
+    char p[KX_PATH_MAX];
+    int rc = kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir());
+    return rc != KX_OK ? rc : kx_model_file_load(p, &s->spec, err, errsz);
+}
+
 int kx_session_prepare(kx_session *s, char *err, size_t errsz)
 {
     char msg[1024];
     int gst = kx_script_load_gait(&s->script, kx_assets_dir(), &s->curve, msg, sizeof msg);
-    if (gst != 0) {
+    if (gst != KX_OK) {
         if (s->script.where_gait[0])
             snprintf(err, errsz, "%s: gait: %s", s->script.where_gait, msg);
         else
             snprintf(err, errsz, "%s: gait: %s", s->script.path, msg);
-        return gst > 0 ? gst : KX_BAD_INPUT;
+        return gst;
     }
     s->gait_file[0] = s->gait_sha256[0] = 0;
     if (s->script.gait_is_file) {
@@ -73,13 +81,12 @@ int kx_session_begin(const char *path, const char *text, size_t len, const char 
                      kx_session *s, char *err, size_t errsz)
 {
     memset(s, 0, sizeof *s);
-    char p[KX_PATH_MAX];
-    int rc = kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir());
-    if (rc != KX_OK || (rc = kx_model_file_load(p, &s->spec, err, errsz)) != KX_OK) return rc;
+    int rc = load_model_file(s, err, errsz);
+    if (rc != KX_OK) return rc;
     rc = path ? kx_script_load(path, &s->spec, &s->script, err, errsz)
        : text ? kx_script_load_buffer(text, len, name, &s->spec, &s->script, err, errsz)
               : kx_script_paper(&s->spec, &s->script, err, errsz);
-    if (rc != 0) return rc > 0 ? rc : KX_BAD_INPUT;
+    if (rc != KX_OK) return rc;
     s->have_script = 1;
     return KX_OK;
 }
@@ -96,12 +103,11 @@ int kx_session_validate(const char *path, int max_errors, kx_session *s, int *ne
 {
     memset(s, 0, sizeof *s);
     *nerrors = 1;
-    char p[KX_PATH_MAX];
-    int rc = kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir());
-    if (rc != KX_OK || (rc = kx_model_file_load(p, &s->spec, err, errsz)) != KX_OK) return rc;
+    int rc = load_model_file(s, err, errsz);
+    if (rc != KX_OK) return rc;
     if ((rc = kx_script_load_all(path, &s->spec, max_errors, nerrors, &s->script, err, errsz)) !=
-        0)
-        return rc > 0 ? rc : KX_BAD_INPUT;
+        KX_OK)
+        return rc;
     s->have_script = 1;
     *nerrors = 1;
     if ((rc = kx_session_prepare(s, err, errsz)) != KX_OK) return rc;
@@ -149,12 +155,11 @@ int kx_session_begin_replay(const char *json_text, const char *text, const char 
             snprintf(base, sizeof base, "%.*s", (int)(slash - sp), sp);
     }
     cJSON_Delete(root);
-    char p[KX_PATH_MAX];
-    int rc = kx_path_fmt(p, sizeof p, err, errsz, "%s/kneexo-model.yaml", kx_assets_dir());
-    if (rc != KX_OK || (rc = kx_model_file_load(p, &s->spec, err, errsz)) != KX_OK) return rc;
+    int rc = load_model_file(s, err, errsz);
+    if (rc != KX_OK) return rc;
     if ((rc = kx_script_load_text(text, strlen(text), name, base, &s->spec, &s->script, err,
-                                  errsz)) != 0)
-        return rc > 0 ? rc : KX_BAD_INPUT;
+                                  errsz)) != KX_OK)
+        return rc;
     s->have_script = 1;
     return KX_OK;
 }
